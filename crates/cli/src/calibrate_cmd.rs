@@ -1,0 +1,138 @@
+//! `forage-cli calibrate`: the calibration table of CALIBRATION.md for a scenario.
+
+use clap::Args;
+use forage_core::Scenario;
+use forage_core::calibrate::{CalOptions, CalRow, Target, calibrate};
+
+/// Arguments of `calibrate`.
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// Scenarios to calibrate (built-in names or files).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "partition-sweep,partition-small"
+    )]
+    scenario: Vec<String>,
+    /// Replicates per row.
+    #[arg(long, default_value_t = 20)]
+    reps: usize,
+    /// Worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    jobs: usize,
+    /// Base seed.
+    #[arg(long, default_value_t = 2026)]
+    seed: u64,
+    /// Team sizes of the per-robot scaling table (partition-sweep only; empty to skip).
+    #[arg(long, value_delimiter = ',', default_value = "14,20,24,30")]
+    scaling: Vec<u32>,
+    /// Override a scenario value (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+fn target_text(t: Target) -> String {
+    match t {
+        Target::PerRobot { value, tolerance } => {
+            format!("{value} per robot ±{:.0}%", tolerance * 100.0)
+        }
+        Target::Total { value, tolerance } => {
+            format!("{value} per episode ±{:.0}%", tolerance * 100.0)
+        }
+        Target::PerRobotRange { lo, hi } => format!("{lo}-{hi} per robot"),
+        Target::Record => "(record)".into(),
+    }
+}
+
+fn row_text(r: &CalRow) -> String {
+    let verdict = match r.pass {
+        Some(true) => "ok",
+        Some(false) => "OFF",
+        None => "",
+    };
+    format!(
+        "  {:<8} {:<15} {:>3} | {:<24} | mean {:>7.1} sd {:>5.1} | per robot {:>6.2} | n={:<3} {}",
+        r.strategy.name(),
+        r.challenge,
+        r.robots,
+        target_text(r.target),
+        r.mean,
+        r.sd,
+        r.per_robot,
+        r.reps,
+        verdict
+    )
+}
+
+/// Runs `calibrate`.
+pub fn run(a: CalibrateArgs) -> anyhow::Result<()> {
+    let mut out = String::new();
+    let mut all_pass = true;
+    for name in &a.scenario {
+        let sc = Scenario::load(name, &a.set)?;
+        let scaling = if sc.name == "partition-sweep" {
+            a.scaling.clone()
+        } else {
+            Vec::new()
+        };
+        let opts = CalOptions {
+            reps: a.reps,
+            jobs: a.jobs,
+            seed: a.seed,
+            scaling_sizes: scaling,
+        };
+        let rep = calibrate(&sc, &opts)?;
+        out.push_str(&format!("== {} ({} steps)\n", rep.scenario, sc.steps));
+        for (k, v) in &rep.notes {
+            out.push_str(&format!("  {k} = {}: {v}\n", value_of(&sc, k)));
+        }
+        out.push_str("  strategy challenge       n   | target                   | delivered per episode    | per robot\n");
+        for r in &rep.rows {
+            all_pass &= r.pass != Some(false);
+            out.push_str(&row_text(r));
+            out.push('\n');
+        }
+        for (label, v) in &rep.references {
+            out.push_str(&format!("  reference {label}: {v:.1}\n"));
+        }
+        for (label, m) in &rep.eq20 {
+            out.push_str(&format!(
+                "  Eq. 20 M from {label} mean estimates: {m:.2} (thesis: about 5)\n"
+            ));
+        }
+        if !rep.scaling.is_empty() {
+            out.push_str("  scaling (per robot relative to the base team):\n");
+            for r in &rep.scaling {
+                let base = rep
+                    .rows
+                    .iter()
+                    .find(|b| b.strategy == r.strategy && b.challenge == r.challenge);
+                let ratio = base.map(|b| r.per_robot / b.per_robot).unwrap_or(f64::NAN);
+                out.push_str(&format!("{}  ratio {:.2}\n", row_text(r), ratio));
+            }
+        }
+        let speed: f64 = rep.rows.iter().map(|r| r.robot_steps_per_s).sum::<f64>()
+            / rep.rows.len().max(1) as f64;
+        out.push_str(&format!(
+            "  mean speed {speed:.0} robot-steps/s per episode\n"
+        ));
+    }
+    out.push_str(if all_pass {
+        "calibration: all target rows within tolerance\n"
+    } else {
+        "calibration: some rows are OFF target\n"
+    });
+    #[expect(clippy::print_stdout, reason = "the command's output")]
+    {
+        print!("{out}");
+    }
+    Ok(())
+}
+
+fn value_of(sc: &Scenario, key: &str) -> String {
+    match key {
+        "robot.speed" => format!("{}", sc.robot.speed),
+        "path.speed_factor" => format!("{}", sc.path.speed_factor),
+        _ => String::from("?"),
+    }
+}

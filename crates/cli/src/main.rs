@@ -1,0 +1,41 @@
+//! forage-cli: the command-line front end over forage-core (run, calibrate).
+
+mod calibrate_cmd;
+mod output;
+mod run_cmd;
+
+use clap::{Parser, Subcommand};
+
+/// forage: a high-throughput swarm-robot foraging simulator.
+#[derive(Parser, Debug)]
+#[command(name = "forage-cli", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run one episode and print its summary.
+    Run(run_cmd::RunArgs),
+    /// Print the calibration table of a built-in scenario (CALIBRATION.md).
+    Calibrate(calibrate_cmd::CalibrateArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(a) => run_cmd::run(a),
+        Command::Calibrate(a) => calibrate_cmd::run(a),
+    };
+    if let Err(e) = result {
+        #[expect(
+            clippy::print_stderr,
+            reason = "the binary reports its error on stderr"
+        )]
+        {
+            eprintln!("error: {e:#}");
+        }
+        std::process::exit(2);
+    }
+}

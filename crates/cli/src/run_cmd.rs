@@ -1,0 +1,146 @@
+//! `forage-cli run`: one episode, a readable summary or one JSON object, an optional time series.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use forage_core::{Episode, EpisodeConfig, Scenario, StrategyKind};
+
+use crate::output::{check_writable, write_atomic};
+
+/// Arguments of `run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Built-in scenario name (partition-sweep, partition-small, partition-large) or a TOML file.
+    #[arg(long, default_value = "partition-sweep")]
+    scenario: String,
+    /// Decision strategy (always, never, m-2011, m-2013, m-sgu, m-agu, greedy, oracle); default: the scenario's.
+    #[arg(long)]
+    strategy: Option<String>,
+    /// Challenge (constant-short, constant-long, step-up, step-down, reoccurring, reoccurring-sls, or a schedule of the scenario); default: the scenario's.
+    #[arg(long)]
+    challenge: Option<String>,
+    /// Team size; default: the scenario's.
+    #[arg(long)]
+    robots: Option<u32>,
+    /// Episode seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Episode length in steps; default: the scenario's.
+    #[arg(long)]
+    steps: Option<u64>,
+    /// Print exactly one JSON object.
+    #[arg(long)]
+    json: bool,
+    /// Write a time series CSV here.
+    #[arg(long)]
+    timeseries: Option<PathBuf>,
+    /// Time-series row interval in steps.
+    #[arg(long, default_value_t = 100)]
+    every: u64,
+    /// Override a scenario value, e.g. --set robot.speed=0.02 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+/// Runs `run`.
+pub fn run(a: RunArgs) -> anyhow::Result<()> {
+    let scenario = Scenario::load(&a.scenario, &a.set)?;
+    let strategy_name = a
+        .strategy
+        .clone()
+        .unwrap_or_else(|| scenario.strategy.clone());
+    let strategy: StrategyKind = strategy_name
+        .parse()
+        .map_err(|e| anyhow::anyhow!("--strategy: {e}"))?;
+    let challenge = a
+        .challenge
+        .clone()
+        .unwrap_or_else(|| scenario.challenge.clone());
+    if a.every == 0 {
+        anyhow::bail!("--every: 0 is not allowed (a number of steps >= 1)");
+    }
+    if let Some(p) = &a.timeseries {
+        check_writable(p)?;
+    }
+    let mut cfg = EpisodeConfig::new(scenario, strategy, &challenge, a.seed);
+    if let Some(n) = a.robots {
+        cfg.robots = n;
+    }
+    cfg.steps = a.steps;
+    if a.timeseries.is_some() {
+        cfg.timeseries_every = Some(a.every);
+    }
+    let episode = Episode::new(cfg)?;
+    let result = episode.run();
+    if let Some(p) = &a.timeseries {
+        let mut s = String::from("step,cache_delay,delivered,partitioning,PS,DC,PC,DN,S,H\n");
+        for r in &result.timeseries {
+            let t = r.by_task;
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{}",
+                r.step,
+                r.cache_delay,
+                r.delivered,
+                r.partitioning,
+                t[0],
+                t[1],
+                t[2],
+                t[3],
+                t[4],
+                t[5]
+            );
+        }
+        write_atomic(p, s.as_bytes()).with_context(|| "--timeseries")?;
+    }
+    let s = &result.summary;
+    let text = if a.json {
+        serde_json::to_string(s)?
+    } else {
+        format!(
+            "{scenario} | {strategy} | {challenge} | {robots} robots | {steps} steps | seed {seed}\n\
+             delivered           {delivered} ({per:.2} per robot)\n\
+             give-ups            {gu} of {ca} cache activities ({share:.1}%), median at {med:.0} steps\n\
+             abandons            {ab}\n\
+             path trips          {pt}\n\
+             cache transfers     {ct}\n\
+             partitioning        {ps:.1}% of robot-steps\n\
+             contacts            {co}\n\
+             blocked sightings   {bs}\n\
+             robot-steps         searching {se}, queueing {qu}, in TAMs {it}, on the path {op}\n\
+             speed               {rs:.0} robot-steps/s ({wall:.2} s, {sub} physics substeps per step)",
+            scenario = s.scenario,
+            strategy = s.strategy,
+            challenge = s.challenge,
+            robots = s.robots,
+            steps = s.steps,
+            seed = s.seed,
+            delivered = s.delivered,
+            per = s.delivered_per_robot,
+            gu = s.give_ups,
+            ca = s.cache_activities,
+            share = 100.0 * s.give_up_share,
+            med = s.median_give_up_steps,
+            ab = s.abandons,
+            pt = s.path_trips,
+            ct = s.cache_transfers,
+            ps = 100.0 * s.partitioning_share,
+            co = s.contacts,
+            bs = s.blocked_sightings,
+            se = s.steps_searching,
+            qu = s.steps_queueing,
+            it = s.steps_in_tam,
+            op = s.steps_on_path,
+            rs = s.robot_steps_per_s,
+            wall = s.wall_s,
+            sub = s.substeps,
+        )
+    };
+    #[expect(clippy::print_stdout, reason = "the command's output")]
+    {
+        println!("{text}");
+    }
+    Ok(())
+}

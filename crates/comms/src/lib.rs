@@ -1,0 +1,34 @@
+//! forage-comms: who hears whom — topology plugins (none, ring, regular, small-world, full,
+//! gama) and the message medium that carries explicit messages between robots.
+//!
+//! The model in brief:
+//!
+//! * Robots talk only through explicit [`Message`]s sent through a [`Medium`]. A message
+//!   emitted at step `t` lands in its receiver's inbox at step `t + latency` (default 1) and
+//!   may be lost with a fixed probability (default 0).
+//! * Every message is a cost: [`MediumCounters`] counts messages sent (a broadcast to `k`
+//!   neighbours counts `k` sent, one per link), received and lost; [`Topology::links_held`]
+//!   gives the links held at a step.
+//! * Links are undirected. Static topologies are built by [`build`] from a [`TopologySpec`];
+//!   the adaptive `gama` topology ([`Gama`]) changes links through `Hi` / `Bye` messages that
+//!   take effect only when the medium delivers them.
+//!
+//! Everything is deterministic: randomness comes only from seeded `rand_pcg::Pcg64Mcg`
+//! generators and no hash-map iteration order is ever observed.
+
+mod error;
+mod links;
+mod medium;
+mod message;
+mod spec;
+mod topology;
+
+pub use error::CommsError;
+pub use links::Links;
+pub use medium::{Medium, MediumCounters, MediumParams};
+pub use message::{Message, Payload, RobotIndex};
+pub use spec::TopologySpec;
+pub use topology::{
+    ChangeMeasure, Detection, FixedTopology, Full, Gama, GamaFilter, GamaParams, GamaSnapshot,
+    LinkChoice, Topology, build,
+};

@@ -1,0 +1,40 @@
+//! The messages robots exchange: social-learning "updating" messages and link "hi"/"bye".
+
+/// Index of a robot in the swarm, `0..n`.
+pub type RobotIndex = u32;
+
+/// What a message carries.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Payload {
+    /// Social learning: the emitter's measured task time `t_m` for task `task`.
+    Updating {
+        /// Task code.
+        task: u8,
+        /// The emitter's measured time `t_M` for that task.
+        t_m: f64,
+    },
+    /// Link request: when delivered, creates the undirected link `from`–`to`
+    /// (whatever the receiver aims for). A no-op if the link already exists.
+    Hi,
+    /// Link removal: when delivered, removes the undirected link `from`–`to`.
+    /// A no-op if there is no such link.
+    Bye,
+}
+
+impl Payload {
+    /// Whether this is a link message (`Hi` or `Bye`).
+    pub fn is_link(&self) -> bool {
+        matches!(self, Payload::Hi | Payload::Bye)
+    }
+}
+
+/// One message from one robot to one other robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Message {
+    /// The emitter.
+    pub from: RobotIndex,
+    /// The receiver.
+    pub to: RobotIndex,
+    /// What it carries.
+    pub payload: Payload,
+}

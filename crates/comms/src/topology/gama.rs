@@ -1,0 +1,290 @@
+//! The adaptive `gama` topology: each robot changes its own degree from the detected
+//! changes of its PnP, by sending `Hi` / `Bye` link messages through the medium.
+//!
+//! * Start: the ring's links; every robot aims for the low degree.
+//! * At each learning event of robot `i` the caller passes its PnP; the robot's
+//!   [`GamaFilter`] may detect "up" (aim for the high degree, default `n - 1`) or "down"
+//!   (aim for the low degree, default 2).
+//! * Then the link policy compares the robot's *projected* degree — links held, plus its
+//!   `Hi` in flight to robots it is not linked to, minus its `Bye` in flight over links it
+//!   holds — with the aimed degree. Above it, it sends `Bye` over that many surplus links
+//!   (not already being byed); below it, `Hi` to that many robots it is not linked to (not
+//!   already being greeted). Which ones: [`LinkChoice`]. Nothing already in flight from
+//!   this robot for the same pair and kind is ever sent again.
+//! * Links change only when the medium delivers a `Hi` (always creates the link, whatever
+//!   the receiver aims for) or a `Bye` (removes it). Either end may create or remove a link,
+//!   so a robot's degree can differ from what it aims for.
+
+use std::collections::BTreeSet;
+
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+use super::Topology;
+use super::gama_filter::{Detection, GamaFilter};
+use super::gama_params::{GamaParams, LinkChoice};
+use super::ring::ring_links;
+use crate::error::{CommsError, check_n};
+use crate::links::Links;
+use crate::medium::Medium;
+use crate::message::{Message, Payload, RobotIndex};
+
+/// What a gama learning event did, for logging.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GamaSnapshot {
+    /// The PnP given for this event.
+    pub pnp: f64,
+    /// The filter's gamma after this event (0 right after a detection).
+    pub gamma: f64,
+    /// The degree the robot aims for after this event.
+    pub aimed_degree: u32,
+    /// The detection at this event, if any.
+    pub detection: Option<Detection>,
+}
+
+/// Kind codes in the pending set (ordered so a robot's pending messages are one range).
+const HI: u8 = 0;
+const BYE: u8 = 1;
+
+/// The adaptive gama topology (see the module docs).
+#[derive(Clone, Debug)]
+pub struct Gama {
+    links: Links,
+    keep: LinkChoice,
+    low: u32,
+    high: u32,
+    filters: Vec<GamaFilter>,
+    aimed: Vec<u32>,
+    /// Link messages in flight from this topology's policy: `(from, to, HI | BYE)`.
+    pending: BTreeSet<(RobotIndex, RobotIndex, u8)>,
+    rng: Pcg64Mcg,
+    scratch: Vec<RobotIndex>,
+}
+
+impl Gama {
+    /// Gama on `n` robots, starting from the ring, every robot aiming low. Errors if
+    /// `params` is invalid ([`GamaParams::validate`]) or `n` is too large. The low and high
+    /// degrees are clamped to `n - 1`; `seed` drives the `random` link choice.
+    pub fn new(n: usize, params: &GamaParams, seed: u64) -> Result<Gama, CommsError> {
+        params.validate()?;
+        check_n(n)?;
+        let max = n.saturating_sub(1) as u32;
+        let low = params.low_degree.min(max);
+        let high = params.high_degree.unwrap_or(max).min(max);
+        Ok(Gama {
+            links: ring_links(n),
+            keep: params.keep,
+            low,
+            high,
+            filters: vec![GamaFilter::new(params); n],
+            aimed: vec![low; n],
+            pending: BTreeSet::new(),
+            rng: Pcg64Mcg::seed_from_u64(seed),
+            scratch: Vec::new(),
+        })
+    }
+
+    /// The current links.
+    pub fn links(&self) -> &Links {
+        &self.links
+    }
+
+    /// The degree `robot` aims for now (`None` when out of range).
+    pub fn aimed_degree(&self, robot: RobotIndex) -> Option<u32> {
+        self.aimed.get(robot as usize).copied()
+    }
+
+    /// `robot`'s filter (`None` when out of range).
+    pub fn filter(&self, robot: RobotIndex) -> Option<&GamaFilter> {
+        self.filters.get(robot as usize)
+    }
+
+    /// The low and high degrees in use (after clamping to `n - 1`).
+    pub fn degree_bounds(&self) -> (u32, u32) {
+        (self.low, self.high)
+    }
+
+    /// Link messages from `robot`'s policy still in flight.
+    pub fn pending_from(&self, robot: RobotIndex) -> usize {
+        self.pending_range(robot).count()
+    }
+
+    fn pending_range(
+        &self,
+        robot: RobotIndex,
+    ) -> impl Iterator<Item = &(RobotIndex, RobotIndex, u8)> {
+        self.pending
+            .range((robot, 0, HI)..=(robot, RobotIndex::MAX, BYE))
+    }
+
+    fn forget(&mut self, msg: &Message) {
+        let kind = match msg.payload {
+            Payload::Hi => HI,
+            Payload::Bye => BYE,
+            Payload::Updating { .. } => return,
+        };
+        self.pending.remove(&(msg.from, msg.to, kind));
+    }
+
+    /// The link policy for `robot` at `step` (see the module docs).
+    fn run_policy(&mut self, robot: RobotIndex, step: u64, medium: &mut Medium) {
+        let n = self.links.n();
+        let mut projected = self.links.degree(robot) as i64;
+        for &(_, to, kind) in self.pending_range(robot) {
+            let linked = self.links.contains(robot, to);
+            if kind == HI && !linked {
+                projected += 1;
+            } else if kind == BYE && linked {
+                projected -= 1;
+            }
+        }
+        let aim = i64::from(self.aimed[robot as usize]);
+        let mut chosen = std::mem::take(&mut self.scratch);
+        chosen.clear();
+        let (payload, kind, want) = if projected > aim {
+            // Candidates: held links not already being byed.
+            let ring = ring_neighbours(robot, n);
+            let free = |to: RobotIndex| !self.pending.contains(&(robot, to, BYE));
+            let neighbours = self.links.neighbours(robot);
+            match self.keep {
+                LinkChoice::Ring => {
+                    chosen.extend(
+                        neighbours
+                            .iter()
+                            .copied()
+                            .filter(|&to| free(to) && !ring.contains(&to)),
+                    );
+                    chosen.extend(
+                        neighbours
+                            .iter()
+                            .copied()
+                            .filter(|&to| free(to) && ring.contains(&to)),
+                    );
+                }
+                LinkChoice::Random => {
+                    chosen.extend(neighbours.iter().copied().filter(|&to| free(to)));
+                }
+            }
+            (Payload::Bye, BYE, (projected - aim) as usize)
+        } else if projected < aim {
+            // Candidates: robots not linked and not already being greeted.
+            let free = |to: RobotIndex| {
+                to != robot
+                    && !self.links.contains(robot, to)
+                    && !self.pending.contains(&(robot, to, HI))
+            };
+            chosen.extend(
+                (1..n)
+                    .map(|off| ((robot as usize + off) % n) as RobotIndex)
+                    .filter(|&to| free(to)),
+            );
+            (Payload::Hi, HI, (aim - projected) as usize)
+        } else {
+            self.scratch = chosen;
+            return;
+        };
+        let take = want.min(chosen.len());
+        if self.keep == LinkChoice::Random {
+            for k in 0..take {
+                let j = self.rng.random_range(k as u32..chosen.len() as u32) as usize;
+                chosen.swap(k, j);
+            }
+            chosen[..take].sort_unstable();
+        }
+        for &to in &chosen[..take] {
+            self.pending.insert((robot, to, kind));
+            medium.send(
+                step,
+                Message {
+                    from: robot,
+                    to,
+                    payload,
+                },
+            );
+        }
+        self.scratch = chosen;
+    }
+}
+
+/// The ring neighbours `i ± 1 mod n` of `robot` (duplicates / self for tiny `n` are harmless).
+fn ring_neighbours(robot: RobotIndex, n: usize) -> [RobotIndex; 2] {
+    if n == 0 {
+        return [robot, robot];
+    }
+    let i = robot as usize;
+    [((i + 1) % n) as RobotIndex, ((i + n - 1) % n) as RobotIndex]
+}
+
+impl Topology for Gama {
+    fn name(&self) -> String {
+        "gama".to_string()
+    }
+
+    fn n(&self) -> usize {
+        self.links.n()
+    }
+
+    fn degree(&self, robot: RobotIndex) -> usize {
+        self.links.degree(robot)
+    }
+
+    fn for_each_neighbour(&self, robot: RobotIndex, f: &mut dyn FnMut(RobotIndex)) {
+        self.links.neighbours(robot).iter().for_each(|&m| f(m));
+    }
+
+    fn is_linked(&self, a: RobotIndex, b: RobotIndex) -> bool {
+        self.links.contains(a, b)
+    }
+
+    fn links_held(&self) -> u64 {
+        self.links.count()
+    }
+
+    /// `Hi` creates the link `from`–`to` (a no-op if it exists), `Bye` removes it.
+    fn apply_link(&mut self, msg: &Message) {
+        match msg.payload {
+            Payload::Hi => {
+                self.links.add(msg.from, msg.to);
+            }
+            Payload::Bye => {
+                self.links.remove(msg.from, msg.to);
+            }
+            Payload::Updating { .. } => return,
+        }
+        self.forget(msg);
+    }
+
+    fn link_lost(&mut self, msg: &Message) {
+        self.forget(msg);
+    }
+
+    /// Updates `robot`'s filter with `pnp`, sets its aim on a detection, runs the link
+    /// policy (sending through `medium` at `step`) and returns the snapshot. `None` for an
+    /// out-of-range robot.
+    fn on_learning_event(
+        &mut self,
+        robot: RobotIndex,
+        pnp: f64,
+        step: u64,
+        medium: &mut Medium,
+    ) -> Option<GamaSnapshot> {
+        let filter = self.filters.get_mut(robot as usize)?;
+        let detection = filter.update(pnp);
+        let gamma = filter.gamma();
+        match detection {
+            Some(Detection::Up) => self.aimed[robot as usize] = self.high,
+            Some(Detection::Down) => self.aimed[robot as usize] = self.low,
+            None => {}
+        }
+        self.run_policy(robot, step, medium);
+        Some(GamaSnapshot {
+            pnp,
+            gamma,
+            aimed_degree: self.aimed[robot as usize],
+            detection,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests;

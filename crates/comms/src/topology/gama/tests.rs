@@ -1,0 +1,212 @@
+//! Unit tests for the gama topology: aims, link policy, pending tracking, delivery.
+
+use super::*;
+use crate::medium::MediumParams;
+
+fn gama(n: usize, params: GamaParams) -> Gama {
+    Gama::new(n, &params, 11).expect("valid gama")
+}
+
+fn medium(n: usize, loss: f64) -> Medium {
+    Medium::new(n, &MediumParams { latency: 1, loss }, 5).expect("valid medium")
+}
+
+fn degrees(g: &Gama) -> Vec<usize> {
+    (0..g.n() as RobotIndex).map(|r| g.degree(r)).collect()
+}
+
+/// Drains robot `r`'s inbox and returns (from, payload) pairs.
+fn inbox(m: &mut Medium, r: RobotIndex) -> Vec<(RobotIndex, Payload)> {
+    let mut out = Vec::new();
+    m.drain_inbox(r, &mut out);
+    out.into_iter().map(|msg| (msg.from, msg.payload)).collect()
+}
+
+#[test]
+fn starts_as_the_ring_aiming_low() {
+    let g = gama(6, GamaParams::default());
+    assert_eq!(degrees(&g), vec![2; 6]);
+    assert!((0..6).all(|r| g.aimed_degree(r) == Some(2)));
+    assert_eq!(g.degree_bounds(), (2, 5));
+    assert_eq!(g.name(), "gama");
+}
+
+#[test]
+fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
+    let n = 6;
+    let mut g = gama(n, GamaParams::default());
+    let mut m = medium(n, 0.0);
+
+    // First event: just stores the PnP; projected degree 2 == aim 2: nothing sent.
+    let s = g.on_learning_event(0, 1.0, 0, &mut m).expect("in range");
+    assert_eq!(
+        s,
+        GamaSnapshot {
+            pnp: 1.0,
+            gamma: 0.0,
+            aimed_degree: 2,
+            detection: None
+        }
+    );
+    assert_eq!(m.counters().sent, 0);
+
+    // PnP doubles: 0.9 ln 2 > 0.15 -> Up: aim n - 1 = 5; hi to the 3 robots not linked.
+    let s = g.on_learning_event(0, 2.0, 1, &mut m).expect("in range");
+    assert_eq!(s.detection, Some(Detection::Up));
+    assert_eq!(s.aimed_degree, 5);
+    assert_eq!(s.gamma, 0.0);
+    assert_eq!(m.counters().link_sent, 3);
+    assert_eq!(g.pending_from(0), 3);
+    assert_eq!(degrees(&g), vec![2; 6], "links change only at delivery");
+
+    // Another event before delivery: the hi are in flight, nothing duplicated.
+    g.on_learning_event(0, 2.0, 1, &mut m);
+    assert_eq!(m.counters().link_sent, 3);
+
+    m.deliver(1, &mut g);
+    assert_eq!(degrees(&g), vec![2; 6]);
+    m.deliver(2, &mut g);
+    assert_eq!(
+        degrees(&g),
+        vec![5, 2, 3, 3, 3, 2],
+        "robot 0 at n-1, receivers +1"
+    );
+    assert_eq!(g.pending_from(0), 0);
+    for r in [2, 3, 4] {
+        assert_eq!(inbox(&mut m, r), vec![(0, Payload::Hi)]);
+        // The receivers hold 3 links but still aim for 2.
+        assert_eq!(g.aimed_degree(r), Some(2));
+    }
+    assert_eq!(g.links_held(), 9);
+
+    // PnP halves: 0.9 ln 0.5 < -0.15 -> Down: aim 2; bye over the 3 surplus links,
+    // keeping the ring neighbours 1 and 5.
+    let s = g.on_learning_event(0, 1.0, 3, &mut m).expect("in range");
+    assert_eq!(s.detection, Some(Detection::Down));
+    assert_eq!(s.aimed_degree, 2);
+    assert_eq!(m.counters().link_sent, 6);
+    assert_eq!(g.degree(0), 5);
+    m.deliver(4, &mut g);
+    assert_eq!(degrees(&g), vec![2; 6]);
+    assert_eq!(g.links().neighbours(0), &[1, 5]);
+    for r in [2, 3, 4] {
+        assert_eq!(inbox(&mut m, r), vec![(0, Payload::Bye)]);
+    }
+    assert_eq!(g.links_held(), 6);
+}
+
+#[test]
+fn receivers_trim_their_own_surplus_at_their_events() {
+    let n = 6;
+    let mut g = gama(n, GamaParams::default());
+    let mut m = medium(n, 0.0);
+    g.on_learning_event(0, 1.0, 0, &mut m);
+    g.on_learning_event(0, 2.0, 0, &mut m);
+    m.deliver(1, &mut g);
+    assert_eq!(g.degree(3), 3);
+    // Robot 3 aims for 2 and holds 3 (2, 4 and 0): it byes the non-ring one, robot 0.
+    let s = g.on_learning_event(3, 1.0, 1, &mut m).expect("in range");
+    assert_eq!((s.aimed_degree, s.detection), (2, None));
+    m.deliver(2, &mut g);
+    assert_eq!(g.links().neighbours(3), &[2, 4]);
+    // Robot 0 still aims for 5 but now holds 4: its degree differs from its aim ...
+    assert_eq!((g.degree(0), g.aimed_degree(0)), (4, Some(5)));
+    assert_eq!(inbox(&mut m, 0), vec![(3, Payload::Bye)]);
+    // ... until its next event, when it greets robot 3 again.
+    let sent = m.counters().link_sent;
+    g.on_learning_event(0, 2.0, 2, &mut m);
+    assert_eq!(m.counters().link_sent, sent + 1);
+    m.deliver(3, &mut g);
+    assert_eq!(g.degree(0), 5);
+}
+
+#[test]
+fn ring_choice_greets_in_ascending_order_from_i_plus_1_wrapping() {
+    let n = 10;
+    let params = GamaParams {
+        high_degree: Some(5),
+        ..GamaParams::default()
+    };
+    let mut g = gama(n, params);
+    let mut m = medium(n, 0.0);
+    g.on_learning_event(7, 1.0, 0, &mut m);
+    g.on_learning_event(7, 2.0, 0, &mut m);
+    m.deliver(1, &mut g);
+    // Ring neighbours 6, 8; shortfall 3: 9, 0, 1.
+    assert_eq!(g.links().neighbours(7), &[0, 1, 6, 8, 9]);
+}
+
+#[test]
+fn random_choice_is_seeded_and_respects_counts() {
+    let run = |seed| {
+        let params = GamaParams {
+            keep: LinkChoice::Random,
+            high_degree: Some(5),
+            ..GamaParams::default()
+        };
+        let mut g = Gama::new(12, &params, seed).expect("valid");
+        let mut m = medium(12, 0.0);
+        g.on_learning_event(0, 1.0, 0, &mut m);
+        g.on_learning_event(0, 2.0, 0, &mut m);
+        m.deliver(1, &mut g);
+        let high = g.links().neighbours(0).to_vec();
+        g.on_learning_event(0, 1.0, 1, &mut m);
+        m.deliver(2, &mut g);
+        (high, g.links().neighbours(0).to_vec())
+    };
+    let (high, low) = run(1);
+    assert_eq!(high.len(), 5);
+    assert!(
+        high.contains(&1) && high.contains(&11),
+        "ring links kept while growing"
+    );
+    assert_eq!(low.len(), 2);
+    assert!(low.iter().all(|r| high.contains(r)));
+    assert_eq!(
+        run(1),
+        (high.clone(), low.clone()),
+        "same seed, same choice"
+    );
+    let differs = (2..20).any(|seed| run(seed) != (high.clone(), low.clone()));
+    assert!(differs, "other seeds choose otherwise");
+}
+
+#[test]
+fn lost_link_messages_are_forgotten_and_resent() {
+    let n = 6;
+    let mut g = gama(n, GamaParams::default());
+    let mut m = medium(n, 1.0);
+    g.on_learning_event(0, 1.0, 0, &mut m);
+    g.on_learning_event(0, 2.0, 0, &mut m);
+    m.deliver(1, &mut g);
+    assert_eq!(m.counters().lost, 3);
+    assert_eq!(g.pending_from(0), 0);
+    assert_eq!(g.degree(0), 2);
+    g.on_learning_event(0, 2.0, 1, &mut m);
+    assert_eq!(m.counters().link_sent, 6, "re-sent after the loss");
+}
+
+#[test]
+fn out_of_range_and_tiny_swarms() {
+    let mut g = gama(2, GamaParams::default());
+    let mut m = medium(2, 0.0);
+    assert_eq!(g.on_learning_event(5, 1.0, 0, &mut m), None);
+    assert_eq!(g.degree_bounds(), (1, 1));
+    g.on_learning_event(0, 1.0, 0, &mut m);
+    g.on_learning_event(0, 9.0, 0, &mut m);
+    assert_eq!(
+        m.counters().sent,
+        0,
+        "already linked to the only other robot"
+    );
+    let e = Gama::new(
+        4,
+        &GamaParams {
+            beta: 0.0,
+            ..GamaParams::default()
+        },
+        0,
+    )
+    .expect_err("bad beta");
+    assert!(e.to_string().contains("gama.beta"));
+}

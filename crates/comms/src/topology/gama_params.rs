@@ -1,0 +1,92 @@
+//! Parameters of the adaptive `gama` topology and its link-choice policy.
+
+use serde::{Deserialize, Serialize};
+
+use super::gama_filter::ChangeMeasure;
+use crate::error::CommsError;
+
+/// Which links a gama robot keeps when it has too many, and whom it greets when it has
+/// too few.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LinkChoice {
+    /// Surplus: keep the ring neighbours `i ± 1` if linked, drop the others in ascending
+    /// id order. Shortfall: greet non-neighbours in ascending id order from `i + 1`,
+    /// wrapping round.
+    #[default]
+    Ring,
+    /// Surplus and shortfall: a seeded random subset of the candidates.
+    Random,
+}
+
+/// Parameters of the `gama` topology (`[gama]` section of a scenario).
+///
+/// The defaults (`lambda = 0.9`, `beta = 0.15`) are a starting point to be tuned.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GamaParams {
+    /// Forgetting factor of the filter `gamma(t) = lambda * (gamma(t-1) + d(t))`,
+    /// in `(0, 1]` (default 0.9).
+    pub lambda: f64,
+    /// Detection threshold: `gamma > beta` is "up", `gamma < -beta` is "down"; `> 0`
+    /// (default 0.15).
+    pub beta: f64,
+    /// How `d(t)` measures the change of PnP (default log ratio).
+    pub change: ChangeMeasure,
+    /// Degree aimed for after a "down" detection, and at the start (default 2). Clamped to
+    /// `n - 1`.
+    pub low_degree: u32,
+    /// Degree aimed for after an "up" detection; `None` (default) means `n - 1`. Clamped
+    /// to `n - 1`.
+    pub high_degree: Option<u32>,
+    /// Which links to drop / whom to greet (default `ring`).
+    pub keep: LinkChoice,
+}
+
+impl Default for GamaParams {
+    fn default() -> GamaParams {
+        GamaParams {
+            lambda: 0.9,
+            beta: 0.15,
+            change: ChangeMeasure::default(),
+            low_degree: 2,
+            high_degree: None,
+            keep: LinkChoice::default(),
+        }
+    }
+}
+
+impl GamaParams {
+    /// Checks the parameters: `lambda` in `(0, 1]`, `beta > 0` (finite), and
+    /// `low_degree <= high_degree` when the latter is given. Errors name `gama.lambda`,
+    /// `gama.beta` or `gama.low_degree`.
+    pub fn validate(&self) -> Result<(), CommsError> {
+        if !(self.lambda > 0.0 && self.lambda <= 1.0) {
+            return Err(CommsError::InvalidParam {
+                key: "gama.lambda",
+                value: self.lambda.to_string(),
+                allowed: "a number in (0, 1]",
+            });
+        }
+        if !(self.beta > 0.0 && self.beta.is_finite()) {
+            return Err(CommsError::InvalidParam {
+                key: "gama.beta",
+                value: self.beta.to_string(),
+                allowed: "a finite number > 0",
+            });
+        }
+        if let Some(high) = self.high_degree
+            && self.low_degree > high
+        {
+            return Err(CommsError::InvalidParam {
+                key: "gama.low_degree",
+                value: self.low_degree.to_string(),
+                allowed: "an integer <= gama.high_degree",
+            });
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,297 @@
+//! The arena family of MODEL.md §2.1: two regions, a separating wall with caches, TAMs on the
+//! outer walls, path entrances with landmarks; built from the scenario and the team size.
+//!
+//! Geometry (x to the right, y up): the source region is x in [0, D], the nest region
+//! x in [D + w, 2D + w], both y in [0, H]. TAMs are flush with the walls: a robot enters one by
+//! reaching the entrance spot in front of it and is then inside the booth (out of the physics
+//! world) until it leaves through the same spot. The path is a corridor outside the regions;
+//! a robot on it is likewise out of the physics world and travels for a fixed time.
+
+use forage_physics::{Vec2, WallRect};
+
+use crate::scenario::Scenario;
+
+/// Which region an element or robot is in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Region {
+    /// The blue region with the sources (and the caches' receiver sides).
+    Source,
+    /// The red region with the nests (and the caches' deliverer sides).
+    Nest,
+}
+
+impl Region {
+    /// The other region.
+    pub fn other(self) -> Region {
+        match self {
+            Region::Source => Region::Nest,
+            Region::Nest => Region::Source,
+        }
+    }
+    /// 0 for the source region, 1 for the nest region.
+    pub fn index(self) -> usize {
+        match self {
+            Region::Source => 0,
+            Region::Nest => 1,
+        }
+    }
+}
+
+/// What an element is, as a robot sees it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ElementKind {
+    /// A source TAM (pick an object).
+    Source,
+    /// A nest TAM (drop an object: a delivery).
+    Nest,
+    /// The receiver side of a cache (drop an object).
+    CacheReceiver,
+    /// The deliverer side of a cache (pick an object).
+    CacheDeliverer,
+    /// The cyan landmark at a path entrance.
+    Landmark,
+}
+
+impl ElementKind {
+    /// Elements where a carrying robot leaves its object.
+    pub fn is_drop(self) -> bool {
+        matches!(self, ElementKind::Nest | ElementKind::CacheReceiver)
+    }
+    /// Elements where an empty robot takes an object.
+    pub fn is_pick(self) -> bool {
+        matches!(self, ElementKind::Source | ElementKind::CacheDeliverer)
+    }
+}
+
+/// A thing a robot can see and reach: a TAM side or a landmark.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Element {
+    /// What it is.
+    pub kind: ElementKind,
+    /// The region it is in.
+    pub region: Region,
+    /// Where a robot's centre must be to enter it (the entrance spot).
+    pub spot: Vec2,
+    /// The point a robot looks at (on the wall face or the floor).
+    pub view_point: Vec2,
+    /// Unit vector pointing from the element into its region.
+    pub outward: Vec2,
+    /// Index of its TAM (source, nest or cache index) or of its path entrance.
+    pub index: usize,
+}
+
+/// One path entrance pair: landmark `source_landmark` in the source region leads to the exit
+/// spot of the nest region, and `nest_landmark` leads to the source region's exit spot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Entrance {
+    /// Element index of the landmark in each region (by `Region::index`).
+    pub landmark: [usize; 2],
+    /// Where a robot leaves the path in each region.
+    pub exit_spot: [Vec2; 2],
+}
+
+/// The built arena for one team size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Arena {
+    /// Static walls.
+    pub walls: Vec<WallRect>,
+    /// Every element; indices are stable.
+    pub elements: Vec<Element>,
+    /// Element indices per region (by `Region::index`), for sensing.
+    pub by_region: [Vec<usize>; 2],
+    /// Element index of each source TAM.
+    pub sources: Vec<usize>,
+    /// Element index of each nest TAM.
+    pub nests: Vec<usize>,
+    /// Element indices of each cache (receiver, deliverer).
+    pub caches: Vec<(usize, usize)>,
+    /// The path entrances.
+    pub entrances: Vec<Entrance>,
+    /// Region bounds (x0, x1, y0, y1) by `Region::index`.
+    pub bounds: [(f32, f32, f32, f32); 2],
+    /// Steps a robot spends travelling the path.
+    pub path_steps: u64,
+}
+
+/// Number of sources (= nests), caches and entrances per region for n robots (MODEL.md §2.1).
+pub fn counts(scenario: &Scenario, n: u32) -> (u32, u32, u32) {
+    let half = n.div_ceil(2).max(1);
+    let sources = if scenario.arena.sources > 0 {
+        scenario.arena.sources
+    } else {
+        half
+    };
+    let caches = if scenario.arena.caches > 0 {
+        scenario.arena.caches
+    } else {
+        (half.saturating_sub(1)).max(1)
+    };
+    let per = scenario.arena.robots_per_entrance;
+    let entrances = if per == 0 {
+        1
+    } else {
+        half.div_ceil(per).max(1)
+    };
+    (sources, caches, entrances)
+}
+
+fn v(x: f64, y: f64) -> Vec2 {
+    Vec2::new(x as f32, y as f32)
+}
+
+fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> WallRect {
+    WallRect {
+        center: v((x0 + x1) / 2.0, (y0 + y1) / 2.0),
+        half_extents: v((x1 - x0) / 2.0, (y1 - y0) / 2.0),
+    }
+}
+
+impl Arena {
+    /// Builds the arena of `scenario` for a team of `n` robots.
+    pub fn build(scenario: &Scenario, n: u32) -> Arena {
+        let a = &scenario.arena;
+        let r = scenario.robot.radius;
+        let gap = 0.004;
+        let (ns, nc, ne) = counts(scenario, n);
+        let d = a.region_depth;
+        let w = a.wall_thickness;
+        let h = (a.height_per_source * f64::from(ns)).max(0.5);
+        let x_right = 2.0 * d + w;
+        let walls = vec![
+            rect(-w, -w, x_right + w, 0.0),     // bottom
+            rect(-w, h, x_right + w, h + w),    // top
+            rect(-w, 0.0, 0.0, h),              // left (sources)
+            rect(x_right, 0.0, x_right + w, h), // right (nests)
+            rect(d, 0.0, d + w, h),             // separating wall (caches)
+        ];
+        let mut elements = Vec::new();
+        let mut sources = Vec::new();
+        let mut nests = Vec::new();
+        let mut caches = Vec::new();
+        for i in 0..ns {
+            let y = (f64::from(i) + 0.5) * h / f64::from(ns);
+            sources.push(elements.len());
+            elements.push(Element {
+                kind: ElementKind::Source,
+                region: Region::Source,
+                spot: v(r + gap, y),
+                view_point: v(0.002, y),
+                outward: v(1.0, 0.0),
+                index: i as usize,
+            });
+            nests.push(elements.len());
+            elements.push(Element {
+                kind: ElementKind::Nest,
+                region: Region::Nest,
+                spot: v(x_right - r - gap, y),
+                view_point: v(x_right - 0.002, y),
+                outward: v(-1.0, 0.0),
+                index: i as usize,
+            });
+        }
+        for c in 0..nc {
+            let y = (f64::from(c) + 0.5) * h / f64::from(nc);
+            let rx = elements.len();
+            elements.push(Element {
+                kind: ElementKind::CacheReceiver,
+                region: Region::Source,
+                spot: v(d - r - gap, y),
+                view_point: v(d - 0.002, y),
+                outward: v(-1.0, 0.0),
+                index: c as usize,
+            });
+            let dx = elements.len();
+            elements.push(Element {
+                kind: ElementKind::CacheDeliverer,
+                region: Region::Nest,
+                spot: v(d + w + r + gap, y),
+                view_point: v(d + w + 0.002, y),
+                outward: v(1.0, 0.0),
+                index: c as usize,
+            });
+            caches.push((rx, dx));
+        }
+        let mut entrances = Vec::new();
+        for j in 0..ne {
+            let off = a.entrance_offset + f64::from(j) * a.entrance_spacing;
+            let xs = off;
+            let xn = x_right - off;
+            let ls = elements.len();
+            elements.push(Element {
+                kind: ElementKind::Landmark,
+                region: Region::Source,
+                spot: v(xs, r + gap),
+                view_point: v(xs, 0.01),
+                outward: v(0.0, 1.0),
+                index: j as usize,
+            });
+            let ln = elements.len();
+            elements.push(Element {
+                kind: ElementKind::Landmark,
+                region: Region::Nest,
+                spot: v(xn, r + gap),
+                view_point: v(xn, 0.01),
+                outward: v(0.0, 1.0),
+                index: j as usize,
+            });
+            entrances.push(Entrance {
+                landmark: [ls, ln],
+                exit_spot: [
+                    v(xs + a.exit_lane_offset, r + gap + 0.01),
+                    v(xn - a.exit_lane_offset, r + gap + 0.01),
+                ],
+            });
+        }
+        let mut by_region = [Vec::new(), Vec::new()];
+        for (i, e) in elements.iter().enumerate() {
+            by_region[e.region.index()].push(i);
+        }
+        let path_speed = scenario.robot.speed * scenario.path.speed_factor;
+        let path_steps = (scenario.path.length / path_speed).ceil().max(1.0) as u64;
+        Arena {
+            walls,
+            elements,
+            by_region,
+            sources,
+            nests,
+            caches,
+            entrances,
+            bounds: [
+                (0.0, d as f32, 0.0, h as f32),
+                ((d + w) as f32, x_right as f32, 0.0, h as f32),
+            ],
+            path_steps,
+        }
+    }
+
+    /// The region containing point `p`, if any.
+    pub fn region_of(&self, p: Vec2) -> Option<Region> {
+        for region in [Region::Source, Region::Nest] {
+            let (x0, x1, y0, y1) = self.bounds[region.index()];
+            if p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1 {
+                return Some(region);
+            }
+        }
+        None
+    }
+
+    /// Whether `p` is inside the arena's regions, allowing `slack` metres outside.
+    pub fn contains(&self, p: Vec2, slack: f32) -> bool {
+        self.bounds.iter().any(|&(x0, x1, y0, y1)| {
+            p.x >= x0 - slack && p.x <= x1 + slack && p.y >= y0 - slack && p.y <= y1 + slack
+        })
+    }
+
+    /// The entrance whose landmark is element `landmark`, and its region.
+    pub fn entrance_of_landmark(&self, landmark: usize) -> Option<(usize, Region)> {
+        self.entrances.iter().enumerate().find_map(|(j, e)| {
+            if e.landmark[0] == landmark {
+                Some((j, Region::Source))
+            } else if e.landmark[1] == landmark {
+                Some((j, Region::Nest))
+            } else {
+                None
+            }
+        })
+    }
+}

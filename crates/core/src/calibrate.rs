@@ -1,0 +1,318 @@
+//! The calibration table of CALIBRATION.md: target, measured mean, sd and replicates of every
+//! baseline row, the per-robot scaling with the team size, and the M of Eq. 20 from the
+//! baselines' mean estimates.
+
+use forage_decision::{StrategyKind, Task, eq20_m};
+
+use crate::batch::{mean_sd, run_all};
+use crate::episode::{EpisodeConfig, EpisodeResult};
+use crate::error::CoreError;
+use crate::rng::{derive, label_hash};
+use crate::scenario::Scenario;
+
+/// What a row must land on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Target {
+    /// Delivered objects per robot, within a relative tolerance.
+    PerRobot {
+        /// Target value.
+        value: f64,
+        /// Relative tolerance (0.2 = 20%).
+        tolerance: f64,
+    },
+    /// Delivered objects per episode, within a relative tolerance.
+    Total {
+        /// Target value.
+        value: f64,
+        /// Relative tolerance.
+        tolerance: f64,
+    },
+    /// Delivered objects per robot inside [lo, hi].
+    PerRobotRange {
+        /// Lower bound.
+        lo: f64,
+        /// Upper bound.
+        hi: f64,
+    },
+    /// Printed for the record only.
+    Record,
+}
+
+/// One measured row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CalRow {
+    /// Strategy.
+    pub strategy: StrategyKind,
+    /// Challenge.
+    pub challenge: String,
+    /// Team size.
+    pub robots: u32,
+    /// The target.
+    pub target: Target,
+    /// Mean delivered objects per episode.
+    pub mean: f64,
+    /// Their sd.
+    pub sd: f64,
+    /// Mean delivered per robot.
+    pub per_robot: f64,
+    /// Replicates.
+    pub reps: usize,
+    /// Within the target (None for record rows).
+    pub pass: Option<bool>,
+    /// The runs' team-mean estimates, averaged over replicates (by `Task::index`).
+    pub estimates: [f64; 6],
+    /// Mean robot-steps per second of the runs.
+    pub robot_steps_per_s: f64,
+}
+
+/// The whole report of one scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CalReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// The calibrated values and their reasons, from the scenario file.
+    pub notes: Vec<(String, String)>,
+    /// Target and record rows.
+    pub rows: Vec<CalRow>,
+    /// Per-robot scaling rows (team sizes beyond the base one).
+    pub scaling: Vec<CalRow>,
+    /// (label, M) from Eq. 20.
+    pub eq20: Vec<(String, f64)>,
+    /// Pure-switching references: (label, value).
+    pub references: Vec<(String, f64)>,
+}
+
+/// Options of a calibration run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CalOptions {
+    /// Replicates per row.
+    pub reps: usize,
+    /// Worker threads (0 = all).
+    pub jobs: usize,
+    /// Base seed.
+    pub seed: u64,
+    /// Team sizes of the scaling table (empty = none).
+    pub scaling_sizes: Vec<u32>,
+}
+
+/// The seed of replicate `rep` of (challenge, team size): common to all strategies.
+pub fn paired_seed(base: u64, scenario: &str, challenge: &str, robots: u32, rep: u64) -> u64 {
+    derive(
+        derive(
+            derive(base, label_hash(scenario)),
+            label_hash(challenge) ^ u64::from(robots),
+        ),
+        rep,
+    )
+}
+
+fn measure(
+    sc: &Scenario,
+    spec: &[(StrategyKind, &str, u32, Target)],
+    o: &CalOptions,
+) -> Result<Vec<CalRow>, CoreError> {
+    let mut configs = Vec::new();
+    for &(strategy, challenge, robots, _) in spec {
+        for rep in 0..o.reps {
+            let mut c = EpisodeConfig::new(
+                sc.clone(),
+                strategy,
+                challenge,
+                paired_seed(o.seed, &sc.name, challenge, robots, rep as u64),
+            );
+            c.robots = robots;
+            configs.push(c);
+        }
+    }
+    let results = run_all(configs, o.jobs)?;
+    let mut rows = Vec::new();
+    for (i, &(strategy, challenge, robots, target)) in spec.iter().enumerate() {
+        let chunk: &[EpisodeResult] = &results[i * o.reps..(i + 1) * o.reps];
+        let xs: Vec<f64> = chunk.iter().map(|r| r.summary.delivered as f64).collect();
+        let (mean, sd) = mean_sd(&xs);
+        let per_robot = mean / f64::from(robots);
+        let mut estimates = [0.0; 6];
+        for r in chunk {
+            for (e, v) in estimates.iter_mut().zip(r.mean_estimates) {
+                *e += v / o.reps as f64;
+            }
+        }
+        let speed = chunk
+            .iter()
+            .map(|r| r.summary.robot_steps_per_s)
+            .sum::<f64>()
+            / o.reps as f64;
+        let pass = match target {
+            Target::PerRobot { value, tolerance } => {
+                Some((per_robot - value).abs() <= tolerance * value)
+            }
+            Target::Total { value, tolerance } => Some((mean - value).abs() <= tolerance * value),
+            Target::PerRobotRange { lo, hi } => Some(per_robot >= lo && per_robot <= hi),
+            Target::Record => None,
+        };
+        rows.push(CalRow {
+            strategy,
+            challenge: challenge.to_string(),
+            robots,
+            target,
+            mean,
+            sd,
+            per_robot,
+            reps: o.reps,
+            pass,
+            estimates,
+            robot_steps_per_s: speed,
+        });
+    }
+    Ok(rows)
+}
+
+/// M of Eq. 20 from `always` estimates (t_phi1 + t_phi2, t_DC) and `never` estimates (t_Phi).
+pub fn eq20_from(always: &[f64; 6], never: &[f64; 6], o: f64) -> f64 {
+    let phi = always[Task::PS.index()]
+        + always[Task::DC.index()]
+        + always[Task::PC.index()]
+        + always[Task::DN.index()];
+    let big_phi = never[Task::S.index()] + never[Task::H.index()];
+    eq20_m(phi, big_phi, always[Task::DC.index()], o)
+}
+
+/// Runs the calibration rows of `sc` (CALIBRATION.md).
+pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> {
+    use StrategyKind::{Always, Greedy, M2011, MAgu, Never};
+    let n = sc.robots;
+    let mut references = Vec::new();
+    let (spec, record_strategies): (Vec<(StrategyKind, &str, u32, Target)>, bool) =
+        match sc.name.as_str() {
+            "partition-sweep" => (
+                vec![
+                    (
+                        Greedy,
+                        "constant-short",
+                        n,
+                        Target::PerRobot {
+                            value: 23.0,
+                            tolerance: 0.2,
+                        },
+                    ),
+                    (
+                        Never,
+                        "constant-short",
+                        n,
+                        Target::PerRobotRange { lo: 7.6, hi: 10.6 },
+                    ),
+                    (Always, "constant-short", n, Target::Record),
+                    (Always, "constant-long", n, Target::Record),
+                    (Greedy, "constant-long", n, Target::Record),
+                ],
+                false,
+            ),
+            "partition-small" => (
+                vec![
+                    (
+                        Always,
+                        "constant-short",
+                        n,
+                        Target::Total {
+                            value: 78.0,
+                            tolerance: 0.2,
+                        },
+                    ),
+                    (
+                        Always,
+                        "constant-long",
+                        n,
+                        Target::Total {
+                            value: 28.1,
+                            tolerance: 0.2,
+                        },
+                    ),
+                    (
+                        Never,
+                        "constant-short",
+                        n,
+                        Target::Total {
+                            value: 39.9,
+                            tolerance: 0.2,
+                        },
+                    ),
+                ],
+                true,
+            ),
+            _ => (
+                vec![
+                    (Always, "constant-short", n, Target::Record),
+                    (Always, "constant-long", n, Target::Record),
+                    (Never, "constant-short", n, Target::Record),
+                ],
+                true,
+            ),
+        };
+    let mut spec = spec;
+    if record_strategies {
+        for s in [MAgu, M2011, Greedy] {
+            for ch in ["step-up", "step-down"] {
+                spec.push((s, ch, n, Target::Record));
+            }
+        }
+    }
+    let rows = measure(sc, &spec, o)?;
+    let find =
+        |s: StrategyKind, ch: &str| rows.iter().find(|r| r.strategy == s && r.challenge == ch);
+    let mut eq20 = Vec::new();
+    if let (Some(never), oo) = (find(Never, "constant-short"), sc.decision.give_up.o) {
+        for ch in ["constant-short", "constant-long"] {
+            if let Some(a) = find(Always, ch) {
+                eq20.push((
+                    format!("always {ch} + never"),
+                    eq20_from(&a.estimates, &never.estimates, oo),
+                ));
+            }
+        }
+    }
+    if let (Some(a_s), Some(a_l), Some(nv)) = (
+        find(Always, "constant-short"),
+        find(Always, "constant-long"),
+        find(Never, "constant-short"),
+    ) {
+        let steps = sc.steps;
+        let change = if sc.delays.change_step > 0 {
+            sc.delays.change_step as u64
+        } else {
+            steps / 2
+        };
+        let f = change as f64 / steps as f64;
+        // Pure switching: always while the delay is short, never while it is long.
+        references.push((
+            "switching step-up (short, then long)".into(),
+            f * a_s.mean + (1.0 - f) * nv.mean,
+        ));
+        references.push((
+            "switching step-down (long, then short)".into(),
+            f * nv.mean + (1.0 - f) * a_s.mean,
+        ));
+        let _ = a_l;
+    }
+    let mut scaling = Vec::new();
+    if !o.scaling_sizes.is_empty() {
+        let mut sspec = Vec::new();
+        for &m in &o.scaling_sizes {
+            for (s, ch) in [(Greedy, "constant-short"), (Never, "constant-short")] {
+                sspec.push((s, ch, m, Target::Record));
+            }
+        }
+        scaling = measure(sc, &sspec, o)?;
+    }
+    Ok(CalReport {
+        scenario: sc.name.clone(),
+        notes: sc
+            .calibration
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect(),
+        rows,
+        scaling,
+        eq20,
+        references,
+    })
+}

@@ -1,0 +1,438 @@
+//! One episode: the world, the TAMs, the team and its strategy stepped for `steps` steps.
+//!
+//! Order within a step: the cache delay of the schedule; every robot's control step in id order
+//! (each draws only from its own random stream); one physics step; the measures.
+
+use forage_decision::{Estimates, Strategy, StrategyKind, Task};
+use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, World};
+use rand::Rng;
+
+use crate::arena::{Arena, Region};
+use crate::challenge::Schedule;
+use crate::error::CoreError;
+use crate::measures::{Counters, Summary, TimeRow, median};
+use crate::rng::{SimRng, stream, stream_rng};
+use crate::robot::{ActivityEnd, Mode, Robot, StepCx, first_task, levy_run_steps};
+use crate::scenario::Scenario;
+use crate::tam::Tams;
+
+/// What an episode is: scenario, team size, strategy, challenge, seed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeConfig {
+    /// The scenario (already loaded and validated).
+    pub scenario: Scenario,
+    /// Team size.
+    pub robots: u32,
+    /// Decision strategy.
+    pub strategy: StrategyKind,
+    /// Challenge name (built in or a schedule of the scenario).
+    pub challenge: String,
+    /// Episode seed.
+    pub seed: u64,
+    /// Episode length (the scenario's when `None`).
+    pub steps: Option<u64>,
+    /// Record a time-series row every this many steps.
+    pub timeseries_every: Option<u64>,
+    /// Hash a state trace every this many steps (golden digests).
+    pub trace_every: Option<u64>,
+}
+
+impl EpisodeConfig {
+    /// A configuration with the scenario's defaults.
+    pub fn new(scenario: Scenario, strategy: StrategyKind, challenge: &str, seed: u64) -> Self {
+        let robots = scenario.robots;
+        EpisodeConfig {
+            scenario,
+            robots,
+            strategy,
+            challenge: challenge.to_string(),
+            seed,
+            steps: None,
+            timeseries_every: None,
+            trace_every: None,
+        }
+    }
+}
+
+/// The outcome of an episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeResult {
+    /// The run summary.
+    pub summary: Summary,
+    /// Time-series rows (empty unless asked for).
+    pub timeseries: Vec<TimeRow>,
+    /// Digest of the state trace (when asked for).
+    pub trace_digest: Option<u64>,
+    /// The raw counters.
+    pub counters: Counters,
+    /// The team's mean estimate of each activity at the end, indexed by `Task::index`.
+    pub mean_estimates: [f64; 6],
+}
+
+/// A running episode.
+pub struct Episode {
+    cfg: EpisodeConfig,
+    steps: u64,
+    arena: Arena,
+    world: World,
+    tams: Tams,
+    robots: Vec<Robot>,
+    strategy: Box<dyn Strategy>,
+    schedule: Schedule,
+    counters: Counters,
+    events: Vec<ActivityEnd>,
+    t: u64,
+    cos_half_fov: f32,
+    partitioning_sum: u64,
+    timeseries: Vec<TimeRow>,
+    trace: Option<u64>,
+}
+
+const FNV_PRIME: u64 = 0x0000_0100_0000_01B3;
+
+fn fnv(h: u64, x: u64) -> u64 {
+    let mut h = h;
+    for b in x.to_le_bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(FNV_PRIME);
+    }
+    h
+}
+
+impl Episode {
+    /// Builds the episode: arena for the team size, world, TAMs, robots at random places.
+    pub fn new(cfg: EpisodeConfig) -> Result<Episode, CoreError> {
+        let sc = &cfg.scenario;
+        let n = cfg.robots;
+        if n == 0 {
+            return Err(CoreError::scenario(
+                &sc.name,
+                "robots",
+                "= 0 must be at least 1",
+            ));
+        }
+        let steps = cfg.steps.unwrap_or(sc.steps);
+        if steps == 0 {
+            return Err(CoreError::scenario(
+                &sc.name,
+                "steps",
+                "= 0 must be at least 1",
+            ));
+        }
+        let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
+        let arena = Arena::build(sc, n);
+        let speed = sc.robot.speed as f32;
+        let substep_travel = sc.physics.max_substep_travel as f32;
+        let params = PhysicsParams {
+            robot_radius: sc.robot.radius as f32,
+            max_substep_travel: substep_travel,
+            mode: if sc.physics.mode == "pipeline" {
+                SubstepMode::Pipeline
+            } else {
+                SubstepMode::Solver
+            },
+            substeps: PhysicsParams::substeps_for(speed, substep_travel),
+        };
+        let mut world = World::new(&arena.walls, params, speed);
+        let strategy = forage_decision::build(cfg.strategy, &sc.decision);
+        let mut setup = stream_rng(cfg.seed, stream::SETUP);
+        let n_source = n.div_ceil(2);
+        let mut placed: Vec<Vec2> = Vec::with_capacity(n as usize);
+        let mut robots = Vec::with_capacity(n as usize);
+        let r = sc.robot.radius as f32;
+        for i in 0..n {
+            let region = if i < n_source {
+                Region::Source
+            } else {
+                Region::Nest
+            };
+            let (x0, x1, y0, y1) = arena.bounds[region.index()];
+            let margin = r + 0.03;
+            let mut found = None;
+            for _ in 0..5000 {
+                let p = Vec2::new(
+                    x0 + margin + setup.random::<f32>() * (x1 - x0 - 2.0 * margin),
+                    y0 + margin + setup.random::<f32>() * (y1 - y0 - 2.0 * margin),
+                );
+                if placed.iter().all(|q| (*q - p).length() >= 2.0 * r + 0.01) {
+                    found = Some(p);
+                    break;
+                }
+            }
+            let Some(pos) = found else {
+                return Err(CoreError::scenario(
+                    &sc.name,
+                    "robots",
+                    format!(
+                        "= {n}: only {i} robots fit in the arena without overlapping (allowed: a team the regions can hold)"
+                    ),
+                ));
+            };
+            placed.push(pos);
+            let id = world.add_robot(pos);
+            debug_assert_eq!(id, RobotId(i));
+            let heading = setup.random::<f32>() * std::f32::consts::TAU;
+            let draws: [f64; 6] = std::array::from_fn(|_| setup.random::<f64>());
+            let est = Estimates::from_unit_draws(draws, &sc.decision.initial);
+            let mut rng: SimRng = stream_rng(cfg.seed, stream::ROBOT + u64::from(i));
+            let run_left = levy_run_steps(
+                &mut rng,
+                sc.robot.levy_exponent,
+                sc.robot.levy_min_run,
+                sc.robot.levy_max_run,
+                sc.robot.speed,
+            );
+            let task = first_task(region, strategy.as_ref());
+            let give_up_u = rng.random::<f64>();
+            robots.push(Robot {
+                id: i,
+                region,
+                carrying: false,
+                task,
+                task_start: 0,
+                path_done: false,
+                est,
+                give_up_u,
+                mode: Mode::Explore,
+                heading,
+                run_left,
+                search_start: 0,
+                wrong_clue_until: 0,
+                pause_left: 0,
+                rng,
+            });
+        }
+        let tams = Tams::new(&arena);
+        let cos_half_fov = libm::cos((sc.robot.field_of_view_deg / 2.0).to_radians()) as f32;
+        let trace = cfg.trace_every.map(|_| 0xcbf2_9ce4_8422_2325);
+        Ok(Episode {
+            steps,
+            arena,
+            world,
+            tams,
+            robots,
+            strategy,
+            schedule,
+            counters: Counters::default(),
+            events: Vec::new(),
+            t: 0,
+            cos_half_fov,
+            partitioning_sum: 0,
+            timeseries: Vec::new(),
+            trace,
+            cfg,
+        })
+    }
+
+    /// Advances one step.
+    pub fn step(&mut self) {
+        let cache_delay = self.schedule.delay_at(self.t);
+        self.events.clear();
+        {
+            let mut cx = StepCx {
+                world: &mut self.world,
+                arena: &self.arena,
+                tams: &mut self.tams,
+                strategy: self.strategy.as_ref(),
+                scenario: &self.cfg.scenario,
+                counters: &mut self.counters,
+                events: &mut self.events,
+                t: self.t,
+                cache_delay,
+                cos_half_fov: self.cos_half_fov,
+            };
+            for r in self.robots.iter_mut() {
+                cx.step(r);
+            }
+        }
+        self.world.step();
+        self.t += 1;
+        let partitioning = self
+            .robots
+            .iter()
+            .filter(|r| r.task.is_partitioning())
+            .count() as u64;
+        self.partitioning_sum += partitioning;
+        if let Some(k) = self.cfg.timeseries_every {
+            if k > 0 && (self.t % k == 0 || self.t == 1) {
+                let row = self.time_row(cache_delay);
+                self.timeseries.push(row);
+            }
+        }
+        if let (Some(k), Some(h)) = (self.cfg.trace_every, self.trace) {
+            if k > 0 && self.t % k == 0 {
+                let mut h = fnv(h, self.t);
+                for r in &self.robots {
+                    let p = self.world.position(RobotId(r.id));
+                    h = fnv(h, u64::from(p.x.to_bits()) << 32 | u64::from(p.y.to_bits()));
+                    h = fnv(
+                        h,
+                        r.task.index() as u64
+                            | (mode_code(&r.mode) << 8)
+                            | (u64::from(r.carrying) << 16),
+                    );
+                }
+                self.trace = Some(h);
+            }
+        }
+    }
+
+    fn time_row(&self, cache_delay: u64) -> TimeRow {
+        let mut by_task = [0u32; 6];
+        for r in &self.robots {
+            by_task[r.task.index()] += 1;
+        }
+        let partitioning = Task::ALL
+            .iter()
+            .filter(|t| t.is_partitioning())
+            .map(|t| by_task[t.index()])
+            .sum();
+        TimeRow {
+            step: self.t,
+            cache_delay,
+            delivered: self.counters.delivered,
+            partitioning,
+            by_task,
+        }
+    }
+
+    /// Runs to the end and summarises.
+    pub fn run(mut self) -> EpisodeResult {
+        let start = std::time::Instant::now();
+        while self.t < self.steps {
+            self.step();
+        }
+        let wall_s = start.elapsed().as_secs_f64();
+        self.finish(wall_s)
+    }
+
+    /// Summarises the episode as it stands.
+    pub fn finish(self, wall_s: f64) -> EpisodeResult {
+        let c = &self.counters;
+        let n = self.cfg.robots;
+        let robot_steps = f64::from(n) * self.t as f64;
+        let mut trace_digest = self.trace;
+        if let Some(h) = trace_digest.as_mut() {
+            for x in [
+                c.delivered,
+                c.picked,
+                c.give_ups,
+                c.abandons,
+                c.path_trips,
+                c.cache_transfers,
+                c.blocked_sightings,
+                self.world.contacts_started(),
+            ] {
+                *h = fnv(*h, x);
+            }
+        }
+        let summary = Summary {
+            delivered: c.delivered,
+            delivered_per_robot: c.delivered as f64 / f64::from(n),
+            robots: n,
+            steps: self.t,
+            scenario: self.cfg.scenario.name.clone(),
+            strategy: self.cfg.strategy.name().to_string(),
+            challenge: self.cfg.challenge.clone(),
+            topology: "none".to_string(),
+            seed: self.cfg.seed,
+            give_ups: c.give_ups,
+            abandons: c.abandons,
+            path_trips: c.path_trips,
+            cache_transfers: c.cache_transfers,
+            contacts: self.world.contacts_started(),
+            blocked_sightings: c.blocked_sightings,
+            steps_searching: c.steps_searching,
+            steps_queueing: c.steps_queueing,
+            steps_in_tam: c.steps_in_tam,
+            steps_on_path: c.steps_on_path,
+            cache_activities: c.cache_activities,
+            give_up_share: if c.cache_activities > 0 {
+                c.give_ups as f64 / c.cache_activities as f64
+            } else {
+                0.0
+            },
+            median_give_up_steps: median(&c.give_up_times),
+            mean_cache_activity_steps: if c.cache_activities > 0 {
+                c.cache_activity_steps as f64 / c.cache_activities as f64
+            } else {
+                0.0
+            },
+            partitioning_share: if robot_steps > 0.0 {
+                self.partitioning_sum as f64 / robot_steps
+            } else {
+                0.0
+            },
+            learning_events: c.learning_events,
+            activity_ends: c.activity_ends,
+            substeps: self.world.substeps(),
+            wall_s,
+            robot_steps_per_s: if wall_s > 0.0 {
+                robot_steps / wall_s
+            } else {
+                0.0
+            },
+        };
+        let mut mean_estimates = [0.0; 6];
+        for r in &self.robots {
+            for (m, v) in mean_estimates.iter_mut().zip(r.est.t) {
+                *m += v / f64::from(n);
+            }
+        }
+        EpisodeResult {
+            summary,
+            timeseries: self.timeseries,
+            trace_digest,
+            counters: self.counters,
+            mean_estimates,
+        }
+    }
+
+    /// The current step.
+    pub fn t(&self) -> u64 {
+        self.t
+    }
+    /// Episode length.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// The robots.
+    pub fn robots(&self) -> &[Robot] {
+        &self.robots
+    }
+    /// The physics world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+    /// The arena.
+    pub fn arena(&self) -> &Arena {
+        &self.arena
+    }
+    /// The TAMs.
+    pub fn tams(&self) -> &Tams {
+        &self.tams
+    }
+    /// The counters so far.
+    pub fn counters(&self) -> &Counters {
+        &self.counters
+    }
+    /// The activity ends of the last step.
+    pub fn last_events(&self) -> &[ActivityEnd] {
+        &self.events
+    }
+    /// Objects carried by robots now.
+    pub fn objects_carried(&self) -> u64 {
+        self.robots.iter().filter(|r| r.carrying).count() as u64
+    }
+}
+
+fn mode_code(m: &Mode) -> u64 {
+    match m {
+        Mode::Explore => 0,
+        Mode::Approach { .. } => 1,
+        Mode::Queue { .. } => 2,
+        Mode::InTam { .. } => 3,
+        Mode::AtLandmark { .. } => 4,
+        Mode::OnPath { .. } => 5,
+    }
+}

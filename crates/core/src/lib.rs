@@ -1,0 +1,22 @@
+//! forage-core: the model. Scenarios, the arena, TAMs, the robots' hierarchical state machines,
+//! episodes and their measures; it composes `forage-physics`, `forage-decision` and
+//! `forage-comms`, which do not know each other.
+
+pub mod arena;
+pub mod batch;
+pub mod calibrate;
+pub mod challenge;
+pub mod episode;
+pub mod error;
+pub mod measures;
+pub mod rng;
+pub mod robot;
+pub mod scenario;
+pub mod tam;
+
+pub use challenge::{BUILTIN_CHALLENGES, Schedule};
+pub use episode::{Episode, EpisodeConfig, EpisodeResult};
+pub use error::CoreError;
+pub use forage_decision::StrategyKind;
+pub use measures::{Summary, TimeRow};
+pub use scenario::Scenario;

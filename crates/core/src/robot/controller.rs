@@ -1,0 +1,513 @@
+//! The robot controller: the hierarchical state machine of MODEL.md §2.2 (activities PS, DC, PC,
+//! DN, S, H over the sub-states search, approach, queue, enter/wait/leave, path), with the
+//! decisions P?, G? and the abandon transitions of §2.4-2.6.
+//!
+//! Every activity end (completed, given up or abandoned) passes through [`StepCx::end_activity`]:
+//! the single place where own learning happens and where the communication layer picks up the
+//! event to broadcast it.
+
+use forage_decision::{CacheSide, GiveUpCtx, PartitionCtx, Strategy, Task};
+use forage_physics::{RobotId, Vec2, World};
+use rand::Rng;
+
+use super::navigation::{angle_of, dir, levy_run_steps, uniform_angle};
+use super::sensing::{is_wrong_clue, look};
+use super::{Mode, Robot, wanted_kind};
+use crate::arena::{Arena, ElementKind, Region};
+use crate::measures::Counters;
+use crate::scenario::Scenario;
+use crate::tam::{TamDelays, Tams};
+
+/// How an activity ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EndKind {
+    /// It was completed.
+    Completed,
+    /// A cache activity given up (G?).
+    GaveUp,
+    /// Abandoned after a failed search.
+    Abandoned,
+}
+
+/// One activity end: what a robot learns from and broadcasts ("Robot-Robot updating").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ActivityEnd {
+    /// The robot.
+    pub robot: u32,
+    /// The activity's task code.
+    pub task: Task,
+    /// Steps it took (t_M).
+    pub t_m: f64,
+    /// The step it ended.
+    pub step: u64,
+    /// How it ended.
+    pub kind: EndKind,
+}
+
+/// Everything a robot's step may touch besides its own state.
+pub struct StepCx<'a> {
+    /// The physics world.
+    pub world: &'a mut World,
+    /// The arena.
+    pub arena: &'a Arena,
+    /// The TAMs.
+    pub tams: &'a mut Tams,
+    /// The decision strategy.
+    pub strategy: &'a dyn Strategy,
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// Event counters.
+    pub counters: &'a mut Counters,
+    /// Activity ends of this step (drained by the episode: social learning hooks here).
+    pub events: &'a mut Vec<ActivityEnd>,
+    /// The current step.
+    pub t: u64,
+    /// The cache delay in force.
+    pub cache_delay: u64,
+    /// Cosine of half the field of view.
+    pub cos_half_fov: f32,
+}
+
+impl StepCx<'_> {
+    /// Ends robot `r`'s current activity with measured time `t_m`: own learning (Eq. 14) and
+    /// the event for the communication layer.
+    pub fn end_activity(&mut self, r: &mut Robot, kind: EndKind) {
+        let t_m = (self.t - r.task_start) as f64;
+        r.est.learn(r.task, t_m, self.scenario.decision.alpha);
+        self.counters.learning_events += 1;
+        self.counters.activity_ends += 1;
+        if r.task.is_cache() {
+            self.counters.cache_activities += 1;
+            self.counters.cache_activity_steps += t_m as u64;
+            if kind != EndKind::Completed {
+                self.counters.give_ups += 1;
+                self.counters.give_up_times.push(t_m as u32);
+            }
+        }
+        self.events.push(ActivityEnd {
+            robot: r.id,
+            task: r.task,
+            t_m,
+            step: self.t,
+            kind,
+        });
+    }
+
+    /// Starts activity `task` now.
+    pub fn start_activity(&mut self, r: &mut Robot, task: Task) {
+        r.task = task;
+        r.task_start = self.t;
+        r.search_start = self.t;
+        r.path_done = false;
+        if task.is_cache() {
+            r.give_up_u = r.rng.random::<f64>();
+        }
+    }
+
+    fn partition(&self, r: &mut Robot, est: &forage_decision::Estimates) -> bool {
+        let p = self.strategy.partition_probability(&PartitionCtx {
+            est,
+            true_cache_delay: self.cache_delay as f64,
+        });
+        r.rng.random::<f64>() < p
+    }
+
+    fn give_up_cdf(&self, r: &Robot) -> f64 {
+        let side = match r.task {
+            Task::DC => CacheSide::Dropping,
+            _ => CacheSide::Picking,
+        };
+        let t_m = (self.t - r.task_start) as f64;
+        self.strategy.give_up_cdf(&GiveUpCtx {
+            est: &r.est,
+            side,
+            t_m,
+        })
+    }
+
+    fn new_run(&self, r: &mut Robot) {
+        let p = &self.scenario.robot;
+        r.run_left = levy_run_steps(
+            &mut r.rng,
+            p.levy_exponent,
+            p.levy_min_run,
+            p.levy_max_run,
+            p.speed,
+        );
+    }
+
+    /// The decision after picking (carrying, source region): DC or S.
+    fn after_pick(&mut self, r: &mut Robot) {
+        let est = r.est;
+        let next = if self.partition(r, &est) {
+            Task::DC
+        } else {
+            Task::S
+        };
+        self.start_activity(r, next);
+    }
+
+    /// The decision after dropping in a nest (empty, nest region): PC or H.
+    fn after_nest(&mut self, r: &mut Robot) {
+        let est = r.est;
+        let next = if self.partition(r, &est) {
+            Task::PC
+        } else {
+            Task::H
+        };
+        self.start_activity(r, next);
+    }
+
+    /// Leaves the cache activity for the path (G? said give up, or an abandon).
+    fn give_up(&mut self, r: &mut Robot, kind: EndKind) {
+        self.end_activity(r, kind);
+        let next = if r.task == Task::DC { Task::S } else { Task::H };
+        self.start_activity(r, next);
+        r.mode = Mode::Explore;
+        r.heading += std::f32::consts::PI + uniform_angle(&mut r.rng, 0.5);
+        self.new_run(r);
+    }
+
+    /// A search failed (search timeout): the abandon transitions of MODEL.md §2.6.
+    fn failed_search(&mut self, r: &mut Robot) {
+        if !self.strategy.abandons(r.task) {
+            return;
+        }
+        let t_m = (self.t - r.task_start) as f64;
+        match r.task {
+            Task::S | Task::H if !r.path_done => {
+                let est = r.est.with_override(r.task, t_m);
+                if self.partition(r, &est) {
+                    self.counters.abandons += 1;
+                    self.end_activity(r, EndKind::Abandoned);
+                    let next = if r.task == Task::S {
+                        Task::DC
+                    } else {
+                        Task::PC
+                    };
+                    self.start_activity(r, next);
+                    r.mode = Mode::Explore;
+                }
+            }
+            Task::DC | Task::PC => {
+                let u = r.rng.random::<f64>();
+                if self.give_up_cdf(r) >= u {
+                    self.counters.abandons += 1;
+                    self.give_up(r, EndKind::Abandoned);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// The robot has left TAM element `e`: the activity step that visit completes.
+    fn finish_visit(&mut self, r: &mut Robot, kind: ElementKind) {
+        match kind {
+            ElementKind::Source => {
+                r.carrying = true;
+                self.counters.picked += 1;
+                self.end_activity(r, EndKind::Completed);
+                self.after_pick(r);
+            }
+            ElementKind::CacheReceiver => {
+                r.carrying = false;
+                self.end_activity(r, EndKind::Completed);
+                self.start_activity(r, Task::PS);
+            }
+            ElementKind::CacheDeliverer => {
+                r.carrying = true;
+                self.counters.cache_transfers += 1;
+                self.end_activity(r, EndKind::Completed);
+                self.start_activity(r, Task::DN);
+            }
+            ElementKind::Nest => {
+                r.carrying = false;
+                self.counters.delivered += 1;
+                self.end_activity(r, EndKind::Completed);
+                self.after_nest(r);
+            }
+            ElementKind::Landmark => {}
+        }
+    }
+
+    /// The robot's centre reached element `e`'s spot: enter it, or queue if it is taken.
+    fn arrive(&mut self, r: &mut Robot, e: usize) {
+        let el = self.arena.elements[e];
+        let id = RobotId(r.id);
+        if el.kind == ElementKind::Landmark {
+            if self.tams.landmark_occupant[e].is_none() {
+                self.tams.landmark_occupant[e] = Some(r.id);
+                self.world.set_velocity(id, Vec2::ZERO);
+                r.mode = Mode::AtLandmark {
+                    element: e,
+                    until: self.t + self.scenario.path.landmark_dwell,
+                };
+            } else {
+                r.mode = Mode::Queue {
+                    element: e,
+                    since: self.t,
+                };
+            }
+            return;
+        }
+        let d = &self.scenario.delays;
+        let delays = TamDelays {
+            source: d.source.max(0) as u64,
+            nest: d.nest.max(0) as u64,
+            cache: self.cache_delay,
+        };
+        match self.tams.enter(self.arena, e, r.id, self.t, delays) {
+            Some(until) => {
+                self.world.park(id);
+                r.mode = Mode::InTam { element: e, until };
+            }
+            None => {
+                r.mode = Mode::Queue {
+                    element: e,
+                    since: self.t,
+                }
+            }
+        }
+    }
+
+    /// One control step of robot `r`.
+    pub fn step(&mut self, r: &mut Robot) {
+        let id = RobotId(r.id);
+        match r.mode {
+            Mode::InTam { element, until } => {
+                self.counters.steps_in_tam += 1;
+                if self.t >= until {
+                    let el = self.arena.elements[element];
+                    if self.world.unpark(id, el.spot) {
+                        self.tams.leave(self.arena, element);
+                        r.heading = angle_of(el.outward) + uniform_angle(&mut r.rng, 0.6);
+                        r.mode = Mode::Explore;
+                        self.new_run(r);
+                        self.finish_visit(r, el.kind);
+                    }
+                }
+                return;
+            }
+            Mode::AtLandmark { element, until } => {
+                self.counters.steps_on_path += 1;
+                if self.t >= until {
+                    self.world.park(id);
+                    self.tams.landmark_occupant[element] = None;
+                    if let Some((j, region)) = self.arena.entrance_of_landmark(element) {
+                        r.mode = Mode::OnPath {
+                            entrance: j,
+                            to: region.other(),
+                            until: self.t + self.arena.path_steps,
+                        };
+                    }
+                }
+                return;
+            }
+            Mode::OnPath {
+                entrance,
+                to,
+                until,
+            } => {
+                self.counters.steps_on_path += 1;
+                if self.t >= until {
+                    let spot = self.arena.entrances[entrance].exit_spot[to.index()];
+                    if self.world.unpark(id, spot) {
+                        r.region = to;
+                        r.path_done = true;
+                        r.search_start = self.t;
+                        self.counters.path_trips += 1;
+                        r.heading = std::f32::consts::FRAC_PI_2 + uniform_angle(&mut r.rng, 0.5);
+                        r.mode = Mode::Explore;
+                        self.new_run(r);
+                    }
+                }
+                return;
+            }
+            Mode::Explore | Mode::Approach { .. } | Mode::Queue { .. } => {}
+        }
+
+        // G?: a robot in a cache activity that has not got a cache yet.
+        if r.task.is_cache() && self.give_up_cdf(r) >= r.give_up_u {
+            self.give_up(r, EndKind::GaveUp);
+        }
+        // Search timeout: a failed search.
+        if self.t - r.search_start >= self.scenario.robot.search_timeout {
+            r.search_start = self.t;
+            self.failed_search(r);
+        }
+        let p = &self.scenario.robot;
+        let pos = self.world.position(id);
+        if (self.t + u64::from(r.id)) % u64::from(p.look_interval) == 0 {
+            self.look_and_choose(r, pos);
+            if p.look_pause > 0 && matches!(r.mode, Mode::Explore) {
+                r.pause_left = p.look_pause;
+            }
+        }
+        match r.mode {
+            Mode::Queue { .. } => self.counters.steps_queueing += 1,
+            _ => self.counters.steps_searching += 1,
+        }
+        if r.pause_left > 0 {
+            r.pause_left -= 1;
+            self.world.set_velocity(id, Vec2::ZERO);
+            return;
+        }
+        self.move_robot(r, pos);
+    }
+
+    fn look_and_choose(&mut self, r: &mut Robot, pos: Vec2) {
+        let p = &self.scenario.robot;
+        let want = wanted_kind(r.task, r.path_done);
+        let target = match r.mode {
+            Mode::Approach { element, .. } | Mode::Queue { element, .. } => Some(element),
+            _ => None,
+        };
+        let s = look(
+            self.world,
+            self.arena,
+            self.tams,
+            r.id,
+            pos,
+            r.heading,
+            r.region.index(),
+            want,
+            is_wrong_clue,
+            target,
+            p.vision_range as f32,
+            self.cos_half_fov,
+        );
+        self.counters.blocked_sightings += u64::from(s.blocked_by_robot);
+        let queue_range = p.queue_range as f32;
+        match r.mode {
+            Mode::Explore => {
+                if let Some((e, _)) = s.available {
+                    r.mode = Mode::Approach {
+                        element: e,
+                        last_seen: self.t,
+                    };
+                } else if let Some((e, d)) = s.busy.filter(|&(_, d)| d <= queue_range) {
+                    let _ = d;
+                    r.mode = Mode::Queue {
+                        element: e,
+                        since: self.t,
+                    };
+                } else if s.wrong_clue && self.t >= r.wrong_clue_until {
+                    r.heading += std::f32::consts::PI + uniform_angle(&mut r.rng, 0.6);
+                    r.wrong_clue_until = self.t + 50;
+                    self.new_run(r);
+                }
+            }
+            Mode::Approach { element, last_seen } => match s.target {
+                Some(true) => {
+                    r.mode = Mode::Approach {
+                        element,
+                        last_seen: self.t,
+                    }
+                }
+                Some(false) => {
+                    let d = (self.arena.elements[element].spot - pos).length();
+                    if let Some((e, _)) = s.available {
+                        r.mode = Mode::Approach {
+                            element: e,
+                            last_seen: self.t,
+                        };
+                    } else if d <= queue_range {
+                        r.mode = Mode::Queue {
+                            element,
+                            since: self.t,
+                        };
+                    } else {
+                        r.mode = Mode::Explore;
+                    }
+                }
+                None => {
+                    if let Some((e, _)) = s.available {
+                        r.mode = Mode::Approach {
+                            element: e,
+                            last_seen: self.t,
+                        };
+                    } else if self.t - last_seen > p.approach_memory {
+                        r.mode = Mode::Explore;
+                        self.new_run(r);
+                    }
+                }
+            },
+            Mode::Queue { element, since } => {
+                if s.target == Some(true) {
+                    r.mode = Mode::Approach {
+                        element,
+                        last_seen: self.t,
+                    };
+                } else if let Some((e, _)) = s.available {
+                    r.mode = Mode::Approach {
+                        element: e,
+                        last_seen: self.t,
+                    };
+                } else if self.t - since > p.queue_patience {
+                    r.mode = Mode::Explore;
+                    r.heading += std::f32::consts::PI + uniform_angle(&mut r.rng, 0.6);
+                    self.new_run(r);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn move_robot(&mut self, r: &mut Robot, pos: Vec2) {
+        let p = &self.scenario.robot;
+        let id = RobotId(r.id);
+        let speed = p.speed as f32;
+        match r.mode {
+            Mode::Explore => {
+                let fwd = dir(r.heading);
+                if let Some(o) = self.world.nearest_obstacle(id, p.proximity_range as f32) {
+                    if o.direction.dot(fwd) > 0.2 {
+                        r.heading = angle_of(-o.direction) + uniform_angle(&mut r.rng, 1.2);
+                        self.new_run(r);
+                    }
+                }
+                if r.run_left == 0 {
+                    r.heading += uniform_angle(&mut r.rng, std::f32::consts::PI);
+                    self.new_run(r);
+                }
+                r.run_left = r.run_left.saturating_sub(1);
+                self.world.set_velocity(id, dir(r.heading) * speed);
+            }
+            Mode::Approach { element, .. } => {
+                let spot = self.arena.elements[element].spot;
+                let dv = spot - pos;
+                let dist = dv.length();
+                if dist <= p.reach_tolerance as f32 {
+                    self.world.set_velocity(id, Vec2::ZERO);
+                    self.arrive(r, element);
+                    return;
+                }
+                r.heading = angle_of(dv);
+                let slow = (p.slow_radius as f32).max(1e-6);
+                let sp = (speed * (dist / slow).clamp(0.35, 1.0)).min(dist);
+                self.world.set_velocity(id, dv / dist * sp);
+            }
+            Mode::Queue { element, .. } => {
+                let el = self.arena.elements[element];
+                let away = pos - el.spot;
+                let dist = away.length();
+                r.heading = angle_of(-away);
+                if dist < p.queue_offset as f32 + p.radius as f32 {
+                    let out = if dist > 1e-4 { away / dist } else { el.outward };
+                    self.world.set_velocity(id, out * (speed * 0.5));
+                } else {
+                    self.world.set_velocity(id, Vec2::ZERO);
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// The region a robot starts in and its first activity (MODEL.md §2.2).
+pub fn first_task(region: Region, strategy: &dyn Strategy) -> Task {
+    match region {
+        Region::Source => Task::PS,
+        Region::Nest => strategy.first_nest_task(),
+    }
+}

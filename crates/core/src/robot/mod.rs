@@ -1,0 +1,119 @@
+//! A robot's own state: activity (task code), estimates, navigation sub-state and its random stream.
+
+mod controller;
+mod navigation;
+mod sensing;
+
+pub use controller::{ActivityEnd, EndKind, StepCx, first_task};
+pub use navigation::levy_run_steps;
+pub use sensing::Sighting;
+
+use forage_decision::{Estimates, Task};
+
+use crate::arena::Region;
+use crate::rng::SimRng;
+
+/// What a robot is doing inside its current activity (the lower level of its state machine).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mode {
+    /// Searching: a Lévy-like random walk.
+    Explore,
+    /// Steering toward a seen element.
+    Approach {
+        /// Element index.
+        element: usize,
+        /// Last step it was seen.
+        last_seen: u64,
+    },
+    /// Waiting near a busy wanted element.
+    Queue {
+        /// Element index.
+        element: usize,
+        /// Step the wait began.
+        since: u64,
+    },
+    /// Inside a TAM (out of the physics world) until `until`, then leaving as soon as the
+    /// entrance spot is clear.
+    InTam {
+        /// Element index.
+        element: usize,
+        /// Step the TAM's phase ends.
+        until: u64,
+    },
+    /// At a path landmark, turning onto the line (it blocks the landmark meanwhile).
+    AtLandmark {
+        /// Element index of the landmark.
+        element: usize,
+        /// Step it enters the path.
+        until: u64,
+    },
+    /// Travelling the path (out of the physics world).
+    OnPath {
+        /// Entrance index.
+        entrance: usize,
+        /// Region it arrives in.
+        to: Region,
+        /// Step it reaches the exit (it leaves as soon as the exit lane is clear).
+        until: u64,
+    },
+}
+
+/// One robot's state.
+#[derive(Clone, Debug)]
+pub struct Robot {
+    /// Its index (also its physics id and its comms index).
+    pub id: u32,
+    /// The region it is in (from the floor colour).
+    pub region: Region,
+    /// Whether it carries an object.
+    pub carrying: bool,
+    /// Its current activity.
+    pub task: Task,
+    /// Step its current activity began (t_M is measured from here).
+    pub task_start: u64,
+    /// For S and H: whether it has already travelled the path.
+    pub path_done: bool,
+    /// Its estimates of every activity's cost (MODEL.md §2.3).
+    pub est: Estimates,
+    /// The give-up threshold drawn when the current cache activity began.
+    pub give_up_u: f64,
+    /// Navigation sub-state.
+    pub mode: Mode,
+    /// Heading (radians).
+    pub heading: f32,
+    /// Steps left in the current straight run.
+    pub run_left: u32,
+    /// Step the current search began (for the search timeout).
+    pub search_start: u64,
+    /// Wrong clues are ignored until this step (one turn per clue).
+    pub wrong_clue_until: u64,
+    /// Steps it stands still to look (look_pause).
+    pub pause_left: u32,
+    /// Its own random stream.
+    pub rng: SimRng,
+}
+
+/// The wanted element kind of an activity.
+pub fn wanted_kind(task: Task, path_done: bool) -> crate::arena::ElementKind {
+    use crate::arena::ElementKind as K;
+    match task {
+        Task::PS => K::Source,
+        Task::DC => K::CacheReceiver,
+        Task::PC => K::CacheDeliverer,
+        Task::DN => K::Nest,
+        Task::S => {
+            if path_done {
+                K::Nest
+            } else {
+                K::Landmark
+            }
+        }
+        Task::H => {
+            if path_done {
+                K::Source
+            } else {
+                K::Landmark
+            }
+        }
+    }
+}

@@ -1,0 +1,47 @@
+//! The built-in scenarios, compiled into the binary from `scenarios/*.toml`.
+
+use crate::error::CoreError;
+
+/// (name, TOML text) of every built-in scenario.
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "partition-sweep",
+        include_str!("../../../../scenarios/partition-sweep.toml"),
+    ),
+    (
+        "partition-small",
+        include_str!("../../../../scenarios/partition-small.toml"),
+    ),
+    (
+        "partition-large",
+        include_str!("../../../../scenarios/partition-large.toml"),
+    ),
+];
+
+/// The built-in names, comma separated (for error messages).
+pub fn builtin_names() -> String {
+    BUILTIN
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Finds a scenario's text: a built-in name first, else a file path.
+pub fn resolve(name_or_path: &str) -> Result<(String, String), CoreError> {
+    if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
+        return Ok((format!("built-in:{name}"), (*text).to_string()));
+    }
+    let path = std::path::Path::new(name_or_path);
+    if path.is_file() {
+        let text = std::fs::read_to_string(path).map_err(|e| CoreError::Io {
+            path: name_or_path.to_string(),
+            message: e.to_string(),
+        })?;
+        return Ok((name_or_path.to_string(), text));
+    }
+    Err(CoreError::UnknownScenario {
+        name: name_or_path.to_string(),
+        allowed: builtin_names(),
+    })
+}

@@ -1,0 +1,291 @@
+//! Scenario files: every parameter of an episode in one TOML document (serde, unknown keys rejected).
+//!
+//! A scenario is selected by built-in name (`partition-sweep`, `partition-small`, `partition-large`)
+//! or by path; `--set key=value` overrides any value before it is deserialised and validated.
+
+mod builtin;
+mod overrides;
+mod validate;
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::CoreError;
+pub use builtin::{BUILTIN, builtin_names};
+pub use forage_decision::DecisionParams;
+
+/// One whole experiment set-up.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// The scenario's name (printed in every result).
+    pub name: String,
+    /// A sentence saying what it stands for.
+    #[serde(default)]
+    pub description: String,
+    /// Seconds one step stands for (display only).
+    #[serde(default = "one")]
+    pub seconds_per_step: f64,
+    /// Episode length in steps.
+    pub steps: u64,
+    /// Default team size (the command line may override it).
+    pub robots: u32,
+    /// Default challenge name.
+    #[serde(default = "default_challenge")]
+    pub challenge: String,
+    /// Default strategy name.
+    #[serde(default = "default_strategy")]
+    pub strategy: String,
+    /// Geometry of the two regions, the TAMs and the path entrances.
+    #[serde(default)]
+    pub arena: ArenaParams,
+    /// The robots: body, sensing and navigation.
+    #[serde(default)]
+    pub robot: RobotParams,
+    /// The alternative path between the regions.
+    #[serde(default)]
+    pub path: PathParams,
+    /// Service delays and the cache delays of the challenges.
+    #[serde(default)]
+    pub delays: DelayParams,
+    /// Schedules written in the file, usable as `--challenge NAME`: a list of [start step, delay].
+    #[serde(default)]
+    pub schedules: BTreeMap<String, Vec<(i64, i64)>>,
+    /// The decision mathematics (MODEL.md §2.3-2.6).
+    #[serde(default)]
+    pub decision: DecisionParams,
+    /// Physics settings.
+    #[serde(default)]
+    pub physics: PhysicsSettings,
+    /// Calibration notes: parameter -> reason (kept with the file, printed by `calibrate`).
+    #[serde(default)]
+    pub calibration: BTreeMap<String, String>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn default_challenge() -> String {
+    "reoccurring".into()
+}
+fn default_strategy() -> String {
+    "m-agu".into()
+}
+
+/// Geometry of the arena family (MODEL.md §2.1). Sizes in metres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArenaParams {
+    /// Depth (x extent) of each region.
+    pub region_depth: f64,
+    /// Region height per source TAM (the height grows with the number of TAMs).
+    pub height_per_source: f64,
+    /// Thickness of every wall.
+    pub wall_thickness: f64,
+    /// Sources (and nests); 0 = ceil(n/2) (MODEL.md Choice).
+    pub sources: u32,
+    /// Caches; 0 = max(1, ceil(n/2) - 1) (MODEL.md Choice).
+    pub caches: u32,
+    /// One path entrance per this many robots in each region (ceil(n / k)); 0 = exactly one entrance.
+    pub robots_per_entrance: u32,
+    /// Distance of the first path landmark from the region's outer wall.
+    pub entrance_offset: f64,
+    /// Spacing between successive path entrances along the bottom wall.
+    pub entrance_spacing: f64,
+    /// Distance along the bottom wall from a landmark to the lane where robots leave the path.
+    pub exit_lane_offset: f64,
+}
+
+impl Default for ArenaParams {
+    fn default() -> Self {
+        ArenaParams {
+            region_depth: 1.0,
+            height_per_source: 0.25,
+            wall_thickness: 0.02,
+            sources: 0,
+            caches: 0,
+            robots_per_entrance: 10,
+            entrance_offset: 0.12,
+            entrance_spacing: 0.35,
+            exit_lane_offset: 0.14,
+        }
+    }
+}
+
+/// The robots: body, sensing (MODEL.md §1.1) and navigation (§1.2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobotParams {
+    /// Body radius (e-puck).
+    pub radius: f64,
+    /// Cruise speed in metres per model step (calibrated).
+    pub speed: f64,
+    /// Vision range.
+    pub vision_range: f64,
+    /// Field of view, degrees, centred on the heading.
+    pub field_of_view_deg: f64,
+    /// Proximity (touch) range from the body's surface.
+    pub proximity_range: f64,
+    /// A robot looks every this many steps.
+    pub look_interval: u32,
+    /// Steps a robot stands still to look (0 = looks on the move).
+    pub look_pause: u32,
+    /// Lévy exponent mu of the run lengths (p(l) ~ l^-mu, 1 < mu <= 3).
+    pub levy_exponent: f64,
+    /// Shortest run of the Lévy walk.
+    pub levy_min_run: f64,
+    /// Longest run of the Lévy walk.
+    pub levy_max_run: f64,
+    /// Steps of search after which a search counts as failed (abandon transitions).
+    pub search_timeout: u64,
+    /// Distance from a busy wanted element within which a robot waits (queues) for it.
+    pub queue_range: f64,
+    /// Queueing robots keep this far from the element's entrance spot (so the occupant can leave).
+    pub queue_offset: f64,
+    /// Steps a robot queues before it gives the element up and explores again.
+    pub queue_patience: u64,
+    /// Steps a robot keeps approaching a target it has lost sight of.
+    pub approach_memory: u64,
+    /// A robot reaches an entrance spot when its centre is this close.
+    pub reach_tolerance: f64,
+    /// Below this distance to its target a robot slows down (faster when far, slower when near).
+    pub slow_radius: f64,
+}
+
+impl Default for RobotParams {
+    fn default() -> Self {
+        RobotParams {
+            radius: 0.037,
+            speed: 0.021,
+            vision_range: 0.40,
+            field_of_view_deg: 60.0,
+            proximity_range: 0.05,
+            look_interval: 5,
+            look_pause: 0,
+            levy_exponent: 2.0,
+            levy_min_run: 0.05,
+            levy_max_run: 2.0,
+            search_timeout: 1000,
+            queue_range: 0.30,
+            queue_offset: 0.10,
+            queue_patience: 300,
+            approach_memory: 10,
+            reach_tolerance: 0.012,
+            slow_radius: 0.12,
+        }
+    }
+}
+
+/// The alternative path (MODEL.md §2.1): robots on it follow the line at a reduced speed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PathParams {
+    /// Length of the path between the two landmarks, metres (the same for every team size).
+    pub length: f64,
+    /// Speed on the path as a fraction of the cruise speed (calibrated).
+    pub speed_factor: f64,
+    /// Steps a robot spends at the landmark turning onto the line (it blocks the landmark meanwhile).
+    pub landmark_dwell: u64,
+}
+
+impl Default for PathParams {
+    fn default() -> Self {
+        PathParams {
+            length: 4.0,
+            speed_factor: 0.5,
+            landmark_dwell: 8,
+        }
+    }
+}
+
+/// Service delays and cache delays (MODEL.md §1.3, §2.7).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DelayParams {
+    /// Steps a robot spends inside a source.
+    pub source: i64,
+    /// Steps a robot spends inside a nest.
+    pub nest: i64,
+    /// The short cache delay of the challenges.
+    pub short: i64,
+    /// The long cache delay of the challenges.
+    pub long: i64,
+    /// Step of the change of `step-up` / `step-down` (0 = the middle of the episode).
+    pub change_step: i64,
+}
+
+impl Default for DelayParams {
+    fn default() -> Self {
+        DelayParams {
+            source: 25,
+            nest: 25,
+            short: 10,
+            long: 1000,
+            change_step: 0,
+        }
+    }
+}
+
+/// Physics settings (the `physics` crate's parameters).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhysicsSettings {
+    /// No physics substep moves a robot more than this (metres).
+    pub max_substep_travel: f64,
+    /// `solver`: one collision pass per model step and rapier's solver substeps;
+    /// `pipeline`: a whole rapier pipeline step per substep (the fidelity reference).
+    pub mode: String,
+}
+
+impl Default for PhysicsSettings {
+    fn default() -> Self {
+        PhysicsSettings {
+            max_substep_travel: 0.005,
+            mode: "solver".into(),
+        }
+    }
+}
+
+impl Scenario {
+    /// Loads a scenario by built-in name or path, applies `key=value` overrides, validates.
+    pub fn load(name_or_path: &str, overrides: &[String]) -> Result<Scenario, CoreError> {
+        let (source_name, text) = builtin::resolve(name_or_path)?;
+        Scenario::from_toml(&source_name, &text, overrides)
+    }
+
+    /// Parses TOML text (named `source_name` in errors), applies overrides, validates.
+    pub fn from_toml(
+        source_name: &str,
+        text: &str,
+        overrides: &[String],
+    ) -> Result<Scenario, CoreError> {
+        let mut value: toml::Table = toml::from_str(text).map_err(|e| CoreError::Parse {
+            source_name: source_name.to_string(),
+            message: one_line(e.message()),
+        })?;
+        for o in overrides {
+            overrides::apply(&mut value, o).map_err(|problem| CoreError::Parse {
+                source_name: source_name.to_string(),
+                message: format!("--set {o}: {problem}"),
+            })?;
+        }
+        // Round-trip through text so that type errors carry the line and the key.
+        let text = toml::to_string(&value).unwrap_or_default();
+        let scenario: Scenario = toml::from_str(&text).map_err(|e| CoreError::Parse {
+            source_name: source_name.to_string(),
+            message: one_line(&e.to_string()),
+        })?;
+        scenario.validate(source_name)?;
+        Ok(scenario)
+    }
+
+    /// The scenario as TOML (for the record of a run).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}

@@ -1,0 +1,159 @@
+//! Range checks of a scenario: each failure names the file, the key and what is allowed.
+
+use super::Scenario;
+use crate::error::CoreError;
+
+struct Checker<'a> {
+    source: &'a str,
+}
+
+impl Checker<'_> {
+    fn positive(&self, key: &str, v: f64) -> Result<(), CoreError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(CoreError::scenario(
+                self.source,
+                key,
+                format!("= {v} must be a finite number > 0"),
+            ))
+        }
+    }
+    fn range(&self, key: &str, v: f64, lo: f64, hi: f64) -> Result<(), CoreError> {
+        if v.is_finite() && v >= lo && v <= hi {
+            Ok(())
+        } else {
+            Err(CoreError::scenario(
+                self.source,
+                key,
+                format!("= {v} is outside the allowed range [{lo}, {hi}]"),
+            ))
+        }
+    }
+    fn non_negative(&self, key: &str, v: i64) -> Result<(), CoreError> {
+        if v >= 0 {
+            Ok(())
+        } else {
+            Err(CoreError::scenario(
+                self.source,
+                key,
+                format!("= {v} must be >= 0 (a number of steps)"),
+            ))
+        }
+    }
+}
+
+impl Scenario {
+    /// Checks every value against its allowed range.
+    pub fn validate(&self, source: &str) -> Result<(), CoreError> {
+        let c = Checker { source };
+        if self.steps == 0 {
+            return Err(CoreError::scenario(
+                source,
+                "steps",
+                "= 0 must be at least 1",
+            ));
+        }
+        if self.robots == 0 {
+            return Err(CoreError::scenario(
+                source,
+                "robots",
+                "= 0 must be at least 1",
+            ));
+        }
+        c.positive("seconds_per_step", self.seconds_per_step)?;
+        let a = &self.arena;
+        c.range("arena.region_depth", a.region_depth, 0.3, 100.0)?;
+        c.range("arena.height_per_source", a.height_per_source, 0.15, 100.0)?;
+        c.range("arena.wall_thickness", a.wall_thickness, 0.005, 1.0)?;
+        c.range(
+            "arena.entrance_offset",
+            a.entrance_offset,
+            0.05,
+            a.region_depth - 0.05,
+        )?;
+        c.range("arena.entrance_spacing", a.entrance_spacing, 0.2, 100.0)?;
+        c.range("arena.exit_lane_offset", a.exit_lane_offset, 0.09, 1.0)?;
+        let r = &self.robot;
+        c.range("robot.radius", r.radius, 0.005, 0.2)?;
+        c.range("robot.speed", r.speed, 1e-4, 0.2)?;
+        c.positive("robot.vision_range", r.vision_range)?;
+        c.range("robot.field_of_view_deg", r.field_of_view_deg, 1.0, 360.0)?;
+        c.range("robot.proximity_range", r.proximity_range, 0.0, 1.0)?;
+        if r.look_interval == 0 {
+            return Err(CoreError::scenario(
+                source,
+                "robot.look_interval",
+                "= 0 must be at least 1",
+            ));
+        }
+        c.range("robot.levy_exponent", r.levy_exponent, 1.01, 3.0)?;
+        c.positive("robot.levy_min_run", r.levy_min_run)?;
+        c.range("robot.levy_max_run", r.levy_max_run, r.levy_min_run, 1000.0)?;
+        if r.search_timeout == 0 {
+            return Err(CoreError::scenario(
+                source,
+                "robot.search_timeout",
+                "= 0 must be at least 1",
+            ));
+        }
+        c.range("robot.queue_range", r.queue_range, 0.0, 10.0)?;
+        c.range("robot.queue_offset", r.queue_offset, 0.0, 1.0)?;
+        c.range("robot.reach_tolerance", r.reach_tolerance, 1e-4, 0.1)?;
+        c.range("robot.slow_radius", r.slow_radius, 0.0, 10.0)?;
+        c.positive("path.length", self.path.length)?;
+        c.range("path.speed_factor", self.path.speed_factor, 0.01, 10.0)?;
+        let d = &self.delays;
+        c.non_negative("delays.source", d.source)?;
+        c.non_negative("delays.nest", d.nest)?;
+        c.non_negative("delays.short", d.short)?;
+        c.non_negative("delays.long", d.long)?;
+        c.non_negative("delays.change_step", d.change_step)?;
+        for (name, sched) in &self.schedules {
+            if sched.is_empty() {
+                return Err(CoreError::scenario(
+                    source,
+                    &format!("schedules.{name}"),
+                    "is empty: give a list of [start step, delay], the first at step 0",
+                ));
+            }
+            let mut last = -1;
+            for (i, (start, delay)) in sched.iter().enumerate() {
+                let key = format!("schedules.{name}[{i}]");
+                if *start < 0 || *delay < 0 {
+                    return Err(CoreError::scenario(
+                        source,
+                        &key,
+                        format!("= [{start}, {delay}]: start step and delay must be >= 0"),
+                    ));
+                }
+                if *start <= last {
+                    return Err(CoreError::scenario(
+                        source,
+                        &key,
+                        "start steps must increase",
+                    ));
+                }
+                last = *start;
+            }
+        }
+        c.range(
+            "physics.max_substep_travel",
+            self.physics.max_substep_travel,
+            1e-4,
+            0.05,
+        )?;
+        if !matches!(self.physics.mode.as_str(), "solver" | "pipeline") {
+            return Err(CoreError::scenario(
+                source,
+                "physics.mode",
+                format!("= {:?} is not one of solver, pipeline", self.physics.mode),
+            ));
+        }
+        self.decision.validate().map_err(|e| CoreError::Parse {
+            source_name: source.to_string(),
+            message: e.to_string(),
+        })?;
+        Ok(())
+    }
+}

@@ -1,0 +1,53 @@
+//! Unit tests of the TAM state machines.
+
+use super::*;
+
+#[test]
+fn cache_cycles_through_its_four_states_and_holds_one_object() {
+    let mut c = Cache::default();
+    assert!(c.receiver_free() && !c.holds_object());
+    assert_eq!(c.enter_receiver(1, 100, 10), Some(110));
+    assert_eq!(
+        c.enter_receiver(2, 101, 10),
+        None,
+        "a second robot cannot enter the receiver"
+    );
+    assert_eq!(
+        c.enter_deliverer(3, 101, 10),
+        None,
+        "nothing to deliver yet"
+    );
+    assert!(
+        !c.holds_object(),
+        "the receiving robot still carries the object"
+    );
+    c.leave_receiver();
+    assert!(c.object_ready() && c.holds_object());
+    assert_eq!(
+        c.enter_receiver(2, 120, 10),
+        None,
+        "receiver disabled while the cache holds an object"
+    );
+    assert_eq!(
+        c.enter_deliverer(3, 120, 1000),
+        Some(1120),
+        "the phase keeps the delay in force when it started"
+    );
+    c.leave_deliverer();
+    assert!(c.receiver_free() && !c.holds_object());
+}
+
+#[test]
+fn source_and_nest_admit_one_robot_at_a_time() {
+    let mut s = Source::default();
+    assert_eq!(s.enter(0, 5, 25), Some(30));
+    assert!(!s.is_available());
+    assert_eq!(s.enter(1, 6, 25), None);
+    s.leave();
+    assert!(s.is_available());
+    let mut n = Nest::default();
+    assert_eq!(n.enter(0, 0, 25), Some(25));
+    assert_eq!(n.enter(1, 0, 25), None);
+    n.leave();
+    assert!(n.is_free());
+}

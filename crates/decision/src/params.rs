@@ -1,0 +1,173 @@
+//! The decision parameters (config section `decision`), their defaults and their validation.
+
+#[cfg(test)]
+mod tests;
+
+use crate::InitialEstimates;
+
+/// Parameters of Eq. 18-19: `Theta = K (M (t_m - t_hat)/(t_phi1 + t_phi2) + O)`.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GiveUpParams {
+    /// K, the steepness (default -0.6; must be < 0 so that P_g grows with waiting time).
+    pub k: f64,
+    /// O, the offset (default -5; must be < 0 so that Eq. 20's M is positive).
+    pub o: f64,
+}
+
+impl Default for GiveUpParams {
+    fn default() -> Self {
+        GiveUpParams { k: -0.6, o: -5.0 }
+    }
+}
+
+/// All parameters of the decision maths. Every field has a default (the spec's values).
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DecisionParams {
+    /// Learning rate of Eq. 14 (default 0.6), in (0, 1].
+    pub alpha: f64,
+    /// Steepness S of Eq. 17 (default -2.5), < 0.
+    pub s: f64,
+    /// K and O of Eq. 18-19.
+    pub give_up: GiveUpParams,
+    /// Static M of strategy m-2011 (default 1), >= 0.
+    pub m_2011: f64,
+    /// Static M of strategy m-sgu (default 5), >= 0.
+    pub m_sgu: f64,
+    /// Threshold factor of m-2013 and greedy: tau = factor * t_phi (default 3), > 0.
+    pub threshold_factor: f64,
+    /// Exploration probability of greedy (default 0.1), in [0, 1].
+    pub greedy_eps: f64,
+    /// Cache delay below which oracle partitions (default 300; set by calibration), >= 0.
+    pub oracle_crossover_delay: f64,
+    /// Ranges of the initial estimates.
+    pub initial: InitialEstimates,
+}
+
+impl Default for DecisionParams {
+    fn default() -> Self {
+        DecisionParams {
+            alpha: 0.6,
+            s: -2.5,
+            give_up: GiveUpParams::default(),
+            m_2011: 1.0,
+            m_sgu: 5.0,
+            threshold_factor: 3.0,
+            greedy_eps: 0.1,
+            oracle_crossover_delay: 300.0,
+            initial: InitialEstimates::default(),
+        }
+    }
+}
+
+/// A decision parameter out of its allowed range: names the key and what is allowed.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("invalid {key} = {value}: must be {allowed}")]
+pub struct ParamError {
+    /// The config key, e.g. `decision.greedy_eps`.
+    pub key: &'static str,
+    /// The rejected value, as written by `{:?}`.
+    pub value: String,
+    /// What is allowed, e.g. `a number in [0, 1]`.
+    pub allowed: &'static str,
+}
+
+fn check(
+    ok: bool,
+    key: &'static str,
+    value: impl std::fmt::Debug,
+    allowed: &'static str,
+) -> Result<(), ParamError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ParamError {
+            key,
+            value: format!("{value:?}"),
+            allowed,
+        })
+    }
+}
+
+fn check_range(r: (f64, f64), key: &'static str) -> Result<(), ParamError> {
+    let (lo, hi) = r;
+    check(
+        lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi,
+        key,
+        r,
+        "a pair [lo, hi] of finite numbers with 0 < lo <= hi",
+    )
+}
+
+impl DecisionParams {
+    /// Checks every field; the first violation is returned, naming its key.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let a = self.alpha;
+        check(
+            a > 0.0 && a <= 1.0,
+            "decision.alpha",
+            a,
+            "a number in (0, 1]",
+        )?;
+        let s = self.s;
+        check(
+            s.is_finite() && s < 0.0,
+            "decision.s",
+            s,
+            "a finite number < 0",
+        )?;
+        let k = self.give_up.k;
+        check(
+            k.is_finite() && k < 0.0,
+            "decision.give_up.k",
+            k,
+            "a finite number < 0",
+        )?;
+        let o = self.give_up.o;
+        check(
+            o.is_finite() && o < 0.0,
+            "decision.give_up.o",
+            o,
+            "a finite number < 0",
+        )?;
+        let m = self.m_2011;
+        check(
+            m.is_finite() && m >= 0.0,
+            "decision.m_2011",
+            m,
+            "a finite number >= 0",
+        )?;
+        let m = self.m_sgu;
+        check(
+            m.is_finite() && m >= 0.0,
+            "decision.m_sgu",
+            m,
+            "a finite number >= 0",
+        )?;
+        let f = self.threshold_factor;
+        check(
+            f.is_finite() && f > 0.0,
+            "decision.threshold_factor",
+            f,
+            "a finite number > 0",
+        )?;
+        let e = self.greedy_eps;
+        check(
+            (0.0..=1.0).contains(&e),
+            "decision.greedy_eps",
+            e,
+            "a number in [0, 1]",
+        )?;
+        let c = self.oracle_crossover_delay;
+        check(
+            c >= 0.0 && !c.is_nan(),
+            "decision.oracle_crossover_delay",
+            c,
+            "a number >= 0",
+        )?;
+        check_range(self.initial.partitioning, "decision.initial.partitioning")?;
+        check_range(self.initial.path, "decision.initial.path")?;
+        Ok(())
+    }
+}

@@ -1,0 +1,293 @@
+//! Tests for the strategies: names, build, abandon rules, P? and G? values and properties.
+
+use super::Strategy;
+use super::*;
+use crate::partition_probability;
+use proptest::prelude::*;
+use proptest::strategy::Strategy as _;
+
+fn all() -> Vec<Box<dyn Strategy>> {
+    let p = DecisionParams::default();
+    StrategyKind::ALL
+        .into_iter()
+        .map(|k| build(k, &p))
+        .collect()
+}
+
+// PS, DC, PC, DN, S, H: A = t_phi1 + t_phi2 = 400 + 600 = 1000, B = t_Phi = 4000.
+fn est() -> Estimates {
+    Estimates {
+        t: [100.0, 300.0, 300.0, 300.0, 1500.0, 2500.0],
+    }
+}
+
+#[test]
+fn names_round_trip() {
+    let names = [
+        "always", "never", "m-2011", "m-2013", "m-sgu", "m-agu", "greedy", "oracle",
+    ];
+    for (k, n) in StrategyKind::ALL.into_iter().zip(names) {
+        assert_eq!(k.name(), n);
+        assert_eq!(k.to_string(), n);
+        assert_eq!(n.parse::<StrategyKind>(), Ok(k));
+        let json = serde_json::to_string(&k).expect("ser");
+        assert_eq!(json, format!("\"{n}\""));
+        assert_eq!(serde_json::from_str::<StrategyKind>(&json).expect("de"), k);
+    }
+    assert_eq!(StrategyKind::allowed(), names.join(", "));
+}
+
+#[test]
+fn unknown_name() {
+    let e = "m2011".parse::<StrategyKind>().expect_err("unknown");
+    assert_eq!(e, UnknownStrategy("m2011".into()));
+    assert_eq!(
+        e.to_string(),
+        "unknown strategy \"m2011\"; allowed: always, never, m-2011, m-2013, m-sgu, m-agu, greedy, oracle"
+    );
+    assert!("Always".parse::<StrategyKind>().is_err());
+    let err = serde_json::from_str::<StrategyKind>("\"x\"").expect_err("unknown");
+    assert!(
+        err.to_string()
+            .contains("unknown strategy \"x\"; allowed: always"),
+        "{err}"
+    );
+}
+
+#[test]
+fn build_gives_the_right_kind() {
+    for (k, s) in StrategyKind::ALL.into_iter().zip(all()) {
+        assert_eq!(s.kind(), k);
+    }
+}
+
+#[test]
+fn abandon_rules_and_first_nest_task() {
+    use Task::*;
+    let cache_only = [DC, PC];
+    let every = [DC, PC, S, H];
+    for s in all() {
+        let want: &[Task] = match s.kind() {
+            StrategyKind::Always | StrategyKind::Never => &[],
+            StrategyKind::M2011 | StrategyKind::M2013 | StrategyKind::Greedy => &cache_only,
+            StrategyKind::MSgu | StrategyKind::MAgu | StrategyKind::Oracle => &every,
+        };
+        for t in Task::ALL {
+            assert_eq!(s.abandons(t), want.contains(&t), "{} {t}", s.kind());
+        }
+        assert!(!s.abandons(PS) && !s.abandons(DN));
+        let first = if s.kind() == StrategyKind::Never {
+            H
+        } else {
+            PC
+        };
+        assert_eq!(s.first_nest_task(), first, "{}", s.kind());
+    }
+}
+
+#[test]
+fn partition_probabilities() {
+    let e = est();
+    let ctx = PartitionCtx {
+        est: &e,
+        true_cache_delay: 100.0,
+    };
+    let p = DecisionParams::default();
+    // Eq. 17 at A = 1000, B = 4000: x = 3, Theta = -7.5, P = 1/(1+e^-7.5) = 0.9994472213630764
+    let eq17 = 0.999_447_221_363_076_4;
+    for s in all() {
+        let got = s.partition_probability(&ctx);
+        let want = match s.kind() {
+            StrategyKind::Always => 1.0,
+            StrategyKind::Never => 0.0,
+            StrategyKind::Greedy => 0.9,
+            StrategyKind::Oracle => 1.0,
+            _ => eq17,
+        };
+        assert!((got - want).abs() < 1e-12, "{}: {got} vs {want}", s.kind());
+    }
+    let greedy = build(StrategyKind::Greedy, &p);
+    let dear = e.with_override(Task::H, 0.0).with_override(Task::S, 500.0); // B = 500 < A
+    assert_eq!(
+        greedy.partition_probability(&PartitionCtx {
+            est: &dear,
+            true_cache_delay: 0.0
+        }),
+        0.1
+    );
+    let tie = e.with_override(Task::H, 0.0).with_override(Task::S, 1000.0); // B = A
+    assert_eq!(
+        greedy.partition_probability(&PartitionCtx {
+            est: &tie,
+            true_cache_delay: 0.0
+        }),
+        0.5
+    );
+
+    let oracle = build(StrategyKind::Oracle, &p);
+    let at = |d| {
+        oracle.partition_probability(&PartitionCtx {
+            est: &e,
+            true_cache_delay: d,
+        })
+    };
+    assert_eq!(at(0.0), 1.0);
+    assert_eq!(at(299.9), 1.0);
+    assert_eq!(at(300.0), 0.0);
+    assert_eq!(at(1e9), 0.0);
+    let oracle = build(
+        StrategyKind::Oracle,
+        &DecisionParams {
+            oracle_crossover_delay: 50.0,
+            ..p
+        },
+    );
+    assert_eq!(
+        oracle.partition_probability(&PartitionCtx {
+            est: &e,
+            true_cache_delay: 100.0
+        }),
+        0.0
+    );
+}
+
+#[test]
+fn abandon_reevaluation_uses_override() {
+    // In S with a measured t_M = 6000 instead of t_S = 1500: B = 2500 + 6000 = 8500, A = 1000,
+    // x = 7.5, P = 1/(1+e^-18.75), i.e. more likely to partition than with the estimate.
+    let e = est();
+    let s = build(StrategyKind::MAgu, &DecisionParams::default());
+    let over = e.with_override(Task::S, 6000.0);
+    let p_est = s.partition_probability(&PartitionCtx {
+        est: &e,
+        true_cache_delay: 0.0,
+    });
+    let p_over = s.partition_probability(&PartitionCtx {
+        est: &over,
+        true_cache_delay: 0.0,
+    });
+    assert_eq!(p_over, partition_probability(1000.0, 8500.0, -2.5));
+    assert!(p_over > p_est);
+}
+
+#[test]
+fn m2013_and_greedy_thresholds() {
+    let e = est(); // t_phi1 = 400, t_phi2 = 600: tau = 1200 (dropping), 1800 (picking)
+    let p = DecisionParams::default();
+    for kind in [StrategyKind::M2013, StrategyKind::Greedy] {
+        let s = build(kind, &p);
+        let g = |side, t_m| s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m });
+        assert_eq!(g(CacheSide::Dropping, 1199.0), 0.0);
+        assert_eq!(g(CacheSide::Dropping, 1201.0), 1.0);
+        assert_eq!(g(CacheSide::Picking, 1799.0), 0.0);
+        assert_eq!(g(CacheSide::Picking, 1801.0), 1.0);
+    }
+    let s = build(
+        StrategyKind::M2013,
+        &DecisionParams {
+            threshold_factor: 1.0,
+            ..p
+        },
+    );
+    assert_eq!(
+        s.give_up_cdf(&GiveUpCtx {
+            est: &e,
+            side: CacheSide::Dropping,
+            t_m: 401.0
+        }),
+        1.0
+    );
+}
+
+#[test]
+fn never_and_always_never_give_up() {
+    let e = est();
+    for s in all().into_iter().take(2) {
+        for t_m in [0.0, 1e3, 1e9, f64::INFINITY] {
+            assert_eq!(
+                s.give_up_cdf(&GiveUpCtx {
+                    est: &e,
+                    side: CacheSide::Picking,
+                    t_m
+                }),
+                0.0
+            );
+        }
+    }
+}
+
+#[test]
+fn m_agu_and_oracle_leave_at_once() {
+    // t_PC = 2100 >= (t_Phi + 1)/2 = 2000.5
+    let e = est().with_override(Task::PC, 2100.0);
+    for kind in [StrategyKind::MAgu, StrategyKind::Oracle] {
+        let s = build(kind, &DecisionParams::default());
+        assert_eq!(
+            s.give_up_cdf(&GiveUpCtx {
+                est: &e,
+                side: CacheSide::Picking,
+                t_m: 0.0
+            }),
+            1.0
+        );
+        assert_eq!(
+            s.give_up_cdf(&GiveUpCtx {
+                est: &e,
+                side: CacheSide::Dropping,
+                t_m: 0.0
+            }),
+            0.0
+        );
+    }
+}
+
+fn arb_est() -> impl proptest::strategy::Strategy<Value = Estimates> {
+    proptest::array::uniform6(1e-6f64..1e6).prop_map(|t| Estimates { t })
+}
+
+fn arb_side() -> impl proptest::strategy::Strategy<Value = CacheSide> {
+    prop_oneof![Just(CacheSide::Dropping), Just(CacheSide::Picking)]
+}
+
+proptest! {
+    #[test]
+    fn every_strategy_in_unit_and_g_nondecreasing(
+        e in arb_est(), side in arb_side(), t1 in 0.0f64..1e6, t2 in 0.0f64..1e6,
+        delay in 0.0f64..1e6,
+    ) {
+        let (lo, hi) = if t1 <= t2 { (t1, t2) } else { (t2, t1) };
+        for s in all() {
+            let p = s.partition_probability(&PartitionCtx { est: &e, true_cache_delay: delay });
+            prop_assert!((0.0..=1.0).contains(&p), "{} P = {}", s.kind(), p);
+            let g_lo = s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m: lo });
+            let g_hi = s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m: hi });
+            prop_assert!((0.0..=1.0).contains(&g_lo), "{} G = {}", s.kind(), g_lo);
+            prop_assert!((0.0..=1.0).contains(&g_hi), "{} G = {}", s.kind(), g_hi);
+            prop_assert!(g_lo <= g_hi, "{}: G({}) = {} > G({}) = {}", s.kind(), lo, g_lo, hi, g_hi);
+        }
+    }
+
+    #[test]
+    fn sigmoid_strategies_start_at_zero(e in arb_est(), side in arb_side()) {
+        let leaves_at_once = e.cache_estimate(side) >= (e.t_big_phi() + 1.0) / 2.0;
+        for s in all() {
+            let g0 = s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m: 0.0 });
+            match s.kind() {
+                StrategyKind::M2011 | StrategyKind::MSgu => prop_assert_eq!(g0, 0.0),
+                StrategyKind::MAgu | StrategyKind::Oracle => {
+                    prop_assert_eq!(g0, if leaves_at_once { 1.0 } else { 0.0 });
+                }
+                _ => {}
+            }
+        }
+    }
+
+    #[test]
+    fn sigmoid_g_reaches_one_eventually(e in arb_est(), side in arb_side()) {
+        for kind in [StrategyKind::M2011, StrategyKind::MSgu, StrategyKind::MAgu] {
+            let s = build(kind, &DecisionParams::default());
+            let g = s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m: 1e300 });
+            prop_assert_eq!(g, 1.0, "{}", kind);
+        }
+    }
+}

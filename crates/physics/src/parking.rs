@@ -1,0 +1,58 @@
+//! Parking: taking robots out of the simulation (disabled rigid body), putting them back, and teleporting.
+
+use crate::Vec2;
+use crate::robot::RobotId;
+use crate::world::World;
+
+impl World {
+    /// Takes the robot out of the simulation: its rigid body is disabled (no contacts, not seen
+    /// by queries, not hit by rays, no per-step cost) and its velocity is zeroed.
+    pub fn park(&mut self, id: RobotId) {
+        let entry = &mut self.robots[id.index()];
+        if entry.parked {
+            return;
+        }
+        entry.parked = true;
+        entry.velocity = Vec2::ZERO;
+        let rb = &mut self.rapier.bodies[entry.body];
+        rb.set_linvel(Vec2::ZERO, false);
+        rb.set_enabled(false);
+        let i = id.0;
+        self.near.retain(|p| p.a != i && p.b != i);
+    }
+
+    /// Whether the robot is parked.
+    pub fn is_parked(&self, id: RobotId) -> bool {
+        self.robots[id.index()].parked
+    }
+
+    /// Puts a parked robot back at `pos` if a disc there overlaps no wall and no active robot;
+    /// otherwise returns `false` and the robot stays parked. Returns `true` for a robot that
+    /// is already active only if it could be moved to `pos` the same way.
+    pub fn unpark(&mut self, id: RobotId, pos: Vec2) -> bool {
+        if !pos.is_finite() || !self.is_free(pos, Some(id)) {
+            return false;
+        }
+        let entry = &mut self.robots[id.index()];
+        entry.parked = false;
+        entry.velocity = Vec2::ZERO;
+        let rb = &mut self.rapier.bodies[entry.body];
+        rb.set_enabled(true);
+        rb.set_translation(pos, true);
+        rb.set_linvel(Vec2::ZERO, true);
+        self.refresh_query_aabb(id);
+        true
+    }
+
+    /// Moves a parked or active robot to `pos` without any check (non-finite positions are
+    /// ignored). Queries see the new position immediately.
+    pub fn teleport(&mut self, id: RobotId, pos: Vec2) {
+        if !pos.is_finite() {
+            return;
+        }
+        let entry = &self.robots[id.index()];
+        let active = !entry.parked;
+        self.rapier.bodies[entry.body].set_translation(pos, active);
+        self.refresh_query_aabb(id);
+    }
+}

@@ -1,0 +1,58 @@
+//! Robot identity and the per-robot bookkeeping that maps a [`RobotId`] to its rapier handles.
+
+use rapier2d::prelude::{ColliderHandle, RigidBodyHandle};
+
+use crate::Vec2;
+
+/// Identifier of a robot: its index in insertion order (`0..n`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct RobotId(pub u32);
+
+impl RobotId {
+    /// The index of this robot in the world's robot table.
+    pub(crate) fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// What a collider stands for, decoded from its `user_data`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Tag {
+    /// A static wall.
+    Wall,
+    /// A robot disc, by index.
+    Robot(u32),
+}
+
+impl Tag {
+    /// Encodes the tag into collider `user_data` (0 = wall, i + 1 = robot i).
+    pub(crate) fn encode(self) -> u128 {
+        match self {
+            Tag::Wall => 0,
+            Tag::Robot(i) => u128::from(i) + 1,
+        }
+    }
+
+    /// Decodes collider `user_data` written by [`Tag::encode`].
+    pub(crate) fn decode(user_data: u128) -> Tag {
+        if user_data == 0 {
+            Tag::Wall
+        } else {
+            // Robot ids are u32, so user_data - 1 always fits.
+            Tag::Robot((user_data - 1) as u32)
+        }
+    }
+}
+
+/// One robot's rapier handles and controller-facing state.
+#[derive(Clone, Debug)]
+pub(crate) struct RobotEntry {
+    /// The dynamic rigid body.
+    pub body: RigidBodyHandle,
+    /// The disc collider attached to `body`.
+    pub collider: ColliderHandle,
+    /// Commanded velocity (m per model step), re-applied before every pipeline step.
+    pub velocity: Vec2,
+    /// Whether the robot is taken out of the simulation.
+    pub parked: bool,
+}

@@ -1,0 +1,173 @@
+//! The physics world: rapier state, robot table, construction and the model step.
+
+use rapier2d::prelude::*;
+
+use crate::Vec2;
+use crate::arena::{WallRect, insert_walls};
+use crate::contacts::{ContactEvents, NearPair, TOUCH_OFF, TOUCH_ON};
+use crate::params::PhysicsParams;
+use crate::robot::{RobotEntry, RobotId, Tag};
+
+/// The rapier2d world of one simulation: static walls plus robot discs.
+///
+/// All methods taking a [`RobotId`] panic if the id was not returned by this world's
+/// [`World::add_robot`] (ids are dense indices, so this is a caller bug, not an input error).
+pub struct World {
+    /// Rapier state.
+    pub(crate) rapier: PhysicsWorld,
+    /// Robot table indexed by [`RobotId`].
+    pub(crate) robots: Vec<RobotEntry>,
+    /// Parameters as given (substeps clamped to >= 1).
+    pub(crate) params: PhysicsParams,
+    /// Collision event sink (reused buffer).
+    events: ContactEvents,
+    /// Robot pairs with an active rapier contact, sorted by `(a, b)`.
+    pub(crate) near: Vec<NearPair>,
+    /// Cumulative robot-robot touch starts.
+    contacts_started: u64,
+}
+
+impl World {
+    /// Builds a world with the given static walls. `max_speed_per_step` (m per model step) sizes
+    /// the contact prediction distance; `params.substeps` should come from
+    /// [`PhysicsParams::substeps_for`] (0 is treated as 1).
+    pub fn new(walls: &[WallRect], params: PhysicsParams, max_speed_per_step: f32) -> World {
+        let mut params = params;
+        params.substeps = params.substeps.max(1);
+        let mut rapier = PhysicsWorld::new();
+        rapier.gravity = Vec2::ZERO;
+        rapier.integration_parameters = params.integration_parameters(max_speed_per_step);
+        insert_walls(&mut rapier, walls);
+        World {
+            rapier,
+            robots: Vec::new(),
+            params,
+            events: ContactEvents::default(),
+            near: Vec::new(),
+            contacts_started: 0,
+        }
+    }
+
+    /// Adds an active robot disc at `pos` (no overlap check) and returns its id.
+    pub fn add_robot(&mut self, pos: Vec2) -> RobotId {
+        let id = RobotId(self.robots.len() as u32);
+        let body = RigidBodyBuilder::dynamic()
+            .translation(pos)
+            .lock_rotations()
+            // Speeds are a few cm per time unit, below rapier's sleep threshold.
+            .can_sleep(false)
+            .build();
+        let collider = ColliderBuilder::ball(self.params.robot_radius)
+            .friction(0.0)
+            .restitution(0.0)
+            .user_data(Tag::Robot(id.0).encode())
+            .active_events(ActiveEvents::COLLISION_EVENTS)
+            .build();
+        let (body, collider) = self.rapier.insert(body, collider);
+        self.robots.push(RobotEntry {
+            body,
+            collider,
+            velocity: Vec2::ZERO,
+            parked: false,
+        });
+        // Make the new disc visible to queries before the next step.
+        self.refresh_query_aabb(id);
+        id
+    }
+
+    /// Number of robots ever added (parked ones included).
+    pub fn robot_count(&self) -> usize {
+        self.robots.len()
+    }
+
+    /// Current centre of the robot (parked robots keep their last position).
+    pub fn position(&self, id: RobotId) -> Vec2 {
+        self.rapier.bodies[self.robots[id.index()].body].translation()
+    }
+
+    /// Sets the commanded velocity (m per model step); it is held until changed.
+    /// Ignored (kept zero) while the robot is parked; non-finite values are treated as zero.
+    pub fn set_velocity(&mut self, id: RobotId, v: Vec2) {
+        let entry = &mut self.robots[id.index()];
+        if !entry.parked {
+            entry.velocity = if v.is_finite() { v } else { Vec2::ZERO };
+        }
+    }
+
+    /// Physics substeps per model step.
+    pub fn substeps(&self) -> u32 {
+        self.params.substeps
+    }
+
+    /// The parameters this world was built with.
+    pub fn params(&self) -> &PhysicsParams {
+        &self.params
+    }
+
+    /// Cumulative number of robot-robot contact starts: two active robots' discs begin
+    /// touching (surface gap <= 0.5 mm, re-armed once they separate by more than 2 mm).
+    pub fn contacts_started(&self) -> u64 {
+        self.contacts_started
+    }
+
+    /// Advances one model step (all substeps).
+    pub fn step(&mut self) {
+        for _ in 0..self.params.pipeline_steps() {
+            self.apply_velocities();
+            self.rapier.step_with_events(&(), &self.events);
+            self.events.drain_into(&mut self.near);
+        }
+        self.update_touching();
+    }
+
+    /// Writes the commanded velocities (m per model step) into the bodies as rapier
+    /// velocities (m per unit time, where one model step is one time unit).
+    fn apply_velocities(&mut self) {
+        for entry in &self.robots {
+            if entry.parked {
+                continue;
+            }
+            let rb = &mut self.rapier.bodies[entry.body];
+            if rb.linvel() != entry.velocity {
+                rb.set_linvel(entry.velocity, true);
+            }
+        }
+    }
+
+    /// Re-evaluates which near pairs touch and counts new touches.
+    fn update_touching(&mut self) {
+        let limit_on = 2.0 * self.params.robot_radius + TOUCH_ON;
+        let limit_off = 2.0 * self.params.robot_radius + TOUCH_OFF;
+        for pair in &mut self.near {
+            let pa = self.rapier.bodies[self.robots[pair.a as usize].body].translation();
+            let pb = self.rapier.bodies[self.robots[pair.b as usize].body].translation();
+            let d = pa.distance(pb);
+            if !pair.touching && d <= limit_on {
+                pair.touching = true;
+                self.contacts_started += 1;
+            } else if pair.touching && d > limit_off {
+                pair.touching = false;
+            }
+        }
+    }
+
+    /// Moves the robot's collider and its broad-phase leaf to the body's current pose, so scene
+    /// queries see a teleported or unparked robot before the next step. No-op for parked robots
+    /// (their collider leaves the broad phase at the next step).
+    pub(crate) fn refresh_query_aabb(&mut self, id: RobotId) {
+        let entry = &self.robots[id.index()];
+        if entry.parked {
+            return;
+        }
+        let pose = *self.rapier.bodies[entry.body].position();
+        let Some(co) = self.rapier.colliders.get_mut(entry.collider) else {
+            return;
+        };
+        co.set_position(pose);
+        let aabb =
+            co.compute_broad_phase_aabb(&self.rapier.integration_parameters, &self.rapier.bodies);
+        self.rapier
+            .broad_phase
+            .set_aabb(&self.rapier.integration_parameters, entry.collider, aabb);
+    }
+}
