@@ -23,9 +23,12 @@ pub struct CalibrateArgs {
     /// Base seed.
     #[arg(long, default_value_t = 2026)]
     seed: u64,
-    /// Team sizes of the per-robot scaling table (partition-sweep only; empty to skip).
+    /// Team sizes of the per-robot scaling table (partition-sweep only).
     #[arg(long, value_delimiter = ',', default_value = "14,20,24,30")]
     scaling: Vec<u32>,
+    /// Skip the scaling table.
+    #[arg(long)]
+    no_scaling: bool,
     /// Override a scenario value (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
@@ -70,7 +73,7 @@ pub fn run(a: CalibrateArgs) -> anyhow::Result<()> {
     let mut all_pass = true;
     for name in &a.scenario {
         let sc = Scenario::load(name, &a.set)?;
-        let scaling = if sc.name == "partition-sweep" {
+        let scaling = if sc.name == "partition-sweep" && !a.no_scaling {
             a.scaling.clone()
         } else {
             Vec::new()

@@ -199,6 +199,7 @@ impl Episode {
                 search_start: 0,
                 wrong_clue_until: 0,
                 pause_left: 0,
+                learned: 0,
                 rng,
             });
         }
@@ -373,11 +374,13 @@ impl Episode {
                 0.0
             },
         };
+        // Each activity's team-mean estimate over the robots that learned it (a source-region
+        // robot under `always` never learns PC or DN; its initial draw says nothing).
         let mut mean_estimates = [0.0; 6];
-        for r in &self.robots {
-            for (m, v) in mean_estimates.iter_mut().zip(r.est.t) {
-                *m += v / f64::from(n);
-            }
+        for (i, m) in mean_estimates.iter_mut().enumerate() {
+            let learned: Vec<f64> = self.robots.iter().filter(|r| r.learned & (1 << i) != 0).map(|r| r.est.t[i]).collect();
+            let pool: Vec<f64> = if learned.is_empty() { self.robots.iter().map(|r| r.est.t[i]).collect() } else { learned };
+            *m = pool.iter().sum::<f64>() / pool.len().max(1) as f64;
         }
         EpisodeResult {
             summary,

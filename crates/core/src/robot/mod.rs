@@ -89,6 +89,8 @@ pub struct Robot {
     pub wrong_clue_until: u64,
     /// Steps it stands still to look (look_pause).
     pub pause_left: u32,
+    /// Bit `Task::index` set once it has learned that activity (own or heard).
+    pub learned: u8,
     /// Its own random stream.
     pub rng: SimRng,
 }
