@@ -19,7 +19,14 @@ fn main() {
     while ep.t() < ep.steps() {
         ep.step();
         for r in ep.robots() {
-            let m = match r.mode { Mode::Explore => 0, Mode::Approach { .. } => 1, Mode::Queue { .. } => 2, Mode::InTam { .. } => 3, Mode::AtLandmark { .. } => 4, Mode::OnPath { .. } => 5 };
+            let m = match r.mode {
+                Mode::Explore => 0,
+                Mode::Approach { .. } => 1,
+                Mode::Queue { .. } => 2,
+                Mode::InTam { .. } => 3,
+                Mode::AtLandmark { .. } => 4,
+                Mode::OnPath { .. } => 5,
+            };
             occ[r.task.index()][m] += 1;
         }
         for e in ep.last_events() {
@@ -31,8 +38,31 @@ fn main() {
     println!("task  explore approach queue in_tam landmark path | ends mean_t");
     for i in 0..6 {
         let o = occ[i];
-        println!("{:<4} {:>8} {:>8} {:>6} {:>6} {:>8} {:>6} | {:>4} {:>7.1}", names[i], o[0], o[1], o[2], o[3], o[4], o[5], dur[i].1, if dur[i].1 > 0 { dur[i].0 / dur[i].1 as f64 } else { 0.0 });
+        println!(
+            "{:<4} {:>8} {:>8} {:>6} {:>6} {:>8} {:>6} | {:>4} {:>7.1}",
+            names[i],
+            o[0],
+            o[1],
+            o[2],
+            o[3],
+            o[4],
+            o[5],
+            dur[i].1,
+            if dur[i].1 > 0 {
+                dur[i].0 / dur[i].1 as f64
+            } else {
+                0.0
+            }
+        );
     }
     let res = ep.finish(1.0);
-    println!("delivered {} per robot {:.2} give_ups {} abandons {} contacts {} blocked {}", res.summary.delivered, res.summary.delivered_per_robot, res.summary.give_ups, res.summary.abandons, res.summary.contacts, res.summary.blocked_sightings);
+    println!(
+        "delivered {} per robot {:.2} give_ups {} abandons {} contacts {} blocked {}",
+        res.summary.delivered,
+        res.summary.delivered_per_robot,
+        res.summary.give_ups,
+        res.summary.abandons,
+        res.summary.contacts,
+        res.summary.blocked_sightings
+    );
 }

@@ -254,14 +254,18 @@ impl Episode {
             .filter(|r| r.task.is_partitioning())
             .count() as u64;
         self.partitioning_sum += partitioning;
-        if let Some(k) = self.cfg.timeseries_every {
-            if k > 0 && (self.t % k == 0 || self.t == 1) {
-                let row = self.time_row(cache_delay);
-                self.timeseries.push(row);
-            }
+        if let Some(k) = self.cfg.timeseries_every
+            && k > 0
+            && (self.t.is_multiple_of(k) || self.t == 1)
+        {
+            let row = self.time_row(cache_delay);
+            self.timeseries.push(row);
         }
-        if let (Some(k), Some(h)) = (self.cfg.trace_every, self.trace) {
-            if k > 0 && self.t % k == 0 {
+        if let (Some(k), Some(h)) = (self.cfg.trace_every, self.trace)
+            && k > 0
+            && self.t.is_multiple_of(k)
+        {
+            {
                 let mut h = fnv(h, self.t);
                 for r in &self.robots {
                     let p = self.world.position(RobotId(r.id));
@@ -378,8 +382,17 @@ impl Episode {
         // robot under `always` never learns PC or DN; its initial draw says nothing).
         let mut mean_estimates = [0.0; 6];
         for (i, m) in mean_estimates.iter_mut().enumerate() {
-            let learned: Vec<f64> = self.robots.iter().filter(|r| r.learned & (1 << i) != 0).map(|r| r.est.t[i]).collect();
-            let pool: Vec<f64> = if learned.is_empty() { self.robots.iter().map(|r| r.est.t[i]).collect() } else { learned };
+            let learned: Vec<f64> = self
+                .robots
+                .iter()
+                .filter(|r| r.learned & (1 << i) != 0)
+                .map(|r| r.est.t[i])
+                .collect();
+            let pool: Vec<f64> = if learned.is_empty() {
+                self.robots.iter().map(|r| r.est.t[i]).collect()
+            } else {
+                learned
+            };
             *m = pool.iter().sum::<f64>() / pool.len().max(1) as f64;
         }
         EpisodeResult {

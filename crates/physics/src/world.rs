@@ -36,6 +36,9 @@ impl World {
         params.substeps = params.substeps.max(1);
         let mut rapier = PhysicsWorld::new();
         rapier.gravity = Vec2::ZERO;
+        rapier.broad_phase = rapier2d::geometry::BroadPhaseBvh::with_optimization_strategy(
+            rapier2d::geometry::BvhOptimizationStrategy::None,
+        );
         rapier.integration_parameters = params.integration_parameters(max_speed_per_step);
         insert_walls(&mut rapier, walls);
         World {

@@ -338,7 +338,7 @@ impl StepCx<'_> {
         }
         let p = &self.scenario.robot;
         let pos = self.world.position(id);
-        if (self.t + u64::from(r.id)) % u64::from(p.look_interval) == 0 {
+        if (self.t + u64::from(r.id)).is_multiple_of(u64::from(p.look_interval)) {
             self.look_and_choose(r, pos);
             if p.look_pause > 0 && matches!(r.mode, Mode::Explore) {
                 r.pause_left = p.look_pause;
@@ -461,11 +461,11 @@ impl StepCx<'_> {
         match r.mode {
             Mode::Explore => {
                 let fwd = dir(r.heading);
-                if let Some(o) = self.world.nearest_obstacle(id, p.proximity_range as f32) {
-                    if o.direction.dot(fwd) > 0.2 {
-                        r.heading = angle_of(-o.direction) + uniform_angle(&mut r.rng, 1.2);
-                        self.new_run(r);
-                    }
+                if let Some(o) = self.world.nearest_obstacle(id, p.proximity_range as f32)
+                    && o.direction.dot(fwd) > 0.2
+                {
+                    r.heading = angle_of(-o.direction) + uniform_angle(&mut r.rng, 1.2);
+                    self.new_run(r);
                 }
                 if r.run_left == 0 {
                     r.heading += uniform_angle(&mut r.rng, std::f32::consts::PI);

@@ -1,0 +1,261 @@
+//! End-to-end runs of the `forage-cli` binary: the JSON summary, the time-series CSV, the readable summary and `calibrate`.
+#![allow(
+    clippy::unwrap_used,
+    reason = "a test that cannot start the binary, read its files or parse its output should fail loudly"
+)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::{Map, Value};
+
+/// Runs the binary with `args`, asserts exit code 0 and returns its output.
+fn forage(args: &[&str]) -> Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "args {args:?}\nstdout: {}\nstderr: {}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// A fresh, empty folder: `<temp>/forage-cli-e2e-<pid>-<case>`.
+fn case_dir(case: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("forage-cli-e2e-{}-{case}", std::process::id()));
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const JSON_RUN: &[&str] = &[
+    "run",
+    "--scenario",
+    "partition-sweep",
+    "--strategy",
+    "m-agu",
+    "--challenge",
+    "reoccurring",
+    "--robots",
+    "10",
+    "--seed",
+    "7",
+    "--steps",
+    "1500",
+    "--json",
+];
+
+/// Runs [`JSON_RUN`] and parses stdout, which must be exactly one JSON object on one line.
+fn json_summary() -> Map<String, Value> {
+    let out = forage(JSON_RUN);
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(stdout.lines().count(), 1, "one line on stdout: {stdout}");
+    let v: Value = serde_json::from_str(stdout.trim()).unwrap();
+    match v {
+        Value::Object(m) => m,
+        other => panic!("stdout is not a JSON object: {other}"),
+    }
+}
+
+fn u64_of(m: &Map<String, Value>, key: &str) -> u64 {
+    m.get(key)
+        .and_then(Value::as_u64)
+        .unwrap_or_else(|| panic!("`{key}` is not an unsigned integer: {:?}", m.get(key)))
+}
+
+#[test]
+fn json_summary_has_the_keys_and_the_requested_values() {
+    let m = json_summary();
+    for key in [
+        "delivered",
+        "robots",
+        "steps",
+        "scenario",
+        "strategy",
+        "challenge",
+        "seed",
+        "give_ups",
+        "abandons",
+        "path_trips",
+        "cache_transfers",
+        "contacts",
+        "blocked_sightings",
+        "steps_searching",
+        "steps_queueing",
+        "steps_in_tam",
+        "steps_on_path",
+        "cache_activities",
+        "give_up_share",
+        "mean_cache_activity_steps",
+        "wall_s",
+        "robot_steps_per_s",
+    ] {
+        assert!(m.contains_key(key), "missing key `{key}` in {m:?}");
+    }
+    assert_eq!(u64_of(&m, "robots"), 10);
+    assert_eq!(u64_of(&m, "steps"), 1500);
+    assert_eq!(u64_of(&m, "seed"), 7);
+    assert_eq!(m["scenario"], "partition-sweep");
+    assert_eq!(m["strategy"], "m-agu");
+    assert_eq!(m["challenge"], "reoccurring");
+    let share = m["give_up_share"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&share), "give_up_share {share}");
+    assert!(u64_of(&m, "give_ups") <= u64_of(&m, "cache_activities"));
+}
+
+#[test]
+fn json_robot_step_counts_add_up_to_robots_times_steps() {
+    let m = json_summary();
+    let sum: u64 = [
+        "steps_searching",
+        "steps_queueing",
+        "steps_in_tam",
+        "steps_on_path",
+    ]
+    .iter()
+    .map(|k| u64_of(&m, k))
+    .sum();
+    assert_eq!(sum, u64_of(&m, "robots") * u64_of(&m, "steps"), "{m:?}");
+    assert_eq!(sum, 10 * 1500);
+}
+
+#[test]
+fn same_command_gives_the_same_json_apart_from_timing() {
+    let mut a = json_summary();
+    let mut b = json_summary();
+    for key in ["wall_s", "robot_steps_per_s"] {
+        assert!(a.remove(key).is_some() && b.remove(key).is_some(), "`{key}`");
+    }
+    assert_eq!(a, b);
+}
+
+/// Parses a time-series CSV: the header line and the rows as numbers.
+fn read_timeseries(path: &std::path::Path) -> (String, Vec<Vec<u64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().to_string();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse::<u64>().unwrap_or_else(|_| panic!("row {l:?}")))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn timeseries_csv_is_consistent() {
+    let dir = case_dir("timeseries");
+    let ts = dir.join("ts.csv");
+    let ts_arg = ts.to_str().unwrap();
+    forage(&[
+        "run",
+        "--robots",
+        "10",
+        "--seed",
+        "3",
+        "--steps",
+        "1000",
+        "--every",
+        "100",
+        "--timeseries",
+        ts_arg,
+    ]);
+    let (header, rows) = read_timeseries(&ts);
+    assert_eq!(header, "step,cache_delay,delivered,partitioning,PS,DC,PC,DN,S,H");
+    // A row after the first step and every 100 steps: 1, 100, 200, ..., 1000.
+    let steps: Vec<u64> = rows.iter().map(|r| r[0]).collect();
+    let expected: Vec<u64> = std::iter::once(1).chain((1..=10).map(|k| k * 100)).collect();
+    assert_eq!(steps, expected);
+    let mut last_delivered = 0;
+    for r in &rows {
+        assert_eq!(r.len(), 10, "row {r:?}");
+        assert_eq!(r[4..].iter().sum::<u64>(), 10, "activities sum to the team: {r:?}");
+        assert_eq!(r[3], r[4..8].iter().sum::<u64>(), "partitioning = PS+DC+PC+DN: {r:?}");
+        assert!(r[2] >= last_delivered, "delivered never decreases: {r:?}");
+        last_delivered = r[2];
+    }
+    // Nothing but the result file is left in the folder (no temporary file).
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["ts.csv".to_string()]);
+}
+
+/// `reoccurring` over 900 steps: long (1000) for steps 1-300, short (10) for 301-600, long
+/// again after. A row's `cache_delay` is the delay in force during its last step.
+#[test]
+fn timeseries_cache_delay_follows_the_challenge() {
+    let dir = case_dir("timeseries-delay");
+    let ts = dir.join("ts.csv");
+    forage(&[
+        "run",
+        "--challenge",
+        "reoccurring",
+        "--robots",
+        "10",
+        "--steps",
+        "900",
+        "--every",
+        "100",
+        "--timeseries",
+        ts.to_str().unwrap(),
+    ]);
+    let (_, rows) = read_timeseries(&ts);
+    assert_eq!(rows.len(), 10, "rows at 1, 100, ..., 900");
+    for r in &rows {
+        let (step, delay) = (r[0], r[1]);
+        let expected = if step <= 300 {
+            1000
+        } else if step <= 600 {
+            10
+        } else {
+            1000
+        };
+        assert_eq!(delay, expected, "cache delay at step {step}");
+    }
+}
+
+#[test]
+fn readable_summary_mentions_delivered() {
+    let out = forage(&["run", "--robots", "10", "--steps", "500"]);
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("delivered"), "{stdout}");
+    assert!(stdout.contains("10 robots | 500 steps"), "{stdout}");
+    assert!(
+        serde_json::from_str::<Value>(stdout.trim()).is_err(),
+        "not JSON without --json"
+    );
+}
+
+#[test]
+fn calibrate_prints_rows_for_always_and_never() {
+    let out = forage(&[
+        "calibrate",
+        "--scenario",
+        "partition-small",
+        "--reps",
+        "2",
+        "--no-scaling",
+        "--set",
+        "steps=2000",
+    ]);
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains("== partition-small (2000 steps)"), "{stdout}");
+    for strategy in ["always", "never"] {
+        let rows = stdout
+            .lines()
+            .filter(|l| l.trim_start().starts_with(&format!("{strategy} ")) && l.contains("n=2"))
+            .count();
+        assert!(rows >= 1, "no row for {strategy}:\n{stdout}");
+    }
+}
