@@ -3,12 +3,12 @@
 //! Each iteration builds the episode (`Episode::new`) and runs it to the end, so the figure is
 //! the end-to-end cost of one episode. Throughput is `Elements(robots * steps)`, so criterion
 //! reports robot-steps per second. The 2,000-step variant is there for quick looks
-//! (`cargo bench --bench episode -- 2000`).
+//! (`cargo bench -p forage --bench episode -- steps/2000`).
 
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_main};
+use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput, criterion_main};
 use forage::{Episode, EpisodeConfig, Scenario, StrategyKind};
 
 /// Team size of the bench.
@@ -27,8 +27,11 @@ fn episode(c: &mut Criterion) {
     let mut group = c.benchmark_group("episode_partition_sweep_20_m-agu_reoccurring");
     group
         .sample_size(10)
+        // An episode takes a good fraction of a second: flat sampling keeps 10 samples within
+        // the measurement time instead of criterion's linear 1, 2, ..., 10 iteration ramp.
+        .sampling_mode(SamplingMode::Flat)
         .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(10));
+        .measurement_time(Duration::from_secs(8));
     for steps in [15_000_u64, 2_000] {
         let cfg = config(steps);
         group.throughput(Throughput::Elements(u64::from(ROBOTS) * steps));

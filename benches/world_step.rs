@@ -60,6 +60,15 @@ fn set_headings(world: &mut World, n: u32, epoch: u64) {
     }
 }
 
+/// One model step at step counter `t`: new headings every [`TURN_EVERY`] steps, then the physics.
+fn wander_step(world: &mut World, n: u32, t: &mut u64) {
+    if t.is_multiple_of(TURN_EVERY) {
+        set_headings(world, n, *t / TURN_EVERY);
+    }
+    world.step();
+    *t += 1;
+}
+
 fn world_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("world_step");
     group
@@ -71,20 +80,12 @@ fn world_step(c: &mut Criterion) {
         let mut t = 0_u64;
         // Let the team spread out and build its contact set before measuring.
         for _ in 0..20 {
-            if t % TURN_EVERY == 0 {
-                set_headings(&mut world, n, t / TURN_EVERY);
-            }
-            world.step();
-            t += 1;
+            wander_step(&mut world, n, &mut t);
         }
         group.throughput(Throughput::Elements(u64::from(n)));
         group.bench_function(BenchmarkId::from_parameter(n), |b| {
             b.iter(|| {
-                if t % TURN_EVERY == 0 {
-                    set_headings(&mut world, n, t / TURN_EVERY);
-                }
-                world.step();
-                t += 1;
+                wander_step(&mut world, n, &mut t);
                 black_box(world.contacts_started())
             });
         });

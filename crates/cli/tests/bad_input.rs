@@ -57,7 +57,10 @@ fn rejected(dir: &Path, args: &[&str]) -> String {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .filter(|n| n.contains("ts.csv"))
         .collect();
-    assert!(leftovers.is_empty(), "no temporary files {leftovers:?}; {what}");
+    assert!(
+        leftovers.is_empty(),
+        "no temporary files {leftovers:?}; {what}"
+    );
     line
 }
 
@@ -156,7 +159,10 @@ fn more_robots_than_the_arena_can_place_is_rejected() {
 fn probability_outside_unit_interval_is_rejected() {
     let dir = case_dir("greedy-eps");
     let line = rejected(&dir, &["--set", "decision.greedy_eps=1.5"]);
-    assert_mentions(&line, &["partition-sweep", "decision.greedy_eps", "1.5", "[0, 1]"]);
+    assert_mentions(
+        &line,
+        &["partition-sweep", "decision.greedy_eps", "1.5", "[0, 1]"],
+    );
 }
 
 #[test]
@@ -164,7 +170,10 @@ fn unknown_override_key_is_named() {
     let dir = case_dir("unknown-set-key");
     let line = rejected(&dir, &["--set", "robot.bogus=1"]);
     // The message names the key and lists the allowed ones (`speed` is one of them).
-    assert_mentions(&line, &["partition-sweep", "bogus", "expected one of", "speed"]);
+    assert_mentions(
+        &line,
+        &["partition-sweep", "bogus", "expected one of", "speed"],
+    );
 }
 
 #[test]
@@ -225,6 +234,12 @@ fn zero_robots_with_a_scenario_file_names_the_file() {
         "tiny.toml",
         "name = \"tiny\"\nsteps = 100\nrobots = 4\n",
     );
-    let line = rejected(&dir, &["--scenario", path.to_str().unwrap(), "--robots", "0"]);
-    assert_mentions(&line, &[&path.display().to_string(), "`robots`", "at least 1"]);
+    let line = rejected(
+        &dir,
+        &["--scenario", path.to_str().unwrap(), "--robots", "0"],
+    );
+    assert_mentions(
+        &line,
+        &[&path.display().to_string(), "`robots`", "at least 1"],
+    );
 }

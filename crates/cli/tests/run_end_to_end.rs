@@ -131,7 +131,10 @@ fn same_command_gives_the_same_json_apart_from_timing() {
     let mut a = json_summary();
     let mut b = json_summary();
     for key in ["wall_s", "robot_steps_per_s"] {
-        assert!(a.remove(key).is_some() && b.remove(key).is_some(), "`{key}`");
+        assert!(
+            a.remove(key).is_some() && b.remove(key).is_some(),
+            "`{key}`"
+        );
     }
     assert_eq!(a, b);
 }
@@ -170,16 +173,29 @@ fn timeseries_csv_is_consistent() {
         ts_arg,
     ]);
     let (header, rows) = read_timeseries(&ts);
-    assert_eq!(header, "step,cache_delay,delivered,partitioning,PS,DC,PC,DN,S,H");
+    assert_eq!(
+        header,
+        "step,cache_delay,delivered,partitioning,PS,DC,PC,DN,S,H"
+    );
     // A row after the first step and every 100 steps: 1, 100, 200, ..., 1000.
     let steps: Vec<u64> = rows.iter().map(|r| r[0]).collect();
-    let expected: Vec<u64> = std::iter::once(1).chain((1..=10).map(|k| k * 100)).collect();
+    let expected: Vec<u64> = std::iter::once(1)
+        .chain((1..=10).map(|k| k * 100))
+        .collect();
     assert_eq!(steps, expected);
     let mut last_delivered = 0;
     for r in &rows {
         assert_eq!(r.len(), 10, "row {r:?}");
-        assert_eq!(r[4..].iter().sum::<u64>(), 10, "activities sum to the team: {r:?}");
-        assert_eq!(r[3], r[4..8].iter().sum::<u64>(), "partitioning = PS+DC+PC+DN: {r:?}");
+        assert_eq!(
+            r[4..].iter().sum::<u64>(),
+            10,
+            "activities sum to the team: {r:?}"
+        );
+        assert_eq!(
+            r[3],
+            r[4..8].iter().sum::<u64>(),
+            "partitioning = PS+DC+PC+DN: {r:?}"
+        );
         assert!(r[2] >= last_delivered, "delivered never decreases: {r:?}");
         last_delivered = r[2];
     }
@@ -250,7 +266,10 @@ fn calibrate_prints_rows_for_always_and_never() {
         "steps=2000",
     ]);
     let stdout = String::from_utf8(out.stdout).unwrap();
-    assert!(stdout.contains("== partition-small (2000 steps)"), "{stdout}");
+    assert!(
+        stdout.contains("== partition-small (2000 steps)"),
+        "{stdout}"
+    );
     for strategy in ["always", "never"] {
         let rows = stdout
             .lines()

@@ -103,21 +103,18 @@ impl Episode {
     /// Builds the episode: arena for the team size, world, TAMs, robots at random places.
     pub fn new(cfg: EpisodeConfig) -> Result<Episode, CoreError> {
         let sc = &cfg.scenario;
+        let src = if sc.source.is_empty() {
+            sc.name.as_str()
+        } else {
+            sc.source.as_str()
+        };
         let n = cfg.robots;
         if n == 0 {
-            return Err(CoreError::scenario(
-                &sc.name,
-                "robots",
-                "= 0 must be at least 1",
-            ));
+            return Err(CoreError::scenario(src, "robots", "= 0 must be at least 1"));
         }
         let steps = cfg.steps.unwrap_or(sc.steps);
         if steps == 0 {
-            return Err(CoreError::scenario(
-                &sc.name,
-                "steps",
-                "= 0 must be at least 1",
-            ));
+            return Err(CoreError::scenario(src, "steps", "= 0 must be at least 1"));
         }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
         let arena = Arena::build(sc, n);
@@ -161,7 +158,7 @@ impl Episode {
             }
             let Some(pos) = found else {
                 return Err(CoreError::scenario(
-                    &sc.name,
+                    src,
                     "robots",
                     format!(
                         "= {n}: only {i} robots fit in the arena without overlapping (allowed: a team the regions can hold)"

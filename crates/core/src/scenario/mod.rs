@@ -61,6 +61,9 @@ pub struct Scenario {
     /// Calibration notes: parameter -> reason (kept with the file, printed by `calibrate`).
     #[serde(default)]
     pub calibration: BTreeMap<String, String>,
+    /// Where the scenario came from (a path or `built-in:<name>`), for error messages.
+    #[serde(skip)]
+    pub source: String,
 }
 
 fn one() -> f64 {
@@ -260,22 +263,30 @@ impl Scenario {
         text: &str,
         overrides: &[String],
     ) -> Result<Scenario, CoreError> {
-        let mut value: toml::Table = toml::from_str(text).map_err(|e| CoreError::Parse {
+        let parse_err = |message: String| CoreError::Parse {
             source_name: source_name.to_string(),
-            message: one_line(e.message()),
-        })?;
-        for o in overrides {
-            overrides::apply(&mut value, o).map_err(|problem| CoreError::Parse {
-                source_name: source_name.to_string(),
-                message: format!("--set {o}: {problem}"),
-            })?;
-        }
-        // Round-trip through text so that type errors carry the line and the key.
-        let text = toml::to_string(&value).unwrap_or_default();
-        let scenario: Scenario = toml::from_str(&text).map_err(|e| CoreError::Parse {
-            source_name: source_name.to_string(),
-            message: one_line(&e.to_string()),
-        })?;
+            message,
+        };
+        let mut scenario: Scenario = if overrides.is_empty() {
+            // Straight from the user's text, so that errors cite its real lines.
+            toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?
+        } else {
+            let mut value: toml::Table =
+                toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
+            for o in overrides {
+                overrides::apply(&mut value, o)
+                    .map_err(|problem| parse_err(format!("--set {o}: {problem}")))?;
+            }
+            // The file parsed on its own, so a failure here comes from an override.
+            Scenario::deserialize(toml::Value::Table(value)).map_err(|e| {
+                parse_err(format!(
+                    "{} (after --set {})",
+                    one_line(e.message()),
+                    overrides.join(" --set ")
+                ))
+            })?
+        };
+        scenario.source = source_name.to_string();
         scenario.validate(source_name)?;
         Ok(scenario)
     }
