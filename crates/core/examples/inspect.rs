@@ -1,6 +1,5 @@
 //! Diagnostic: where the team's time goes, per activity and sub-state, and the mean activity durations.
 #![allow(clippy::print_stdout, clippy::unwrap_used, missing_docs)]
-use forage_core::robot::Mode;
 use forage_core::{Episode, EpisodeConfig, Scenario};
 
 fn main() {
@@ -19,14 +18,7 @@ fn main() {
     while ep.t() < ep.steps() {
         ep.step();
         for r in ep.robots() {
-            let m = match r.mode {
-                Mode::Explore => 0,
-                Mode::Approach { .. } => 1,
-                Mode::Queue { .. } => 2,
-                Mode::InTam { .. } => 3,
-                Mode::AtLandmark { .. } => 4,
-                Mode::OnPath { .. } => 5,
-            };
+            let m = usize::from(r.mode.code());
             occ[r.task.index()][m] += 1;
         }
         for e in ep.last_events() {

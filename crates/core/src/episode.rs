@@ -270,7 +270,7 @@ impl Episode {
                     h = fnv(
                         h,
                         r.task.index() as u64
-                            | (mode_code(&r.mode) << 8)
+                            | (u64::from(r.mode.code()) << 8)
                             | (u64::from(r.carrying) << 16),
                     );
                 }
@@ -436,16 +436,5 @@ impl Episode {
     /// Objects carried by robots now.
     pub fn objects_carried(&self) -> u64 {
         self.robots.iter().filter(|r| r.carrying).count() as u64
-    }
-}
-
-fn mode_code(m: &Mode) -> u64 {
-    match m {
-        Mode::Explore => 0,
-        Mode::Approach { .. } => 1,
-        Mode::Queue { .. } => 2,
-        Mode::InTam { .. } => 3,
-        Mode::AtLandmark { .. } => 4,
-        Mode::OnPath { .. } => 5,
     }
 }

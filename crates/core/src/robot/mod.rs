@@ -58,6 +58,21 @@ pub enum Mode {
     },
 }
 
+impl Mode {
+    /// A small code per sub-state (0 explore, 1 approach, 2 queue, 3 in a TAM, 4 at a
+    /// landmark, 5 on the path), for traces and tallies.
+    pub fn code(&self) -> u8 {
+        match self {
+            Mode::Explore => 0,
+            Mode::Approach { .. } => 1,
+            Mode::Queue { .. } => 2,
+            Mode::InTam { .. } => 3,
+            Mode::AtLandmark { .. } => 4,
+            Mode::OnPath { .. } => 5,
+        }
+    }
+}
+
 /// One robot's state.
 #[derive(Clone, Debug)]
 pub struct Robot {
