@@ -102,3 +102,6 @@ impl Schedule {
         out
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,42 @@
+//! Unit tests of scenario loading, overrides and validation.
+
+use super::*;
+
+#[test]
+fn built_ins_load_with_their_defaults_and_overrides_apply() {
+    for (name, _) in BUILTIN {
+        let sc = Scenario::load(name, &[]).expect("built-in loads");
+        assert_eq!(&sc.name, name);
+        assert_eq!(sc.source, format!("built-in:{name}"));
+    }
+    let sc = Scenario::load(
+        "partition-sweep",
+        &["robot.speed=0.02".into(), "delays.long=800".into()],
+    )
+    .expect("overrides");
+    assert_eq!((sc.robot.speed, sc.delays.long), (0.02, 800));
+}
+
+#[test]
+fn bad_values_name_the_source_and_the_key() {
+    let err = Scenario::load("partition-sweep", &["delays.short=-1".into()]).expect_err("negative");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("built-in:partition-sweep") && msg.contains("delays.short"),
+        "{msg}"
+    );
+    let err = Scenario::load("partition-sweep", &["robot.field_of_view_deg=400".into()])
+        .expect_err("fov");
+    assert!(err.to_string().contains("robot.field_of_view_deg"), "{err}");
+    let err = Scenario::from_toml(
+        "x.toml",
+        "name = \"x\"\nsteps = 10\nrobots = 2\nwings = 3\n",
+        &[],
+    )
+    .expect_err("unknown key");
+    let msg = err.to_string();
+    assert!(
+        msg.starts_with("x.toml:") && msg.contains("wings") && msg.contains("line 4"),
+        "{msg}"
+    );
+}
