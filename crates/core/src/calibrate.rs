@@ -270,9 +270,8 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
             }
         }
     }
-    if let (Some(a_s), Some(a_l), Some(nv)) = (
+    if let (Some(a_s), Some(nv)) = (
         find(Always, "constant-short"),
-        find(Always, "constant-long"),
         find(Never, "constant-short"),
     ) {
         let steps = sc.steps;
@@ -291,7 +290,6 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
             "switching step-down (long, then short)".into(),
             f * nv.mean + (1.0 - f) * a_s.mean,
         ));
-        let _ = a_l;
     }
     let mut scaling = Vec::new();
     if !o.scaling_sizes.is_empty() {

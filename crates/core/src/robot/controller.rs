@@ -386,8 +386,7 @@ impl StepCx<'_> {
                         element: e,
                         last_seen: self.t,
                     };
-                } else if let Some((e, d)) = s.busy.filter(|&(_, d)| d <= queue_range) {
-                    let _ = d;
+                } else if let Some((e, _)) = s.busy.filter(|&(_, d)| d <= queue_range) {
                     r.mode = Mode::Queue {
                         element: e,
                         since: self.t,
