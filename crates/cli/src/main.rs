@@ -1,6 +1,7 @@
 //! forage-cli: the command-line front end over forage-core (run, calibrate).
 
 mod calibrate_cmd;
+mod detect_cmd;
 mod output;
 mod run_cmd;
 
@@ -20,6 +21,8 @@ enum Command {
     Run(run_cmd::RunArgs),
     /// Print the calibration table of a built-in scenario (CALIBRATION.md).
     Calibrate(calibrate_cmd::CalibrateArgs),
+    /// Measure Gama's change detection: delay and false-detection rate.
+    Detect(detect_cmd::DetectArgs),
 }
 
 fn main() {
@@ -27,6 +30,7 @@ fn main() {
     let result = match cli.command {
         Command::Run(a) => run_cmd::run(a),
         Command::Calibrate(a) => calibrate_cmd::run(a),
+        Command::Detect(a) => detect_cmd::run(a),
     };
     if let Err(e) = result {
         #[expect(

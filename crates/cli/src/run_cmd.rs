@@ -21,6 +21,15 @@ pub struct RunArgs {
     /// Challenge (constant-short, constant-long, step-up, step-down, reoccurring, reoccurring-sls, or a schedule of the scenario); default: the scenario's.
     #[arg(long)]
     challenge: Option<String>,
+    /// Communication structure (none, ring, regular:K, small-world[:P], full, gama); default: the scenario's.
+    #[arg(long)]
+    topology: Option<String>,
+    /// Write a per-robot learning-event trace CSV here (step, robot, pnp, gamma, detection, aimed_degree, degree).
+    #[arg(long)]
+    robot_trace: Option<PathBuf>,
+    /// Robots to trace with --robot-trace (comma list; default all).
+    #[arg(long, value_delimiter = ',')]
+    trace_robots: Vec<u32>,
     /// Team size; default: the scenario's.
     #[arg(long)]
     robots: Option<u32>,
@@ -61,7 +70,11 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     if a.every == 0 {
         anyhow::bail!("--every: 0 is not allowed (a number of steps >= 1)");
     }
-    if let Some(p) = &a.timeseries {
+    let topology = match &a.topology {
+        Some(t) => t.parse().map_err(|e| anyhow::anyhow!("--topology: {e}"))?,
+        None => scenario.topology.clone(),
+    };
+    for p in [&a.timeseries, &a.robot_trace].into_iter().flatten() {
         check_writable(p)?;
     }
     let mut cfg = EpisodeConfig::new(scenario, strategy, &challenge, a.seed);
@@ -69,6 +82,10 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         cfg.robots = n;
     }
     cfg.steps = a.steps;
+    cfg.topology = topology;
+    if a.robot_trace.is_some() {
+        cfg.robot_trace = Some(a.trace_robots.clone());
+    }
     if a.timeseries.is_some() {
         cfg.timeseries_every = Some(a.every);
     }
@@ -95,12 +112,30 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         }
         write_atomic(p, s.as_bytes()).with_context(|| "--timeseries")?;
     }
+    if let Some(p) = &a.robot_trace {
+        let mut s = String::from("step,robot,pnp,gamma,detection,aimed_degree,degree\n");
+        for r in &result.robot_trace {
+            let gamma = r.gamma.map(|g| g.to_string()).unwrap_or_default();
+            let det = match r.detection {
+                Some(forage_core::Detection::Up) => "up",
+                Some(forage_core::Detection::Down) => "down",
+                None => "",
+            };
+            let aim = r.aimed_degree.map(|d| d.to_string()).unwrap_or_default();
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{}",
+                r.step, r.robot, r.pnp, gamma, det, aim, r.degree
+            );
+        }
+        write_atomic(p, s.as_bytes()).with_context(|| "--robot-trace")?;
+    }
     let s = &result.summary;
     let text = if a.json {
         serde_json::to_string(s)?
     } else {
         format!(
-            "{scenario} | {strategy} | {challenge} | {robots} robots | {steps} steps | seed {seed}\n\
+            "{scenario} | {strategy} | {topology} | {challenge} | {robots} robots | {steps} steps | seed {seed}\n\
              delivered           {delivered} ({per:.2} per robot)\n\
              give-ups            {gu} of {ca} cache activities ({share:.1}%), median at {med:.0} steps\n\
              abandons            {ab}\n\
@@ -109,10 +144,19 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
              partitioning        {ps:.1}% of robot-steps\n\
              contacts            {co}\n\
              blocked sightings   {bs}\n\
+             messages            {sent} sent, {recv} received, mean degree {deg:.2}, {le} learning events, {det} detections\n\
+             estimate spread     {spread:.1} (sd of t_DC across robots)\n\
              robot-steps         searching {se}, queueing {qu}, in TAMs {it}, on the path {op}\n\
              speed               {rs:.0} robot-steps/s ({wall:.2} s, {sub} physics substeps per step)",
             scenario = s.scenario,
             strategy = s.strategy,
+            topology = s.topology,
+            sent = s.messages_sent,
+            recv = s.messages_received,
+            deg = s.mean_degree,
+            le = s.learning_events,
+            det = s.detections,
+            spread = s.estimate_spread,
             challenge = s.challenge,
             robots = s.robots,
             steps = s.steps,

@@ -243,3 +243,41 @@ fn zero_robots_with_a_scenario_file_names_the_file() {
         &[&path.display().to_string(), "`robots`", "at least 1"],
     );
 }
+
+#[test]
+fn unknown_topology_lists_the_allowed_names() {
+    let dir = case_dir("unknown-topology");
+    let line = rejected(&dir, &["--topology", "mesh"]);
+    assert_mentions(
+        &line,
+        &[
+            "mesh",
+            "topology",
+            "none",
+            "ring",
+            "regular:K",
+            "small-world",
+            "full",
+            "gama",
+        ],
+    );
+}
+
+#[test]
+fn trace_robot_outside_the_team_is_rejected() {
+    let dir = case_dir("trace-robots");
+    let trace = dir.join("trace.csv");
+    let line = rejected(
+        &dir,
+        &[
+            "--robots",
+            "4",
+            "--robot-trace",
+            trace.to_str().unwrap(),
+            "--trace-robots",
+            "7",
+        ],
+    );
+    assert_mentions(&line, &["trace-robots", "7", "0 to 3"]);
+    assert!(!trace.exists());
+}

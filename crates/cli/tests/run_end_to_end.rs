@@ -278,3 +278,50 @@ fn calibrate_prints_rows_for_always_and_never() {
         assert!(rows >= 1, "no row for {strategy}:\n{stdout}");
     }
 }
+
+#[test]
+fn gama_run_reports_communication_and_writes_the_robot_trace() {
+    let dir = case_dir("robot-trace");
+    let trace = dir.join("trace.csv");
+    let out = forage(&[
+        "run",
+        "--topology",
+        "gama",
+        "--robots",
+        "6",
+        "--steps",
+        "2000",
+        "--json",
+        "--robot-trace",
+        trace.to_str().unwrap(),
+        "--trace-robots",
+        "0,3",
+    ]);
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["topology"], "gama");
+    for key in [
+        "messages_sent",
+        "messages_received",
+        "mean_degree",
+        "learning_events",
+        "detections",
+        "estimate_spread",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert!(v["messages_sent"].as_u64().unwrap() > 0);
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("step,robot,pnp,gamma,detection,aimed_degree,degree")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(!rows.is_empty());
+    for r in &rows {
+        assert_eq!(r.len(), 7);
+        assert!(r[1] == "0" || r[1] == "3");
+        assert!(["", "up", "down"].contains(&r[4]));
+        assert!(r[3].parse::<f64>().is_ok() && r[5].parse::<u32>().is_ok());
+    }
+}

@@ -3,6 +3,7 @@
 //! Order within a step: the cache delay of the schedule; every robot's control step in id order
 //! (each draws only from its own random stream); one physics step; the measures.
 
+use forage_comms::{Medium, Message, Payload, Topology, TopologySpec};
 use forage_decision::{Estimates, Strategy, StrategyKind, Task};
 use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
@@ -10,7 +11,7 @@ use rand::Rng;
 use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
-use crate::measures::{Counters, Summary, TimeRow, median};
+use crate::measures::{Counters, RobotTraceRow, Summary, TimeRow, median};
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, Mode, Robot, StepCx, first_task, levy_run_steps};
 use crate::scenario::Scenario;
@@ -35,13 +36,20 @@ pub struct EpisodeConfig {
     pub timeseries_every: Option<u64>,
     /// Hash a state trace every this many steps (golden digests).
     pub trace_every: Option<u64>,
+    /// Communication structure.
+    pub topology: TopologySpec,
+    /// Record every learning event of these robots (empty = all robots).
+    pub robot_trace: Option<Vec<u32>>,
 }
 
 impl EpisodeConfig {
     /// A configuration with the scenario's defaults.
     pub fn new(scenario: Scenario, strategy: StrategyKind, challenge: &str, seed: u64) -> Self {
         let robots = scenario.robots;
+        let topology = scenario.topology.clone();
         EpisodeConfig {
+            topology,
+            robot_trace: None,
             scenario,
             robots,
             strategy,
@@ -67,6 +75,8 @@ pub struct EpisodeResult {
     pub counters: Counters,
     /// The team's mean estimate of each activity at the end, indexed by `Task::index`.
     pub mean_estimates: [f64; 6],
+    /// Per-robot learning-event trace (when asked for).
+    pub robot_trace: Vec<RobotTraceRow>,
 }
 
 /// A running episode.
@@ -86,7 +96,18 @@ pub struct Episode {
     partitioning_sum: u64,
     timeseries: Vec<TimeRow>,
     trace: Option<u64>,
+    topology: Box<dyn Topology>,
+    medium: Medium,
+    inbox: Vec<Message>,
+    degree_sum: f64,
+    spread_sum: f64,
+    spread_samples: u64,
+    traced: Vec<bool>,
+    robot_trace: Vec<RobotTraceRow>,
 }
+
+/// Steps between two samples of the estimate spread.
+const SPREAD_EVERY: u64 = 10;
 
 const FNV_PRIME: u64 = 0x0000_0100_0000_01B3;
 
@@ -201,6 +222,41 @@ impl Episode {
             });
         }
         let tams = Tams::new(&arena);
+        let comms_err =
+            |e: forage_comms::CommsError| CoreError::scenario(src, "topology", e.to_string());
+        let topology = forage_comms::build(
+            &cfg.topology,
+            n as usize,
+            &sc.gama,
+            crate::rng::derive(cfg.seed, stream::TOPOLOGY),
+        )
+        .map_err(comms_err)?;
+        let medium = Medium::new(
+            n as usize,
+            &sc.comms,
+            crate::rng::derive(cfg.seed, stream::MEDIUM),
+        )
+        .map_err(comms_err)?;
+        let traced = match &cfg.robot_trace {
+            None => vec![false; n as usize],
+            Some(ids) if ids.is_empty() => vec![true; n as usize],
+            Some(ids) => {
+                let mut t = vec![false; n as usize];
+                for &i in ids {
+                    match t.get_mut(i as usize) {
+                        Some(x) => *x = true,
+                        None => {
+                            return Err(CoreError::scenario(
+                                src,
+                                "trace-robots",
+                                format!("= {i} is not a robot (allowed: 0 to {})", n - 1),
+                            ));
+                        }
+                    }
+                }
+                t
+            }
+        };
         let cos_half_fov = libm::cos((sc.robot.field_of_view_deg / 2.0).to_radians()) as f32;
         let trace = cfg.trace_every.map(|_| 0xcbf2_9ce4_8422_2325);
         Ok(Episode {
@@ -218,6 +274,14 @@ impl Episode {
             partitioning_sum: 0,
             timeseries: Vec::new(),
             trace,
+            topology,
+            medium,
+            inbox: Vec::new(),
+            degree_sum: 0.0,
+            spread_sum: 0.0,
+            spread_samples: 0,
+            traced,
+            robot_trace: Vec::new(),
             cfg,
         })
     }
@@ -225,6 +289,7 @@ impl Episode {
     /// Advances one step.
     pub fn step(&mut self) {
         let cache_delay = self.schedule.delay_at(self.t);
+        self.hear();
         self.events.clear();
         {
             let mut cx = StepCx {
@@ -243,7 +308,13 @@ impl Episode {
                 cx.step(r);
             }
         }
+        self.speak();
         self.world.step();
+        self.degree_sum += 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
+        if self.t.is_multiple_of(SPREAD_EVERY) {
+            self.spread_sum += self.estimate_spread();
+            self.spread_samples += 1;
+        }
         self.t += 1;
         let partitioning = self
             .robots
@@ -277,6 +348,81 @@ impl Episode {
                 self.trace = Some(h);
             }
         }
+    }
+
+    /// Delivers the messages due now; every robot reads its inbox (MODEL.md §2.8): each heard
+    /// "updating" is a learning event (Eq. 14 on that task code, as if it were its own).
+    fn hear(&mut self) {
+        self.medium.deliver(self.t, self.topology.as_mut());
+        let alpha = self.cfg.scenario.decision.alpha;
+        for i in 0..self.robots.len() {
+            self.medium.drain_inbox(i as u32, &mut self.inbox);
+            for k in 0..self.inbox.len() {
+                let Payload::Updating { task, t_m } = self.inbox[k].payload else {
+                    continue;
+                };
+                let Some(task) = Task::from_index(task) else {
+                    continue;
+                };
+                let r = &mut self.robots[i];
+                r.est.learn(task, t_m, alpha);
+                r.learned |= 1 << task.index();
+                self.counters.learning_events += 1;
+                self.counters.heard_learning_events += 1;
+                self.after_learning(i);
+            }
+        }
+    }
+
+    /// Broadcasts this step's activity ends to the emitters' neighbours, after the emitter's
+    /// own learning event has reached the topology (Gama).
+    fn speak(&mut self) {
+        for k in 0..self.events.len() {
+            let ev = self.events[k];
+            self.after_learning(ev.robot as usize);
+            let payload = Payload::Updating {
+                task: ev.task.index() as u8,
+                t_m: ev.t_m,
+            };
+            self.medium
+                .broadcast(self.t, ev.robot, self.topology.as_ref(), payload);
+        }
+    }
+
+    /// After any learning event of robot `i`: the topology's hook (Gama's filter and link
+    /// policy) and the per-robot trace.
+    fn after_learning(&mut self, i: usize) {
+        let pnp = self.robots[i].est.pnp();
+        let snap = self
+            .topology
+            .on_learning_event(i as u32, pnp, self.t, &mut self.medium);
+        if snap.and_then(|s| s.detection).is_some() {
+            self.counters.detections += 1;
+        }
+        if self.traced[i] {
+            self.robot_trace.push(RobotTraceRow {
+                step: self.t,
+                robot: i as u32,
+                pnp,
+                gamma: snap.map(|s| s.gamma),
+                detection: snap.and_then(|s| s.detection),
+                aimed_degree: snap.map(|s| s.aimed_degree),
+                degree: self.topology.degree(i as u32),
+            });
+        }
+    }
+
+    /// Standard deviation across robots of the cache-drop estimate t_DC.
+    fn estimate_spread(&self) -> f64 {
+        let n = self.robots.len() as f64;
+        let m = self.robots.iter().map(|r| r.est.get(Task::DC)).sum::<f64>() / n;
+        let v = self
+            .robots
+            .iter()
+            .map(|r| (r.est.get(Task::DC) - m).powi(2))
+            .sum::<f64>()
+            / n;
+        v.sqrt()
     }
 
     fn time_row(&self, cache_delay: u64) -> TimeRow {
@@ -336,7 +482,20 @@ impl Episode {
             scenario: self.cfg.scenario.name.clone(),
             strategy: self.cfg.strategy.name().to_string(),
             challenge: self.cfg.challenge.clone(),
-            topology: "none".to_string(),
+            topology: self.topology.name(),
+            messages_sent: self.medium.counters().sent,
+            messages_received: self.medium.counters().received,
+            mean_degree: if self.t > 0 {
+                self.degree_sum / self.t as f64
+            } else {
+                0.0
+            },
+            detections: c.detections,
+            estimate_spread: if self.spread_samples > 0 {
+                self.spread_sum / self.spread_samples as f64
+            } else {
+                0.0
+            },
             seed: self.cfg.seed,
             give_ups: c.give_ups,
             abandons: c.abandons,
@@ -398,6 +557,7 @@ impl Episode {
             trace_digest,
             counters: self.counters,
             mean_estimates,
+            robot_trace: self.robot_trace,
         }
     }
 

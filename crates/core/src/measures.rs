@@ -37,6 +37,10 @@ pub struct Counters {
     pub activity_ends: u64,
     /// t_M at each give-up.
     pub give_up_times: Vec<u32>,
+    /// Learning events from heard "updating" messages.
+    pub heard_learning_events: u64,
+    /// Gama detections (up or down).
+    pub detections: u64,
 }
 
 /// The summary of one episode (the JSON object of `forage-cli run --json`).
@@ -58,6 +62,16 @@ pub struct Summary {
     pub challenge: String,
     /// Communication structure.
     pub topology: String,
+    /// Messages sent (a broadcast to k neighbours counts k).
+    pub messages_sent: u64,
+    /// Messages received.
+    pub messages_received: u64,
+    /// Links held per robot, averaged over robots and steps.
+    pub mean_degree: f64,
+    /// Gama detections (up or down).
+    pub detections: u64,
+    /// Standard deviation across robots of the cache-drop estimate t_DC, averaged over the episode.
+    pub estimate_spread: f64,
     /// Episode seed.
     pub seed: u64,
     /// See [`Counters::give_ups`].
@@ -130,4 +144,23 @@ pub fn median(values: &[u32]) -> f64 {
     } else {
         (f64::from(v[m - 1]) + f64::from(v[m])) / 2.0
     }
+}
+
+/// One row of the per-robot trace (the thesis's Fig. 33): one learning event of one robot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotTraceRow {
+    /// Step.
+    pub step: u64,
+    /// Robot.
+    pub robot: u32,
+    /// PnP after the event (Eq. 15).
+    pub pnp: f64,
+    /// Gama's gamma after the event (gama only).
+    pub gamma: Option<f64>,
+    /// Detection at this event (gama only).
+    pub detection: Option<forage_comms::Detection>,
+    /// Degree aimed for (gama only).
+    pub aimed_degree: Option<u32>,
+    /// Links held at that moment.
+    pub degree: usize,
 }

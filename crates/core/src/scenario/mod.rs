@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::CoreError;
 pub use builtin::{BUILTIN, builtin_names};
+pub use forage_comms::{GamaParams, MediumParams, TopologySpec};
 pub use forage_decision::DecisionParams;
 
 /// One whole experiment set-up.
@@ -37,6 +38,10 @@ pub struct Scenario {
     /// Default strategy name.
     #[serde(default = "default_strategy")]
     pub strategy: String,
+    /// Default communication structure (MODEL.md §1.5): none, ring, regular:K, small-world[:P],
+    /// full, gama.
+    #[serde(default = "default_topology")]
+    pub topology: TopologySpec,
     /// Geometry of the two regions, the TAMs and the path entrances.
     #[serde(default)]
     pub arena: ArenaParams,
@@ -58,6 +63,12 @@ pub struct Scenario {
     /// Physics settings.
     #[serde(default)]
     pub physics: PhysicsSettings,
+    /// The message medium (latency, loss).
+    #[serde(default)]
+    pub comms: MediumParams,
+    /// The Gama adaptive structure (MODEL.md §2.8).
+    #[serde(default)]
+    pub gama: GamaParams,
     /// Calibration notes: parameter -> reason (kept with the file, printed by `calibrate`).
     #[serde(default)]
     pub calibration: BTreeMap<String, String>,
@@ -71,6 +82,9 @@ fn one() -> f64 {
 }
 fn default_challenge() -> String {
     "reoccurring".into()
+}
+fn default_topology() -> TopologySpec {
+    TopologySpec::None
 }
 fn default_strategy() -> String {
     "m-agu".into()
