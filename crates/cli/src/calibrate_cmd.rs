@@ -54,8 +54,9 @@ fn row_text(r: &CalRow) -> String {
         None => "",
     };
     format!(
-        "  {:<8} {:<15} {:>3} | {:<24} | mean {:>7.1} sd {:>5.1} | per robot {:>6.2} | n={:<3} {}",
+        "  {:<8} {:<5} {:<15} {:>3} | {:<24} | mean {:>7.1} sd {:>5.1} | per robot {:>6.2} | n={:<3} {}",
         r.strategy.name(),
+        r.topology,
         r.challenge,
         r.robots,
         target_text(r.target),
@@ -89,7 +90,7 @@ pub fn run(a: CalibrateArgs) -> anyhow::Result<()> {
         for (k, v) in &rep.notes {
             out.push_str(&format!("  {k} = {}: {v}\n", value_of(&sc, k)));
         }
-        out.push_str("  strategy challenge       n   | target                   | delivered per episode    | per robot\n");
+        out.push_str("  strategy links challenge       n   | target                   | delivered per episode    | per robot\n");
         for r in &rep.rows {
             all_pass &= r.pass != Some(false);
             out.push_str(&row_text(r));

@@ -2,6 +2,7 @@
 //! baseline row, the per-robot scaling with the team size, and the M of Eq. 20 from the
 //! baselines' mean estimates.
 
+use forage_comms::TopologySpec;
 use forage_decision::{StrategyKind, Task, eq20_m};
 
 use crate::batch::{mean_sd, run_all};
@@ -45,6 +46,8 @@ pub struct CalRow {
     pub strategy: StrategyKind,
     /// Challenge.
     pub challenge: String,
+    /// Communication structure.
+    pub topology: String,
     /// Team size.
     pub robots: u32,
     /// The target.
@@ -108,11 +111,11 @@ pub fn paired_seed(base: u64, scenario: &str, challenge: &str, robots: u32, rep:
 
 fn measure(
     sc: &Scenario,
-    spec: &[(StrategyKind, &str, u32, Target)],
+    spec: &[(StrategyKind, &str, u32, Target, TopologySpec)],
     o: &CalOptions,
 ) -> Result<Vec<CalRow>, CoreError> {
     let mut configs = Vec::new();
-    for &(strategy, challenge, robots, _) in spec {
+    for (strategy, challenge, robots, _, topology) in spec.iter().cloned() {
         for rep in 0..o.reps {
             let mut c = EpisodeConfig::new(
                 sc.clone(),
@@ -121,12 +124,13 @@ fn measure(
                 paired_seed(o.seed, &sc.name, challenge, robots, rep as u64),
             );
             c.robots = robots;
+            c.topology = topology.clone();
             configs.push(c);
         }
     }
     let results = run_all(configs, o.jobs)?;
     let mut rows = Vec::new();
-    for (i, &(strategy, challenge, robots, target)) in spec.iter().enumerate() {
+    for (i, (strategy, challenge, robots, target, topology)) in spec.iter().cloned().enumerate() {
         let chunk: &[EpisodeResult] = &results[i * o.reps..(i + 1) * o.reps];
         let xs: Vec<f64> = chunk.iter().map(|r| r.summary.delivered as f64).collect();
         let (mean, sd) = mean_sd(&xs);
@@ -153,6 +157,7 @@ fn measure(
         rows.push(CalRow {
             strategy,
             challenge: challenge.to_string(),
+            topology: topology.to_string(),
             robots,
             target,
             mean,
@@ -182,7 +187,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
     use StrategyKind::{Always, Greedy, M2011, MAgu, Never};
     let n = sc.robots;
     let mut references = Vec::new();
-    let (spec, record_strategies): (Vec<(StrategyKind, &str, u32, Target)>, bool) =
+    let (spec, record_strategies): (Vec<(StrategyKind, &str, u32, Target, TopologySpec)>, bool) =
         match sc.name.as_str() {
             "partition-sweep" => (
                 vec![
@@ -194,16 +199,39 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
                             value: 23.0,
                             tolerance: 0.2,
                         },
+                        TopologySpec::None,
                     ),
                     (
                         Never,
                         "constant-short",
                         n,
                         Target::PerRobotRange { lo: 7.6, hi: 10.6 },
+                        TopologySpec::None,
                     ),
-                    (Always, "constant-short", n, Target::Record),
-                    (Always, "constant-long", n, Target::Record),
-                    (Greedy, "constant-long", n, Target::Record),
+                    (
+                        Always,
+                        "constant-short",
+                        n,
+                        Target::Record,
+                        TopologySpec::None,
+                    ),
+                    (
+                        Always,
+                        "constant-long",
+                        n,
+                        Target::Record,
+                        TopologySpec::None,
+                    ),
+                    (
+                        Greedy,
+                        "constant-long",
+                        n,
+                        Target::PerRobot {
+                            value: 7.6,
+                            tolerance: 0.2,
+                        },
+                        TopologySpec::Full,
+                    ),
                 ],
                 false,
             ),
@@ -217,6 +245,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
                             value: 78.0,
                             tolerance: 0.2,
                         },
+                        TopologySpec::None,
                     ),
                     (
                         Always,
@@ -226,6 +255,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
                             value: 28.1,
                             tolerance: 0.2,
                         },
+                        TopologySpec::None,
                     ),
                     (
                         Never,
@@ -235,15 +265,34 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
                             value: 39.9,
                             tolerance: 0.2,
                         },
+                        TopologySpec::None,
                     ),
                 ],
                 true,
             ),
             _ => (
                 vec![
-                    (Always, "constant-short", n, Target::Record),
-                    (Always, "constant-long", n, Target::Record),
-                    (Never, "constant-short", n, Target::Record),
+                    (
+                        Always,
+                        "constant-short",
+                        n,
+                        Target::Record,
+                        TopologySpec::None,
+                    ),
+                    (
+                        Always,
+                        "constant-long",
+                        n,
+                        Target::Record,
+                        TopologySpec::None,
+                    ),
+                    (
+                        Never,
+                        "constant-short",
+                        n,
+                        Target::Record,
+                        TopologySpec::None,
+                    ),
                 ],
                 true,
             ),
@@ -252,7 +301,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
     if record_strategies {
         for s in [MAgu, M2011, Greedy] {
             for ch in ["step-up", "step-down"] {
-                spec.push((s, ch, n, Target::Record));
+                spec.push((s, ch, n, Target::Record, TopologySpec::None));
             }
         }
     }
@@ -296,7 +345,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
         let mut sspec = Vec::new();
         for &m in &o.scaling_sizes {
             for (s, ch) in [(Greedy, "constant-short"), (Never, "constant-short")] {
-                sspec.push((s, ch, m, Target::Record));
+                sspec.push((s, ch, m, Target::Record, TopologySpec::None));
             }
         }
         scaling = measure(sc, &sspec, o)?;
