@@ -39,6 +39,9 @@ pub enum Target {
     Record,
 }
 
+/// What one row runs: strategy, challenge, team size, target, topology.
+type RowSpec<'a> = (StrategyKind, &'a str, u32, Target, TopologySpec);
+
 /// One measured row.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CalRow {
@@ -109,11 +112,7 @@ pub fn paired_seed(base: u64, scenario: &str, challenge: &str, robots: u32, rep:
     )
 }
 
-fn measure(
-    sc: &Scenario,
-    spec: &[(StrategyKind, &str, u32, Target, TopologySpec)],
-    o: &CalOptions,
-) -> Result<Vec<CalRow>, CoreError> {
+fn measure(sc: &Scenario, spec: &[RowSpec<'_>], o: &CalOptions) -> Result<Vec<CalRow>, CoreError> {
     let mut configs = Vec::new();
     for (strategy, challenge, robots, _, topology) in spec.iter().cloned() {
         for rep in 0..o.reps {
@@ -187,116 +186,115 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
     use StrategyKind::{Always, Greedy, M2011, MAgu, Never};
     let n = sc.robots;
     let mut references = Vec::new();
-    let (spec, record_strategies): (Vec<(StrategyKind, &str, u32, Target, TopologySpec)>, bool) =
-        match sc.name.as_str() {
-            "partition-sweep" => (
-                vec![
-                    (
-                        Greedy,
-                        "constant-short",
-                        n,
-                        Target::PerRobot {
-                            value: 23.0,
-                            tolerance: 0.2,
-                        },
-                        TopologySpec::None,
-                    ),
-                    (
-                        Never,
-                        "constant-short",
-                        n,
-                        Target::PerRobotRange { lo: 7.6, hi: 10.6 },
-                        TopologySpec::None,
-                    ),
-                    (
-                        Always,
-                        "constant-short",
-                        n,
-                        Target::Record,
-                        TopologySpec::None,
-                    ),
-                    (
-                        Always,
-                        "constant-long",
-                        n,
-                        Target::Record,
-                        TopologySpec::None,
-                    ),
-                    (
-                        Greedy,
-                        "constant-long",
-                        n,
-                        Target::PerRobot {
-                            value: 7.6,
-                            tolerance: 0.2,
-                        },
-                        TopologySpec::Full,
-                    ),
-                ],
-                false,
-            ),
-            "partition-small" => (
-                vec![
-                    (
-                        Always,
-                        "constant-short",
-                        n,
-                        Target::Total {
-                            value: 78.0,
-                            tolerance: 0.2,
-                        },
-                        TopologySpec::None,
-                    ),
-                    (
-                        Always,
-                        "constant-long",
-                        n,
-                        Target::Total {
-                            value: 28.1,
-                            tolerance: 0.2,
-                        },
-                        TopologySpec::None,
-                    ),
-                    (
-                        Never,
-                        "constant-short",
-                        n,
-                        Target::Total {
-                            value: 39.9,
-                            tolerance: 0.2,
-                        },
-                        TopologySpec::None,
-                    ),
-                ],
-                true,
-            ),
-            _ => (
-                vec![
-                    (
-                        Always,
-                        "constant-short",
-                        n,
-                        Target::Record,
-                        TopologySpec::None,
-                    ),
-                    (
-                        Always,
-                        "constant-long",
-                        n,
-                        Target::Record,
-                        TopologySpec::None,
-                    ),
-                    (
-                        Never,
-                        "constant-short",
-                        n,
-                        Target::Record,
-                        TopologySpec::None,
-                    ),
-                ],
-                true,
-            ),
-        };
+    let (spec, record_strategies): (Vec<RowSpec<'_>>, bool) = match sc.name.as_str() {
+        "partition-sweep" => (
+            vec![
+                (
+                    Greedy,
+                    "constant-short",
+                    n,
+                    Target::PerRobot {
+                        value: 23.0,
+                        tolerance: 0.2,
+                    },
+                    TopologySpec::None,
+                ),
+                (
+                    Never,
+                    "constant-short",
+                    n,
+                    Target::PerRobotRange { lo: 7.6, hi: 10.6 },
+                    TopologySpec::None,
+                ),
+                (
+                    Always,
+                    "constant-short",
+                    n,
+                    Target::Record,
+                    TopologySpec::None,
+                ),
+                (
+                    Always,
+                    "constant-long",
+                    n,
+                    Target::Record,
+                    TopologySpec::None,
+                ),
+                (
+                    Greedy,
+                    "constant-long",
+                    n,
+                    Target::PerRobot {
+                        value: 7.6,
+                        tolerance: 0.2,
+                    },
+                    TopologySpec::Full,
+                ),
+            ],
+            false,
+        ),
+        "partition-small" => (
+            vec![
+                (
+                    Always,
+                    "constant-short",
+                    n,
+                    Target::Total {
+                        value: 78.0,
+                        tolerance: 0.2,
+                    },
+                    TopologySpec::None,
+                ),
+                (
+                    Always,
+                    "constant-long",
+                    n,
+                    Target::Total {
+                        value: 28.1,
+                        tolerance: 0.2,
+                    },
+                    TopologySpec::None,
+                ),
+                (
+                    Never,
+                    "constant-short",
+                    n,
+                    Target::Total {
+                        value: 39.9,
+                        tolerance: 0.2,
+                    },
+                    TopologySpec::None,
+                ),
+            ],
+            true,
+        ),
+        _ => (
+            vec![
+                (
+                    Always,
+                    "constant-short",
+                    n,
+                    Target::Record,
+                    TopologySpec::None,
+                ),
+                (
+                    Always,
+                    "constant-long",
+                    n,
+                    Target::Record,
+                    TopologySpec::None,
+                ),
+                (
+                    Never,
+                    "constant-short",
+                    n,
+                    Target::Record,
+                    TopologySpec::None,
+                ),
+            ],
+            true,
+        ),
+    };
     let mut spec = spec;
     if record_strategies {
         for s in [MAgu, M2011, Greedy] {
