@@ -4,6 +4,7 @@
 
 pub mod arena;
 pub mod batch;
+pub mod borda;
 pub mod calibrate;
 pub mod challenge;
 pub mod detection;
