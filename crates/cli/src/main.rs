@@ -4,6 +4,7 @@ mod calibrate_cmd;
 mod detect_cmd;
 mod output;
 mod run_cmd;
+mod sweep_cmd;
 
 use clap::{Parser, Subcommand};
 
@@ -23,6 +24,10 @@ enum Command {
     Calibrate(calibrate_cmd::CalibrateArgs),
     /// Measure Gama's change detection: delay and false-detection rate.
     Detect(detect_cmd::DetectArgs),
+    /// Run the topology sweep (strategies x structures x team sizes x replicates) and rank the structures (Borda).
+    Sweep(sweep_cmd::SweepArgs),
+    /// Recompute the Borda ranking from an episodes.csv.
+    Borda(sweep_cmd::BordaArgs),
 }
 
 fn main() {
@@ -31,6 +36,8 @@ fn main() {
         Command::Run(a) => run_cmd::run(a),
         Command::Calibrate(a) => calibrate_cmd::run(a),
         Command::Detect(a) => detect_cmd::run(a),
+        Command::Sweep(a) => sweep_cmd::run(a),
+        Command::Borda(a) => sweep_cmd::run_borda(a),
     };
     if let Err(e) = result {
         #[expect(
