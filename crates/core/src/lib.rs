@@ -14,6 +14,7 @@ pub mod measures;
 pub mod rng;
 pub mod robot;
 pub mod scenario;
+pub mod stats;
 pub mod sweep;
 pub mod tam;
 

@@ -460,7 +460,8 @@ impl StepCx<'_> {
         match r.mode {
             Mode::Explore => {
                 let fwd = dir(r.heading);
-                if let Some(o) = self.world.nearest_obstacle(id, p.proximity_range as f32)
+                if (self.t + u64::from(r.id)).is_multiple_of(u64::from(p.touch_interval))
+                    && let Some(o) = self.world.nearest_obstacle(id, p.proximity_range as f32)
                     && o.direction.dot(fwd) > 0.2
                 {
                     r.heading = angle_of(-o.direction) + uniform_angle(&mut r.rng, 1.2);

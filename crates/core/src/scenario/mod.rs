@@ -148,6 +148,8 @@ pub struct RobotParams {
     pub look_interval: u32,
     /// Steps a robot stands still to look (0 = looks on the move).
     pub look_pause: u32,
+    /// An exploring robot checks its proximity sensors every this many steps.
+    pub touch_interval: u32,
     /// Lévy exponent mu of the run lengths (p(l) ~ l^-mu, 1 < mu <= 3).
     pub levy_exponent: f64,
     /// Shortest run of the Lévy walk.
@@ -180,6 +182,7 @@ impl Default for RobotParams {
             proximity_range: 0.05,
             look_interval: 5,
             look_pause: 0,
+            touch_interval: 1,
             levy_exponent: 2.0,
             levy_min_run: 0.3,
             levy_max_run: 2.0,

@@ -87,6 +87,9 @@ impl Scenario {
                 "= 0 must be at least 1",
             ));
         }
+        if r.touch_interval == 0 {
+            return Err(CoreError::scenario(source, "robot.touch_interval", "= 0 must be at least 1"));
+        }
         c.range("robot.levy_exponent", r.levy_exponent, 1.01, 3.0)?;
         c.positive("robot.levy_min_run", r.levy_min_run)?;
         c.range("robot.levy_max_run", r.levy_max_run, r.levy_min_run, 1000.0)?;
