@@ -28,6 +28,8 @@ enum Command {
     Sweep(sweep_cmd::SweepArgs),
     /// Recompute the Borda ranking from an episodes.csv.
     Borda(sweep_cmd::BordaArgs),
+    /// Join the outputs of sweep shards (--shard K/N) into one sweep folder.
+    Merge(sweep_cmd::MergeArgs),
 }
 
 fn main() {
@@ -38,6 +40,7 @@ fn main() {
         Command::Detect(a) => detect_cmd::run(a),
         Command::Sweep(a) => sweep_cmd::run(a),
         Command::Borda(a) => sweep_cmd::run_borda(a),
+        Command::Merge(a) => sweep_cmd::run_merge(a),
     };
     if let Err(e) = result {
         #[expect(

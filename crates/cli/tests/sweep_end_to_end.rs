@@ -123,3 +123,202 @@ fn borda_rejects_a_foreign_csv_without_touching_it() {
     );
     assert_eq!(std::fs::read_to_string(&f).unwrap(), "a,b,c\n1,2,3\n");
 }
+
+const SMALL: &[&str] = &[
+    "sweep",
+    "--challenge",
+    "step-up",
+    "--robots",
+    "6",
+    "--reps",
+    "3",
+    "--steps",
+    "1500",
+    "--strategies",
+    "greedy,m-agu",
+    "--topologies",
+    "none,ring,gama",
+    "--quiet",
+];
+
+fn small(out: &Path, extra: &[&str]) -> Output {
+    let mut args: Vec<&str> = SMALL.to_vec();
+    args.extend(extra);
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = forage(&args);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap()
+}
+
+#[test]
+fn resume_after_a_truncated_last_line_equals_an_uninterrupted_run() {
+    let full = case_dir("uninterrupted");
+    small(&full, &[]);
+    let cut = case_dir("truncated");
+    small(&cut, &[]);
+    // Make `cut` look like a sweep killed mid-write: half its lines, then a torn line.
+    let text = read(&cut.join("episodes.csv"));
+    let lines: Vec<&str> = text.lines().collect();
+    let mut partial = lines[..lines.len() / 2].join("\n");
+    partial.push('\n');
+    partial.push_str(&lines[lines.len() / 2][..20]);
+    std::fs::write(cut.join("episodes.partial.csv"), partial).unwrap();
+    std::fs::write(
+        cut.join("timings.partial.csv"),
+        read(&cut.join("timings.csv")).lines().next().unwrap(),
+    )
+    .unwrap();
+    for f in ["episodes.csv", "timings.csv", "borda.md"] {
+        std::fs::remove_file(cut.join(f)).unwrap();
+    }
+    let o = forage(&["sweep", "--resume", cut.to_str().unwrap(), "--quiet"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        read(&cut.join("episodes.csv")),
+        read(&full.join("episodes.csv"))
+    );
+    assert_eq!(read(&cut.join("borda.md")), read(&full.join("borda.md")));
+    // Flags that disagree with the saved grid are an error.
+    let bad = forage(&["sweep", "--resume", cut.to_str().unwrap(), "--reps", "4"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--reps"));
+}
+
+#[test]
+fn resume_after_a_kill_equals_an_uninterrupted_run() {
+    let long: Vec<&str> = vec![
+        "sweep",
+        "--challenge",
+        "step-up",
+        "--robots",
+        "10",
+        "--reps",
+        "4",
+        "--steps",
+        "6000",
+        "--strategies",
+        "greedy",
+        "--topologies",
+        "none,full",
+        "--quiet",
+        "--jobs",
+        "1",
+    ];
+    let full = case_dir("kill-full");
+    let mut a = long.clone();
+    a.extend(["--out", full.to_str().unwrap()]);
+    assert_eq!(forage(&a).status.code(), Some(0));
+    let killed = case_dir("killed");
+    let mut b = long.clone();
+    b.extend(["--out", killed.to_str().unwrap()]);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
+        .args(&b)
+        .spawn()
+        .unwrap();
+    // Kill it once a few episodes are on disk.
+    let partial = killed.join("episodes.partial.csv");
+    for _ in 0..400 {
+        if std::fs::read_to_string(&partial)
+            .map(|t| t.lines().count() >= 3)
+            .unwrap_or(false)
+        {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().ok();
+    child.wait().unwrap();
+    assert!(
+        !killed.join("episodes.csv").exists(),
+        "the sweep was interrupted before it finished"
+    );
+    let kept = read(&partial).lines().count() - 1;
+    assert!(kept >= 2, "finished episodes were kept: {kept}");
+    let o = forage(&["sweep", "--resume", killed.to_str().unwrap(), "--quiet"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        read(&killed.join("episodes.csv")),
+        read(&full.join("episodes.csv"))
+    );
+    assert_eq!(read(&killed.join("borda.md")), read(&full.join("borda.md")));
+}
+
+#[test]
+fn shards_merged_equal_the_unsharded_sweep() {
+    let full = case_dir("unsharded");
+    small(&full, &[]);
+    let s1 = case_dir("shard1");
+    let s2 = case_dir("shard2");
+    small(&s1, &["--shard", "1/2"]);
+    small(&s2, &["--shard", "2/2"]);
+    let merged = case_dir("merged");
+    let missing = forage(&[
+        "merge",
+        s1.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        missing.status.code(),
+        Some(2),
+        "one shard alone is incomplete"
+    );
+    let o = forage(&[
+        "merge",
+        s1.to_str().unwrap(),
+        s2.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for f in ["episodes.csv", "borda.md", "borda.csv", "borda_cells.csv"] {
+        assert_eq!(read(&merged.join(f)), read(&full.join(f)), "{f}");
+    }
+}
+
+#[test]
+fn a_grid_dimension_becomes_a_column_and_adding_a_value_keeps_existing_cells() {
+    let one = case_dir("grid-one");
+    small(&one, &["--grid", "gama.beta=0.3"]);
+    let two = case_dir("grid-two");
+    small(&two, &["--grid", "gama.beta=0.3,0.6"]);
+    let a = read(&one.join("episodes.csv"));
+    assert!(
+        a.lines()
+            .next()
+            .unwrap()
+            .contains(",robots,gama.beta,strategy,")
+    );
+    let b = read(&two.join("episodes.csv"));
+    for line in a.lines().skip(1) {
+        assert!(
+            b.lines().any(|l| l == line),
+            "an existing cell was reseeded or changed: {line}"
+        );
+    }
+    assert!(read(&two.join("borda.md")).contains("[0.6]"));
+}

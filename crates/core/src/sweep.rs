@@ -12,21 +12,29 @@ use forage_comms::TopologySpec;
 use forage_decision::StrategyKind;
 use rayon::prelude::*;
 
-use crate::borda::{Entry, Standing, borda, default_points};
+use std::collections::BTreeMap;
+
+use crate::borda::{Entry, Standing, borda, default_points, rank_cell};
 use crate::calibrate::paired_seed;
 use crate::episode::{Episode, EpisodeConfig, EpisodeResult};
 use crate::error::CoreError;
+use crate::rng::{derive, label_hash};
 use crate::scenario::Scenario;
+use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
 
-/// The grid of a sweep.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SweepSpec {
-    /// The scenario (overrides applied).
-    pub scenario: Scenario,
-    /// Strategies.
-    pub strategies: Vec<StrategyKind>,
-    /// Communication structures.
-    pub topologies: Vec<TopologySpec>,
+/// The grid of a sweep, as saved in its folder (`grid.json`) so that `--resume`, shards and
+/// `merge` know exactly what the sweep is.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// Scenario name or path.
+    pub scenario: String,
+    /// `--set` overrides.
+    pub set: Vec<String>,
+    /// Strategy names.
+    pub strategies: Vec<String>,
+    /// Topology names.
+    pub topologies: Vec<String>,
     /// Team sizes.
     pub robots: Vec<u32>,
     /// Challenges.
@@ -37,6 +45,10 @@ pub struct SweepSpec {
     pub steps: Option<u64>,
     /// Sweep seed.
     pub seed: u64,
+    /// Extra dimensions: (scenario key, values).
+    pub grid: Vec<(String, Vec<String>)>,
+    /// Add `always` and `never` (with `none`, under `constant-short`) for the switching reference.
+    pub baselines: bool,
 }
 
 /// Where an episode sits in the grid; orders the result files.
@@ -46,6 +58,8 @@ pub struct SweepKey {
     pub challenge: String,
     /// Team size.
     pub robots: u32,
+    /// Values of the extra grid dimensions, in `GridSpec::grid` order.
+    pub grid: Vec<String>,
     /// Strategy name.
     pub strategy: String,
     /// Topology name.
@@ -54,31 +68,147 @@ pub struct SweepKey {
     pub rep: u64,
 }
 
+impl SweepKey {
+    /// The key as it opens an `episodes.csv` line (after the scenario column).
+    pub fn text(&self) -> String {
+        let mut f = vec![self.challenge.clone(), self.robots.to_string()];
+        f.extend(self.grid.iter().cloned());
+        f.extend([
+            self.strategy.clone(),
+            self.topology.clone(),
+            self.rep.to_string(),
+        ]);
+        f.join(",")
+    }
+}
+
+/// The key text of an `episodes.csv` line with `ngrid` grid columns.
+pub fn line_key(line: &str, ngrid: usize) -> String {
+    line.split(',')
+        .skip(1)
+        .take(5 + ngrid)
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
 /// The fixed tie-break order of structures (after cost).
 pub const TOPOLOGY_ORDER: &[&str] = &["none", "ring", "small-world:0.2", "full", "gama"];
 
-impl SweepSpec {
-    /// Every episode of the grid with its key, in key order.
-    pub fn episodes(&self) -> Vec<(SweepKey, EpisodeConfig)> {
-        let mut out = Vec::new();
-        for challenge in &self.challenges {
-            for &robots in &self.robots {
-                for rep in 0..self.reps {
-                    let seed = paired_seed(self.seed, &self.scenario.name, challenge, robots, rep);
-                    for &strategy in &self.strategies {
-                        for topology in &self.topologies {
-                            let mut c = EpisodeConfig::new(
-                                self.scenario.clone(),
-                                strategy,
-                                challenge,
-                                seed,
-                            );
+/// The measure columns of `episodes.csv` (after the configuration, the replicate and the seed).
+pub const MEASURE_COLUMNS: &str = "steps,delivered,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread";
+
+impl GridSpec {
+    /// The header of `episodes.csv`.
+    pub fn episode_columns(&self) -> String {
+        let mut c = vec!["scenario".to_string(), "challenge".into(), "robots".into()];
+        c.extend(self.grid.iter().map(|(k, _)| k.clone()));
+        c.extend([
+            "strategy".into(),
+            "topology".into(),
+            "rep".into(),
+            "seed".into(),
+            MEASURE_COLUMNS.into(),
+        ]);
+        c.join(",")
+    }
+
+    /// The header of `timings.csv`.
+    pub fn timing_columns(&self) -> String {
+        let mut c = vec!["challenge".to_string(), "robots".into()];
+        c.extend(self.grid.iter().map(|(k, _)| k.clone()));
+        c.extend([
+            "strategy".into(),
+            "topology".into(),
+            "rep".into(),
+            "wall_s".into(),
+            "robot_steps_per_s".into(),
+        ]);
+        c.join(",")
+    }
+
+    fn combos(&self) -> Vec<Vec<String>> {
+        let mut out = vec![Vec::new()];
+        for (_, values) in &self.grid {
+            out = out
+                .into_iter()
+                .flat_map(|c| {
+                    values.iter().map(move |v| {
+                        let mut n = c.clone();
+                        n.push(v.clone());
+                        n
+                    })
+                })
+                .collect();
+        }
+        out
+    }
+
+    /// The scenario of one grid combination (overrides, then the grid values).
+    pub fn scenario_for(&self, combo: &[String]) -> Result<Scenario, CoreError> {
+        let mut set = self.set.clone();
+        for ((k, _), v) in self.grid.iter().zip(combo) {
+            set.push(format!("{k}={v}"));
+        }
+        Scenario::load(&self.scenario, &set)
+    }
+
+    /// Every episode of the grid with its key, sorted by key (baselines included).
+    pub fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, CoreError> {
+        let bad = |key: &str, e: String| CoreError::scenario("command line", key, e);
+        let strategies = self
+            .strategies
+            .iter()
+            .map(|s| {
+                s.parse::<StrategyKind>()
+                    .map_err(|e| bad("strategies", e.to_string()))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let topologies = self
+            .topologies
+            .iter()
+            .map(|s| {
+                s.parse::<TopologySpec>()
+                    .map_err(|e| bad("topologies", e.to_string()))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut out: Vec<(SweepKey, EpisodeConfig)> = Vec::new();
+        for combo in self.combos() {
+            let sc = self.scenario_for(&combo)?;
+            let steps = self.steps.unwrap_or(sc.steps);
+            let mut cells: Vec<(String, Vec<(StrategyKind, TopologySpec)>)> = Vec::new();
+            for ch in &self.challenges {
+                crate::challenge::Schedule::from_name(ch, &sc, steps)?;
+                let pairs = strategies
+                    .iter()
+                    .flat_map(|s| topologies.iter().map(move |t| (*s, t.clone())))
+                    .collect();
+                cells.push((ch.clone(), pairs));
+            }
+            if self.baselines {
+                cells.push((
+                    "constant-short".into(),
+                    vec![
+                        (StrategyKind::Always, TopologySpec::None),
+                        (StrategyKind::Never, TopologySpec::None),
+                    ],
+                ));
+            }
+            for (ch, pairs) in cells {
+                for &robots in &self.robots {
+                    for rep in 0..self.reps {
+                        let mut seed = paired_seed(self.seed, &sc.name, &ch, robots, rep);
+                        if !combo.is_empty() {
+                            seed = derive(seed, label_hash(&combo.join(";")));
+                        }
+                        for (strategy, topology) in &pairs {
+                            let mut c = EpisodeConfig::new(sc.clone(), *strategy, &ch, seed);
                             c.robots = robots;
                             c.steps = self.steps;
                             c.topology = topology.clone();
                             let key = SweepKey {
-                                challenge: challenge.clone(),
+                                challenge: ch.clone(),
                                 robots,
+                                grid: combo.clone(),
                                 strategy: strategy.name().to_string(),
                                 topology: topology.to_string(),
                                 rep,
@@ -90,7 +220,8 @@ impl SweepSpec {
             }
         }
         out.sort_by(|a, b| a.0.cmp(&b.0));
-        out
+        out.dedup_by(|a, b| a.0 == b.0);
+        Ok(out)
     }
 }
 
@@ -126,26 +257,13 @@ where
         .install(work)
 }
 
-/// The columns of `episodes.csv` (configuration, seed, every reproducible measure).
-pub const EPISODE_COLUMNS: &str = "scenario,challenge,robots,strategy,topology,rep,seed,steps,delivered,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread";
-
-/// The columns of `timings.csv`.
-pub const TIMING_COLUMNS: &str = "challenge,robots,strategy,topology,rep,wall_s,robot_steps_per_s";
-
 /// One `episodes.csv` line (no newline).
 pub fn episode_line(k: &SweepKey, r: &EpisodeResult) -> String {
     let s = &r.summary;
-    let mut l = String::new();
+    let mut l = format!("{},{},{}", s.scenario, k.text(), s.seed);
     let _ = write!(
         l,
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-        s.scenario,
-        k.challenge,
-        k.robots,
-        k.strategy,
-        k.topology,
-        k.rep,
-        s.seed,
+        ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
         s.steps,
         s.delivered,
         s.give_ups,
@@ -177,12 +295,8 @@ pub fn episode_line(k: &SweepKey, r: &EpisodeResult) -> String {
 /// One `timings.csv` line (no newline).
 pub fn timing_line(k: &SweepKey, r: &EpisodeResult) -> String {
     format!(
-        "{},{},{},{},{},{},{}",
-        k.challenge,
-        k.robots,
-        k.strategy,
-        k.topology,
-        k.rep,
+        "{},{},{}",
+        k.text(),
         r.summary.wall_s,
         r.summary.robot_steps_per_s
     )
@@ -195,10 +309,14 @@ pub struct RankRow {
     pub challenge: String,
     /// Team size.
     pub robots: u32,
+    /// Grid values.
+    pub grid: Vec<String>,
     /// Strategy.
     pub strategy: String,
     /// Topology.
     pub topology: String,
+    /// Replicate.
+    pub rep: u64,
     /// Delivered objects.
     pub delivered: f64,
     /// Mean degree (links held = mean_degree * robots / 2).
@@ -222,7 +340,7 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, CoreError>
     let find = |name: &str| {
         cols.iter()
             .position(|c| *c == name)
-            .ok_or_else(|| err(format!("not a forage episodes.csv: no `{name}` column (expected the header {EPISODE_COLUMNS})")))
+            .ok_or_else(|| err(format!("not a forage episodes.csv: no `{name}` column (expected the header of `forage-cli sweep`)")))
     };
     let (ic, ir, is, it, id, im) = (
         find("challenge")?,
@@ -232,6 +350,12 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, CoreError>
         find("delivered")?,
         find("mean_degree")?,
     );
+    let irep = find("rep")?;
+    if is < ir {
+        return Err(err(
+            "not a forage episodes.csv: `strategy` comes before `robots`".into(),
+        ));
+    }
     let mut out = Vec::new();
     for (n, line) in lines.iter().enumerate().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
@@ -256,8 +380,10 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, CoreError>
         out.push(RankRow {
             challenge: f[ic].to_string(),
             robots: num(ir)? as u32,
+            grid: f[ir + 1..is].iter().map(|v| (*v).to_string()).collect(),
             strategy: f[is].to_string(),
             topology: f[it].to_string(),
+            rep: num(irep)? as u64,
             delivered: num(id)?,
             mean_degree: num(im)?,
         });
@@ -272,87 +398,168 @@ pub struct CellResult {
     pub strategy: String,
     /// Team size.
     pub robots: u32,
+    /// Grid values.
+    pub grid: Vec<String>,
     /// Challenge.
     pub challenge: String,
     /// (topology, mean delivered, mean links held, replicates), best first.
     pub ranked: Vec<(String, f64, f64, usize)>,
+    /// Paired t-test (replicates share seeds) between the first two structures.
+    pub paired: Option<TTest>,
+    /// Welch's t-test between the first two structures.
+    pub welch: Option<TTest>,
 }
-
-/// A Borda cell: (strategy, team size, challenge).
-type CellKey = (String, u32, String);
-/// Summed delivered, summed links held, replicates.
-type Sums = (f64, f64, usize);
 
 /// The Borda ranking of a sweep: per strategy and over all strategies.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BordaReport {
-    /// Every cell.
+    /// Every ranked cell (cells with fewer than two structures are not ranked).
     pub cells: Vec<CellResult>,
-    /// Per strategy: its standings.
-    pub per_strategy: Vec<(String, Vec<Standing>)>,
-    /// Over all cells of all strategies.
-    pub overall: Vec<Standing>,
+    /// Per strategy: its standings, and the share of bootstrap resamples its winner still wins.
+    pub per_strategy: Vec<(String, Vec<Standing>, f64)>,
+    /// Over all cells of all strategies, and the winner's bootstrap share.
+    pub overall: (Vec<Standing>, f64),
 }
 
-/// Ranks the structures in every (strategy, team size, challenge) cell and sums Borda points.
-pub fn borda_report(rows: &[RankRow]) -> BordaReport {
-    use std::collections::BTreeMap;
-    let mut cells: BTreeMap<CellKey, BTreeMap<String, Sums>> = BTreeMap::new();
+/// A Borda cell: (strategy, team size, grid values, challenge).
+type CellKey = (String, u32, Vec<String>, String);
+/// Per topology: delivered and links held by replicate.
+type CellData = BTreeMap<String, BTreeMap<u64, (f64, f64)>>;
+
+fn entries(cands: &CellData, sample: Option<&[usize]>, reps: &[u64]) -> Vec<Entry> {
+    cands
+        .iter()
+        .map(|(t, by_rep)| {
+            let (mut sum, mut cost, mut n) = (0.0, 0.0, 0usize);
+            match sample {
+                None => {
+                    for (d, c) in by_rep.values() {
+                        sum += d;
+                        cost += c;
+                        n += 1;
+                    }
+                }
+                Some(idx) => {
+                    for &i in idx {
+                        if let Some((d, c)) = reps.get(i).and_then(|r| by_rep.get(r)) {
+                            sum += d;
+                            cost += c;
+                            n += 1;
+                        }
+                    }
+                }
+            }
+            let n = n.max(1) as f64;
+            Entry {
+                candidate: t.clone(),
+                mean: sum / n,
+                cost: cost / n,
+            }
+        })
+        .collect()
+}
+
+/// Ranks the structures in every (strategy, team size, grid values, challenge) cell, sums Borda
+/// points, and measures the winners' stability over `resamples` bootstrap resamples of the
+/// replicates (the same replicate indices in every cell, so the pairing is kept).
+pub fn borda_report(rows: &[RankRow], resamples: usize, seed: u64) -> BordaReport {
+    let mut cells: BTreeMap<CellKey, CellData> = BTreeMap::new();
+    let mut all_reps: Vec<u64> = Vec::new();
     for r in rows {
-        let e = cells
-            .entry((r.strategy.clone(), r.robots, r.challenge.clone()))
+        cells
+            .entry((
+                r.strategy.clone(),
+                r.robots,
+                r.grid.clone(),
+                r.challenge.clone(),
+            ))
             .or_default()
             .entry(r.topology.clone())
-            .or_insert((0.0, 0.0, 0));
-        e.0 += r.delivered;
-        e.1 += r.mean_degree * f64::from(r.robots) / 2.0;
-        e.2 += 1;
+            .or_default()
+            .insert(
+                r.rep,
+                (r.delivered, r.mean_degree * f64::from(r.robots) / 2.0),
+            );
+        all_reps.push(r.rep);
     }
+    all_reps.sort_unstable();
+    all_reps.dedup();
+    cells.retain(|_, c| c.len() >= 2);
     let mut out_cells = Vec::new();
-    let mut by_strategy: BTreeMap<String, Vec<Vec<Entry>>> = BTreeMap::new();
-    let mut all = Vec::new();
-    for ((strategy, robots, challenge), cands) in cells {
-        let entries: Vec<Entry> = cands
-            .iter()
-            .map(|(t, (sum, cost, n))| Entry {
-                candidate: t.clone(),
-                mean: sum / *n as f64,
-                cost: cost / *n as f64,
-            })
-            .collect();
-        let order = crate::borda::rank_cell(&entries, TOPOLOGY_ORDER);
-        let ranked = order
+    for ((strategy, robots, grid, challenge), cands) in &cells {
+        let e = entries(cands, None, &all_reps);
+        let order = rank_cell(&e, TOPOLOGY_ORDER);
+        let ranked: Vec<(String, f64, f64, usize)> = order
             .iter()
             .map(|&i| {
                 (
-                    entries[i].candidate.clone(),
-                    entries[i].mean,
-                    entries[i].cost,
-                    cands[&entries[i].candidate].2,
+                    e[i].candidate.clone(),
+                    e[i].mean,
+                    e[i].cost,
+                    cands[&e[i].candidate].len(),
                 )
             })
             .collect();
+        let (mut paired, mut welch) = (None, None);
+        if let (Some(a), Some(b)) = (ranked.first(), ranked.get(1)) {
+            let (ra, rb) = (&cands[&a.0], &cands[&b.0]);
+            let common: Vec<u64> = ra.keys().filter(|k| rb.contains_key(k)).copied().collect();
+            let xa: Vec<f64> = common.iter().map(|k| ra[k].0).collect();
+            let xb: Vec<f64> = common.iter().map(|k| rb[k].0).collect();
+            paired = paired_t(&xa, &xb);
+            let wa: Vec<f64> = ra.values().map(|v| v.0).collect();
+            let wb: Vec<f64> = rb.values().map(|v| v.0).collect();
+            welch = welch_t(&wa, &wb);
+        }
         out_cells.push(CellResult {
             strategy: strategy.clone(),
-            robots,
-            challenge,
+            robots: *robots,
+            grid: grid.clone(),
+            challenge: challenge.clone(),
             ranked,
+            paired,
+            welch,
         });
-        by_strategy
-            .entry(strategy)
-            .or_default()
-            .push(entries.clone());
-        all.push(entries);
     }
-    let points = |cells: &[Vec<Entry>]| default_points(cells.first().map(|c| c.len()).unwrap_or(0));
-    let per_strategy = by_strategy
+    let standings =
+        |filter: &dyn Fn(&CellKey) -> bool, sample: Option<&[usize]>| -> Vec<Standing> {
+            let cs: Vec<Vec<Entry>> = cells
+                .iter()
+                .filter(|(k, _)| filter(k))
+                .map(|(_, c)| entries(c, sample, &all_reps))
+                .collect();
+            let points = default_points(cs.first().map(|c| c.len()).unwrap_or(0));
+            borda(&cs, &points, TOPOLOGY_ORDER)
+        };
+    let stability = |filter: &dyn Fn(&CellKey) -> bool, winner: Option<String>| -> f64 {
+        let Some(w) = winner else { return 0.0 };
+        bootstrap_share(all_reps.len(), resamples, seed, |idx| {
+            standings(filter, Some(idx))
+                .first()
+                .map(|s| s.candidate == w)
+                .unwrap_or(false)
+        })
+    };
+    let strategies: Vec<String> = {
+        let mut v: Vec<String> = cells.keys().map(|k| k.0.clone()).collect();
+        v.dedup();
+        v
+    };
+    let per_strategy = strategies
         .into_iter()
-        .map(|(s, c)| (s, borda(&c, &points(&c), TOPOLOGY_ORDER)))
+        .map(|s| {
+            let f = |k: &CellKey| k.0 == s;
+            let t = standings(&f, None);
+            let share = stability(&f, t.first().map(|w| w.candidate.clone()));
+            (s.clone(), t, share)
+        })
         .collect();
-    let overall = borda(&all, &points(&all), TOPOLOGY_ORDER);
+    let all = |_: &CellKey| true;
+    let t = standings(&all, None);
+    let share = stability(&all, t.first().map(|w| w.candidate.clone()));
     BordaReport {
         cells: out_cells,
         per_strategy,
-        overall,
+        overall: (t, share),
     }
 }

@@ -88,7 +88,11 @@ impl Scenario {
             ));
         }
         if r.touch_interval == 0 {
-            return Err(CoreError::scenario(source, "robot.touch_interval", "= 0 must be at least 1"));
+            return Err(CoreError::scenario(
+                source,
+                "robot.touch_interval",
+                "= 0 must be at least 1",
+            ));
         }
         c.range("robot.levy_exponent", r.levy_exponent, 1.01, 3.0)?;
         c.positive("robot.levy_min_run", r.levy_min_run)?;
