@@ -1,5 +1,6 @@
 //! forage-cli: the command-line front end over forage-core (run, calibrate).
 
+mod bench_cmd;
 mod calibrate_cmd;
 mod detect_cmd;
 mod output;
@@ -30,6 +31,8 @@ enum Command {
     Borda(sweep_cmd::BordaArgs),
     /// Join the outputs of sweep shards (--shard K/N) into one sweep folder.
     Merge(sweep_cmd::MergeArgs),
+    /// Robot-steps per second per core on a fixed episode set, and parallel efficiency.
+    Bench(bench_cmd::BenchArgs),
 }
 
 fn main() {
@@ -41,6 +44,7 @@ fn main() {
         Command::Sweep(a) => sweep_cmd::run(a),
         Command::Borda(a) => sweep_cmd::run_borda(a),
         Command::Merge(a) => sweep_cmd::run_merge(a),
+        Command::Bench(a) => bench_cmd::run(a),
     };
     if let Err(e) = result {
         #[expect(

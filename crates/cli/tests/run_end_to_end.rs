@@ -325,3 +325,17 @@ fn gama_run_reports_communication_and_writes_the_robot_trace() {
         assert!(r[3].parse::<f64>().is_ok() && r[5].parse::<u32>().is_ok());
     }
 }
+
+#[test]
+fn bench_prints_speed_per_core_and_parallel_efficiency() {
+    let out = forage(&["bench", "--episodes", "2", "--steps", "500", "--jobs", "2"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("robot-steps/s per core") && text.contains("parallel efficiency"),
+        "{text}"
+    );
+    assert!(
+        text.contains("results identical across thread counts: true"),
+        "{text}"
+    );
+}

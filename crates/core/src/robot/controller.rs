@@ -259,7 +259,11 @@ impl StepCx<'_> {
         };
         match self.tams.enter(self.arena, e, r.id, self.t, delays) {
             Some(until) => {
-                self.world.park(id);
+                if self.scenario.physics.tam_robots == "parked" {
+                    self.world.park(id);
+                } else {
+                    self.world.set_velocity(id, Vec2::ZERO);
+                }
                 r.mode = Mode::InTam { element: e, until };
             }
             None => {
@@ -279,7 +283,12 @@ impl StepCx<'_> {
                 self.counters.steps_in_tam += 1;
                 if self.t >= until {
                     let el = self.arena.elements[element];
-                    if self.world.unpark(id, el.spot) {
+                    let out = if self.world.is_parked(id) {
+                        self.world.unpark(id, el.spot)
+                    } else {
+                        true
+                    };
+                    if out {
                         self.tams.leave(self.arena, element);
                         r.heading = angle_of(el.outward) + uniform_angle(&mut r.rng, 0.6);
                         r.mode = Mode::Explore;

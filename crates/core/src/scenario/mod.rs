@@ -256,6 +256,9 @@ pub struct PhysicsSettings {
     /// `solver`: one collision pass per model step and rapier's solver substeps;
     /// `pipeline`: a whole rapier pipeline step per substep (the fidelity reference).
     pub mode: String,
+    /// Robots inside a TAM: `parked` (out of the physics world: no per-step cost) or `bodies`
+    /// (they stay as bodies standing at the entrance spot: the fidelity reference).
+    pub tam_robots: String,
 }
 
 impl Default for PhysicsSettings {
@@ -263,6 +266,7 @@ impl Default for PhysicsSettings {
         PhysicsSettings {
             max_substep_travel: 0.005,
             mode: "solver".into(),
+            tam_robots: "parked".into(),
         }
     }
 }

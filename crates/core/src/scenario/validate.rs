@@ -157,6 +157,16 @@ impl Scenario {
                 format!("= {:?} is not one of solver, pipeline", self.physics.mode),
             ));
         }
+        if !matches!(self.physics.tam_robots.as_str(), "parked" | "bodies") {
+            return Err(CoreError::scenario(
+                source,
+                "physics.tam_robots",
+                format!(
+                    "= {:?} is not one of parked, bodies",
+                    self.physics.tam_robots
+                ),
+            ));
+        }
         self.decision.validate().map_err(|e| CoreError::Parse {
             source_name: source.to_string(),
             message: e.to_string(),
