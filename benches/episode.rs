@@ -1,4 +1,4 @@
-//! Criterion bench: whole `partition-sweep` episodes (20 robots, m-agu, reoccurring), 15,000 and 2,000 steps.
+//! Criterion bench: whole `partition-sweep` episodes (20 robots, m-agu, gama, reoccurring), 15,000 and 2,000 steps.
 //!
 //! Each iteration builds the episode (`Episode::new`) and runs it to the end, so the figure is
 //! the end-to-end cost of one episode. Throughput is `Elements(robots * steps)`, so criterion
@@ -9,7 +9,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput, criterion_main};
-use forage::{Episode, EpisodeConfig, Scenario, StrategyKind};
+use forage::{Episode, EpisodeConfig, Scenario, StrategyKind, TopologySpec};
 
 /// Team size of the bench.
 const ROBOTS: u32 = 20;
@@ -20,11 +20,12 @@ fn config(steps: u64) -> EpisodeConfig {
     let mut cfg = EpisodeConfig::new(scenario, StrategyKind::MAgu, "reoccurring", 7);
     cfg.robots = ROBOTS;
     cfg.steps = Some(steps);
+    cfg.topology = TopologySpec::Gama;
     cfg
 }
 
 fn episode(c: &mut Criterion) {
-    let mut group = c.benchmark_group("episode_partition_sweep_20_m-agu_reoccurring");
+    let mut group = c.benchmark_group("episode_partition_sweep_20_m-agu_gama_reoccurring");
     group
         .sample_size(10)
         // An episode takes a good fraction of a second: flat sampling keeps 10 samples within

@@ -322,3 +322,36 @@ fn a_grid_dimension_becomes_a_column_and_adding_a_value_keeps_existing_cells() {
     }
     assert!(read(&two.join("borda.md")).contains("[0.6]"));
 }
+
+#[test]
+fn resume_of_a_foreign_partial_file_is_an_error_and_leaves_it_alone() {
+    let dir = case_dir("foreign-partial");
+    small(&dir, &[]);
+    for f in ["episodes.csv", "timings.csv"] {
+        std::fs::remove_file(dir.join(f)).unwrap();
+    }
+    let foreign = "x,y,z\n1,2,3\n";
+    std::fs::write(dir.join("episodes.partial.csv"), foreign).unwrap();
+    let o = forage(&["sweep", "--resume", dir.to_str().unwrap(), "--quiet"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("episodes.partial.csv") && err.contains("header"),
+        "{err}"
+    );
+    assert_eq!(read(&dir.join("episodes.partial.csv")), foreign);
+}
+
+#[test]
+fn baselines_print_the_switching_reference_beside_the_cells() {
+    let dir = case_dir("baselines");
+    let o = small(&dir, &["--baselines"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("switching reference"), "{text}");
+    let csv = read(&dir.join("episodes.csv"));
+    assert!(csv.contains(",always,none,") && csv.contains(",never,none,"));
+    assert!(
+        !read(&dir.join("borda.csv")).contains("always"),
+        "baselines are not Borda candidates"
+    );
+}

@@ -95,7 +95,7 @@ pub fn line_key(line: &str, ngrid: usize) -> String {
 pub const TOPOLOGY_ORDER: &[&str] = &["none", "ring", "small-world:0.2", "full", "gama"];
 
 /// The measure columns of `episodes.csv` (after the configuration, the replicate and the seed).
-pub const MEASURE_COLUMNS: &str = "steps,delivered,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread";
+pub const MEASURE_COLUMNS: &str = "steps,delivered,delivered_per_robot,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread,substeps";
 
 impl GridSpec {
     /// The header of `episodes.csv`.
@@ -263,9 +263,10 @@ pub fn episode_line(k: &SweepKey, r: &EpisodeResult) -> String {
     let mut l = format!("{},{},{}", s.scenario, k.text(), s.seed);
     let _ = write!(
         l,
-        ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
         s.steps,
         s.delivered,
+        s.delivered_per_robot,
         s.give_ups,
         s.abandons,
         s.path_trips,
@@ -287,7 +288,8 @@ pub fn episode_line(k: &SweepKey, r: &EpisodeResult) -> String {
         s.messages_received,
         s.mean_degree,
         s.detections,
-        s.estimate_spread
+        s.estimate_spread,
+        s.substeps
     );
     l
 }
