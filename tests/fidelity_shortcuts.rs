@@ -5,6 +5,9 @@
 //!   (`physics.mode = "solver"`, the default) against a whole pipeline step per substep.
 //! - TAM parking: robots inside a TAM out of the physics world (`physics.tam_robots = "parked"`,
 //!   the default) against robots kept as bodies standing at the TAM's entrance.
+//! - Path parking: robots on the path out of the physics world for the travel time
+//!   (`physics.path_robots = "parked"`) against robots riding physical lanes (`"bodies"`),
+//!   checked with `never`, whose every trip uses the path.
 
 use forage::batch::{mean_sd, run_all};
 use forage::calibrate::paired_seed;
@@ -13,11 +16,15 @@ use forage::{EpisodeConfig, EpisodeResult, Scenario, StrategyKind};
 const REPS: u64 = 20;
 
 fn runs(set: &str) -> Vec<EpisodeResult> {
+    runs_with(set, StrategyKind::MAgu)
+}
+
+fn runs_with(set: &str, strategy: StrategyKind) -> Vec<EpisodeResult> {
     let sc = Scenario::load("partition-sweep", &[set.to_string()]).expect("scenario");
     let configs = (0..REPS)
         .map(|rep| {
             let seed = paired_seed(5, "ab", "step-down", 10, rep);
-            let mut c = EpisodeConfig::new(sc.clone(), StrategyKind::MAgu, "step-down", seed);
+            let mut c = EpisodeConfig::new(sc.clone(), strategy, "step-down", seed);
             c.robots = 10;
             c.steps = Some(6_000);
             c
@@ -60,4 +67,15 @@ fn parked_tam_robots_agree_with_tam_robots_kept_as_bodies() {
         &runs("physics.tam_robots=\"bodies\""),
         "TAM parking",
     );
+}
+
+#[test]
+fn parked_path_riders_agree_with_riders_on_physical_lanes() {
+    for strategy in [StrategyKind::Never, StrategyKind::MAgu] {
+        agree(
+            &runs_with("physics.path_robots=\"parked\"", strategy),
+            &runs_with("physics.path_robots=\"bodies\"", strategy),
+            "path parking",
+        );
+    }
 }

@@ -301,15 +301,29 @@ impl StepCx<'_> {
             Mode::AtLandmark { element, until } => {
                 self.counters.steps_on_path += 1;
                 if self.t >= until {
-                    self.world.park(id);
-                    self.tams.landmark_occupant[element] = None;
-                    if let Some((j, region)) = self.arena.entrance_of_landmark(element) {
-                        r.mode = Mode::OnPath {
-                            entrance: j,
-                            to: region.other(),
-                            until: self.t + self.arena.path_steps,
-                        };
+                    let Some((j, region)) = self.arena.entrance_of_landmark(element) else {
+                        return;
+                    };
+                    if self.scenario.physics.path_robots == "bodies" {
+                        // The fidelity reference: the robot rides a physical lane (one per
+                        // direction) and may enter it only when its start is clear.
+                        let start = lane_point(region, 0.0);
+                        if !self.world.is_free(start, Some(id)) {
+                            return;
+                        }
+                        self.world.teleport(id, start);
+                        let v =
+                            (self.scenario.robot.speed * self.scenario.path.speed_factor) as f32;
+                        self.world.set_velocity(id, Vec2::new(v, 0.0));
+                    } else {
+                        self.world.park(id);
                     }
+                    self.tams.landmark_occupant[element] = None;
+                    r.mode = Mode::OnPath {
+                        entrance: j,
+                        to: region.other(),
+                        until: self.t + self.arena.path_steps,
+                    };
                 }
                 return;
             }
@@ -321,7 +335,17 @@ impl StepCx<'_> {
                 self.counters.steps_on_path += 1;
                 if self.t >= until {
                     let spot = self.arena.entrances[entrance].exit_spot[to.index()];
-                    if self.world.unpark(id, spot) {
+                    let out = if self.world.is_parked(id) {
+                        self.world.unpark(id, spot)
+                    } else {
+                        self.world.set_velocity(id, Vec2::ZERO);
+                        let free = self.world.is_free(spot, Some(id));
+                        if free {
+                            self.world.teleport(id, spot);
+                        }
+                        free
+                    };
+                    if out {
                         r.region = to;
                         r.path_done = true;
                         r.search_start = self.t;
@@ -512,6 +536,16 @@ impl StepCx<'_> {
             _ => {}
         }
     }
+}
+
+/// A point of the physical path lanes (used when `physics.path_robots = "bodies"`): one straight
+/// lane per direction, below the arena, `x` metres from its start.
+fn lane_point(from: Region, x: f32) -> Vec2 {
+    let y = match from {
+        Region::Source => -0.5,
+        Region::Nest => -0.8,
+    };
+    Vec2::new(x, y)
 }
 
 /// The region a robot starts in and its first activity (MODEL.md §2.2).

@@ -259,6 +259,9 @@ pub struct PhysicsSettings {
     /// Robots inside a TAM: `parked` (out of the physics world: no per-step cost) or `bodies`
     /// (they stay as bodies standing at the entrance spot: the fidelity reference).
     pub tam_robots: String,
+    /// Robots on the path: `parked` (out of the physics world for the travel time) or `bodies`
+    /// (they ride physical lanes below the arena: the fidelity reference).
+    pub path_robots: String,
 }
 
 impl Default for PhysicsSettings {
@@ -267,6 +270,7 @@ impl Default for PhysicsSettings {
             max_substep_travel: 0.005,
             mode: "solver".into(),
             tam_robots: "parked".into(),
+            path_robots: "parked".into(),
         }
     }
 }

@@ -157,6 +157,16 @@ impl Scenario {
                 format!("= {:?} is not one of solver, pipeline", self.physics.mode),
             ));
         }
+        if !matches!(self.physics.path_robots.as_str(), "parked" | "bodies") {
+            return Err(CoreError::scenario(
+                source,
+                "physics.path_robots",
+                format!(
+                    "= {:?} is not one of parked, bodies",
+                    self.physics.path_robots
+                ),
+            ));
+        }
         if !matches!(self.physics.tam_robots.as_str(), "parked" | "bodies") {
             return Err(CoreError::scenario(
                 source,
