@@ -113,7 +113,7 @@ pub struct Arena {
     pub path_steps: u64,
 }
 
-/// Number of sources (= nests), caches and entrances per region for n robots (MODEL.md §2.1).
+/// Number of sources (= nests), caches and path entrances per region for n robots (MODEL.md §2.1).
 pub fn counts(scenario: &Scenario, n: u32) -> (u32, u32, u32) {
     let half = n.div_ceil(2).max(1);
     let sources = if scenario.arena.sources > 0 {
@@ -127,11 +127,8 @@ pub fn counts(scenario: &Scenario, n: u32) -> (u32, u32, u32) {
         (half.saturating_sub(1)).max(1)
     };
     let per = scenario.arena.robots_per_entrance;
-    let entrances = if per == 0 {
-        1
-    } else {
-        half.div_ceil(per).max(1)
-    };
+    // MODEL.md §2.1: ceil(n/10) entrances per region, n the team size.
+    let entrances = if per == 0 { 1 } else { n.max(1).div_ceil(per) };
     (sources, caches, entrances)
 }
 
@@ -212,8 +209,16 @@ impl Arena {
             caches.push((rx, dx));
         }
         let mut entrances = Vec::new();
+        // Entrances are spread along the bottom wall at `entrance_spacing`, closer when more of
+        // them must fit between the outer corner and the separating wall.
+        let room = (d - a.entrance_offset - a.exit_lane_offset - 0.1).max(0.0);
+        let spacing = if ne > 1 {
+            a.entrance_spacing.min(room / f64::from(ne - 1))
+        } else {
+            0.0
+        };
         for j in 0..ne {
-            let off = a.entrance_offset + f64::from(j) * a.entrance_spacing;
+            let off = a.entrance_offset + f64::from(j) * spacing;
             let xs = off;
             let xn = x_right - off;
             let ls = elements.len();
@@ -295,3 +300,6 @@ impl Arena {
         })
     }
 }
+
+#[cfg(test)]
+mod tests;
