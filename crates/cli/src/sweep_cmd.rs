@@ -74,6 +74,9 @@ pub struct SweepArgs {
     /// Bootstrap resamples for the winners' stability.
     #[arg(long, default_value_t = 1000)]
     bootstrap: usize,
+    /// Borda points by rank, e.g. 4,3,2,0,0 [default: 4/3/2/0/0 for five structures, 3/2/1/0 for four].
+    #[arg(long, value_delimiter = ',')]
+    points: Option<Vec<f64>>,
     /// No progress lines.
     #[arg(long)]
     quiet: bool,
@@ -87,6 +90,9 @@ pub struct BordaArgs {
     /// Bootstrap resamples.
     #[arg(long, default_value_t = 1000)]
     bootstrap: usize,
+    /// Borda points by rank.
+    #[arg(long, value_delimiter = ',')]
+    points: Option<Vec<f64>>,
 }
 
 /// Arguments of `merge`.
@@ -101,6 +107,9 @@ pub struct MergeArgs {
     /// Bootstrap resamples.
     #[arg(long, default_value_t = 1000)]
     bootstrap: usize,
+    /// Borda points by rank.
+    #[arg(long, value_delimiter = ',')]
+    points: Option<Vec<f64>>,
 }
 
 fn parse_grid(items: &[String]) -> anyhow::Result<Vec<(String, Vec<String>)>> {
@@ -256,6 +265,31 @@ fn read_clean(path: &Path) -> anyhow::Result<String> {
     })
 }
 
+/// `runs/<UTC date>T<time>-sweep`: a new dated folder.
+fn default_dir() -> PathBuf {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let (days, rem) = (secs / 86_400, secs % 86_400);
+    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
+    let z = days as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    PathBuf::from("runs").join(format!(
+        "{year:04}-{month:02}-{day:02}T{:02}{:02}{:02}-sweep",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    ))
+}
+
 /// Runs `sweep`.
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     let (dir, spec, fresh) = match &a.resume {
@@ -271,13 +305,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         }
         None => {
             let spec = spec_from_flags(&a)?;
-            let dir = a.out.clone().unwrap_or_else(|| {
-                let secs = std::time::SystemTime::now()
-                    .duration_since(std::time::UNIX_EPOCH)
-                    .map(|d| d.as_secs())
-                    .unwrap_or(0);
-                PathBuf::from("runs").join(format!("sweep-{secs}"))
-            });
+            let dir = a.out.clone().unwrap_or_else(default_dir);
             if dir.join("grid.json").exists() {
                 anyhow::bail!(
                     "{}: already holds a sweep; continue it with --resume {}",
@@ -427,7 +455,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         finalise(&timings_partial, &dir.join("timings.csv"), 5 + ngrid)?;
     }
     let wall = start.elapsed().as_secs_f64();
-    let mut msg = rank_and_write(&dir, &spec, a.bootstrap)?;
+    let mut msg = rank_and_write(&dir, &spec, a.bootstrap, a.points.as_deref())?;
     let _ = writeln!(
         msg,
         "{ran} episodes run in {wall:.1} s ({:.2} episodes/s); results in {}",
@@ -527,12 +555,17 @@ fn references(rows: &[RankRow], spec: &GridSpec) -> Vec<(u32, Vec<String>, Strin
     out
 }
 
-fn rank_and_write(dir: &Path, spec: &GridSpec, bootstrap: usize) -> anyhow::Result<String> {
+fn rank_and_write(
+    dir: &Path,
+    spec: &GridSpec,
+    bootstrap: usize,
+    points: Option<&[f64]>,
+) -> anyhow::Result<String> {
     let path = dir.join("episodes.csv");
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("{}: cannot read", path.display()))?;
     let rows = read_rank_rows(&path.display().to_string(), &text)?;
-    let report = borda_report(&rows, bootstrap, spec.seed);
+    let report = borda_report(&rows, bootstrap, spec.seed, points);
     let refs = references(&rows, spec);
     let md = render(&report, &refs);
     write_borda(dir, &report)?;
@@ -683,7 +716,7 @@ pub fn run_borda(a: BordaArgs) -> anyhow::Result<()> {
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok());
     let seed = spec.as_ref().map(|s| s.seed).unwrap_or(2026);
-    let report = borda_report(&rows, a.bootstrap, seed);
+    let report = borda_report(&rows, a.bootstrap, seed, a.points.as_deref());
     let refs = spec
         .as_ref()
         .map(|s| references(&rows, s))
@@ -767,7 +800,7 @@ pub fn run_merge(a: MergeArgs) -> anyhow::Result<()> {
             write_atomic(&a.out.join(f), &t)?;
         }
     }
-    let msg = rank_and_write(&a.out, &spec, a.bootstrap)?;
+    let msg = rank_and_write(&a.out, &spec, a.bootstrap, a.points.as_deref())?;
     #[expect(clippy::print_stdout, reason = "the command's output")]
     {
         print!("{msg}");

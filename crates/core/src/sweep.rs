@@ -463,8 +463,14 @@ fn entries(cands: &CellData, sample: Option<&[usize]>, reps: &[u64]) -> Vec<Entr
 
 /// Ranks the structures in every (strategy, team size, grid values, challenge) cell, sums Borda
 /// points, and measures the winners' stability over `resamples` bootstrap resamples of the
-/// replicates (the same replicate indices in every cell, so the pairing is kept).
-pub fn borda_report(rows: &[RankRow], resamples: usize, seed: u64) -> BordaReport {
+/// replicates (the same replicate indices in every cell, so the pairing is kept). `points`
+/// overrides the points by rank (default: 4/3/2/0/0 for five candidates, 3/2/1/0 for four).
+pub fn borda_report(
+    rows: &[RankRow],
+    resamples: usize,
+    seed: u64,
+    points: Option<&[f64]>,
+) -> BordaReport {
     let mut cells: BTreeMap<CellKey, CellData> = BTreeMap::new();
     let mut all_reps: Vec<u64> = Vec::new();
     for r in rows {
@@ -530,8 +536,11 @@ pub fn borda_report(rows: &[RankRow], resamples: usize, seed: u64) -> BordaRepor
                 .filter(|(k, _)| filter(k))
                 .map(|(_, c)| entries(c, sample, &all_reps))
                 .collect();
-            let points = default_points(cs.first().map(|c| c.len()).unwrap_or(0));
-            borda(&cs, &points, TOPOLOGY_ORDER)
+            let pts = match points {
+                Some(p) => p.to_vec(),
+                None => default_points(cs.first().map(|c| c.len()).unwrap_or(0)),
+            };
+            borda(&cs, &pts, TOPOLOGY_ORDER)
         };
     let stability = |filter: &dyn Fn(&CellKey) -> bool, winner: Option<String>| -> f64 {
         let Some(w) = winner else { return 0.0 };
