@@ -1,0 +1,106 @@
+//! `import forage`: a thin Python front end over forage-core (one episode as a dict, the names
+//! of the built-in scenarios, strategies, challenges). Errors become `ValueError`s carrying
+//! forage's one-line message (file, key, allowed values).
+
+use pyo3::prelude::*;
+
+/// The Python module.
+#[pymodule]
+mod forage {
+    use forage_core::{
+        BUILTIN_CHALLENGES, Episode, EpisodeConfig, Scenario, StrategyKind, TopologySpec,
+    };
+    use pyo3::exceptions::PyValueError;
+    use pyo3::prelude::*;
+
+    fn value_error(e: impl std::fmt::Display) -> PyErr {
+        PyValueError::new_err(e.to_string())
+    }
+
+    /// Runs one episode and returns its summary as a dict (the keys of `forage-cli run --json`);
+    /// with `timeseries_every`, the dict also holds "timeseries": a list of rows.
+    #[pyfunction]
+    #[pyo3(signature = (scenario = "partition-sweep", strategy = None, challenge = None, robots = None, seed = 1, steps = None, topology = None, set = None, timeseries_every = None))]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "mirrors the keyword arguments of forage-cli run"
+    )]
+    fn run<'py>(
+        py: Python<'py>,
+        scenario: &str,
+        strategy: Option<&str>,
+        challenge: Option<&str>,
+        robots: Option<u32>,
+        seed: u64,
+        steps: Option<u64>,
+        topology: Option<&str>,
+        set: Option<Vec<String>>,
+        timeseries_every: Option<u64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let sc = Scenario::load(scenario, &set.unwrap_or_default()).map_err(value_error)?;
+        let strategy: StrategyKind = strategy
+            .unwrap_or(sc.strategy.as_str())
+            .parse()
+            .map_err(|e| value_error(format!("strategy: {e}")))?;
+        let challenge = challenge
+            .map(str::to_string)
+            .unwrap_or_else(|| sc.challenge.clone());
+        let topology: TopologySpec = match topology {
+            Some(t) => t
+                .parse()
+                .map_err(|e| value_error(format!("topology: {e}")))?,
+            None => sc.topology.clone(),
+        };
+        let mut cfg = EpisodeConfig::new(sc, strategy, &challenge, seed);
+        if let Some(n) = robots {
+            cfg.robots = n;
+        }
+        cfg.steps = steps;
+        cfg.topology = topology;
+        cfg.timeseries_every = timeseries_every;
+        let episode = Episode::new(cfg).map_err(value_error)?;
+        // The simulation does not touch Python objects: let other Python threads run.
+        let result = py.detach(|| episode.run());
+        let mut v = serde_json::to_value(&result.summary).map_err(value_error)?;
+        if timeseries_every.is_some()
+            && let Some(obj) = v.as_object_mut()
+        {
+            let rows = serde_json::to_value(&result.timeseries).map_err(value_error)?;
+            obj.insert("timeseries".into(), rows);
+        }
+        let text = serde_json::to_string(&v).map_err(value_error)?;
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    /// The built-in scenario names.
+    #[pyfunction]
+    fn scenarios() -> Vec<String> {
+        forage_core::scenario::BUILTIN
+            .iter()
+            .map(|(n, _)| (*n).to_string())
+            .collect()
+    }
+
+    /// The strategy names.
+    #[pyfunction]
+    fn strategies() -> Vec<String> {
+        StrategyKind::ALL
+            .iter()
+            .map(|s| s.name().to_string())
+            .collect()
+    }
+
+    /// The built-in challenge names.
+    #[pyfunction]
+    fn challenges() -> Vec<String> {
+        BUILTIN_CHALLENGES
+            .iter()
+            .map(|s| (*s).to_string())
+            .collect()
+    }
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))
+    }
+}
