@@ -513,10 +513,10 @@ fn references(rows: &[RankRow], spec: &GridSpec) -> Vec<(u32, Vec<String>, Strin
         let v: Vec<f64> = rows
             .iter()
             .filter(|r| {
-                r.strategy == s
-                    && r.challenge == "constant-short"
-                    && r.robots == robots
-                    && r.grid == grid
+                r.key.strategy == s
+                    && r.key.challenge == "constant-short"
+                    && r.key.robots == robots
+                    && r.key.grid == grid
             })
             .map(|r| r.delivered)
             .collect();
@@ -526,8 +526,10 @@ fn references(rows: &[RankRow], spec: &GridSpec) -> Vec<(u32, Vec<String>, Strin
             Some(v.iter().sum::<f64>() / v.len() as f64)
         }
     };
-    let mut cells: Vec<(u32, Vec<String>)> =
-        rows.iter().map(|r| (r.robots, r.grid.clone())).collect();
+    let mut cells: Vec<(u32, Vec<String>)> = rows
+        .iter()
+        .map(|r| (r.key.robots, r.key.grid.clone()))
+        .collect();
     cells.sort();
     cells.dedup();
     for (robots, grid) in cells {

@@ -27,17 +27,24 @@ pub fn default_points(candidates: usize) -> Vec<f64> {
 /// Ranks one cell: indices into `entries`, best first. `order` is the fixed tie-break order
 /// (a candidate not in it goes last, by name).
 pub fn rank_cell(entries: &[Entry], order: &[&str]) -> Vec<usize> {
-    let pos = |c: &str| order.iter().position(|o| *o == c).unwrap_or(order.len());
     let mut idx: Vec<usize> = (0..entries.len()).collect();
     idx.sort_by(|&a, &b| {
         let (x, y) = (&entries[a], &entries[b]);
-        y.mean
-            .total_cmp(&x.mean)
-            .then(x.cost.total_cmp(&y.cost))
-            .then(pos(&x.candidate).cmp(&pos(&y.candidate)))
-            .then(x.candidate.cmp(&y.candidate))
+        y.mean.total_cmp(&x.mean).then(by_cost_then_order(
+            (&x.candidate, x.cost),
+            (&y.candidate, y.cost),
+            order,
+        ))
     });
     idx
+}
+
+/// The tie-break of cells and totals: the cheaper first, then the fixed order, then the name.
+fn by_cost_then_order(a: (&str, f64), b: (&str, f64), order: &[&str]) -> std::cmp::Ordering {
+    let pos = |c: &str| order.iter().position(|o| *o == c).unwrap_or(order.len());
+    a.1.total_cmp(&b.1)
+        .then(pos(a.0).cmp(&pos(b.0)))
+        .then(a.0.cmp(b.0))
 }
 
 /// A candidate's standing over all cells.
@@ -80,13 +87,12 @@ pub fn borda(cells: &[Vec<Entry>], points: &[f64], order: &[&str]) -> Vec<Standi
             s.cost += e.cost / cells.len() as f64;
         }
     }
-    let pos = |c: &str| order.iter().position(|o| *o == c).unwrap_or(order.len());
     table.sort_by(|a, b| {
-        b.points
-            .total_cmp(&a.points)
-            .then(a.cost.total_cmp(&b.cost))
-            .then(pos(&a.candidate).cmp(&pos(&b.candidate)))
-            .then(a.candidate.cmp(&b.candidate))
+        b.points.total_cmp(&a.points).then(by_cost_then_order(
+            (&a.candidate, a.cost),
+            (&b.candidate, b.cost),
+            order,
+        ))
     });
     table
 }

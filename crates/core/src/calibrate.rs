@@ -42,6 +42,11 @@ pub enum Target {
 /// What one row runs: strategy, challenge, team size, target, topology.
 type RowSpec<'a> = (StrategyKind, &'a str, u32, Target, TopologySpec);
 
+/// A row without links.
+fn row(strategy: StrategyKind, challenge: &str, robots: u32, target: Target) -> RowSpec<'_> {
+    (strategy, challenge, robots, target, TopologySpec::None)
+}
+
 /// One measured row.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CalRow {
@@ -189,7 +194,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
     let (spec, record_strategies): (Vec<RowSpec<'_>>, bool) = match sc.name.as_str() {
         "partition-sweep" => (
             vec![
-                (
+                row(
                     Greedy,
                     "constant-short",
                     n,
@@ -197,29 +202,15 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
                         value: 23.0,
                         tolerance: 0.2,
                     },
-                    TopologySpec::None,
                 ),
-                (
+                row(
                     Never,
                     "constant-short",
                     n,
                     Target::PerRobotRange { lo: 7.6, hi: 10.6 },
-                    TopologySpec::None,
                 ),
-                (
-                    Always,
-                    "constant-short",
-                    n,
-                    Target::Record,
-                    TopologySpec::None,
-                ),
-                (
-                    Always,
-                    "constant-long",
-                    n,
-                    Target::Record,
-                    TopologySpec::None,
-                ),
+                row(Always, "constant-short", n, Target::Record),
+                row(Always, "constant-long", n, Target::Record),
                 (
                     Greedy,
                     "constant-long",
@@ -235,7 +226,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
         ),
         "partition-small" => (
             vec![
-                (
+                row(
                     Always,
                     "constant-short",
                     n,
@@ -243,9 +234,8 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
                         value: 78.0,
                         tolerance: 0.2,
                     },
-                    TopologySpec::None,
                 ),
-                (
+                row(
                     Always,
                     "constant-long",
                     n,
@@ -253,9 +243,8 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
                         value: 28.1,
                         tolerance: 0.2,
                     },
-                    TopologySpec::None,
                 ),
-                (
+                row(
                     Never,
                     "constant-short",
                     n,
@@ -263,34 +252,15 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
                         value: 39.9,
                         tolerance: 0.2,
                     },
-                    TopologySpec::None,
                 ),
             ],
             true,
         ),
         _ => (
             vec![
-                (
-                    Always,
-                    "constant-short",
-                    n,
-                    Target::Record,
-                    TopologySpec::None,
-                ),
-                (
-                    Always,
-                    "constant-long",
-                    n,
-                    Target::Record,
-                    TopologySpec::None,
-                ),
-                (
-                    Never,
-                    "constant-short",
-                    n,
-                    Target::Record,
-                    TopologySpec::None,
-                ),
+                row(Always, "constant-short", n, Target::Record),
+                row(Always, "constant-long", n, Target::Record),
+                row(Never, "constant-short", n, Target::Record),
             ],
             true,
         ),
@@ -299,7 +269,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
     if record_strategies {
         for s in [MAgu, M2011, Greedy] {
             for ch in ["step-up", "step-down"] {
-                spec.push((s, ch, n, Target::Record, TopologySpec::None));
+                spec.push(row(s, ch, n, Target::Record));
             }
         }
     }
@@ -343,7 +313,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> 
         let mut sspec = Vec::new();
         for &m in &o.scaling_sizes {
             for (s, ch) in [(Greedy, "constant-short"), (Never, "constant-short")] {
-                sspec.push((s, ch, m, Target::Record, TopologySpec::None));
+                sspec.push(row(s, ch, m, Target::Record));
             }
         }
         scaling = measure(sc, &sspec, o)?;

@@ -307,18 +307,8 @@ pub fn timing_line(k: &SweepKey, r: &EpisodeResult) -> String {
 /// What the Borda ranking needs of one episode row.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RankRow {
-    /// Challenge.
-    pub challenge: String,
-    /// Team size.
-    pub robots: u32,
-    /// Grid values.
-    pub grid: Vec<String>,
-    /// Strategy.
-    pub strategy: String,
-    /// Topology.
-    pub topology: String,
-    /// Replicate.
-    pub rep: u64,
+    /// Where the episode sits in the grid.
+    pub key: SweepKey,
     /// Delivered objects.
     pub delivered: f64,
     /// Mean degree (links held = mean_degree * robots / 2).
@@ -380,12 +370,14 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, CoreError>
             })
         };
         out.push(RankRow {
-            challenge: f[ic].to_string(),
-            robots: num(ir)? as u32,
-            grid: f[ir + 1..is].iter().map(|v| (*v).to_string()).collect(),
-            strategy: f[is].to_string(),
-            topology: f[it].to_string(),
-            rep: num(irep)? as u64,
+            key: SweepKey {
+                challenge: f[ic].to_string(),
+                robots: num(ir)? as u32,
+                grid: f[ir + 1..is].iter().map(|v| (*v).to_string()).collect(),
+                strategy: f[is].to_string(),
+                topology: f[it].to_string(),
+                rep: num(irep)? as u64,
+            },
             delivered: num(id)?,
             mean_degree: num(im)?,
         });
@@ -476,19 +468,19 @@ pub fn borda_report(
     for r in rows {
         cells
             .entry((
-                r.strategy.clone(),
-                r.robots,
-                r.grid.clone(),
-                r.challenge.clone(),
+                r.key.strategy.clone(),
+                r.key.robots,
+                r.key.grid.clone(),
+                r.key.challenge.clone(),
             ))
             .or_default()
-            .entry(r.topology.clone())
+            .entry(r.key.topology.clone())
             .or_default()
             .insert(
-                r.rep,
-                (r.delivered, r.mean_degree * f64::from(r.robots) / 2.0),
+                r.key.rep,
+                (r.delivered, r.mean_degree * f64::from(r.key.robots) / 2.0),
             );
-        all_reps.push(r.rep);
+        all_reps.push(r.key.rep);
     }
     all_reps.sort_unstable();
     all_reps.dedup();

@@ -8,6 +8,17 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
+    fn one_of(&self, key: &str, v: &str, allowed: &[&str]) -> Result<(), CoreError> {
+        if allowed.contains(&v) {
+            Ok(())
+        } else {
+            Err(CoreError::scenario(
+                self.source,
+                key,
+                format!("= {v:?} is not one of {}", allowed.join(", ")),
+            ))
+        }
+    }
     fn positive(&self, key: &str, v: f64) -> Result<(), CoreError> {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -150,33 +161,17 @@ impl Scenario {
             1e-4,
             0.05,
         )?;
-        if !matches!(self.physics.mode.as_str(), "solver" | "pipeline") {
-            return Err(CoreError::scenario(
-                source,
-                "physics.mode",
-                format!("= {:?} is not one of solver, pipeline", self.physics.mode),
-            ));
-        }
-        if !matches!(self.physics.path_robots.as_str(), "parked" | "bodies") {
-            return Err(CoreError::scenario(
-                source,
-                "physics.path_robots",
-                format!(
-                    "= {:?} is not one of parked, bodies",
-                    self.physics.path_robots
-                ),
-            ));
-        }
-        if !matches!(self.physics.tam_robots.as_str(), "parked" | "bodies") {
-            return Err(CoreError::scenario(
-                source,
-                "physics.tam_robots",
-                format!(
-                    "= {:?} is not one of parked, bodies",
-                    self.physics.tam_robots
-                ),
-            ));
-        }
+        c.one_of("physics.mode", &self.physics.mode, &["solver", "pipeline"])?;
+        c.one_of(
+            "physics.path_robots",
+            &self.physics.path_robots,
+            &["parked", "bodies"],
+        )?;
+        c.one_of(
+            "physics.tam_robots",
+            &self.physics.tam_robots,
+            &["parked", "bodies"],
+        )?;
         self.decision.validate().map_err(|e| CoreError::Parse {
             source_name: source.to_string(),
             message: e.to_string(),
