@@ -5,7 +5,7 @@
 use clap::Args;
 use forage_core::batch::run_all;
 use forage_core::calibrate::paired_seed;
-use forage_core::detection::DetectionQuality;
+use forage_core::detection::{DegreeByPiece, DetectionQuality, WindowStart};
 use forage_core::{EpisodeConfig, Scenario, Schedule, StrategyKind, TopologySpec};
 
 /// Arguments of `detect`.
@@ -74,26 +74,35 @@ pub fn run(a: DetectArgs) -> anyhow::Result<()> {
             .collect();
         let results = run_all(configs, a.jobs)?;
         let schedule = Schedule::from_name(challenge, &sc, sc.steps)?;
-        let mut q = DetectionQuality::default();
-        for r in &results {
-            q.add(
-                &r.robot_trace,
-                a.robots,
-                r.summary.steps,
-                &schedule,
-                a.window,
-            );
+        for (label, start) in [
+            ("from change", WindowStart::Change),
+            ("from evidence", WindowStart::Evidence),
+        ] {
+            let mut q = DetectionQuality::default();
+            for r in &results {
+                q.add(
+                    &r.robot_trace,
+                    a.robots,
+                    r.summary.steps,
+                    &schedule,
+                    a.window,
+                    start,
+                );
+            }
+            out.push_str(&quality_line(challenge, label, &q));
         }
+        let mut degrees = DegreeByPiece::default();
+        for r in &results {
+            degrees.add(&r.robot_trace, &schedule);
+        }
+        let pieces: Vec<String> = degrees
+            .means()
+            .iter()
+            .map(|(aimed, held)| format!("{aimed:.2}/{held:.2}"))
+            .collect();
         out.push_str(&format!(
-            "  {challenge:<15} rises detected {:>5.1}% ({}/{}) | falls detected {:>5.1}% ({}/{}) | mean events to detection {:.2} | false per robot per 5,000 steps {:.2}\n",
-            100.0 * q.up_share(),
-            q.up_detected,
-            q.up_cases,
-            100.0 * q.down_share(),
-            q.down_detected,
-            q.down_cases,
-            q.mean_events_to_detection(),
-            q.false_per_robot_per_5000()
+            "  {challenge:<15} degree aimed/held per piece of the schedule: {}\n",
+            pieces.join(" | ")
         ));
     }
     #[expect(clippy::print_stdout, reason = "the command's output")]
@@ -101,4 +110,30 @@ pub fn run(a: DetectArgs) -> anyhow::Result<()> {
         print!("{out}");
     }
     Ok(())
+}
+
+/// One line of the report: one challenge, one window start.
+fn quality_line(challenge: &str, label: &str, q: &DetectionQuality) -> String {
+    let changes = q.up_cases + q.down_cases;
+    let mut line = format!("  {challenge:<15} {label:<13}");
+    if changes > 0 {
+        line.push_str(&format!(
+            " | rises {:>5.1}% ({}/{}) | falls {:>5.1}% ({}/{}) | to detection {:.2} events, {:.0} steps | evidence after {:.2} events, within the window {:.1}%",
+            100.0 * q.up_share(),
+            q.up_detected,
+            q.up_cases,
+            100.0 * q.down_share(),
+            q.down_detected,
+            q.down_cases,
+            q.mean_events_to_detection(),
+            q.mean_steps_to_detection(),
+            q.mean_events_to_evidence(),
+            100.0 * q.evidence_in_first_window_share(),
+        ));
+    }
+    line.push_str(&format!(
+        " | false per robot per 5,000 steps {:.2}\n",
+        q.false_per_robot_per_5000()
+    ));
+    line
 }

@@ -24,7 +24,7 @@ pub struct RunArgs {
     /// Communication structure (none, ring, regular:K, small-world[:P], full, gama); default: the scenario's.
     #[arg(long)]
     topology: Option<String>,
-    /// Write a per-robot learning-event trace CSV here (step, robot, pnp, gamma, detection, aimed_degree, degree).
+    /// Write a per-robot learning-event trace CSV here (step, robot, pnp, gamma, detection, aimed_degree, degree, task, t_m, emitter, began).
     #[arg(long)]
     robot_trace: Option<PathBuf>,
     /// Robots to trace with --robot-trace (comma list; default all).
@@ -113,7 +113,9 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         write_atomic(p, s.as_bytes()).with_context(|| "--timeseries")?;
     }
     if let Some(p) = &a.robot_trace {
-        let mut s = String::from("step,robot,pnp,gamma,detection,aimed_degree,degree\n");
+        let mut s = String::from(
+            "step,robot,pnp,gamma,detection,aimed_degree,degree,task,t_m,emitter,began\n",
+        );
         for r in &result.robot_trace {
             let gamma = r.gamma.map(|g| g.to_string()).unwrap_or_default();
             let det = match r.detection {
@@ -124,8 +126,18 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
             let aim = r.aimed_degree.map(|d| d.to_string()).unwrap_or_default();
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{}",
-                r.step, r.robot, r.pnp, gamma, det, aim, r.degree
+                "{},{},{},{},{},{},{},{},{},{},{}",
+                r.step,
+                r.robot,
+                r.pnp,
+                gamma,
+                det,
+                aim,
+                r.degree,
+                r.task.code(),
+                r.t_m,
+                r.emitter,
+                r.began
             );
         }
         write_atomic(p, s.as_bytes()).with_context(|| "--robot-trace")?;

@@ -314,16 +314,35 @@ fn gama_run_reports_communication_and_writes_the_robot_trace() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("step,robot,pnp,gamma,detection,aimed_degree,degree")
+        Some("step,robot,pnp,gamma,detection,aimed_degree,degree,task,t_m,emitter,began")
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert!(!rows.is_empty());
     for r in &rows {
-        assert_eq!(r.len(), 7);
+        assert_eq!(r.len(), 11);
         assert!(r[1] == "0" || r[1] == "3");
         assert!(["", "up", "down"].contains(&r[4]));
         assert!(r[3].parse::<f64>().is_ok() && r[5].parse::<u32>().is_ok());
+        assert!(
+            ["PS", "DC", "PC", "DN", "H", "S"].contains(&r[7]),
+            "task {}",
+            r[7]
+        );
+        let (step, t_m, began) = (
+            r[0].parse::<u64>().unwrap(),
+            r[8].parse::<f64>().unwrap(),
+            r[10].parse::<u64>().unwrap(),
+        );
+        assert!(r[9].parse::<u32>().unwrap() < 6);
+        // An own event began t_M steps before it; a heard one, a step of latency earlier.
+        let lag = step - began - t_m as u64;
+        if r[9] == r[1] {
+            assert_eq!(lag, 0);
+        } else {
+            assert_eq!(lag, 1);
+        }
     }
+    assert!(rows.iter().any(|r| r[9] != r[1]), "some events are heard");
 }
 
 #[test]
@@ -338,4 +357,42 @@ fn bench_prints_speed_per_core_and_parallel_efficiency() {
         text.contains("results identical across thread counts: true"),
         "{text}"
     );
+}
+
+#[test]
+fn detect_reports_both_window_starts_and_degrees_per_piece() {
+    let out = forage(&[
+        "detect",
+        "--reps",
+        "2",
+        "--robots",
+        "6",
+        "--set",
+        "steps=3000",
+        "--set",
+        "delays.change_step=1500",
+    ]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    for challenge in ["step-up", "step-down", "reoccurring"] {
+        for start in ["from change", "from evidence"] {
+            let line = text
+                .lines()
+                .find(|l| l.contains(challenge) && l.contains(start))
+                .unwrap_or_else(|| panic!("no {challenge} {start} line in\n{text}"));
+            assert!(line.contains("evidence after"), "{line}");
+        }
+        let degrees = text
+            .lines()
+            .find(|l| l.contains(challenge) && l.contains("degree aimed/held"))
+            .unwrap();
+        let pieces = degrees.rsplit(": ").next().unwrap().split(" | ").count();
+        assert_eq!(
+            pieces,
+            if challenge == "reoccurring" { 3 } else { 2 },
+            "{degrees}"
+        );
+    }
+    // The 12 (robot, change) cases of step-up: 2 replicates of 6 robots.
+    assert!(text.contains("/12)"), "{text}");
+    assert!(text.contains("constant-long   from change   | false per robot"));
 }

@@ -364,12 +364,16 @@ impl Episode {
                 let Some(task) = Task::from_index(task) else {
                     continue;
                 };
+                let from = self.inbox[k].from;
                 let r = &mut self.robots[i];
                 r.est.learn(task, t_m, alpha);
                 r.learned |= 1 << task.index();
                 self.counters.learning_events += 1;
                 self.counters.heard_learning_events += 1;
-                self.after_learning(i);
+                let began = self
+                    .t
+                    .saturating_sub(u64::from(self.cfg.scenario.comms.latency) + t_m as u64);
+                self.after_learning(i, task, t_m, from, began);
             }
         }
     }
@@ -379,7 +383,8 @@ impl Episode {
     fn speak(&mut self) {
         for k in 0..self.events.len() {
             let ev = self.events[k];
-            self.after_learning(ev.robot as usize);
+            let began = ev.step.saturating_sub(ev.t_m as u64);
+            self.after_learning(ev.robot as usize, ev.task, ev.t_m, ev.robot, began);
             let payload = Payload::Updating {
                 task: ev.task.index() as u8,
                 t_m: ev.t_m,
@@ -390,8 +395,9 @@ impl Episode {
     }
 
     /// After any learning event of robot `i`: the topology's hook (Gama's filter and link
-    /// policy) and the per-robot trace.
-    fn after_learning(&mut self, i: usize) {
+    /// policy) and the per-robot trace. The event applied `t_m` to `task`; it was the
+    /// activity of `emitter`, begun at step `began`.
+    fn after_learning(&mut self, i: usize, task: Task, t_m: f64, emitter: u32, began: u64) {
         let pnp = self.robots[i].est.pnp();
         let snap = self
             .topology
@@ -408,6 +414,10 @@ impl Episode {
                 detection: snap.and_then(|s| s.detection),
                 aimed_degree: snap.map(|s| s.aimed_degree),
                 degree: self.topology.degree(i as u32),
+                task,
+                t_m,
+                emitter,
+                began,
             });
         }
     }

@@ -163,4 +163,13 @@ pub struct RobotTraceRow {
     pub aimed_degree: Option<u32>,
     /// Links held at that moment.
     pub degree: usize,
+    /// The task code the event updated.
+    pub task: forage_decision::Task,
+    /// The measured time `t_M` it applied (Eq. 14).
+    pub t_m: f64,
+    /// The robot whose activity it was (`robot` itself for an own activity end).
+    pub emitter: u32,
+    /// The step that activity began (its end minus `t_M`; for a heard event, the delivery
+    /// step minus the medium's latency minus `t_M`).
+    pub began: u64,
 }
