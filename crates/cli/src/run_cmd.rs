@@ -48,6 +48,14 @@ pub struct RunArgs {
     /// Time-series row interval in steps.
     #[arg(long, default_value_t = 100)]
     every: u64,
+    /// Write an MCAP recording here: the arena, a frame every --record-every steps (poses,
+    /// tasks, sub-states, loads, degrees, caches), the learning events (of --trace-robots)
+    /// and the time series (every --every steps), with the scenario and the summary.
+    #[arg(long)]
+    mcap: Option<PathBuf>,
+    /// Frame interval of --mcap in steps.
+    #[arg(long, default_value_t = 10)]
+    record_every: u64,
     /// Override a scenario value, e.g. --set robot.speed=0.02 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
@@ -70,11 +78,17 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     if a.every == 0 {
         anyhow::bail!("--every: 0 is not allowed (a number of steps >= 1)");
     }
+    if a.record_every == 0 {
+        anyhow::bail!("--record-every: 0 is not allowed (a number of steps >= 1)");
+    }
     let topology = match &a.topology {
         Some(t) => t.parse().map_err(|e| anyhow::anyhow!("--topology: {e}"))?,
         None => scenario.topology.clone(),
     };
-    for p in [&a.timeseries, &a.robot_trace].into_iter().flatten() {
+    for p in [&a.timeseries, &a.robot_trace, &a.mcap]
+        .into_iter()
+        .flatten()
+    {
         check_writable(p)?;
     }
     let mut cfg = EpisodeConfig::new(scenario, strategy, &challenge, a.seed);
@@ -83,14 +97,20 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     }
     cfg.steps = a.steps;
     cfg.topology = topology;
-    if a.robot_trace.is_some() {
+    if a.robot_trace.is_some() || a.mcap.is_some() {
         cfg.robot_trace = Some(a.trace_robots.clone());
     }
-    if a.timeseries.is_some() {
+    if a.timeseries.is_some() || a.mcap.is_some() {
         cfg.timeseries_every = Some(a.every);
     }
-    let episode = Episode::new(cfg)?;
+    if a.mcap.is_some() {
+        cfg.record_every = Some(a.record_every);
+    }
+    let episode = Episode::new(cfg.clone())?;
     let result = episode.run();
+    if let Some(p) = &a.mcap {
+        forage_core::recording::write_mcap(p, &cfg, &result).with_context(|| "--mcap")?;
+    }
     if let Some(p) = &a.timeseries {
         let mut s = String::from("step,cache_delay,delivered,partitioning,PS,DC,PC,DN,S,H\n");
         for r in &result.timeseries {

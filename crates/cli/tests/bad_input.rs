@@ -281,3 +281,23 @@ fn trace_robot_outside_the_team_is_rejected() {
     assert_mentions(&line, &["trace-robots", "7", "0 to 3"]);
     assert!(!trace.exists());
 }
+
+#[test]
+fn zero_record_interval_is_rejected_and_writes_no_recording() {
+    let dir = case_dir("record-every");
+    let mcap = dir.join("ep.mcap");
+    let line = rejected(
+        &dir,
+        &["--mcap", mcap.to_str().unwrap(), "--record-every", "0"],
+    );
+    assert_mentions(&line, &["--record-every", ">= 1"]);
+    assert!(!mcap.exists());
+}
+
+#[test]
+fn a_recording_into_a_missing_folder_is_refused_before_the_run() {
+    let dir = case_dir("mcap-missing-dir");
+    let mcap = dir.join("no-such-folder").join("ep.mcap");
+    let line = rejected(&dir, &["--mcap", mcap.to_str().unwrap()]);
+    assert_mentions(&line, &["no-such-folder"]);
+}

@@ -396,3 +396,39 @@ fn detect_reports_both_window_starts_and_degrees_per_piece() {
     assert!(text.contains("/12)"), "{text}");
     assert!(text.contains("constant-long   from change   | false per robot"));
 }
+
+#[test]
+fn run_writes_an_mcap_recording() {
+    let dir = case_dir("mcap");
+    let mcap = dir.join("episode.mcap");
+    let out = forage(&[
+        "run",
+        "--robots",
+        "6",
+        "--steps",
+        "500",
+        "--topology",
+        "ring",
+        "--challenge",
+        "constant-short",
+        "--json",
+        "--mcap",
+        mcap.to_str().unwrap(),
+        "--record-every",
+        "25",
+    ]);
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let bytes = std::fs::read(&mcap).unwrap();
+    assert!(bytes.starts_with(b"\x89MCAP0\r\n"), "MCAP magic");
+    assert!(
+        bytes.ends_with(b"\x89MCAP0\r\n"),
+        "closed with the footer magic"
+    );
+    // 21 frames (step 1, then every 25 of 500 steps); the last one carries the final count.
+    let text = String::from_utf8_lossy(&bytes);
+    assert_eq!(text.matches("\"robots\":[").count(), 21);
+    assert!(text.contains(&format!(
+        "\"step\":500,\"cache_delay\":10,\"delivered\":{}",
+        v["delivered"]
+    )));
+}

@@ -12,6 +12,7 @@ use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
 use crate::measures::{Counters, RobotTraceRow, Summary, TimeRow, median};
+use crate::recording::{Frame, RobotPose, cache_state_name, mode_name};
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, Mode, Robot, StepCx, first_task, levy_run_steps};
 use crate::scenario::Scenario;
@@ -40,6 +41,8 @@ pub struct EpisodeConfig {
     pub topology: TopologySpec,
     /// Record every learning event of these robots (empty = all robots).
     pub robot_trace: Option<Vec<u32>>,
+    /// Record a frame (poses, sub-states, caches) every this many steps, for MCAP.
+    pub record_every: Option<u64>,
 }
 
 impl EpisodeConfig {
@@ -50,6 +53,7 @@ impl EpisodeConfig {
         EpisodeConfig {
             topology,
             robot_trace: None,
+            record_every: None,
             scenario,
             robots,
             strategy,
@@ -77,6 +81,8 @@ pub struct EpisodeResult {
     pub mean_estimates: [f64; 6],
     /// Per-robot learning-event trace (when asked for).
     pub robot_trace: Vec<RobotTraceRow>,
+    /// Recorded frames (empty unless `record_every` was set).
+    pub frames: Vec<Frame>,
 }
 
 /// A running episode.
@@ -104,6 +110,7 @@ pub struct Episode {
     spread_samples: u64,
     traced: Vec<bool>,
     robot_trace: Vec<RobotTraceRow>,
+    frames: Vec<Frame>,
 }
 
 /// Steps between two samples of the estimate spread.
@@ -282,6 +289,7 @@ impl Episode {
             spread_samples: 0,
             traced,
             robot_trace: Vec::new(),
+            frames: Vec::new(),
             cfg,
         })
     }
@@ -328,6 +336,13 @@ impl Episode {
         {
             let row = self.time_row(cache_delay);
             self.timeseries.push(row);
+        }
+        if let Some(k) = self.cfg.record_every
+            && k > 0
+            && (self.t.is_multiple_of(k) || self.t == 1)
+        {
+            let frame = self.frame(cache_delay);
+            self.frames.push(frame);
         }
         if let (Some(k), Some(h)) = (self.cfg.trace_every, self.trace)
             && k > 0
@@ -454,6 +469,38 @@ impl Episode {
         }
     }
 
+    /// The swarm now, for a recording.
+    fn frame(&self, cache_delay: u64) -> Frame {
+        Frame {
+            step: self.t,
+            cache_delay,
+            delivered: self.counters.delivered,
+            robots: self
+                .robots
+                .iter()
+                .map(|r| {
+                    let p = self.world.position(RobotId(r.id));
+                    RobotPose {
+                        id: r.id,
+                        x: p.x,
+                        y: p.y,
+                        heading: r.heading,
+                        task: r.task.code(),
+                        mode: mode_name(&r.mode),
+                        carrying: r.carrying,
+                        degree: self.topology.degree(r.id) as u32,
+                    }
+                })
+                .collect(),
+            caches: self
+                .tams
+                .caches
+                .iter()
+                .map(|c| cache_state_name(&c.state))
+                .collect(),
+        }
+    }
+
     /// Runs to the end and summarises.
     pub fn run(mut self) -> EpisodeResult {
         let start = std::time::Instant::now();
@@ -568,6 +615,7 @@ impl Episode {
             counters: self.counters,
             mean_estimates,
             robot_trace: self.robot_trace,
+            frames: self.frames,
         }
     }
 

@@ -11,6 +11,8 @@ pub mod detection;
 pub mod episode;
 pub mod error;
 pub mod measures;
+pub mod output;
+pub mod recording;
 pub mod rng;
 pub mod robot;
 pub mod scenario;

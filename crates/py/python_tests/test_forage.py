@@ -32,3 +32,49 @@ def test_names_and_bad_input():
     with pytest.raises(ValueError, match="delays.long"):
         forage.run(set=["delays.long=-5"], steps=10)
     assert forage.__version__
+
+
+def test_robot_trace_rows():
+    r = forage.run(robots=6, steps=800, topology="gama", challenge="step-up", robot_trace=[0, 3])
+    rows = r["robot_trace"]
+    assert rows and {row["robot"] for row in rows} <= {0, 3}
+    assert all(row["task"] in {"PS", "DC", "PC", "DN", "S", "H"} for row in rows)
+    assert all(row["step"] >= row["began"] for row in rows)
+    assert all(row["detection"] in (None, "up", "down") for row in rows)
+    assert "robot_trace" not in forage.run(robots=6, steps=100)
+    with pytest.raises(ValueError, match="robot_trace"):
+        forage.run(steps=10, robot_trace="all")
+
+
+def test_mcap_recording_reads_back_with_the_mcap_package(tmp_path):
+    import json
+
+    from mcap.reader import make_reader
+
+    path = tmp_path / "episode.mcap"
+    r = forage.run(robots=6, steps=600, topology="gama", challenge="step-up", seed=3,
+                   robot_trace=True, timeseries_every=100, mcap=str(path), record_every=50)
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        counts = {}
+        last_delivered = 0
+        for schema, channel, message in reader.iter_messages():
+            assert schema.encoding == "jsonschema" and channel.message_encoding == "json"
+            counts[channel.topic] = counts.get(channel.topic, 0) + 1
+            body = json.loads(message.data)
+            if channel.topic == "/frames":
+                assert schema.name == "forage.Frame"
+                assert len(body["robots"]) == 6
+                assert message.log_time == body["step"] * 10**9
+                assert body["delivered"] >= last_delivered
+                last_delivered = body["delivered"]
+        assert counts == {"/arena": 1, "/frames": 13, "/learning": len(r["robot_trace"]),
+                          "/timeseries": 7}
+        assert last_delivered == r["delivered"]
+        meta = {m.name: m.metadata for m in reader.iter_metadata()}
+        assert meta["run"]["topology"] == "gama" and meta["run"]["seed"] == "3"
+        assert int(meta["summary"]["delivered"]) == r["delivered"]
+        assert [a.name for a in reader.iter_attachments()] == ["scenario.toml"]
+    with pytest.raises(ValueError, match="record_every"):
+        forage.run(steps=10, mcap=str(tmp_path / "x.mcap"), record_every=0)
+    assert not (tmp_path / "x.mcap").exists()

@@ -17,10 +17,13 @@ mod forage {
         PyValueError::new_err(e.to_string())
     }
 
-    /// Runs one episode and returns its summary as a dict (the keys of `forage-cli run --json`);
-    /// with `timeseries_every`, the dict also holds "timeseries": a list of rows.
+    /// Runs one episode and returns its summary as a dict (the keys of `forage-cli run --json`).
+    /// With `timeseries_every`, the dict also holds "timeseries": a list of rows; with
+    /// `robot_trace` (True for every robot, or a list of robot indices), "robot_trace": one
+    /// dict per learning event; with `mcap` (a path), the episode is recorded there as
+    /// `forage-cli run --mcap` does, a frame every `record_every` steps.
     #[pyfunction]
-    #[pyo3(signature = (scenario = "partition-sweep", strategy = None, challenge = None, robots = None, seed = 1, steps = None, topology = None, set = None, timeseries_every = None))]
+    #[pyo3(signature = (scenario = "partition-sweep", strategy = None, challenge = None, robots = None, seed = 1, steps = None, topology = None, set = None, timeseries_every = None, robot_trace = None, mcap = None, record_every = 10))]
     #[expect(
         clippy::too_many_arguments,
         reason = "mirrors the keyword arguments of forage-cli run"
@@ -36,7 +39,25 @@ mod forage {
         topology: Option<&str>,
         set: Option<Vec<String>>,
         timeseries_every: Option<u64>,
+        robot_trace: Option<Bound<'py, PyAny>>,
+        mcap: Option<std::path::PathBuf>,
+        record_every: u64,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let traced: Option<Vec<u32>> = match robot_trace {
+            None => None,
+            Some(v) => match v.extract::<bool>() {
+                Ok(true) => Some(Vec::new()),
+                Ok(false) => None,
+                Err(_) => Some(v.extract::<Vec<u32>>().map_err(|_| {
+                    value_error("robot_trace: True, False or a list of robot indices")
+                })?),
+            },
+        };
+        if record_every == 0 {
+            return Err(value_error(
+                "record_every: 0 is not allowed (a number of steps >= 1)",
+            ));
+        }
         let sc = Scenario::load(scenario, &set.unwrap_or_default()).map_err(value_error)?;
         let strategy: StrategyKind = strategy
             .unwrap_or(sc.strategy.as_str())
@@ -58,15 +79,30 @@ mod forage {
         cfg.steps = steps;
         cfg.topology = topology;
         cfg.timeseries_every = timeseries_every;
-        let episode = Episode::new(cfg).map_err(value_error)?;
+        cfg.robot_trace = traced.clone();
+        if mcap.is_some() {
+            cfg.record_every = Some(record_every);
+        }
+        let episode = Episode::new(cfg.clone()).map_err(value_error)?;
         // The simulation does not touch Python objects: let other Python threads run.
         let result = py.detach(|| episode.run());
+        if let Some(path) = &mcap {
+            forage_core::recording::write_mcap(path, &cfg, &result).map_err(value_error)?;
+        }
         let mut v = serde_json::to_value(&result.summary).map_err(value_error)?;
-        if timeseries_every.is_some()
-            && let Some(obj) = v.as_object_mut()
-        {
-            let rows = serde_json::to_value(&result.timeseries).map_err(value_error)?;
-            obj.insert("timeseries".into(), rows);
+        if let Some(obj) = v.as_object_mut() {
+            if timeseries_every.is_some() {
+                let rows = serde_json::to_value(&result.timeseries).map_err(value_error)?;
+                obj.insert("timeseries".into(), rows);
+            }
+            if traced.is_some() {
+                let rows: Vec<serde_json::Value> = result
+                    .robot_trace
+                    .iter()
+                    .map(forage_core::recording::learning_json)
+                    .collect();
+                obj.insert("robot_trace".into(), rows.into());
+            }
         }
         let text = serde_json::to_string(&v).map_err(value_error)?;
         py.import("json")?.call_method1("loads", (text,))

@@ -1,0 +1,34 @@
+//! Result files are written whole or not at all.
+
+use std::io::Write as _;
+use std::path::Path;
+
+use crate::error::CoreError;
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, synced, then
+/// renamed into place. On failure the temporary file is removed and the error names the file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CoreError> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let written = std::fs::File::create(&tmp)
+        .and_then(|mut f| {
+            f.write_all(bytes)?;
+            f.sync_all().ok();
+            Ok(())
+        })
+        .and_then(|()| std::fs::rename(&tmp, path));
+    written.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        CoreError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
+    })
+}

@@ -1,0 +1,322 @@
+//! Episode recordings in MCAP: the arena once, then every K steps a frame (each robot's pose,
+//! task, sub-state, load and degree; each cache's state; the delay and the deliveries so far),
+//! the learning-event trace and the time series when they were asked for. Messages are JSON
+//! described by JSON schemas, so Foxglove and the `mcap` tools read the file as it is; the
+//! scenario travels with it as an attachment and the run's identity and summary as metadata.
+
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+use std::io::Cursor;
+
+use mcap::records::MessageHeader;
+use serde::Serialize;
+use serde_json::{Value, json};
+
+use crate::arena::Arena;
+use crate::episode::{EpisodeConfig, EpisodeResult};
+use crate::error::CoreError;
+use crate::measures::RobotTraceRow;
+use crate::robot::Mode;
+use crate::tam::CacheState;
+
+/// One robot in a frame.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobotPose {
+    /// Robot index.
+    pub id: u32,
+    /// Centre x (m); a robot inside a TAM or on the path keeps the spot it left from.
+    pub x: f32,
+    /// Centre y (m).
+    pub y: f32,
+    /// Heading (rad).
+    pub heading: f32,
+    /// Current activity's task code (PS, DC, PC, DN, S, H).
+    pub task: &'static str,
+    /// Sub-state: explore, approach, queue, in-tam, at-landmark, on-path.
+    pub mode: &'static str,
+    /// Whether it carries an object.
+    pub carrying: bool,
+    /// Links held.
+    pub degree: u32,
+}
+
+/// The state of the swarm at one step.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Frame {
+    /// Step (after it was simulated).
+    pub step: u64,
+    /// Cache delay in force.
+    pub cache_delay: u64,
+    /// Objects delivered so far.
+    pub delivered: u64,
+    /// Every robot.
+    pub robots: Vec<RobotPose>,
+    /// Every cache: receiver-free, receiving, object-ready or delivering.
+    pub caches: Vec<&'static str>,
+}
+
+/// The name of a sub-state in recordings.
+pub fn mode_name(mode: &Mode) -> &'static str {
+    match mode {
+        Mode::Explore => "explore",
+        Mode::Approach { .. } => "approach",
+        Mode::Queue { .. } => "queue",
+        Mode::InTam { .. } => "in-tam",
+        Mode::AtLandmark { .. } => "at-landmark",
+        Mode::OnPath { .. } => "on-path",
+    }
+}
+
+/// The name of a cache state in recordings.
+pub fn cache_state_name(state: &CacheState) -> &'static str {
+    match state {
+        CacheState::ReceiverFree => "receiver-free",
+        CacheState::Receiving { .. } => "receiving",
+        CacheState::ObjectReady => "object-ready",
+        CacheState::Delivering { .. } => "delivering",
+    }
+}
+
+/// Topics of a recording, in the order they are declared.
+pub const TOPICS: [&str; 4] = ["/arena", "/frames", "/learning", "/timeseries"];
+
+fn arena_message(arena: &Arena) -> Value {
+    let walls: Vec<Value> = arena
+        .walls
+        .iter()
+        .map(|w| {
+            json!({
+                "cx": w.center.x, "cy": w.center.y,
+                "hx": w.half_extents.x, "hy": w.half_extents.y,
+            })
+        })
+        .collect();
+    let elements: Vec<Value> = arena
+        .elements
+        .iter()
+        .map(|e| {
+            json!({
+                "kind": format!("{:?}", e.kind),
+                "region": format!("{:?}", e.region),
+                "x": e.spot.x, "y": e.spot.y,
+                "view_x": e.view_point.x, "view_y": e.view_point.y,
+                "index": e.index,
+            })
+        })
+        .collect();
+    json!({ "walls": walls, "elements": elements, "path_steps": arena.path_steps })
+}
+
+/// One learning event as a JSON object (the columns of `forage-cli run --robot-trace`).
+pub fn learning_json(r: &RobotTraceRow) -> Value {
+    json!({
+        "step": r.step,
+        "robot": r.robot,
+        "pnp": r.pnp,
+        "gamma": r.gamma,
+        "detection": r.detection.map(|d| match d {
+            forage_comms::Detection::Up => "up",
+            forage_comms::Detection::Down => "down",
+        }),
+        "aimed_degree": r.aimed_degree,
+        "degree": r.degree,
+        "task": r.task.code(),
+        "t_m": r.t_m,
+        "emitter": r.emitter,
+        "began": r.began,
+    })
+}
+
+fn schemas() -> [(&'static str, Value); 4] {
+    let num = json!({ "type": "number" });
+    let int = json!({ "type": "integer" });
+    let string = json!({ "type": "string" });
+    [
+        (
+            "forage.Arena",
+            json!({
+                "type": "object",
+                "properties": {
+                    "walls": { "type": "array", "items": { "type": "object", "properties": {
+                        "cx": num, "cy": num, "hx": num, "hy": num } } },
+                    "elements": { "type": "array", "items": { "type": "object", "properties": {
+                        "kind": string, "region": string, "x": num, "y": num,
+                        "view_x": num, "view_y": num, "index": int } } },
+                    "path_steps": int,
+                }
+            }),
+        ),
+        (
+            "forage.Frame",
+            json!({
+                "type": "object",
+                "properties": {
+                    "step": int, "cache_delay": int, "delivered": int,
+                    "robots": { "type": "array", "items": { "type": "object", "properties": {
+                        "id": int, "x": num, "y": num, "heading": num, "task": string,
+                        "mode": string, "carrying": { "type": "boolean" }, "degree": int } } },
+                    "caches": { "type": "array", "items": string },
+                }
+            }),
+        ),
+        (
+            "forage.LearningEvent",
+            json!({
+                "type": "object",
+                "properties": {
+                    "step": int, "robot": int, "pnp": num,
+                    "gamma": { "type": ["number", "null"] },
+                    "detection": { "type": ["string", "null"] },
+                    "aimed_degree": { "type": ["integer", "null"] },
+                    "degree": int, "task": string, "t_m": num, "emitter": int, "began": int,
+                }
+            }),
+        ),
+        (
+            "forage.TimeRow",
+            json!({
+                "type": "object",
+                "properties": {
+                    "step": int, "cache_delay": int, "delivered": int, "partitioning": int,
+                    "by_task": { "type": "array", "items": int },
+                }
+            }),
+        ),
+    ]
+}
+
+fn mcap_error(e: impl std::fmt::Display) -> CoreError {
+    CoreError::Io {
+        path: "<mcap recording>".into(),
+        message: e.to_string(),
+    }
+}
+
+/// The MCAP bytes of a recorded episode: `cfg` as run, `result` as it came back (its
+/// `frames`, `robot_trace` and `timeseries` become the `/frames`, `/learning` and
+/// `/timeseries` messages; the arena is rebuilt from `cfg`). Log times are the steps in
+/// simulated nanoseconds (`seconds_per_step`).
+pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>, CoreError> {
+    let ns_per_step = cfg.scenario.seconds_per_step * 1e9;
+    let time = |step: u64| (step as f64 * ns_per_step).round() as u64;
+    let opts = mcap::WriteOptions::new()
+        .compression(None)
+        .profile("")
+        .library(format!("forage {}", env!("CARGO_PKG_VERSION")));
+    let mut w = opts.create(Cursor::new(Vec::new())).map_err(mcap_error)?;
+    let no_meta = BTreeMap::new();
+    let mut channels = Vec::new();
+    for (topic, (name, schema)) in TOPICS.iter().zip(schemas()) {
+        let text = serde_json::to_vec(&schema).map_err(mcap_error)?;
+        let schema_id = w
+            .add_schema(name, "jsonschema", &text)
+            .map_err(mcap_error)?;
+        channels.push(
+            w.add_channel(schema_id, topic, "json", &no_meta)
+                .map_err(mcap_error)?,
+        );
+    }
+    let mut sequence = [0u32; 4];
+    let mut put = |w: &mut mcap::Writer<Cursor<Vec<u8>>>,
+                   k: usize,
+                   step: u64,
+                   v: &dyn erased::Json|
+     -> Result<(), CoreError> {
+        let data = v.bytes()?;
+        sequence[k] += 1;
+        let t = time(step);
+        w.write_to_known_channel(
+            &MessageHeader {
+                channel_id: channels[k],
+                sequence: sequence[k],
+                log_time: t,
+                publish_time: t,
+            },
+            &data,
+        )
+        .map_err(mcap_error)
+    };
+    let arena = Arena::build(&cfg.scenario, cfg.robots);
+    put(&mut w, 0, 0, &arena_message(&arena))?;
+    for f in &result.frames {
+        put(&mut w, 1, f.step, f)?;
+    }
+    for r in &result.robot_trace {
+        put(&mut w, 2, r.step, &learning_json(r))?;
+    }
+    for r in &result.timeseries {
+        put(&mut w, 3, r.step, r)?;
+    }
+
+    let s = &result.summary;
+    let run: BTreeMap<String, String> = [
+        ("scenario", cfg.scenario.name.clone()),
+        ("strategy", cfg.strategy.name().to_string()),
+        ("challenge", cfg.challenge.clone()),
+        ("seed", cfg.seed.to_string()),
+        ("robots", cfg.robots.to_string()),
+        ("topology", cfg.topology.to_string()),
+        ("steps", s.steps.to_string()),
+        (
+            "seconds_per_step",
+            cfg.scenario.seconds_per_step.to_string(),
+        ),
+        ("forage_version", env!("CARGO_PKG_VERSION").to_string()),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect();
+    w.write_metadata(&mcap::records::Metadata {
+        name: "run".into(),
+        metadata: run,
+    })
+    .map_err(mcap_error)?;
+    let summary = match serde_json::to_value(s).map_err(mcap_error)? {
+        Value::Object(m) => m.into_iter().map(|(k, v)| (k, v.to_string())).collect(),
+        _ => BTreeMap::new(),
+    };
+    w.write_metadata(&mcap::records::Metadata {
+        name: "summary".into(),
+        metadata: summary,
+    })
+    .map_err(mcap_error)?;
+    let scenario_text = toml::to_string(&cfg.scenario).map_err(mcap_error)?;
+    w.attach(&mcap::Attachment {
+        log_time: 0,
+        create_time: 0,
+        name: "scenario.toml".into(),
+        media_type: "application/toml".into(),
+        data: Cow::Borrowed(scenario_text.as_bytes()),
+    })
+    .map_err(mcap_error)?;
+    w.finish().map_err(mcap_error)?;
+    Ok(w.into_inner().into_inner())
+}
+
+/// Writes the recording of `result` to `path` atomically: a temporary file in the same folder,
+/// then a rename, so a failed write leaves no partial file.
+pub fn write_mcap(
+    path: &std::path::Path,
+    cfg: &EpisodeConfig,
+    result: &EpisodeResult,
+) -> Result<(), CoreError> {
+    crate::output::write_atomic(path, &mcap_bytes(cfg, result)?)
+}
+
+mod erased {
+    //! A value that serialises to JSON bytes, usable as `&dyn`.
+    use crate::error::CoreError;
+
+    pub trait Json {
+        fn bytes(&self) -> Result<Vec<u8>, CoreError>;
+    }
+
+    impl<T: serde::Serialize> Json for T {
+        fn bytes(&self) -> Result<Vec<u8>, CoreError> {
+            serde_json::to_vec(self).map_err(super::mcap_error)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

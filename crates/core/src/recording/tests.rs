@@ -1,0 +1,131 @@
+//! Unit tests of the recordings: frames, the MCAP file read back, and no effect on the run.
+#![allow(clippy::unwrap_used, reason = "a test should fail loudly on any error")]
+
+use super::*;
+use crate::{Episode, Scenario, StrategyKind, TopologySpec};
+
+fn recorded() -> (EpisodeConfig, EpisodeResult, Vec<u8>) {
+    let sc = Scenario::load("partition-sweep", &[]).unwrap();
+    let mut cfg = EpisodeConfig::new(sc, StrategyKind::MAgu, "step-up", 11);
+    cfg.robots = 6;
+    cfg.steps = Some(600);
+    cfg.topology = TopologySpec::Gama;
+    cfg.record_every = Some(50);
+    cfg.timeseries_every = Some(100);
+    cfg.robot_trace = Some(Vec::new());
+    let result = Episode::new(cfg.clone()).unwrap().run();
+    let bytes = mcap_bytes(&cfg, &result).unwrap();
+    (cfg, result, bytes)
+}
+
+#[test]
+fn frames_are_sampled_like_the_time_series() {
+    let (_, result, _) = recorded();
+    let steps: Vec<u64> = result.frames.iter().map(|f| f.step).collect();
+    let mut expected = vec![1];
+    expected.extend((1..=12).map(|k| 50 * k));
+    assert_eq!(steps, expected);
+    let last = result.frames.last().unwrap();
+    assert_eq!(last.delivered, result.summary.delivered);
+    assert!(result.frames.iter().all(|f| f.robots.len() == 6));
+}
+
+#[test]
+fn every_message_reads_back_with_its_topic_schema_and_time() {
+    let (cfg, result, bytes) = recorded();
+    let arena = Arena::build(&cfg.scenario, cfg.robots);
+    let mut count: BTreeMap<String, usize> = BTreeMap::new();
+    let mut last_delivered = 0;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let topic = m.channel.topic.clone();
+        let schema = m.channel.schema.as_ref().unwrap();
+        assert_eq!(schema.encoding, "jsonschema");
+        assert_eq!(m.channel.message_encoding, "json");
+        let v: Value = serde_json::from_slice(&m.data).unwrap();
+        match topic.as_str() {
+            "/arena" => {
+                assert_eq!(schema.name, "forage.Arena");
+                assert_eq!(v["walls"].as_array().unwrap().len(), arena.walls.len());
+                assert_eq!(
+                    v["elements"].as_array().unwrap().len(),
+                    arena.elements.len()
+                );
+            }
+            "/frames" => {
+                let step = v["step"].as_u64().unwrap();
+                assert_eq!(m.log_time, step * 1_000_000_000);
+                let delivered = v["delivered"].as_u64().unwrap();
+                assert!(delivered >= last_delivered);
+                last_delivered = delivered;
+                assert_eq!(v["caches"].as_array().unwrap().len(), arena.caches.len());
+                for r in v["robots"].as_array().unwrap() {
+                    let p = forage_physics::Vec2::new(
+                        r["x"].as_f64().unwrap() as f32,
+                        r["y"].as_f64().unwrap() as f32,
+                    );
+                    assert!(arena.contains(p, 0.05), "robot outside the arena: {r}");
+                    assert!(
+                        ["PS", "DC", "PC", "DN", "S", "H"].contains(&r["task"].as_str().unwrap())
+                    );
+                }
+            }
+            "/learning" => assert!(v["pnp"].as_f64().unwrap() > 0.0),
+            "/timeseries" => assert!(v["by_task"].as_array().unwrap().len() == 6),
+            other => panic!("unexpected topic {other}"),
+        }
+        *count.entry(topic).or_default() += 1;
+    }
+    assert_eq!(count["/arena"], 1);
+    assert_eq!(count["/frames"], result.frames.len());
+    assert_eq!(count["/learning"], result.robot_trace.len());
+    assert_eq!(count["/timeseries"], result.timeseries.len());
+    assert_eq!(last_delivered, result.summary.delivered);
+}
+
+#[test]
+fn metadata_and_the_scenario_attachment_identify_the_run() {
+    let (cfg, result, bytes) = recorded();
+    let mut run = None;
+    let mut summary = None;
+    let mut scenario = None;
+    for rec in mcap::read::LinearReader::new(&bytes).unwrap() {
+        match rec.unwrap() {
+            mcap::records::Record::Metadata(m) if m.name == "run" => run = Some(m.metadata),
+            mcap::records::Record::Metadata(m) if m.name == "summary" => {
+                summary = Some(m.metadata);
+            }
+            mcap::records::Record::Attachment { header, data, .. } => {
+                assert_eq!(header.name, "scenario.toml");
+                scenario = Some(String::from_utf8(data.to_vec()).unwrap());
+            }
+            _ => {}
+        }
+    }
+    let run = run.unwrap();
+    assert_eq!(run["strategy"], "m-agu");
+    assert_eq!(run["challenge"], "step-up");
+    assert_eq!(run["seed"], "11");
+    assert_eq!(run["topology"], "gama");
+    assert_eq!(
+        summary.unwrap()["delivered"],
+        result.summary.delivered.to_string()
+    );
+    let back: Scenario = toml::from_str(&scenario.unwrap()).unwrap();
+    assert_eq!(back.robot, cfg.scenario.robot);
+}
+
+#[test]
+fn recording_leaves_the_episode_unchanged() {
+    let sc = Scenario::load("partition-sweep", &[]).unwrap();
+    let mut cfg = EpisodeConfig::new(sc, StrategyKind::MAgu, "reoccurring", 3);
+    cfg.robots = 6;
+    cfg.steps = Some(1500);
+    cfg.trace_every = Some(10);
+    let plain = Episode::new(cfg.clone()).unwrap().run();
+    cfg.record_every = Some(7);
+    let rec = Episode::new(cfg).unwrap().run();
+    assert_eq!(plain.trace_digest, rec.trace_digest);
+    assert_eq!(plain.summary.delivered, rec.summary.delivered);
+    assert!(plain.frames.is_empty() && !rec.frames.is_empty());
+}
