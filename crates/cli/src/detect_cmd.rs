@@ -1,6 +1,8 @@
 //! `forage-cli detect`: Gama's detection quality (MODEL.md §2.8) over replicates: after each
-//! step change of the cache delay the share of robots detecting it within K learning events,
-//! and the false detections per robot per 5,000 steps under constant delays.
+//! step change of the cache delay the share of robots detecting it within K learning events
+//! (counted from the change and from the first evidence of it), and the false detections per
+//! robot per 5,000 steps under constant delays. With several `--lambda` / `--beta` values it
+//! prints one trade-off row per pair instead (docs/detection.md).
 
 use clap::Args;
 use forage_core::batch::run_all;
@@ -26,6 +28,12 @@ pub struct DetectArgs {
     /// Learning events after a change within which a detection counts.
     #[arg(long, default_value_t = 5)]
     window: usize,
+    /// Decays to try (comma list; default: the scenario's gama.lambda).
+    #[arg(long, value_delimiter = ',')]
+    lambda: Vec<f64>,
+    /// Thresholds to try (comma list; default: the scenario's gama.beta).
+    #[arg(long, value_delimiter = ',')]
+    beta: Vec<f64>,
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     jobs: usize,
@@ -37,73 +45,132 @@ pub struct DetectArgs {
     set: Vec<String>,
 }
 
+const STEPS: [&str; 3] = ["step-up", "step-down", "reoccurring"];
+const CONSTANT: [&str; 2] = ["constant-short", "constant-long"];
+
+/// What one challenge gave: quality from the change, from the evidence, degrees per piece.
+struct ChallengeReport {
+    from_change: DetectionQuality,
+    from_evidence: DetectionQuality,
+    degrees: DegreeByPiece,
+}
+
+fn measure(
+    sc: &Scenario,
+    strategy: StrategyKind,
+    a: &DetectArgs,
+    challenge: &str,
+) -> anyhow::Result<ChallengeReport> {
+    let configs: Vec<EpisodeConfig> = (0..a.reps)
+        .map(|rep| {
+            let seed = paired_seed(a.seed, &sc.name, challenge, a.robots, rep as u64);
+            let mut c = EpisodeConfig::new(sc.clone(), strategy, challenge, seed);
+            c.robots = a.robots;
+            c.topology = TopologySpec::Gama;
+            c.robot_trace = Some(Vec::new());
+            c
+        })
+        .collect();
+    let results = run_all(configs, a.jobs)?;
+    let schedule = Schedule::from_name(challenge, sc, sc.steps)?;
+    let mut report = ChallengeReport {
+        from_change: DetectionQuality::default(),
+        from_evidence: DetectionQuality::default(),
+        degrees: DegreeByPiece::default(),
+    };
+    for r in &results {
+        let steps = r.summary.steps;
+        report.from_change.add(
+            &r.robot_trace,
+            a.robots,
+            steps,
+            &schedule,
+            a.window,
+            WindowStart::Change,
+        );
+        report.from_evidence.add(
+            &r.robot_trace,
+            a.robots,
+            steps,
+            &schedule,
+            a.window,
+            WindowStart::Evidence,
+        );
+        report.degrees.add(&r.robot_trace, &schedule);
+    }
+    Ok(report)
+}
+
 /// Runs `detect`.
 pub fn run(a: DetectArgs) -> anyhow::Result<()> {
-    let sc = Scenario::load(&a.scenario, &a.set)?;
+    let base = Scenario::load(&a.scenario, &a.set)?;
     let strategy: StrategyKind = a
         .strategy
         .parse()
         .map_err(|e| anyhow::anyhow!("--strategy: {e}"))?;
+    let lambdas = if a.lambda.is_empty() {
+        vec![base.gama.lambda]
+    } else {
+        a.lambda.clone()
+    };
+    let betas = if a.beta.is_empty() {
+        vec![base.gama.beta]
+    } else {
+        a.beta.clone()
+    };
+    let mut pairs = Vec::new();
+    for &lambda in &lambdas {
+        for &beta in &betas {
+            let mut sc = base.clone();
+            sc.gama.lambda = lambda;
+            sc.gama.beta = beta;
+            sc.gama
+                .validate()
+                .map_err(|e| anyhow::anyhow!("--lambda {lambda} / --beta {beta}: {e}"))?;
+            pairs.push(sc);
+        }
+    }
     let mut out = format!(
-        "detection quality: {} | {} | gama lambda {} beta {} change {:?} | {} robots | {} reps | window {} events\n",
-        sc.name,
-        a.strategy,
-        sc.gama.lambda,
-        sc.gama.beta,
-        sc.gama.change,
-        a.robots,
-        a.reps,
-        a.window
+        "detection quality: {} | {} | gama change {:?} | {} robots | {} reps | window {} events\n",
+        base.name, a.strategy, base.gama.change, a.robots, a.reps, a.window
     );
-    for challenge in [
-        "step-up",
-        "step-down",
-        "reoccurring",
-        "constant-short",
-        "constant-long",
-    ] {
-        let configs: Vec<EpisodeConfig> = (0..a.reps)
-            .map(|rep| {
-                let seed = paired_seed(a.seed, &sc.name, challenge, a.robots, rep as u64);
-                let mut c = EpisodeConfig::new(sc.clone(), strategy, challenge, seed);
-                c.robots = a.robots;
-                c.topology = TopologySpec::Gama;
-                c.robot_trace = Some(Vec::new());
-                c
-            })
-            .collect();
-        let results = run_all(configs, a.jobs)?;
-        let schedule = Schedule::from_name(challenge, &sc, sc.steps)?;
-        for (label, start) in [
-            ("from change", WindowStart::Change),
-            ("from evidence", WindowStart::Evidence),
-        ] {
-            let mut q = DetectionQuality::default();
-            for r in &results {
-                q.add(
-                    &r.robot_trace,
-                    a.robots,
-                    r.summary.steps,
-                    &schedule,
-                    a.window,
-                    start,
-                );
+    if pairs.len() > 1 {
+        out.push_str(
+            "lambda beta | step-up rises, change/evidence | step-down falls, change/evidence | reoccurring rises, falls (evidence) | false per robot per 5,000 steps: constant-short, constant-long\n",
+        );
+    }
+    for sc in &pairs {
+        if pairs.len() == 1 {
+            out.push_str(&format!(
+                "gama lambda {} beta {}\n",
+                sc.gama.lambda, sc.gama.beta
+            ));
+            for challenge in STEPS.iter().chain(&CONSTANT) {
+                let r = measure(sc, strategy, &a, challenge)?;
+                out.push_str(&quality_line(challenge, "from change", &r.from_change));
+                out.push_str(&quality_line(challenge, "from evidence", &r.from_evidence));
+                out.push_str(&degree_line(challenge, &r.degrees));
             }
-            out.push_str(&quality_line(challenge, label, &q));
+        } else {
+            let mut r = Vec::new();
+            for challenge in STEPS.iter().chain(&CONSTANT) {
+                r.push(measure(sc, strategy, &a, challenge)?);
+            }
+            let pct = |x: f64| format!("{:.1}", 100.0 * x);
+            out.push_str(&format!(
+                "{} {} | {} / {} | {} / {} | {}, {} | {:.2}, {:.2}\n",
+                sc.gama.lambda,
+                sc.gama.beta,
+                pct(r[0].from_change.up_share()),
+                pct(r[0].from_evidence.up_share()),
+                pct(r[1].from_change.down_share()),
+                pct(r[1].from_evidence.down_share()),
+                pct(r[2].from_evidence.up_share()),
+                pct(r[2].from_evidence.down_share()),
+                r[3].from_change.false_per_robot_per_5000(),
+                r[4].from_change.false_per_robot_per_5000(),
+            ));
         }
-        let mut degrees = DegreeByPiece::default();
-        for r in &results {
-            degrees.add(&r.robot_trace, &schedule);
-        }
-        let pieces: Vec<String> = degrees
-            .means()
-            .iter()
-            .map(|(aimed, held)| format!("{aimed:.2}/{held:.2}"))
-            .collect();
-        out.push_str(&format!(
-            "  {challenge:<15} degree aimed/held per piece of the schedule: {}\n",
-            pieces.join(" | ")
-        ));
     }
     #[expect(clippy::print_stdout, reason = "the command's output")]
     {
@@ -136,4 +203,17 @@ fn quality_line(challenge: &str, label: &str, q: &DetectionQuality) -> String {
         q.false_per_robot_per_5000()
     ));
     line
+}
+
+/// The mean degree aimed for and held in each piece of a challenge's schedule.
+fn degree_line(challenge: &str, d: &DegreeByPiece) -> String {
+    let pieces: Vec<String> = d
+        .means()
+        .iter()
+        .map(|(aimed, held)| format!("{aimed:.2}/{held:.2}"))
+        .collect();
+    format!(
+        "  {challenge:<15} degree aimed/held per piece of the schedule: {}\n",
+        pieces.join(" | ")
+    )
 }

@@ -432,3 +432,47 @@ fn run_writes_an_mcap_recording() {
         v["delivered"]
     )));
 }
+
+#[test]
+fn detect_prints_one_trade_off_row_per_decay_and_threshold() {
+    let out = forage(&[
+        "detect",
+        "--reps",
+        "1",
+        "--robots",
+        "6",
+        "--set",
+        "steps=3000",
+        "--set",
+        "delays.change_step=1500",
+        "--lambda",
+        "0.9,0.95",
+        "--beta",
+        "0.4,0.6",
+    ]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<&str> = text.lines().filter(|l| l.starts_with("0.9")).collect();
+    assert_eq!(rows.len(), 4, "{text}");
+    for (row, lead) in rows
+        .iter()
+        .zip(["0.9 0.4 |", "0.9 0.6 |", "0.95 0.4 |", "0.95 0.6 |"])
+    {
+        assert!(row.starts_with(lead), "{row}");
+        assert_eq!(row.split(" | ").count(), 5, "{row}");
+    }
+}
+
+#[test]
+fn detect_rejects_a_decay_outside_its_range() {
+    let out = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
+        .args(["detect", "--reps", "1", "--lambda", "1.5"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("gama.lambda") && err.contains("(0, 1]"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+}
