@@ -1,8 +1,10 @@
 //! Episode recordings in MCAP: the arena once, then every K steps a frame (each robot's pose,
 //! task, sub-state, load and degree; each cache's state; the delay and the deliveries so far),
-//! the learning-event trace and the time series when they were asked for. Messages are JSON
-//! described by JSON schemas, so Foxglove and the `mcap` tools read the file as it is; the
-//! scenario travels with it as an attachment and the run's identity and summary as metadata.
+//! the learning-event trace and the time series when they were asked for, and a
+//! `foxglove.SceneUpdate` per frame on `/scene` (walls, TAMs, robots, caches) for Foxglove's
+//! 3D panel. Messages are JSON described by JSON schemas, so Foxglove and the `mcap` tools
+//! read the file as it is; the scenario travels with it as an attachment and the run's
+//! identity and summary as metadata.
 
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -12,7 +14,7 @@ use mcap::records::MessageHeader;
 use serde::Serialize;
 use serde_json::{Value, json};
 
-use crate::arena::Arena;
+use crate::arena::{Arena, ElementKind};
 use crate::episode::{EpisodeConfig, EpisodeResult};
 use crate::error::CoreError;
 use crate::measures::RobotTraceRow;
@@ -78,7 +80,121 @@ pub fn cache_state_name(state: &CacheState) -> &'static str {
 }
 
 /// Topics of a recording, in the order they are declared.
-pub const TOPICS: [&str; 4] = ["/arena", "/frames", "/learning", "/timeseries"];
+pub const TOPICS: [&str; 5] = ["/arena", "/frames", "/learning", "/timeseries", "/scene"];
+
+/// Colours (r, g, b) of the scene: sources, nests, caches, landmarks, walls.
+const SOURCE: [f64; 3] = [0.2, 0.7, 0.3];
+const NEST: [f64; 3] = [0.85, 0.25, 0.2];
+const CACHE: [f64; 3] = [0.25, 0.4, 0.9];
+const LANDMARK: [f64; 3] = [0.1, 0.85, 0.9];
+const WALL: [f64; 3] = [0.45, 0.45, 0.45];
+/// Robots: partitioning (PS, DC, PC, DN) orange, on the path (S, H) purple; lighter when empty.
+const PARTITIONING: [f64; 3] = [0.95, 0.55, 0.1];
+const NON_PARTITIONING: [f64; 3] = [0.55, 0.3, 0.8];
+
+/// Rounds to 0.1 mm (or 1e-4 of a unit): enough for a picture, short in JSON.
+fn r4(x: f64) -> f64 {
+    libm::round(x * 1e4) / 1e4
+}
+
+fn foxglove_time(ns: u64) -> Value {
+    json!({ "sec": ns / 1_000_000_000, "nsec": ns % 1_000_000_000 })
+}
+
+fn colour(rgb: [f64; 3], a: f64) -> Value {
+    json!({ "r": rgb[0], "g": rgb[1], "b": rgb[2], "a": a })
+}
+
+fn pose(x: f64, y: f64, z: f64, heading: f64) -> Value {
+    let (s, c) = (libm::sin(heading / 2.0), libm::cos(heading / 2.0));
+    json!({
+        "position": { "x": r4(x), "y": r4(y), "z": r4(z) },
+        "orientation": { "x": 0.0, "y": 0.0, "z": r4(s), "w": r4(c) },
+    })
+}
+
+fn entity(id: &str, ns: u64, cubes: Vec<Value>, cylinders: Vec<Value>) -> Value {
+    json!({
+        "timestamp": foxglove_time(ns),
+        "frame_id": "arena",
+        "id": id,
+        "lifetime": { "sec": 0, "nsec": 0 },
+        "frame_locked": false,
+        "metadata": [],
+        "arrows": [], "cubes": cubes, "spheres": [], "cylinders": cylinders,
+        "lines": [], "triangles": [], "texts": [], "models": [],
+    })
+}
+
+/// The static part of the scene (walls and TAM markers) as a `foxglove.SceneUpdate`.
+fn arena_scene(arena: &Arena) -> Value {
+    let mut cubes: Vec<Value> = arena
+        .walls
+        .iter()
+        .map(|w| {
+            json!({
+                "pose": pose(f64::from(w.center.x), f64::from(w.center.y), 0.025, 0.0),
+                "size": { "x": 2.0 * f64::from(w.half_extents.x), "y": 2.0 * f64::from(w.half_extents.y), "z": 0.05 },
+                "color": colour(WALL, 1.0),
+            })
+        })
+        .collect();
+    for e in &arena.elements {
+        let rgb = match e.kind {
+            ElementKind::Source => SOURCE,
+            ElementKind::Nest => NEST,
+            ElementKind::CacheReceiver | ElementKind::CacheDeliverer => CACHE,
+            ElementKind::Landmark => LANDMARK,
+        };
+        cubes.push(json!({
+            "pose": pose(f64::from(e.view_point.x), f64::from(e.view_point.y), 0.01, 0.0),
+            "size": { "x": 0.05, "y": 0.05, "z": 0.02 },
+            "color": colour(rgb, 1.0),
+        }));
+    }
+    json!({ "deletions": [], "entities": [entity("arena", 0, cubes, Vec::new())] })
+}
+
+/// One frame of the scene: the robots (discs coloured by task, lighter when empty) and the
+/// caches (opaque while they hold an object), as a `foxglove.SceneUpdate`.
+fn frame_scene(frame: &Frame, arena: &Arena, radius: f64, ns: u64) -> Value {
+    let robots: Vec<Value> = frame
+        .robots
+        .iter()
+        .map(|r| {
+            let rgb = if matches!(r.task, "S" | "H") {
+                NON_PARTITIONING
+            } else {
+                PARTITIONING
+            };
+            json!({
+                "pose": pose(f64::from(r.x), f64::from(r.y), 0.02, f64::from(r.heading)),
+                "size": { "x": r4(2.0 * radius), "y": r4(2.0 * radius), "z": 0.04 },
+                "bottom_scale": 1.0,
+                "top_scale": 0.6,
+                "color": colour(rgb, if r.carrying { 1.0 } else { 0.45 }),
+            })
+        })
+        .collect();
+    let caches: Vec<Value> = arena
+        .caches
+        .iter()
+        .zip(&frame.caches)
+        .map(|(&(receiver, _), state)| {
+            let e = &arena.elements[receiver];
+            let full = matches!(*state, "object-ready" | "delivering");
+            json!({
+                "pose": pose(f64::from(e.view_point.x), f64::from(e.view_point.y), 0.04, 0.0),
+                "size": { "x": 0.04, "y": 0.04, "z": 0.04 },
+                "color": colour(CACHE, if full { 1.0 } else { 0.15 }),
+            })
+        })
+        .collect();
+    json!({
+        "deletions": [],
+        "entities": [entity("robots", ns, Vec::new(), robots), entity("caches", ns, caches, Vec::new())],
+    })
+}
 
 fn arena_message(arena: &Arena) -> Value {
     let walls: Vec<Value> = arena
@@ -127,7 +243,7 @@ pub fn learning_json(r: &RobotTraceRow) -> Value {
     })
 }
 
-fn schemas() -> [(&'static str, Value); 4] {
+fn schemas() -> [(&'static str, Value); 5] {
     let num = json!({ "type": "number" });
     let int = json!({ "type": "integer" });
     let string = json!({ "type": "string" });
@@ -182,7 +298,40 @@ fn schemas() -> [(&'static str, Value); 4] {
                 }
             }),
         ),
+        ("foxglove.SceneUpdate", scene_schema()),
     ]
+}
+
+/// The subset of Foxglove's `foxglove.SceneUpdate` JSON schema that forage writes (the
+/// name is what makes Foxglove's 3D panel draw it).
+fn scene_schema() -> Value {
+    let num = json!({ "type": "number" });
+    let vec3 = json!({ "type": "object", "properties": { "x": num, "y": num, "z": num } });
+    let time = json!({ "type": "object", "properties": {
+        "sec": { "type": "integer" }, "nsec": { "type": "integer" } } });
+    let colour =
+        json!({ "type": "object", "properties": { "r": num, "g": num, "b": num, "a": num } });
+    let pose = json!({ "type": "object", "properties": {
+        "position": vec3,
+        "orientation": { "type": "object", "properties": { "x": num, "y": num, "z": num, "w": num } } } });
+    let cube =
+        json!({ "type": "object", "properties": { "pose": pose, "size": vec3, "color": colour } });
+    let cylinder = json!({ "type": "object", "properties": {
+        "pose": pose, "size": vec3, "bottom_scale": num, "top_scale": num, "color": colour } });
+    let any = json!({ "type": "array" });
+    json!({
+        "title": "foxglove.SceneUpdate",
+        "type": "object",
+        "properties": {
+            "deletions": any,
+            "entities": { "type": "array", "items": { "type": "object", "properties": {
+                "timestamp": time, "frame_id": { "type": "string" }, "id": { "type": "string" },
+                "lifetime": time, "frame_locked": { "type": "boolean" }, "metadata": any,
+                "arrows": any, "cubes": { "type": "array", "items": cube }, "spheres": any,
+                "cylinders": { "type": "array", "items": cylinder },
+                "lines": any, "triangles": any, "texts": any, "models": any } } },
+        }
+    })
 }
 
 fn mcap_error(e: impl std::fmt::Display) -> CoreError {
@@ -216,7 +365,7 @@ pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>
                 .map_err(mcap_error)?,
         );
     }
-    let mut sequence = [0u32; 4];
+    let mut sequence = [0u32; 5];
     let mut put = |w: &mut mcap::Writer<Cursor<Vec<u8>>>,
                    k: usize,
                    step: u64,
@@ -238,8 +387,16 @@ pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>
     };
     let arena = Arena::build(&cfg.scenario, cfg.robots);
     put(&mut w, 0, 0, &arena_message(&arena))?;
+    put(&mut w, 4, 0, &arena_scene(&arena))?;
+    let radius = cfg.scenario.robot.radius;
     for f in &result.frames {
         put(&mut w, 1, f.step, f)?;
+        put(
+            &mut w,
+            4,
+            f.step,
+            &frame_scene(f, &arena, radius, time(f.step)),
+        )?;
     }
     for r in &result.robot_trace {
         put(&mut w, 2, r.step, &learning_json(r))?;

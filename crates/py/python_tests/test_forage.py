@@ -69,7 +69,7 @@ def test_mcap_recording_reads_back_with_the_mcap_package(tmp_path):
                 assert body["delivered"] >= last_delivered
                 last_delivered = body["delivered"]
         assert counts == {"/arena": 1, "/frames": 13, "/learning": len(r["robot_trace"]),
-                          "/timeseries": 7}
+                          "/timeseries": 7, "/scene": 14}
         assert last_delivered == r["delivered"]
         meta = {m.name: m.metadata for m in reader.iter_metadata()}
         assert meta["run"]["topology"] == "gama" and meta["run"]["seed"] == "3"

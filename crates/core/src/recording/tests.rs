@@ -72,6 +72,29 @@ fn every_message_reads_back_with_its_topic_schema_and_time() {
             }
             "/learning" => assert!(v["pnp"].as_f64().unwrap() > 0.0),
             "/timeseries" => assert!(v["by_task"].as_array().unwrap().len() == 6),
+            "/scene" => {
+                assert_eq!(schema.name, "foxglove.SceneUpdate");
+                let entities = v["entities"].as_array().unwrap();
+                let first = &entities[0];
+                let ns = first["timestamp"]["sec"].as_u64().unwrap() * 1_000_000_000
+                    + first["timestamp"]["nsec"].as_u64().unwrap();
+                assert_eq!(ns, m.log_time);
+                match first["id"].as_str().unwrap() {
+                    "arena" => assert_eq!(
+                        first["cubes"].as_array().unwrap().len(),
+                        arena.walls.len() + arena.elements.len()
+                    ),
+                    "robots" => {
+                        assert_eq!(first["cylinders"].as_array().unwrap().len(), 6);
+                        assert_eq!(entities[1]["id"], "caches");
+                        assert_eq!(
+                            entities[1]["cubes"].as_array().unwrap().len(),
+                            arena.caches.len()
+                        );
+                    }
+                    other => panic!("unexpected entity {other}"),
+                }
+            }
             other => panic!("unexpected topic {other}"),
         }
         *count.entry(topic).or_default() += 1;
@@ -80,6 +103,7 @@ fn every_message_reads_back_with_its_topic_schema_and_time() {
     assert_eq!(count["/frames"], result.frames.len());
     assert_eq!(count["/learning"], result.robot_trace.len());
     assert_eq!(count["/timeseries"], result.timeseries.len());
+    assert_eq!(count["/scene"], result.frames.len() + 1);
     assert_eq!(last_delivered, result.summary.delivered);
 }
 
