@@ -173,7 +173,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
              abandons            {ab}\n\
              path trips          {pt}\n\
              cache transfers     {ct}\n\
-             partitioning        {ps:.1}% of robot-steps\n\
+             partitioning        {ps:.1}% of robot-steps{readapt}\n\
              contacts            {co}\n\
              blocked sightings   {bs}\n\
              messages            {sent} sent, {recv} received, mean degree {deg:.2}, {le} learning events, {det} detections\n\
@@ -203,6 +203,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
             pt = s.path_trips,
             ct = s.cache_transfers,
             ps = 100.0 * s.partitioning_share,
+            readapt = readaptation_text(&s.readaptation_steps),
             co = s.contacts,
             bs = s.blocked_sightings,
             se = s.steps_searching,
@@ -219,4 +220,19 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         println!("{text}");
     }
     Ok(())
+}
+
+/// ", half way to the new level N steps after each change" (nothing for a constant challenge).
+fn readaptation_text(steps: &[Option<u64>]) -> String {
+    if steps.is_empty() {
+        return String::new();
+    }
+    let each: Vec<String> = steps
+        .iter()
+        .map(|s| s.map_or_else(|| "-".to_string(), |n| n.to_string()))
+        .collect();
+    format!(
+        "; half way to the new level {} steps after each change",
+        each.join(" / ")
+    )
 }

@@ -73,6 +73,16 @@ fn u64_of(m: &Map<String, Value>, key: &str) -> u64 {
 #[test]
 fn json_summary_has_the_keys_and_the_requested_values() {
     let m = json_summary();
+    // reoccurring over 1,500 steps changes at 500 and 1,000: one re-adaptation entry each,
+    // a number of steps inside its piece or null.
+    let readapt = m["readaptation_steps"].as_array().unwrap();
+    assert_eq!(readapt.len(), 2, "{readapt:?}");
+    assert!(
+        readapt
+            .iter()
+            .all(|v| v.is_null() || v.as_u64().is_some_and(|n| (1..=500).contains(&n))),
+        "{readapt:?}"
+    );
     for key in [
         "delivered",
         "robots",

@@ -11,7 +11,10 @@ use rand::Rng;
 use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
-use crate::measures::{Counters, RobotTraceRow, Summary, TimeRow, median};
+use crate::measures::{
+    Counters, READAPT_LEVEL_WINDOW, READAPT_MIN_MOVE, READAPT_SMOOTH, RobotTraceRow, Summary,
+    TimeRow, median, readaptation_steps,
+};
 use crate::recording::{Frame, RobotPose, cache_state_name, mode_name};
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, Mode, Robot, StepCx, first_task, levy_run_steps};
@@ -100,6 +103,8 @@ pub struct Episode {
     t: u64,
     cos_half_fov: f32,
     partitioning_sum: u64,
+    /// Share of the team partitioning after each step (re-adaptation).
+    partitioning_series: Vec<f32>,
     timeseries: Vec<TimeRow>,
     trace: Option<u64>,
     topology: Box<dyn Topology>,
@@ -279,6 +284,7 @@ impl Episode {
             t: 0,
             cos_half_fov,
             partitioning_sum: 0,
+            partitioning_series: Vec::new(),
             timeseries: Vec::new(),
             trace,
             topology,
@@ -330,6 +336,8 @@ impl Episode {
             .filter(|r| r.task.is_partitioning())
             .count() as u64;
         self.partitioning_sum += partitioning;
+        self.partitioning_series
+            .push(partitioning as f32 / self.robots.len() as f32);
         if let Some(k) = self.cfg.timeseries_every
             && k > 0
             && (self.t.is_multiple_of(k) || self.t == 1)
@@ -581,6 +589,13 @@ impl Episode {
             } else {
                 0.0
             },
+            readaptation_steps: readaptation_steps(
+                &self.partitioning_series,
+                &self.schedule.change_steps(),
+                READAPT_LEVEL_WINDOW,
+                READAPT_SMOOTH,
+                READAPT_MIN_MOVE,
+            ),
             learning_events: c.learning_events,
             activity_ends: c.activity_ends,
             substeps: self.world.substeps(),

@@ -104,6 +104,11 @@ pub struct Summary {
     pub mean_cache_activity_steps: f64,
     /// Mean share of the team partitioning (PS, DC, PC, DN) over the episode.
     pub partitioning_share: f64,
+    /// Re-adaptation (MODEL.md §2.9): per change of the cache delay, the steps until the
+    /// share partitioning (mean over 100 steps) has moved half way from where it was at the
+    /// change to its new level (the mean of the piece's last 1,000 steps); `null` when the two
+    /// differ by less than 0.05 or the mark is not reached before the next change.
+    pub readaptation_steps: Vec<Option<u64>>,
     /// Uses of Eq. 14 (own and heard).
     pub learning_events: u64,
     /// Activity ends (own experience).
@@ -173,3 +178,74 @@ pub struct RobotTraceRow {
     /// step minus the medium's latency minus `t_M`).
     pub began: u64,
 }
+
+/// Steps over which the new level of the share partitioning is averaged (the end of a piece).
+pub const READAPT_LEVEL_WINDOW: usize = 1000;
+/// Trailing window (steps) of the smoothed share that has to cross the half-way mark.
+pub const READAPT_SMOOTH: usize = 100;
+/// Smallest move of the level (share of the team) that counts as a re-adaptation.
+pub const READAPT_MIN_MOVE: f64 = 0.05;
+
+/// Re-adaptation (MODEL.md §2.9). `share[i]` is the share of the team partitioning after step
+/// `i`; `changes` are the steps at which the cache delay changes (ascending). For each change
+/// `c`: the level at the change is the mean share over the `smooth` steps before `c` (where
+/// the share was, even if it was still moving), the new level the mean over the last
+/// `level_window` steps before the next change or the end; the answer is the number of steps from `c` until the mean share
+/// over the trailing `smooth` steps (which reach back before `c`, so it lags by about
+/// `smooth / 2`) has reached half way from the old level to the new one. `None` when the two
+/// levels differ by less than `min_move`, or the mark is not reached before the next change.
+pub fn readaptation_steps(
+    share: &[f32],
+    changes: &[u64],
+    level_window: usize,
+    smooth: usize,
+    min_move: f64,
+) -> Vec<Option<u64>> {
+    let mean = |xs: &[f32]| {
+        if xs.is_empty() {
+            f64::NAN
+        } else {
+            xs.iter().map(|&x| f64::from(x)).sum::<f64>() / xs.len() as f64
+        }
+    };
+    let len = share.len();
+    let at = |s: u64| usize::try_from(s).unwrap_or(usize::MAX).min(len);
+    changes
+        .iter()
+        .enumerate()
+        .map(|(k, &c)| {
+            let c = at(c);
+            let prev = if k == 0 { 0 } else { at(changes[k - 1]) };
+            let end = changes.get(k + 1).map_or(len, |&n| at(n));
+            if c >= end || c == 0 {
+                return None;
+            }
+            let old = mean(&share[c.saturating_sub(smooth).max(prev)..c]);
+            let new = mean(&share[end.saturating_sub(level_window).max(c)..end]);
+            // NaN levels (an empty piece) compare false and end here too.
+            let moved = (new - old).abs();
+            if moved.is_nan() || moved < min_move {
+                return None;
+            }
+            let mark = old + (new - old) / 2.0;
+            let mut sum: f64 = share[c.saturating_sub(smooth)..c]
+                .iter()
+                .map(|&x| f64::from(x))
+                .sum();
+            for t in c..end {
+                sum += f64::from(share[t]);
+                if t >= smooth {
+                    sum -= f64::from(share[t - smooth]);
+                }
+                let m = sum / (t + 1).min(smooth) as f64;
+                if (new > old && m >= mark) || (new < old && m <= mark) {
+                    return Some((t + 1 - c) as u64);
+                }
+            }
+            None
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests;
