@@ -118,6 +118,12 @@ pub struct Episode {
     frames: Vec<Frame>,
 }
 
+/// Whether a sample taken every `every` steps is due after step `t` (1-based): at the first
+/// step and at every multiple.
+fn sample_due(every: Option<u64>, t: u64) -> bool {
+    every.is_some_and(|k| k > 0 && (t.is_multiple_of(k) || t == 1))
+}
+
 /// Steps between two samples of the estimate spread.
 const SPREAD_EVERY: u64 = 10;
 
@@ -284,7 +290,7 @@ impl Episode {
             t: 0,
             cos_half_fov,
             partitioning_sum: 0,
-            partitioning_series: Vec::new(),
+            partitioning_series: Vec::with_capacity(steps as usize),
             timeseries: Vec::new(),
             trace,
             topology,
@@ -338,17 +344,11 @@ impl Episode {
         self.partitioning_sum += partitioning;
         self.partitioning_series
             .push(partitioning as f32 / self.robots.len() as f32);
-        if let Some(k) = self.cfg.timeseries_every
-            && k > 0
-            && (self.t.is_multiple_of(k) || self.t == 1)
-        {
+        if sample_due(self.cfg.timeseries_every, self.t) {
             let row = self.time_row(cache_delay);
             self.timeseries.push(row);
         }
-        if let Some(k) = self.cfg.record_every
-            && k > 0
-            && (self.t.is_multiple_of(k) || self.t == 1)
-        {
+        if sample_due(self.cfg.record_every, self.t) {
             let frame = self.frame(cache_delay);
             self.frames.push(frame);
         }

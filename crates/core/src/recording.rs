@@ -343,8 +343,8 @@ fn mcap_error(e: impl std::fmt::Display) -> CoreError {
 
 /// The MCAP bytes of a recorded episode: `cfg` as run, `result` as it came back (its
 /// `frames`, `robot_trace` and `timeseries` become the `/frames`, `/learning` and
-/// `/timeseries` messages; the arena is rebuilt from `cfg`). Log times are the steps in
-/// simulated nanoseconds (`seconds_per_step`).
+/// `/timeseries` messages, each frame also a `/scene` update; the arena is rebuilt from
+/// `cfg`). Log times are the steps in simulated nanoseconds (`seconds_per_step`).
 pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>, CoreError> {
     let ns_per_step = cfg.scenario.seconds_per_step * 1e9;
     let time = |step: u64| (step as f64 * ns_per_step).round() as u64;
@@ -356,7 +356,7 @@ pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>
     let no_meta = BTreeMap::new();
     let mut channels = Vec::new();
     for (topic, (name, schema)) in TOPICS.iter().zip(schemas()) {
-        let text = serde_json::to_vec(&schema).map_err(mcap_error)?;
+        let text = json_bytes(&schema)?;
         let schema_id = w
             .add_schema(name, "jsonschema", &text)
             .map_err(mcap_error)?;
@@ -369,9 +369,8 @@ pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>
     let mut put = |w: &mut mcap::Writer<Cursor<Vec<u8>>>,
                    k: usize,
                    step: u64,
-                   v: &dyn erased::Json|
+                   data: Vec<u8>|
      -> Result<(), CoreError> {
-        let data = v.bytes()?;
         sequence[k] += 1;
         let t = time(step);
         w.write_to_known_channel(
@@ -386,23 +385,19 @@ pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>
         .map_err(mcap_error)
     };
     let arena = Arena::build(&cfg.scenario, cfg.robots);
-    put(&mut w, 0, 0, &arena_message(&arena))?;
-    put(&mut w, 4, 0, &arena_scene(&arena))?;
+    put(&mut w, 0, 0, json_bytes(&arena_message(&arena))?)?;
+    put(&mut w, 4, 0, json_bytes(&arena_scene(&arena))?)?;
     let radius = cfg.scenario.robot.radius;
     for f in &result.frames {
-        put(&mut w, 1, f.step, f)?;
-        put(
-            &mut w,
-            4,
-            f.step,
-            &frame_scene(f, &arena, radius, time(f.step)),
-        )?;
+        put(&mut w, 1, f.step, json_bytes(f)?)?;
+        let scene = frame_scene(f, &arena, radius, time(f.step));
+        put(&mut w, 4, f.step, json_bytes(&scene)?)?;
     }
     for r in &result.robot_trace {
-        put(&mut w, 2, r.step, &learning_json(r))?;
+        put(&mut w, 2, r.step, json_bytes(&learning_json(r))?)?;
     }
     for r in &result.timeseries {
-        put(&mut w, 3, r.step, r)?;
+        put(&mut w, 3, r.step, json_bytes(r)?)?;
     }
 
     let s = &result.summary;
@@ -460,19 +455,8 @@ pub fn write_mcap(
     crate::output::write_atomic(path, &mcap_bytes(cfg, result)?)
 }
 
-mod erased {
-    //! A value that serialises to JSON bytes, usable as `&dyn`.
-    use crate::error::CoreError;
-
-    pub trait Json {
-        fn bytes(&self) -> Result<Vec<u8>, CoreError>;
-    }
-
-    impl<T: serde::Serialize> Json for T {
-        fn bytes(&self) -> Result<Vec<u8>, CoreError> {
-            serde_json::to_vec(self).map_err(super::mcap_error)
-        }
-    }
+fn json_bytes<T: Serialize>(v: &T) -> Result<Vec<u8>, CoreError> {
+    serde_json::to_vec(v).map_err(mcap_error)
 }
 
 #[cfg(test)]

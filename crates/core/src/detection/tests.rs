@@ -1,3 +1,5 @@
+//! Unit tests of the detection measures: windows from the change and from the evidence, false detections, degrees per piece.
+
 use super::*;
 
 /// A trace row of robot 0 at `step`: an event on `task` whose activity began at `began`.
