@@ -227,12 +227,8 @@ fn readaptation_text(steps: &[Option<u64>]) -> String {
     if steps.is_empty() {
         return String::new();
     }
-    let each: Vec<String> = steps
-        .iter()
-        .map(|s| s.map_or_else(|| "-".to_string(), |n| n.to_string()))
-        .collect();
     format!(
         "; half way to the new level {} steps after each change",
-        each.join(" / ")
+        forage_core::sweep::readaptation_field(steps).replace(';', " / ")
     )
 }

@@ -88,6 +88,20 @@ fn sweep_writes_sorted_paired_results_identical_for_one_and_two_threads() {
         2 * 2 * 2 * 3,
         "team sizes x reps x strategies x topologies"
     );
+    // step-down changes once: the last column holds one re-adaptation entry, steps or `-`.
+    assert!(
+        text.lines()
+            .next()
+            .unwrap()
+            .ends_with(",readaptation_steps")
+    );
+    for r in &rows {
+        let last = r.last().unwrap();
+        assert!(
+            *last == "-" || last.parse::<u64>().is_ok_and(|n| (1..=600).contains(&n)),
+            "{last}"
+        );
+    }
     // Paired: the seed depends on (team size, replicate), not on the strategy or structure.
     for r in &rows {
         for q in &rows {

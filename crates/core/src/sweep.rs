@@ -95,7 +95,8 @@ pub fn line_key(line: &str, ngrid: usize) -> String {
 pub const TOPOLOGY_ORDER: &[&str] = &["none", "ring", "small-world:0.2", "full", "gama"];
 
 /// The measure columns of `episodes.csv` (after the configuration, the replicate and the seed).
-pub const MEASURE_COLUMNS: &str = "steps,delivered,delivered_per_robot,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread,substeps";
+/// `readaptation_steps` holds one entry per change of the delay, `;`-separated, `-` for none.
+pub const MEASURE_COLUMNS: &str = "steps,delivered,delivered_per_robot,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread,substeps,readaptation_steps";
 
 impl GridSpec {
     /// The header of `episodes.csv`.
@@ -291,7 +292,19 @@ pub fn episode_line(k: &SweepKey, r: &EpisodeResult) -> String {
         s.estimate_spread,
         s.substeps
     );
+    l.push(',');
+    l.push_str(&readaptation_field(&s.readaptation_steps));
     l
+}
+
+/// The `readaptation_steps` field: one entry per change, `;`-separated, `-` where the share
+/// did not move half way (empty for a constant challenge).
+pub fn readaptation_field(steps: &[Option<u64>]) -> String {
+    steps
+        .iter()
+        .map(|s| s.map_or_else(|| "-".to_string(), |n| n.to_string()))
+        .collect::<Vec<_>>()
+        .join(";")
 }
 
 /// One `timings.csv` line (no newline).
