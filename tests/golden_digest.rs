@@ -1,11 +1,22 @@
 //! Determinism: the same scenario and seed give the same state trace (every robot's position
 //! and activity every 100 steps, and the event counts), bit for bit, with 1 or 2 threads.
+//!
+//! Each golden configuration sets every behaviour key explicitly, so a new default never
+//! changes a pinned digest; a new default gets a golden of its own.
 
 use forage::batch::run_all;
 use forage::{Episode, EpisodeConfig, Scenario, StrategyKind};
 
-fn config(strategy: StrategyKind, challenge: &str, seed: u64) -> EpisodeConfig {
-    let sc = Scenario::load("partition-sweep", &[]).expect("built-in scenario");
+/// The behaviour keys of the first golden configuration (the model as it stood when the
+/// digest was taken).
+const PINNED_2025: &[&str] = &["decision.give_up.draw=threshold"];
+
+/// The behaviour keys of the per-look give-up reading (MODEL.md §2.5 revised).
+const PINNED_PER_LOOK: &[&str] = &["decision.give_up.draw=per-look"];
+
+fn config(keys: &[&str], strategy: StrategyKind, challenge: &str, seed: u64) -> EpisodeConfig {
+    let sets: Vec<String> = keys.iter().map(|s| s.to_string()).collect();
+    let sc = Scenario::load("partition-sweep", &sets).expect("built-in scenario");
     let mut cfg = EpisodeConfig::new(sc, strategy, challenge, seed);
     cfg.robots = 10;
     cfg.steps = Some(3_000);
@@ -13,28 +24,40 @@ fn config(strategy: StrategyKind, challenge: &str, seed: u64) -> EpisodeConfig {
     cfg
 }
 
-/// The digest of `m-agu`, `reoccurring`, seed 7, 10 robots, 3,000 steps. Changing the model
-/// changes it: update it deliberately, with the reason in the commit.
+fn digest(keys: &[&str], strategy: StrategyKind, challenge: &str, seed: u64) -> Option<u64> {
+    Episode::new(config(keys, strategy, challenge, seed))
+        .expect("episode")
+        .run()
+        .trace_digest
+}
+
+/// The digest of `m-agu`, `reoccurring`, seed 7, 10 robots, 3,000 steps, threshold give-up.
+/// Changing the model changes it: update it deliberately, with the reason in the commit.
 const GOLDEN: u64 = 3_061_685_619_904_188_543;
+
+/// The same episode under the per-look give-up reading.
+const GOLDEN_PER_LOOK: u64 = 6_455_315_381_912_344_783;
 
 #[test]
 fn same_seed_same_trace_and_the_golden_digest() {
-    let a = Episode::new(config(StrategyKind::MAgu, "reoccurring", 7))
+    let a = Episode::new(config(PINNED_2025, StrategyKind::MAgu, "reoccurring", 7))
         .expect("episode")
         .run();
-    let b = Episode::new(config(StrategyKind::MAgu, "reoccurring", 7))
+    let b = Episode::new(config(PINNED_2025, StrategyKind::MAgu, "reoccurring", 7))
         .expect("episode")
         .run();
     assert_eq!(a.trace_digest, b.trace_digest);
     assert_eq!(a.counters, b.counters);
-    let c = Episode::new(config(StrategyKind::MAgu, "reoccurring", 8))
-        .expect("episode")
-        .run();
-    assert_ne!(
-        a.trace_digest, c.trace_digest,
-        "another seed gives another trace"
-    );
+    let c = digest(PINNED_2025, StrategyKind::MAgu, "reoccurring", 8);
+    assert_ne!(a.trace_digest, c, "another seed gives another trace");
     assert_eq!(a.trace_digest, Some(GOLDEN), "golden digest");
+}
+
+#[test]
+fn the_per_look_golden_digest() {
+    let d = digest(PINNED_PER_LOOK, StrategyKind::MAgu, "reoccurring", 7);
+    assert_eq!(d, Some(GOLDEN_PER_LOOK), "per-look golden digest");
+    assert_ne!(d, Some(GOLDEN), "the reading is in effect");
 }
 
 #[test]
@@ -42,6 +65,7 @@ fn thread_count_does_not_change_results() {
     let configs: Vec<EpisodeConfig> = (0..4)
         .map(|s| {
             config(
+                &[],
                 if s % 2 == 0 {
                     StrategyKind::Greedy
                 } else {

@@ -4,7 +4,7 @@
 //! (each draws only from its own random stream); one physics step; the measures.
 
 use forage_comms::{Medium, Message, Payload, Topology, TopologySpec};
-use forage_decision::{Estimates, Strategy, StrategyKind, Task};
+use forage_decision::{Estimates, GiveUpDraw, Strategy, StrategyKind, Task};
 use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
 
@@ -20,6 +20,9 @@ use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, Mode, Robot, StepCx, first_task, levy_run_steps};
 use crate::scenario::Scenario;
 use crate::tam::Tams;
+
+#[cfg(test)]
+mod tests;
 
 /// What an episode is: scenario, team size, strategy, challenge, seed.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,6 +105,8 @@ pub struct Episode {
     events: Vec<ActivityEnd>,
     t: u64,
     cos_half_fov: f32,
+    /// `decision.give_up.draw = "per-look"`.
+    per_look_give_up: bool,
     partitioning_sum: u64,
     /// Share of the team partitioning after each step (re-adaptation).
     partitioning_series: Vec<f32>,
@@ -171,6 +176,7 @@ impl Episode {
         };
         let mut world = World::new(&arena.walls, params, speed);
         let strategy = forage_decision::build(cfg.strategy, &sc.decision);
+        let per_look_give_up = sc.decision.give_up.draw == GiveUpDraw::PerLook;
         let mut setup = stream_rng(cfg.seed, stream::SETUP);
         let n_source = n.div_ceil(2);
         let mut placed: Vec<Vec2> = Vec::with_capacity(n as usize);
@@ -237,6 +243,7 @@ impl Episode {
                 pause_left: 0,
                 learned: 0,
                 rng,
+                give_up_rng: stream_rng(cfg.seed, stream::GIVE_UP + u64::from(i)),
             });
         }
         let tams = Tams::new(&arena);
@@ -289,6 +296,7 @@ impl Episode {
             events: Vec::new(),
             t: 0,
             cos_half_fov,
+            per_look_give_up,
             partitioning_sum: 0,
             partitioning_series: Vec::with_capacity(steps as usize),
             timeseries: Vec::new(),
@@ -323,6 +331,7 @@ impl Episode {
                 t: self.t,
                 cache_delay,
                 cos_half_fov: self.cos_half_fov,
+                per_look_give_up: self.per_look_give_up,
             };
             for r in self.robots.iter_mut() {
                 cx.step(r);

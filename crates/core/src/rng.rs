@@ -39,6 +39,9 @@ pub mod stream {
     pub const MEDIUM: u64 = 3;
     /// Base of the per-robot dynamics streams (robot i uses ROBOT + i).
     pub const ROBOT: u64 = 1 << 32;
+    /// Base of the per-robot give-up streams of the per-look reading (robot i uses
+    /// GIVE_UP + i), so that a give-up draw never shifts a robot's dynamics stream.
+    pub const GIVE_UP: u64 = 2 << 32;
 }
 
 /// A generator for one stream of one episode.

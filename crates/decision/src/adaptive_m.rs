@@ -42,11 +42,17 @@ pub fn give_up_probability_adaptive(t_m: f64, t_hat: f64, t_big_phi: f64, p: &Gi
     logistic((p.k * p.o) * ((c - 2.0 * t_m) / d))
 }
 
-/// G for m-agu (and oracle): the rescaled closed-form adaptive P_g on the context's side.
-pub fn adaptive_give_up_cdf(ctx: &GiveUpCtx<'_>, p: &GiveUpParams) -> f64 {
+/// P_g for m-agu (and oracle) at the context's `t_m`: the closed-form adaptive Eq. 18-20 on
+/// the context's side, unrescaled (the per-look reading of MODEL.md §2.5).
+pub fn adaptive_give_up_probability(ctx: &GiveUpCtx<'_>, p: &GiveUpParams) -> f64 {
     let t_hat = ctx.est.cache_estimate(ctx.side);
-    let big = ctx.est.t_big_phi();
-    let p_t = give_up_probability_adaptive(ctx.t_m, t_hat, big, p);
-    let p_0 = give_up_probability_adaptive(0.0, t_hat, big, p);
+    give_up_probability_adaptive(ctx.t_m, t_hat, ctx.est.t_big_phi(), p)
+}
+
+/// G for m-agu (and oracle): the P_g of [`adaptive_give_up_probability`] rescaled to start at
+/// zero (the threshold reading).
+pub fn adaptive_give_up_cdf(ctx: &GiveUpCtx<'_>, p: &GiveUpParams) -> f64 {
+    let p_t = adaptive_give_up_probability(ctx, p);
+    let p_0 = adaptive_give_up_probability(&GiveUpCtx { t_m: 0.0, ..*ctx }, p);
     rescale(p_t, p_0)
 }

@@ -1,5 +1,6 @@
 //! Eq. 18-19: the give-up probability P_g of a robot waiting at a cache, its rescaling into a
-//! give-up CDF G, and the two non-adaptive G's used by the strategies (static M, threshold).
+//! give-up CDF G (the threshold reading), and the non-adaptive P_g and G's of the strategies
+//! (static M, threshold).
 
 #[cfg(test)]
 mod tests;
@@ -37,13 +38,19 @@ pub fn rescale(p_t: f64, p_0: f64) -> f64 {
     if g.is_nan() { 0.0 } else { g.clamp(0.0, 1.0) }
 }
 
-/// G for Eq. 18-19 with a fixed `m` (strategies m-2011 and m-sgu), from the context's
-/// estimates: `t_hat = t_DC` or `t_PC` by side, `t_phi_sum = t_phi1 + t_phi2`.
-pub fn static_m_give_up_cdf(ctx: &GiveUpCtx<'_>, m: f64, p: &GiveUpParams) -> f64 {
+/// P_g of Eq. 18-19 with a fixed `m` (strategies m-2011 and m-sgu) at the context's `t_m`,
+/// unrescaled, from its estimates: `t_hat = t_DC` or `t_PC` by side, `t_phi_sum = t_phi1 +
+/// t_phi2` (the per-look reading of MODEL.md §2.5).
+pub fn static_m_give_up_probability(ctx: &GiveUpCtx<'_>, m: f64, p: &GiveUpParams) -> f64 {
     let t_hat = ctx.est.cache_estimate(ctx.side);
-    let sum = ctx.est.t_phi_sum();
-    let p_t = give_up_probability(ctx.t_m, t_hat, sum, m, p);
-    let p_0 = give_up_probability(0.0, t_hat, sum, m, p);
+    give_up_probability(ctx.t_m, t_hat, ctx.est.t_phi_sum(), m, p)
+}
+
+/// G for Eq. 18-19 with a fixed `m` (strategies m-2011 and m-sgu): the P_g of
+/// [`static_m_give_up_probability`] rescaled to start at zero (the threshold reading).
+pub fn static_m_give_up_cdf(ctx: &GiveUpCtx<'_>, m: f64, p: &GiveUpParams) -> f64 {
+    let p_t = static_m_give_up_probability(ctx, m, p);
+    let p_0 = static_m_give_up_probability(&GiveUpCtx { t_m: 0.0, ..*ctx }, m, p);
     rescale(p_t, p_0)
 }
 

@@ -14,12 +14,18 @@ mod sigmoid;
 pub mod strategy;
 mod task;
 
-pub use adaptive_m::{adaptive_give_up_cdf, adaptive_m, eq20_m, give_up_probability_adaptive};
+pub use adaptive_m::{
+    adaptive_give_up_cdf, adaptive_give_up_probability, adaptive_m, eq20_m,
+    give_up_probability_adaptive,
+};
 pub use estimates::Estimates;
-pub use give_up::{give_up_probability, rescale, static_m_give_up_cdf, threshold_give_up_cdf};
+pub use give_up::{
+    give_up_probability, rescale, static_m_give_up_cdf, static_m_give_up_probability,
+    threshold_give_up_cdf,
+};
 pub use initial_estimates::InitialEstimates;
 pub use learn::learn;
-pub use params::{DecisionParams, GiveUpParams, ParamError};
+pub use params::{DecisionParams, GiveUpDraw, GiveUpParams, ParamError};
 pub use partition::{estimated_partition_probability, partition_probability};
 pub use strategy::{GiveUpCtx, PartitionCtx, Strategy, StrategyKind, UnknownStrategy, build};
 pub use task::{CacheSide, Task};

@@ -5,7 +5,33 @@ mod tests;
 
 use crate::InitialEstimates;
 
-/// Parameters of Eq. 18-19: `Theta = K (M (t_m - t_hat)/(t_phi1 + t_phi2) + O)`.
+/// How Eq. 18-19's P_g turns into a give-up (MODEL.md §2.5, "How P_g is used"); config key
+/// `decision.give_up.draw`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GiveUpDraw {
+    /// The thesis's words: "If a robot does not find a cache available, it computes its
+    /// probability of giving up": a fresh u ~ U(0,1) at each look without a cache in view
+    /// (Explore or Queue mode), give up when u < P_g(t_M), unrescaled.
+    #[default]
+    PerLook,
+    /// The earlier reading: P_g rescaled into a CDF G that starts at zero, one u per cache
+    /// activity, give up at the first step without a cache where G(t_M) >= u.
+    Threshold,
+}
+
+impl GiveUpDraw {
+    /// The config name (`per-look`, `threshold`).
+    pub fn name(self) -> &'static str {
+        match self {
+            GiveUpDraw::PerLook => "per-look",
+            GiveUpDraw::Threshold => "threshold",
+        }
+    }
+}
+
+/// Parameters of Eq. 18-19: `Theta = K (M (t_m - t_hat)/(t_phi1 + t_phi2) + O)`, and how P_g is
+/// drawn.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GiveUpParams {
@@ -13,11 +39,18 @@ pub struct GiveUpParams {
     pub k: f64,
     /// O, the offset (default -5; must be < 0 so that Eq. 20's M is positive).
     pub o: f64,
+    /// How P_g is drawn (default `per-look`); strategies whose G? is not Eq. 18-19 (always,
+    /// never, m-2013, greedy) are the same under both.
+    pub draw: GiveUpDraw,
 }
 
 impl Default for GiveUpParams {
     fn default() -> Self {
-        GiveUpParams { k: -0.6, o: -5.0 }
+        GiveUpParams {
+            k: -0.6,
+            o: -5.0,
+            draw: GiveUpDraw::PerLook,
+        }
     }
 }
 

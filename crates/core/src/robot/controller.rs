@@ -66,6 +66,9 @@ pub struct StepCx<'a> {
     pub cache_delay: u64,
     /// Cosine of half the field of view.
     pub cos_half_fov: f32,
+    /// `decision.give_up.draw = "per-look"`: strategies with an Eq. 18-19 P_g draw at each
+    /// look without a cache (MODEL.md §2.5).
+    pub per_look_give_up: bool,
 }
 
 impl StepCx<'_> {
@@ -113,17 +116,44 @@ impl StepCx<'_> {
         r.rng.random::<f64>() < p
     }
 
-    fn give_up_cdf(&self, r: &Robot) -> f64 {
+    fn give_up_ctx<'r>(&self, r: &'r Robot) -> GiveUpCtx<'r> {
         let side = match r.task {
             Task::DC => CacheSide::Dropping,
             _ => CacheSide::Picking,
         };
-        let t_m = (self.t - r.task_start) as f64;
-        self.strategy.give_up_cdf(&GiveUpCtx {
+        GiveUpCtx {
             est: &r.est,
             side,
-            t_m,
-        })
+            t_m: (self.t - r.task_start) as f64,
+        }
+    }
+
+    fn give_up_cdf(&self, r: &Robot) -> f64 {
+        self.strategy.give_up_cdf(&self.give_up_ctx(r))
+    }
+
+    /// P_g(t_M) unrescaled when G? is drawn per look (the per-look reading and a strategy
+    /// with an Eq. 18-19 P_g); `None` when the per-activity draw of the CDF applies.
+    fn per_look_probability(&self, r: &Robot) -> Option<f64> {
+        if self.per_look_give_up {
+            self.strategy.give_up_probability(&self.give_up_ctx(r))
+        } else {
+            None
+        }
+    }
+
+    /// G? after a look, under the per-look reading (MODEL.md §2.5): a robot in a cache
+    /// activity with no free receiver or ready deliverer in view (Explore or Queue mode, not
+    /// approaching one) draws a fresh u from its give-up stream and gives up when u < P_g.
+    pub(crate) fn give_up_after_look(&mut self, r: &mut Robot) {
+        if !r.task.is_cache() || !matches!(r.mode, Mode::Explore | Mode::Queue { .. }) {
+            return;
+        }
+        if let Some(p) = self.per_look_probability(r)
+            && r.give_up_rng.random::<f64>() < p
+        {
+            self.give_up(r, EndKind::GaveUp);
+        }
     }
 
     fn new_run(&self, r: &mut Robot) {
@@ -191,8 +221,14 @@ impl StepCx<'_> {
                 }
             }
             Task::DC | Task::PC => {
-                let u = r.rng.random::<f64>();
-                if self.give_up_cdf(r) >= u {
+                let gives_up = match self.per_look_probability(r) {
+                    Some(p) => r.give_up_rng.random::<f64>() < p,
+                    None => {
+                        let u = r.rng.random::<f64>();
+                        self.give_up_cdf(r) >= u
+                    }
+                };
+                if gives_up {
                     self.counters.abandons += 1;
                     self.give_up(r, EndKind::Abandoned);
                 }
@@ -360,8 +396,12 @@ impl StepCx<'_> {
             Mode::Explore | Mode::Approach { .. } | Mode::Queue { .. } => {}
         }
 
-        // G?: a robot in a cache activity that has not got a cache yet.
-        if r.task.is_cache() && self.give_up_cdf(r) >= r.give_up_u {
+        // G? by the per-activity draw: a robot in a cache activity that has not got a cache
+        // yet (the threshold reading, and strategies without an Eq. 18-19 P_g).
+        if r.task.is_cache()
+            && self.per_look_probability(r).is_none()
+            && self.give_up_cdf(r) >= r.give_up_u
+        {
             self.give_up(r, EndKind::GaveUp);
         }
         // Search timeout: a failed search.
@@ -373,6 +413,7 @@ impl StepCx<'_> {
         let pos = self.world.position(id);
         if (self.t + u64::from(r.id)).is_multiple_of(u64::from(p.look_interval)) {
             self.look_and_choose(r, pos);
+            self.give_up_after_look(r);
             if p.look_pause > 0 && matches!(r.mode, Mode::Explore) {
                 r.pause_left = p.look_pause;
             }

@@ -108,6 +108,9 @@ pub struct Robot {
     pub learned: u8,
     /// Its own random stream.
     pub rng: SimRng,
+    /// Its give-up stream: one draw per look without a cache under the per-look reading
+    /// (`decision.give_up.draw`), untouched under the threshold reading.
+    pub give_up_rng: SimRng,
 }
 
 /// The wanted element kind of an activity.

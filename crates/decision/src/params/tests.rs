@@ -7,7 +7,14 @@ fn defaults_are_the_spec_values_and_valid() {
     let p = DecisionParams::default();
     assert_eq!(p.alpha, 0.6);
     assert_eq!(p.s, -2.5);
-    assert_eq!(p.give_up, GiveUpParams { k: -0.6, o: -5.0 });
+    assert_eq!(
+        p.give_up,
+        GiveUpParams {
+            k: -0.6,
+            o: -5.0,
+            draw: GiveUpDraw::PerLook
+        }
+    );
     assert_eq!(p.m_2011, 1.0);
     assert_eq!(p.m_sgu, 5.0);
     assert_eq!(p.threshold_factor, 3.0);
@@ -27,7 +34,14 @@ fn serde_defaults_partial_and_round_trip() {
     )
     .expect("partial");
     assert_eq!(p.alpha, 0.5);
-    assert_eq!(p.give_up, GiveUpParams { k: -0.6, o: -4.0 });
+    assert_eq!(
+        p.give_up,
+        GiveUpParams {
+            k: -0.6,
+            o: -4.0,
+            draw: GiveUpDraw::PerLook
+        }
+    );
     assert_eq!(p.initial.path, (900.0, 1000.0));
     assert_eq!(p.initial.partitioning, (200.0, 800.0));
     let back: DecisionParams =
@@ -67,14 +81,20 @@ fn validate_names_the_key() {
         (DecisionParams { s: 1.0, ..d() }, "decision.s"),
         (
             DecisionParams {
-                give_up: GiveUpParams { k: 0.6, o: -5.0 },
+                give_up: GiveUpParams {
+                    k: 0.6,
+                    ..GiveUpParams::default()
+                },
                 ..d()
             },
             "decision.give_up.k",
         ),
         (
             DecisionParams {
-                give_up: GiveUpParams { k: -0.6, o: 5.0 },
+                give_up: GiveUpParams {
+                    o: 5.0,
+                    ..GiveUpParams::default()
+                },
                 ..d()
             },
             "decision.give_up.o",

@@ -3,6 +3,7 @@
 use super::{GiveUpCtx, PartitionCtx, Strategy, StrategyKind, abandons_cache_only};
 use crate::{
     DecisionParams, GiveUpParams, Task, estimated_partition_probability, static_m_give_up_cdf,
+    static_m_give_up_probability,
 };
 
 /// `m-2011`: P? by Eq. 17; G by Eq. 18-19 with static M (default 1); abandons DC, PC.
@@ -36,6 +37,9 @@ impl Strategy for M2011 {
     }
     fn give_up_cdf(&self, ctx: &GiveUpCtx<'_>) -> f64 {
         static_m_give_up_cdf(ctx, self.m, &self.give_up)
+    }
+    fn give_up_probability(&self, ctx: &GiveUpCtx<'_>) -> Option<f64> {
+        Some(static_m_give_up_probability(ctx, self.m, &self.give_up))
     }
     fn abandons(&self, task: Task) -> bool {
         abandons_cache_only(task)

@@ -2,7 +2,8 @@
 
 use super::{GiveUpCtx, PartitionCtx, Strategy, StrategyKind, abandons_every};
 use crate::{
-    DecisionParams, GiveUpParams, Task, adaptive_give_up_cdf, estimated_partition_probability,
+    DecisionParams, GiveUpParams, Task, adaptive_give_up_cdf, adaptive_give_up_probability,
+    estimated_partition_probability,
 };
 
 /// `m-agu`: P? by Eq. 17; G by the closed-form adaptive Eq. 18-20 (median give-up at
@@ -34,6 +35,9 @@ impl Strategy for MAgu {
     }
     fn give_up_cdf(&self, ctx: &GiveUpCtx<'_>) -> f64 {
         adaptive_give_up_cdf(ctx, &self.give_up)
+    }
+    fn give_up_probability(&self, ctx: &GiveUpCtx<'_>) -> Option<f64> {
+        Some(adaptive_give_up_probability(ctx, &self.give_up))
     }
     fn abandons(&self, task: Task) -> bool {
         abandons_every(task)

@@ -56,6 +56,14 @@ pub trait Strategy: Send + Sync + std::fmt::Debug {
     /// `t_m`. The caller draws u ~ U(0,1) when the cache activity begins and gives up at the
     /// first step with `G >= u`.
     fn give_up_cdf(&self, ctx: &GiveUpCtx<'_>) -> f64;
+    /// P_g(t_m) of Eq. 18-19, unrescaled (in [0, 1], nondecreasing in `t_m`), for strategies
+    /// whose G? is Eq. 18-19; `None` for the others (thresholds, never giving up), which keep
+    /// the per-activity draw of [`Strategy::give_up_cdf`] under every `decision.give_up.draw`.
+    /// Under `per-look` the caller draws a fresh u at each look without a cache and gives up
+    /// when `u < P_g`.
+    fn give_up_probability(&self, _ctx: &GiveUpCtx<'_>) -> Option<f64> {
+        None
+    }
     /// May `task` be abandoned after a failed search? (PS and DN never are.)
     fn abandons(&self, task: Task) -> bool;
     /// The first activity of a robot starting in the nest region: PC, or H if the strategy

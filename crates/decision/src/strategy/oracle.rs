@@ -1,7 +1,9 @@
 //! Strategy `oracle`: partition iff the true cache delay is below the crossover; m-agu give-up.
 
 use super::{GiveUpCtx, PartitionCtx, Strategy, StrategyKind, abandons_every};
-use crate::{DecisionParams, GiveUpParams, Task, adaptive_give_up_cdf};
+use crate::{
+    DecisionParams, GiveUpParams, Task, adaptive_give_up_cdf, adaptive_give_up_probability,
+};
 
 /// `oracle`: P? = 1 if `true_cache_delay < crossover_delay` else 0; G as m-agu; abandons
 /// DC, PC, S, H.
@@ -36,6 +38,9 @@ impl Strategy for Oracle {
     }
     fn give_up_cdf(&self, ctx: &GiveUpCtx<'_>) -> f64 {
         adaptive_give_up_cdf(ctx, &self.give_up)
+    }
+    fn give_up_probability(&self, ctx: &GiveUpCtx<'_>) -> Option<f64> {
+        Some(adaptive_give_up_probability(ctx, &self.give_up))
     }
     fn abandons(&self, task: Task) -> bool {
         abandons_every(task)

@@ -241,6 +241,49 @@ fn m_agu_and_oracle_leave_at_once() {
     }
 }
 
+#[test]
+fn per_look_probability_is_unrescaled_eq18() {
+    // est(): t_hat = t_DC = 300, t_phi1 + t_phi2 = 1000, t_Phi = 4000.
+    let e = est();
+    let ctx = |t_m| GiveUpCtx {
+        est: &e,
+        side: CacheSide::Dropping,
+        t_m,
+    };
+    let p = DecisionParams::default();
+    let pg = |kind, t_m| build(kind, &p).give_up_probability(&ctx(t_m));
+    // P_g(t_hat) = 1/(1+e^(K O)) = 1/(1+e^3) = 0.04742587317756678 for every M.
+    for kind in [
+        StrategyKind::M2011,
+        StrategyKind::MSgu,
+        StrategyKind::MAgu,
+        StrategyKind::Oracle,
+    ] {
+        let v = pg(kind, 300.0).expect("an Eq. 18-19 strategy");
+        assert!((v - 0.047_425_873_177_566_78).abs() < 1e-12, "{kind}: {v}");
+    }
+    // m-2011 at t_m = 0: Theta = -0.6 (-0.3 - 5) = 3.18, P = 1/(1+e^3.18) = 0.03992...
+    let v = pg(StrategyKind::M2011, 0.0).expect("m-2011");
+    assert!((v - 1.0 / (1.0 + 3.18f64.exp())).abs() < 1e-12, "{v}");
+    // m-sgu (M = 5) at t_m = 0: Theta = -0.6 (-1.5 - 5) = 3.9.
+    let v = pg(StrategyKind::MSgu, 0.0).expect("m-sgu");
+    assert!((v - 1.0 / (1.0 + 3.9f64.exp())).abs() < 1e-12, "{v}");
+    // m-agu at its median (t_Phi + 1)/2 = 2000.5: 1/2; at t_m = 0:
+    // Theta = 3 * 4001 / 3401 = 3.529..., P = 1/(1+e^3.529...).
+    assert_eq!(pg(StrategyKind::MAgu, 2000.5), Some(0.5));
+    let v = pg(StrategyKind::MAgu, 0.0).expect("m-agu");
+    assert!((v - 1.0 / (1.0 + (3.0 * 4001.0 / 3401.0f64).exp())).abs() < 1e-12);
+    // Strategies without Eq. 18-19 keep the per-activity draw under every reading.
+    for kind in [
+        StrategyKind::Always,
+        StrategyKind::Never,
+        StrategyKind::M2013,
+        StrategyKind::Greedy,
+    ] {
+        assert_eq!(pg(kind, 300.0), None, "{kind}");
+    }
+}
+
 fn arb_est() -> impl proptest::strategy::Strategy<Value = Estimates> {
     proptest::array::uniform6(1e-6f64..1e6).prop_map(|t| Estimates { t })
 }
@@ -264,6 +307,13 @@ proptest! {
             prop_assert!((0.0..=1.0).contains(&g_lo), "{} G = {}", s.kind(), g_lo);
             prop_assert!((0.0..=1.0).contains(&g_hi), "{} G = {}", s.kind(), g_hi);
             prop_assert!(g_lo <= g_hi, "{}: G({}) = {} > G({}) = {}", s.kind(), lo, g_lo, hi, g_hi);
+            if let (Some(p_lo), Some(p_hi)) = (
+                s.give_up_probability(&GiveUpCtx { est: &e, side, t_m: lo }),
+                s.give_up_probability(&GiveUpCtx { est: &e, side, t_m: hi }),
+            ) {
+                prop_assert!((0.0..=1.0).contains(&p_lo), "{} P_g = {}", s.kind(), p_lo);
+                prop_assert!(p_lo <= p_hi, "{}: P_g not nondecreasing", s.kind());
+            }
         }
     }
 
