@@ -7,7 +7,9 @@
 use clap::Args;
 use forage_core::batch::run_all;
 use forage_core::calibrate::paired_seed;
-use forage_core::detection::{DegreeByPiece, DetectionQuality, WindowStart};
+use forage_core::detection::{
+    DegreeByPiece, DetectionQuality, SETTLE_STEPS, Tracking, WindowStart,
+};
 use forage_core::{EpisodeConfig, Scenario, Schedule, StrategyKind, TopologySpec};
 
 /// Arguments of `detect`.
@@ -16,12 +18,12 @@ pub struct DetectArgs {
     /// Scenario.
     #[arg(long, default_value = "partition-sweep")]
     scenario: String,
-    /// Strategy of the team.
-    #[arg(long, default_value = "m-agu")]
-    strategy: String,
-    /// Team size.
-    #[arg(long, default_value_t = 10)]
-    robots: u32,
+    /// Strategies of the team (comma list: one report each).
+    #[arg(long, default_value = "m-agu", value_delimiter = ',')]
+    strategy: Vec<String>,
+    /// Team sizes (comma list: one report each).
+    #[arg(long, default_value = "10", value_delimiter = ',')]
+    robots: Vec<u32>,
     /// Replicates per challenge.
     #[arg(long, default_value_t = 20)]
     reps: usize,
@@ -48,26 +50,31 @@ pub struct DetectArgs {
 const STEPS: [&str; 3] = ["step-up", "step-down", "reoccurring"];
 const CONSTANT: [&str; 2] = ["constant-short", "constant-long"];
 
-/// What one challenge gave: quality from the change, from the evidence, degrees per piece.
+/// What one challenge gave: quality from the change, from the evidence, degrees per piece,
+/// tracking of the condition, and the mean delivered objects.
 struct ChallengeReport {
     from_change: DetectionQuality,
     from_evidence: DetectionQuality,
     degrees: DegreeByPiece,
+    tracking: Tracking,
+    delivered: f64,
 }
 
 fn measure(
     sc: &Scenario,
     strategy: StrategyKind,
+    robots: u32,
     a: &DetectArgs,
     challenge: &str,
 ) -> anyhow::Result<ChallengeReport> {
     let configs: Vec<EpisodeConfig> = (0..a.reps)
         .map(|rep| {
-            let seed = paired_seed(a.seed, &sc.name, challenge, a.robots, rep as u64);
+            let seed = paired_seed(a.seed, &sc.name, challenge, robots, rep as u64);
             let mut c = EpisodeConfig::new(sc.clone(), strategy, challenge, seed);
-            c.robots = a.robots;
+            c.robots = robots;
             c.topology = TopologySpec::Gama;
             c.robot_trace = Some(Vec::new());
+            c.degree_series = true;
             c
         })
         .collect();
@@ -77,12 +84,18 @@ fn measure(
         from_change: DetectionQuality::default(),
         from_evidence: DetectionQuality::default(),
         degrees: DegreeByPiece::default(),
+        tracking: Tracking::default(),
+        delivered: 0.0,
     };
     for r in &results {
         let steps = r.summary.steps;
+        report
+            .tracking
+            .add(&r.degree_series, &r.robot_trace, robots, &schedule);
+        report.delivered += r.summary.delivered as f64 / results.len().max(1) as f64;
         report.from_change.add(
             &r.robot_trace,
-            a.robots,
+            robots,
             steps,
             &schedule,
             a.window,
@@ -90,7 +103,7 @@ fn measure(
         );
         report.from_evidence.add(
             &r.robot_trace,
-            a.robots,
+            robots,
             steps,
             &schedule,
             a.window,
@@ -104,10 +117,17 @@ fn measure(
 /// Runs `detect`.
 pub fn run(a: DetectArgs) -> anyhow::Result<()> {
     let base = Scenario::load(&a.scenario, &a.set)?;
-    let strategy: StrategyKind = a
+    let strategies = a
         .strategy
-        .parse()
-        .map_err(|e| anyhow::anyhow!("--strategy: {e}"))?;
+        .iter()
+        .map(|s| {
+            s.parse::<StrategyKind>()
+                .map_err(|e| anyhow::anyhow!("--strategy: {e}"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    if let Some(bad) = a.robots.iter().find(|&&n| n < 2) {
+        anyhow::bail!("--robots: {bad} is too small (allowed: team sizes >= 2)");
+    }
     let lambdas = if a.lambda.is_empty() {
         vec![base.gama.lambda]
     } else {
@@ -130,31 +150,55 @@ pub fn run(a: DetectArgs) -> anyhow::Result<()> {
             pairs.push(sc);
         }
     }
-    let mut out = format!(
-        "detection quality: {} | {} | gama change {:?} | {} robots | {} reps | window {} events\n",
-        base.name, a.strategy, base.gama.change, a.robots, a.reps, a.window
-    );
+    let mut out = String::new();
+    for &strategy in &strategies {
+        for &robots in &a.robots {
+            report(&mut out, &base, &pairs, strategy, robots, &a)?;
+        }
+    }
+    #[expect(clippy::print_stdout, reason = "the command's output")]
+    {
+        print!("{out}");
+    }
+    Ok(())
+}
+
+/// The report of one strategy and team size.
+fn report(
+    out: &mut String,
+    base: &Scenario,
+    pairs: &[Scenario],
+    strategy: StrategyKind,
+    robots: u32,
+    a: &DetectArgs,
+) -> anyhow::Result<()> {
+    let g = &base.gama;
+    out.push_str(&format!(
+        "detection quality: {} | {} | gama rule {:?}, pnp from {:?}, feed {:?}, margin {}, min dwell {}, change {:?} | {} robots | {} reps | window {} events\n",
+        base.name, strategy, g.rule, g.pnp_from, g.feed, g.margin, g.min_dwell, g.change, robots, a.reps, a.window
+    ));
     if pairs.len() > 1 {
         out.push_str(
             "lambda beta | step-up rises, change/evidence | step-down falls, change/evidence | reoccurring rises, falls (evidence) | false per robot per 5,000 steps: constant-short, constant-long\n",
         );
     }
-    for sc in &pairs {
+    for sc in pairs {
         if pairs.len() == 1 {
             out.push_str(&format!(
                 "gama lambda {} beta {}\n",
                 sc.gama.lambda, sc.gama.beta
             ));
             for challenge in STEPS.iter().chain(&CONSTANT) {
-                let r = measure(sc, strategy, &a, challenge)?;
+                let r = measure(sc, strategy, robots, a, challenge)?;
                 out.push_str(&quality_line(challenge, "from change", &r.from_change));
                 out.push_str(&quality_line(challenge, "from evidence", &r.from_evidence));
                 out.push_str(&degree_line(challenge, &r.degrees));
+                out.push_str(&tracking_line(challenge, &r.tracking, r.delivered));
             }
         } else {
             let mut r = Vec::new();
             for challenge in STEPS.iter().chain(&CONSTANT) {
-                r.push(measure(sc, strategy, &a, challenge)?);
+                r.push(measure(sc, strategy, robots, a, challenge)?);
             }
             let pct = |x: f64| format!("{:.1}", 100.0 * x);
             out.push_str(&format!(
@@ -172,11 +216,49 @@ pub fn run(a: DetectArgs) -> anyhow::Result<()> {
             ));
         }
     }
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{out}");
-    }
     Ok(())
+}
+
+/// Steps after a change within which half the team should aim right (the tracking target).
+const HALF_RIGHT_WITHIN: u64 = 2500;
+
+/// Whether the structure follows the condition: per piece the aimed/realised degree as
+/// shares of n - 1 (from SETTLE_STEPS into the piece), per change the median steps until half
+/// the team aims right and the share of episodes that got there within HALF_RIGHT_WITHIN, the
+/// aim flips, and the mean delivered.
+fn tracking_line(challenge: &str, t: &Tracking, delivered: f64) -> String {
+    let pieces: Vec<String> = t
+        .piece_means()
+        .iter()
+        .map(|(aimed, held)| format!("{aimed:.2}/{held:.2}"))
+        .collect();
+    let changes: Vec<String> = t
+        .changes
+        .iter()
+        .map(|c| {
+            let median = c
+                .median_half_right()
+                .map_or("never".to_string(), |m| format!("{m} steps"));
+            format!(
+                "{} median {median}, {:.0}% within {HALF_RIGHT_WITHIN}",
+                match c.direction {
+                    Some(forage_core::Detection::Up) => "rise",
+                    _ => "fall",
+                },
+                100.0 * c.share_within(HALF_RIGHT_WITHIN)
+            )
+        })
+        .collect();
+    let changes = if changes.is_empty() {
+        String::new()
+    } else {
+        format!(" | half the team right: {}", changes.join("; "))
+    };
+    format!(
+        "  {challenge:<15} tracking from {SETTLE_STEPS} steps into each piece, aimed/realised share of n-1: {}{changes} | flips per robot per 5,000 steps {:.2} | delivered {delivered:.1}\n",
+        pieces.join(" | "),
+        t.flips_per_robot_per_5000()
+    )
 }
 
 /// One line of the report: one challenge, one window start.

@@ -29,6 +29,6 @@ pub use medium::{Medium, MediumCounters, MediumParams};
 pub use message::{Message, Payload, RobotIndex};
 pub use spec::TopologySpec;
 pub use topology::{
-    ChangeMeasure, Detection, FixedTopology, Full, Gama, GamaFilter, GamaParams, GamaSnapshot,
-    LinkChoice, Topology, build,
+    ChangeMeasure, Detection, FilterFeed, FixedTopology, Full, Gama, GamaFilter, GamaParams,
+    GamaRule, GamaSnapshot, LinkChoice, PnpSource, Topology, build,
 };

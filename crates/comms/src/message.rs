@@ -12,6 +12,9 @@ pub enum Payload {
         task: u8,
         /// The emitter's measured time `t_M` for that task.
         t_m: f64,
+        /// Whether the activity was completed (false: given up or abandoned, so `t_m` is a
+        /// lower bound). Eq. 14 learns from both; `gama.pnp_from = "completed"` reads it.
+        completed: bool,
     },
     /// Link request: when delivered, creates the undirected link `from`–`to`
     /// (whatever the receiver aims for). A no-op if the link already exists.

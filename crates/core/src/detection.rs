@@ -11,6 +11,9 @@
 use forage_comms::Detection;
 use forage_decision::Task;
 
+mod tracking;
+pub use tracking::{ChangeTrack, PieceTrack, SETTLE_STEPS, Tracking};
+
 use crate::challenge::Schedule;
 use crate::measures::RobotTraceRow;
 

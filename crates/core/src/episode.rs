@@ -3,7 +3,7 @@
 //! Order within a step: the cache delay of the schedule; every robot's control step in id order
 //! (each draws only from its own random stream); one physics step; the measures.
 
-use forage_comms::{Medium, Message, Payload, Topology, TopologySpec};
+use forage_comms::{FilterFeed, Medium, Message, Payload, PnpSource, Topology, TopologySpec};
 use forage_decision::{Estimates, GiveUpDraw, Strategy, StrategyKind, Task};
 use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
@@ -12,12 +12,12 @@ use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
 use crate::measures::{
-    Counters, READAPT_LEVEL_WINDOW, READAPT_MIN_MOVE, READAPT_SMOOTH, RobotTraceRow, Summary,
-    TimeRow, median, readaptation_steps,
+    Counters, DegreeSample, READAPT_LEVEL_WINDOW, READAPT_MIN_MOVE, READAPT_SMOOTH, RobotTraceRow,
+    Summary, TimeRow, median, readaptation_steps,
 };
 use crate::recording::{Frame, RobotPose, cache_state_name, mode_name};
 use crate::rng::{SimRng, stream, stream_rng};
-use crate::robot::{ActivityEnd, Mode, Robot, StepCx, first_task, levy_run_steps};
+use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
 use crate::scenario::Scenario;
 use crate::tam::Tams;
 
@@ -49,6 +49,8 @@ pub struct EpisodeConfig {
     pub robot_trace: Option<Vec<u32>>,
     /// Record a frame (poses, sub-states, caches) every this many steps, for MCAP.
     pub record_every: Option<u64>,
+    /// Record the team's realised and aimed degrees after every step (tracking measures).
+    pub degree_series: bool,
 }
 
 impl EpisodeConfig {
@@ -60,6 +62,7 @@ impl EpisodeConfig {
             topology,
             robot_trace: None,
             record_every: None,
+            degree_series: false,
             scenario,
             robots,
             strategy,
@@ -89,6 +92,8 @@ pub struct EpisodeResult {
     pub robot_trace: Vec<RobotTraceRow>,
     /// Recorded frames (empty unless `record_every` was set).
     pub frames: Vec<Frame>,
+    /// The team's degrees after every step (empty unless `degree_series` was set).
+    pub degree_series: Vec<DegreeSample>,
 }
 
 /// A running episode.
@@ -121,6 +126,7 @@ pub struct Episode {
     traced: Vec<bool>,
     robot_trace: Vec<RobotTraceRow>,
     frames: Vec<Frame>,
+    degree_series: Vec<DegreeSample>,
 }
 
 /// Whether a sample taken every `every` steps is due after step `t` (1-based): at the first
@@ -234,6 +240,7 @@ impl Episode {
                 task_start: 0,
                 path_done: false,
                 est,
+                measured: est,
                 give_up_u,
                 mode: Mode::Explore,
                 heading,
@@ -310,6 +317,7 @@ impl Episode {
             traced,
             robot_trace: Vec::new(),
             frames: Vec::new(),
+            degree_series: Vec::new(),
             cfg,
         })
     }
@@ -339,7 +347,12 @@ impl Episode {
         }
         self.speak();
         self.world.step();
-        self.degree_sum += 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
+        let realised = 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
+        self.degree_sum += realised;
+        if self.cfg.degree_series {
+            let sample = self.degree_sample(realised);
+            self.degree_series.push(sample);
+        }
         if self.t.is_multiple_of(SPREAD_EVERY) {
             self.spread_sum += self.estimate_spread();
             self.spread_samples += 1;
@@ -390,7 +403,12 @@ impl Episode {
         for i in 0..self.robots.len() {
             self.medium.drain_inbox(i as u32, &mut self.inbox);
             for k in 0..self.inbox.len() {
-                let Payload::Updating { task, t_m } = self.inbox[k].payload else {
+                let Payload::Updating {
+                    task,
+                    t_m,
+                    completed,
+                } = self.inbox[k].payload
+                else {
                     continue;
                 };
                 let Some(task) = Task::from_index(task) else {
@@ -399,13 +417,16 @@ impl Episode {
                 let from = self.inbox[k].from;
                 let r = &mut self.robots[i];
                 r.est.learn(task, t_m, alpha);
+                if completed {
+                    r.measured.learn(task, t_m, alpha);
+                }
                 r.learned |= 1 << task.index();
                 self.counters.learning_events += 1;
                 self.counters.heard_learning_events += 1;
                 let began = self
                     .t
                     .saturating_sub(u64::from(self.cfg.scenario.comms.latency) + t_m as u64);
-                self.after_learning(i, task, t_m, from, began);
+                self.after_learning(i, task, t_m, from, began, completed);
             }
         }
     }
@@ -416,10 +437,19 @@ impl Episode {
         for k in 0..self.events.len() {
             let ev = self.events[k];
             let began = ev.step.saturating_sub(ev.t_m as u64);
-            self.after_learning(ev.robot as usize, ev.task, ev.t_m, ev.robot, began);
+            let completed = ev.kind == EndKind::Completed;
+            self.after_learning(
+                ev.robot as usize,
+                ev.task,
+                ev.t_m,
+                ev.robot,
+                began,
+                completed,
+            );
             let payload = Payload::Updating {
                 task: ev.task.index() as u8,
                 t_m: ev.t_m,
+                completed,
             };
             self.medium
                 .broadcast(self.t, ev.robot, self.topology.as_ref(), payload);
@@ -428,12 +458,26 @@ impl Episode {
 
     /// After any learning event of robot `i`: the topology's hook (Gama's filter and link
     /// policy) and the per-robot trace. The event applied `t_m` to `task`; it was the
-    /// activity of `emitter`, begun at step `began`.
-    fn after_learning(&mut self, i: usize, task: Task, t_m: f64, emitter: u32, began: u64) {
-        let pnp = self.robots[i].est.pnp();
+    /// activity of `emitter`, begun at step `began`, and `completed` (not given up).
+    fn after_learning(
+        &mut self,
+        i: usize,
+        task: Task,
+        t_m: f64,
+        emitter: u32,
+        began: u64,
+        completed: bool,
+    ) {
+        let g = &self.cfg.scenario.gama;
+        let r = &self.robots[i];
+        let (pnp, fed) = match g.pnp_from {
+            PnpSource::Estimates => (r.est.pnp(), true),
+            PnpSource::Completed => (r.measured.pnp(), completed),
+        };
+        let feed = fed && (g.feed == FilterFeed::All || emitter == i as u32);
         let snap = self
             .topology
-            .on_learning_event(i as u32, pnp, self.t, &mut self.medium);
+            .on_learning_event(i as u32, pnp, feed, self.t, &mut self.medium);
         if snap.and_then(|s| s.detection).is_some() {
             self.counters.detections += 1;
         }
@@ -451,6 +495,29 @@ impl Episode {
                 emitter,
                 began,
             });
+        }
+    }
+
+    /// The team's realised and aimed degrees now (MODEL.md §2.8 tracking).
+    fn degree_sample(&self, realised: f64) -> DegreeSample {
+        let n = self.robots.len();
+        let high_at = 0.7 * n.saturating_sub(1) as f64;
+        let (mut sum, mut high, mut low) = (0.0, 0usize, 0usize);
+        for i in 0..n as u32 {
+            let aimed = self
+                .topology
+                .aimed_degree(i)
+                .map_or(self.topology.degree(i) as f64, f64::from);
+            sum += aimed;
+            high += usize::from(aimed >= high_at);
+            low += usize::from(aimed <= 3.5);
+        }
+        let n = n.max(1) as f64;
+        DegreeSample {
+            realised: realised as f32,
+            aimed: (sum / n) as f32,
+            aims_high: (high as f64 / n) as f32,
+            aims_low: (low as f64 / n) as f32,
         }
     }
 
@@ -640,6 +707,7 @@ impl Episode {
             mean_estimates,
             robot_trace: self.robot_trace,
             frames: self.frames,
+            degree_series: self.degree_series,
         }
     }
 

@@ -179,6 +179,20 @@ pub struct RobotTraceRow {
     pub began: u64,
 }
 
+/// The team's degrees after one step, for the tracking measures of an adaptive structure
+/// (MODEL.md §2.8: the degree should follow the condition).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DegreeSample {
+    /// Mean degree held (links per robot).
+    pub realised: f32,
+    /// Mean degree aimed for (the realised degree for a static structure).
+    pub aimed: f32,
+    /// Share of the team aiming high: aimed degree >= 0.7 (n - 1).
+    pub aims_high: f32,
+    /// Share of the team aiming low: aimed degree <= 3.5.
+    pub aims_low: f32,
+}
+
 /// Steps over which the new level of the share partitioning is averaged (the end of a piece).
 pub const READAPT_LEVEL_WINDOW: usize = 1000;
 /// Trailing window (steps) of the smoothed share that has to cross the half-way mark.

@@ -16,7 +16,11 @@ fn updating(from: RobotIndex, to: RobotIndex) -> Message {
     Message {
         from,
         to,
-        payload: Payload::Updating { task: 1, t_m: 2.5 },
+        payload: Payload::Updating {
+            task: 1,
+            t_m: 2.5,
+            completed: true,
+        },
     }
 }
 
@@ -99,6 +103,7 @@ fn lossy_run(seed: u64) -> (MediumCounters, Vec<Message>) {
                 payload: Payload::Updating {
                     task: 0,
                     t_m: f64::from(k),
+                    completed: true,
                 },
             },
         );
@@ -157,7 +162,16 @@ fn loss_outside_unit_interval_is_an_error_naming_comms_loss() {
 fn broadcast_over_ring_counts_one_per_link() {
     let mut t = topo(TopologySpec::Ring, 10);
     let mut m = medium(10, 1, 0.0, 0);
-    m.broadcast(0, 0, t.as_ref(), Payload::Updating { task: 2, t_m: 1.0 });
+    m.broadcast(
+        0,
+        0,
+        t.as_ref(),
+        Payload::Updating {
+            task: 2,
+            t_m: 1.0,
+            completed: true,
+        },
+    );
     let c = m.counters();
     assert_eq!(
         (c.sent, c.updating_sent, c.link_sent, c.received),
@@ -176,7 +190,16 @@ fn broadcast_over_ring_counts_one_per_link() {
 fn robot_without_neighbours_sends_nothing() {
     let mut t = topo(TopologySpec::None, 10);
     let mut m = medium(10, 1, 0.0, 0);
-    m.broadcast(0, 3, t.as_ref(), Payload::Updating { task: 0, t_m: 1.0 });
+    m.broadcast(
+        0,
+        3,
+        t.as_ref(),
+        Payload::Updating {
+            task: 0,
+            t_m: 1.0,
+            completed: true,
+        },
+    );
     m.deliver(1, t.as_mut());
     assert_eq!(m.counters(), MediumCounters::default());
     assert_eq!(m.in_flight(), 0);
@@ -187,7 +210,16 @@ fn broadcast_over_full_reaches_everyone() {
     let n = 10_000;
     let mut t = topo(TopologySpec::Full, n);
     let mut m = medium(n, 1, 0.0, 0);
-    m.broadcast(0, 17, t.as_ref(), Payload::Updating { task: 0, t_m: 1.0 });
+    m.broadcast(
+        0,
+        17,
+        t.as_ref(),
+        Payload::Updating {
+            task: 0,
+            t_m: 1.0,
+            completed: true,
+        },
+    );
     assert_eq!(m.counters().sent, (n - 1) as u64);
     m.deliver(1, t.as_mut());
     let mut out = Vec::new();

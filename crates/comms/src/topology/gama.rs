@@ -23,6 +23,7 @@ use rand_pcg::Pcg64Mcg;
 use super::Topology;
 use super::gama_filter::{Detection, GamaFilter};
 use super::gama_params::{GamaParams, LinkChoice};
+use super::gama_rule::GamaRule;
 use super::ring::ring_links;
 use crate::error::{CommsError, check_n};
 use crate::links::Links;
@@ -55,6 +56,11 @@ pub struct Gama {
     high: u32,
     filters: Vec<GamaFilter>,
     aimed: Vec<u32>,
+    rule: GamaRule,
+    margin: f64,
+    min_dwell: u32,
+    /// Filter updates of each robot since its aim last changed.
+    since_flip: Vec<u32>,
     /// Link messages in flight from this topology's policy: `(from, to, HI | BYE)`.
     pending: BTreeSet<(RobotIndex, RobotIndex, u8)>,
     rng: Pcg64Mcg,
@@ -78,6 +84,10 @@ impl Gama {
             high,
             filters: vec![GamaFilter::new(params); n],
             aimed: vec![low; n],
+            rule: params.rule,
+            margin: params.margin,
+            min_dwell: params.min_dwell,
+            since_flip: vec![params.min_dwell; n],
             pending: BTreeSet::new(),
             rng: Pcg64Mcg::seed_from_u64(seed),
             scratch: Vec::new(),
@@ -258,31 +268,42 @@ impl Topology for Gama {
         self.forget(msg);
     }
 
-    /// Updates `robot`'s filter with `pnp`, sets its aim on a detection, runs the link
-    /// policy (sending through `medium` at `step`) and returns the snapshot. `None` for an
+    /// Updates `robot`'s filter with `pnp` when `feed`, sets its aim by the rule (a change of
+    /// aim needs `min_dwell` filter updates since the last one), runs the link policy
+    /// (sending through `medium` at `step`) and returns the snapshot. `None` for an
     /// out-of-range robot.
     fn on_learning_event(
         &mut self,
         robot: RobotIndex,
         pnp: f64,
+        feed: bool,
         step: u64,
         medium: &mut Medium,
     ) -> Option<GamaSnapshot> {
-        let filter = self.filters.get_mut(robot as usize)?;
-        let detection = filter.update(pnp);
+        let i = robot as usize;
+        let filter = self.filters.get_mut(i)?;
+        let detection = if feed { filter.update(pnp) } else { None };
         let gamma = filter.gamma();
-        match detection {
-            Some(Detection::Up) => self.aimed[robot as usize] = self.high,
-            Some(Detection::Down) => self.aimed[robot as usize] = self.low,
-            None => {}
+        if feed {
+            self.since_flip[i] = self.since_flip[i].saturating_add(1);
+            let before = self.aimed[i] == self.high && self.high != self.low;
+            let high = self.rule.aims_high(before, detection, pnp, self.margin);
+            if high != before && self.since_flip[i] > self.min_dwell {
+                self.aimed[i] = if high { self.high } else { self.low };
+                self.since_flip[i] = 0;
+            }
         }
         self.run_policy(robot, step, medium);
         Some(GamaSnapshot {
             pnp,
             gamma,
-            aimed_degree: self.aimed[robot as usize],
+            aimed_degree: self.aimed[i],
             detection,
         })
+    }
+
+    fn aimed_degree(&self, robot: RobotIndex) -> Option<u32> {
+        self.aimed.get(robot as usize).copied()
     }
 }
 

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::gama_filter::ChangeMeasure;
+use super::gama_rule::{FilterFeed, GamaRule, PnpSource};
 use crate::error::CommsError;
 
 /// Which links a gama robot keeps when it has too many, and whom it greets when it has
@@ -41,6 +42,17 @@ pub struct GamaParams {
     pub high_degree: Option<u32>,
     /// Which links to drop / whom to greet (default `ring`).
     pub keep: LinkChoice,
+    /// How the aim is set from the filter and the level (default `thesis`).
+    pub rule: GamaRule,
+    /// The level band of the `agree` and `level` rules, in ln PnP (default 0.2: PnP above
+    /// e^0.2 = 1.22 is "dearer", below e^-0.2 = 0.82 "cheaper"); >= 0.
+    pub margin: f64,
+    /// Which estimates feed the filter (default `estimates`).
+    pub pnp_from: PnpSource,
+    /// Which learning events feed the filter (default `all`).
+    pub feed: FilterFeed,
+    /// Filter updates between two changes of aim (default 0: none required).
+    pub min_dwell: u32,
 }
 
 impl Default for GamaParams {
@@ -52,6 +64,11 @@ impl Default for GamaParams {
             low_degree: 2,
             high_degree: None,
             keep: LinkChoice::default(),
+            rule: GamaRule::default(),
+            margin: 0.2,
+            pnp_from: PnpSource::default(),
+            feed: FilterFeed::default(),
+            min_dwell: 0,
         }
     }
 }
@@ -59,7 +76,7 @@ impl Default for GamaParams {
 impl GamaParams {
     /// Checks the parameters: `lambda` in `(0, 1]`, `beta > 0` (finite), and
     /// `low_degree <= high_degree` when the latter is given. Errors name `gama.lambda`,
-    /// `gama.beta` or `gama.low_degree`.
+    /// `gama.beta`, `gama.margin` or `gama.low_degree`.
     pub fn validate(&self) -> Result<(), CommsError> {
         if !(self.lambda > 0.0 && self.lambda <= 1.0) {
             return Err(CommsError::InvalidParam {
@@ -73,6 +90,13 @@ impl GamaParams {
                 key: "gama.beta",
                 value: self.beta.to_string(),
                 allowed: "a finite number > 0",
+            });
+        }
+        if !(self.margin >= 0.0 && self.margin.is_finite()) {
+            return Err(CommsError::InvalidParam {
+                key: "gama.margin",
+                value: self.margin.to_string(),
+                allowed: "a finite number >= 0",
             });
         }
         if let Some(high) = self.high_degree

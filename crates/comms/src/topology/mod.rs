@@ -6,6 +6,7 @@ mod full;
 mod gama;
 mod gama_filter;
 mod gama_params;
+mod gama_rule;
 mod none;
 mod regular;
 mod ring;
@@ -16,6 +17,7 @@ pub use full::Full;
 pub use gama::{Gama, GamaSnapshot};
 pub use gama_filter::{ChangeMeasure, Detection, GamaFilter};
 pub use gama_params::{GamaParams, LinkChoice};
+pub use gama_rule::{FilterFeed, GamaRule, PnpSource};
 
 use crate::error::{CommsError, check_n};
 use crate::medium::Medium;
@@ -53,16 +55,24 @@ pub trait Topology: Send + std::fmt::Debug {
     /// it; [`Gama`] forgets that it is in flight.
     fn link_lost(&mut self, _msg: &Message) {}
 
-    /// Robot `robot` has had a learning event at `step` and its current `pnp` is given.
-    /// Static topologies ignore it and return `None`; [`Gama`] updates the robot's filter,
-    /// runs its link policy (sending `Hi` / `Bye` through `medium`) and returns a snapshot.
+    /// Robot `robot` has had a learning event at `step` and its current `pnp` is given;
+    /// `feed` says whether this event feeds its filter (see [`FilterFeed`], [`PnpSource`]).
+    /// Static topologies ignore it and return `None`; [`Gama`] updates the robot's filter
+    /// when fed, sets its aim, runs its link policy (sending `Hi` / `Bye` through `medium`)
+    /// and returns a snapshot.
     fn on_learning_event(
         &mut self,
         _robot: RobotIndex,
         _pnp: f64,
+        _feed: bool,
         _step: u64,
         _medium: &mut Medium,
     ) -> Option<GamaSnapshot> {
+        None
+    }
+
+    /// The degree `robot` aims for now, for adaptive topologies; `None` for static ones.
+    fn aimed_degree(&self, _robot: RobotIndex) -> Option<u32> {
         None
     }
 }

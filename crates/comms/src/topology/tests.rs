@@ -221,7 +221,7 @@ fn static_topologies_ignore_links_and_learning_events() {
     });
     assert!(!t.is_linked(0, 2));
     let mut m = Medium::new(5, &crate::MediumParams::default(), 0).expect("medium");
-    assert_eq!(t.on_learning_event(0, 1.0, 0, &mut m), None);
+    assert_eq!(t.on_learning_event(0, 1.0, true, 0, &mut m), None);
 }
 
 #[test]

@@ -77,6 +77,9 @@ impl StepCx<'_> {
     pub fn end_activity(&mut self, r: &mut Robot, kind: EndKind) {
         let t_m = (self.t - r.task_start) as f64;
         r.est.learn(r.task, t_m, self.scenario.decision.alpha);
+        if kind == EndKind::Completed {
+            r.measured.learn(r.task, t_m, self.scenario.decision.alpha);
+        }
         r.learned |= 1 << r.task.index();
         self.counters.learning_events += 1;
         self.counters.activity_ends += 1;

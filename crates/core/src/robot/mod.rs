@@ -90,6 +90,9 @@ pub struct Robot {
     pub path_done: bool,
     /// Its estimates of every activity's cost (MODEL.md §2.3).
     pub est: Estimates,
+    /// The same estimates learned from completed activities only (own or heard), for
+    /// `gama.pnp_from = "completed"`; they decide nothing else.
+    pub measured: Estimates,
     /// The give-up threshold drawn when the current cache activity began.
     pub give_up_u: f64,
     /// Navigation sub-state.

@@ -38,7 +38,9 @@ fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
     let mut m = medium(n, 0.0);
 
     // First event: just stores the PnP; projected degree 2 == aim 2: nothing sent.
-    let s = g.on_learning_event(0, 1.0, 0, &mut m).expect("in range");
+    let s = g
+        .on_learning_event(0, 1.0, true, 0, &mut m)
+        .expect("in range");
     assert_eq!(
         s,
         GamaSnapshot {
@@ -51,7 +53,9 @@ fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
     assert_eq!(m.counters().sent, 0);
 
     // PnP doubles: 0.9 ln 2 > 0.15 -> Up: aim n - 1 = 5; hi to the 3 robots not linked.
-    let s = g.on_learning_event(0, 2.0, 1, &mut m).expect("in range");
+    let s = g
+        .on_learning_event(0, 2.0, true, 1, &mut m)
+        .expect("in range");
     assert_eq!(s.detection, Some(Detection::Up));
     assert_eq!(s.aimed_degree, 5);
     assert_eq!(s.gamma, 0.0);
@@ -60,7 +64,7 @@ fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
     assert_eq!(degrees(&g), vec![2; 6], "links change only at delivery");
 
     // Another event before delivery: the hi are in flight, nothing duplicated.
-    g.on_learning_event(0, 2.0, 1, &mut m);
+    g.on_learning_event(0, 2.0, true, 1, &mut m);
     assert_eq!(m.counters().link_sent, 3);
 
     m.deliver(1, &mut g);
@@ -81,7 +85,9 @@ fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
 
     // PnP halves: 0.9 ln 0.5 < -0.15 -> Down: aim 2; bye over the 3 surplus links,
     // keeping the ring neighbours 1 and 5.
-    let s = g.on_learning_event(0, 1.0, 3, &mut m).expect("in range");
+    let s = g
+        .on_learning_event(0, 1.0, true, 3, &mut m)
+        .expect("in range");
     assert_eq!(s.detection, Some(Detection::Down));
     assert_eq!(s.aimed_degree, 2);
     assert_eq!(m.counters().link_sent, 6);
@@ -100,12 +106,14 @@ fn receivers_trim_their_own_surplus_at_their_events() {
     let n = 6;
     let mut g = gama(n, GamaParams::default());
     let mut m = medium(n, 0.0);
-    g.on_learning_event(0, 1.0, 0, &mut m);
-    g.on_learning_event(0, 2.0, 0, &mut m);
+    g.on_learning_event(0, 1.0, true, 0, &mut m);
+    g.on_learning_event(0, 2.0, true, 0, &mut m);
     m.deliver(1, &mut g);
     assert_eq!(g.degree(3), 3);
     // Robot 3 aims for 2 and holds 3 (2, 4 and 0): it byes the non-ring one, robot 0.
-    let s = g.on_learning_event(3, 1.0, 1, &mut m).expect("in range");
+    let s = g
+        .on_learning_event(3, 1.0, true, 1, &mut m)
+        .expect("in range");
     assert_eq!((s.aimed_degree, s.detection), (2, None));
     m.deliver(2, &mut g);
     assert_eq!(g.links().neighbours(3), &[2, 4]);
@@ -114,7 +122,7 @@ fn receivers_trim_their_own_surplus_at_their_events() {
     assert_eq!(inbox(&mut m, 0), vec![(3, Payload::Bye)]);
     // ... until its next event, when it greets robot 3 again.
     let sent = m.counters().link_sent;
-    g.on_learning_event(0, 2.0, 2, &mut m);
+    g.on_learning_event(0, 2.0, true, 2, &mut m);
     assert_eq!(m.counters().link_sent, sent + 1);
     m.deliver(3, &mut g);
     assert_eq!(g.degree(0), 5);
@@ -129,8 +137,8 @@ fn ring_choice_greets_in_ascending_order_from_i_plus_1_wrapping() {
     };
     let mut g = gama(n, params);
     let mut m = medium(n, 0.0);
-    g.on_learning_event(7, 1.0, 0, &mut m);
-    g.on_learning_event(7, 2.0, 0, &mut m);
+    g.on_learning_event(7, 1.0, true, 0, &mut m);
+    g.on_learning_event(7, 2.0, true, 0, &mut m);
     m.deliver(1, &mut g);
     // Ring neighbours 6, 8; shortfall 3: 9, 0, 1.
     assert_eq!(g.links().neighbours(7), &[0, 1, 6, 8, 9]);
@@ -146,11 +154,11 @@ fn random_choice_is_seeded_and_respects_counts() {
         };
         let mut g = Gama::new(12, &params, seed).expect("valid");
         let mut m = medium(12, 0.0);
-        g.on_learning_event(0, 1.0, 0, &mut m);
-        g.on_learning_event(0, 2.0, 0, &mut m);
+        g.on_learning_event(0, 1.0, true, 0, &mut m);
+        g.on_learning_event(0, 2.0, true, 0, &mut m);
         m.deliver(1, &mut g);
         let high = g.links().neighbours(0).to_vec();
-        g.on_learning_event(0, 1.0, 1, &mut m);
+        g.on_learning_event(0, 1.0, true, 1, &mut m);
         m.deliver(2, &mut g);
         (high, g.links().neighbours(0).to_vec())
     };
@@ -176,13 +184,13 @@ fn lost_link_messages_are_forgotten_and_resent() {
     let n = 6;
     let mut g = gama(n, GamaParams::default());
     let mut m = medium(n, 1.0);
-    g.on_learning_event(0, 1.0, 0, &mut m);
-    g.on_learning_event(0, 2.0, 0, &mut m);
+    g.on_learning_event(0, 1.0, true, 0, &mut m);
+    g.on_learning_event(0, 2.0, true, 0, &mut m);
     m.deliver(1, &mut g);
     assert_eq!(m.counters().lost, 3);
     assert_eq!(g.pending_from(0), 0);
     assert_eq!(g.degree(0), 2);
-    g.on_learning_event(0, 2.0, 1, &mut m);
+    g.on_learning_event(0, 2.0, true, 1, &mut m);
     assert_eq!(m.counters().link_sent, 6, "re-sent after the loss");
 }
 
@@ -190,10 +198,10 @@ fn lost_link_messages_are_forgotten_and_resent() {
 fn out_of_range_and_tiny_swarms() {
     let mut g = gama(2, GamaParams::default());
     let mut m = medium(2, 0.0);
-    assert_eq!(g.on_learning_event(5, 1.0, 0, &mut m), None);
+    assert_eq!(g.on_learning_event(5, 1.0, true, 0, &mut m), None);
     assert_eq!(g.degree_bounds(), (1, 1));
-    g.on_learning_event(0, 1.0, 0, &mut m);
-    g.on_learning_event(0, 9.0, 0, &mut m);
+    g.on_learning_event(0, 1.0, true, 0, &mut m);
+    g.on_learning_event(0, 9.0, true, 0, &mut m);
     assert_eq!(
         m.counters().sent,
         0,
@@ -209,4 +217,85 @@ fn out_of_range_and_tiny_swarms() {
     )
     .expect_err("bad beta");
     assert!(e.to_string().contains("gama.beta"));
+}
+
+/// Feeds robot 0 the PnP sequence and returns its aimed degree after each event.
+fn aims(params: GamaParams, pnps: &[f64]) -> Vec<u32> {
+    let n = 6;
+    let mut g = gama(n, params);
+    let mut m = medium(n, 0.0);
+    pnps.iter()
+        .enumerate()
+        .map(|(t, &p)| {
+            g.on_learning_event(0, p, true, t as u64, &mut m)
+                .expect("in range")
+                .aimed_degree
+        })
+        .collect()
+}
+
+fn with_rule(rule: GamaRule) -> GamaParams {
+    GamaParams {
+        rule,
+        beta: 0.5,
+        ..GamaParams::default()
+    }
+}
+
+#[test]
+fn every_rule_follows_a_clean_step() {
+    // Cheap transfers (PnP 0.5) then dear ones (PnP 2.0), then cheap again.
+    let mut pnps = vec![0.5; 6];
+    pnps.extend([2.0; 6]);
+    pnps.extend([0.5; 6]);
+    for rule in [GamaRule::Thesis, GamaRule::Agree, GamaRule::Level] {
+        let a = aims(with_rule(rule), &pnps);
+        assert_eq!(a[5], 2, "{rule:?}: low while cheap");
+        assert_eq!(a[11], 5, "{rule:?}: high after the rise");
+        assert_eq!(a[17], 2, "{rule:?}: low after the fall");
+    }
+}
+
+#[test]
+fn a_single_outlier_does_not_flip_agree_or_level() {
+    // Cheap transfers, one outlier event that doubles PnP (still below 1), then cheap again.
+    let pnps = [0.4, 0.4, 0.4, 0.9, 0.4, 0.4, 0.4];
+    // The thesis rule flips on the change alone.
+    assert!(aims(with_rule(GamaRule::Thesis), &pnps).contains(&5));
+    // Agree: the rise is detected but the level (ln 0.9 < 0.2) disagrees.
+    assert!(!aims(with_rule(GamaRule::Agree), &pnps).contains(&5));
+    // Level: 0.9 is inside the band.
+    assert!(!aims(with_rule(GamaRule::Level), &pnps).contains(&5));
+    // An outlier above the band does flip the level rule: the band is the guard, and a dwell
+    // only keeps it from flipping back at once (below).
+    let pnps = [0.4, 0.4, 0.4, 0.4, 3.0, 0.4, 0.4, 0.4];
+    assert_eq!(aims(with_rule(GamaRule::Level), &pnps)[4], 5);
+}
+
+#[test]
+fn min_dwell_holds_the_aim() {
+    let dwell = GamaParams {
+        min_dwell: 3,
+        ..with_rule(GamaRule::Level)
+    };
+    // The first change of aim may come at once (high at the first event); the fall right
+    // after it must wait until more than 3 updates have passed since that change.
+    let a = aims(dwell, &[3.0, 0.3, 0.3, 0.3, 0.3, 0.3]);
+    assert_eq!(a, vec![5, 5, 5, 5, 2, 2]);
+}
+
+#[test]
+fn an_unfed_event_leaves_the_filter_and_the_aim() {
+    let n = 6;
+    let mut g = gama(n, with_rule(GamaRule::Level));
+    let mut m = medium(n, 0.0);
+    g.on_learning_event(0, 0.5, true, 0, &mut m);
+    let before = g.filter(0).cloned();
+    // A give-up under pnp_from = completed is not fed: PnP 5.0 changes nothing.
+    let s = g
+        .on_learning_event(0, 5.0, false, 1, &mut m)
+        .expect("in range");
+    assert_eq!(g.filter(0).cloned(), before);
+    assert_eq!(s.aimed_degree, 2);
+    assert_eq!(s.detection, None);
 }
