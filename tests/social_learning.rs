@@ -107,3 +107,43 @@ fn every_topology_is_deterministic_and_thread_count_free() {
         }
     }
 }
+
+/// With `gama.pnp_from = "completed"` a given-up or abandoned activity, own or heard, does not
+/// enter Gama's filter (its gamma stays where the robot's previous event left it and it makes
+/// no detection); with the thesis's `estimates` it does.
+#[test]
+fn a_give_up_does_not_enter_the_filter_when_the_flag_says_so() {
+    let gamma_moves_at_give_ups = |pnp_from: &str| {
+        let sc = Scenario::load(
+            "partition-sweep",
+            &[
+                format!("gama.pnp_from={pnp_from}"),
+                "gama.rule=thesis".into(),
+                "decision.give_up.draw=per-look".into(),
+            ],
+        )
+        .expect("scenario");
+        let mut cfg = EpisodeConfig::new(sc, StrategyKind::MAgu, "constant-long", 5);
+        cfg.robots = 10;
+        cfg.steps = Some(4_000);
+        cfg.topology = TopologySpec::Gama;
+        cfg.robot_trace = Some(Vec::new());
+        let res = forage::Episode::new(cfg).expect("episode").run();
+        let (mut give_ups, mut moved) = (0, 0);
+        let mut last = vec![0.0f64; 10];
+        for r in &res.robot_trace {
+            let g = r.gamma.expect("gama rows carry gamma");
+            if !r.completed {
+                give_ups += 1;
+                if g != last[r.robot as usize] || r.detection.is_some() {
+                    moved += 1;
+                }
+            }
+            last[r.robot as usize] = g;
+        }
+        assert!(give_ups > 20, "{pnp_from}: {give_ups} give-up events");
+        moved
+    };
+    assert_eq!(gamma_moves_at_give_ups("completed"), 0);
+    assert!(gamma_moves_at_give_ups("estimates") > 0);
+}

@@ -24,7 +24,7 @@ pub struct RunArgs {
     /// Communication structure (none, ring, regular:K, small-world[:P], full, gama); default: the scenario's.
     #[arg(long)]
     topology: Option<String>,
-    /// Write a per-robot learning-event trace CSV here (step, robot, pnp, gamma, detection, aimed_degree, degree, task, t_m, emitter, began).
+    /// Write a per-robot learning-event trace CSV here (step, robot, pnp, gamma, detection, aimed_degree, degree, task, t_m, emitter, began, completed).
     #[arg(long)]
     robot_trace: Option<PathBuf>,
     /// Robots to trace with --robot-trace (comma list; default all).
@@ -134,7 +134,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     }
     if let Some(p) = &a.robot_trace {
         let mut s = String::from(
-            "step,robot,pnp,gamma,detection,aimed_degree,degree,task,t_m,emitter,began\n",
+            "step,robot,pnp,gamma,detection,aimed_degree,degree,task,t_m,emitter,began,completed\n",
         );
         for r in &result.robot_trace {
             let gamma = r.gamma.map(|g| g.to_string()).unwrap_or_default();
@@ -146,7 +146,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
             let aim = r.aimed_degree.map(|d| d.to_string()).unwrap_or_default();
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{}",
                 r.step,
                 r.robot,
                 r.pnp,
@@ -157,7 +157,8 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
                 r.task.code(),
                 r.t_m,
                 r.emitter,
-                r.began
+                r.began,
+                u8::from(r.completed)
             );
         }
         write_atomic(p, s.as_bytes()).with_context(|| "--robot-trace")?;

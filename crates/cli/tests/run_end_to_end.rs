@@ -324,7 +324,7 @@ fn gama_run_reports_communication_and_writes_the_robot_trace() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("step,robot,pnp,gamma,detection,aimed_degree,degree,task,t_m,emitter,began")
+        Some("step,robot,pnp,gamma,detection,aimed_degree,degree,task,t_m,emitter,began,completed")
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert!(!rows.is_empty());

@@ -494,6 +494,7 @@ impl Episode {
                 t_m,
                 emitter,
                 began,
+                completed,
             });
         }
     }

@@ -177,6 +177,9 @@ pub struct RobotTraceRow {
     /// The step that activity began (its end minus `t_M`; for a heard event, the delivery
     /// step minus the medium's latency minus `t_M`).
     pub began: u64,
+    /// Whether that activity was completed (false: given up or abandoned; `t_M` is then a
+    /// lower bound).
+    pub completed: bool,
 }
 
 /// The team's degrees after one step, for the tracking measures of an adaptive structure

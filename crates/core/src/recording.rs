@@ -240,6 +240,7 @@ pub fn learning_json(r: &RobotTraceRow) -> Value {
         "t_m": r.t_m,
         "emitter": r.emitter,
         "began": r.began,
+        "completed": r.completed,
     })
 }
 
@@ -285,6 +286,7 @@ fn schemas() -> [(&'static str, Value); 5] {
                     "detection": { "type": ["string", "null"] },
                     "aimed_degree": { "type": ["integer", "null"] },
                     "degree": int, "task": string, "t_m": num, "emitter": int, "began": int,
+                    "completed": { "type": "boolean" },
                 }
             }),
         ),

@@ -16,6 +16,7 @@ fn row(step: u64, task: Task, began: u64, detection: Option<Detection>) -> Robot
         t_m: (step - began) as f64,
         emitter: 0,
         began,
+        completed: true,
     }
 }
 

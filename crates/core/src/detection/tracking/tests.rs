@@ -25,6 +25,7 @@ fn row(step: u64, robot: u32, aimed: u32) -> RobotTraceRow {
         t_m: 1.0,
         emitter: robot,
         began: 0,
+        completed: true,
     }
 }
 
