@@ -4,12 +4,15 @@
 //! Geometry (x to the right, y up): the source region is x in [0, D], the nest region
 //! x in [D + w, 2D + w], both y in [0, H]. TAMs are flush with the walls: a robot enters one by
 //! reaching the entrance spot in front of it and is then inside the booth (out of the physics
-//! world) until it leaves through the same spot. The path is a corridor outside the regions;
-//! a robot on it is likewise out of the physics world and travels for a fixed time.
+//! world) until it leaves through the same spot. The path is a corridor outside the regions
+//! (below them, and above them too for entrances on the top wall under
+//! `arena.entrance_layout = "spread"`); a robot on it is likewise out of the physics world and
+//! travels for a fixed time.
 
 use forage_physics::{Vec2, WallRect};
 
-use crate::scenario::Scenario;
+use crate::error::CoreError;
+use crate::scenario::{EntranceLayout, Scenario};
 
 /// Which region an element or robot is in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -80,14 +83,27 @@ pub struct Element {
     pub index: usize,
 }
 
-/// One path entrance pair: landmark `source_landmark` in the source region leads to the exit
-/// spot of the nest region, and `nest_landmark` leads to the source region's exit spot.
+/// The wall a path entrance opens in (both regions' openings of one entrance are in the same
+/// wall, mirrored about the separating wall).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EntranceWall {
+    /// The bottom wall (y = 0): the corridor runs below the regions.
+    Bottom,
+    /// The top wall (y = H): the corridor runs above the regions.
+    Top,
+}
+
+/// One path entrance pair: the source region's landmark leads to the exit spot of the nest
+/// region, and the nest region's landmark leads to the source region's exit spot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Entrance {
     /// Element index of the landmark in each region (by `Region::index`).
     pub landmark: [usize; 2],
-    /// Where a robot leaves the path in each region.
+    /// Where a robot leaves the path in each region (beside that region's landmark, on the
+    /// same wall).
     pub exit_spot: [Vec2; 2],
+    /// The wall both openings are in.
+    pub wall: EntranceWall,
 }
 
 /// The built arena for one team size.
@@ -132,6 +148,109 @@ pub fn counts(scenario: &Scenario, n: u32) -> (u32, u32, u32) {
     (sources, caches, entrances)
 }
 
+/// Room kept between the last exit lane and the separating wall (its caches), metres.
+const SEPARATING_WALL_MARGIN: f64 = 0.1;
+
+/// Where each path entrance opens: its distance from the region's outer wall along the wall
+/// it is in, by entrance index (MODEL.md §2.1; `arena.entrance_layout`).
+///
+/// `bottom`: every entrance on the bottom wall, `entrance_spacing` apart, closer when more of
+/// them must fit before the separating wall. `spread`: entrances alternate bottom (0, 2, ...)
+/// and top (1, 3, ...), each wall's `spread_spacing` apart; a scenario error (naming the keys)
+/// when they do not fit, never a narrower spacing. One entrance is the `bottom` one under both.
+fn entrance_places(
+    scenario: &Scenario,
+    n: u32,
+    ne: u32,
+    h: f64,
+) -> Result<Vec<(f64, EntranceWall)>, CoreError> {
+    let a = &scenario.arena;
+    let d = a.region_depth;
+    match a.entrance_layout {
+        EntranceLayout::Bottom => {
+            let room =
+                (d - a.entrance_offset - a.exit_lane_offset - SEPARATING_WALL_MARGIN).max(0.0);
+            let spacing = if ne > 1 {
+                a.entrance_spacing.min(room / f64::from(ne - 1))
+            } else {
+                0.0
+            };
+            Ok((0..ne)
+                .map(|j| {
+                    (
+                        a.entrance_offset + f64::from(j) * spacing,
+                        EntranceWall::Bottom,
+                    )
+                })
+                .collect())
+        }
+        EntranceLayout::Spread if ne <= 1 => Ok(vec![(a.entrance_offset, EntranceWall::Bottom)]),
+        EntranceLayout::Spread => {
+            let s = a.spread_spacing;
+            let src = if scenario.source.is_empty() {
+                scenario.name.as_str()
+            } else {
+                scenario.source.as_str()
+            };
+            let head = format!(
+                "= \"spread\": {n} robots have {ne} path entrances per region \
+                 (arena.robots_per_entrance = {})",
+                a.robots_per_entrance
+            );
+            // The bottom wall holds the even entrances, ceil(ne/2) of them.
+            let per_wall = ne.div_ceil(2);
+            let last_exit = a.entrance_offset + f64::from(per_wall - 1) * s + a.exit_lane_offset;
+            let limit = d - SEPARATING_WALL_MARGIN;
+            if last_exit > limit {
+                let fit = ((limit - a.entrance_offset - a.exit_lane_offset) / s)
+                    .floor()
+                    .max(0.0) as u32
+                    + 1;
+                return Err(CoreError::scenario(
+                    src,
+                    "arena.entrance_layout",
+                    format!(
+                        "{head}: {per_wall} on the bottom wall {s} m apart \
+                         (arena.spread_spacing) from {} m (arena.entrance_offset) put the last \
+                         exit lane at {last_exit:.2} m, past the {limit:.2} m a {d} m deep \
+                         region allows; allowed: at most {} entrances per region here (a larger \
+                         arena.robots_per_entrance), a smaller arena.spread_spacing or \
+                         arena.entrance_offset, or arena.entrance_layout = \"bottom\"",
+                        a.entrance_offset,
+                        2 * fit
+                    ),
+                ));
+            }
+            let across = h - 2.0 * (scenario.robot.radius + LANDMARK_GAP);
+            if across < s {
+                return Err(CoreError::scenario(
+                    src,
+                    "arena.entrance_layout",
+                    format!(
+                        "{head}: the regions are {h} m tall, so a bottom and a top landmark \
+                         would be {across:.2} m apart, less than arena.spread_spacing = {s} m; \
+                         allowed: a smaller arena.spread_spacing, one entrance per region, or \
+                         arena.entrance_layout = \"bottom\""
+                    ),
+                ));
+            }
+            Ok((0..ne)
+                .map(|j| {
+                    let wall = if j % 2 == 0 {
+                        EntranceWall::Bottom
+                    } else {
+                        EntranceWall::Top
+                    };
+                    (a.entrance_offset + f64::from(j / 2) * s, wall)
+                })
+                .collect())
+        }
+    }
+}
+
+/// Distance between a robot's surface and the wall face when it stands at a TAM or landmark spot.
+const LANDMARK_GAP: f64 = 0.004;
+
 fn v(x: f64, y: f64) -> Vec2 {
     Vec2::new(x as f32, y as f32)
 }
@@ -144,11 +263,12 @@ fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> WallRect {
 }
 
 impl Arena {
-    /// Builds the arena of `scenario` for a team of `n` robots.
-    pub fn build(scenario: &Scenario, n: u32) -> Arena {
+    /// Builds the arena of `scenario` for a team of `n` robots; a scenario error when its
+    /// path entrances do not fit (`arena.entrance_layout = "spread"`).
+    pub fn build(scenario: &Scenario, n: u32) -> Result<Arena, CoreError> {
         let a = &scenario.arena;
         let r = scenario.robot.radius;
-        let gap = 0.004;
+        let gap = LANDMARK_GAP;
         let (ns, nc, ne) = counts(scenario, n);
         let d = a.region_depth;
         let w = a.wall_thickness;
@@ -209,42 +329,39 @@ impl Arena {
             caches.push((rx, dx));
         }
         let mut entrances = Vec::new();
-        // Entrances are spread along the bottom wall at `entrance_spacing`, closer when more of
-        // them must fit between the outer corner and the separating wall.
-        let room = (d - a.entrance_offset - a.exit_lane_offset - 0.1).max(0.0);
-        let spacing = if ne > 1 {
-            a.entrance_spacing.min(room / f64::from(ne - 1))
-        } else {
-            0.0
-        };
-        for j in 0..ne {
-            let off = a.entrance_offset + f64::from(j) * spacing;
+        for (j, (off, wall)) in entrance_places(scenario, n, ne, h)?.into_iter().enumerate() {
             let xs = off;
             let xn = x_right - off;
+            // Spot, view point and exit lane heights, and the way into the region.
+            let (y_spot, y_view, y_exit, outward) = match wall {
+                EntranceWall::Bottom => (r + gap, 0.01, r + gap + 0.01, v(0.0, 1.0)),
+                EntranceWall::Top => (h - r - gap, h - 0.01, h - r - gap - 0.01, v(0.0, -1.0)),
+            };
             let ls = elements.len();
             elements.push(Element {
                 kind: ElementKind::Landmark,
                 region: Region::Source,
-                spot: v(xs, r + gap),
-                view_point: v(xs, 0.01),
-                outward: v(0.0, 1.0),
-                index: j as usize,
+                spot: v(xs, y_spot),
+                view_point: v(xs, y_view),
+                outward,
+                index: j,
             });
             let ln = elements.len();
             elements.push(Element {
                 kind: ElementKind::Landmark,
                 region: Region::Nest,
-                spot: v(xn, r + gap),
-                view_point: v(xn, 0.01),
-                outward: v(0.0, 1.0),
-                index: j as usize,
+                spot: v(xn, y_spot),
+                view_point: v(xn, y_view),
+                outward,
+                index: j,
             });
             entrances.push(Entrance {
                 landmark: [ls, ln],
                 exit_spot: [
-                    v(xs + a.exit_lane_offset, r + gap + 0.01),
-                    v(xn - a.exit_lane_offset, r + gap + 0.01),
+                    v(xs + a.exit_lane_offset, y_exit),
+                    v(xn - a.exit_lane_offset, y_exit),
                 ],
+                wall,
             });
         }
         let mut by_region = [Vec::new(), Vec::new()];
@@ -253,7 +370,7 @@ impl Arena {
         }
         let path_speed = scenario.robot.speed * scenario.path.speed_factor;
         let path_steps = (scenario.path.length / path_speed).ceil().max(1.0) as u64;
-        Arena {
+        Ok(Arena {
             walls,
             elements,
             by_region,
@@ -266,7 +383,7 @@ impl Arena {
                 ((d + w) as f32, x_right as f32, 0.0, h as f32),
             ],
             path_steps,
-        }
+        })
     }
 
     /// The region containing point `p`, if any.

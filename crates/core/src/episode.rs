@@ -161,7 +161,7 @@ impl Episode {
             return Err(CoreError::scenario(src, "steps", "= 0 must be at least 1"));
         }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
-        let arena = Arena::build(sc, n);
+        let arena = Arena::build(sc, n)?;
         let speed = sc.robot.speed as f32;
         let substep_travel = sc.physics.max_substep_travel as f32;
         let params = PhysicsParams {

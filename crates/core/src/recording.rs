@@ -384,7 +384,7 @@ pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>
         )
         .map_err(mcap_error)
     };
-    let arena = Arena::build(&cfg.scenario, cfg.robots);
+    let arena = Arena::build(&cfg.scenario, cfg.robots)?;
     put(&mut w, 0, 0, json_bytes(&arena_message(&arena))?)?;
     put(&mut w, 4, 0, json_bytes(&arena_scene(&arena))?)?;
     let radius = cfg.scenario.robot.radius;

@@ -13,7 +13,7 @@ fn tams_and_entrances_scale_with_the_team() {
         (30, 15, 14, 3),
     ] {
         assert_eq!(counts(&sweep, n), (sources, caches, entrances), "n = {n}");
-        let a = Arena::build(&sweep, n);
+        let a = Arena::build(&sweep, n).expect("the arena builds");
         assert_eq!(
             (
                 a.sources.len(),
@@ -53,6 +53,6 @@ fn tams_and_entrances_scale_with_the_team() {
         (8, 7, 1),
         "the thesis's large environment"
     );
-    let a = Arena::build(&small, 8);
+    let a = Arena::build(&small, 8).expect("the arena builds");
     assert!((a.bounds[0].3 - 1.0).abs() < 1e-6, "1.0 m tall for n = 8");
 }

@@ -33,7 +33,7 @@ fn frames_are_sampled_like_the_time_series() {
 #[test]
 fn every_message_reads_back_with_its_topic_schema_and_time() {
     let (cfg, result, bytes) = recorded();
-    let arena = Arena::build(&cfg.scenario, cfg.robots);
+    let arena = Arena::build(&cfg.scenario, cfg.robots).expect("the arena builds");
     let mut count: BTreeMap<String, usize> = BTreeMap::new();
     let mut last_delivered = 0;
     for m in mcap::MessageStream::new(&bytes).unwrap() {

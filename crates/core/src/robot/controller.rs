@@ -13,7 +13,7 @@ use rand::Rng;
 use super::navigation::{angle_of, dir, levy_run_steps, uniform_angle};
 use super::sensing::{is_wrong_clue, look};
 use super::{Mode, Robot, wanted_kind};
-use crate::arena::{Arena, ElementKind, Region};
+use crate::arena::{Arena, ElementKind, EntranceWall, Region};
 use crate::measures::Counters;
 use crate::scenario::Scenario;
 use crate::tam::{TamDelays, Tams};
@@ -343,7 +343,8 @@ impl StepCx<'_> {
                     if self.scenario.physics.path_robots == "bodies" {
                         // The fidelity reference: the robot rides a physical lane (one per
                         // direction) and may enter it only when its start is clear.
-                        let start = lane_point(region, 0.0);
+                        let wall = self.arena.entrances[j].wall;
+                        let start = lane_point(self.arena, wall, region, 0.0);
                         if !self.world.is_free(start, Some(id)) {
                             return;
                         }
@@ -386,7 +387,12 @@ impl StepCx<'_> {
                         r.path_done = true;
                         r.search_start = self.t;
                         self.counters.path_trips += 1;
-                        r.heading = std::f32::consts::FRAC_PI_2 + uniform_angle(&mut r.rng, 0.5);
+                        // Into the region from the wall the exit is on.
+                        let inward = match self.arena.entrances[entrance].wall {
+                            EntranceWall::Bottom => std::f32::consts::FRAC_PI_2,
+                            EntranceWall::Top => -std::f32::consts::FRAC_PI_2,
+                        };
+                        r.heading = inward + uniform_angle(&mut r.rng, 0.5);
                         r.mode = Mode::Explore;
                         self.new_run(r);
                     }
@@ -580,11 +586,16 @@ impl StepCx<'_> {
 }
 
 /// A point of the physical path lanes (used when `physics.path_robots = "bodies"`): one straight
-/// lane per direction, below the arena, `x` metres from its start.
-fn lane_point(from: Region, x: f32) -> Vec2 {
-    let y = match from {
-        Region::Source => -0.5,
-        Region::Nest => -0.8,
+/// lane per direction, below the arena for the entrances on the bottom wall and above it for
+/// those on the top wall, `x` metres from its start.
+fn lane_point(arena: &Arena, wall: EntranceWall, from: Region, x: f32) -> Vec2 {
+    let off = match from {
+        Region::Source => 0.5,
+        Region::Nest => 0.8,
+    };
+    let y = match wall {
+        EntranceWall::Bottom => -off,
+        EntranceWall::Top => arena.bounds[from.index()].3 + off,
     };
     Vec2::new(x, y)
 }

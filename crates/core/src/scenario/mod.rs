@@ -106,12 +106,43 @@ pub struct ArenaParams {
     pub caches: u32,
     /// One path entrance per this many robots in each region (ceil(n / k)); 0 = exactly one entrance.
     pub robots_per_entrance: u32,
+    /// Where the path entrances are: all on the bottom wall, or alternating bottom and top.
+    pub entrance_layout: EntranceLayout,
     /// Distance of the first path landmark from the region's outer wall.
     pub entrance_offset: f64,
-    /// Spacing between successive path entrances along the bottom wall.
+    /// `bottom` layout: spacing between successive path entrances along the bottom wall (closer
+    /// when more of them must fit before the separating wall).
     pub entrance_spacing: f64,
-    /// Distance along the bottom wall from a landmark to the lane where robots leave the path.
+    /// `spread` layout: spacing between successive path entrances on the same wall (never
+    /// narrowed: when they do not fit, building the arena is a scenario error).
+    pub spread_spacing: f64,
+    /// Distance along the wall from a landmark to the lane where robots leave the path.
     pub exit_lane_offset: f64,
+}
+
+/// `arena.entrance_layout`: where a region's path entrances are (MODEL.md §2.1 fixes the
+/// region depth, not where on the walls the openings are).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EntranceLayout {
+    /// Every entrance on the bottom wall from the outer corner, `entrance_spacing` apart or
+    /// closer (the layout before `spread`, kept bit-identical).
+    Bottom,
+    /// Entrances alternate between the bottom wall (0, 2, 4, ...) and the top wall (1, 3, ...),
+    /// each wall's entrances `spread_spacing` apart from the outer corner in; the path corridor
+    /// runs below and above both regions. One entrance is exactly the `bottom` one.
+    #[default]
+    Spread,
+}
+
+impl EntranceLayout {
+    /// The config name (`bottom`, `spread`).
+    pub fn name(self) -> &'static str {
+        match self {
+            EntranceLayout::Bottom => "bottom",
+            EntranceLayout::Spread => "spread",
+        }
+    }
 }
 
 impl Default for ArenaParams {
@@ -123,8 +154,10 @@ impl Default for ArenaParams {
             sources: 0,
             caches: 0,
             robots_per_entrance: 10,
+            entrance_layout: EntranceLayout::Spread,
             entrance_offset: 0.12,
             entrance_spacing: 0.35,
+            spread_spacing: 0.40,
             exit_lane_offset: 0.14,
         }
     }

@@ -84,6 +84,7 @@ impl Scenario {
             a.region_depth - 0.05,
         )?;
         c.range("arena.entrance_spacing", a.entrance_spacing, 0.2, 100.0)?;
+        c.range("arena.spread_spacing", a.spread_spacing, 0.2, 100.0)?;
         c.range("arena.exit_lane_offset", a.exit_lane_offset, 0.09, 1.0)?;
         let r = &self.robot;
         c.range("robot.radius", r.radius, 0.005, 0.2)?;
