@@ -178,7 +178,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
              blocked sightings   {bs}\n\
              messages            {sent} sent, {recv} received, mean degree {deg:.2}, {le} learning events, {det} detections\n\
              estimate spread     {spread:.1} (sd of t_DC across robots)\n\
-             robot-steps         searching {se}, queueing {qu}, in TAMs {it}, on the path {op}\n\
+             robot-steps         searching {se}, queueing {qu} (at TAMs {qt}, at landmarks {ql}), in TAMs {it}, on the path {op}\n\
              speed               {rs:.0} robot-steps/s ({wall:.2} s, {sub} physics substeps per step)",
             scenario = s.scenario,
             strategy = s.strategy,
@@ -208,6 +208,8 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
             bs = s.blocked_sightings,
             se = s.steps_searching,
             qu = s.steps_queueing,
+            qt = s.steps_queueing_tam,
+            ql = s.steps_queueing_landmark,
             it = s.steps_in_tam,
             op = s.steps_on_path,
             rs = s.robot_steps_per_s,

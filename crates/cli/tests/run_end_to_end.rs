@@ -99,6 +99,8 @@ fn json_summary_has_the_keys_and_the_requested_values() {
         "blocked_sightings",
         "steps_searching",
         "steps_queueing",
+        "steps_queueing_tam",
+        "steps_queueing_landmark",
         "steps_in_tam",
         "steps_on_path",
         "cache_activities",
@@ -134,6 +136,11 @@ fn json_robot_step_counts_add_up_to_robots_times_steps() {
     .sum();
     assert_eq!(sum, u64_of(&m, "robots") * u64_of(&m, "steps"), "{m:?}");
     assert_eq!(sum, 10 * 1500);
+    assert_eq!(
+        u64_of(&m, "steps_queueing"),
+        u64_of(&m, "steps_queueing_tam") + u64_of(&m, "steps_queueing_landmark"),
+        "queueing is the TAM and the landmark queueing together"
+    );
 }
 
 #[test]

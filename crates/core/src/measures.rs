@@ -21,8 +21,10 @@ pub struct Counters {
     pub blocked_sightings: u64,
     /// Robot-steps searching (exploring or approaching).
     pub steps_searching: u64,
-    /// Robot-steps waiting at a busy TAM or landmark.
-    pub steps_queueing: u64,
+    /// Robot-steps waiting at a busy TAM (source, nest, cache side).
+    pub steps_queueing_tam: u64,
+    /// Robot-steps waiting at a busy path landmark.
+    pub steps_queueing_landmark: u64,
     /// Robot-steps inside TAMs.
     pub steps_in_tam: u64,
     /// Robot-steps at a landmark or on the path.
@@ -41,6 +43,13 @@ pub struct Counters {
     pub heard_learning_events: u64,
     /// Gama detections (up or down).
     pub detections: u64,
+}
+
+impl Counters {
+    /// Robot-steps waiting at a busy TAM or landmark (the two queueing counts together).
+    pub fn steps_queueing(&self) -> u64 {
+        self.steps_queueing_tam + self.steps_queueing_landmark
+    }
 }
 
 /// The summary of one episode (the JSON object of `forage-cli run --json`).
@@ -88,8 +97,13 @@ pub struct Summary {
     pub blocked_sightings: u64,
     /// See [`Counters::steps_searching`].
     pub steps_searching: u64,
-    /// See [`Counters::steps_queueing`].
+    /// Robot-steps waiting at a busy TAM or landmark: `steps_queueing_tam` +
+    /// `steps_queueing_landmark`.
     pub steps_queueing: u64,
+    /// See [`Counters::steps_queueing_tam`].
+    pub steps_queueing_tam: u64,
+    /// See [`Counters::steps_queueing_landmark`].
+    pub steps_queueing_landmark: u64,
     /// See [`Counters::steps_in_tam`].
     pub steps_in_tam: u64,
     /// See [`Counters::steps_on_path`].

@@ -96,7 +96,7 @@ pub const TOPOLOGY_ORDER: &[&str] = &["none", "ring", "small-world:0.2", "full",
 
 /// The measure columns of `episodes.csv` (after the configuration, the replicate and the seed).
 /// `readaptation_steps` holds one entry per change of the delay, `;`-separated, `-` for none.
-pub const MEASURE_COLUMNS: &str = "steps,delivered,delivered_per_robot,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread,substeps,readaptation_steps";
+pub const MEASURE_COLUMNS: &str = "steps,delivered,delivered_per_robot,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_queueing_tam,steps_queueing_landmark,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread,substeps,readaptation_steps";
 
 impl GridSpec {
     /// The header of `episodes.csv`.
@@ -264,7 +264,7 @@ pub fn episode_line(k: &SweepKey, r: &EpisodeResult) -> String {
     let mut l = format!("{},{},{}", s.scenario, k.text(), s.seed);
     let _ = write!(
         l,
-        ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
         s.steps,
         s.delivered,
         s.delivered_per_robot,
@@ -276,6 +276,8 @@ pub fn episode_line(k: &SweepKey, r: &EpisodeResult) -> String {
         s.blocked_sightings,
         s.steps_searching,
         s.steps_queueing,
+        s.steps_queueing_tam,
+        s.steps_queueing_landmark,
         s.steps_in_tam,
         s.steps_on_path,
         s.cache_activities,

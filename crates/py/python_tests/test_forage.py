@@ -12,6 +12,7 @@ def test_run_returns_the_summary_and_is_deterministic():
         assert key in a
     assert (a["robots"], a["steps"], a["seed"], a["strategy"]) == (6, 1500, 7, "m-agu")
     assert a["steps_searching"] + a["steps_queueing"] + a["steps_in_tam"] + a["steps_on_path"] == 6 * 1500
+    assert a["steps_queueing"] == a["steps_queueing_tam"] + a["steps_queueing_landmark"]
     strip = lambda d: {k: v for k, v in d.items() if k not in ("wall_s", "robot_steps_per_s")}
     assert strip(a) == strip(b)
 

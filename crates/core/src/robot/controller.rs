@@ -425,7 +425,12 @@ impl StepCx<'_> {
             }
         }
         match r.mode {
-            Mode::Queue { .. } => self.counters.steps_queueing += 1,
+            Mode::Queue { element, .. }
+                if self.arena.elements[element].kind == ElementKind::Landmark =>
+            {
+                self.counters.steps_queueing_landmark += 1;
+            }
+            Mode::Queue { .. } => self.counters.steps_queueing_tam += 1,
             _ => self.counters.steps_searching += 1,
         }
         if r.pause_left > 0 {
