@@ -7,11 +7,16 @@
 //!   the default) against robots kept as bodies standing at the TAM's entrance.
 //! - Path parking: robots on the path out of the physics world for the travel time
 //!   (`physics.path_robots = "parked"`) against robots riding physical lanes (`"bodies"`),
-//!   checked with `never`, whose every trip uses the path.
+//!   checked with `never`, whose every trip uses the path; and at 30 robots, whose entrances
+//!   alternate between the bottom and the top wall (`arena.entrance_layout = "spread"`), with
+//!   lanes below and above the arena.
 
+use forage::arena::EntranceWall;
 use forage::batch::{mean_sd, run_all};
 use forage::calibrate::paired_seed;
-use forage::{EpisodeConfig, EpisodeResult, Scenario, StrategyKind};
+use forage::robot::Mode;
+use forage::{Episode, EpisodeConfig, EpisodeResult, Scenario, StrategyKind};
+use forage_physics::RobotId;
 
 const REPS: u64 = 20;
 
@@ -20,12 +25,17 @@ fn runs(set: &str) -> Vec<EpisodeResult> {
 }
 
 fn runs_with(set: &str, strategy: StrategyKind) -> Vec<EpisodeResult> {
-    let sc = Scenario::load("partition-sweep", &[set.to_string()]).expect("scenario");
+    runs_of(&[set], strategy, 10)
+}
+
+fn runs_of(sets: &[&str], strategy: StrategyKind, robots: u32) -> Vec<EpisodeResult> {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let sc = Scenario::load("partition-sweep", &sets).expect("scenario");
     let configs = (0..REPS)
         .map(|rep| {
-            let seed = paired_seed(5, "ab", "step-down", 10, rep);
+            let seed = paired_seed(5, "ab", "step-down", robots, rep);
             let mut c = EpisodeConfig::new(sc.clone(), strategy, "step-down", seed);
-            c.robots = 10;
+            c.robots = robots;
             c.steps = Some(6_000);
             c
         })
@@ -78,4 +88,69 @@ fn parked_path_riders_agree_with_riders_on_physical_lanes() {
             "path parking",
         );
     }
+}
+
+#[test]
+fn parked_path_riders_agree_with_riders_on_lanes_below_and_above_the_arena() {
+    let spread = "arena.entrance_layout=spread";
+    agree(
+        &runs_of(
+            &[spread, "physics.path_robots=\"parked\""],
+            StrategyKind::Never,
+            30,
+        ),
+        &runs_of(
+            &[spread, "physics.path_robots=\"bodies\""],
+            StrategyKind::Never,
+            30,
+        ),
+        "path parking at 30 robots",
+    );
+}
+
+/// Under the `bodies` reference a rider from an entrance on the top wall rides a lane above
+/// the arena, one from the bottom wall a lane below it, and both arrive.
+#[test]
+fn riders_from_the_top_wall_ride_above_the_arena() {
+    let sc = Scenario::load(
+        "partition-sweep",
+        &[
+            "arena.entrance_layout=spread".into(),
+            "physics.path_robots=\"bodies\"".into(),
+        ],
+    )
+    .expect("scenario");
+    let mut cfg = EpisodeConfig::new(sc, StrategyKind::Never, "constant-short", 3);
+    cfg.robots = 30;
+    cfg.steps = Some(4_000);
+    let mut ep = Episode::new(cfg).expect("episode");
+    let h = ep.arena().bounds[0].3;
+    let (mut above, mut below) = (0, 0);
+    while ep.t() < ep.steps() {
+        ep.step();
+        for rb in ep.robots() {
+            if let Mode::OnPath { entrance, .. } = rb.mode {
+                let y = ep.world().position(RobotId(rb.id)).y;
+                match ep.arena().entrances[entrance].wall {
+                    EntranceWall::Top => {
+                        assert!(y > h, "top rider at y = {y} (arena top {h})");
+                        above += 1;
+                    }
+                    EntranceWall::Bottom => {
+                        assert!(y < 0.0, "bottom rider at y = {y}");
+                        below += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        above > 1_000 && below > 1_000,
+        "rider-steps above {above}, below {below}"
+    );
+    assert!(
+        ep.counters().path_trips > 100,
+        "{:?}",
+        ep.counters().path_trips
+    );
 }

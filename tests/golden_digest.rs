@@ -9,16 +9,38 @@ use forage::{Episode, EpisodeConfig, Scenario, StrategyKind};
 
 /// The behaviour keys of the first golden configuration (the model as it stood when the
 /// digest was taken).
-const PINNED_2025: &[&str] = &["decision.give_up.draw=threshold"];
+const PINNED_2025: &[&str] = &[
+    "decision.give_up.draw=threshold",
+    "arena.entrance_layout=bottom",
+];
 
 /// The behaviour keys of the per-look give-up reading (MODEL.md §2.5 revised).
-const PINNED_PER_LOOK: &[&str] = &["decision.give_up.draw=per-look"];
+const PINNED_PER_LOOK: &[&str] = &[
+    "decision.give_up.draw=per-look",
+    "arena.entrance_layout=bottom",
+];
+
+/// The behaviour keys of the spread path entrances (alternating bottom and top wall).
+const PINNED_SPREAD: &[&str] = &[
+    "decision.give_up.draw=per-look",
+    "arena.entrance_layout=spread",
+];
 
 fn config(keys: &[&str], strategy: StrategyKind, challenge: &str, seed: u64) -> EpisodeConfig {
+    config_of(keys, strategy, challenge, seed, 10)
+}
+
+fn config_of(
+    keys: &[&str],
+    strategy: StrategyKind,
+    challenge: &str,
+    seed: u64,
+    robots: u32,
+) -> EpisodeConfig {
     let sets: Vec<String> = keys.iter().map(|s| s.to_string()).collect();
     let sc = Scenario::load("partition-sweep", &sets).expect("built-in scenario");
     let mut cfg = EpisodeConfig::new(sc, strategy, challenge, seed);
-    cfg.robots = 10;
+    cfg.robots = robots;
     cfg.steps = Some(3_000);
     cfg.trace_every = Some(100);
     cfg
@@ -58,6 +80,33 @@ fn the_per_look_golden_digest() {
     let d = digest(PINNED_PER_LOOK, StrategyKind::MAgu, "reoccurring", 7);
     assert_eq!(d, Some(GOLDEN_PER_LOOK), "per-look golden digest");
     assert_ne!(d, Some(GOLDEN), "the reading is in effect");
+}
+
+/// `never`, `constant-short`, seed 7, 30 robots (three entrances per region, two on the
+/// bottom wall and one on the top), 3,000 steps, spread entrances, per-look give-up.
+const GOLDEN_SPREAD_30: u64 = 14_244_504_767_434_618_442;
+
+#[test]
+fn the_spread_entrances_golden_digest_at_30_robots() {
+    let run = |keys: &[&str]| {
+        Episode::new(config_of(
+            keys,
+            StrategyKind::Never,
+            "constant-short",
+            7,
+            30,
+        ))
+        .expect("episode")
+        .run()
+        .trace_digest
+    };
+    let d = run(PINNED_SPREAD);
+    assert_eq!(d, Some(GOLDEN_SPREAD_30), "spread golden digest");
+    let bottom = run(&[
+        "decision.give_up.draw=per-look",
+        "arena.entrance_layout=bottom",
+    ]);
+    assert_ne!(d, bottom, "the layout is in effect at 30 robots");
 }
 
 #[test]

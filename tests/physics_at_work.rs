@@ -1,5 +1,5 @@
 //! The physics does its work: a crowded team touches, hides elements from one another and
-//! queues; a lone robot does none of it.
+//! queues (at TAMs and at path landmarks); a lone robot does none of it.
 
 use forage::{Episode, EpisodeConfig, Scenario, StrategyKind, Summary};
 
@@ -42,4 +42,31 @@ fn crowd_makes_contacts_blocked_views_and_queues_a_lone_robot_does_not() {
     let sum =
         crowd.steps_searching + crowd.steps_queueing + crowd.steps_in_tam + crowd.steps_on_path;
     assert_eq!(sum, 30 * 15_000, "the time split covers every robot-step");
+}
+
+/// `never` at 30 robots takes the path on every trip: its robots queue at the landmarks as
+/// well as at the sources and nests, and the two queueing counts make up `steps_queueing`.
+#[test]
+fn queueing_splits_into_tam_and_landmark_queueing() {
+    let s = run(30, 15_000, StrategyKind::Never);
+    assert!(
+        s.steps_queueing_landmark > 0 && s.steps_queueing_tam > 0,
+        "queueing at landmarks {}, at TAMs {}",
+        s.steps_queueing_landmark,
+        s.steps_queueing_tam
+    );
+    assert_eq!(
+        s.steps_queueing,
+        s.steps_queueing_tam + s.steps_queueing_landmark
+    );
+    assert_eq!(
+        s.steps_searching + s.steps_queueing + s.steps_in_tam + s.steps_on_path,
+        30 * 15_000
+    );
+    // No caches under `never`: a lone robot has nobody to queue behind, at a TAM or a landmark.
+    let lone = run(1, 15_000, StrategyKind::Never);
+    assert_eq!(
+        (lone.steps_queueing_tam, lone.steps_queueing_landmark),
+        (0, 0)
+    );
 }
