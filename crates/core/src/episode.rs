@@ -167,7 +167,7 @@ impl Episode {
             return Err(CoreError::scenario(src, "steps", "= 0 must be at least 1"));
         }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
-        let arena = Arena::build(sc, n);
+        let arena = Arena::build(sc, n)?;
         let speed = sc.robot.speed as f32;
         let substep_travel = sc.physics.max_substep_travel as f32;
         let params = PhysicsParams {
@@ -646,7 +646,9 @@ impl Episode {
             contacts: self.world.contacts_started(),
             blocked_sightings: c.blocked_sightings,
             steps_searching: c.steps_searching,
-            steps_queueing: c.steps_queueing,
+            steps_queueing: c.steps_queueing(),
+            steps_queueing_tam: c.steps_queueing_tam,
+            steps_queueing_landmark: c.steps_queueing_landmark,
             steps_in_tam: c.steps_in_tam,
             steps_on_path: c.steps_on_path,
             cache_activities: c.cache_activities,
