@@ -336,8 +336,9 @@ fn gama_run_reports_communication_and_writes_the_robot_trace() {
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert!(!rows.is_empty());
     for r in &rows {
-        assert_eq!(r.len(), 11);
+        assert_eq!(r.len(), 12);
         assert!(r[1] == "0" || r[1] == "3");
+        assert!(r[11] == "0" || r[11] == "1", "completed {}", r[11]);
         assert!(["", "up", "down"].contains(&r[4]));
         assert!(r[3].parse::<f64>().is_ok() && r[5].parse::<u32>().is_ok());
         assert!(
