@@ -5,7 +5,20 @@
 //! changes a pinned digest; a new default gets a golden of its own.
 
 use forage::batch::run_all;
-use forage::{Episode, EpisodeConfig, Scenario, StrategyKind};
+use forage::{Episode, EpisodeConfig, Scenario, StrategyKind, TopologySpec};
+
+/// Behaviour keys every golden configuration sets: the physics modes and the Gama rule of the
+/// thesis (a configuration's own keys come after these and override them).
+const COMMON: &[&str] = &[
+    "physics.mode=solver",
+    "physics.tam_robots=parked",
+    "physics.path_robots=parked",
+    "gama.rule=thesis",
+    "gama.pnp_from=estimates",
+    "gama.feed=all",
+    "gama.min_dwell=0",
+    "gama.margin=0.2",
+];
 
 /// The behaviour keys of the first golden configuration (the model as it stood when the
 /// digest was taken).
@@ -26,6 +39,18 @@ const PINNED_SPREAD: &[&str] = &[
     "arena.entrance_layout=spread",
 ];
 
+/// The behaviour keys of Gama's banded rule on completed activities (the default since the
+/// tracking issue), with the per-look give-up and the spread entrances.
+const PINNED_GAMA_BANDED: &[&str] = &[
+    "decision.give_up.draw=per-look",
+    "arena.entrance_layout=spread",
+    "gama.rule=banded",
+    "gama.pnp_from=completed",
+    "gama.feed=all",
+    "gama.min_dwell=5",
+    "gama.margin=0.4",
+];
+
 fn config(keys: &[&str], strategy: StrategyKind, challenge: &str, seed: u64) -> EpisodeConfig {
     config_of(keys, strategy, challenge, seed, 10)
 }
@@ -37,7 +62,7 @@ fn config_of(
     seed: u64,
     robots: u32,
 ) -> EpisodeConfig {
-    let sets: Vec<String> = keys.iter().map(|s| s.to_string()).collect();
+    let sets: Vec<String> = COMMON.iter().chain(keys).map(|s| s.to_string()).collect();
     let sc = Scenario::load("partition-sweep", &sets).expect("built-in scenario");
     let mut cfg = EpisodeConfig::new(sc, strategy, challenge, seed);
     cfg.robots = robots;
@@ -107,6 +132,28 @@ fn the_spread_entrances_golden_digest_at_30_robots() {
         "arena.entrance_layout=bottom",
     ]);
     assert_ne!(d, bottom, "the layout is in effect at 30 robots");
+}
+
+/// `m-agu`, `reoccurring`, seed 7, 20 robots, `gama`, 9,000 steps, with the banded rule.
+const GOLDEN_GAMA_BANDED_20: u64 = 12_760_778_813_178_732_978;
+
+#[test]
+fn the_gama_banded_golden_digest_at_20_robots() {
+    let run = |keys: &[&str]| {
+        let mut cfg = config_of(keys, StrategyKind::MAgu, "reoccurring", 7, 20);
+        cfg.topology = TopologySpec::Gama;
+        cfg.steps = Some(9_000);
+        Episode::new(cfg).expect("episode").run().trace_digest
+    };
+    let d = run(PINNED_GAMA_BANDED);
+    assert_eq!(d, Some(GOLDEN_GAMA_BANDED_20), "gama banded golden digest");
+    assert_ne!(d, run(PINNED_SPREAD), "the rule is in effect");
+    let no_dwell: Vec<&str> = PINNED_GAMA_BANDED
+        .iter()
+        .copied()
+        .chain(["gama.min_dwell=0"])
+        .collect();
+    assert_ne!(d, run(&no_dwell), "the dwell is in effect");
 }
 
 #[test]

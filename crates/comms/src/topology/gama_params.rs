@@ -42,16 +42,18 @@ pub struct GamaParams {
     pub high_degree: Option<u32>,
     /// Which links to drop / whom to greet (default `ring`).
     pub keep: LinkChoice,
-    /// How the aim is set from the filter and the level (default `thesis`).
+    /// How the aim is set from the filter and the level (default `banded`; `thesis` is the
+    /// reference; docs/detection.md says why).
     pub rule: GamaRule,
-    /// The level band of the `agree` and `level` rules, in ln PnP (default 0.2: PnP above
-    /// e^0.2 = 1.22 is "dearer", below e^-0.2 = 0.82 "cheaper"); >= 0.
+    /// The level band of the `agree`, `agree-rise`, `banded` and `level` rules, in ln PnP
+    /// (default 0.4: PnP above e^0.4 = 1.49 is "dearer", below e^-0.4 = 0.67 "cheaper"); >= 0.
     pub margin: f64,
-    /// Which estimates feed the filter (default `estimates`).
+    /// Which estimates feed the filter (default `completed`; `estimates` is the thesis's).
     pub pnp_from: PnpSource,
     /// Which learning events feed the filter (default `all`).
     pub feed: FilterFeed,
-    /// Filter updates between two changes of aim (default 0: none required).
+    /// Filter updates a robot must make after a change of aim before the next (default 5;
+    /// 0 = none).
     pub min_dwell: u32,
 }
 
@@ -64,11 +66,11 @@ impl Default for GamaParams {
             low_degree: 2,
             high_degree: None,
             keep: LinkChoice::default(),
-            rule: GamaRule::default(),
-            margin: 0.2,
-            pnp_from: PnpSource::default(),
+            rule: GamaRule::Banded,
+            margin: 0.4,
+            pnp_from: PnpSource::Completed,
             feed: FilterFeed::default(),
-            min_dwell: 0,
+            min_dwell: 5,
         }
     }
 }

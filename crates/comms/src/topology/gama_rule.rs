@@ -10,8 +10,7 @@ use super::gama_filter::Detection;
 #[serde(rename_all = "kebab-case")]
 pub enum GamaRule {
     /// The thesis as specified: the filter of Eq. 16 on every learning event; the direction
-    /// of a detection sets the aim ("up": high, "down": low).
-    #[default]
+    /// of a detection sets the aim ("up": high, "down": low). The reference.
     Thesis,
     /// A detection takes effect only when the level agrees: "up" sets high only while
     /// ln PnP > `gama.margin` (partitioning estimated dearer than the path), "down" sets
@@ -24,7 +23,8 @@ pub enum GamaRule {
     /// The thesis's detections inside the level band, the level outside it: aim high whenever
     /// ln PnP > `gama.margin`, low whenever ln PnP < -`gama.margin`, and in between as the
     /// last detection said. A false rise while transfers are clearly cheap is undone at the
-    /// next event; a real one holds while the level catches up.
+    /// next event; a real one holds while the level catches up. The default.
+    #[default]
     Banded,
     /// The level alone, with hysteresis: aim high once ln PnP > `gama.margin`, low once
     /// ln PnP < -`gama.margin`, unchanged in between (the filter still runs for the trace).
@@ -68,12 +68,12 @@ impl GamaRule {
 #[serde(rename_all = "kebab-case")]
 pub enum PnpSource {
     /// The robot's Eq. 14 estimates, give-ups included (the thesis).
-    #[default]
     Estimates,
     /// Estimates that learn (Eq. 14, same alpha) only from completed activities, own or heard:
     /// the "updating" message says whether the activity was completed or given up, so a
     /// give-up (a lower bound) is not taken as a measured time. The filter is fed only at
-    /// completed events. Eq. 14 learning itself is unchanged.
+    /// completed events. Eq. 14 learning itself is unchanged. The default.
+    #[default]
     Completed,
 }
 

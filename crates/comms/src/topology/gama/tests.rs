@@ -3,6 +3,16 @@
 use super::*;
 use crate::medium::MediumParams;
 
+/// The thesis's rule (the reference these tests were written for).
+fn thesis() -> GamaParams {
+    GamaParams {
+        rule: GamaRule::Thesis,
+        pnp_from: crate::topology::PnpSource::Estimates,
+        margin: 0.2,
+        ..GamaParams::default()
+    }
+}
+
 fn gama(n: usize, params: GamaParams) -> Gama {
     Gama::new(n, &params, 11).expect("valid gama")
 }
@@ -24,7 +34,7 @@ fn inbox(m: &mut Medium, r: RobotIndex) -> Vec<(RobotIndex, Payload)> {
 
 #[test]
 fn starts_as_the_ring_aiming_low() {
-    let g = gama(6, GamaParams::default());
+    let g = gama(6, thesis());
     assert_eq!(degrees(&g), vec![2; 6]);
     assert!((0..6).all(|r| g.aimed_degree(r) == Some(2)));
     assert_eq!(g.degree_bounds(), (2, 5));
@@ -34,7 +44,7 @@ fn starts_as_the_ring_aiming_low() {
 #[test]
 fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
     let n = 6;
-    let mut g = gama(n, GamaParams::default());
+    let mut g = gama(n, thesis());
     let mut m = medium(n, 0.0);
 
     // First event: just stores the PnP; projected degree 2 == aim 2: nothing sent.
@@ -104,7 +114,7 @@ fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
 #[test]
 fn receivers_trim_their_own_surplus_at_their_events() {
     let n = 6;
-    let mut g = gama(n, GamaParams::default());
+    let mut g = gama(n, thesis());
     let mut m = medium(n, 0.0);
     g.on_learning_event(0, 1.0, true, 0, &mut m);
     g.on_learning_event(0, 2.0, true, 0, &mut m);
@@ -133,7 +143,7 @@ fn ring_choice_greets_in_ascending_order_from_i_plus_1_wrapping() {
     let n = 10;
     let params = GamaParams {
         high_degree: Some(5),
-        ..GamaParams::default()
+        ..thesis()
     };
     let mut g = gama(n, params);
     let mut m = medium(n, 0.0);
@@ -150,7 +160,7 @@ fn random_choice_is_seeded_and_respects_counts() {
         let params = GamaParams {
             keep: LinkChoice::Random,
             high_degree: Some(5),
-            ..GamaParams::default()
+            ..thesis()
         };
         let mut g = Gama::new(12, &params, seed).expect("valid");
         let mut m = medium(12, 0.0);
@@ -182,7 +192,7 @@ fn random_choice_is_seeded_and_respects_counts() {
 #[test]
 fn lost_link_messages_are_forgotten_and_resent() {
     let n = 6;
-    let mut g = gama(n, GamaParams::default());
+    let mut g = gama(n, thesis());
     let mut m = medium(n, 1.0);
     g.on_learning_event(0, 1.0, true, 0, &mut m);
     g.on_learning_event(0, 2.0, true, 0, &mut m);
@@ -196,7 +206,7 @@ fn lost_link_messages_are_forgotten_and_resent() {
 
 #[test]
 fn out_of_range_and_tiny_swarms() {
-    let mut g = gama(2, GamaParams::default());
+    let mut g = gama(2, thesis());
     let mut m = medium(2, 0.0);
     assert_eq!(g.on_learning_event(5, 1.0, true, 0, &mut m), None);
     assert_eq!(g.degree_bounds(), (1, 1));
@@ -211,7 +221,7 @@ fn out_of_range_and_tiny_swarms() {
         4,
         &GamaParams {
             beta: 0.0,
-            ..GamaParams::default()
+            ..thesis()
         },
         0,
     )
@@ -238,7 +248,7 @@ fn with_rule(rule: GamaRule) -> GamaParams {
     GamaParams {
         rule,
         beta: 0.5,
-        ..GamaParams::default()
+        ..thesis()
     }
 }
 
