@@ -130,7 +130,7 @@ fn a_give_up_does_not_enter_the_filter_when_the_flag_says_so() {
         cfg.robot_trace = Some(Vec::new());
         let res = forage::Episode::new(cfg).expect("episode").run();
         let (mut give_ups, mut moved) = (0, 0);
-        let mut last = vec![0.0f64; 10];
+        let mut last = [0.0f64; 10];
         for r in &res.robot_trace {
             let g = r.gamma.expect("gama rows carry gamma");
             if !r.completed {
