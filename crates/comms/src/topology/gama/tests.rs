@@ -9,6 +9,7 @@ fn thesis() -> GamaParams {
         rule: GamaRule::Thesis,
         pnp_from: crate::topology::PnpSource::Estimates,
         margin: 0.2,
+        min_dwell: 0,
         ..GamaParams::default()
     }
 }

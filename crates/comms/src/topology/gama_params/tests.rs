@@ -11,7 +11,22 @@ fn defaults_are_valid() {
     assert_eq!(p.high_degree, None);
     assert_eq!(p.keep, LinkChoice::Ring);
     assert_eq!(p.change, ChangeMeasure::LogRatio);
+    assert_eq!(p.rule, GamaRule::Banded);
+    assert_eq!(p.pnp_from, PnpSource::Completed);
+    assert_eq!(p.feed, FilterFeed::All);
+    assert_eq!((p.margin, p.min_dwell), (0.4, 5));
     assert_eq!(p.validate(), Ok(()));
+    let bad = GamaParams {
+        margin: f64::NAN,
+        ..GamaParams::default()
+    };
+    assert!(matches!(
+        bad.validate(),
+        Err(CommsError::InvalidParam {
+            key: "gama.margin",
+            ..
+        })
+    ));
 }
 
 #[test]
