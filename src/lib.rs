@@ -1,2 +1,4 @@
-//! forage: re-exports forage-core so that root tests and benches belong to a package.
+//! forage: re-exports forage-core (the model) and forage-lab's modules (the experiment layer)
+//! so that root tests and benches belong to a package.
 pub use forage_core::*;
+pub use forage_lab::{batch, borda, calibrate, detection, output, recording, stats, sweep};

@@ -13,7 +13,7 @@
 
 use forage::arena::EntranceWall;
 use forage::batch::{mean_sd, run_all};
-use forage::calibrate::paired_seed;
+use forage::rng::paired_seed;
 use forage::robot::Mode;
 use forage::{Episode, EpisodeConfig, EpisodeResult, Scenario, StrategyKind};
 use forage_physics::RobotId;

@@ -4,8 +4,8 @@
 use std::time::Instant;
 
 use clap::Args;
-use forage_core::batch::run_all;
 use forage_core::{EpisodeConfig, Scenario, StrategyKind, TopologySpec};
+use forage_lab::batch::run_all;
 
 /// Arguments of `bench`.
 #[derive(Args, Debug)]

@@ -2,7 +2,7 @@
 
 use clap::Args;
 use forage_core::Scenario;
-use forage_core::calibrate::{CalOptions, CalRow, Target, calibrate};
+use forage_lab::calibrate::{CalOptions, CalRow, Target, calibrate};
 
 /// Arguments of `calibrate`.
 #[derive(Args, Debug)]

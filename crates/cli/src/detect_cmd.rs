@@ -5,12 +5,10 @@
 //! prints one trade-off row per pair instead (docs/detection.md).
 
 use clap::Args;
-use forage_core::batch::run_all;
-use forage_core::calibrate::paired_seed;
-use forage_core::detection::{
-    DegreeByPiece, DetectionQuality, SETTLE_STEPS, Tracking, WindowStart,
-};
+use forage_core::rng::paired_seed;
 use forage_core::{EpisodeConfig, Scenario, Schedule, StrategyKind, TopologySpec};
+use forage_lab::batch::run_all;
+use forage_lab::detection::{DegreeByPiece, DetectionQuality, SETTLE_STEPS, Tracking, WindowStart};
 
 /// Arguments of `detect`.
 #[derive(Args, Debug)]

@@ -5,7 +5,7 @@ use std::path::Path;
 /// Writes `bytes` to `path` through a temporary sibling file and a rename, so that a failed
 /// run never leaves a half-written result file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    Ok(forage_core::output::write_atomic(path, bytes)?)
+    Ok(forage_lab::output::write_atomic(path, bytes)?)
 }
 
 /// Checks that a result file can be created in its folder before any work starts.

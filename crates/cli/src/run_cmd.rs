@@ -109,7 +109,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let episode = Episode::new(cfg.clone())?;
     let result = episode.run();
     if let Some(p) = &a.mcap {
-        forage_core::recording::write_mcap(p, &cfg, &result).with_context(|| "--mcap")?;
+        forage_lab::recording::write_mcap(p, &cfg, &result).with_context(|| "--mcap")?;
     }
     if let Some(p) = &a.timeseries {
         let mut s = String::from("step,cache_delay,delivered,partitioning,PS,DC,PC,DN,S,H\n");
@@ -232,6 +232,6 @@ fn readaptation_text(steps: &[Option<u64>]) -> String {
     }
     format!(
         "; half way to the new level {} steps after each change",
-        forage_core::sweep::readaptation_field(steps).replace(';', " / ")
+        forage_lab::sweep::readaptation_field(steps).replace(';', " / ")
     )
 }

@@ -15,11 +15,11 @@ use std::time::Instant;
 
 use anyhow::Context;
 use clap::Args;
-use forage_core::sweep::{
+use forage_core::{BUILTIN_CHALLENGES, Schedule};
+use forage_lab::sweep::{
     BordaReport, GridSpec, RankRow, borda_report, episode_line, line_key, read_rank_rows,
     run_streaming, timing_line,
 };
-use forage_core::{BUILTIN_CHALLENGES, Schedule};
 
 use crate::output::write_atomic;
 
@@ -674,7 +674,7 @@ fn render(report: &BordaReport, refs: &[(u32, Vec<String>, String, f64)]) -> Str
             .iter()
             .map(|(t, m, _, _)| format!("{t} {m:.1}"))
             .collect();
-        let p = |t: &Option<forage_core::stats::TTest>| {
+        let p = |t: &Option<forage_lab::stats::TTest>| {
             t.as_ref()
                 .map(|t| format!("{:.3}", t.p))
                 .unwrap_or_else(|| "-".into())

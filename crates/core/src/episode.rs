@@ -11,11 +11,11 @@ use rand::Rng;
 use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
+use crate::frame::{Frame, RobotPose, cache_state_name, mode_name};
 use crate::measures::{
     Counters, DegreeSample, READAPT_LEVEL_WINDOW, READAPT_MIN_MOVE, READAPT_SMOOTH, RobotTraceRow,
     Summary, TimeRow, median, readaptation_steps,
 };
-use crate::recording::{Frame, RobotPose, cache_state_name, mode_name};
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
 use crate::scenario::Scenario;

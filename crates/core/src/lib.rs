@@ -3,21 +3,14 @@
 //! `forage-comms`, which do not know each other.
 
 pub mod arena;
-pub mod batch;
-pub mod borda;
-pub mod calibrate;
 pub mod challenge;
-pub mod detection;
 pub mod episode;
 pub mod error;
+pub mod frame;
 pub mod measures;
-pub mod output;
-pub mod recording;
 pub mod rng;
 pub mod robot;
 pub mod scenario;
-pub mod stats;
-pub mod sweep;
 pub mod tam;
 
 pub use challenge::{BUILTIN_CHALLENGES, Schedule};

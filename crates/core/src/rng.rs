@@ -29,6 +29,17 @@ pub fn label_hash(s: &str) -> u64 {
     mix64(h)
 }
 
+/// The seed of replicate `rep` of (challenge, team size): common to all strategies.
+pub fn paired_seed(base: u64, scenario: &str, challenge: &str, robots: u32, rep: u64) -> u64 {
+    derive(
+        derive(
+            derive(base, label_hash(scenario)),
+            label_hash(challenge) ^ u64::from(robots),
+        ),
+        rep,
+    )
+}
+
 /// Sub-stream labels of an episode.
 pub mod stream {
     /// Initial positions, headings and estimates.

@@ -87,7 +87,7 @@ mod forage {
         // The simulation does not touch Python objects: let other Python threads run.
         let result = py.detach(|| episode.run());
         if let Some(path) = &mcap {
-            forage_core::recording::write_mcap(path, &cfg, &result).map_err(value_error)?;
+            forage_lab::recording::write_mcap(path, &cfg, &result).map_err(value_error)?;
         }
         let mut v = serde_json::to_value(&result.summary).map_err(value_error)?;
         if let Some(obj) = v.as_object_mut() {
@@ -99,7 +99,7 @@ mod forage {
                 let rows: Vec<serde_json::Value> = result
                     .robot_trace
                     .iter()
-                    .map(forage_core::recording::learning_json)
+                    .map(forage_lab::recording::learning_json)
                     .collect();
                 obj.insert("robot_trace".into(), rows.into());
             }

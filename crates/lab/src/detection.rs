@@ -14,8 +14,8 @@ use forage_decision::Task;
 mod tracking;
 pub use tracking::{ChangeTrack, PieceTrack, SETTLE_STEPS, Tracking};
 
-use crate::challenge::Schedule;
-use crate::measures::RobotTraceRow;
+use forage_core::challenge::Schedule;
+use forage_core::measures::RobotTraceRow;
 
 /// Where a change's window of learning events starts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

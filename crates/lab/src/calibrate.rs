@@ -6,10 +6,10 @@ use forage_comms::TopologySpec;
 use forage_decision::{StrategyKind, Task, eq20_m};
 
 use crate::batch::{mean_sd, run_all};
-use crate::episode::{EpisodeConfig, EpisodeResult};
-use crate::error::CoreError;
-use crate::rng::{derive, label_hash};
-use crate::scenario::Scenario;
+use forage_core::episode::{EpisodeConfig, EpisodeResult};
+use forage_core::error::CoreError;
+use forage_core::rng::paired_seed;
+use forage_core::scenario::Scenario;
 
 /// What a row must land on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -104,17 +104,6 @@ pub struct CalOptions {
     pub seed: u64,
     /// Team sizes of the scaling table (empty = none).
     pub scaling_sizes: Vec<u32>,
-}
-
-/// The seed of replicate `rep` of (challenge, team size): common to all strategies.
-pub fn paired_seed(base: u64, scenario: &str, challenge: &str, robots: u32, rep: u64) -> u64 {
-    derive(
-        derive(
-            derive(base, label_hash(scenario)),
-            label_hash(challenge) ^ u64::from(robots),
-        ),
-        rep,
-    )
 }
 
 fn measure(sc: &Scenario, spec: &[RowSpec<'_>], o: &CalOptions) -> Result<Vec<CalRow>, CoreError> {

@@ -3,7 +3,7 @@
 use std::io::Write as _;
 use std::path::Path;
 
-use crate::error::CoreError;
+use forage_core::error::CoreError;
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, synced, then
 /// renamed into place. On failure the temporary file is removed and the error names the file.

@@ -2,7 +2,7 @@
 #![allow(clippy::unwrap_used, reason = "a test should fail loudly on any error")]
 
 use super::*;
-use crate::{Episode, Scenario, StrategyKind, TopologySpec};
+use forage_core::{Episode, Scenario, StrategyKind, TopologySpec};
 
 fn recorded() -> (EpisodeConfig, EpisodeResult, Vec<u8>) {
     let sc = Scenario::load("partition-sweep", &[]).unwrap();

@@ -3,8 +3,8 @@
 
 use rayon::prelude::*;
 
-use crate::episode::{Episode, EpisodeConfig, EpisodeResult};
-use crate::error::CoreError;
+use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
+use forage_core::error::CoreError;
 
 /// Runs every configuration; `jobs` worker threads (0 = all cores).
 pub fn run_all(configs: Vec<EpisodeConfig>, jobs: usize) -> Result<Vec<EpisodeResult>, CoreError> {

@@ -2,7 +2,7 @@
 
 use rand::Rng;
 
-use crate::rng::stream_rng;
+use forage_core::rng::stream_rng;
 
 /// Stream label of the bootstrap's random generator (see [`bootstrap_share`]).
 pub const BOOTSTRAP_STREAM: u64 = 0xB007;

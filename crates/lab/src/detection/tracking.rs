@@ -6,8 +6,8 @@
 
 use forage_comms::Detection;
 
-use crate::challenge::Schedule;
-use crate::measures::{DegreeSample, RobotTraceRow};
+use forage_core::challenge::Schedule;
+use forage_core::measures::{DegreeSample, RobotTraceRow};
 
 /// Steps after a change (and after the start) that the piece averages leave out.
 pub const SETTLE_STEPS: u64 = 1500;

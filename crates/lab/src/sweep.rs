@@ -15,12 +15,12 @@ use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 use crate::borda::{Entry, Standing, borda, default_points, rank_cell};
-use crate::calibrate::paired_seed;
-use crate::episode::{Episode, EpisodeConfig, EpisodeResult};
-use crate::error::CoreError;
-use crate::rng::{derive, label_hash};
-use crate::scenario::Scenario;
 use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
+use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
+use forage_core::error::CoreError;
+use forage_core::rng::paired_seed;
+use forage_core::rng::{derive, label_hash};
+use forage_core::scenario::Scenario;
 
 /// The grid of a sweep, as saved in its folder (`grid.json`) so that `--resume`, shards and
 /// `merge` know exactly what the sweep is.
@@ -178,7 +178,7 @@ impl GridSpec {
             let steps = self.steps.unwrap_or(sc.steps);
             let mut cells: Vec<(String, Vec<(StrategyKind, TopologySpec)>)> = Vec::new();
             for ch in &self.challenges {
-                crate::challenge::Schedule::from_name(ch, &sc, steps)?;
+                forage_core::challenge::Schedule::from_name(ch, &sc, steps)?;
                 let pairs = strategies
                     .iter()
                     .flat_map(|s| topologies.iter().map(move |t| (*s, t.clone())))
