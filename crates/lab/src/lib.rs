@@ -5,9 +5,15 @@
 
 pub mod batch;
 pub mod borda;
+pub mod borda_files;
 pub mod calibrate;
 pub mod detection;
+pub mod error;
 pub mod output;
 pub mod recording;
 pub mod stats;
 pub mod sweep;
+pub mod sweep_folder;
+
+pub use error::LabError;
+pub use sweep_folder::SweepFolder;

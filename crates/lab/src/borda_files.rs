@@ -1,0 +1,245 @@
+//! The Borda result files of a sweep: `borda.md` (per-strategy and overall tables, the cells
+//! with their p-values and switching references), `borda.csv` and `borda_cells.csv`; the
+//! pure-switching references (MODEL.md §4).
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use forage_core::Schedule;
+
+use crate::error::LabError;
+use crate::output::write_atomic;
+use crate::sweep::{BordaReport, GridSpec, RankRow, borda_report, read_rank_rows};
+
+/// One switching reference: (team size, grid values, challenge, delivered).
+pub type Reference = (u32, Vec<String>, String, f64);
+
+/// Pure-switching references per (team size, grid values, challenge): `always` while the delay
+/// is the short one, `never` otherwise, weighted by the time each delay holds (needs the
+/// baselines: `always` and `never` under `constant-short`).
+pub fn references(rows: &[RankRow], spec: &GridSpec) -> Vec<Reference> {
+    let mut out = Vec::new();
+    let mean = |s: &str, robots: u32, grid: &[String]| {
+        let v: Vec<f64> = rows
+            .iter()
+            .filter(|r| {
+                r.key.strategy == s
+                    && r.key.challenge == "constant-short"
+                    && r.key.robots == robots
+                    && r.key.grid == grid
+            })
+            .map(|r| r.delivered)
+            .collect();
+        if v.is_empty() {
+            None
+        } else {
+            Some(v.iter().sum::<f64>() / v.len() as f64)
+        }
+    };
+    let mut cells: Vec<(u32, Vec<String>)> = rows
+        .iter()
+        .map(|r| (r.key.robots, r.key.grid.clone()))
+        .collect();
+    cells.sort();
+    cells.dedup();
+    for (robots, grid) in cells {
+        let (Some(al), Some(nv)) = (mean("always", robots, &grid), mean("never", robots, &grid))
+        else {
+            continue;
+        };
+        let Ok(sc) = spec.scenario_for(&grid) else {
+            continue;
+        };
+        let steps = spec.steps.unwrap_or(sc.steps);
+        let short = sc.delays.short.max(0) as u64;
+        for ch in &spec.challenges {
+            let Ok(sched) = Schedule::from_name(ch, &sc, steps) else {
+                continue;
+            };
+            let v: f64 = sched
+                .time_shares(steps)
+                .iter()
+                .map(|&(d, n)| n as f64 / steps as f64 * if d <= short { al } else { nv })
+                .sum();
+            out.push((robots, grid.clone(), ch.clone(), v));
+        }
+    }
+    out
+}
+
+/// Ranks the sweep folder `dir`'s `episodes.csv` and writes `borda.md`, `borda.csv` and
+/// `borda_cells.csv` there; returns the Markdown.
+pub fn rank_and_write(
+    dir: &Path,
+    spec: &GridSpec,
+    bootstrap: usize,
+    points: Option<&[f64]>,
+) -> Result<String, LabError> {
+    let path = dir.join("episodes.csv");
+    let text = std::fs::read_to_string(&path).map_err(|e| LabError::io(&path, e))?;
+    let rows = read_rank_rows(&path.display().to_string(), &text)?;
+    let report = borda_report(&rows, bootstrap, spec.seed, points);
+    let refs = references(&rows, spec);
+    let md = render(&report, &refs);
+    write_borda(dir, &report)?;
+    write_atomic(&dir.join("borda.md"), md.as_bytes())?;
+    Ok(md)
+}
+
+/// The Borda Markdown of an `episodes.csv` (finished or partial), with the switching
+/// references when the folder's `grid.json` is beside it.
+pub fn borda_of_file(
+    episodes: &Path,
+    bootstrap: usize,
+    points: Option<&[f64]>,
+) -> Result<String, LabError> {
+    let path = episodes.display().to_string();
+    let text = std::fs::read_to_string(episodes).map_err(|e| LabError::io(episodes, e))?;
+    let rows = read_rank_rows(&path, &text)?;
+    let grid_file = episodes
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join("grid.json");
+    let spec: Option<GridSpec> = std::fs::read_to_string(&grid_file)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
+    let seed = spec.as_ref().map(|s| s.seed).unwrap_or(2026);
+    let report = borda_report(&rows, bootstrap, seed, points);
+    let refs = spec
+        .as_ref()
+        .map(|s| references(&rows, s))
+        .unwrap_or_default();
+    Ok(render(&report, &refs))
+}
+
+/// Writes `borda.csv` (the tables) and `borda_cells.csv` (every ranked cell) into `out`.
+pub fn write_borda(out: &Path, report: &BordaReport) -> Result<(), LabError> {
+    let mut csv =
+        String::from("strategy,topology,first,second,third,fourth,fifth,points,links_held\n");
+    let tables = report
+        .per_strategy
+        .iter()
+        .map(|(s, t, _)| (s.as_str(), t))
+        .chain(std::iter::once(("all", &report.overall.0)));
+    for (strategy, table) in tables {
+        for s in table {
+            let c = |i: usize| s.rank_counts.get(i).copied().unwrap_or(0);
+            let _ = writeln!(
+                csv,
+                "{strategy},{},{},{},{},{},{},{},{}",
+                s.candidate,
+                c(0),
+                c(1),
+                c(2),
+                c(3),
+                c(4),
+                s.points,
+                s.cost
+            );
+        }
+    }
+    write_atomic(&out.join("borda.csv"), csv.as_bytes())?;
+    let mut cells = String::from(
+        "strategy,robots,grid,challenge,rank,topology,mean_delivered,links_held,reps\n",
+    );
+    for c in &report.cells {
+        for (i, (t, m, cost, n)) in c.ranked.iter().enumerate() {
+            let _ = writeln!(
+                cells,
+                "{},{},{},{},{},{t},{m},{cost},{n}",
+                c.strategy,
+                c.robots,
+                c.grid.join(";"),
+                c.challenge,
+                i + 1
+            );
+        }
+    }
+    Ok(write_atomic(
+        &out.join("borda_cells.csv"),
+        cells.as_bytes(),
+    )?)
+}
+
+/// The Borda tables and the cells as Markdown.
+pub fn render(report: &BordaReport, refs: &[Reference]) -> String {
+    let mut s = String::new();
+    let tables = report
+        .per_strategy
+        .iter()
+        .map(|(n, t, b)| (n.as_str(), t, *b))
+        .chain(std::iter::once((
+            "all strategies",
+            &report.overall.0,
+            report.overall.1,
+        )));
+    for (strategy, table, share) in tables {
+        let _ = writeln!(s, "\n### Borda ranking: {strategy}\n");
+        let _ = writeln!(
+            s,
+            "| structure | 1st | 2nd | 3rd | 4th | 5th | points | links held |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+        for st in table {
+            let c = |i: usize| st.rank_counts.get(i).copied().unwrap_or(0);
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} | {:.1} |",
+                st.candidate,
+                c(0),
+                c(1),
+                c(2),
+                c(3),
+                c(4),
+                st.points,
+                st.cost
+            );
+        }
+        if let Some(w) = table.first() {
+            let _ = writeln!(
+                s,
+                "\nwinner ({strategy}): {} with {} points; still wins in {:.1}% of bootstrap resamples",
+                w.candidate,
+                w.points,
+                100.0 * share
+            );
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n### Cells (mean delivered; p-values first vs second: paired t, Welch t)\n"
+    );
+    for c in &report.cells {
+        let ranked: Vec<String> = c
+            .ranked
+            .iter()
+            .map(|(t, m, _, _)| format!("{t} {m:.1}"))
+            .collect();
+        let p = |t: &Option<crate::stats::TTest>| {
+            t.as_ref()
+                .map(|t| format!("{:.3}", t.p))
+                .unwrap_or_else(|| "-".into())
+        };
+        let grid = if c.grid.is_empty() {
+            String::new()
+        } else {
+            format!(" [{}]", c.grid.join(";"))
+        };
+        let reference = refs
+            .iter()
+            .find(|r| r.0 == c.robots && r.1 == c.grid && r.2 == c.challenge)
+            .map(|r| format!(" | switching reference {:.1}", r.3))
+            .unwrap_or_default();
+        let _ = writeln!(
+            s,
+            "- {} {} robots {}{grid}: {} | p paired {} Welch {}{reference}",
+            c.strategy,
+            c.robots,
+            c.challenge,
+            ranked.join(" > "),
+            p(&c.paired),
+            p(&c.welch)
+        );
+    }
+    s
+}

@@ -1,0 +1,48 @@
+//! The errors of forage-lab: each names the file or folder it is about and what is wrong.
+
+use std::path::Path;
+
+use forage_core::CoreError;
+use thiserror::Error;
+
+/// An error of the experiment layer.
+#[derive(Debug, Error)]
+pub enum LabError {
+    /// An error of the model (a scenario value, a parse error, a result file).
+    #[error(transparent)]
+    Core(#[from] CoreError),
+    /// A file or folder could not be read, created or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file or folder.
+        path: String,
+        /// What happened.
+        message: String,
+    },
+    /// A sweep folder, or a file in it, is not in a state this operation accepts.
+    #[error("{path}: {message}")]
+    Folder {
+        /// The folder or file.
+        path: String,
+        /// What is wrong and what to do.
+        message: String,
+    },
+}
+
+impl LabError {
+    /// An I/O error on `path`.
+    pub fn io(path: &Path, e: impl std::fmt::Display) -> Self {
+        LabError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
+    }
+
+    /// A folder-state error on `path`.
+    pub fn folder(path: &Path, message: impl Into<String>) -> Self {
+        LabError::Folder {
+            path: path.display().to_string(),
+            message: message.into(),
+        }
+    }
+}

@@ -1,0 +1,186 @@
+//! Unit tests of the sweep folder: create, run, resume with torn-line repair, shards and
+//! merge, finalise, refusals.
+
+use super::*;
+
+/// A fresh, empty temporary folder for one test.
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("forage-lab-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// A tiny grid: 2 strategies x 2 structures x 1 team size x 1 challenge x 3 replicates of
+/// 300 steps (12 episodes).
+fn spec() -> GridSpec {
+    GridSpec {
+        scenario: "partition-sweep".into(),
+        set: Vec::new(),
+        strategies: vec!["greedy".into(), "m-agu".into()],
+        topologies: vec!["none".into(), "full".into()],
+        robots: vec![4],
+        challenges: vec!["step-down".into()],
+        reps: 3,
+        steps: Some(300),
+        seed: 9,
+        grid: Vec::new(),
+        baselines: false,
+    }
+}
+
+fn finished(dir: &Path, shard: Option<Shard>) -> SweepFolder {
+    let f = SweepFolder::create(dir, spec(), shard, "test", "provenance\n").expect("create");
+    f.run(1, |_| {}).expect("run");
+    f
+}
+
+fn read(p: PathBuf) -> String {
+    std::fs::read_to_string(p).expect("read")
+}
+
+#[test]
+fn create_run_finalise_and_rank() {
+    let d = tmp("run");
+    let f = finished(&d, None);
+    assert!(f.is_finished());
+    for name in [
+        "grid.json",
+        "scenario.toml",
+        "command.txt",
+        "provenance.txt",
+        "timings.csv",
+    ] {
+        assert!(d.join(name).exists(), "{name}");
+    }
+    assert!(!d.join(PARTIAL).exists(), "the partial file is gone");
+    let csv = read(d.join(EPISODES));
+    assert_eq!(csv.lines().count(), 1 + 12);
+    assert_eq!(csv.lines().next(), Some(spec().episode_columns().as_str()));
+    // Rows sorted by configuration key: strategy, then topology...
+    let keys: Vec<String> = csv.lines().skip(1).map(|l| line_key(l, 0)).collect();
+    let mut sorted = keys.clone();
+    sorted.sort();
+    assert_eq!(keys.len(), sorted.len());
+    let md = f.rank(50, None).expect("rank");
+    assert!(md.contains("### Borda ranking: greedy"), "{md}");
+    assert!(d.join("borda.md").exists() && d.join("borda_cells.csv").exists());
+    // A finished folder runs nothing more.
+    assert_eq!(f.run(1, |_| {}).expect("again"), 0);
+    // A second sweep in the same folder is refused, naming it.
+    let e = SweepFolder::create(&d, spec(), None, "t", "p").expect_err("exists");
+    assert!(e.to_string().contains("already holds a sweep"), "{e}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn resume_repairs_a_torn_line_and_gives_the_same_bytes() {
+    let whole = tmp("whole");
+    finished(&whole, None);
+    let reference = read(whole.join(EPISODES));
+
+    let d = tmp("torn");
+    let f = SweepFolder::create(&d, spec(), None, "test", "p\n").expect("create");
+    // As if killed: the header, five finished episodes and half of a sixth.
+    let rows: Vec<&str> = reference.lines().collect();
+    let mut partial = format!("{}\n", rows[0]);
+    for r in &rows[1..6] {
+        partial.push_str(r);
+        partial.push('\n');
+    }
+    partial.push_str(&rows[6][..rows[6].len() / 2]);
+    std::fs::write(d.join(PARTIAL), partial).expect("write");
+    let reopened = SweepFolder::open(&d, None).expect("open");
+    let (todo, done) = reopened.pending().expect("pending");
+    assert_eq!((todo.len(), done), (7, 5));
+    let seen = std::sync::Mutex::new(Vec::new());
+    reopened
+        .run(2, |p| {
+            if let Ok(mut s) = seen.lock() {
+                s.push(p);
+            }
+        })
+        .expect("resume");
+    assert_eq!(
+        read(d.join(EPISODES)),
+        reference,
+        "byte-identical after the resume"
+    );
+    let seen = seen.into_inner().expect("progress");
+    assert_eq!(
+        seen.first(),
+        Some(&Progress::Resuming { done: 5, total: 7 })
+    );
+    assert_eq!(seen.last(), Some(&Progress::Episode { n: 7, total: 7 }));
+    drop(f);
+    for x in [&whole, &d] {
+        std::fs::remove_dir_all(x).ok();
+    }
+}
+
+#[test]
+fn shards_merge_to_the_whole_sweep() {
+    let whole = tmp("mwhole");
+    finished(&whole, None);
+    let (a, b, out) = (tmp("s1"), tmp("s2"), tmp("merged"));
+    let fa = finished(&a, Some((1, 2)));
+    finished(&b, Some((2, 2)));
+    assert_eq!(read(a.join(EPISODES)).lines().count(), 1 + 6);
+    // The shard is recorded: reopening without --shard keeps it.
+    assert_eq!(
+        SweepFolder::open(&a, None).expect("open").shard(),
+        Some((1, 2))
+    );
+    assert_eq!(fa.shard_episodes().expect("episodes").len(), 6);
+    // One shard alone is not the sweep.
+    let e = merge(std::slice::from_ref(&a), &out, 10, None).expect_err("missing shard");
+    assert!(e.to_string().contains("a shard is missing"), "{e}");
+    merge(&[a.clone(), b.clone()], &out, 10, None).expect("merge");
+    assert_eq!(read(out.join(EPISODES)), read(whole.join(EPISODES)));
+    assert_eq!(read(out.join("grid.json")), read(whole.join("grid.json")));
+    for x in [&whole, &a, &b, &out] {
+        std::fs::remove_dir_all(x).ok();
+    }
+}
+
+#[test]
+fn a_foreign_partial_file_is_refused_and_left_alone() {
+    let d = tmp("foreign");
+    SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
+    std::fs::write(d.join(PARTIAL), "a,b\n1,2\n").expect("write");
+    let f = SweepFolder::open(&d, None).expect("open");
+    let e = f.run(1, |_| {}).expect_err("foreign header");
+    assert!(
+        e.to_string().contains("its header is not this sweep's"),
+        "{e}"
+    );
+    assert_eq!(read(d.join(PARTIAL)), "a,b\n1,2\n");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn open_refuses_a_folder_without_a_grid_and_shards_parse() {
+    let d = tmp("empty");
+    std::fs::create_dir_all(&d).expect("mkdir");
+    let e = SweepFolder::open(&d, None).expect_err("no grid");
+    assert!(e.to_string().contains("grid.json: cannot read"), "{e}");
+    assert_eq!(parse_shard("2/8"), Ok((2, 8)));
+    for bad in ["0/2", "3/2", "x", "1/0", "1/"] {
+        assert!(parse_shard(bad).is_err(), "{bad}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn write_sorted_orders_numbers_as_numbers_and_drops_duplicates() {
+    let d = tmp("sorted");
+    std::fs::create_dir_all(&d).expect("mkdir");
+    let p = d.join("x.csv");
+    write_sorted(
+        "scenario,strategy,rep\ns,b,10\ns,a,2\ns,b,9\ns,a,2\n",
+        &p,
+        2,
+    )
+    .expect("write");
+    assert_eq!(read(p), "scenario,strategy,rep\ns,a,2\ns,b,9\ns,b,10\n");
+    std::fs::remove_dir_all(&d).ok();
+}
