@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use forage_core::{Episode, EpisodeConfig, Scenario, StrategyKind};
+use forage_core::Episode;
+use forage_lab::run_options::{RunOptionError, RunOptions};
 
 use crate::output::{check_writable, write_atomic};
 
@@ -63,48 +64,38 @@ pub struct RunArgs {
 
 /// Runs `run`.
 pub fn run(a: RunArgs) -> anyhow::Result<()> {
-    let scenario = Scenario::load(&a.scenario, &a.set)?;
-    let strategy_name = a
-        .strategy
-        .clone()
-        .unwrap_or_else(|| scenario.strategy.clone());
-    let strategy: StrategyKind = strategy_name
-        .parse()
-        .map_err(|e| anyhow::anyhow!("--strategy: {e}"))?;
-    let challenge = a
-        .challenge
-        .clone()
-        .unwrap_or_else(|| scenario.challenge.clone());
-    if a.every == 0 {
-        anyhow::bail!("--every: 0 is not allowed (a number of steps >= 1)");
-    }
-    if a.record_every == 0 {
-        anyhow::bail!("--record-every: 0 is not allowed (a number of steps >= 1)");
-    }
-    let topology = match &a.topology {
-        Some(t) => t.parse().map_err(|e| anyhow::anyhow!("--topology: {e}"))?,
-        None => scenario.topology.clone(),
+    let options = RunOptions {
+        scenario: a.scenario.clone(),
+        set: a.set.clone(),
+        strategy: a.strategy.clone(),
+        challenge: a.challenge.clone(),
+        robots: a.robots,
+        seed: a.seed,
+        steps: a.steps,
+        topology: a.topology.clone(),
+        // Both are checked even when unused (a flag's value must be valid); what is recorded
+        // is set below.
+        timeseries_every: Some(a.every),
+        robot_trace: (a.robot_trace.is_some() || a.mcap.is_some()).then(|| a.trace_robots.clone()),
+        record_every: Some(a.record_every),
     };
+    let mut cfg = options.build().map_err(|e| match e {
+        RunOptionError::Option { option, message } => {
+            let flag = match option {
+                "timeseries_every" => "--every".to_string(),
+                other => format!("--{}", other.replace('_', "-")),
+            };
+            anyhow::anyhow!("{flag}: {message}")
+        }
+        RunOptionError::Scenario(e) => e.into(),
+    })?;
+    cfg.timeseries_every = (a.timeseries.is_some() || a.mcap.is_some()).then_some(a.every);
+    cfg.record_every = a.mcap.is_some().then_some(a.record_every);
     for p in [&a.timeseries, &a.robot_trace, &a.mcap]
         .into_iter()
         .flatten()
     {
         check_writable(p)?;
-    }
-    let mut cfg = EpisodeConfig::new(scenario, strategy, &challenge, a.seed);
-    if let Some(n) = a.robots {
-        cfg.robots = n;
-    }
-    cfg.steps = a.steps;
-    cfg.topology = topology;
-    if a.robot_trace.is_some() || a.mcap.is_some() {
-        cfg.robot_trace = Some(a.trace_robots.clone());
-    }
-    if a.timeseries.is_some() || a.mcap.is_some() {
-        cfg.timeseries_every = Some(a.every);
-    }
-    if a.mcap.is_some() {
-        cfg.record_every = Some(a.record_every);
     }
     let episode = Episode::new(cfg.clone())?;
     let result = episode.run();

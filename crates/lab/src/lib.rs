@@ -11,6 +11,7 @@ pub mod detection;
 pub mod error;
 pub mod output;
 pub mod recording;
+pub mod run_options;
 pub mod stats;
 pub mod sweep;
 pub mod sweep_folder;

@@ -1,4 +1,4 @@
-//! `import forage`: a thin Python front end over forage-core (one episode as a dict, the names
+//! `import forage`: a thin Python front end over forage-core and forage-lab (one episode as a dict, the names
 //! of the built-in scenarios, strategies, challenges). Errors become `ValueError`s carrying
 //! forage's one-line message (file, key, allowed values).
 
@@ -7,9 +7,8 @@ use pyo3::prelude::*;
 /// The Python module.
 #[pymodule]
 mod forage {
-    use forage_core::{
-        BUILTIN_CHALLENGES, Episode, EpisodeConfig, Scenario, StrategyKind, TopologySpec,
-    };
+    use forage_core::{BUILTIN_CHALLENGES, Episode, StrategyKind};
+    use forage_lab::run_options::RunOptions;
     use pyo3::exceptions::PyValueError;
     use pyo3::prelude::*;
 
@@ -53,36 +52,22 @@ mod forage {
                 })?),
             },
         };
-        if record_every == 0 {
-            return Err(value_error(
-                "record_every: 0 is not allowed (a number of steps >= 1)",
-            ));
-        }
-        let sc = Scenario::load(scenario, &set.unwrap_or_default()).map_err(value_error)?;
-        let strategy: StrategyKind = strategy
-            .unwrap_or(sc.strategy.as_str())
-            .parse()
-            .map_err(|e| value_error(format!("strategy: {e}")))?;
-        let challenge = challenge
-            .map(str::to_string)
-            .unwrap_or_else(|| sc.challenge.clone());
-        let topology: TopologySpec = match topology {
-            Some(t) => t
-                .parse()
-                .map_err(|e| value_error(format!("topology: {e}")))?,
-            None => sc.topology.clone(),
+        let options = RunOptions {
+            scenario: scenario.to_string(),
+            set: set.unwrap_or_default(),
+            strategy: strategy.map(str::to_string),
+            challenge: challenge.map(str::to_string),
+            robots,
+            seed,
+            steps,
+            topology: topology.map(str::to_string),
+            timeseries_every,
+            robot_trace: traced.clone(),
+            // Checked even without `mcap` (a keyword's value must be valid).
+            record_every: Some(record_every),
         };
-        let mut cfg = EpisodeConfig::new(sc, strategy, &challenge, seed);
-        if let Some(n) = robots {
-            cfg.robots = n;
-        }
-        cfg.steps = steps;
-        cfg.topology = topology;
-        cfg.timeseries_every = timeseries_every;
-        cfg.robot_trace = traced.clone();
-        if mcap.is_some() {
-            cfg.record_every = Some(record_every);
-        }
+        let mut cfg = options.build().map_err(value_error)?;
+        cfg.record_every = mcap.is_some().then_some(record_every);
         let episode = Episode::new(cfg.clone()).map_err(value_error)?;
         // The simulation does not touch Python objects: let other Python threads run.
         let result = py.detach(|| episode.run());
