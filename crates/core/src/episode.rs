@@ -18,7 +18,7 @@ use crate::measures::{
 };
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
-use crate::scenario::Scenario;
+use crate::scenario::{PhysicsMode, Scenario};
 use crate::tam::Tams;
 
 #[cfg(test)]
@@ -173,10 +173,9 @@ impl Episode {
         let params = PhysicsParams {
             robot_radius: sc.robot.radius as f32,
             max_substep_travel: substep_travel,
-            mode: if sc.physics.mode == "pipeline" {
-                SubstepMode::Pipeline
-            } else {
-                SubstepMode::Solver
+            mode: match sc.physics.mode {
+                PhysicsMode::Pipeline => SubstepMode::Pipeline,
+                PhysicsMode::Solver => SubstepMode::Solver,
             },
             substeps: PhysicsParams::substeps_for(speed, substep_travel),
         };

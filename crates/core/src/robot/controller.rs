@@ -15,7 +15,7 @@ use super::sensing::{is_wrong_clue, look};
 use super::{Mode, Robot, wanted_kind};
 use crate::arena::{Arena, ElementKind, EntranceWall, Region};
 use crate::measures::Counters;
-use crate::scenario::Scenario;
+use crate::scenario::{BodyMode, Scenario};
 use crate::tam::{TamDelays, Tams};
 
 /// How an activity ended.
@@ -298,7 +298,7 @@ impl StepCx<'_> {
         };
         match self.tams.enter(self.arena, e, r.id, self.t, delays) {
             Some(until) => {
-                if self.scenario.physics.tam_robots == "parked" {
+                if self.scenario.physics.tam_robots == BodyMode::Parked {
                     self.world.park(id);
                 } else {
                     self.world.set_velocity(id, Vec2::ZERO);
@@ -343,7 +343,7 @@ impl StepCx<'_> {
                     let Some((j, region)) = self.arena.entrance_of_landmark(element) else {
                         return;
                     };
-                    if self.scenario.physics.path_robots == "bodies" {
+                    if self.scenario.physics.path_robots == BodyMode::Bodies {
                         // The fidelity reference: the robot rides a physical lane (one per
                         // direction) and may enter it only when its start is clear.
                         let wall = self.arena.entrances[j].wall;

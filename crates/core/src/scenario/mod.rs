@@ -288,22 +288,45 @@ pub struct PhysicsSettings {
     pub max_substep_travel: f64,
     /// `solver`: one collision pass per model step and rapier's solver substeps;
     /// `pipeline`: a whole rapier pipeline step per substep (the fidelity reference).
-    pub mode: String,
+    pub mode: PhysicsMode,
     /// Robots inside a TAM: `parked` (out of the physics world: no per-step cost) or `bodies`
     /// (they stay as bodies standing at the entrance spot: the fidelity reference).
-    pub tam_robots: String,
+    pub tam_robots: BodyMode,
     /// Robots on the path: `parked` (out of the physics world for the travel time) or `bodies`
     /// (they ride physical lanes below the arena: the fidelity reference).
-    pub path_robots: String,
+    pub path_robots: BodyMode,
+}
+
+/// How the substeps of one model step are run (`physics.mode`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PhysicsMode {
+    /// Rapier's solver substeps within one collision pass (the default).
+    #[default]
+    Solver,
+    /// A whole pipeline step per substep (the fidelity reference).
+    Pipeline,
+}
+
+/// Whether robots that cannot touch anyone (inside a TAM, on the path) stay in the physics
+/// world (`physics.tam_robots`, `physics.path_robots`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BodyMode {
+    /// Out of the physics world: no per-step cost (the default).
+    #[default]
+    Parked,
+    /// Kept as bodies (the fidelity reference).
+    Bodies,
 }
 
 impl Default for PhysicsSettings {
     fn default() -> Self {
         PhysicsSettings {
             max_substep_travel: 0.005,
-            mode: "solver".into(),
-            tam_robots: "parked".into(),
-            path_robots: "parked".into(),
+            mode: PhysicsMode::Solver,
+            tam_robots: BodyMode::Parked,
+            path_robots: BodyMode::Parked,
         }
     }
 }
@@ -335,14 +358,18 @@ impl Scenario {
                 overrides::apply(&mut value, o)
                     .map_err(|problem| parse_err(format!("--set {o}: {problem}")))?;
             }
-            // The file parsed on its own, so a failure here comes from an override.
-            Scenario::deserialize(toml::Value::Table(value)).map_err(|e| {
-                parse_err(format!(
-                    "{} (after --set {})",
-                    one_line(e.message()),
-                    overrides.join(" --set ")
-                ))
-            })?
+            // The file parsed on its own, so a failure here comes from an override; the
+            // path names the key.
+            serde_path_to_error::deserialize(toml::Value::Table(value)).map_err(
+                |e: serde_path_to_error::Error<toml::de::Error>| {
+                    parse_err(format!(
+                        "`{}` {} (after --set {})",
+                        e.path(),
+                        one_line(e.inner().message()),
+                        overrides.join(" --set ")
+                    ))
+                },
+            )?
         };
         scenario.source = source_name.to_string();
         scenario.validate(source_name)?;

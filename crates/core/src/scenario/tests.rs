@@ -40,3 +40,29 @@ fn bad_values_name_the_source_and_the_key() {
         "{msg}"
     );
 }
+
+#[test]
+fn physics_modes_are_typed_and_a_bad_override_names_its_key() {
+    let sc = Scenario::load(
+        "partition-sweep",
+        &[
+            "physics.mode=pipeline".into(),
+            "physics.tam_robots=bodies".into(),
+        ],
+    )
+    .expect("scenario");
+    assert_eq!(sc.physics.mode, PhysicsMode::Pipeline);
+    assert_eq!(sc.physics.tam_robots, BodyMode::Bodies);
+    assert_eq!(sc.physics.path_robots, BodyMode::Parked);
+    for (set, key) in [
+        ("physics.mode=fast", "`physics.mode`"),
+        ("physics.path_robots=ghosts", "`physics.path_robots`"),
+        ("decision.give_up.draw=often", "`decision.give_up.draw`"),
+        ("gama.rule=mine", "`gama.rule`"),
+    ] {
+        let e = Scenario::load("partition-sweep", &[set.into()]).expect_err(set);
+        let msg = e.to_string();
+        assert!(msg.contains(key) && msg.contains("unknown variant"), "{msg}");
+        assert!(msg.starts_with("built-in:partition-sweep: "), "{msg}");
+    }
+}

@@ -8,17 +8,6 @@ struct Checker<'a> {
 }
 
 impl Checker<'_> {
-    fn one_of(&self, key: &str, v: &str, allowed: &[&str]) -> Result<(), CoreError> {
-        if allowed.contains(&v) {
-            Ok(())
-        } else {
-            Err(CoreError::scenario(
-                self.source,
-                key,
-                format!("= {v:?} is not one of {}", allowed.join(", ")),
-            ))
-        }
-    }
     fn positive(&self, key: &str, v: f64) -> Result<(), CoreError> {
         if v.is_finite() && v > 0.0 {
             Ok(())
@@ -161,17 +150,6 @@ impl Scenario {
             self.physics.max_substep_travel,
             1e-4,
             0.05,
-        )?;
-        c.one_of("physics.mode", &self.physics.mode, &["solver", "pipeline"])?;
-        c.one_of(
-            "physics.path_robots",
-            &self.physics.path_robots,
-            &["parked", "bodies"],
-        )?;
-        c.one_of(
-            "physics.tam_robots",
-            &self.physics.tam_robots,
-            &["parked", "bodies"],
         )?;
         self.decision.validate().map_err(|e| CoreError::Parse {
             source_name: source.to_string(),
