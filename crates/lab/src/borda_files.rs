@@ -112,10 +112,49 @@ pub fn borda_of_file(
     Ok(render(&report, &refs))
 }
 
+/// Rank columns of the tables: at least five (the thesis's tables), more when more candidates
+/// were ranked, so that no rank is dropped.
+fn rank_columns(report: &BordaReport) -> usize {
+    report
+        .per_strategy
+        .iter()
+        .map(|(_, t, _)| t)
+        .chain(std::iter::once(&report.overall.0))
+        .flat_map(|t| t.iter().map(|s| s.rank_counts.len()))
+        .max()
+        .unwrap_or(0)
+        .max(5)
+}
+
+/// The name of rank column `i` (0-based) in `borda.csv`: first ... tenth, then `rank_N`.
+fn rank_word(i: usize) -> String {
+    const WORDS: [&str; 10] = [
+        "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth",
+        "tenth",
+    ];
+    WORDS
+        .get(i)
+        .map_or_else(|| format!("rank_{}", i + 1), |w| (*w).to_string())
+}
+
+/// The ordinal of rank `i` (0-based) in `borda.md`: 1st, 2nd, 3rd, 4th, ..., 11th, 12th, 21st.
+fn ordinal(i: usize) -> String {
+    let n = i + 1;
+    let suffix = match (n % 10, n % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
+}
+
 /// Writes `borda.csv` (the tables) and `borda_cells.csv` (every ranked cell) into `out`.
 pub fn write_borda(out: &Path, report: &BordaReport) -> Result<(), LabError> {
-    let mut csv =
-        String::from("strategy,topology,first,second,third,fourth,fifth,points,links_held\n");
+    let ranks = rank_columns(report);
+    let words: Vec<String> = (0..ranks).map(rank_word).collect();
+    let mut csv = format!("strategy,topology,{},points,links_held\n", words.join(","));
     let tables = report
         .per_strategy
         .iter()
@@ -123,16 +162,14 @@ pub fn write_borda(out: &Path, report: &BordaReport) -> Result<(), LabError> {
         .chain(std::iter::once(("all", &report.overall.0)));
     for (strategy, table) in tables {
         for s in table {
-            let c = |i: usize| s.rank_counts.get(i).copied().unwrap_or(0);
+            let counts: Vec<String> = (0..ranks)
+                .map(|i| s.rank_counts.get(i).copied().unwrap_or(0).to_string())
+                .collect();
             let _ = writeln!(
                 csv,
-                "{strategy},{},{},{},{},{},{},{},{}",
+                "{strategy},{},{},{},{}",
                 s.candidate,
-                c(0),
-                c(1),
-                c(2),
-                c(3),
-                c(4),
+                counts.join(","),
                 s.points,
                 s.cost
             );
@@ -163,6 +200,7 @@ pub fn write_borda(out: &Path, report: &BordaReport) -> Result<(), LabError> {
 
 /// The Borda tables and the cells as Markdown.
 pub fn render(report: &BordaReport, refs: &[Reference]) -> String {
+    let ranks = rank_columns(report);
     let mut s = String::new();
     let tables = report
         .per_strategy
@@ -175,22 +213,22 @@ pub fn render(report: &BordaReport, refs: &[Reference]) -> String {
         )));
     for (strategy, table, share) in tables {
         let _ = writeln!(s, "\n### Borda ranking: {strategy}\n");
+        let ordinals: Vec<String> = (0..ranks).map(ordinal).collect();
         let _ = writeln!(
             s,
-            "| structure | 1st | 2nd | 3rd | 4th | 5th | points | links held |"
+            "| structure | {} | points | links held |",
+            ordinals.join(" | ")
         );
-        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(s, "|---|{}---|---|", "---|".repeat(ranks));
         for st in table {
-            let c = |i: usize| st.rank_counts.get(i).copied().unwrap_or(0);
+            let counts: Vec<String> = (0..ranks)
+                .map(|i| st.rank_counts.get(i).copied().unwrap_or(0).to_string())
+                .collect();
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} | {:.1} |",
+                "| {} | {} | {} | {:.1} |",
                 st.candidate,
-                c(0),
-                c(1),
-                c(2),
-                c(3),
-                c(4),
+                counts.join(" | "),
                 st.points,
                 st.cost
             );
@@ -242,4 +280,25 @@ pub fn render(report: &BordaReport, refs: &[Reference]) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rank_names() {
+        let o: Vec<String> = [0, 1, 2, 3, 10, 11, 12, 20, 21, 22, 110]
+            .map(ordinal)
+            .into();
+        assert_eq!(
+            o,
+            [
+                "1st", "2nd", "3rd", "4th", "11th", "12th", "13th", "21st", "22nd", "23rd", "111th"
+            ]
+        );
+        assert_eq!(rank_word(0), "first");
+        assert_eq!(rank_word(9), "tenth");
+        assert_eq!(rank_word(10), "rank_11");
+    }
 }

@@ -62,7 +62,10 @@ fn physics_modes_are_typed_and_a_bad_override_names_its_key() {
     ] {
         let e = Scenario::load("partition-sweep", &[set.into()]).expect_err(set);
         let msg = e.to_string();
-        assert!(msg.contains(key) && msg.contains("unknown variant"), "{msg}");
+        assert!(
+            msg.contains(key) && msg.contains("unknown variant"),
+            "{msg}"
+        );
         assert!(msg.starts_with("built-in:partition-sweep: "), "{msg}");
     }
 }

@@ -184,3 +184,49 @@ fn write_sorted_orders_numbers_as_numbers_and_drops_duplicates() {
     assert_eq!(read(p), "scenario,strategy,rep\ns,a,2\ns,b,9\ns,b,10\n");
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn borda_files_keep_every_rank_column() {
+    let d = tmp("six");
+    let mut six = spec();
+    six.strategies = vec!["greedy".into()];
+    six.topologies = ["none", "ring", "regular:3", "small-world", "full", "gama"]
+        .map(String::from)
+        .into();
+    six.reps = 2;
+    let f = SweepFolder::create(&d, six, None, "t", "p").expect("create");
+    f.run(1, |_| {}).expect("run");
+    let md = f
+        .rank(10, Some(&[5.0, 4.0, 3.0, 2.0, 1.0, 0.0]))
+        .expect("rank");
+    assert!(
+        md.contains("| structure | 1st | 2nd | 3rd | 4th | 5th | 6th | points |"),
+        "{md}"
+    );
+    let csv = read(d.join("borda.csv"));
+    let header = csv.lines().next().expect("header");
+    assert_eq!(
+        header,
+        "strategy,topology,first,second,third,fourth,fifth,sixth,points,links_held"
+    );
+    // One cell: every structure holds exactly one rank, the sixth included.
+    for line in csv.lines().skip(1).filter(|l| l.starts_with("greedy,")) {
+        let ranks: Vec<u64> = line
+            .split(',')
+            .skip(2)
+            .take(6)
+            .map(|x| x.parse().expect("count"))
+            .collect();
+        assert_eq!(ranks.iter().sum::<u64>(), 1, "{line}");
+    }
+    assert_eq!(
+        csv.lines()
+            .filter(|l| l.starts_with("greedy,"))
+            .map(|l| l.split(',').nth(7).unwrap_or(""))
+            .filter(|x| *x == "1")
+            .count(),
+        1,
+        "one structure is sixth"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
