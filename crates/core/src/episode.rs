@@ -11,10 +11,14 @@ use rand::Rng;
 use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
-use crate::frame::{Frame, RobotPose, cache_state_name, mode_name};
+use crate::frame::Frame;
 use crate::measures::{
     Counters, DegreeSample, READAPT_LEVEL_WINDOW, READAPT_MIN_MOVE, READAPT_SMOOTH, RobotTraceRow,
     Summary, TimeRow, median, readaptation_steps,
+};
+use crate::observer::{Observer, StepView};
+use crate::recorders::{
+    DegreeSeries, FrameRecorder, Recorders, RobotTrace, TimeSeries, TraceDigest,
 };
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
@@ -23,6 +27,17 @@ use crate::tam::Tams;
 
 #[cfg(test)]
 mod tests;
+
+/// What a learning event applied: the activity's task code and measured time, whose activity
+/// it was, when it began, and whether it was completed.
+#[derive(Clone, Copy, Debug)]
+struct Learned {
+    task: Task,
+    t_m: f64,
+    emitter: u32,
+    began: u64,
+    completed: bool,
+}
 
 /// What an episode is: scenario, team size, strategy, challenge, seed.
 #[derive(Clone, Debug, PartialEq)]
@@ -115,39 +130,20 @@ pub struct Episode {
     partitioning_sum: u64,
     /// Share of the team partitioning after each step (re-adaptation).
     partitioning_series: Vec<f32>,
-    timeseries: Vec<TimeRow>,
-    trace: Option<u64>,
     topology: Box<dyn Topology>,
     medium: Medium,
     inbox: Vec<Message>,
     degree_sum: f64,
     spread_sum: f64,
     spread_samples: u64,
-    traced: Vec<bool>,
-    robot_trace: Vec<RobotTraceRow>,
-    frames: Vec<Frame>,
-    degree_series: Vec<DegreeSample>,
-}
-
-/// Whether a sample taken every `every` steps is due after step `t` (1-based): at the first
-/// step and at every multiple.
-fn sample_due(every: Option<u64>, t: u64) -> bool {
-    every.is_some_and(|k| k > 0 && (t.is_multiple_of(k) || t == 1))
+    /// The built-in observers the configuration asked for.
+    recorders: Recorders,
+    /// The cache delay of the last step simulated (what observers see at the end).
+    last_delay: u64,
 }
 
 /// Steps between two samples of the estimate spread.
 const SPREAD_EVERY: u64 = 10;
-
-const FNV_PRIME: u64 = 0x0000_0100_0000_01B3;
-
-fn fnv(h: u64, x: u64) -> u64 {
-    let mut h = h;
-    for b in x.to_le_bytes() {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(FNV_PRIME);
-    }
-    h
-}
 
 impl Episode {
     /// Builds the episode: arena for the team size, world, TAMs, robots at random places.
@@ -289,7 +285,23 @@ impl Episode {
             }
         };
         let cos_half_fov = libm::cos((sc.robot.field_of_view_deg / 2.0).to_radians()) as f32;
-        let trace = cfg.trace_every.map(|_| 0xcbf2_9ce4_8422_2325);
+        let schedule_first = schedule.delay_at(0);
+        let recorders = Recorders {
+            timeseries: cfg.timeseries_every.map(|every| TimeSeries {
+                every,
+                rows: Vec::new(),
+            }),
+            frames: cfg.record_every.map(|every| FrameRecorder {
+                every,
+                frames: Vec::new(),
+            }),
+            robot_trace: cfg.robot_trace.as_ref().map(|_| RobotTrace {
+                traced: traced.clone(),
+                rows: Vec::new(),
+            }),
+            degrees: cfg.degree_series.then(DegreeSeries::default),
+            digest: cfg.trace_every.map(TraceDigest::new),
+        };
         Ok(Episode {
             steps,
             arena,
@@ -305,26 +317,27 @@ impl Episode {
             per_look_give_up,
             partitioning_sum: 0,
             partitioning_series: Vec::with_capacity(steps as usize),
-            timeseries: Vec::new(),
-            trace,
             topology,
             medium,
             inbox: Vec::new(),
             degree_sum: 0.0,
             spread_sum: 0.0,
             spread_samples: 0,
-            traced,
-            robot_trace: Vec::new(),
-            frames: Vec::new(),
-            degree_series: Vec::new(),
+            recorders,
+            last_delay: schedule_first,
             cfg,
         })
     }
 
     /// Advances one step.
     pub fn step(&mut self) {
+        self.step_with(&mut []);
+    }
+
+    /// Advances one step, showing it to `extra` observers as well as the built-in ones.
+    pub fn step_with(&mut self, extra: &mut [&mut dyn Observer]) {
         let cache_delay = self.schedule.delay_at(self.t);
-        self.hear();
+        self.hear(extra);
         self.events.clear();
         {
             let mut cx = StepCx {
@@ -344,14 +357,9 @@ impl Episode {
                 cx.step(r);
             }
         }
-        self.speak();
+        self.speak(extra);
         self.world.step();
-        let realised = 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
-        self.degree_sum += realised;
-        if self.cfg.degree_series {
-            let sample = self.degree_sample(realised);
-            self.degree_series.push(sample);
-        }
+        self.degree_sum += 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
         if self.t.is_multiple_of(SPREAD_EVERY) {
             self.spread_sum += self.estimate_spread();
             self.spread_samples += 1;
@@ -365,38 +373,35 @@ impl Episode {
         self.partitioning_sum += partitioning;
         self.partitioning_series
             .push(partitioning as f32 / self.robots.len() as f32);
-        if sample_due(self.cfg.timeseries_every, self.t) {
-            let row = self.time_row(cache_delay);
-            self.timeseries.push(row);
-        }
-        if sample_due(self.cfg.record_every, self.t) {
-            let frame = self.frame(cache_delay);
-            self.frames.push(frame);
-        }
-        if let (Some(k), Some(h)) = (self.cfg.trace_every, self.trace)
-            && k > 0
-            && self.t.is_multiple_of(k)
+        self.last_delay = cache_delay;
+        let mut rec = std::mem::take(&mut self.recorders);
         {
-            {
-                let mut h = fnv(h, self.t);
-                for r in &self.robots {
-                    let p = self.world.position(RobotId(r.id));
-                    h = fnv(h, u64::from(p.x.to_bits()) << 32 | u64::from(p.y.to_bits()));
-                    h = fnv(
-                        h,
-                        r.task.index() as u64
-                            | (u64::from(r.mode.code()) << 8)
-                            | (u64::from(r.carrying) << 16),
-                    );
-                }
-                self.trace = Some(h);
+            let view = self.view(cache_delay);
+            rec.each(|o| o.on_step(&view));
+            for o in extra.iter_mut() {
+                o.on_step(&view);
             }
+        }
+        self.recorders = rec;
+    }
+
+    /// The episode as observers see it now.
+    fn view(&self, cache_delay: u64) -> StepView<'_> {
+        StepView {
+            t: self.t,
+            cache_delay,
+            robots: &self.robots,
+            world: &self.world,
+            arena: &self.arena,
+            tams: &self.tams,
+            topology: self.topology.as_ref(),
+            counters: &self.counters,
         }
     }
 
     /// Delivers the messages due now; every robot reads its inbox (MODEL.md §2.8): each heard
     /// "updating" is a learning event (Eq. 14 on that task code, as if it were its own).
-    fn hear(&mut self) {
+    fn hear(&mut self, extra: &mut [&mut dyn Observer]) {
         self.medium.deliver(self.t, self.topology.as_mut());
         let alpha = self.cfg.scenario.decision.alpha;
         for i in 0..self.robots.len() {
@@ -425,26 +430,37 @@ impl Episode {
                 let began = self
                     .t
                     .saturating_sub(u64::from(self.cfg.scenario.comms.latency) + t_m as u64);
-                self.after_learning(i, task, t_m, from, began, completed);
+                let learned = Learned {
+                    task,
+                    t_m,
+                    emitter: from,
+                    began,
+                    completed,
+                };
+                self.after_learning(i, learned, extra);
             }
         }
     }
 
     /// Broadcasts this step's activity ends to the emitters' neighbours, after the emitter's
     /// own learning event has reached the topology (Gama).
-    fn speak(&mut self) {
+    fn speak(&mut self, extra: &mut [&mut dyn Observer]) {
         for k in 0..self.events.len() {
             let ev = self.events[k];
+            self.recorders.each(|o| o.on_activity_end(&ev));
+            for o in extra.iter_mut() {
+                o.on_activity_end(&ev);
+            }
             let began = ev.step.saturating_sub(ev.t_m as u64);
             let completed = ev.kind == EndKind::Completed;
-            self.after_learning(
-                ev.robot as usize,
-                ev.task,
-                ev.t_m,
-                ev.robot,
+            let learned = Learned {
+                task: ev.task,
+                t_m: ev.t_m,
+                emitter: ev.robot,
                 began,
                 completed,
-            );
+            };
+            self.after_learning(ev.robot as usize, learned, extra);
             let payload = Payload::Updating {
                 task: ev.task.index() as u8,
                 t_m: ev.t_m,
@@ -455,18 +471,16 @@ impl Episode {
         }
     }
 
-    /// After any learning event of robot `i`: the topology's hook (Gama's filter and link
-    /// policy) and the per-robot trace. The event applied `t_m` to `task`; it was the
-    /// activity of `emitter`, begun at step `began`, and `completed` (not given up).
-    fn after_learning(
-        &mut self,
-        i: usize,
-        task: Task,
-        t_m: f64,
-        emitter: u32,
-        began: u64,
-        completed: bool,
-    ) {
+    /// After any learning event of robot `i` (`learned`: what it applied): the topology's hook
+    /// (Gama's filter and link policy) and the observers that trace the robot.
+    fn after_learning(&mut self, i: usize, learned: Learned, extra: &mut [&mut dyn Observer]) {
+        let Learned {
+            task,
+            t_m,
+            emitter,
+            began,
+            completed,
+        } = learned;
         let g = &self.cfg.scenario.gama;
         let r = &self.robots[i];
         let (pnp, fed) = match g.pnp_from {
@@ -480,8 +494,9 @@ impl Episode {
         if snap.and_then(|s| s.detection).is_some() {
             self.counters.detections += 1;
         }
-        if self.traced[i] {
-            self.robot_trace.push(RobotTraceRow {
+        let robot = i as u32;
+        if self.recorders.traces(robot) || extra.iter().any(|o| o.traces(robot)) {
+            let row = RobotTraceRow {
                 step: self.t,
                 robot: i as u32,
                 pnp,
@@ -494,30 +509,15 @@ impl Episode {
                 emitter,
                 began,
                 completed,
-            });
-        }
-    }
-
-    /// The team's realised and aimed degrees now (MODEL.md §2.8 tracking).
-    fn degree_sample(&self, realised: f64) -> DegreeSample {
-        let n = self.robots.len();
-        let high_at = 0.7 * n.saturating_sub(1) as f64;
-        let (mut sum, mut high, mut low) = (0.0, 0usize, 0usize);
-        for i in 0..n as u32 {
-            let aimed = self
-                .topology
-                .aimed_degree(i)
-                .map_or(self.topology.degree(i) as f64, f64::from);
-            sum += aimed;
-            high += usize::from(aimed >= high_at);
-            low += usize::from(aimed <= 3.5);
-        }
-        let n = n.max(1) as f64;
-        DegreeSample {
-            realised: realised as f32,
-            aimed: (sum / n) as f32,
-            aims_high: (high as f64 / n) as f32,
-            aims_low: (low as f64 / n) as f32,
+            };
+            if let Some(t) = self.recorders.robot_trace.as_mut()
+                && t.traces(robot)
+            {
+                t.on_learning_event(&row);
+            }
+            for o in extra.iter_mut().filter(|o| o.traces(robot)) {
+                o.on_learning_event(&row);
+            }
         }
     }
 
@@ -534,87 +534,39 @@ impl Episode {
         v.sqrt()
     }
 
-    fn time_row(&self, cache_delay: u64) -> TimeRow {
-        let mut by_task = [0u32; 6];
-        for r in &self.robots {
-            by_task[r.task.index()] += 1;
-        }
-        let partitioning = Task::ALL
-            .iter()
-            .filter(|t| t.is_partitioning())
-            .map(|t| by_task[t.index()])
-            .sum();
-        TimeRow {
-            step: self.t,
-            cache_delay,
-            delivered: self.counters.delivered,
-            partitioning,
-            by_task,
-        }
-    }
-
-    /// The swarm now, for a recording.
-    fn frame(&self, cache_delay: u64) -> Frame {
-        Frame {
-            step: self.t,
-            cache_delay,
-            delivered: self.counters.delivered,
-            robots: self
-                .robots
-                .iter()
-                .map(|r| {
-                    let p = self.world.position(RobotId(r.id));
-                    RobotPose {
-                        id: r.id,
-                        x: p.x,
-                        y: p.y,
-                        heading: r.heading,
-                        task: r.task.code(),
-                        mode: mode_name(&r.mode),
-                        carrying: r.carrying,
-                        degree: self.topology.degree(r.id) as u32,
-                    }
-                })
-                .collect(),
-            caches: self
-                .tams
-                .caches
-                .iter()
-                .map(|c| cache_state_name(&c.state))
-                .collect(),
-        }
-    }
-
     /// Runs to the end and summarises.
-    pub fn run(mut self) -> EpisodeResult {
+    pub fn run(self) -> EpisodeResult {
+        self.run_with(&mut [])
+    }
+
+    /// Runs to the end, showing every step to `extra` observers as well as the built-in ones,
+    /// and summarises.
+    pub fn run_with(mut self, extra: &mut [&mut dyn Observer]) -> EpisodeResult {
         let start = std::time::Instant::now();
         while self.t < self.steps {
-            self.step();
+            self.step_with(extra);
         }
         let wall_s = start.elapsed().as_secs_f64();
+        {
+            let view = self.view(self.last_delay);
+            for o in extra.iter_mut() {
+                o.on_finish(&view);
+            }
+        }
         self.finish(wall_s)
     }
 
-    /// Summarises the episode as it stands.
-    pub fn finish(self, wall_s: f64) -> EpisodeResult {
+    /// Summarises the episode as it stands (the built-in observers see its end).
+    pub fn finish(mut self, wall_s: f64) -> EpisodeResult {
+        let mut rec = std::mem::take(&mut self.recorders);
+        {
+            let view = self.view(self.last_delay);
+            rec.each(|o| o.on_finish(&view));
+        }
         let c = &self.counters;
         let n = self.cfg.robots;
         let robot_steps = f64::from(n) * self.t as f64;
-        let mut trace_digest = self.trace;
-        if let Some(h) = trace_digest.as_mut() {
-            for x in [
-                c.delivered,
-                c.picked,
-                c.give_ups,
-                c.abandons,
-                c.path_trips,
-                c.cache_transfers,
-                c.blocked_sightings,
-                self.world.contacts_started(),
-            ] {
-                *h = fnv(*h, x);
-            }
-        }
+        let trace_digest = rec.digest.as_ref().map(|d| d.value);
         let summary = Summary {
             delivered: c.delivered,
             delivered_per_robot: c.delivered as f64 / f64::from(n),
@@ -703,13 +655,13 @@ impl Episode {
         }
         EpisodeResult {
             summary,
-            timeseries: self.timeseries,
+            timeseries: rec.timeseries.map(|t| t.rows).unwrap_or_default(),
             trace_digest,
             counters: self.counters,
             mean_estimates,
-            robot_trace: self.robot_trace,
-            frames: self.frames,
-            degree_series: self.degree_series,
+            robot_trace: rec.robot_trace.map(|t| t.rows).unwrap_or_default(),
+            frames: rec.frames.map(|f| f.frames).unwrap_or_default(),
+            degree_series: rec.degrees.map(|d| d.samples).unwrap_or_default(),
         }
     }
 
