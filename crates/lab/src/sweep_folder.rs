@@ -276,7 +276,7 @@ impl SweepFolder {
     }
 }
 
-/// What made a sweep: forage's version, the git commit of the working folder (or "unknown"),
+/// What made a sweep: forage's version, the git commit it was built from (or "unknown"),
 /// a hash of the Cargo.lock it was built from, the rapier2d version and the platform.
 pub fn provenance() -> String {
     let lock = include_str!("../../../Cargo.lock");
@@ -290,13 +290,7 @@ pub fn provenance() -> String {
                 .to_string()
         })
         .unwrap_or_else(|| "unknown".into());
-    let commit = std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into());
+    let commit = env!("FORAGE_GIT_COMMIT");
     format!(
         "forage {}\ngit commit {commit}\nCargo.lock hash {:016x}\nrapier2d {rapier}\nplatform {}-{}\n",
         env!("CARGO_PKG_VERSION"),
