@@ -97,11 +97,11 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     {
         check_writable(p)?;
     }
-    let episode = Episode::new(cfg.clone())?;
-    let result = episode.run();
-    if let Some(p) = &a.mcap {
-        forage_lab::recording::write_mcap(p, &cfg, &result).with_context(|| "--mcap")?;
-    }
+    let result = match &a.mcap {
+        // The recording streams to its file as the episode runs.
+        Some(p) => forage_lab::recording::record(cfg, p).with_context(|| "--mcap")?,
+        None => Episode::new(cfg)?.run(),
+    };
     if let Some(p) = &a.timeseries {
         let mut s = String::from("step,cache_delay,delivered,partitioning,PS,DC,PC,DN,S,H\n");
         for r in &result.timeseries {

@@ -17,8 +17,9 @@ use serde_json::{Value, json};
 use forage_core::arena::{Arena, ElementKind};
 use forage_core::error::CoreError;
 use forage_core::frame::Frame;
-use forage_core::measures::RobotTraceRow;
-use forage_core::{EpisodeConfig, EpisodeResult};
+use forage_core::measures::{RobotTraceRow, Summary, TimeRow};
+use forage_core::recorders::sample_due;
+use forage_core::{Episode, EpisodeConfig, EpisodeResult, Observer, StepView};
 
 /// Topics of a recording, in the order they are declared.
 pub const TOPICS: [&str; 5] = ["/arena", "/frames", "/learning", "/timeseries", "/scene"];
@@ -284,108 +285,157 @@ fn mcap_error(e: impl std::fmt::Display) -> CoreError {
     }
 }
 
-/// The MCAP bytes of a recorded episode: `cfg` as run, `result` as it came back (its
-/// `frames`, `robot_trace` and `timeseries` become the `/frames`, `/learning` and
-/// `/timeseries` messages, each frame also a `/scene` update; the arena is rebuilt from
-/// `cfg`). Log times are the steps in simulated nanoseconds (`seconds_per_step`).
-pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>, CoreError> {
-    let ns_per_step = cfg.scenario.seconds_per_step * 1e9;
-    let time = |step: u64| (step as f64 * ns_per_step).round() as u64;
-    let opts = mcap::WriteOptions::new()
-        .compression(None)
-        .profile("")
-        .library(format!("forage {}", env!("CARGO_PKG_VERSION")));
-    let mut w = opts.create(Cursor::new(Vec::new())).map_err(mcap_error)?;
-    let no_meta = BTreeMap::new();
-    let mut channels = Vec::new();
-    for (topic, (name, schema)) in TOPICS.iter().zip(schemas()) {
-        let text = json_bytes(&schema)?;
-        let schema_id = w
-            .add_schema(name, "jsonschema", &text)
-            .map_err(mcap_error)?;
-        channels.push(
-            w.add_channel(schema_id, topic, "json", &no_meta)
-                .map_err(mcap_error)?,
-        );
-    }
-    let mut sequence = [0u32; 5];
-    let mut put = |w: &mut mcap::Writer<Cursor<Vec<u8>>>,
-                   k: usize,
-                   step: u64,
-                   data: Vec<u8>|
-     -> Result<(), CoreError> {
-        sequence[k] += 1;
-        let t = time(step);
-        w.write_to_known_channel(
-            &MessageHeader {
-                channel_id: channels[k],
-                sequence: sequence[k],
-                log_time: t,
-                publish_time: t,
-            },
-            &data,
-        )
-        .map_err(mcap_error)
-    };
-    let arena = Arena::build(&cfg.scenario, cfg.robots)?;
-    put(&mut w, 0, 0, json_bytes(&arena_message(&arena))?)?;
-    put(&mut w, 4, 0, json_bytes(&arena_scene(&arena))?)?;
-    let radius = cfg.scenario.robot.radius;
-    for f in &result.frames {
-        put(&mut w, 1, f.step, json_bytes(f)?)?;
-        let scene = frame_scene(f, &arena, radius, time(f.step));
-        put(&mut w, 4, f.step, json_bytes(&scene)?)?;
-    }
-    for r in &result.robot_trace {
-        put(&mut w, 2, r.step, json_bytes(&learning_json(r))?)?;
-    }
-    for r in &result.timeseries {
-        put(&mut w, 3, r.step, json_bytes(r)?)?;
+/// An MCAP recording being written to `W`: the schemas and channels of [`TOPICS`], then the
+/// arena, then frames, learning events and time-series rows as they come, and at the end the
+/// run and summary metadata and the scenario attachment. Log times are the steps in simulated
+/// nanoseconds (`seconds_per_step`).
+pub struct McapWriter<W: std::io::Write + std::io::Seek> {
+    w: mcap::Writer<W>,
+    channels: Vec<u16>,
+    sequence: [u32; 5],
+    ns_per_step: f64,
+    arena: Arena,
+    radius: f64,
+}
+
+impl<W: std::io::Write + std::io::Seek> McapWriter<W> {
+    /// Starts the recording of `cfg` on `out` (the arena is built from `cfg`).
+    pub fn new(out: W, cfg: &EpisodeConfig) -> Result<Self, CoreError> {
+        let opts = mcap::WriteOptions::new()
+            .compression(None)
+            .profile("")
+            .library(format!("forage {}", env!("CARGO_PKG_VERSION")));
+        let mut w = opts.create(out).map_err(mcap_error)?;
+        let no_meta = BTreeMap::new();
+        let mut channels = Vec::new();
+        for (topic, (name, schema)) in TOPICS.iter().zip(schemas()) {
+            let text = json_bytes(&schema)?;
+            let schema_id = w
+                .add_schema(name, "jsonschema", &text)
+                .map_err(mcap_error)?;
+            channels.push(
+                w.add_channel(schema_id, topic, "json", &no_meta)
+                    .map_err(mcap_error)?,
+            );
+        }
+        let arena = Arena::build(&cfg.scenario, cfg.robots)?;
+        let mut me = McapWriter {
+            w,
+            channels,
+            sequence: [0; 5],
+            ns_per_step: cfg.scenario.seconds_per_step * 1e9,
+            radius: cfg.scenario.robot.radius,
+            arena,
+        };
+        let (arena_msg, arena_scene) = (arena_message(&me.arena), arena_scene(&me.arena));
+        me.put(0, 0, json_bytes(&arena_msg)?)?;
+        me.put(4, 0, json_bytes(&arena_scene)?)?;
+        Ok(me)
     }
 
-    let s = &result.summary;
-    let run: BTreeMap<String, String> = [
-        ("scenario", cfg.scenario.name.clone()),
-        ("strategy", cfg.strategy.name().to_string()),
-        ("challenge", cfg.challenge.clone()),
-        ("seed", cfg.seed.to_string()),
-        ("robots", cfg.robots.to_string()),
-        ("topology", cfg.topology.to_string()),
-        ("steps", s.steps.to_string()),
-        (
-            "seconds_per_step",
-            cfg.scenario.seconds_per_step.to_string(),
-        ),
-        ("forage_version", env!("CARGO_PKG_VERSION").to_string()),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_string(), v))
-    .collect();
-    w.write_metadata(&mcap::records::Metadata {
-        name: "run".into(),
-        metadata: run,
-    })
-    .map_err(mcap_error)?;
-    let summary = match serde_json::to_value(s).map_err(mcap_error)? {
-        Value::Object(m) => m.into_iter().map(|(k, v)| (k, v.to_string())).collect(),
-        _ => BTreeMap::new(),
-    };
-    w.write_metadata(&mcap::records::Metadata {
-        name: "summary".into(),
-        metadata: summary,
-    })
-    .map_err(mcap_error)?;
-    let scenario_text = toml::to_string(&cfg.scenario).map_err(mcap_error)?;
-    w.attach(&mcap::Attachment {
-        log_time: 0,
-        create_time: 0,
-        name: "scenario.toml".into(),
-        media_type: "application/toml".into(),
-        data: Cow::Borrowed(scenario_text.as_bytes()),
-    })
-    .map_err(mcap_error)?;
-    w.finish().map_err(mcap_error)?;
-    Ok(w.into_inner().into_inner())
+    fn time(&self, step: u64) -> u64 {
+        (step as f64 * self.ns_per_step).round() as u64
+    }
+
+    fn put(&mut self, k: usize, step: u64, data: Vec<u8>) -> Result<(), CoreError> {
+        self.sequence[k] += 1;
+        let t = self.time(step);
+        self.w
+            .write_to_known_channel(
+                &MessageHeader {
+                    channel_id: self.channels[k],
+                    sequence: self.sequence[k],
+                    log_time: t,
+                    publish_time: t,
+                },
+                &data,
+            )
+            .map_err(mcap_error)
+    }
+
+    /// A frame on `/frames` and its scene update on `/scene`.
+    pub fn frame(&mut self, f: &Frame) -> Result<(), CoreError> {
+        self.put(1, f.step, json_bytes(f)?)?;
+        let scene = frame_scene(f, &self.arena, self.radius, self.time(f.step));
+        self.put(4, f.step, json_bytes(&scene)?)
+    }
+
+    /// A learning event on `/learning`.
+    pub fn learning(&mut self, r: &RobotTraceRow) -> Result<(), CoreError> {
+        self.put(2, r.step, json_bytes(&learning_json(r))?)
+    }
+
+    /// A time-series row on `/timeseries`.
+    pub fn time_row(&mut self, r: &TimeRow) -> Result<(), CoreError> {
+        self.put(3, r.step, json_bytes(r)?)
+    }
+
+    /// Writes the `run` and `summary` metadata and the scenario attachment, closes the
+    /// recording and returns what it was written to.
+    pub fn finish(mut self, cfg: &EpisodeConfig, s: &Summary) -> Result<W, CoreError> {
+        let run: BTreeMap<String, String> = [
+            ("scenario", cfg.scenario.name.clone()),
+            ("strategy", cfg.strategy.name().to_string()),
+            ("challenge", cfg.challenge.clone()),
+            ("seed", cfg.seed.to_string()),
+            ("robots", cfg.robots.to_string()),
+            ("topology", cfg.topology.to_string()),
+            ("steps", s.steps.to_string()),
+            (
+                "seconds_per_step",
+                cfg.scenario.seconds_per_step.to_string(),
+            ),
+            ("forage_version", env!("CARGO_PKG_VERSION").to_string()),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
+        self.w
+            .write_metadata(&mcap::records::Metadata {
+                name: "run".into(),
+                metadata: run,
+            })
+            .map_err(mcap_error)?;
+        let summary = match serde_json::to_value(s).map_err(mcap_error)? {
+            Value::Object(m) => m.into_iter().map(|(k, v)| (k, v.to_string())).collect(),
+            _ => BTreeMap::new(),
+        };
+        self.w
+            .write_metadata(&mcap::records::Metadata {
+                name: "summary".into(),
+                metadata: summary,
+            })
+            .map_err(mcap_error)?;
+        let scenario_text = toml::to_string(&cfg.scenario).map_err(mcap_error)?;
+        self.w
+            .attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: "scenario.toml".into(),
+                media_type: "application/toml".into(),
+                data: Cow::Borrowed(scenario_text.as_bytes()),
+            })
+            .map_err(mcap_error)?;
+        self.w.finish().map_err(mcap_error)?;
+        Ok(self.w.into_inner())
+    }
+}
+
+/// The MCAP bytes of a recorded episode: `cfg` as run, `result` as it came back (its
+/// `frames`, `robot_trace` and `timeseries` become the `/frames`, `/learning` and
+/// `/timeseries` messages, each frame also a `/scene` update).
+pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>, CoreError> {
+    let mut w = McapWriter::new(Cursor::new(Vec::new()), cfg)?;
+    for f in &result.frames {
+        w.frame(f)?;
+    }
+    for r in &result.robot_trace {
+        w.learning(r)?;
+    }
+    for r in &result.timeseries {
+        w.time_row(r)?;
+    }
+    Ok(w.finish(cfg, &result.summary)?.into_inner())
 }
 
 /// Writes the recording of `result` to `path` atomically: a temporary file in the same folder,
@@ -396,6 +446,107 @@ pub fn write_mcap(
     result: &EpisodeResult,
 ) -> Result<(), CoreError> {
     crate::output::write_atomic(path, &mcap_bytes(cfg, result)?)
+}
+
+/// An observer that streams an episode's recording to a file as it runs (frames every
+/// `cfg.record_every` steps, the learning events of `cfg.robot_trace`, the time series every
+/// `cfg.timeseries_every` steps), so no frame is kept in memory. [`record`] drives it.
+pub struct McapRecorder<W: std::io::Write + std::io::Seek> {
+    writer: McapWriter<W>,
+    frames_every: u64,
+    timeseries_every: u64,
+    traced: Vec<bool>,
+    error: Option<CoreError>,
+}
+
+impl<W: std::io::Write + std::io::Seek> McapRecorder<W> {
+    /// A recorder of `cfg` writing to `out`.
+    pub fn new(out: W, cfg: &EpisodeConfig) -> Result<Self, CoreError> {
+        let n = cfg.robots as usize;
+        let traced = match &cfg.robot_trace {
+            None => vec![false; n],
+            Some(ids) if ids.is_empty() => vec![true; n],
+            Some(ids) => (0..n as u32).map(|i| ids.contains(&i)).collect(),
+        };
+        Ok(McapRecorder {
+            writer: McapWriter::new(out, cfg)?,
+            frames_every: cfg.record_every.unwrap_or(0),
+            timeseries_every: cfg.timeseries_every.unwrap_or(0),
+            traced,
+            error: None,
+        })
+    }
+
+    fn keep(&mut self, r: Result<(), CoreError>) {
+        if let Err(e) = r
+            && self.error.is_none()
+        {
+            self.error = Some(e);
+        }
+    }
+
+    /// Closes the recording with the run's summary (the first write error, if any).
+    pub fn finish(self, cfg: &EpisodeConfig, summary: &Summary) -> Result<W, CoreError> {
+        if let Some(e) = self.error {
+            return Err(e);
+        }
+        self.writer.finish(cfg, summary)
+    }
+}
+
+impl<W: std::io::Write + std::io::Seek> Observer for McapRecorder<W> {
+    fn on_step(&mut self, v: &StepView<'_>) {
+        if self.error.is_some() {
+            return;
+        }
+        if sample_due(self.frames_every, v.t) {
+            let r = self.writer.frame(&v.frame());
+            self.keep(r);
+        }
+        if sample_due(self.timeseries_every, v.t) {
+            let r = self.writer.time_row(&v.time_row());
+            self.keep(r);
+        }
+    }
+    fn traces(&self, robot: u32) -> bool {
+        self.traced.get(robot as usize).copied().unwrap_or(false)
+    }
+    fn on_learning_event(&mut self, row: &RobotTraceRow) {
+        if self.error.is_none() {
+            let r = self.writer.learning(row);
+            self.keep(r);
+        }
+    }
+}
+
+/// Runs the episode `cfg` and streams its recording to `path` (frames every
+/// `cfg.record_every` steps, default 10): written to a temporary file in the same folder and
+/// renamed into place only when complete, so a failed run leaves no partial file. The
+/// returned result holds no frames (they went to the file); its time series and robot trace
+/// are there when `cfg` asked for them.
+pub fn record(mut cfg: EpisodeConfig, path: &std::path::Path) -> Result<EpisodeResult, CoreError> {
+    let io = |e: std::io::Error| CoreError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let every = cfg.record_every.take().unwrap_or(10);
+    let mut rec_cfg = cfg.clone();
+    rec_cfg.record_every = Some(every);
+    let tmp = crate::output::temporary_sibling(path);
+    let file = std::fs::File::create(&tmp).map_err(io)?;
+    let outcome = (|| {
+        let mut rec = McapRecorder::new(std::io::BufWriter::new(file), &rec_cfg)?;
+        let result = Episode::new(cfg)?.run_with(&mut [&mut rec]);
+        let out = rec.finish(&rec_cfg, &result.summary)?;
+        let file = out.into_inner().map_err(|e| io(e.into_error()))?;
+        file.sync_all().map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)?;
+        Ok(result)
+    })();
+    if outcome.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    outcome
 }
 
 fn json_bytes<T: Serialize>(v: &T) -> Result<Vec<u8>, CoreError> {

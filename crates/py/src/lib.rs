@@ -68,12 +68,17 @@ mod forage {
         };
         let mut cfg = options.build().map_err(value_error)?;
         cfg.record_every = mcap.is_some().then_some(record_every);
-        let episode = Episode::new(cfg.clone()).map_err(value_error)?;
-        // The simulation does not touch Python objects: let other Python threads run.
-        let result = py.detach(|| episode.run());
-        if let Some(path) = &mcap {
-            forage_lab::recording::write_mcap(path, &cfg, &result).map_err(value_error)?;
-        }
+        // The simulation does not touch Python objects: let other Python threads run. A
+        // recording streams to its file as the episode runs.
+        let result = match &mcap {
+            Some(path) => py
+                .detach(|| forage_lab::recording::record(cfg, path))
+                .map_err(value_error)?,
+            None => {
+                let episode = Episode::new(cfg).map_err(value_error)?;
+                py.detach(|| episode.run())
+            }
+        };
         let mut v = serde_json::to_value(&result.summary).map_err(value_error)?;
         if let Some(obj) = v.as_object_mut() {
             if timeseries_every.is_some() {

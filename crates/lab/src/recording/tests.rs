@@ -153,3 +153,60 @@ fn recording_leaves_the_episode_unchanged() {
     assert_eq!(plain.summary.delivered, rec.summary.delivered);
     assert!(plain.frames.is_empty() && !rec.frames.is_empty());
 }
+
+/// (topic, log time, data) of every message, sorted.
+fn messages(bytes: &[u8]) -> Vec<(String, u64, Vec<u8>)> {
+    let mut v: Vec<(String, u64, Vec<u8>)> = mcap::MessageStream::new(bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            (m.channel.topic.clone(), m.log_time, m.data.into_owned())
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn the_streamed_recording_holds_what_the_finished_one_does() {
+    let (cfg, result, bytes) = recorded();
+    let path = std::env::temp_dir().join(format!("forage-stream-{}.mcap", std::process::id()));
+    let streamed = record(cfg.clone(), &path).unwrap();
+    assert_eq!(streamed.trace_digest, result.trace_digest);
+    assert_eq!(streamed.summary.delivered, result.summary.delivered);
+    assert!(streamed.frames.is_empty(), "the frames went to the file");
+    let file = std::fs::read(&path).unwrap();
+    let (a, b) = (messages(&bytes), messages(&file));
+    assert_eq!(a.len(), b.len());
+    assert!(
+        a == b,
+        "the same messages on the same topics at the same times"
+    );
+    // The same metadata, but for the wall-clock timings.
+    let meta = |bytes: &[u8]| {
+        let summary = mcap::Summary::read(bytes).unwrap().unwrap();
+        let mut out = Vec::new();
+        for idx in &summary.metadata_indexes {
+            let m = mcap::read::metadata(bytes, idx).unwrap();
+            let kept: Vec<(String, String)> = m
+                .metadata
+                .into_iter()
+                .filter(|(k, _)| k != "wall_s" && k != "robot_steps_per_s")
+                .collect();
+            out.push((m.name, kept));
+        }
+        out
+    };
+    assert_eq!(meta(&bytes), meta(&file));
+    assert!(
+        std::fs::read_dir(std::env::temp_dir())
+            .unwrap()
+            .flatten()
+            .all(|e| !e
+                .file_name()
+                .to_string_lossy()
+                .starts_with(".forage-stream-")),
+        "no temporary file is left"
+    );
+    std::fs::remove_file(&path).ok();
+}
