@@ -78,7 +78,7 @@ pub fn rank_and_write(
     let path = dir.join("episodes.csv");
     let text = std::fs::read_to_string(&path).map_err(|e| LabError::io(&path, e))?;
     let rows = read_rank_rows(&path.display().to_string(), &text)?;
-    let report = borda_report(&rows, bootstrap, spec.seed, points);
+    let report = borda_report(&rows, bootstrap, spec.seed, points, &spec.candidate_order());
     let refs = references(&rows, spec);
     let md = render(&report, &refs);
     write_borda(dir, &report)?;
@@ -104,7 +104,20 @@ pub fn borda_of_file(
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok());
     let seed = spec.as_ref().map(|s| s.seed).unwrap_or(2026);
-    let report = borda_report(&rows, bootstrap, seed, points);
+    // Without the grid, the candidates in the order they first appear in the file.
+    let order = match &spec {
+        Some(s) => s.candidate_order(),
+        None => {
+            let mut seen: Vec<String> = Vec::new();
+            for r in &rows {
+                if !seen.contains(&r.key.topology) {
+                    seen.push(r.key.topology.clone());
+                }
+            }
+            seen
+        }
+    };
+    let report = borda_report(&rows, bootstrap, seed, points, &order);
     let refs = spec
         .as_ref()
         .map(|s| references(&rows, s))

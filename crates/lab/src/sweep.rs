@@ -91,14 +91,24 @@ pub fn line_key(line: &str, ngrid: usize) -> String {
         .join(",")
 }
 
-/// The fixed tie-break order of structures (after cost).
-pub const TOPOLOGY_ORDER: &[&str] = &["none", "ring", "small-world:0.2", "full", "gama"];
-
 /// The measure columns of `episodes.csv` (after the configuration, the replicate and the seed).
 /// `readaptation_steps` holds one entry per change of the delay, `;`-separated, `-` for none.
 pub const MEASURE_COLUMNS: &str = "steps,delivered,delivered_per_robot,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_queueing_tam,steps_queueing_landmark,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread,substeps,readaptation_steps";
 
 impl GridSpec {
+    /// The structures in the order the grid lists them, by canonical name (`small-world`
+    /// is `small-world:0.2`): the tie-break order of the Borda ranking after cost. A name that
+    /// does not parse is kept as written.
+    pub fn candidate_order(&self) -> Vec<String> {
+        self.topologies
+            .iter()
+            .map(|t| {
+                t.parse::<TopologySpec>()
+                    .map_or_else(|_| t.clone(), |s| s.to_string())
+            })
+            .collect()
+    }
+
     /// The header of `episodes.csv`.
     pub fn episode_columns(&self) -> String {
         let mut c = vec!["scenario".to_string(), "challenge".into(), "robots".into()];
@@ -472,12 +482,17 @@ fn entries(cands: &CellData, sample: Option<&[usize]>, reps: &[u64]) -> Vec<Entr
 /// points, and measures the winners' stability over `resamples` bootstrap resamples of the
 /// replicates (the same replicate indices in every cell, so the pairing is kept). `points`
 /// overrides the points by rank (default: 4/3/2/0/0 for five candidates, 3/2/1/0 for four).
+/// Ties after cost go by `order` (the grid's candidates as listed, [`GridSpec::candidate_order`]),
+/// then by name.
 pub fn borda_report(
     rows: &[RankRow],
     resamples: usize,
     seed: u64,
     points: Option<&[f64]>,
+    order: &[String],
 ) -> BordaReport {
+    let order: Vec<&str> = order.iter().map(String::as_str).collect();
+    let order = order.as_slice();
     let mut cells: BTreeMap<CellKey, CellData> = BTreeMap::new();
     let mut all_reps: Vec<u64> = Vec::new();
     for r in rows {
@@ -503,8 +518,7 @@ pub fn borda_report(
     let mut out_cells = Vec::new();
     for ((strategy, robots, grid, challenge), cands) in &cells {
         let e = entries(cands, None, &all_reps);
-        let order = rank_cell(&e, TOPOLOGY_ORDER);
-        let ranked: Vec<(String, f64, f64, usize)> = order
+        let ranked: Vec<(String, f64, f64, usize)> = rank_cell(&e, order)
             .iter()
             .map(|&i| {
                 (
@@ -547,7 +561,7 @@ pub fn borda_report(
                 Some(p) => p.to_vec(),
                 None => default_points(cs.first().map(|c| c.len()).unwrap_or(0)),
             };
-            borda(&cs, &pts, TOPOLOGY_ORDER)
+            borda(&cs, &pts, order)
         };
     let stability = |filter: &dyn Fn(&CellKey) -> bool, winner: Option<String>| -> f64 {
         let Some(w) = winner else { return 0.0 };

@@ -230,3 +230,32 @@ fn borda_files_keep_every_rank_column() {
     );
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn the_tie_break_order_is_the_grids() {
+    let mut g = spec();
+    g.topologies = ["small-world", "gama", "none"].map(String::from).into();
+    assert_eq!(g.candidate_order(), ["small-world:0.2", "gama", "none"]);
+    // Two structures that deliver the same and hold no links: the grid's order decides.
+    let row = |topology: &str, rep: u64| crate::sweep::RankRow {
+        key: SweepKey {
+            challenge: "constant-short".into(),
+            robots: 4,
+            grid: Vec::new(),
+            strategy: "greedy".into(),
+            topology: topology.into(),
+            rep,
+        },
+        delivered: 10.0,
+        mean_degree: 0.0,
+    };
+    let rows: Vec<_> = (0..3)
+        .flat_map(|r| [row("none", r), row("ring", r)])
+        .collect();
+    for order in [["none", "ring"], ["ring", "none"]] {
+        let order: Vec<String> = order.map(String::from).into();
+        let report = crate::sweep::borda_report(&rows, 10, 1, None, &order);
+        assert_eq!(report.cells[0].ranked[0].0, order[0]);
+        assert_eq!(report.overall.0[0].candidate, order[0]);
+    }
+}
