@@ -3,6 +3,8 @@
 
 use serde::Serialize;
 
+use forage_decision::Task;
+
 use crate::robot::Mode;
 use crate::tam::CacheState;
 
@@ -17,10 +19,11 @@ pub struct RobotPose {
     pub y: f32,
     /// Heading (rad).
     pub heading: f32,
-    /// Current activity's task code (PS, DC, PC, DN, S, H).
-    pub task: &'static str,
-    /// Sub-state: explore, approach, queue, in-tam, at-landmark, on-path.
-    pub mode: &'static str,
+    /// Current activity (serialised as its task code: PS, DC, PC, DN, S, H).
+    #[serde(serialize_with = "task_code")]
+    pub task: Task,
+    /// Sub-state (serialised as explore, approach, queue, in-tam, at-landmark, on-path).
+    pub mode: ModeKind,
     /// Whether it carries an object.
     pub carrying: bool,
     /// Links held.
@@ -38,28 +41,73 @@ pub struct Frame {
     pub delivered: u64,
     /// Every robot.
     pub robots: Vec<RobotPose>,
-    /// Every cache: receiver-free, receiving, object-ready or delivering.
-    pub caches: Vec<&'static str>,
+    /// Every cache (serialised as receiver-free, receiving, object-ready or delivering).
+    pub caches: Vec<CacheKind>,
 }
 
-/// The name of a sub-state in recordings.
-pub fn mode_name(mode: &Mode) -> &'static str {
-    match mode {
-        Mode::Explore => "explore",
-        Mode::Approach { .. } => "approach",
-        Mode::Queue { .. } => "queue",
-        Mode::InTam { .. } => "in-tam",
-        Mode::AtLandmark { .. } => "at-landmark",
-        Mode::OnPath { .. } => "on-path",
+fn task_code<S: serde::Serializer>(t: &Task, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(t.code())
+}
+
+/// A robot's sub-state in a frame (`Mode` without its data).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModeKind {
+    /// Searching.
+    Explore,
+    /// Steering toward a seen element.
+    Approach,
+    /// Waiting near a busy element.
+    Queue,
+    /// Inside a TAM.
+    InTam,
+    /// At a path landmark.
+    AtLandmark,
+    /// Travelling the path.
+    OnPath,
+}
+
+impl From<&Mode> for ModeKind {
+    fn from(mode: &Mode) -> ModeKind {
+        match mode {
+            Mode::Explore => ModeKind::Explore,
+            Mode::Approach { .. } => ModeKind::Approach,
+            Mode::Queue { .. } => ModeKind::Queue,
+            Mode::InTam { .. } => ModeKind::InTam,
+            Mode::AtLandmark { .. } => ModeKind::AtLandmark,
+            Mode::OnPath { .. } => ModeKind::OnPath,
+        }
     }
 }
 
-/// The name of a cache state in recordings.
-pub fn cache_state_name(state: &CacheState) -> &'static str {
-    match state {
-        CacheState::ReceiverFree => "receiver-free",
-        CacheState::Receiving { .. } => "receiving",
-        CacheState::ObjectReady => "object-ready",
-        CacheState::Delivering { .. } => "delivering",
+/// A cache's state in a frame (`CacheState` without its data).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CacheKind {
+    /// Empty; the receiver side accepts a robot.
+    ReceiverFree,
+    /// A robot is inside the receiver side.
+    Receiving,
+    /// The cache holds an object.
+    ObjectReady,
+    /// A robot is inside the deliverer side.
+    Delivering,
+}
+
+impl CacheKind {
+    /// Whether the cache holds an object in this state.
+    pub fn holds_object(self) -> bool {
+        matches!(self, CacheKind::ObjectReady | CacheKind::Delivering)
+    }
+}
+
+impl From<&CacheState> for CacheKind {
+    fn from(state: &CacheState) -> CacheKind {
+        match state {
+            CacheState::ReceiverFree => CacheKind::ReceiverFree,
+            CacheState::Receiving { .. } => CacheKind::Receiving,
+            CacheState::ObjectReady => CacheKind::ObjectReady,
+            CacheState::Delivering { .. } => CacheKind::Delivering,
+        }
     }
 }

@@ -13,7 +13,7 @@ use forage_decision::Task;
 use forage_physics::{RobotId, World};
 
 use crate::arena::Arena;
-use crate::frame::{Frame, RobotPose, cache_state_name, mode_name};
+use crate::frame::{Frame, RobotPose};
 use crate::measures::{Counters, DegreeSample, RobotTraceRow, TimeRow};
 use crate::robot::{ActivityEnd, Robot};
 use crate::tam::Tams;
@@ -75,19 +75,14 @@ impl StepView<'_> {
                         x: p.x,
                         y: p.y,
                         heading: r.heading,
-                        task: r.task.code(),
-                        mode: mode_name(&r.mode),
+                        task: r.task,
+                        mode: (&r.mode).into(),
                         carrying: r.carrying,
                         degree: self.topology.degree(r.id) as u32,
                     }
                 })
                 .collect(),
-            caches: self
-                .tams
-                .caches
-                .iter()
-                .map(|c| cache_state_name(&c.state))
-                .collect(),
+            caches: self.tams.caches.iter().map(|c| (&c.state).into()).collect(),
         }
     }
 

@@ -104,7 +104,7 @@ fn frame_scene(frame: &Frame, arena: &Arena, radius: f64, ns: u64) -> Value {
         .robots
         .iter()
         .map(|r| {
-            let rgb = if matches!(r.task, "S" | "H") {
+            let rgb = if r.task.is_path() {
                 NON_PARTITIONING
             } else {
                 PARTITIONING
@@ -124,7 +124,7 @@ fn frame_scene(frame: &Frame, arena: &Arena, radius: f64, ns: u64) -> Value {
         .zip(&frame.caches)
         .map(|(&(receiver, _), state)| {
             let e = &arena.elements[receiver];
-            let full = matches!(*state, "object-ready" | "delivering");
+            let full = state.holds_object();
             json!({
                 "pose": pose(f64::from(e.view_point.x), f64::from(e.view_point.y), 0.04, 0.0),
                 "size": { "x": 0.04, "y": 0.04, "z": 0.04 },
