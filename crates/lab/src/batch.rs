@@ -3,15 +3,15 @@
 
 use rayon::prelude::*;
 
+use crate::error::LabError;
 use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
-use forage_core::error::CoreError;
 
 /// Runs every configuration; `jobs` worker threads (0 = all cores).
-pub fn run_all(configs: Vec<EpisodeConfig>, jobs: usize) -> Result<Vec<EpisodeResult>, CoreError> {
-    let work = || -> Result<Vec<EpisodeResult>, CoreError> {
+pub fn run_all(configs: Vec<EpisodeConfig>, jobs: usize) -> Result<Vec<EpisodeResult>, LabError> {
+    let work = || -> Result<Vec<EpisodeResult>, LabError> {
         configs
             .into_par_iter()
-            .map(|c| Episode::new(c).map(Episode::run))
+            .map(|c| Ok(Episode::new(c)?.run()))
             .collect()
     };
     if jobs == 0 {
@@ -20,10 +20,7 @@ pub fn run_all(configs: Vec<EpisodeConfig>, jobs: usize) -> Result<Vec<EpisodeRe
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
-        .map_err(|e| CoreError::Io {
-            path: "thread pool".into(),
-            message: e.to_string(),
-        })?;
+        .map_err(|e| LabError::Threads(e.to_string()))?;
     pool.install(work)
 }
 

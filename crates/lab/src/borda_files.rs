@@ -205,10 +205,7 @@ pub fn write_borda(out: &Path, report: &BordaReport) -> Result<(), LabError> {
             );
         }
     }
-    Ok(write_atomic(
-        &out.join("borda_cells.csv"),
-        cells.as_bytes(),
-    )?)
+    write_atomic(&out.join("borda_cells.csv"), cells.as_bytes())
 }
 
 /// The Borda tables and the cells as Markdown.

@@ -6,8 +6,8 @@ use forage_comms::TopologySpec;
 use forage_decision::{StrategyKind, Task, eq20_m};
 
 use crate::batch::{mean_sd, run_all};
+use crate::error::LabError;
 use forage_core::episode::{EpisodeConfig, EpisodeResult};
-use forage_core::error::CoreError;
 use forage_core::rng::paired_seed;
 use forage_core::scenario::Scenario;
 
@@ -106,7 +106,7 @@ pub struct CalOptions {
     pub scaling_sizes: Vec<u32>,
 }
 
-fn measure(sc: &Scenario, spec: &[RowSpec<'_>], o: &CalOptions) -> Result<Vec<CalRow>, CoreError> {
+fn measure(sc: &Scenario, spec: &[RowSpec<'_>], o: &CalOptions) -> Result<Vec<CalRow>, LabError> {
     let mut configs = Vec::new();
     for (strategy, challenge, robots, _, topology) in spec.iter().cloned() {
         for rep in 0..o.reps {
@@ -176,7 +176,7 @@ pub fn eq20_from(always: &[f64; 6], never: &[f64; 6], o: f64) -> f64 {
 }
 
 /// Runs the calibration rows of `sc` (CALIBRATION.md).
-pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, CoreError> {
+pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, LabError> {
     use StrategyKind::{Always, Greedy, M2011, MAgu, Never};
     let n = sc.robots;
     let mut references = Vec::new();

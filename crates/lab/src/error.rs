@@ -19,6 +19,20 @@ pub enum LabError {
         /// What happened.
         message: String,
     },
+    /// A file's content is not what was expected (a foreign or malformed `episodes.csv`).
+    #[error("{path}: {message}")]
+    Content {
+        /// The file.
+        path: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+    /// The worker threads could not be started.
+    #[error("worker threads: {0}")]
+    Threads(String),
+    /// A recording could not be encoded.
+    #[error("MCAP recording: {0}")]
+    Recording(String),
     /// A sweep folder, or a file in it, is not in a state this operation accepts.
     #[error("{path}: {message}")]
     Folder {

@@ -3,7 +3,7 @@
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use forage_core::error::CoreError;
+use crate::error::LabError;
 
 /// The temporary file a result file is written to before it is renamed into place: a hidden
 /// sibling in the same folder, named after the file and this process.
@@ -21,7 +21,7 @@ pub fn temporary_sibling(path: &Path) -> PathBuf {
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder, synced, then
 /// renamed into place. On failure the temporary file is removed and the error names the file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CoreError> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabError> {
     let tmp = temporary_sibling(path);
     let written = std::fs::File::create(&tmp)
         .and_then(|mut f| {
@@ -32,7 +32,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CoreError> {
         .and_then(|()| std::fs::rename(&tmp, path));
     written.map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        CoreError::Io {
+        LabError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         }

@@ -14,8 +14,8 @@ use mcap::records::MessageHeader;
 use serde::Serialize;
 use serde_json::{Value, json};
 
+use crate::error::LabError;
 use forage_core::arena::{Arena, ElementKind};
-use forage_core::error::CoreError;
 use forage_core::frame::Frame;
 use forage_core::measures::{RobotTraceRow, Summary, TimeRow};
 use forage_core::recorders::sample_due;
@@ -278,11 +278,8 @@ fn scene_schema() -> Value {
     })
 }
 
-fn mcap_error(e: impl std::fmt::Display) -> CoreError {
-    CoreError::Io {
-        path: "<mcap recording>".into(),
-        message: e.to_string(),
-    }
+fn mcap_error(e: impl std::fmt::Display) -> LabError {
+    LabError::Recording(e.to_string())
 }
 
 /// An MCAP recording being written to `W`: the schemas and channels of [`TOPICS`], then the
@@ -300,7 +297,7 @@ pub struct McapWriter<W: std::io::Write + std::io::Seek> {
 
 impl<W: std::io::Write + std::io::Seek> McapWriter<W> {
     /// Starts the recording of `cfg` on `out` (the arena is built from `cfg`).
-    pub fn new(out: W, cfg: &EpisodeConfig) -> Result<Self, CoreError> {
+    pub fn new(out: W, cfg: &EpisodeConfig) -> Result<Self, LabError> {
         let opts = mcap::WriteOptions::new()
             .compression(None)
             .profile("")
@@ -337,7 +334,7 @@ impl<W: std::io::Write + std::io::Seek> McapWriter<W> {
         (step as f64 * self.ns_per_step).round() as u64
     }
 
-    fn put(&mut self, k: usize, step: u64, data: Vec<u8>) -> Result<(), CoreError> {
+    fn put(&mut self, k: usize, step: u64, data: Vec<u8>) -> Result<(), LabError> {
         self.sequence[k] += 1;
         let t = self.time(step);
         self.w
@@ -354,25 +351,25 @@ impl<W: std::io::Write + std::io::Seek> McapWriter<W> {
     }
 
     /// A frame on `/frames` and its scene update on `/scene`.
-    pub fn frame(&mut self, f: &Frame) -> Result<(), CoreError> {
+    pub fn frame(&mut self, f: &Frame) -> Result<(), LabError> {
         self.put(1, f.step, json_bytes(f)?)?;
         let scene = frame_scene(f, &self.arena, self.radius, self.time(f.step));
         self.put(4, f.step, json_bytes(&scene)?)
     }
 
     /// A learning event on `/learning`.
-    pub fn learning(&mut self, r: &RobotTraceRow) -> Result<(), CoreError> {
+    pub fn learning(&mut self, r: &RobotTraceRow) -> Result<(), LabError> {
         self.put(2, r.step, json_bytes(&learning_json(r))?)
     }
 
     /// A time-series row on `/timeseries`.
-    pub fn time_row(&mut self, r: &TimeRow) -> Result<(), CoreError> {
+    pub fn time_row(&mut self, r: &TimeRow) -> Result<(), LabError> {
         self.put(3, r.step, json_bytes(r)?)
     }
 
     /// Writes the `run` and `summary` metadata and the scenario attachment, closes the
     /// recording and returns what it was written to.
-    pub fn finish(mut self, cfg: &EpisodeConfig, s: &Summary) -> Result<W, CoreError> {
+    pub fn finish(mut self, cfg: &EpisodeConfig, s: &Summary) -> Result<W, LabError> {
         let run: BTreeMap<String, String> = [
             ("scenario", cfg.scenario.name.clone()),
             ("strategy", cfg.strategy.name().to_string()),
@@ -424,7 +421,7 @@ impl<W: std::io::Write + std::io::Seek> McapWriter<W> {
 /// The MCAP bytes of a recorded episode: `cfg` as run, `result` as it came back (its
 /// `frames`, `robot_trace` and `timeseries` become the `/frames`, `/learning` and
 /// `/timeseries` messages, each frame also a `/scene` update).
-pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>, CoreError> {
+pub fn mcap_bytes(cfg: &EpisodeConfig, result: &EpisodeResult) -> Result<Vec<u8>, LabError> {
     let mut w = McapWriter::new(Cursor::new(Vec::new()), cfg)?;
     for f in &result.frames {
         w.frame(f)?;
@@ -444,7 +441,7 @@ pub fn write_mcap(
     path: &std::path::Path,
     cfg: &EpisodeConfig,
     result: &EpisodeResult,
-) -> Result<(), CoreError> {
+) -> Result<(), LabError> {
     crate::output::write_atomic(path, &mcap_bytes(cfg, result)?)
 }
 
@@ -456,12 +453,12 @@ pub struct McapRecorder<W: std::io::Write + std::io::Seek> {
     frames_every: u64,
     timeseries_every: u64,
     traced: Vec<bool>,
-    error: Option<CoreError>,
+    error: Option<LabError>,
 }
 
 impl<W: std::io::Write + std::io::Seek> McapRecorder<W> {
     /// A recorder of `cfg` writing to `out`.
-    pub fn new(out: W, cfg: &EpisodeConfig) -> Result<Self, CoreError> {
+    pub fn new(out: W, cfg: &EpisodeConfig) -> Result<Self, LabError> {
         let n = cfg.robots as usize;
         let traced = match &cfg.robot_trace {
             None => vec![false; n],
@@ -477,7 +474,7 @@ impl<W: std::io::Write + std::io::Seek> McapRecorder<W> {
         })
     }
 
-    fn keep(&mut self, r: Result<(), CoreError>) {
+    fn keep(&mut self, r: Result<(), LabError>) {
         if let Err(e) = r
             && self.error.is_none()
         {
@@ -486,7 +483,7 @@ impl<W: std::io::Write + std::io::Seek> McapRecorder<W> {
     }
 
     /// Closes the recording with the run's summary (the first write error, if any).
-    pub fn finish(self, cfg: &EpisodeConfig, summary: &Summary) -> Result<W, CoreError> {
+    pub fn finish(self, cfg: &EpisodeConfig, summary: &Summary) -> Result<W, LabError> {
         if let Some(e) = self.error {
             return Err(e);
         }
@@ -524,8 +521,8 @@ impl<W: std::io::Write + std::io::Seek> Observer for McapRecorder<W> {
 /// renamed into place only when complete, so a failed run leaves no partial file. The
 /// returned result holds no frames (they went to the file); its time series and robot trace
 /// are there when `cfg` asked for them.
-pub fn record(mut cfg: EpisodeConfig, path: &std::path::Path) -> Result<EpisodeResult, CoreError> {
-    let io = |e: std::io::Error| CoreError::Io {
+pub fn record(mut cfg: EpisodeConfig, path: &std::path::Path) -> Result<EpisodeResult, LabError> {
+    let io = |e: std::io::Error| LabError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     };
@@ -549,7 +546,7 @@ pub fn record(mut cfg: EpisodeConfig, path: &std::path::Path) -> Result<EpisodeR
     outcome
 }
 
-fn json_bytes<T: Serialize>(v: &T) -> Result<Vec<u8>, CoreError> {
+fn json_bytes<T: Serialize>(v: &T) -> Result<Vec<u8>, LabError> {
     serde_json::to_vec(v).map_err(mcap_error)
 }
 

@@ -15,9 +15,10 @@ use rayon::prelude::*;
 use std::collections::BTreeMap;
 
 use crate::borda::{Entry, Standing, borda, default_points, rank_cell};
+use crate::error::LabError;
 use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
+use forage_core::CoreError;
 use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
-use forage_core::error::CoreError;
 use forage_core::rng::paired_seed;
 use forage_core::rng::{derive, label_hash};
 use forage_core::scenario::Scenario;
@@ -155,17 +156,18 @@ impl GridSpec {
     }
 
     /// The scenario of one grid combination (overrides, then the grid values).
-    pub fn scenario_for(&self, combo: &[String]) -> Result<Scenario, CoreError> {
+    pub fn scenario_for(&self, combo: &[String]) -> Result<Scenario, LabError> {
         let mut set = self.set.clone();
         for ((k, _), v) in self.grid.iter().zip(combo) {
             set.push(format!("{k}={v}"));
         }
-        Scenario::load(&self.scenario, &set)
+        Ok(Scenario::load(&self.scenario, &set)?)
     }
 
     /// Every episode of the grid with its key, sorted by key (baselines included).
-    pub fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, CoreError> {
-        let bad = |key: &str, e: String| CoreError::scenario("command line", key, e);
+    pub fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
+        let bad =
+            |key: &str, e: String| LabError::from(CoreError::scenario("command line", key, e));
         let strategies = self
             .strategies
             .iter()
@@ -242,14 +244,14 @@ pub fn run_streaming<F>(
     episodes: Vec<(SweepKey, EpisodeConfig)>,
     jobs: usize,
     done: F,
-) -> Result<(), CoreError>
+) -> Result<(), LabError>
 where
     F: Fn(&SweepKey, &EpisodeResult) + Sync,
 {
     let work = || {
         episodes
             .into_par_iter()
-            .try_for_each(|(key, cfg)| -> Result<(), CoreError> {
+            .try_for_each(|(key, cfg)| -> Result<(), LabError> {
                 let r = Episode::new(cfg)?.run();
                 done(&key, &r);
                 Ok(())
@@ -261,10 +263,7 @@ where
     rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
-        .map_err(|e| CoreError::Io {
-            path: "thread pool".into(),
-            message: e.to_string(),
-        })?
+        .map_err(|e| LabError::Threads(e.to_string()))?
         .install(work)
 }
 
@@ -342,8 +341,8 @@ pub struct RankRow {
 
 /// Reads `episodes.csv` text (named `path` in errors): a clear error for a foreign or
 /// malformed file; a torn last line (no newline at the end) is dropped.
-pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, CoreError> {
-    let err = |m: String| CoreError::Io {
+pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> {
+    let err = |m: String| LabError::Content {
         path: path.to_string(),
         message: m,
     };

@@ -378,7 +378,7 @@ pub fn write_sorted(text: &str, to: &Path, key_fields: usize) -> Result<(), LabE
         out.push_str(r);
         out.push('\n');
     }
-    Ok(write_atomic(to, out.as_bytes())?)
+    write_atomic(to, out.as_bytes())
 }
 
 /// Joins the finished shard folders `dirs` of one sweep into the sweep folder `out` and ranks
