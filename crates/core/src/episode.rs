@@ -4,7 +4,7 @@
 //! (each draws only from its own random stream); one physics step; the measures.
 
 use forage_comms::{FilterFeed, Medium, Message, Payload, PnpSource, Topology, TopologySpec};
-use forage_decision::{Estimates, GiveUpDraw, Strategy, StrategyKind, Task};
+use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, StrategyKind, Task};
 use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
 
@@ -125,7 +125,7 @@ pub struct Episode {
     events: Vec<ActivityEnd>,
     t: u64,
     cos_half_fov: f32,
-    /// `decision.give_up.draw = "per-look"`.
+    /// G? is drawn per look (the per-look reading and a strategy with an Eq. 18-19 P_g).
     per_look_give_up: bool,
     partitioning_sum: u64,
     /// Share of the team partitioning after each step (re-adaptation).
@@ -177,7 +177,15 @@ impl Episode {
         };
         let mut world = World::new(&arena.walls, params, speed);
         let strategy = forage_decision::build(cfg.strategy, &sc.decision);
-        let per_look_give_up = sc.decision.give_up.draw == GiveUpDraw::PerLook;
+        // G? is drawn per look under the per-look reading for a strategy whose G? is Eq. 18-19
+        // (its `give_up_probability` is `Some` for every context or for none), decided once.
+        let probe = GiveUpCtx {
+            est: &Estimates { t: [1.0; 6] },
+            side: CacheSide::Dropping,
+            t_m: 0.0,
+        };
+        let per_look_give_up = sc.decision.give_up.draw == GiveUpDraw::PerLook
+            && strategy.give_up_probability(&probe).is_some();
         let mut setup = stream_rng(cfg.seed, stream::SETUP);
         let n_source = n.div_ceil(2);
         let mut placed: Vec<Vec2> = Vec::with_capacity(n as usize);

@@ -66,8 +66,8 @@ pub struct StepCx<'a> {
     pub cache_delay: u64,
     /// Cosine of half the field of view.
     pub cos_half_fov: f32,
-    /// `decision.give_up.draw = "per-look"`: strategies with an Eq. 18-19 P_g draw at each
-    /// look without a cache (MODEL.md §2.5).
+    /// G? is drawn at each look without a cache (MODEL.md §2.5): `decision.give_up.draw =
+    /// "per-look"` and a strategy with an Eq. 18-19 P_g; otherwise the per-activity draw.
     pub per_look_give_up: bool,
 }
 
@@ -135,8 +135,8 @@ impl StepCx<'_> {
         self.strategy.give_up_cdf(&self.give_up_ctx(r))
     }
 
-    /// P_g(t_M) unrescaled when G? is drawn per look (the per-look reading and a strategy
-    /// with an Eq. 18-19 P_g); `None` when the per-activity draw of the CDF applies.
+    /// P_g(t_M) unrescaled when G? is drawn per look; `None` when the per-activity draw of the
+    /// CDF applies.
     fn per_look_probability(&self, r: &Robot) -> Option<f64> {
         if self.per_look_give_up {
             self.strategy.give_up_probability(&self.give_up_ctx(r))
@@ -407,10 +407,7 @@ impl StepCx<'_> {
 
         // G? by the per-activity draw: a robot in a cache activity that has not got a cache
         // yet (the threshold reading, and strategies without an Eq. 18-19 P_g).
-        if r.task.is_cache()
-            && self.per_look_probability(r).is_none()
-            && self.give_up_cdf(r) >= r.give_up_u
-        {
+        if r.task.is_cache() && !self.per_look_give_up && self.give_up_cdf(r) >= r.give_up_u {
             self.give_up(r, EndKind::GaveUp);
         }
         // Search timeout: a failed search.

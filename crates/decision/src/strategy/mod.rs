@@ -59,6 +59,7 @@ pub trait Strategy: Send + Sync + std::fmt::Debug {
     /// P_g(t_m) of Eq. 18-19, unrescaled (in [0, 1], nondecreasing in `t_m`), for strategies
     /// whose G? is Eq. 18-19; `None` for the others (thresholds, never giving up), which keep
     /// the per-activity draw of [`Strategy::give_up_cdf`] under every `decision.give_up.draw`.
+    /// `Some` for every context or for none (callers decide the draw once per episode).
     /// Under `per-look` the caller draws a fresh u at each look without a cache and gives up
     /// when `u < P_g`.
     fn give_up_probability(&self, _ctx: &GiveUpCtx<'_>) -> Option<f64> {
