@@ -99,11 +99,6 @@ impl Gama {
         &self.links
     }
 
-    /// The degree `robot` aims for now (`None` when out of range).
-    pub fn aimed_degree(&self, robot: RobotIndex) -> Option<u32> {
-        self.aimed.get(robot as usize).copied()
-    }
-
     /// `robot`'s filter (`None` when out of range).
     pub fn filter(&self, robot: RobotIndex) -> Option<&GamaFilter> {
         self.filters.get(robot as usize)
@@ -302,6 +297,7 @@ impl Topology for Gama {
         })
     }
 
+    /// The degree `robot` aims for now (`None` when out of range).
     fn aimed_degree(&self, robot: RobotIndex) -> Option<u32> {
         self.aimed.get(robot as usize).copied()
     }
