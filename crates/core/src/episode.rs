@@ -18,7 +18,7 @@ use crate::measures::{
 };
 use crate::observer::{Observer, StepView};
 use crate::recorders::{
-    DegreeSeries, FrameRecorder, Recorders, RobotTrace, TimeSeries, TraceDigest,
+    DegreeSeries, FrameRecorder, Recorders, RobotTrace, TimeSeries, TraceDigest, traced_mask,
 };
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
@@ -272,26 +272,13 @@ impl Episode {
             crate::rng::derive(cfg.seed, stream::MEDIUM),
         )
         .map_err(comms_err)?;
-        let traced = match &cfg.robot_trace {
-            None => vec![false; n as usize],
-            Some(ids) if ids.is_empty() => vec![true; n as usize],
-            Some(ids) => {
-                let mut t = vec![false; n as usize];
-                for &i in ids {
-                    match t.get_mut(i as usize) {
-                        Some(x) => *x = true,
-                        None => {
-                            return Err(CoreError::scenario(
-                                src,
-                                "trace-robots",
-                                format!("= {i} is not a robot (allowed: 0 to {})", n - 1),
-                            ));
-                        }
-                    }
-                }
-                t
-            }
-        };
+        let traced = traced_mask(cfg.robot_trace.as_deref(), n).map_err(|i| {
+            CoreError::scenario(
+                src,
+                "trace-robots",
+                format!("= {i} is not a robot (allowed: 0 to {})", n - 1),
+            )
+        })?;
         let cos_half_fov = libm::cos((sc.robot.field_of_view_deg / 2.0).to_radians()) as f32;
         let schedule_first = schedule.delay_at(0);
         let recorders = Recorders {

@@ -13,6 +13,23 @@ pub fn sample_due(every: u64, t: u64) -> bool {
     every > 0 && (t.is_multiple_of(every) || t == 1)
 }
 
+/// Which of `n` robots a `robot_trace` option traces: none for `None`, every robot for an
+/// empty list, else the listed ones; `Err(id)` names the first id that is not a robot.
+pub fn traced_mask(ids: Option<&[u32]>, n: u32) -> Result<Vec<bool>, u32> {
+    let n = n as usize;
+    match ids {
+        None => Ok(vec![false; n]),
+        Some([]) => Ok(vec![true; n]),
+        Some(ids) => {
+            let mut t = vec![false; n];
+            for &i in ids {
+                *t.get_mut(i as usize).ok_or(i)? = true;
+            }
+            Ok(t)
+        }
+    }
+}
+
 /// A time-series row after the first step and every `every` steps.
 #[derive(Clone, Debug, Default)]
 pub struct TimeSeries {

@@ -18,7 +18,7 @@ use crate::error::LabError;
 use forage_core::arena::{Arena, ElementKind};
 use forage_core::frame::Frame;
 use forage_core::measures::{RobotTraceRow, Summary, TimeRow};
-use forage_core::recorders::sample_due;
+use forage_core::recorders::{sample_due, traced_mask};
 use forage_core::{Episode, EpisodeConfig, EpisodeResult, Observer, StepView};
 
 /// Topics of a recording, in the order they are declared.
@@ -459,12 +459,8 @@ pub struct McapRecorder<W: std::io::Write + std::io::Seek> {
 impl<W: std::io::Write + std::io::Seek> McapRecorder<W> {
     /// A recorder of `cfg` writing to `out`.
     pub fn new(out: W, cfg: &EpisodeConfig) -> Result<Self, LabError> {
-        let n = cfg.robots as usize;
-        let traced = match &cfg.robot_trace {
-            None => vec![false; n],
-            Some(ids) if ids.is_empty() => vec![true; n],
-            Some(ids) => (0..n as u32).map(|i| ids.contains(&i)).collect(),
-        };
+        let traced = traced_mask(cfg.robot_trace.as_deref(), cfg.robots)
+            .map_err(|i| LabError::Recording(format!("robot {i} to trace is not a robot")))?;
         Ok(McapRecorder {
             writer: McapWriter::new(out, cfg)?,
             frames_every: cfg.record_every.unwrap_or(0),
@@ -529,11 +525,13 @@ pub fn record(mut cfg: EpisodeConfig, path: &std::path::Path) -> Result<EpisodeR
     let every = cfg.record_every.take().unwrap_or(10);
     let mut rec_cfg = cfg.clone();
     rec_cfg.record_every = Some(every);
+    // The episode checks its configuration before any file is made.
+    let episode = Episode::new(cfg)?;
     let tmp = crate::output::temporary_sibling(path);
     let file = std::fs::File::create(&tmp).map_err(io)?;
     let outcome = (|| {
         let mut rec = McapRecorder::new(std::io::BufWriter::new(file), &rec_cfg)?;
-        let result = Episode::new(cfg)?.run_with(&mut [&mut rec]);
+        let result = episode.run_with(&mut [&mut rec]);
         let out = rec.finish(&rec_cfg, &result.summary)?;
         let file = out.into_inner().map_err(|e| io(e.into_error()))?;
         file.sync_all().map_err(io)?;
