@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use forage_core::Episode;
+use forage_lab::LabError;
 use forage_lab::run_options::{RunOptionError, RunOptions};
 
 use crate::output::{check_writable, write_atomic};
@@ -99,7 +100,11 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     }
     let result = match &a.mcap {
         // The recording streams to its file as the episode runs.
-        Some(p) => forage_lab::recording::record(cfg, p).with_context(|| "--mcap")?,
+        Some(p) => forage_lab::recording::record(cfg, p).map_err(|e| match e {
+            // The file's errors name the flag; the episode's own errors speak for themselves.
+            LabError::Io { .. } | LabError::Recording(_) => anyhow::Error::new(e).context("--mcap"),
+            other => other.into(),
+        })?,
         None => Episode::new(cfg)?.run(),
     };
     if let Some(p) = &a.timeseries {
