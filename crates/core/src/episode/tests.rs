@@ -37,6 +37,24 @@ fn lonely(strategy: StrategyKind, draw: &str) -> Episode {
 // PS, DC, PC, DN, S, H: t_phi1 + t_phi2 = 200, t_Phi = 300.
 const FROZEN: [f64; 6] = [50.0, 50.0, 50.0, 50.0, 150.0, 150.0];
 
+/// The context of the robots' control steps at step `t` (cache delay 10), as the episode
+/// builds it.
+fn step_cx(ep: &mut Episode, t: u64) -> StepCx<'_> {
+    StepCx {
+        world: &mut ep.world,
+        arena: &ep.arena,
+        tams: &mut ep.tams,
+        strategy: ep.strategy.as_ref(),
+        scenario: &ep.cfg.scenario,
+        counters: &mut ep.counters,
+        events: &mut ep.events,
+        t,
+        cache_delay: 10,
+        cos_half_fov: ep.cos_half_fov,
+        per_look_give_up: ep.per_look_give_up,
+    }
+}
+
 /// Runs one dropping activity of robot 0 from step 0 with frozen estimates and give-up stream
 /// `seed`; returns the index of the look at which it gave up (looks at t_M = 0, 5, 10, ...),
 /// or `None` if it had not given up after `max_steps`, and the robot as it then is. The world
@@ -52,19 +70,7 @@ fn run_drop(ep: &mut Episode, est: [f64; 6], seed: u64, max_steps: u64) -> (Opti
     r.mode = Mode::Explore;
     r.est = Estimates { t: est };
     r.give_up_rng = stream_rng(seed, stream::GIVE_UP);
-    let mut cx = StepCx {
-        world: &mut ep.world,
-        arena: &ep.arena,
-        tams: &mut ep.tams,
-        strategy: ep.strategy.as_ref(),
-        scenario: &ep.cfg.scenario,
-        counters: &mut ep.counters,
-        events: &mut ep.events,
-        t: 0,
-        cache_delay: 10,
-        cos_half_fov: ep.cos_half_fov,
-        per_look_give_up: ep.per_look_give_up,
-    };
+    let mut cx = step_cx(ep, 0);
     for t in 0..max_steps {
         cx.t = t;
         cx.step(&mut r);
@@ -190,19 +196,8 @@ fn no_give_up_draw_while_approaching() {
     r.est = Estimates {
         t: [50.0, 200.0, 50.0, 50.0, 150.0, 150.0],
     };
-    let mut cx = StepCx {
-        world: &mut ep.world,
-        arena: &ep.arena,
-        tams: &mut ep.tams,
-        strategy: ep.strategy.as_ref(),
-        scenario: &ep.cfg.scenario,
-        counters: &mut ep.counters,
-        events: &mut ep.events,
-        t: 10,
-        cache_delay: 10,
-        cos_half_fov: ep.cos_half_fov,
-        per_look_give_up: true,
-    };
+    let mut cx = step_cx(&mut ep, 10);
+    assert!(cx.per_look_give_up, "the per-look reading is in force");
     let before = r.give_up_rng.clone();
     r.mode = Mode::Approach {
         element: 0,
