@@ -37,6 +37,8 @@ fn runs_of(sets: &[&str], strategy: StrategyKind, robots: u32) -> Vec<EpisodeRes
             let mut c = EpisodeConfig::new(sc.clone(), strategy, "step-down", seed);
             c.robots = robots;
             c.steps = Some(6_000);
+            // The state-trace digest (positions included) tells whether the arms differ.
+            c.trace_every = Some(100);
             c
         })
         .collect();
@@ -44,6 +46,20 @@ fn runs_of(sets: &[&str], strategy: StrategyKind, robots: u32) -> Vec<EpisodeRes
 }
 
 fn agree(with: &[EpisodeResult], without: &[EpisodeResult], what: &str) {
+    // The option must be in effect: with the same seeds, the two arms' state traces differ
+    // (were the option ignored, every pair would be identical and the agreement below
+    // trivial). The digest hashes every robot's position, so a shortcut that changes where a
+    // robot is counts even when it changes no event count.
+    let differ = with
+        .iter()
+        .zip(without)
+        .filter(|(a, b)| a.trace_digest != b.trace_digest)
+        .count();
+    assert!(
+        differ + 1 >= with.len(),
+        "{what}: only {differ} of {} paired episodes differ; is the option in effect?",
+        with.len()
+    );
     type Measure = fn(&EpisodeResult) -> f64;
     let measures: [(&str, Measure); 3] = [
         ("delivered", |r| r.summary.delivered as f64),
