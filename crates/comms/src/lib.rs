@@ -16,6 +16,7 @@
 //! Everything is deterministic: randomness comes only from seeded `rand_pcg::Pcg64Mcg`
 //! generators and no hash-map iteration order is ever observed.
 
+mod build;
 mod error;
 mod links;
 mod medium;
@@ -23,12 +24,13 @@ mod message;
 mod spec;
 mod topology;
 
+pub use build::build;
 pub use error::CommsError;
 pub use links::Links;
 pub use medium::{Medium, MediumCounters, MediumParams};
-pub use message::{Message, Payload, RobotIndex};
+pub use message::{Message, Outbox, Payload, RobotIndex};
 pub use spec::TopologySpec;
 pub use topology::{
-    ChangeMeasure, Detection, FilterFeed, FixedTopology, Full, Gama, GamaFilter, GamaParams,
-    GamaRule, GamaSnapshot, LinkChoice, PnpSource, Topology, build,
+    ChangeMeasure, Detection, EventNote, FilterFeed, FixedTopology, Full, Gama, GamaFilter,
+    GamaParams, GamaRule, LearningEvent, LinkChoice, PnpSource, Topology, TopologyFactory,
 };

@@ -8,7 +8,7 @@ use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CommsError, check_n};
-use crate::message::{Message, Payload, RobotIndex};
+use crate::message::{Message, Outbox, Payload, RobotIndex};
 use crate::topology::Topology;
 
 /// Parameters of the medium (`[comms]` section of a scenario).
@@ -113,6 +113,13 @@ impl Medium {
         let due = step.saturating_add(u64::from(self.latency));
         self.queue.entry(due).or_default().push(msg);
         self.in_flight += 1;
+    }
+
+    /// Emits every message of `outbox` at `step`, in order, and empties it.
+    pub fn send_all(&mut self, step: u64, outbox: &mut Outbox) {
+        for msg in outbox.drain() {
+            self.send(step, msg);
+        }
     }
 
     /// Emits `payload` from `from` to each of its current neighbours in `topology`

@@ -1,4 +1,5 @@
-//! The messages robots exchange: social-learning "updating" messages and link "hi"/"bye".
+//! The messages robots exchange: social-learning "updating" messages and link "hi"/"bye",
+//! and the [`Outbox`] a topology writes its link messages into.
 
 /// Index of a robot in the swarm, `0..n`.
 pub type RobotIndex = u32;
@@ -40,4 +41,41 @@ pub struct Message {
     pub to: RobotIndex,
     /// What it carries.
     pub payload: Payload,
+}
+
+/// The messages a topology wants sent, in order. A topology writes into it from its
+/// learning-event hook; the episode hands it to the medium ([`Medium::send_all`]), so no
+/// topology holds the medium.
+///
+/// [`Medium::send_all`]: crate::Medium::send_all
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outbox {
+    msgs: Vec<Message>,
+}
+
+impl Outbox {
+    /// An empty outbox.
+    pub fn new() -> Outbox {
+        Outbox::default()
+    }
+
+    /// Queues `msg` to be sent at the current step.
+    pub fn push(&mut self, msg: Message) {
+        self.msgs.push(msg);
+    }
+
+    /// The messages queued so far, oldest first.
+    pub fn messages(&self) -> &[Message] {
+        &self.msgs
+    }
+
+    /// Whether nothing is queued.
+    pub fn is_empty(&self) -> bool {
+        self.msgs.is_empty()
+    }
+
+    /// Takes every queued message out, oldest first (the outbox keeps its capacity).
+    pub fn drain(&mut self) -> std::vec::Drain<'_, Message> {
+        self.msgs.drain(..)
+    }
 }

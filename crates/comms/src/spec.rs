@@ -3,13 +3,18 @@
 
 use std::fmt;
 use std::str::FromStr;
+use std::sync::Arc;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::error::CommsError;
+use crate::topology::TopologyFactory;
 
 /// Which topology to build, with its parameter. Serialized as its canonical name.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// The built-in ones parse from their names; [`Custom`](TopologySpec::Custom) is a user
+/// crate's topology, made by its factory (two custom specs are equal when their names are).
+#[derive(Clone, Debug)]
 pub enum TopologySpec {
     /// `none`: no links.
     None,
@@ -24,6 +29,21 @@ pub enum TopologySpec {
     Full,
     /// `gama`: adaptive; each robot changes its own degree.
     Gama,
+    /// A topology from outside forage, named and built by its factory.
+    Custom(Arc<dyn TopologyFactory>),
+}
+
+impl PartialEq for TopologySpec {
+    fn eq(&self, other: &TopologySpec) -> bool {
+        use TopologySpec::*;
+        match (self, other) {
+            (None, None) | (Ring, Ring) | (Full, Full) | (Gama, Gama) => true,
+            (Regular(a), Regular(b)) => a == b,
+            (SmallWorld(a), SmallWorld(b)) => a == b,
+            (Custom(a), Custom(b)) => a.name() == b.name(),
+            _ => false,
+        }
+    }
 }
 
 impl TopologySpec {
@@ -81,6 +101,7 @@ impl fmt::Display for TopologySpec {
             TopologySpec::SmallWorld(p) => write!(f, "small-world:{p}"),
             TopologySpec::Full => f.write_str("full"),
             TopologySpec::Gama => f.write_str("gama"),
+            TopologySpec::Custom(factory) => f.write_str(&factory.name()),
         }
     }
 }

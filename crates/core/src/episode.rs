@@ -3,7 +3,9 @@
 //! Order within a step: the cache delay of the schedule; every robot's control step in id order
 //! (each draws only from its own random stream); one physics step; the measures.
 
-use forage_comms::{FilterFeed, Medium, Message, Payload, PnpSource, Topology, TopologySpec};
+use forage_comms::{
+    FilterFeed, LearningEvent, Medium, Message, Outbox, Payload, PnpSource, Topology, TopologySpec,
+};
 use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, StrategyKind, Task};
 use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
@@ -133,6 +135,8 @@ pub struct Episode {
     topology: Box<dyn Topology>,
     medium: Medium,
     inbox: Vec<Message>,
+    /// The topology's link messages of one learning event, handed to the medium at once.
+    outbox: Outbox,
     degree_sum: f64,
     spread_sum: f64,
     spread_samples: u64,
@@ -315,6 +319,7 @@ impl Episode {
             topology,
             medium,
             inbox: Vec::new(),
+            outbox: Outbox::new(),
             degree_sum: 0.0,
             spread_sum: 0.0,
             spread_samples: 0,
@@ -483,10 +488,15 @@ impl Episode {
             PnpSource::Completed => (r.measured.pnp(), completed),
         };
         let feed = fed && (g.feed == FilterFeed::All || emitter == i as u32);
-        let snap = self
-            .topology
-            .on_learning_event(i as u32, pnp, feed, self.t, &mut self.medium);
-        if snap.and_then(|s| s.detection).is_some() {
+        let event = LearningEvent {
+            robot: i as u32,
+            pnp,
+            feed,
+            step: self.t,
+        };
+        let note = self.topology.on_learning_event(&event, &mut self.outbox);
+        self.medium.send_all(self.t, &mut self.outbox);
+        if note.detection.is_some() {
             self.counters.detections += 1;
         }
         let robot = i as u32;
@@ -495,9 +505,9 @@ impl Episode {
                 step: self.t,
                 robot: i as u32,
                 pnp,
-                gamma: snap.map(|s| s.gamma),
-                detection: snap.and_then(|s| s.detection),
-                aimed_degree: snap.map(|s| s.aimed_degree),
+                gamma: note.gamma,
+                detection: note.detection,
+                aimed_degree: self.topology.aimed_degree(robot),
                 degree: self.topology.degree(i as u32),
                 task,
                 t_m,

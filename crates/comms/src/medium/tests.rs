@@ -1,8 +1,9 @@
 //! Unit tests for the medium: latency, loss, counters, broadcast and link delivery.
 
 use super::*;
+use crate::build;
 use crate::spec::TopologySpec;
-use crate::topology::{GamaParams, build};
+use crate::topology::GamaParams;
 
 fn topo(spec: TopologySpec, n: usize) -> Box<dyn Topology> {
     build(&spec, n, &GamaParams::default(), 1).expect("valid topology")

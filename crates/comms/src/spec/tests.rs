@@ -74,3 +74,33 @@ fn deserializes_from_its_name() {
         .to_string();
     assert!(e.contains("unknown topology \"star\""), "{e}");
 }
+
+/// A user topology: robot 0 linked to everyone (a star), made by its factory.
+#[derive(Debug)]
+struct StarFactory;
+
+impl TopologyFactory for StarFactory {
+    fn name(&self) -> String {
+        "star".into()
+    }
+
+    fn build(&self, n: usize, _seed: u64) -> Result<Box<dyn crate::Topology>, CommsError> {
+        let mut links = crate::Links::new(n);
+        for i in 1..n {
+            links.add(0, i as crate::RobotIndex);
+        }
+        Ok(Box::new(crate::FixedTopology::new("star".into(), links)))
+    }
+}
+
+#[test]
+fn a_custom_topology_is_built_by_its_factory_and_named_by_it() {
+    let spec = TopologySpec::Custom(Arc::new(StarFactory));
+    assert_eq!(spec.to_string(), "star");
+    assert_eq!(spec, TopologySpec::Custom(Arc::new(StarFactory)));
+    assert_ne!(spec, TopologySpec::Full);
+    let t = crate::build(&spec, 5, &crate::GamaParams::default(), 0).expect("star");
+    assert_eq!(t.name(), "star");
+    assert_eq!((t.degree(0), t.degree(3), t.links_held()), (4, 1, 4));
+    assert!(t.is_linked(0, 4) && !t.is_linked(1, 2));
+}

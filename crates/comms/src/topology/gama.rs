@@ -1,5 +1,6 @@
 //! The adaptive `gama` topology: each robot changes its own degree from the detected
-//! changes of its PnP, by sending `Hi` / `Bye` link messages through the medium.
+//! changes of its PnP, by writing `Hi` / `Bye` link messages into the [`Outbox`] that the
+//! episode hands to the medium.
 //!
 //! * Start: the ring's links; every robot aims for the low degree.
 //! * At each learning event of robot `i` the caller passes its PnP; the robot's
@@ -20,28 +21,14 @@ use std::collections::BTreeSet;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
-use super::Topology;
-use super::gama_filter::{Detection, GamaFilter};
+use super::gama_filter::GamaFilter;
 use super::gama_params::{GamaParams, LinkChoice};
 use super::gama_rule::GamaRule;
 use super::ring::ring_links;
+use super::{EventNote, LearningEvent, Topology};
 use crate::error::{CommsError, check_n};
 use crate::links::Links;
-use crate::medium::Medium;
-use crate::message::{Message, Payload, RobotIndex};
-
-/// What a gama learning event did, for logging.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GamaSnapshot {
-    /// The PnP given for this event.
-    pub pnp: f64,
-    /// The filter's gamma after this event (0 right after a detection).
-    pub gamma: f64,
-    /// The degree the robot aims for after this event.
-    pub aimed_degree: u32,
-    /// The detection at this event, if any.
-    pub detection: Option<Detection>,
-}
+use crate::message::{Message, Outbox, Payload, RobotIndex};
 
 /// Kind codes in the pending set (ordered so a robot's pending messages are one range).
 const HI: u8 = 0;
@@ -132,7 +119,7 @@ impl Gama {
     }
 
     /// The link policy for `robot` at `step` (see the module docs).
-    fn run_policy(&mut self, robot: RobotIndex, step: u64, medium: &mut Medium) {
+    fn run_policy(&mut self, robot: RobotIndex, outbox: &mut Outbox) {
         let n = self.links.n();
         let mut projected = self.links.degree(robot) as i64;
         for &(_, to, kind) in self.pending_range(robot) {
@@ -198,14 +185,11 @@ impl Gama {
         }
         for &to in &chosen[..take] {
             self.pending.insert((robot, to, kind));
-            medium.send(
-                step,
-                Message {
-                    from: robot,
-                    to,
-                    payload,
-                },
-            );
+            outbox.push(Message {
+                from: robot,
+                to,
+                payload,
+            });
         }
         self.scratch = chosen;
     }
@@ -263,20 +247,18 @@ impl Topology for Gama {
         self.forget(msg);
     }
 
-    /// Updates `robot`'s filter with `pnp` when `feed`, sets its aim by the rule (a change of
-    /// aim needs `min_dwell` filter updates since the last one), runs the link policy
-    /// (sending through `medium` at `step`) and returns the snapshot. `None` for an
-    /// out-of-range robot.
-    fn on_learning_event(
-        &mut self,
-        robot: RobotIndex,
-        pnp: f64,
-        feed: bool,
-        step: u64,
-        medium: &mut Medium,
-    ) -> Option<GamaSnapshot> {
+    /// Updates the robot's filter with the event's PnP when it feeds it, sets its aim by the
+    /// rule (a change of aim needs `min_dwell` filter updates since the last one), runs the
+    /// link policy (its `Hi` / `Bye` go into `outbox`) and reports gamma and the detection.
+    /// An out-of-range robot is ignored.
+    fn on_learning_event(&mut self, event: &LearningEvent, outbox: &mut Outbox) -> EventNote {
+        let &LearningEvent {
+            robot, pnp, feed, ..
+        } = event;
         let i = robot as usize;
-        let filter = self.filters.get_mut(i)?;
+        let Some(filter) = self.filters.get_mut(i) else {
+            return EventNote::default();
+        };
         let detection = if feed { filter.update(pnp) } else { None };
         let gamma = filter.gamma();
         if feed {
@@ -288,13 +270,11 @@ impl Topology for Gama {
                 self.since_flip[i] = 0;
             }
         }
-        self.run_policy(robot, step, medium);
-        Some(GamaSnapshot {
-            pnp,
-            gamma,
-            aimed_degree: self.aimed[i],
+        self.run_policy(robot, outbox);
+        EventNote {
+            gamma: Some(gamma),
             detection,
-        })
+        }
     }
 
     /// The degree `robot` aims for now (`None` when out of range).

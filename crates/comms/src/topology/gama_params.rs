@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::gama_filter::ChangeMeasure;
+use super::gama_change::ChangeMeasure;
 use super::gama_rule::{FilterFeed, GamaRule, PnpSource};
 use crate::error::CommsError;
 

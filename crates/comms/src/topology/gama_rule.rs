@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::gama_filter::Detection;
+use super::gama_change::Detection;
 
 /// The aim rule (`gama.rule`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]

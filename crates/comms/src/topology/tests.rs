@@ -4,6 +4,7 @@ use proptest::prelude::*;
 
 use super::*;
 use crate::links::Links;
+use crate::{TopologySpec, build};
 
 fn topo(spec: TopologySpec, n: usize, seed: u64) -> Box<dyn Topology> {
     build(&spec, n, &GamaParams::default(), seed).expect("valid topology")
@@ -220,8 +221,15 @@ fn static_topologies_ignore_links_and_learning_events() {
         payload: crate::Payload::Hi,
     });
     assert!(!t.is_linked(0, 2));
-    let mut m = Medium::new(5, &crate::MediumParams::default(), 0).expect("medium");
-    assert_eq!(t.on_learning_event(0, 1.0, true, 0, &mut m), None);
+    let mut out = crate::Outbox::new();
+    let event = LearningEvent {
+        robot: 0,
+        pnp: 1.0,
+        feed: true,
+        step: 0,
+    };
+    assert_eq!(t.on_learning_event(&event, &mut out), EventNote::default());
+    assert!(out.is_empty());
 }
 
 #[test]

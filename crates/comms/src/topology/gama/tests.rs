@@ -1,7 +1,9 @@
 //! Unit tests for the gama topology: aims, link policy, pending tracking, delivery.
 
 use super::*;
+use crate::medium::Medium;
 use crate::medium::MediumParams;
+use crate::topology::Detection;
 
 /// The thesis's rule (the reference these tests were written for).
 fn thesis() -> GamaParams {
@@ -24,6 +26,42 @@ fn medium(n: usize, loss: f64) -> Medium {
 
 fn degrees(g: &Gama) -> Vec<usize> {
     (0..g.n() as RobotIndex).map(|r| g.degree(r)).collect()
+}
+
+/// What one learning event did, as the trace records it.
+#[derive(Debug, PartialEq)]
+struct Snap {
+    pnp: f64,
+    gamma: f64,
+    aimed_degree: u32,
+    detection: Option<Detection>,
+}
+
+/// Robot `robot` learns (`pnp`, `feed`) at `step`; its link messages go to the medium at
+/// `step`, as the episode sends them. `None` for an out-of-range robot.
+fn learn(
+    g: &mut Gama,
+    m: &mut Medium,
+    robot: RobotIndex,
+    pnp: f64,
+    feed: bool,
+    step: u64,
+) -> Option<Snap> {
+    let mut out = Outbox::new();
+    let event = LearningEvent {
+        robot,
+        pnp,
+        feed,
+        step,
+    };
+    let note = g.on_learning_event(&event, &mut out);
+    m.send_all(step, &mut out);
+    Some(Snap {
+        pnp,
+        gamma: note.gamma?,
+        aimed_degree: g.aimed_degree(robot)?,
+        detection: note.detection,
+    })
 }
 
 /// Drains robot `r`'s inbox and returns (from, payload) pairs.
@@ -49,12 +87,10 @@ fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
     let mut m = medium(n, 0.0);
 
     // First event: just stores the PnP; projected degree 2 == aim 2: nothing sent.
-    let s = g
-        .on_learning_event(0, 1.0, true, 0, &mut m)
-        .expect("in range");
+    let s = learn(&mut g, &mut m, 0, 1.0, true, 0).expect("in range");
     assert_eq!(
         s,
-        GamaSnapshot {
+        Snap {
             pnp: 1.0,
             gamma: 0.0,
             aimed_degree: 2,
@@ -64,9 +100,7 @@ fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
     assert_eq!(m.counters().sent, 0);
 
     // PnP doubles: 0.9 ln 2 > 0.15 -> Up: aim n - 1 = 5; hi to the 3 robots not linked.
-    let s = g
-        .on_learning_event(0, 2.0, true, 1, &mut m)
-        .expect("in range");
+    let s = learn(&mut g, &mut m, 0, 2.0, true, 1).expect("in range");
     assert_eq!(s.detection, Some(Detection::Up));
     assert_eq!(s.aimed_degree, 5);
     assert_eq!(s.gamma, 0.0);
@@ -75,7 +109,7 @@ fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
     assert_eq!(degrees(&g), vec![2; 6], "links change only at delivery");
 
     // Another event before delivery: the hi are in flight, nothing duplicated.
-    g.on_learning_event(0, 2.0, true, 1, &mut m);
+    learn(&mut g, &mut m, 0, 2.0, true, 1);
     assert_eq!(m.counters().link_sent, 3);
 
     m.deliver(1, &mut g);
@@ -96,9 +130,7 @@ fn jump_aims_high_then_drop_aims_low_keeping_ring_neighbours() {
 
     // PnP halves: 0.9 ln 0.5 < -0.15 -> Down: aim 2; bye over the 3 surplus links,
     // keeping the ring neighbours 1 and 5.
-    let s = g
-        .on_learning_event(0, 1.0, true, 3, &mut m)
-        .expect("in range");
+    let s = learn(&mut g, &mut m, 0, 1.0, true, 3).expect("in range");
     assert_eq!(s.detection, Some(Detection::Down));
     assert_eq!(s.aimed_degree, 2);
     assert_eq!(m.counters().link_sent, 6);
@@ -117,14 +149,12 @@ fn receivers_trim_their_own_surplus_at_their_events() {
     let n = 6;
     let mut g = gama(n, thesis());
     let mut m = medium(n, 0.0);
-    g.on_learning_event(0, 1.0, true, 0, &mut m);
-    g.on_learning_event(0, 2.0, true, 0, &mut m);
+    learn(&mut g, &mut m, 0, 1.0, true, 0);
+    learn(&mut g, &mut m, 0, 2.0, true, 0);
     m.deliver(1, &mut g);
     assert_eq!(g.degree(3), 3);
     // Robot 3 aims for 2 and holds 3 (2, 4 and 0): it byes the non-ring one, robot 0.
-    let s = g
-        .on_learning_event(3, 1.0, true, 1, &mut m)
-        .expect("in range");
+    let s = learn(&mut g, &mut m, 3, 1.0, true, 1).expect("in range");
     assert_eq!((s.aimed_degree, s.detection), (2, None));
     m.deliver(2, &mut g);
     assert_eq!(g.links().neighbours(3), &[2, 4]);
@@ -133,7 +163,7 @@ fn receivers_trim_their_own_surplus_at_their_events() {
     assert_eq!(inbox(&mut m, 0), vec![(3, Payload::Bye)]);
     // ... until its next event, when it greets robot 3 again.
     let sent = m.counters().link_sent;
-    g.on_learning_event(0, 2.0, true, 2, &mut m);
+    learn(&mut g, &mut m, 0, 2.0, true, 2);
     assert_eq!(m.counters().link_sent, sent + 1);
     m.deliver(3, &mut g);
     assert_eq!(g.degree(0), 5);
@@ -148,8 +178,8 @@ fn ring_choice_greets_in_ascending_order_from_i_plus_1_wrapping() {
     };
     let mut g = gama(n, params);
     let mut m = medium(n, 0.0);
-    g.on_learning_event(7, 1.0, true, 0, &mut m);
-    g.on_learning_event(7, 2.0, true, 0, &mut m);
+    learn(&mut g, &mut m, 7, 1.0, true, 0);
+    learn(&mut g, &mut m, 7, 2.0, true, 0);
     m.deliver(1, &mut g);
     // Ring neighbours 6, 8; shortfall 3: 9, 0, 1.
     assert_eq!(g.links().neighbours(7), &[0, 1, 6, 8, 9]);
@@ -165,11 +195,11 @@ fn random_choice_is_seeded_and_respects_counts() {
         };
         let mut g = Gama::new(12, &params, seed).expect("valid");
         let mut m = medium(12, 0.0);
-        g.on_learning_event(0, 1.0, true, 0, &mut m);
-        g.on_learning_event(0, 2.0, true, 0, &mut m);
+        learn(&mut g, &mut m, 0, 1.0, true, 0);
+        learn(&mut g, &mut m, 0, 2.0, true, 0);
         m.deliver(1, &mut g);
         let high = g.links().neighbours(0).to_vec();
-        g.on_learning_event(0, 1.0, true, 1, &mut m);
+        learn(&mut g, &mut m, 0, 1.0, true, 1);
         m.deliver(2, &mut g);
         (high, g.links().neighbours(0).to_vec())
     };
@@ -195,13 +225,13 @@ fn lost_link_messages_are_forgotten_and_resent() {
     let n = 6;
     let mut g = gama(n, thesis());
     let mut m = medium(n, 1.0);
-    g.on_learning_event(0, 1.0, true, 0, &mut m);
-    g.on_learning_event(0, 2.0, true, 0, &mut m);
+    learn(&mut g, &mut m, 0, 1.0, true, 0);
+    learn(&mut g, &mut m, 0, 2.0, true, 0);
     m.deliver(1, &mut g);
     assert_eq!(m.counters().lost, 3);
     assert_eq!(g.pending_from(0), 0);
     assert_eq!(g.degree(0), 2);
-    g.on_learning_event(0, 2.0, true, 1, &mut m);
+    learn(&mut g, &mut m, 0, 2.0, true, 1);
     assert_eq!(m.counters().link_sent, 6, "re-sent after the loss");
 }
 
@@ -209,10 +239,10 @@ fn lost_link_messages_are_forgotten_and_resent() {
 fn out_of_range_and_tiny_swarms() {
     let mut g = gama(2, thesis());
     let mut m = medium(2, 0.0);
-    assert_eq!(g.on_learning_event(5, 1.0, true, 0, &mut m), None);
+    assert_eq!(learn(&mut g, &mut m, 5, 1.0, true, 0), None);
     assert_eq!(g.degree_bounds(), (1, 1));
-    g.on_learning_event(0, 1.0, true, 0, &mut m);
-    g.on_learning_event(0, 9.0, true, 0, &mut m);
+    learn(&mut g, &mut m, 0, 1.0, true, 0);
+    learn(&mut g, &mut m, 0, 9.0, true, 0);
     assert_eq!(
         m.counters().sent,
         0,
@@ -238,7 +268,7 @@ fn aims(params: GamaParams, pnps: &[f64]) -> Vec<u32> {
     pnps.iter()
         .enumerate()
         .map(|(t, &p)| {
-            g.on_learning_event(0, p, true, t as u64, &mut m)
+            learn(&mut g, &mut m, 0, p, true, t as u64)
                 .expect("in range")
                 .aimed_degree
         })
@@ -300,12 +330,10 @@ fn an_unfed_event_leaves_the_filter_and_the_aim() {
     let n = 6;
     let mut g = gama(n, with_rule(GamaRule::Level));
     let mut m = medium(n, 0.0);
-    g.on_learning_event(0, 0.5, true, 0, &mut m);
+    learn(&mut g, &mut m, 0, 0.5, true, 0);
     let before = g.filter(0).cloned();
     // A give-up under pnp_from = completed is not fed: PnP 5.0 changes nothing.
-    let s = g
-        .on_learning_event(0, 5.0, false, 1, &mut m)
-        .expect("in range");
+    let s = learn(&mut g, &mut m, 0, 5.0, false, 1).expect("in range");
     assert_eq!(g.filter(0).cloned(), before);
     assert_eq!(s.aimed_degree, 2);
     assert_eq!(s.detection, None);
