@@ -161,6 +161,7 @@ fn spec_from_flags(a: &SweepArgs) -> anyhow::Result<GridSpec> {
         seed: a.seed.unwrap_or(2026),
         grid: parse_grid(&a.grid)?,
         baselines: a.baselines,
+        plugins: forage_lab::Plugins::new(),
     })
 }
 

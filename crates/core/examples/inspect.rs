@@ -10,7 +10,12 @@ fn main() {
     let n: u32 = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(10);
     let sets: Vec<String> = args.iter().skip(5).cloned().collect();
     let sc = Scenario::load(&scen, &sets).unwrap();
-    let mut cfg = EpisodeConfig::new(sc, strat.parse().unwrap(), &ch, 7);
+    let mut cfg = EpisodeConfig::new(
+        sc,
+        strat.parse::<forage_core::StrategyKind>().unwrap(),
+        &ch,
+        7,
+    );
     cfg.robots = n;
     let mut ep = Episode::new(cfg).unwrap();
     let mut occ = [[0u64; 6]; 6];

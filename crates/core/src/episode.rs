@@ -6,7 +6,7 @@
 use forage_comms::{
     FilterFeed, LearningEvent, Medium, Message, Outbox, Payload, PnpSource, Topology, TopologySpec,
 };
-use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, StrategyKind, Task};
+use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, StrategySpec, Task};
 use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
 
@@ -48,8 +48,8 @@ pub struct EpisodeConfig {
     pub scenario: Scenario,
     /// Team size.
     pub robots: u32,
-    /// Decision strategy.
-    pub strategy: StrategyKind,
+    /// Decision strategy (built in, or a user's through its factory).
+    pub strategy: StrategySpec,
     /// Challenge name (built in or a schedule of the scenario).
     pub challenge: String,
     /// Episode seed.
@@ -72,7 +72,12 @@ pub struct EpisodeConfig {
 
 impl EpisodeConfig {
     /// A configuration with the scenario's defaults.
-    pub fn new(scenario: Scenario, strategy: StrategyKind, challenge: &str, seed: u64) -> Self {
+    pub fn new(
+        scenario: Scenario,
+        strategy: impl Into<StrategySpec>,
+        challenge: &str,
+        seed: u64,
+    ) -> Self {
         let robots = scenario.robots;
         let topology = scenario.topology.clone();
         EpisodeConfig {
@@ -82,7 +87,7 @@ impl EpisodeConfig {
             degree_series: false,
             scenario,
             robots,
-            strategy,
+            strategy: strategy.into(),
             challenge: challenge.to_string(),
             seed,
             steps: None,
@@ -180,7 +185,7 @@ impl Episode {
             substeps: PhysicsParams::substeps_for(speed, substep_travel),
         };
         let mut world = World::new(&arena.walls, params, speed);
-        let strategy = forage_decision::build(cfg.strategy, &sc.decision);
+        let strategy = cfg.strategy.build(&sc.decision);
         // G? is drawn per look under the per-look reading for a strategy whose G? is Eq. 18-19
         // (its `give_up_probability` is `Some` for every context or for none), decided once.
         let probe = GiveUpCtx {

@@ -27,5 +27,8 @@ pub use initial_estimates::InitialEstimates;
 pub use learn::learn;
 pub use params::{DecisionParams, GiveUpDraw, GiveUpParams, ParamError};
 pub use partition::{estimated_partition_probability, partition_probability};
-pub use strategy::{GiveUpCtx, PartitionCtx, Strategy, StrategyKind, UnknownStrategy, build};
+pub use strategy::{
+    GiveUpCtx, PartitionCtx, Strategy, StrategyFactory, StrategyKind, StrategySpec,
+    UnknownStrategy, build,
+};
 pub use task::{CacheSide, Task};

@@ -10,6 +10,7 @@ pub mod calibrate;
 pub mod detection;
 pub mod error;
 pub mod output;
+pub mod plugins;
 pub mod recording;
 pub mod run_options;
 pub mod stats;
@@ -17,4 +18,5 @@ pub mod sweep;
 pub mod sweep_folder;
 
 pub use error::LabError;
+pub use plugins::Plugins;
 pub use sweep_folder::SweepFolder;

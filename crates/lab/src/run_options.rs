@@ -121,7 +121,7 @@ mod tests {
         let cfg = o.build().expect("build");
         assert_eq!(
             (cfg.strategy, cfg.challenge.as_str(), cfg.robots, cfg.steps),
-            (StrategyKind::Greedy, "step-up", 12, Some(50))
+            (StrategyKind::Greedy.into(), "step-up", 12, Some(50))
         );
         assert_eq!((cfg.topology, cfg.seed), (TopologySpec::Ring, 3));
         assert_eq!(cfg.scenario.robot.speed, 0.02);

@@ -9,13 +9,14 @@
 use std::fmt::Write as _;
 
 use forage_comms::TopologySpec;
-use forage_decision::StrategyKind;
+use forage_decision::{StrategyKind, StrategySpec};
 use rayon::prelude::*;
 
 use std::collections::BTreeMap;
 
 use crate::borda::{Entry, Standing, borda, default_points, rank_cell};
 use crate::error::LabError;
+use crate::plugins::Plugins;
 use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
 use forage_core::CoreError;
 use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
@@ -50,6 +51,10 @@ pub struct GridSpec {
     pub grid: Vec<(String, Vec<String>)>,
     /// Add `always` and `never` (with `none`, under `constant-short`) for the switching reference.
     pub baselines: bool,
+    /// A user crate's strategies and topologies that the names above may also name (not
+    /// saved in `grid.json`: a folder of a plugin sweep is opened with the same plugins).
+    #[serde(skip)]
+    pub plugins: Plugins,
 }
 
 /// Where an episode sits in the grid; orders the result files.
@@ -104,7 +109,8 @@ impl GridSpec {
         self.topologies
             .iter()
             .map(|t| {
-                t.parse::<TopologySpec>()
+                self.plugins
+                    .topology(t)
                     .map_or_else(|_| t.clone(), |s| s.to_string())
             })
             .collect()
@@ -171,29 +177,23 @@ impl GridSpec {
         let strategies = self
             .strategies
             .iter()
-            .map(|s| {
-                s.parse::<StrategyKind>()
-                    .map_err(|e| bad("strategies", e.to_string()))
-            })
+            .map(|s| self.plugins.strategy(s).map_err(|e| bad("strategies", e)))
             .collect::<Result<Vec<_>, _>>()?;
         let topologies = self
             .topologies
             .iter()
-            .map(|s| {
-                s.parse::<TopologySpec>()
-                    .map_err(|e| bad("topologies", e.to_string()))
-            })
+            .map(|s| self.plugins.topology(s).map_err(|e| bad("topologies", e)))
             .collect::<Result<Vec<_>, _>>()?;
         let mut out: Vec<(SweepKey, EpisodeConfig)> = Vec::new();
         for combo in self.combos() {
             let sc = self.scenario_for(&combo)?;
             let steps = self.steps.unwrap_or(sc.steps);
-            let mut cells: Vec<(String, Vec<(StrategyKind, TopologySpec)>)> = Vec::new();
+            let mut cells: Vec<(String, Vec<(StrategySpec, TopologySpec)>)> = Vec::new();
             for ch in &self.challenges {
                 forage_core::challenge::Schedule::from_name(ch, &sc, steps)?;
                 let pairs = strategies
                     .iter()
-                    .flat_map(|s| topologies.iter().map(move |t| (*s, t.clone())))
+                    .flat_map(|s| topologies.iter().map(move |t| (s.clone(), t.clone())))
                     .collect();
                 cells.push((ch.clone(), pairs));
             }
@@ -201,8 +201,8 @@ impl GridSpec {
                 cells.push((
                     "constant-short".into(),
                     vec![
-                        (StrategyKind::Always, TopologySpec::None),
-                        (StrategyKind::Never, TopologySpec::None),
+                        (StrategyKind::Always.into(), TopologySpec::None),
+                        (StrategyKind::Never.into(), TopologySpec::None),
                     ],
                 ));
             }
@@ -214,7 +214,7 @@ impl GridSpec {
                             seed = derive(seed, label_hash(&combo.join(";")));
                         }
                         for (strategy, topology) in &pairs {
-                            let mut c = EpisodeConfig::new(sc.clone(), *strategy, &ch, seed);
+                            let mut c = EpisodeConfig::new(sc.clone(), strategy.clone(), &ch, seed);
                             c.robots = robots;
                             c.steps = self.steps;
                             c.topology = topology.clone();

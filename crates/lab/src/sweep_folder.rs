@@ -19,6 +19,7 @@ use forage_core::EpisodeConfig;
 use crate::borda_files::rank_and_write;
 use crate::error::LabError;
 use crate::output::write_atomic;
+use crate::plugins::Plugins;
 use crate::sweep::{GridSpec, SweepKey, episode_line, line_key, run_streaming, timing_line};
 
 /// The K-th of N deterministic slices of a grid (1-based): episode i belongs to it when
@@ -132,6 +133,13 @@ impl SweepFolder {
             spec,
             shard,
         })
+    }
+
+    /// The same folder with `plugins` to resolve its strategy and topology names (a folder
+    /// opened from disk knows only forage's own; a plugin sweep is resumed with its plugins).
+    pub fn with_plugins(mut self, plugins: Plugins) -> SweepFolder {
+        self.spec.plugins = plugins;
+        self
     }
 
     /// The folder.

@@ -4,7 +4,7 @@
 
 use super::*;
 use crate::tam::CacheState;
-use forage_decision::{CacheSide, GiveUpCtx};
+use forage_decision::{CacheSide, GiveUpCtx, StrategyKind};
 
 fn scenario(draw: &str) -> Scenario {
     Scenario::load(

@@ -8,8 +8,8 @@ use crate::Task;
 pub struct Always;
 
 impl Strategy for Always {
-    fn kind(&self) -> StrategyKind {
-        StrategyKind::Always
+    fn name(&self) -> &str {
+        StrategyKind::Always.name()
     }
     fn partition_probability(&self, _ctx: &PartitionCtx<'_>) -> f64 {
         1.0

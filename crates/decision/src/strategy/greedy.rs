@@ -24,8 +24,8 @@ impl Greedy {
 }
 
 impl Strategy for Greedy {
-    fn kind(&self) -> StrategyKind {
-        StrategyKind::Greedy
+    fn name(&self) -> &str {
+        StrategyKind::Greedy.name()
     }
     fn partition_probability(&self, ctx: &PartitionCtx<'_>) -> f64 {
         let a = ctx.est.t_phi_sum();

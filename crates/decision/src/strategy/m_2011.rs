@@ -29,8 +29,8 @@ impl M2011 {
 }
 
 impl Strategy for M2011 {
-    fn kind(&self) -> StrategyKind {
-        StrategyKind::M2011
+    fn name(&self) -> &str {
+        StrategyKind::M2011.name()
     }
     fn partition_probability(&self, ctx: &PartitionCtx<'_>) -> f64 {
         estimated_partition_probability(ctx.est, self.s)

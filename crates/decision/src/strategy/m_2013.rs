@@ -24,8 +24,8 @@ impl M2013 {
 }
 
 impl Strategy for M2013 {
-    fn kind(&self) -> StrategyKind {
-        StrategyKind::M2013
+    fn name(&self) -> &str {
+        StrategyKind::M2013.name()
     }
     fn partition_probability(&self, ctx: &PartitionCtx<'_>) -> f64 {
         estimated_partition_probability(ctx.est, self.s)

@@ -27,8 +27,8 @@ impl MAgu {
 }
 
 impl Strategy for MAgu {
-    fn kind(&self) -> StrategyKind {
-        StrategyKind::MAgu
+    fn name(&self) -> &str {
+        StrategyKind::MAgu.name()
     }
     fn partition_probability(&self, ctx: &PartitionCtx<'_>) -> f64 {
         estimated_partition_probability(ctx.est, self.s)

@@ -29,8 +29,8 @@ impl MSgu {
 }
 
 impl Strategy for MSgu {
-    fn kind(&self) -> StrategyKind {
-        StrategyKind::MSgu
+    fn name(&self) -> &str {
+        StrategyKind::MSgu.name()
     }
     fn partition_probability(&self, ctx: &PartitionCtx<'_>) -> f64 {
         estimated_partition_probability(ctx.est, self.s)

@@ -1,4 +1,5 @@
-//! The `Strategy` trait (P?, G?, abandon rule, first nest task), its contexts, and `build`.
+//! The `Strategy` trait (P?, G?, abandon rule, first nest task), its contexts, `build`, and
+//! the [`StrategySpec`] through which a user crate adds a strategy of its own.
 
 #[cfg(test)]
 mod tests;
@@ -12,6 +13,7 @@ mod m_agu;
 mod m_sgu;
 mod never;
 mod oracle;
+mod spec;
 
 pub use always::Always;
 pub use greedy::Greedy;
@@ -22,6 +24,7 @@ pub use m_agu::MAgu;
 pub use m_sgu::MSgu;
 pub use never::Never;
 pub use oracle::Oracle;
+pub use spec::{StrategyFactory, StrategySpec};
 
 use crate::{CacheSide, DecisionParams, Estimates, Task};
 
@@ -46,10 +49,12 @@ pub struct GiveUpCtx<'a> {
     pub t_m: f64,
 }
 
-/// A decision strategy.
+/// A decision strategy. A user crate may implement it and make it buildable through a
+/// [`StrategyFactory`] in [`StrategySpec::Custom`].
 pub trait Strategy: Send + Sync + std::fmt::Debug {
-    /// Which strategy this is.
-    fn kind(&self) -> StrategyKind;
+    /// The strategy's name, as it appears in result files (a built-in's is its
+    /// [`StrategyKind::name`]).
+    fn name(&self) -> &str;
     /// P?: the probability of partitioning (using the cache); in [0, 1].
     fn partition_probability(&self, ctx: &PartitionCtx<'_>) -> f64;
     /// G(t_m): the probability of having given up by `ctx.t_m`; in [0, 1], nondecreasing in

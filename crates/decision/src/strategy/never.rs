@@ -8,8 +8,8 @@ use crate::Task;
 pub struct Never;
 
 impl Strategy for Never {
-    fn kind(&self) -> StrategyKind {
-        StrategyKind::Never
+    fn name(&self) -> &str {
+        StrategyKind::Never.name()
     }
     fn partition_probability(&self, _ctx: &PartitionCtx<'_>) -> f64 {
         0.0

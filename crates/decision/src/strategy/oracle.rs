@@ -26,8 +26,8 @@ impl Oracle {
 }
 
 impl Strategy for Oracle {
-    fn kind(&self) -> StrategyKind {
-        StrategyKind::Oracle
+    fn name(&self) -> &str {
+        StrategyKind::Oracle.name()
     }
     fn partition_probability(&self, ctx: &PartitionCtx<'_>) -> f64 {
         if ctx.true_cache_delay < self.crossover_delay {

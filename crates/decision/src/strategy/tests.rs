@@ -54,10 +54,15 @@ fn unknown_name() {
     );
 }
 
+/// The built-in kind of a strategy, from its name.
+fn kind_of(s: &dyn Strategy) -> StrategyKind {
+    s.name().parse().expect("a built-in strategy")
+}
+
 #[test]
 fn build_gives_the_right_kind() {
     for (k, s) in StrategyKind::ALL.into_iter().zip(all()) {
-        assert_eq!(s.kind(), k);
+        assert_eq!(kind_of(s.as_ref()), k);
     }
 }
 
@@ -67,21 +72,26 @@ fn abandon_rules_and_first_nest_task() {
     let cache_only = [DC, PC];
     let every = [DC, PC, S, H];
     for s in all() {
-        let want: &[Task] = match s.kind() {
+        let want: &[Task] = match kind_of(s.as_ref()) {
             StrategyKind::Always | StrategyKind::Never => &[],
             StrategyKind::M2011 | StrategyKind::M2013 | StrategyKind::Greedy => &cache_only,
             StrategyKind::MSgu | StrategyKind::MAgu | StrategyKind::Oracle => &every,
         };
         for t in Task::ALL {
-            assert_eq!(s.abandons(t), want.contains(&t), "{} {t}", s.kind());
+            assert_eq!(
+                s.abandons(t),
+                want.contains(&t),
+                "{} {t}",
+                kind_of(s.as_ref())
+            );
         }
         assert!(!s.abandons(PS) && !s.abandons(DN));
-        let first = if s.kind() == StrategyKind::Never {
+        let first = if kind_of(s.as_ref()) == StrategyKind::Never {
             H
         } else {
             PC
         };
-        assert_eq!(s.first_nest_task(), first, "{}", s.kind());
+        assert_eq!(s.first_nest_task(), first, "{}", kind_of(s.as_ref()));
     }
 }
 
@@ -97,14 +107,18 @@ fn partition_probabilities() {
     let eq17 = 0.999_447_221_363_076_4;
     for s in all() {
         let got = s.partition_probability(&ctx);
-        let want = match s.kind() {
+        let want = match kind_of(s.as_ref()) {
             StrategyKind::Always => 1.0,
             StrategyKind::Never => 0.0,
             StrategyKind::Greedy => 0.9,
             StrategyKind::Oracle => 1.0,
             _ => eq17,
         };
-        assert!((got - want).abs() < 1e-12, "{}: {got} vs {want}", s.kind());
+        assert!(
+            (got - want).abs() < 1e-12,
+            "{}: {got} vs {want}",
+            kind_of(s.as_ref())
+        );
     }
     let greedy = build(StrategyKind::Greedy, &p);
     let dear = e.with_override(Task::H, 0.0).with_override(Task::S, 500.0); // B = 500 < A
@@ -301,18 +315,18 @@ proptest! {
         let (lo, hi) = if t1 <= t2 { (t1, t2) } else { (t2, t1) };
         for s in all() {
             let p = s.partition_probability(&PartitionCtx { est: &e, true_cache_delay: delay });
-            prop_assert!((0.0..=1.0).contains(&p), "{} P = {}", s.kind(), p);
+            prop_assert!((0.0..=1.0).contains(&p), "{} P = {}", kind_of(s.as_ref()), p);
             let g_lo = s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m: lo });
             let g_hi = s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m: hi });
-            prop_assert!((0.0..=1.0).contains(&g_lo), "{} G = {}", s.kind(), g_lo);
-            prop_assert!((0.0..=1.0).contains(&g_hi), "{} G = {}", s.kind(), g_hi);
-            prop_assert!(g_lo <= g_hi, "{}: G({}) = {} > G({}) = {}", s.kind(), lo, g_lo, hi, g_hi);
+            prop_assert!((0.0..=1.0).contains(&g_lo), "{} G = {}", kind_of(s.as_ref()), g_lo);
+            prop_assert!((0.0..=1.0).contains(&g_hi), "{} G = {}", kind_of(s.as_ref()), g_hi);
+            prop_assert!(g_lo <= g_hi, "{}: G({}) = {} > G({}) = {}", kind_of(s.as_ref()), lo, g_lo, hi, g_hi);
             if let (Some(p_lo), Some(p_hi)) = (
                 s.give_up_probability(&GiveUpCtx { est: &e, side, t_m: lo }),
                 s.give_up_probability(&GiveUpCtx { est: &e, side, t_m: hi }),
             ) {
-                prop_assert!((0.0..=1.0).contains(&p_lo), "{} P_g = {}", s.kind(), p_lo);
-                prop_assert!(p_lo <= p_hi, "{}: P_g not nondecreasing", s.kind());
+                prop_assert!((0.0..=1.0).contains(&p_lo), "{} P_g = {}", kind_of(s.as_ref()), p_lo);
+                prop_assert!(p_lo <= p_hi, "{}: P_g not nondecreasing", kind_of(s.as_ref()));
             }
         }
     }
@@ -322,7 +336,7 @@ proptest! {
         let leaves_at_once = e.cache_estimate(side) >= (e.t_big_phi() + 1.0) / 2.0;
         for s in all() {
             let g0 = s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m: 0.0 });
-            match s.kind() {
+            match kind_of(s.as_ref()) {
                 StrategyKind::M2011 | StrategyKind::MSgu => prop_assert_eq!(g0, 0.0),
                 StrategyKind::MAgu | StrategyKind::Oracle => {
                     prop_assert_eq!(g0, if leaves_at_once { 1.0 } else { 0.0 });
@@ -340,4 +354,58 @@ proptest! {
             prop_assert_eq!(g, 1.0, "{}", kind);
         }
     }
+}
+
+/// A user strategy: partitions with probability 0.25, gives up at once.
+#[derive(Debug)]
+struct Quarter;
+
+impl Strategy for Quarter {
+    fn name(&self) -> &str {
+        "quarter"
+    }
+    fn partition_probability(&self, _ctx: &PartitionCtx<'_>) -> f64 {
+        0.25
+    }
+    fn give_up_cdf(&self, _ctx: &GiveUpCtx<'_>) -> f64 {
+        1.0
+    }
+    fn abandons(&self, _task: Task) -> bool {
+        false
+    }
+}
+
+#[derive(Debug)]
+struct QuarterFactory;
+
+impl StrategyFactory for QuarterFactory {
+    fn name(&self) -> &str {
+        "quarter"
+    }
+    fn build(&self, _params: &DecisionParams) -> Box<dyn Strategy> {
+        Box::new(Quarter)
+    }
+}
+
+#[test]
+fn a_custom_strategy_is_built_by_its_factory_and_named_by_it() {
+    let spec = StrategySpec::Custom(std::sync::Arc::new(QuarterFactory));
+    assert_eq!(spec.name(), "quarter");
+    assert_eq!(spec.builtin(), None);
+    assert_eq!(
+        spec,
+        StrategySpec::Custom(std::sync::Arc::new(QuarterFactory))
+    );
+    assert_ne!(spec, StrategySpec::Builtin(StrategyKind::Greedy));
+    let e = est();
+    let s = spec.build(&DecisionParams::default());
+    let ctx = PartitionCtx {
+        est: &e,
+        true_cache_delay: 0.0,
+    };
+    assert_eq!((s.name(), s.partition_probability(&ctx)), ("quarter", 0.25));
+    let b: StrategySpec = "m-agu".parse().expect("built in");
+    assert_eq!(b, StrategyKind::MAgu);
+    assert_eq!(b.build(&DecisionParams::default()).name(), "m-agu");
+    assert!("quarter".parse::<StrategySpec>().is_err());
 }

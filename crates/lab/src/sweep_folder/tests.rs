@@ -25,6 +25,7 @@ fn spec() -> GridSpec {
         seed: 9,
         grid: Vec::new(),
         baselines: false,
+        plugins: crate::Plugins::new(),
     }
 }
 

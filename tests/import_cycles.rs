@@ -1,0 +1,193 @@
+//! No two files of one crate import each other, directly or around a longer circle
+//! (ARCHITECTURE.md's invariant). A file's private `use crate::..` / `use super::..` lines are
+//! its imports; `pub use` re-exports and test files are not counted.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+type Module = Vec<String>;
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// The module path of a source file (`a/b.rs` and `a/b/mod.rs` are `[a, b]`).
+fn module_of(src: &Path, file: &Path) -> Module {
+    let rel = file.strip_prefix(src).unwrap_or(file).with_extension("");
+    let mut m: Module = rel
+        .iter()
+        .map(|c| c.to_string_lossy().into_owned())
+        .collect();
+    if m.last()
+        .is_some_and(|l| ["mod", "lib", "main"].contains(&l.as_str()))
+    {
+        m.pop();
+    }
+    m
+}
+
+/// The files (modules) `text` of module `me` imports, resolved to the longest known module.
+fn imports(me: &Module, text: &str, known: &BTreeSet<Module>) -> BTreeSet<Module> {
+    let mut out = BTreeSet::new();
+    let mut rest = text;
+    while let Some(i) = rest.find("use ") {
+        let line_start = rest[..i].rfind('\n').map_or(0, |j| j + 1);
+        let prefix = rest[line_start..i].trim();
+        let stmt_end = rest[i..].find(';').map_or(rest.len(), |j| i + j);
+        let stmt = &rest[i + 4..stmt_end];
+        rest = &rest[stmt_end.min(rest.len())..];
+        if !prefix.is_empty() {
+            continue; // `pub use`, `pub(crate) use`, or "use" inside a word or comment
+        }
+        let stmt: String = stmt.split_whitespace().collect();
+        let (head, group) = match stmt.split_once("::{") {
+            Some((h, g)) => (h.to_string(), Some(g.trim_end_matches('}').to_string())),
+            None => (stmt.clone(), None),
+        };
+        let mut parts: Vec<&str> = head.split("::").collect();
+        let mut base: Module = match parts.first() {
+            Some(&"crate") => Vec::new(),
+            Some(&"super") => me[..me.len().saturating_sub(1)].to_vec(),
+            Some(&"self") => me.clone(),
+            _ => continue,
+        };
+        parts.remove(0);
+        while parts.first() == Some(&"super") {
+            base.pop();
+            parts.remove(0);
+        }
+        let mut targets: Vec<Module> = Vec::new();
+        let path: Module = base
+            .iter()
+            .cloned()
+            .chain(parts.iter().map(|s| s.to_string()))
+            .collect();
+        match group {
+            Some(g) => {
+                for item in g.split(',').filter(|s| !s.is_empty()) {
+                    let first = item.split("::").next().unwrap_or_default().to_string();
+                    let mut t = path.clone();
+                    t.push(first);
+                    targets.push(t);
+                }
+            }
+            None => targets.push(path),
+        }
+        for t in targets {
+            let found = (0..=t.len())
+                .rev()
+                .map(|k| t[..k].to_vec())
+                .find(|m| known.contains(m));
+            if let Some(m) = found
+                && m != *me
+            {
+                out.insert(m);
+            }
+        }
+    }
+    out
+}
+
+/// A circle of imports in `edges`, if there is one.
+fn find_cycle(edges: &BTreeMap<Module, BTreeSet<Module>>) -> Option<Vec<Module>> {
+    fn visit(
+        m: &Module,
+        edges: &BTreeMap<Module, BTreeSet<Module>>,
+        state: &mut BTreeMap<Module, u8>,
+        stack: &mut Vec<Module>,
+    ) -> Option<Vec<Module>> {
+        state.insert(m.clone(), 1);
+        stack.push(m.clone());
+        for n in edges.get(m).into_iter().flatten() {
+            match state.get(n) {
+                Some(1) => {
+                    let from = stack.iter().position(|s| s == n).unwrap_or(0);
+                    return Some(stack[from..].to_vec());
+                }
+                Some(_) => {}
+                None => {
+                    if let Some(c) = visit(n, edges, state, stack) {
+                        return Some(c);
+                    }
+                }
+            }
+        }
+        stack.pop();
+        state.insert(m.clone(), 2);
+        None
+    }
+    let mut state = BTreeMap::new();
+    for m in edges.keys() {
+        if !state.contains_key(m)
+            && let Some(c) = visit(m, edges, &mut state, &mut Vec::new())
+        {
+            return Some(c);
+        }
+    }
+    None
+}
+
+fn crate_edges(src: &Path) -> BTreeMap<Module, BTreeSet<Module>> {
+    let mut files = Vec::new();
+    rust_files(src, &mut files);
+    files.retain(|f| !f.iter().any(|c| c == "tests" || c == "tests.rs"));
+    let known: BTreeSet<Module> = files.iter().map(|f| module_of(src, f)).collect();
+    files
+        .iter()
+        .map(|f| {
+            let me = module_of(src, f);
+            let text = std::fs::read_to_string(f).unwrap_or_default();
+            let deps = imports(&me, &text, &known);
+            (me, deps)
+        })
+        .collect()
+}
+
+#[test]
+fn no_two_files_of_a_crate_import_each_other() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut crates: Vec<PathBuf> = std::fs::read_dir(root.join("crates"))
+        .expect("crates/")
+        .flatten()
+        .map(|e| e.path().join("src"))
+        .collect();
+    crates.push(root.join("examples/plugins/src"));
+    crates.sort();
+    let mut checked = 0;
+    for src in crates.iter().filter(|s| s.is_dir()) {
+        let edges = crate_edges(src);
+        checked += edges.len();
+        if let Some(c) = find_cycle(&edges) {
+            let names: Vec<String> = c.iter().map(|m| m.join("/")).collect();
+            panic!("{}: import circle {}", src.display(), names.join(" -> "));
+        }
+    }
+    assert!(checked > 50, "only {checked} files checked");
+}
+
+#[test]
+fn the_checker_finds_a_circle() {
+    let known: BTreeSet<Module> = [vec!["a".to_string()], vec!["b".to_string()]].into();
+    let a = imports(&vec!["a".into()], "use crate::b::Thing;\n", &known);
+    let b = imports(
+        &vec!["b".into()],
+        "use super::a::{X, Y};\npub use crate::a::Z;\n",
+        &known,
+    );
+    assert_eq!(a, [vec!["b".to_string()]].into());
+    let edges: BTreeMap<Module, BTreeSet<Module>> =
+        [(vec!["a".to_string()], a), (vec!["b".to_string()], b)].into();
+    assert!(find_cycle(&edges).is_some());
+    let b_reexport_only = imports(&vec!["b".into()], "pub use crate::a::Z;\n", &known);
+    assert!(b_reexport_only.is_empty());
+}
