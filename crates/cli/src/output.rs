@@ -8,18 +8,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     Ok(forage_lab::output::write_atomic(path, bytes)?)
 }
 
-/// Checks that a result file can be created in its folder before any work starts.
-pub fn check_writable(path: &Path) -> anyhow::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        anyhow::bail!(
-            "{}: the folder {} does not exist",
-            path.display(),
-            dir.display()
-        );
+/// Checks, before any work starts, that each result file can be written where it is given
+/// (a new path or a regular file in an existing folder; see `forage_lab::output`) and that no
+/// file is given for two outputs. `outputs` are (flag, path).
+pub fn check_outputs(outputs: &[(&str, &Path)]) -> anyhow::Result<()> {
+    for (flag, p) in outputs {
+        forage_lab::output::output_target(p).map_err(|e| anyhow::anyhow!("{flag}: {e}"))?;
     }
-    Ok(())
+    Ok(forage_lab::output::distinct_outputs(outputs)?)
 }

@@ -9,7 +9,7 @@ use forage_core::Episode;
 use forage_lab::LabError;
 use forage_lab::run_options::{RunOptionError, RunOptions};
 
-use crate::output::{check_writable, write_atomic};
+use crate::output::{check_outputs, write_atomic};
 
 /// Arguments of `run`.
 #[derive(Args, Debug)]
@@ -92,12 +92,15 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     })?;
     cfg.timeseries_every = (a.timeseries.is_some() || a.mcap.is_some()).then_some(a.every);
     cfg.record_every = a.mcap.is_some().then_some(a.record_every);
-    for p in [&a.timeseries, &a.robot_trace, &a.mcap]
-        .into_iter()
-        .flatten()
-    {
-        check_writable(p)?;
-    }
+    let outputs: Vec<(&str, &std::path::Path)> = [
+        ("--timeseries", &a.timeseries),
+        ("--robot-trace", &a.robot_trace),
+        ("--mcap", &a.mcap),
+    ]
+    .into_iter()
+    .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
+    .collect();
+    check_outputs(&outputs)?;
     let result = match &a.mcap {
         // The recording streams to its file as the episode runs.
         Some(p) => forage_lab::recording::record(cfg, p).map_err(|e| match e {

@@ -527,15 +527,15 @@ pub fn record(mut cfg: EpisodeConfig, path: &std::path::Path) -> Result<EpisodeR
     rec_cfg.record_every = Some(every);
     // The episode checks its configuration before any file is made.
     let episode = Episode::new(cfg)?;
-    let tmp = crate::output::temporary_sibling(path);
+    let target = crate::output::output_target(path)?;
+    let tmp = crate::output::temporary_sibling(&target);
     let file = std::fs::File::create(&tmp).map_err(io)?;
     let outcome = (|| {
         let mut rec = McapRecorder::new(std::io::BufWriter::new(file), &rec_cfg)?;
         let result = episode.run_with(&mut [&mut rec]);
         let out = rec.finish(&rec_cfg, &result.summary)?;
         let file = out.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(io)?;
+        crate::output::commit(file, &tmp, &target, path)?;
         Ok(result)
     })();
     if outcome.is_err() {
