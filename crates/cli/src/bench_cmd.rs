@@ -9,6 +9,7 @@ use forage_lab::batch::run_all;
 
 /// Arguments of `bench`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct BenchArgs {
     /// Episodes in the fixed set (partition-sweep, 20 robots, m-agu, gama, reoccurring, 15,000 steps, seeds 1..N).
     #[arg(long, default_value_t = 4)]
@@ -36,6 +37,7 @@ fn set(a: &BenchArgs) -> anyhow::Result<Vec<EpisodeConfig>> {
 
 /// Runs `bench`.
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
+    forage_lab::limits::check_jobs(a.jobs)?;
     if a.episodes == 0 || a.jobs == 0 || a.steps == 0 {
         anyhow::bail!("--episodes, --jobs and --steps must be >= 1");
     }

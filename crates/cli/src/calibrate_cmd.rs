@@ -6,6 +6,7 @@ use forage_lab::calibrate::{CalOptions, CalRow, Target, calibrate};
 
 /// Arguments of `calibrate`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct CalibrateArgs {
     /// Scenarios to calibrate (built-in names or files).
     #[arg(
@@ -70,6 +71,8 @@ fn row_text(r: &CalRow) -> String {
 
 /// Runs `calibrate`.
 pub fn run(a: CalibrateArgs) -> anyhow::Result<()> {
+    forage_lab::limits::check_jobs(a.jobs)?;
+    forage_lab::limits::check_reps(a.reps as u64)?;
     let mut out = String::new();
     let mut all_pass = true;
     for name in &a.scenario {

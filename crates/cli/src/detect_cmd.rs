@@ -12,6 +12,7 @@ use forage_lab::detection::{DegreeByPiece, DetectionQuality, SETTLE_STEPS, Track
 
 /// Arguments of `detect`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct DetectArgs {
     /// Scenario.
     #[arg(long, default_value = "partition-sweep")]
@@ -114,6 +115,8 @@ fn measure(
 
 /// Runs `detect`.
 pub fn run(a: DetectArgs) -> anyhow::Result<()> {
+    forage_lab::limits::check_jobs(a.jobs)?;
+    forage_lab::limits::check_reps(a.reps as u64)?;
     let base = Scenario::load(&a.scenario, &a.set)?;
     let strategies = a
         .strategy

@@ -36,7 +36,10 @@ enum Command {
 }
 
 fn main() {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => usage_error(e),
+    };
     let result = match cli.command {
         Command::Run(a) => run_cmd::run(a),
         Command::Calibrate(a) => calibrate_cmd::run(a),
@@ -47,13 +50,58 @@ fn main() {
         Command::Bench(a) => bench_cmd::run(a),
     };
     if let Err(e) = result {
-        #[expect(
-            clippy::print_stderr,
-            reason = "the binary reports its error on stderr"
-        )]
-        {
-            eprintln!("error: {e:#}");
-        }
-        std::process::exit(2);
+        fail(&one_line_error(&e));
     }
+}
+
+/// The error as one line; a library option error names its flag.
+fn one_line_error(e: &anyhow::Error) -> String {
+    for cause in e.chain() {
+        if let Some(forage_lab::LabError::Invalid {
+            key,
+            message,
+            allowed,
+        }) = cause.downcast_ref::<forage_lab::LabError>()
+        {
+            let flag = match *key {
+                "grid" => "the sweep grid".to_string(),
+                k => format!("--{}", k.replace('_', "-")),
+            };
+            return format!("{flag} {message}; allowed: {allowed}");
+        }
+    }
+    let text = format!("{e:#}");
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// A command-line error from clap as one line (help and version print as clap prints them).
+fn usage_error(e: clap::Error) -> ! {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        e.exit()
+    }
+    let text = e.render().to_string();
+    let first = text
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("bad command line");
+    let first = first.strip_prefix("error: ").unwrap_or(first);
+    fail(&format!("{first} (see --help)"))
+}
+
+fn fail(message: &str) -> ! {
+    #[expect(
+        clippy::print_stderr,
+        reason = "the binary reports its error on stderr"
+    )]
+    {
+        eprintln!("error: {message}");
+    }
+    std::process::exit(2)
 }

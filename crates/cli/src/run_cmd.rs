@@ -13,6 +13,7 @@ use crate::output::{check_outputs, write_atomic};
 
 /// Arguments of `run`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct RunArgs {
     /// Built-in scenario name (partition-sweep, partition-small, partition-large) or a TOML file.
     #[arg(long, default_value = "partition-sweep")]

@@ -18,6 +18,7 @@ use forage_lab::sweep_folder::{
 
 /// Arguments of `sweep`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct SweepArgs {
     /// Challenge(s): a name, a comma list, or `all` [default: reoccurring].
     #[arg(long)]
@@ -77,6 +78,7 @@ pub struct SweepArgs {
 
 /// Arguments of `borda`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct BordaArgs {
     /// An episodes.csv written by `forage-cli sweep` (finished or partial).
     episodes: PathBuf,
@@ -90,6 +92,7 @@ pub struct BordaArgs {
 
 /// Arguments of `merge`.
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct MergeArgs {
     /// Shard folders of one sweep.
     #[arg(required = true)]
@@ -212,6 +215,9 @@ fn check_agrees(a: &SweepArgs, saved: &GridSpec) -> anyhow::Result<()> {
 
 /// Runs `sweep`.
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
+    forage_lab::limits::check_jobs(a.jobs)?;
+    forage_lab::limits::check_bootstrap(a.bootstrap)?;
+    forage_lab::limits::check_points(a.points.as_deref())?;
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
     let folder = match &a.resume {
         Some(dir) => {

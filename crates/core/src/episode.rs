@@ -14,6 +14,7 @@ use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
 use crate::frame::Frame;
+use crate::limits;
 use crate::measures::{
     Counters, DegreeSample, READAPT_LEVEL_WINDOW, READAPT_MIN_MOVE, READAPT_SMOOTH, RobotTraceRow,
     Summary, TimeRow, median, readaptation_steps,
@@ -164,12 +165,17 @@ impl Episode {
             sc.source.as_str()
         };
         let n = cfg.robots;
-        if n == 0 {
-            return Err(CoreError::scenario(src, "robots", "= 0 must be at least 1"));
-        }
+        limits::check_robots(n).map_err(|m| CoreError::scenario(src, "robots", m))?;
         let steps = cfg.steps.unwrap_or(sc.steps);
-        if steps == 0 {
-            return Err(CoreError::scenario(src, "steps", "= 0 must be at least 1"));
+        limits::check_steps(steps).map_err(|m| CoreError::scenario(src, "steps", m))?;
+        for (key, every) in [
+            ("timeseries_every", cfg.timeseries_every),
+            ("record_every", cfg.record_every),
+            ("trace_every", cfg.trace_every),
+        ] {
+            if let Some(every) = every {
+                limits::check_every(every, steps).map_err(|m| CoreError::scenario(src, key, m))?;
+            }
         }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
         let arena = Arena::build(sc, n)?;
@@ -266,8 +272,16 @@ impl Episode {
             });
         }
         let tams = Tams::new(&arena);
-        let comms_err =
-            |e: forage_comms::CommsError| CoreError::scenario(src, "topology", e.to_string());
+        // A bad parameter names its own key (`comms.loss`, `gama.beta`); the rest is about
+        // the topology itself.
+        let comms_err = |e: forage_comms::CommsError| match e {
+            forage_comms::CommsError::InvalidParam {
+                key,
+                value,
+                allowed,
+            } => CoreError::scenario(src, key, format!("= {value}; allowed: {allowed}")),
+            other => CoreError::scenario(src, "topology", other.to_string()),
+        };
         let topology = forage_comms::build(
             &cfg.topology,
             n as usize,

@@ -7,6 +7,7 @@ pub mod challenge;
 pub mod episode;
 pub mod error;
 pub mod frame;
+pub mod limits;
 pub mod measures;
 pub mod observer;
 pub mod recorders;

@@ -8,6 +8,7 @@ use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
 
 /// Runs every configuration; `jobs` worker threads (0 = all cores).
 pub fn run_all(configs: Vec<EpisodeConfig>, jobs: usize) -> Result<Vec<EpisodeResult>, LabError> {
+    crate::limits::check_jobs(jobs)?;
     let work = || -> Result<Vec<EpisodeResult>, LabError> {
         configs
             .into_par_iter()

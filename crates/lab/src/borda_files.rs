@@ -75,6 +75,8 @@ pub fn rank_and_write(
     bootstrap: usize,
     points: Option<&[f64]>,
 ) -> Result<String, LabError> {
+    crate::limits::check_bootstrap(bootstrap)?;
+    crate::limits::check_points(points)?;
     let path = dir.join("episodes.csv");
     let text = std::fs::read_to_string(&path).map_err(|e| LabError::io(&path, e))?;
     let rows = read_rank_rows(&path.display().to_string(), &text)?;
@@ -93,6 +95,8 @@ pub fn borda_of_file(
     bootstrap: usize,
     points: Option<&[f64]>,
 ) -> Result<String, LabError> {
+    crate::limits::check_bootstrap(bootstrap)?;
+    crate::limits::check_points(points)?;
     let path = episodes.display().to_string();
     let text = std::fs::read_to_string(episodes).map_err(|e| LabError::io(episodes, e))?;
     let rows = read_rank_rows(&path, &text)?;

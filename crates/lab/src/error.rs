@@ -33,6 +33,18 @@ pub enum LabError {
     /// A recording could not be encoded.
     #[error("MCAP recording: {0}")]
     Recording(String),
+    /// An option outside what is allowed. `key` is its name in the library's words (`jobs`,
+    /// `bootstrap`, `points`, `reps`, `grid`); each front end shows it its own way (`--jobs`,
+    /// `jobs=`). `allowed` says what would be accepted.
+    #[error("{key} {message}; allowed: {allowed}")]
+    Invalid {
+        /// The option.
+        key: &'static str,
+        /// What is wrong with the value given.
+        message: String,
+        /// What is allowed.
+        allowed: String,
+    },
     /// A sweep folder, or a file in it, is not in a state this operation accepts.
     #[error("{path}: {message}")]
     Folder {

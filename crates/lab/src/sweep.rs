@@ -172,6 +172,15 @@ impl GridSpec {
 
     /// Every episode of the grid with its key, sorted by key (baselines included).
     pub fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
+        crate::limits::check_reps(self.reps)?;
+        let per_combo = self.strategies.len() as u128
+            * self.topologies.len() as u128
+            * self.challenges.len() as u128;
+        let mut cells = self.robots.len() as u128 * per_combo;
+        for (_, values) in &self.grid {
+            cells = cells.saturating_mul(values.len() as u128);
+        }
+        crate::limits::check_grid_size(cells, self.reps)?;
         let bad =
             |key: &str, e: String| LabError::from(CoreError::scenario("command line", key, e));
         let strategies = self
@@ -238,6 +247,20 @@ impl GridSpec {
     }
 }
 
+impl GridSpec {
+    /// Checks every cell of the grid as an episode (its first replicate is built, not run):
+    /// every value of every dimension and every scenario key for every topology, so that a
+    /// bad value is refused before a sweep folder is made.
+    pub fn validate_cells(&self) -> Result<(), LabError> {
+        for (key, cfg) in self.episodes()? {
+            if key.rep == 0 {
+                Episode::new(cfg)?;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Runs the episodes on `jobs` threads (0 = all cores), calling `done` as each one finishes
 /// (from the worker thread). Stops at the first error.
 pub fn run_streaming<F>(
@@ -248,6 +271,7 @@ pub fn run_streaming<F>(
 where
     F: Fn(&SweepKey, &EpisodeResult) + Sync,
 {
+    crate::limits::check_jobs(jobs)?;
     let work = || {
         episodes
             .into_par_iter()

@@ -96,7 +96,7 @@ impl SweepFolder {
         }
         let first: Vec<String> = spec.grid.iter().map(|(_, v)| v[0].clone()).collect();
         let scenario = spec.scenario_for(&first)?;
-        spec.episodes()?;
+        spec.validate_cells()?;
         std::fs::create_dir_all(dir)
             .map_err(|e| LabError::io(dir, format!("cannot create the output folder: {e}")))?;
         let json = serde_json::to_string_pretty(&spec).map_err(|e| LabError::io(dir, e))?;
@@ -398,6 +398,8 @@ pub fn merge(
     bootstrap: usize,
     points: Option<&[f64]>,
 ) -> Result<String, LabError> {
+    crate::limits::check_bootstrap(bootstrap)?;
+    crate::limits::check_points(points)?;
     let mut spec: Option<GridSpec> = None;
     let mut lines: Vec<String> = Vec::new();
     let mut timing_lines: Vec<String> = Vec::new();

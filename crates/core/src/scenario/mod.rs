@@ -350,13 +350,33 @@ impl Scenario {
         };
         let mut scenario: Scenario = if overrides.is_empty() {
             // Straight from the user's text, so that errors cite its real lines.
-            toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?
+            let scenario = toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
+            let value: toml::Table =
+                toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
+            if let Some((key, v)) = non_finite(&value, "") {
+                return Err(CoreError::scenario(
+                    source_name,
+                    &key,
+                    format!("= {v}: {FINITE}"),
+                ));
+            }
+            scenario
         } else {
             let mut value: toml::Table =
                 toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
+            if let Some((key, v)) = non_finite(&value, "") {
+                return Err(CoreError::scenario(
+                    source_name,
+                    &key,
+                    format!("= {v}: {FINITE}"),
+                ));
+            }
             for o in overrides {
                 overrides::apply(&mut value, o)
                     .map_err(|problem| parse_err(format!("--set {o}: {problem}")))?;
+                if let Some((key, v)) = non_finite(&value, "") {
+                    return Err(parse_err(format!("--set {o}: `{key}` = {v}: {FINITE}")));
+                }
             }
             // The file parsed on its own, so a failure here comes from an override; the
             // path names the key.
@@ -380,6 +400,32 @@ impl Scenario {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).unwrap_or_default()
     }
+}
+
+/// What a number in a scenario must be.
+const FINITE: &str = "numbers must be finite (not nan or inf)";
+
+/// The first key (dotted, in table order) holding a NaN or infinite number, with the value.
+fn non_finite(table: &toml::Table, prefix: &str) -> Option<(String, f64)> {
+    fn walk(v: &toml::Value, key: String) -> Option<(String, f64)> {
+        match v {
+            toml::Value::Float(f) if !f.is_finite() => Some((key, *f)),
+            toml::Value::Table(t) => non_finite(t, &key),
+            toml::Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, v)| walk(v, format!("{key}[{i}]"))),
+            _ => None,
+        }
+    }
+    table.iter().find_map(|(k, v)| {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        walk(v, key)
+    })
 }
 
 fn one_line(s: &str) -> String {

@@ -42,6 +42,31 @@ fn bad_values_name_the_source_and_the_key() {
 }
 
 #[test]
+fn nan_and_infinity_are_refused_in_files_and_overrides_naming_the_key() {
+    for (over, key) in [
+        ("gama.beta=nan", "gama.beta"),
+        ("robot.speed=inf", "robot.speed"),
+        ("comms.loss=-inf", "comms.loss"),
+    ] {
+        let e = Scenario::load("partition-sweep", &[over.into()])
+            .expect_err(over)
+            .to_string();
+        assert!(
+            e.contains(&format!("`{key}`")) && e.contains("finite"),
+            "{e}"
+        );
+    }
+    let text = "name = \"x\"\nsteps = 10\nrobots = 2\nseconds_per_step = nan\n";
+    let e = Scenario::from_toml("x.toml", text, &[])
+        .expect_err("nan")
+        .to_string();
+    assert!(
+        e.starts_with("x.toml:") && e.contains("seconds_per_step") && e.contains("finite"),
+        "{e}"
+    );
+}
+
+#[test]
 fn physics_modes_are_typed_and_a_bad_override_names_its_key() {
     let sc = Scenario::load(
         "partition-sweep",

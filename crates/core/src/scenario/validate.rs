@@ -54,13 +54,8 @@ impl Scenario {
                 "= 0 must be at least 1",
             ));
         }
-        if self.robots == 0 {
-            return Err(CoreError::scenario(
-                source,
-                "robots",
-                "= 0 must be at least 1",
-            ));
-        }
+        crate::limits::check_robots(self.robots)
+            .map_err(|m| CoreError::scenario(source, "robots", m))?;
         c.positive("seconds_per_step", self.seconds_per_step)?;
         let a = &self.arena;
         c.range("arena.region_depth", a.region_depth, 0.3, 100.0)?;
@@ -155,6 +150,22 @@ impl Scenario {
             source_name: source.to_string(),
             message: e.to_string(),
         })?;
+        // Gama's and the medium's keys are checked whatever the topology, so that a sweep
+        // refuses them before it starts, not when its first gama episode is built.
+        for checked in [self.gama.validate(), self.comms.validate()] {
+            if let Err(forage_comms::CommsError::InvalidParam {
+                key,
+                value,
+                allowed,
+            }) = checked
+            {
+                return Err(CoreError::scenario(
+                    source,
+                    key,
+                    format!("= {value}; allowed: {allowed}"),
+                ));
+            }
+        }
         Ok(())
     }
 }
