@@ -1,6 +1,5 @@
 //! `forage-cli run`: one episode, a readable summary or one JSON object, an optional time series.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::Context;
@@ -108,56 +107,12 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         None => Episode::new(cfg)?.run(),
     };
     if let Some(p) = &a.timeseries {
-        let mut s = String::from("step,cache_delay,delivered,partitioning,PS,DC,PC,DN,S,H\n");
-        for r in &result.timeseries {
-            let t = r.by_task;
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{}",
-                r.step,
-                r.cache_delay,
-                r.delivered,
-                r.partitioning,
-                t[0],
-                t[1],
-                t[2],
-                t[3],
-                t[4],
-                t[5]
-            );
-        }
-        write_atomic(p, s.as_bytes()).with_context(|| "--timeseries")?;
+        let csv = forage_lab::run_csv::timeseries_csv(&result.timeseries)?;
+        write_atomic(p, &csv).with_context(|| "--timeseries")?;
     }
     if let Some(p) = &a.robot_trace {
-        let mut s = String::from(
-            "step,robot,pnp,gamma,detection,aimed_degree,degree,task,t_m,emitter,began,completed\n",
-        );
-        for r in &result.robot_trace {
-            let gamma = r.gamma.map(|g| g.to_string()).unwrap_or_default();
-            let det = match r.detection {
-                Some(forage_core::Detection::Up) => "up",
-                Some(forage_core::Detection::Down) => "down",
-                None => "",
-            };
-            let aim = r.aimed_degree.map(|d| d.to_string()).unwrap_or_default();
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{},{},{}",
-                r.step,
-                r.robot,
-                r.pnp,
-                gamma,
-                det,
-                aim,
-                r.degree,
-                r.task.code(),
-                r.t_m,
-                r.emitter,
-                r.began,
-                u8::from(r.completed)
-            );
-        }
-        write_atomic(p, s.as_bytes()).with_context(|| "--robot-trace")?;
+        let csv = forage_lab::run_csv::robot_trace_csv(&result.robot_trace)?;
+        write_atomic(p, &csv).with_context(|| "--robot-trace")?;
     }
     let s = &result.summary;
     let text = if a.json {

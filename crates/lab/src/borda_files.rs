@@ -10,6 +10,7 @@ use forage_core::Schedule;
 use crate::error::LabError;
 use crate::output::write_atomic;
 use crate::sweep::{BordaReport, GridSpec, RankRow, borda_report, read_rank_rows};
+use crate::table::to_csv;
 
 /// One switching reference: (team size, grid values, challenge, delivered).
 pub type Reference = (u32, Vec<String>, String, f64);
@@ -166,46 +167,61 @@ fn ordinal(i: usize) -> String {
 /// Writes `borda.csv` (the tables) and `borda_cells.csv` (every ranked cell) into `out`.
 pub fn write_borda(out: &Path, report: &BordaReport) -> Result<(), LabError> {
     let ranks = rank_columns(report);
-    let words: Vec<String> = (0..ranks).map(rank_word).collect();
-    let mut csv = format!("strategy,topology,{},points,links_held\n", words.join(","));
+    let mut table: Vec<Vec<String>> = vec![
+        ["strategy", "topology"]
+            .into_iter()
+            .map(String::from)
+            .chain((0..ranks).map(rank_word))
+            .chain(["points".into(), "links_held".into()])
+            .collect(),
+    ];
     let tables = report
         .per_strategy
         .iter()
         .map(|(s, t, _)| (s.as_str(), t))
         .chain(std::iter::once(("all", &report.overall.0)));
-    for (strategy, table) in tables {
-        for s in table {
-            let counts: Vec<String> = (0..ranks)
-                .map(|i| s.rank_counts.get(i).copied().unwrap_or(0).to_string())
-                .collect();
-            let _ = writeln!(
-                csv,
-                "{strategy},{},{},{},{}",
-                s.candidate,
-                counts.join(","),
-                s.points,
-                s.cost
-            );
+    for (strategy, standings) in tables {
+        for s in standings {
+            let mut row = vec![strategy.to_string(), s.candidate.clone()];
+            row.extend((0..ranks).map(|i| s.rank_counts.get(i).copied().unwrap_or(0).to_string()));
+            row.extend([s.points.to_string(), s.cost.to_string()]);
+            table.push(row);
         }
     }
-    write_atomic(&out.join("borda.csv"), csv.as_bytes())?;
-    let mut cells = String::from(
-        "strategy,robots,grid,challenge,rank,topology,mean_delivered,links_held,reps\n",
-    );
+    let path = out.join("borda.csv");
+    write_atomic(&path, &to_csv(table).map_err(|e| LabError::io(&path, e))?)?;
+    let mut cells: Vec<Vec<String>> = vec![
+        [
+            "strategy",
+            "robots",
+            "grid",
+            "challenge",
+            "rank",
+            "topology",
+            "mean_delivered",
+            "links_held",
+            "reps",
+        ]
+        .map(String::from)
+        .into(),
+    ];
     for c in &report.cells {
         for (i, (t, m, cost, n)) in c.ranked.iter().enumerate() {
-            let _ = writeln!(
-                cells,
-                "{},{},{},{},{},{t},{m},{cost},{n}",
-                c.strategy,
-                c.robots,
+            cells.push(vec![
+                c.strategy.clone(),
+                c.robots.to_string(),
                 c.grid.join(";"),
-                c.challenge,
-                i + 1
-            );
+                c.challenge.clone(),
+                (i + 1).to_string(),
+                t.clone(),
+                m.to_string(),
+                cost.to_string(),
+                n.to_string(),
+            ]);
         }
     }
-    write_atomic(&out.join("borda_cells.csv"), cells.as_bytes())
+    let path = out.join("borda_cells.csv");
+    write_atomic(&path, &to_csv(cells).map_err(|e| LabError::io(&path, e))?)
 }
 
 /// The Borda tables and the cells as Markdown.

@@ -11,10 +11,12 @@ pub mod detection;
 pub mod error;
 pub mod output;
 pub mod recording;
+pub mod run_csv;
 pub mod run_options;
 pub mod stats;
 pub mod sweep;
 pub mod sweep_folder;
+pub mod table;
 
 pub use error::LabError;
 pub use sweep_folder::SweepFolder;

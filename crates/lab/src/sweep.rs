@@ -6,8 +6,7 @@
 //! replicate), never from the strategy or the structure, so every structure meets the same
 //! starting positions and initial estimates.
 
-use std::fmt::Write as _;
-
+use csv::StringRecord;
 use forage_comms::TopologySpec;
 use forage_decision::StrategyKind;
 use rayon::prelude::*;
@@ -17,6 +16,7 @@ use std::collections::BTreeMap;
 use crate::borda::{Entry, Standing, borda, default_points, rank_cell};
 use crate::error::LabError;
 use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
+use crate::table::Table;
 use forage_core::CoreError;
 use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
 use forage_core::rng::paired_seed;
@@ -70,8 +70,8 @@ pub struct SweepKey {
 }
 
 impl SweepKey {
-    /// The key as it opens an `episodes.csv` line (after the scenario column).
-    pub fn text(&self) -> String {
+    /// The key's fields as they open an `episodes.csv` row (after the scenario column).
+    pub fn fields(&self) -> Vec<String> {
         let mut f = vec![self.challenge.clone(), self.robots.to_string()];
         f.extend(self.grid.iter().cloned());
         f.extend([
@@ -79,22 +79,52 @@ impl SweepKey {
             self.topology.clone(),
             self.rep.to_string(),
         ]);
-        f.join(",")
+        f
     }
 }
 
-/// The key text of an `episodes.csv` line with `ngrid` grid columns.
-pub fn line_key(line: &str, ngrid: usize) -> String {
-    line.split(',')
+/// The key fields of an `episodes.csv` row with `ngrid` grid columns (after the scenario).
+pub fn row_key(row: &StringRecord, ngrid: usize) -> Vec<String> {
+    row.iter()
         .skip(1)
         .take(5 + ngrid)
-        .collect::<Vec<_>>()
-        .join(",")
+        .map(str::to_string)
+        .collect()
 }
 
 /// The measure columns of `episodes.csv` (after the configuration, the replicate and the seed).
 /// `readaptation_steps` holds one entry per change of the delay, `;`-separated, `-` for none.
-pub const MEASURE_COLUMNS: &str = "steps,delivered,delivered_per_robot,give_ups,abandons,path_trips,cache_transfers,contacts,blocked_sightings,steps_searching,steps_queueing,steps_queueing_tam,steps_queueing_landmark,steps_in_tam,steps_on_path,cache_activities,give_up_share,median_give_up_steps,mean_cache_activity_steps,partitioning_share,learning_events,activity_ends,messages_sent,messages_received,mean_degree,detections,estimate_spread,substeps,readaptation_steps";
+pub const MEASURE_COLUMNS: [&str; 29] = [
+    "steps",
+    "delivered",
+    "delivered_per_robot",
+    "give_ups",
+    "abandons",
+    "path_trips",
+    "cache_transfers",
+    "contacts",
+    "blocked_sightings",
+    "steps_searching",
+    "steps_queueing",
+    "steps_queueing_tam",
+    "steps_queueing_landmark",
+    "steps_in_tam",
+    "steps_on_path",
+    "cache_activities",
+    "give_up_share",
+    "median_give_up_steps",
+    "mean_cache_activity_steps",
+    "partitioning_share",
+    "learning_events",
+    "activity_ends",
+    "messages_sent",
+    "messages_received",
+    "mean_degree",
+    "detections",
+    "estimate_spread",
+    "substeps",
+    "readaptation_steps",
+];
 
 impl GridSpec {
     /// The structures in the order the grid lists them, by canonical name (`small-world`
@@ -111,7 +141,7 @@ impl GridSpec {
     }
 
     /// The header of `episodes.csv`.
-    pub fn episode_columns(&self) -> String {
+    pub fn episode_columns(&self) -> Vec<String> {
         let mut c = vec!["scenario".to_string(), "challenge".into(), "robots".into()];
         c.extend(self.grid.iter().map(|(k, _)| k.clone()));
         c.extend([
@@ -119,13 +149,13 @@ impl GridSpec {
             "topology".into(),
             "rep".into(),
             "seed".into(),
-            MEASURE_COLUMNS.into(),
         ]);
-        c.join(",")
+        c.extend(MEASURE_COLUMNS.map(String::from));
+        c
     }
 
     /// The header of `timings.csv`.
-    pub fn timing_columns(&self) -> String {
+    pub fn timing_columns(&self) -> Vec<String> {
         let mut c = vec!["challenge".to_string(), "robots".into()];
         c.extend(self.grid.iter().map(|(k, _)| k.clone()));
         c.extend([
@@ -135,7 +165,7 @@ impl GridSpec {
             "wall_s".into(),
             "robot_steps_per_s".into(),
         ]);
-        c.join(",")
+        c
     }
 
     fn combos(&self) -> Vec<Vec<String>> {
@@ -267,45 +297,47 @@ where
         .install(work)
 }
 
-/// One `episodes.csv` line (no newline).
-pub fn episode_line(k: &SweepKey, r: &EpisodeResult) -> String {
+/// One `episodes.csv` row: the fields, formatted as `Display` formats them.
+pub fn episode_record(k: &SweepKey, r: &EpisodeResult) -> Vec<String> {
     let s = &r.summary;
-    let mut l = format!("{},{},{}", s.scenario, k.text(), s.seed);
-    let _ = write!(
-        l,
-        ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-        s.steps,
-        s.delivered,
-        s.delivered_per_robot,
-        s.give_ups,
-        s.abandons,
-        s.path_trips,
-        s.cache_transfers,
-        s.contacts,
-        s.blocked_sightings,
-        s.steps_searching,
-        s.steps_queueing,
-        s.steps_queueing_tam,
-        s.steps_queueing_landmark,
-        s.steps_in_tam,
-        s.steps_on_path,
-        s.cache_activities,
-        s.give_up_share,
-        s.median_give_up_steps,
-        s.mean_cache_activity_steps,
-        s.partitioning_share,
-        s.learning_events,
-        s.activity_ends,
-        s.messages_sent,
-        s.messages_received,
-        s.mean_degree,
-        s.detections,
-        s.estimate_spread,
-        s.substeps
+    let mut f = vec![s.scenario.clone()];
+    f.extend(k.fields());
+    f.extend(
+        [
+            &s.seed as &dyn std::fmt::Display,
+            &s.steps,
+            &s.delivered,
+            &s.delivered_per_robot,
+            &s.give_ups,
+            &s.abandons,
+            &s.path_trips,
+            &s.cache_transfers,
+            &s.contacts,
+            &s.blocked_sightings,
+            &s.steps_searching,
+            &s.steps_queueing,
+            &s.steps_queueing_tam,
+            &s.steps_queueing_landmark,
+            &s.steps_in_tam,
+            &s.steps_on_path,
+            &s.cache_activities,
+            &s.give_up_share,
+            &s.median_give_up_steps,
+            &s.mean_cache_activity_steps,
+            &s.partitioning_share,
+            &s.learning_events,
+            &s.activity_ends,
+            &s.messages_sent,
+            &s.messages_received,
+            &s.mean_degree,
+            &s.detections,
+            &s.estimate_spread,
+            &s.substeps,
+        ]
+        .map(ToString::to_string),
     );
-    l.push(',');
-    l.push_str(&readaptation_field(&s.readaptation_steps));
-    l
+    f.push(readaptation_field(&s.readaptation_steps));
+    f
 }
 
 /// The `readaptation_steps` field: one entry per change, `;`-separated, `-` where the share
@@ -318,14 +350,12 @@ pub fn readaptation_field(steps: &[Option<u64>]) -> String {
         .join(";")
 }
 
-/// One `timings.csv` line (no newline).
-pub fn timing_line(k: &SweepKey, r: &EpisodeResult) -> String {
-    format!(
-        "{},{},{}",
-        k.text(),
-        r.summary.wall_s,
-        r.summary.robot_steps_per_s
-    )
+/// One `timings.csv` row.
+pub fn timing_record(k: &SweepKey, r: &EpisodeResult) -> Vec<String> {
+    let mut f = k.fields();
+    f.push(r.summary.wall_s.to_string());
+    f.push(r.summary.robot_steps_per_s.to_string());
+    f
 }
 
 /// What the Borda ranking needs of one episode row.
@@ -340,23 +370,21 @@ pub struct RankRow {
 }
 
 /// Reads `episodes.csv` text (named `path` in errors): a clear error for a foreign or
-/// malformed file; a torn last line (no newline at the end) is dropped.
+/// malformed file (the parser checks every row's field count); a torn last row (no line break
+/// at the end) is dropped.
 pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> {
     let err = |m: String| LabError::Content {
         path: path.to_string(),
         message: m,
     };
-    let mut lines: Vec<&str> = text.split('\n').collect();
-    // The last piece is "" after a final newline, or a torn line of an interrupted write.
-    lines.pop();
-    let header = lines
-        .first()
-        .ok_or_else(|| err("empty file: expected the episodes.csv header".into()))?;
-    let cols: Vec<&str> = header.split(',').collect();
+    let table = Table::parse(path, text)?;
+    if table.header.is_empty() {
+        return Err(err("empty file: expected the episodes.csv header".into()));
+    }
     let find = |name: &str| {
-        cols.iter()
-            .position(|c| *c == name)
-            .ok_or_else(|| err(format!("not a forage episodes.csv: no `{name}` column (expected the header of `forage-cli sweep`)")))
+        table.column(name).ok_or_else(|| {
+            err(format!("not a forage episodes.csv: no `{name}` column (expected the header of `forage-cli sweep`)"))
+        })
     };
     let (ic, ir, is, it, id, im) = (
         find("challenge")?,
@@ -373,23 +401,13 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
         ));
     }
     let mut out = Vec::new();
-    for (n, line) in lines.iter().enumerate().skip(1) {
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() != cols.len() {
-            return Err(err(format!(
-                "line {}: {} fields, the header has {}",
-                n + 1,
-                f.len(),
-                cols.len()
-            )));
-        }
+    for f in &table.rows {
+        let line = f.position().map_or(0, csv::Position::line);
         let num = |i: usize| {
             f[i].parse::<f64>().map_err(|_| {
                 err(format!(
-                    "line {}: `{}` = {:?} is not a number",
-                    n + 1,
-                    cols[i],
-                    f[i]
+                    "line {line}: `{}` = {:?} is not a number",
+                    &table.header[i], &f[i]
                 ))
             })
         };
@@ -397,7 +415,7 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
             key: SweepKey {
                 challenge: f[ic].to_string(),
                 robots: num(ir)? as u32,
-                grid: f[ir + 1..is].iter().map(|v| (*v).to_string()).collect(),
+                grid: f.iter().take(is).skip(ir + 1).map(str::to_string).collect(),
                 strategy: f[is].to_string(),
                 topology: f[it].to_string(),
                 rep: num(irep)? as u64,

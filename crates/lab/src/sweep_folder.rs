@@ -10,7 +10,6 @@
 //! gives the same bytes.
 
 use std::collections::BTreeSet;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -19,7 +18,8 @@ use forage_core::EpisodeConfig;
 use crate::borda_files::rank_and_write;
 use crate::error::LabError;
 use crate::output::write_atomic;
-use crate::sweep::{GridSpec, SweepKey, episode_line, line_key, run_streaming, timing_line};
+use crate::sweep::{GridSpec, SweepKey, episode_record, row_key, run_streaming, timing_record};
+use crate::table::{self, Table};
 
 /// The K-th of N deterministic slices of a grid (1-based): episode i belongs to it when
 /// i mod N = K - 1.
@@ -168,9 +168,10 @@ impl SweepFolder {
         })
     }
 
-    /// Repairs the partial files (a torn last line is dropped; a missing file gets its header)
+    /// Repairs the partial files (a torn last row is dropped; a missing file gets its header)
     /// and returns the episodes still to run and how many were already done. A partial file
-    /// whose header is not this sweep's is an error and is left untouched.
+    /// whose header is not this sweep's, or with a row the parser refuses (a wrong field
+    /// count), is an error and is left untouched.
     pub fn pending(&self) -> Result<(Vec<(SweepKey, EpisodeConfig)>, usize), LabError> {
         let mut episodes = self.shard_episodes()?;
         let ngrid = self.spec.grid.len();
@@ -181,29 +182,30 @@ impl SweepFolder {
             (self.dir.join(TIMINGS_PARTIAL), self.spec.timing_columns()),
         ] {
             let text = if p.exists() {
-                read_clean(&p)?
+                std::fs::read_to_string(&p)
+                    .map_err(|e| LabError::io(&p, format!("cannot read: {e}")))?
             } else {
                 String::new()
             };
-            let text = if text.is_empty() {
-                format!("{header}\n")
-            } else {
-                text
-            };
-            if p == partial {
-                if text.lines().next() != Some(header.as_str()) {
-                    return Err(LabError::folder(
-                        &p,
-                        "its header is not this sweep's; the file was left as it is",
-                    ));
-                }
-                for l in text.lines().skip(1) {
-                    done.insert(line_key(l, ngrid));
-                }
+            let clean = table::complete(&text);
+            let found = first_record(clean);
+            if p == partial && !found.is_empty() && found != header {
+                return Err(LabError::folder(
+                    &p,
+                    "its header is not this sweep's; the file was left as it is",
+                ));
             }
-            write_atomic(&p, text.as_bytes())?;
+            let t = Table::parse(&p.display().to_string(), clean)?;
+            if p == partial {
+                done.extend(t.rows.iter().map(|r| row_key(r, ngrid)));
+            }
+            if t.header.is_empty() {
+                write_atomic(&p, &Table::new(&header).to_csv(&p)?)?;
+            } else {
+                write_atomic(&p, clean.as_bytes())?;
+            }
         }
-        episodes.retain(|(k, _)| !done.contains(&k.text()));
+        episodes.retain(|(k, _)| !done.contains(&k.fields()));
         Ok((episodes, done.len()))
     }
 
@@ -228,6 +230,7 @@ impl SweepFolder {
             std::fs::OpenOptions::new()
                 .append(true)
                 .open(p)
+                .map(csv::Writer::from_writer)
                 .map_err(|e| LabError::io(p, format!("cannot open: {e}")))
         };
         let files = Mutex::new((open(&partial)?, open(&timings_partial)?, 0usize));
@@ -235,10 +238,13 @@ impl SweepFolder {
         run_streaming(episodes, jobs, |k, r| {
             let Ok(mut g) = files.lock() else { return };
             let (ep, ti, n) = &mut *g;
-            let res = writeln!(ep, "{}", episode_line(k, r))
-                .and_then(|_| ep.flush())
-                .and_then(|_| writeln!(ti, "{}", timing_line(k, r)))
-                .and_then(|_| ti.flush());
+            let mut append = || -> csv::Result<()> {
+                ep.write_record(episode_record(k, r))?;
+                ep.flush()?;
+                ti.write_record(timing_record(k, r))?;
+                Ok(ti.flush()?)
+            };
+            let res = append();
             if let Err(e) = res
                 && let Ok(mut w) = write_error.lock()
             {
@@ -332,36 +338,34 @@ fn read_grid(dir: &Path, hint: &str) -> Result<GridSpec, LabError> {
     serde_json::from_str(&text).map_err(|_| LabError::folder(&p, "not a forage grid.json"))
 }
 
-/// Reads a partial results file, drops a torn last line (no final newline) and returns the
-/// clean text.
-pub fn read_clean(path: &Path) -> Result<String, LabError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| LabError::io(path, format!("cannot read: {e}")))?;
-    Ok(match text.rfind('\n') {
-        Some(i) if i + 1 < text.len() => text[..=i].to_string(),
-        Some(_) => text,
-        None => String::new(),
-    })
+/// The first record of CSV text (empty for empty text): a file's header, read without the
+/// rows.
+fn first_record(text: &str) -> Vec<String> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let mut r = csv::StringRecord::new();
+    match rdr.read_record(&mut r) {
+        Ok(true) => r.iter().map(str::to_string).collect(),
+        _ => Vec::new(),
+    }
 }
 
-/// Sorts the data lines of `from` by their first `key_fields` configuration fields (numbers as
-/// numbers; the scenario column is skipped) and writes them to `to` atomically; removes `from`.
+/// Sorts the rows of the CSV file `from` by their first `key_fields` configuration fields
+/// (numbers as numbers; the scenario column is skipped) into `to`, atomically; removes `from`.
 fn finalise(from: &Path, to: &Path, key_fields: usize) -> Result<(), LabError> {
-    let text = read_clean(from)?;
-    write_sorted(&text, to, key_fields)?;
+    write_sorted(Table::read(from)?, to, key_fields)?;
     std::fs::remove_file(from).ok();
     Ok(())
 }
 
-/// Writes `text`'s header and its data lines sorted by configuration key (duplicates of one
-/// key kept once) to `to`, atomically.
-pub fn write_sorted(text: &str, to: &Path, key_fields: usize) -> Result<(), LabError> {
-    let mut lines = text.lines();
-    let header = lines.next().unwrap_or_default().to_string();
-    let skip = usize::from(header.starts_with("scenario,"));
-    let mut rows: Vec<&str> = lines.filter(|l| !l.is_empty()).collect();
-    let key = |l: &str| -> Vec<(u8, u64, String)> {
-        l.split(',')
+/// Writes `table`'s header and its rows sorted by configuration key (duplicates of one key
+/// kept once) to `to`, atomically.
+pub fn write_sorted(mut table: Table, to: &Path, key_fields: usize) -> Result<(), LabError> {
+    let skip = usize::from(table.header.get(0) == Some("scenario"));
+    let key = |r: &csv::StringRecord| -> Vec<(u8, u64, String)> {
+        r.iter()
             .skip(skip)
             .take(key_fields)
             .map(|f| match f.parse::<u64>() {
@@ -370,15 +374,9 @@ pub fn write_sorted(text: &str, to: &Path, key_fields: usize) -> Result<(), LabE
             })
             .collect()
     };
-    rows.sort_by_key(|l| key(l));
-    rows.dedup_by(|a, b| key(a) == key(b));
-    let mut out = header;
-    out.push('\n');
-    for r in rows {
-        out.push_str(r);
-        out.push('\n');
-    }
-    write_atomic(to, out.as_bytes())
+    table.rows.sort_by_cached_key(key);
+    table.rows.dedup_by(|a, b| key(a) == key(b));
+    write_atomic(to, &table.to_csv(to)?)
 }
 
 /// Joins the finished shard folders `dirs` of one sweep into the sweep folder `out` and ranks
@@ -391,9 +389,7 @@ pub fn merge(
     points: Option<&[f64]>,
 ) -> Result<String, LabError> {
     let mut spec: Option<GridSpec> = None;
-    let mut lines: Vec<String> = Vec::new();
-    let mut timing_lines: Vec<String> = Vec::new();
-    let (mut header, mut timing_header) = (String::new(), String::new());
+    let (mut episodes, mut timings) = (Table::default(), Table::default());
     for d in dirs {
         let s = read_grid(d, "is this a sweep folder?")?;
         if let Some(first) = &spec
@@ -408,25 +404,20 @@ pub fn merge(
             ));
         }
         spec = Some(s);
-        for (file, dst, hdr) in [
-            (EPISODES, &mut lines, &mut header),
-            (TIMINGS, &mut timing_lines, &mut timing_header),
-        ] {
+        for (file, all) in [(EPISODES, &mut episodes), (TIMINGS, &mut timings)] {
             let p = d.join(file);
             let text = std::fs::read_to_string(&p).map_err(|_| {
                 LabError::folder(&p, "missing: finish that shard first (sweep --resume)")
             })?;
-            let mut it = text.lines();
-            *hdr = it.next().unwrap_or_default().to_string();
-            dst.extend(it.map(str::to_string));
+            let t = Table::parse(&p.display().to_string(), &text)?;
+            all.header = t.header;
+            all.rows.extend(t.rows);
         }
     }
     let spec = spec.ok_or_else(|| LabError::folder(out, "merge: no folders given"))?;
     let expected = spec.episodes()?.len();
     let ngrid = spec.grid.len();
-    let mut keys: Vec<String> = lines.iter().map(|l| line_key(l, ngrid)).collect();
-    keys.sort();
-    keys.dedup();
+    let keys: BTreeSet<Vec<String>> = episodes.rows.iter().map(|r| row_key(r, ngrid)).collect();
     if keys.len() != expected {
         return Err(LabError::folder(
             out,
@@ -437,16 +428,8 @@ pub fn merge(
         ));
     }
     std::fs::create_dir_all(out).map_err(|e| LabError::io(out, format!("cannot create: {e}")))?;
-    write_sorted(
-        &format!("{header}\n{}\n", lines.join("\n")),
-        &out.join(EPISODES),
-        5 + ngrid,
-    )?;
-    write_sorted(
-        &format!("{timing_header}\n{}\n", timing_lines.join("\n")),
-        &out.join(TIMINGS),
-        5 + ngrid,
-    )?;
+    write_sorted(episodes, &out.join(EPISODES), 5 + ngrid)?;
+    write_sorted(timings, &out.join(TIMINGS), 5 + ngrid)?;
     let json = serde_json::to_string_pretty(&spec).map_err(|e| LabError::io(out, e))?;
     write_atomic(&out.join(GRID), json.as_bytes())?;
     for f in ["scenario.toml", "provenance.txt"] {

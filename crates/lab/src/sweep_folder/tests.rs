@@ -53,14 +53,15 @@ fn create_run_finalise_and_rank() {
         assert!(d.join(name).exists(), "{name}");
     }
     assert!(!d.join(PARTIAL).exists(), "the partial file is gone");
-    let csv = read(d.join(EPISODES));
-    assert_eq!(csv.lines().count(), 1 + 12);
-    assert_eq!(csv.lines().next(), Some(spec().episode_columns().as_str()));
+    let csv = Table::read(&d.join(EPISODES)).expect("episodes.csv");
+    assert_eq!(csv.rows.len(), 12);
+    assert!(csv.header.iter().eq(spec().episode_columns()));
     // Rows sorted by configuration key: strategy, then topology...
-    let keys: Vec<String> = csv.lines().skip(1).map(|l| line_key(l, 0)).collect();
+    let keys: Vec<Vec<String>> = csv.rows.iter().map(|r| row_key(r, 0)).collect();
     let mut sorted = keys.clone();
     sorted.sort();
-    assert_eq!(keys.len(), sorted.len());
+    sorted.dedup();
+    assert_eq!(keys, sorted);
     let md = f.rank(50, None).expect("rank");
     assert!(md.contains("### Borda ranking: greedy"), "{md}");
     assert!(d.join("borda.md").exists() && d.join("borda_cells.csv").exists());
@@ -158,6 +159,24 @@ fn a_foreign_partial_file_is_refused_and_left_alone() {
 }
 
 #[test]
+fn a_garbage_row_in_the_partial_file_is_refused_naming_its_line() {
+    let d = tmp("garbage");
+    let f = SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
+    let header = spec().episode_columns().join(",");
+    let text = format!("{header}\nnot,a,row\n");
+    std::fs::write(d.join(PARTIAL), &text).expect("write");
+    let e = f.run(1, |_| {}).expect_err("garbage row");
+    let fields = spec().episode_columns().len();
+    assert!(
+        e.to_string()
+            .ends_with(&format!("line 2: 3 fields, the header has {fields}")),
+        "{e}"
+    );
+    assert_eq!(read(d.join(PARTIAL)), text, "left as it was");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
 fn open_refuses_a_folder_without_a_grid_and_shards_parse() {
     let d = tmp("empty");
     std::fs::create_dir_all(&d).expect("mkdir");
@@ -175,12 +194,12 @@ fn write_sorted_orders_numbers_as_numbers_and_drops_duplicates() {
     let d = tmp("sorted");
     std::fs::create_dir_all(&d).expect("mkdir");
     let p = d.join("x.csv");
-    write_sorted(
+    let t = Table::parse(
+        "x.csv",
         "scenario,strategy,rep\ns,b,10\ns,a,2\ns,b,9\ns,a,2\n",
-        &p,
-        2,
     )
-    .expect("write");
+    .expect("parse");
+    write_sorted(t, &p, 2).expect("write");
     assert_eq!(read(p), "scenario,strategy,rep\ns,a,2\ns,b,9\ns,b,10\n");
     std::fs::remove_dir_all(&d).ok();
 }
@@ -258,4 +277,32 @@ fn the_tie_break_order_is_the_grids() {
         assert_eq!(report.cells[0].ranked[0].0, order[0]);
         assert_eq!(report.overall.0[0].candidate, order[0]);
     }
+}
+
+#[test]
+fn a_scenario_name_with_a_comma_is_quoted_and_read_back_whole() {
+    let d = tmp("comma");
+    std::fs::create_dir_all(&d).expect("mkdir");
+    let text = forage_core::scenario::BUILTIN[0].1.replace(
+        "name = \"partition-sweep\"",
+        "name = \"sweep, \\\"quoted\\\"\"",
+    );
+    let file = d.join("comma.toml");
+    std::fs::write(&file, text).expect("write");
+    let mut g = spec();
+    g.scenario = file.display().to_string();
+    g.reps = 1;
+    let out = d.join("sweep");
+    let f = SweepFolder::create(&out, g, None, "t", "p").expect("create");
+    f.run(1, |_| {}).expect("run");
+    let csv = read(out.join(EPISODES));
+    let row = csv.lines().nth(1).expect("a row");
+    assert!(
+        row.starts_with("\"sweep, \"\"quoted\"\"\",step-down,4,"),
+        "{row}"
+    );
+    let t = Table::read(&out.join(EPISODES)).expect("parse");
+    assert_eq!(&t.rows[0][0], "sweep, \"quoted\"");
+    assert!(f.rank(10, None).expect("rank").contains("greedy 4 robots"));
+    std::fs::remove_dir_all(&d).ok();
 }

@@ -1,0 +1,79 @@
+//! The CSV files of one run (`forage-cli run --timeseries`, `--robot-trace`): the rows of
+//! `forage-core`'s recorders as pre-formatted fields, through the `csv` crate.
+
+use forage_core::Detection;
+use forage_core::measures::{RobotTraceRow, TimeRow};
+
+use crate::table::to_csv;
+
+/// The header of the time-series CSV.
+pub const TIMESERIES_COLUMNS: [&str; 10] = [
+    "step",
+    "cache_delay",
+    "delivered",
+    "partitioning",
+    "PS",
+    "DC",
+    "PC",
+    "DN",
+    "S",
+    "H",
+];
+
+/// The header of the robot-trace CSV.
+pub const ROBOT_TRACE_COLUMNS: [&str; 12] = [
+    "step",
+    "robot",
+    "pnp",
+    "gamma",
+    "detection",
+    "aimed_degree",
+    "degree",
+    "task",
+    "t_m",
+    "emitter",
+    "began",
+    "completed",
+];
+
+/// The time series as CSV: one row every `--every` steps, robots per task by task code.
+pub fn timeseries_csv(rows: &[TimeRow]) -> Result<Vec<u8>, csv::Error> {
+    let header = TIMESERIES_COLUMNS.map(String::from).to_vec();
+    to_csv(std::iter::once(header).chain(rows.iter().map(|r| {
+        let mut f = vec![
+            r.step.to_string(),
+            r.cache_delay.to_string(),
+            r.delivered.to_string(),
+            r.partitioning.to_string(),
+        ];
+        f.extend(r.by_task.iter().map(u32::to_string));
+        f
+    })))
+}
+
+/// The robot trace as CSV: one row per learning event; empty fields where a value does not
+/// apply (no Gama filter, no detection, no aimed degree).
+pub fn robot_trace_csv(rows: &[RobotTraceRow]) -> Result<Vec<u8>, csv::Error> {
+    let header = ROBOT_TRACE_COLUMNS.map(String::from).to_vec();
+    to_csv(std::iter::once(header).chain(rows.iter().map(|r| {
+        let detection = match r.detection {
+            Some(Detection::Up) => "up",
+            Some(Detection::Down) => "down",
+            None => "",
+        };
+        vec![
+            r.step.to_string(),
+            r.robot.to_string(),
+            r.pnp.to_string(),
+            r.gamma.map(|g| g.to_string()).unwrap_or_default(),
+            detection.to_string(),
+            r.aimed_degree.map(|d| d.to_string()).unwrap_or_default(),
+            r.degree.to_string(),
+            r.task.code().to_string(),
+            r.t_m.to_string(),
+            r.emitter.to_string(),
+            r.began.to_string(),
+            u8::from(r.completed).to_string(),
+        ]
+    })))
+}
