@@ -13,10 +13,12 @@ pub mod limits;
 pub mod output;
 pub mod plugins;
 pub mod recording;
+pub mod run_csv;
 pub mod run_options;
 pub mod stats;
 pub mod sweep;
 pub mod sweep_folder;
+pub mod table;
 
 pub use error::LabError;
 pub use plugins::Plugins;
