@@ -433,4 +433,6 @@ fn one_line(s: &str) -> String {
 }
 
 #[cfg(test)]
+mod fuzz_tests;
+#[cfg(test)]
 mod tests;

@@ -1,0 +1,276 @@
+//! Hostile input through the binary: each case exits 2 with one `error:` line naming where the
+//! value came from, and changes no file or folder that existed before (issue: results that
+//! cannot be lost, mixed or faked).
+#![allow(
+    clippy::unwrap_used,
+    reason = "a test that cannot set up its temp folder or start the binary should fail loudly"
+)]
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn case_dir(case: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("forage-hostile-{}-{case}", std::process::id()));
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Every entry under `dir` with its kind and bytes (links as their target).
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, String> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            let meta = std::fs::symlink_metadata(&p).unwrap();
+            let what = if meta.file_type().is_symlink() {
+                format!("link {}", std::fs::read_link(&p).unwrap().display())
+            } else if meta.is_dir() {
+                stack.push(p.clone());
+                "dir".to_string()
+            } else if meta.is_file() {
+                format!("file {:?}", std::fs::read(&p).unwrap())
+            } else {
+                "special".to_string()
+            };
+            out.insert(p, what);
+        }
+    }
+    out
+}
+
+/// Runs the binary in `dir` and checks the refusal contract; returns the error line.
+fn refused(dir: &Path, args: &[&str], mentions: &[&str]) -> String {
+    let before = snapshot(dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let what = format!(
+        "args {args:?}\nstdout: {}\nstderr: {stderr}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert_eq!(out.status.code(), Some(2), "exit code; {what}");
+    assert!(!stderr.contains("panicked"), "no panic; {what}");
+    assert_eq!(stderr.lines().count(), 1, "one line; {what}");
+    let line = stderr.trim_end().to_string();
+    assert!(line.starts_with("error: "), "{what}");
+    for m in mentions {
+        assert!(line.contains(m), "expected {m:?} in: {line}");
+    }
+    assert_eq!(
+        snapshot(dir),
+        before,
+        "nothing in the folder changed; {what}"
+    );
+    line
+}
+
+#[cfg(unix)]
+#[test]
+fn outputs_onto_devices_pipes_folders_and_links_to_them_are_refused() {
+    use std::os::unix::fs::FileTypeExt as _;
+    let dir = case_dir("outputs");
+    let run = ["run", "--steps", "50"];
+    let with = |flag: &str, path: &str| -> Vec<String> {
+        run.iter()
+            .map(|s| s.to_string())
+            .chain([flag.to_string(), path.to_string()])
+            .collect()
+    };
+    for flag in ["--timeseries", "--mcap", "--robot-trace"] {
+        let args = with(flag, "/dev/full");
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        refused(&dir, &args, &[flag, "/dev/full", "is a device"]);
+    }
+    assert!(
+        std::fs::metadata("/dev/full")
+            .unwrap()
+            .file_type()
+            .is_char_device()
+    );
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    refused(
+        &dir,
+        &["run", "--steps", "50", "--timeseries", "sub"],
+        &["--timeseries", "is a folder"],
+    );
+    std::os::unix::fs::symlink("/dev/null", dir.join("to-null")).unwrap();
+    refused(
+        &dir,
+        &["run", "--steps", "50", "--mcap", "to-null"],
+        &["--mcap", "is a device"],
+    );
+    if Command::new("mkfifo")
+        .arg(dir.join("pipe"))
+        .status()
+        .is_ok_and(|s| s.success())
+    {
+        refused(
+            &dir,
+            &["run", "--steps", "50", "--timeseries", "pipe"],
+            &["a named pipe"],
+        );
+    }
+    std::fs::write(dir.join("kept.csv"), b"keep me").unwrap();
+    refused(
+        &dir,
+        &[
+            "run",
+            "--steps",
+            "50",
+            "--timeseries",
+            "kept.csv",
+            "--mcap",
+            "./kept.csv",
+        ],
+        &["given for both --timeseries and --mcap"],
+    );
+    assert_eq!(std::fs::read(dir.join("kept.csv")).unwrap(), b"keep me");
+}
+
+#[test]
+fn bounds_are_checked_before_anything_is_allocated_or_created() {
+    let dir = case_dir("bounds");
+    refused(
+        &dir,
+        &["run", "--robots", "4294967295"],
+        &["`robots`", "100000", "GB"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--reps", "18446744073709551615", "--out", "o"],
+        &["--reps"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--reps", "0", "--out", "o"],
+        &["--reps", "allowed: 1 to 100000"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--jobs", "100000", "--out", "o"],
+        &["--jobs", "per core"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--bootstrap", "18446744073709551615", "--out", "o"],
+        &["--bootstrap"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--bootstrap", "0", "--out", "o"],
+        &["--bootstrap"],
+    );
+    refused(&dir, &["calibrate", "--reps", "0"], &["--reps"]);
+    refused(&dir, &["detect", "--reps", "0"], &["--reps"]);
+    refused(&dir, &["bench", "--jobs", "100000"], &["--jobs"]);
+    refused(
+        &dir,
+        &[
+            "sweep",
+            "--robots",
+            "10",
+            "--strategies",
+            "greedy",
+            "--reps",
+            "100000",
+            "--steps",
+            "10",
+            "--grid",
+            "comms.latency=1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29,30,31,32,33,34,35,36,37,38,39,40,41,42,43,44,45,46,47,48,49,50",
+            "--out",
+            "o",
+        ],
+        &["the sweep grid", "episodes", "at most 1000000"],
+    );
+}
+
+#[test]
+fn nan_and_infinity_are_refused_wherever_a_number_is_read() {
+    let dir = case_dir("nan");
+    refused(
+        &dir,
+        &["sweep", "--points", "nan,inf", "--out", "o"],
+        &["--points", "NaN"],
+    );
+    refused(
+        &dir,
+        &["run", "--set", "gama.beta=nan"],
+        &["`gama.beta`", "finite"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--set", "robot.speed=inf", "--out", "o"],
+        &["`robot.speed`", "finite"],
+    );
+    std::fs::write(
+        dir.join("s.toml"),
+        "name = \"s\"\nsteps = 10\nrobots = 2\nseconds_per_step = nan\n",
+    )
+    .unwrap();
+    refused(
+        &dir,
+        &["run", "--scenario", "s.toml"],
+        &["s.toml", "seconds_per_step", "finite"],
+    );
+}
+
+#[test]
+fn a_sweep_validates_its_whole_grid_before_its_folder_is_made() {
+    let dir = case_dir("validate-first");
+    refused(&dir, &["sweep", "--robots", "0", "--out", "o"], &["robots"]);
+    refused(
+        &dir,
+        &["sweep", "--robots", "10,0", "--out", "o"],
+        &["robots"],
+    );
+    refused(&dir, &["sweep", "--steps", "0", "--out", "o"], &["steps"]);
+    refused(
+        &dir,
+        &["sweep", "--grid", "comms.loss=0.5,1.5", "--out", "o"],
+        &["`comms.loss`", "[0, 1]"],
+    );
+    // A bad gama key is refused although no gama episode is in the grid.
+    refused(
+        &dir,
+        &[
+            "sweep",
+            "--topologies",
+            "ring",
+            "--set",
+            "gama.beta=-1",
+            "--out",
+            "o",
+        ],
+        &["`gama.beta`"],
+    );
+    assert!(!dir.join("o").exists());
+}
+
+#[test]
+fn command_line_errors_are_one_line_and_name_their_flag() {
+    let dir = case_dir("messages");
+    refused(&dir, &["run", "--robots", "-1"], &["--robots", "-1"]);
+    refused(
+        &dir,
+        &["run", "--no-such-flag"],
+        &["--no-such-flag", "--help"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--reps", "x", "--out", "o"],
+        &["--reps", "'x'"],
+    );
+    refused(
+        &dir,
+        &["run", "--set", "comms.loss=1.5"],
+        &["`comms.loss`", "[0, 1]"],
+    );
+}
