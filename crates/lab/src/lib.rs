@@ -10,6 +10,7 @@ pub mod calibrate;
 pub mod detection;
 pub mod error;
 pub mod limits;
+pub mod lock;
 pub mod output;
 pub mod plugins;
 pub mod recording;
