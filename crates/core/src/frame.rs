@@ -1,6 +1,9 @@
 //! Frames: the state of the swarm at one step (each robot's pose, task, sub-state, load and
-//! degree; each cache's state), as an episode records them for recordings.
+//! degree; each cache's state), as an episode records them for recordings. A frame is the
+//! `forage.Frame` message of a recording as it serialises, and its JSON schema is derived from
+//! these types (`schemars`).
 
+use schemars::JsonSchema;
 use serde::Serialize;
 
 use forage_decision::Task;
@@ -9,7 +12,7 @@ use crate::robot::Mode;
 use crate::tam::CacheState;
 
 /// One robot in a frame.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct RobotPose {
     /// Robot index.
     pub id: u32,
@@ -21,6 +24,7 @@ pub struct RobotPose {
     pub heading: f32,
     /// Current activity (serialised as its task code: PS, DC, PC, DN, S, H).
     #[serde(serialize_with = "task_code")]
+    #[schemars(schema_with = "task_code_schema")]
     pub task: Task,
     /// Sub-state (serialised as explore, approach, queue, in-tam, at-landmark, on-path).
     pub mode: ModeKind,
@@ -31,7 +35,7 @@ pub struct RobotPose {
 }
 
 /// The state of the swarm at one step.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct Frame {
     /// Step (after it was simulated).
     pub step: u64,
@@ -45,12 +49,20 @@ pub struct Frame {
     pub caches: Vec<CacheKind>,
 }
 
+/// The JSON schema of a task as recordings write it: one of the codes of [`Task::ALL`].
+pub fn task_code_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+    schemars::json_schema!({
+        "type": "string",
+        "enum": Task::ALL.map(Task::code),
+    })
+}
+
 fn task_code<S: serde::Serializer>(t: &Task, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(t.code())
 }
 
 /// A robot's sub-state in a frame (`Mode` without its data).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum ModeKind {
     /// Searching.
@@ -81,7 +93,7 @@ impl From<&Mode> for ModeKind {
 }
 
 /// A cache's state in a frame (`CacheState` without its data).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum CacheKind {
     /// Empty; the receiver side accepts a robot.

@@ -135,8 +135,9 @@ pub struct Summary {
     pub robot_steps_per_s: f64,
 }
 
-/// One time-series row (every K steps).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// One time-series row (every K steps); also the `forage.TimeRow` message of a recording,
+/// whose JSON schema is derived from it.
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct TimeRow {
     /// Step.
     pub step: u64,

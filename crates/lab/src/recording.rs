@@ -4,19 +4,22 @@
 //! `foxglove.SceneUpdate` per frame on `/scene` (walls, TAMs, robots, caches) for Foxglove's
 //! 3D panel. Messages are JSON described by JSON schemas, so Foxglove and the `mcap` tools
 //! read the file as it is; the scenario travels with it as an attachment and the run's
-//! identity and summary as metadata.
+//! identity and summary as metadata. Each `forage.*` schema is derived (`schemars`) from the
+//! type its messages serialise: [`ArenaMessage`], `Frame`, [`LearningEvent`], `TimeRow`.
 
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::io::Cursor;
 
 use mcap::records::MessageHeader;
+use schemars::JsonSchema;
+use schemars::generate::{Contract, SchemaSettings};
 use serde::Serialize;
 use serde_json::{Value, json};
 
 use crate::error::LabError;
 use forage_core::arena::{Arena, ElementKind};
-use forage_core::frame::Frame;
+use forage_core::frame::{Frame, task_code_schema};
 use forage_core::measures::{RobotTraceRow, Summary, TimeRow};
 use forage_core::recorders::{sample_due, traced_mask};
 use forage_core::{Episode, EpisodeConfig, EpisodeResult, Observer, StepView};
@@ -138,116 +141,183 @@ fn frame_scene(frame: &Frame, arena: &Arena, radius: f64, ns: u64) -> Value {
     })
 }
 
-fn arena_message(arena: &Arena) -> Value {
-    let walls: Vec<Value> = arena
-        .walls
-        .iter()
-        .map(|w| {
-            json!({
-                "cx": w.center.x, "cy": w.center.y,
-                "hx": w.half_extents.x, "hy": w.half_extents.y,
-            })
-        })
-        .collect();
-    let elements: Vec<Value> = arena
-        .elements
-        .iter()
-        .map(|e| {
-            json!({
-                "kind": format!("{:?}", e.kind),
-                "region": format!("{:?}", e.region),
-                "x": e.spot.x, "y": e.spot.y,
-                "view_x": e.view_point.x, "view_y": e.view_point.y,
-                "index": e.index,
-            })
-        })
-        .collect();
-    json!({ "walls": walls, "elements": elements, "path_steps": arena.path_steps })
+/// The `/arena` message: the walls, the TAMs and landmarks, and the path's travel time. Fields
+/// are in alphabetical order, the order the message had when it was built as a JSON map, so
+/// recordings stay byte-identical; lengths are the arena's `f32` values widened to `f64`.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct ArenaMessage {
+    /// Every TAM and landmark.
+    pub elements: Vec<ElementMessage>,
+    /// Steps a robot takes to travel the path.
+    pub path_steps: u64,
+    /// Every wall (an axis-aligned box).
+    pub walls: Vec<WallMessage>,
+}
+
+/// A wall of the `/arena` message: centre and half extents (m).
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct WallMessage {
+    /// Centre x.
+    pub cx: f64,
+    /// Centre y.
+    pub cy: f64,
+    /// Half extent along x.
+    pub hx: f64,
+    /// Half extent along y.
+    pub hy: f64,
+}
+
+/// A TAM or landmark of the `/arena` message.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct ElementMessage {
+    /// Index of its TAM (source, nest or cache index) or of its path entrance.
+    pub index: usize,
+    /// Source, Nest, CacheReceiver, CacheDeliverer or Landmark.
+    pub kind: String,
+    /// The region it stands in.
+    pub region: String,
+    /// x of the point a robot looks at (on the wall face or the floor).
+    pub view_x: f64,
+    /// y of that point.
+    pub view_y: f64,
+    /// x of the entrance spot (where a robot's centre must be to enter it).
+    pub x: f64,
+    /// y of the entrance spot.
+    pub y: f64,
+}
+
+impl ArenaMessage {
+    /// The message of `arena`.
+    pub fn new(arena: &Arena) -> ArenaMessage {
+        ArenaMessage {
+            elements: arena
+                .elements
+                .iter()
+                .map(|e| ElementMessage {
+                    index: e.index,
+                    kind: format!("{:?}", e.kind),
+                    region: format!("{:?}", e.region),
+                    view_x: f64::from(e.view_point.x),
+                    view_y: f64::from(e.view_point.y),
+                    x: f64::from(e.spot.x),
+                    y: f64::from(e.spot.y),
+                })
+                .collect(),
+            path_steps: arena.path_steps,
+            walls: arena
+                .walls
+                .iter()
+                .map(|w| WallMessage {
+                    cx: f64::from(w.center.x),
+                    cy: f64::from(w.center.y),
+                    hx: f64::from(w.half_extents.x),
+                    hy: f64::from(w.half_extents.y),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// A `/learning` message: one learning event (the columns of `forage-cli run --robot-trace`).
+/// Fields in alphabetical order, as the message had when built as a JSON map.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct LearningEvent {
+    /// Degree aimed for (gama only).
+    pub aimed_degree: Option<u32>,
+    /// The step the activity began.
+    pub began: u64,
+    /// Whether the activity was completed (false: given up or abandoned).
+    pub completed: bool,
+    /// Links held at that moment.
+    pub degree: usize,
+    /// Detection at this event (gama only).
+    pub detection: Option<DetectionKind>,
+    /// The robot whose activity it was (`robot` itself for an own activity end).
+    pub emitter: u32,
+    /// Gama's gamma after the event (gama only).
+    pub gamma: Option<f64>,
+    /// PnP after the event (Eq. 15).
+    pub pnp: f64,
+    /// The robot that learned.
+    pub robot: u32,
+    /// Step.
+    pub step: u64,
+    /// The measured time `t_M` it applied (Eq. 14).
+    pub t_m: f64,
+    /// The task code the event updated.
+    #[schemars(schema_with = "task_code_schema")]
+    pub task: String,
+}
+
+/// A Gama detection as a `/learning` message writes it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum DetectionKind {
+    /// An upward change was detected.
+    Up,
+    /// A downward change was detected.
+    Down,
+}
+
+impl From<&RobotTraceRow> for LearningEvent {
+    fn from(r: &RobotTraceRow) -> LearningEvent {
+        LearningEvent {
+            aimed_degree: r.aimed_degree,
+            began: r.began,
+            completed: r.completed,
+            degree: r.degree,
+            detection: r.detection.map(|d| match d {
+                forage_comms::Detection::Up => DetectionKind::Up,
+                forage_comms::Detection::Down => DetectionKind::Down,
+            }),
+            emitter: r.emitter,
+            gamma: r.gamma,
+            pnp: r.pnp,
+            robot: r.robot,
+            step: r.step,
+            t_m: r.t_m,
+            task: r.task.code().to_string(),
+        }
+    }
 }
 
 /// One learning event as a JSON object (the columns of `forage-cli run --robot-trace`).
 pub fn learning_json(r: &RobotTraceRow) -> Value {
-    json!({
-        "step": r.step,
-        "robot": r.robot,
-        "pnp": r.pnp,
-        "gamma": r.gamma,
-        "detection": r.detection.map(|d| match d {
-            forage_comms::Detection::Up => "up",
-            forage_comms::Detection::Down => "down",
-        }),
-        "aimed_degree": r.aimed_degree,
-        "degree": r.degree,
-        "task": r.task.code(),
-        "t_m": r.t_m,
-        "emitter": r.emitter,
-        "began": r.began,
-        "completed": r.completed,
-    })
+    serde_json::to_value(LearningEvent::from(r)).unwrap_or(Value::Null)
 }
 
-fn schemas() -> [(&'static str, Value); 5] {
-    let num = json!({ "type": "number" });
-    let int = json!({ "type": "integer" });
-    let string = json!({ "type": "string" });
+/// The JSON schema of the messages of type `T` (as they serialise, subschemas inline), titled
+/// `name`.
+fn schema_of<T: JsonSchema>(name: &str) -> Value {
+    let mut schema = SchemaSettings::draft2020_12()
+        .with(|s| {
+            s.inline_subschemas = true;
+            s.contract = Contract::Serialize;
+        })
+        .into_generator()
+        .into_root_schema_for::<T>();
+    schema.insert("title".into(), name.into());
+    schema.to_value()
+}
+
+/// (schema name, schema) of each topic of [`TOPICS`], in order.
+pub fn schemas() -> [(&'static str, Value); 5] {
     [
-        (
-            "forage.Arena",
-            json!({
-                "type": "object",
-                "properties": {
-                    "walls": { "type": "array", "items": { "type": "object", "properties": {
-                        "cx": num, "cy": num, "hx": num, "hy": num } } },
-                    "elements": { "type": "array", "items": { "type": "object", "properties": {
-                        "kind": string, "region": string, "x": num, "y": num,
-                        "view_x": num, "view_y": num, "index": int } } },
-                    "path_steps": int,
-                }
-            }),
-        ),
-        (
-            "forage.Frame",
-            json!({
-                "type": "object",
-                "properties": {
-                    "step": int, "cache_delay": int, "delivered": int,
-                    "robots": { "type": "array", "items": { "type": "object", "properties": {
-                        "id": int, "x": num, "y": num, "heading": num, "task": string,
-                        "mode": string, "carrying": { "type": "boolean" }, "degree": int } } },
-                    "caches": { "type": "array", "items": string },
-                }
-            }),
-        ),
+        ("forage.Arena", schema_of::<ArenaMessage>("forage.Arena")),
+        ("forage.Frame", schema_of::<Frame>("forage.Frame")),
         (
             "forage.LearningEvent",
-            json!({
-                "type": "object",
-                "properties": {
-                    "step": int, "robot": int, "pnp": num,
-                    "gamma": { "type": ["number", "null"] },
-                    "detection": { "type": ["string", "null"] },
-                    "aimed_degree": { "type": ["integer", "null"] },
-                    "degree": int, "task": string, "t_m": num, "emitter": int, "began": int,
-                    "completed": { "type": "boolean" },
-                }
-            }),
+            schema_of::<LearningEvent>("forage.LearningEvent"),
         ),
-        (
-            "forage.TimeRow",
-            json!({
-                "type": "object",
-                "properties": {
-                    "step": int, "cache_delay": int, "delivered": int, "partitioning": int,
-                    "by_task": { "type": "array", "items": int },
-                }
-            }),
-        ),
+        ("forage.TimeRow", schema_of::<TimeRow>("forage.TimeRow")),
         ("foxglove.SceneUpdate", scene_schema()),
     ]
 }
 
 /// The subset of Foxglove's `foxglove.SceneUpdate` JSON schema that forage writes (the
-/// name is what makes Foxglove's 3D panel draw it).
+/// name is what makes Foxglove's 3D panel draw it). Written by hand: the format is
+/// Foxglove's own, and no type of ours describes it (the scene is built as JSON values from
+/// the arena and the frames), so there is nothing to derive it from.
 fn scene_schema() -> Value {
     let num = json!({ "type": "number" });
     let vec3 = json!({ "type": "object", "properties": { "x": num, "y": num, "z": num } });
@@ -324,7 +394,7 @@ impl<W: std::io::Write + std::io::Seek> McapWriter<W> {
             radius: cfg.scenario.robot.radius,
             arena,
         };
-        let (arena_msg, arena_scene) = (arena_message(&me.arena), arena_scene(&me.arena));
+        let (arena_msg, arena_scene) = (ArenaMessage::new(&me.arena), arena_scene(&me.arena));
         me.put(0, 0, json_bytes(&arena_msg)?)?;
         me.put(4, 0, json_bytes(&arena_scene)?)?;
         Ok(me)
@@ -359,7 +429,7 @@ impl<W: std::io::Write + std::io::Seek> McapWriter<W> {
 
     /// A learning event on `/learning`.
     pub fn learning(&mut self, r: &RobotTraceRow) -> Result<(), LabError> {
-        self.put(2, r.step, json_bytes(&learning_json(r))?)
+        self.put(2, r.step, json_bytes(&LearningEvent::from(r))?)
     }
 
     /// A time-series row on `/timeseries`.

@@ -43,6 +43,13 @@ fn every_message_reads_back_with_its_topic_schema_and_time() {
         assert_eq!(schema.encoding, "jsonschema");
         assert_eq!(m.channel.message_encoding, "json");
         let v: Value = serde_json::from_slice(&m.data).unwrap();
+        let s: Value = serde_json::from_slice(&schema.data).unwrap();
+        if let Err(e) = check(&s, &v, &topic) {
+            panic!("{topic} does not fit its schema {}: {e}", schema.name);
+        }
+        let named: Vec<&String> = s["properties"].as_object().unwrap().keys().collect();
+        let has: Vec<&String> = v.as_object().unwrap().keys().collect();
+        assert_eq!(named, has, "{topic}: the schema names the message's fields");
         match topic.as_str() {
             "/arena" => {
                 assert_eq!(schema.name, "forage.Arena");
@@ -209,4 +216,141 @@ fn the_streamed_recording_holds_what_the_finished_one_does() {
         "no temporary file is left"
     );
     std::fs::remove_file(&path).ok();
+}
+
+/// Checks `v` against `schema` for the keywords the recordings' schemas use (type, const, enum,
+/// minimum, oneOf, anyOf, properties, required, items, minItems, maxItems); an object may hold
+/// no property its schema does not name. The error names the path and what failed.
+fn check(schema: &Value, v: &Value, at: &str) -> Result<(), String> {
+    let fail = |what: String| Err(format!("{at}: {what} (got {v})"));
+    if let Some(t) = schema.get("type") {
+        let types: Vec<&str> = match t {
+            Value::Array(a) => a.iter().filter_map(Value::as_str).collect(),
+            other => other.as_str().into_iter().collect(),
+        };
+        let fits = |t: &str| match t {
+            "object" => v.is_object(),
+            "array" => v.is_array(),
+            "string" => v.is_string(),
+            "boolean" => v.is_boolean(),
+            "null" => v.is_null(),
+            "integer" => v.is_u64() || v.is_i64(),
+            "number" => v.is_number(),
+            _ => false,
+        };
+        if !types.into_iter().any(fits) {
+            return fail(format!("not of type {t}"));
+        }
+    }
+    if let Some(c) = schema.get("const")
+        && c != v
+    {
+        return fail(format!("not {c}"));
+    }
+    if let Some(Value::Array(e)) = schema.get("enum")
+        && !e.contains(v)
+    {
+        return fail("not one of the enum".into());
+    }
+    if let (Some(min), Some(x)) = (schema.get("minimum").and_then(Value::as_f64), v.as_f64())
+        && x < min
+    {
+        return fail(format!("below {min}"));
+    }
+    if let Some(Value::Array(alts)) = schema.get("oneOf")
+        && alts.iter().filter(|a| check(a, v, at).is_ok()).count() != 1
+    {
+        return fail("not exactly one of oneOf".into());
+    }
+    if let Some(Value::Array(alts)) = schema.get("anyOf")
+        && !alts.iter().any(|a| check(a, v, at).is_ok())
+    {
+        return fail("none of anyOf".into());
+    }
+    if let Some(obj) = v.as_object() {
+        if let Some(Value::Array(required)) = schema.get("required") {
+            for r in required.iter().filter_map(Value::as_str) {
+                if !obj.contains_key(r) {
+                    return fail(format!("`{r}` is missing"));
+                }
+            }
+        }
+        let props = schema.get("properties").and_then(Value::as_object);
+        for (k, x) in obj {
+            match props.and_then(|p| p.get(k)) {
+                Some(s) => check(s, x, &format!("{at}.{k}"))?,
+                None => return fail(format!("`{k}` is not in the schema")),
+            }
+        }
+    }
+    if let Some(a) = v.as_array() {
+        let n = a.len() as u64;
+        if schema
+            .get("minItems")
+            .and_then(Value::as_u64)
+            .is_some_and(|m| n < m)
+            || schema
+                .get("maxItems")
+                .and_then(Value::as_u64)
+                .is_some_and(|m| n > m)
+        {
+            return fail("wrong number of items".into());
+        }
+        if let Some(items) = schema.get("items") {
+            for (i, x) in a.iter().enumerate() {
+                check(items, x, &format!("{at}[{i}]"))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn the_schema_check_refuses_a_message_that_does_not_fit() {
+    let (_, result, _) = recorded();
+    let schema = |name: &str| schemas().into_iter().find(|(n, _)| *n == name).unwrap().1;
+    let frame = schema("forage.Frame");
+    let good = serde_json::to_value(&result.frames[0]).unwrap();
+    assert_eq!(check(&frame, &good, "f"), Ok(()));
+    let mut bad = good.clone();
+    bad["robots"][0]["task"] = json!("XX");
+    assert!(
+        check(&frame, &bad, "f")
+            .unwrap_err()
+            .contains("f.robots[0].task")
+    );
+    let mut bad = good.clone();
+    bad["robots"][0]["mode"] = json!("flying");
+    assert!(check(&frame, &bad, "f").is_err());
+    let mut bad = good.clone();
+    bad["extra"] = json!(1);
+    assert!(check(&frame, &bad, "f").unwrap_err().contains("`extra`"));
+    let mut bad = good;
+    bad.as_object_mut().unwrap().remove("step");
+    assert!(
+        check(&frame, &bad, "f")
+            .unwrap_err()
+            .contains("`step` is missing")
+    );
+    let time = schema("forage.TimeRow");
+    let mut row = serde_json::to_value(&result.timeseries[0]).unwrap();
+    assert_eq!(check(&time, &row, "t"), Ok(()));
+    row["by_task"] = json!([1, 2, 3]);
+    assert!(check(&time, &row, "t").is_err());
+    let learning = schema("forage.LearningEvent");
+    let mut event = learning_json(&result.robot_trace[0]);
+    assert_eq!(check(&learning, &event, "l"), Ok(()));
+    event["detection"] = json!("sideways");
+    assert!(check(&learning, &event, "l").is_err());
+    event["detection"] = json!("up");
+    event["gamma"] = json!("high");
+    assert!(check(&learning, &event, "l").is_err());
+}
+
+#[test]
+fn the_derived_schemas_are_titled_with_their_names() {
+    for (name, schema) in schemas() {
+        assert_eq!(schema["title"], name);
+        assert_eq!(schema["type"], "object");
+    }
 }
