@@ -1,43 +1,19 @@
 //! The calibration table of CALIBRATION.md: target, measured mean, sd and replicates of every
-//! baseline row, the per-robot scaling with the team size, and the M of Eq. 20 from the
-//! baselines' mean estimates.
+//! row of the scenario's `[[calibration_rows]]`, the per-robot scaling with the team size, and
+//! the M of Eq. 20 from the baselines' mean estimates.
 
 use forage_comms::TopologySpec;
 use forage_decision::{StrategyKind, Task, eq20_m};
 
 use crate::batch::{mean_sd, run_all};
 use crate::error::LabError;
+use forage_core::CoreError;
 use forage_core::episode::{EpisodeConfig, EpisodeResult};
 use forage_core::rng::paired_seed;
 use forage_core::scenario::Scenario;
 
-/// What a row must land on.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Target {
-    /// Delivered objects per robot, within a relative tolerance.
-    PerRobot {
-        /// Target value.
-        value: f64,
-        /// Relative tolerance (0.2 = 20%).
-        tolerance: f64,
-    },
-    /// Delivered objects per episode, within a relative tolerance.
-    Total {
-        /// Target value.
-        value: f64,
-        /// Relative tolerance.
-        tolerance: f64,
-    },
-    /// Delivered objects per robot inside [lo, hi].
-    PerRobotRange {
-        /// Lower bound.
-        lo: f64,
-        /// Upper bound.
-        hi: f64,
-    },
-    /// Printed for the record only.
-    Record,
-}
+/// What a row must land on (a scenario's `[[calibration_rows]]` target).
+pub use forage_core::scenario::CalibrationTarget as Target;
 
 /// What one row runs: strategy, challenge, team size, target, topology.
 type RowSpec<'a> = (StrategyKind, &'a str, u32, Target, TopologySpec);
@@ -139,14 +115,7 @@ fn measure(sc: &Scenario, spec: &[RowSpec<'_>], o: &CalOptions) -> Result<Vec<Ca
             .map(|r| r.summary.robot_steps_per_s)
             .sum::<f64>()
             / o.reps as f64;
-        let pass = match target {
-            Target::PerRobot { value, tolerance } => {
-                Some((per_robot - value).abs() <= tolerance * value)
-            }
-            Target::Total { value, tolerance } => Some((mean - value).abs() <= tolerance * value),
-            Target::PerRobotRange { lo, hi } => Some(per_robot >= lo && per_robot <= hi),
-            Target::Record => None,
-        };
+        let pass = target.pass(mean, per_robot);
         rows.push(CalRow {
             strategy,
             challenge: challenge.to_string(),
@@ -175,93 +144,32 @@ pub fn eq20_from(always: &[f64; 6], never: &[f64; 6], o: f64) -> f64 {
     eq20_m(phi, big_phi, always[Task::DC.index()], o)
 }
 
-/// Runs the calibration rows of `sc` (CALIBRATION.md).
+/// Runs the calibration rows of `sc` (its `[[calibration_rows]]`, CALIBRATION.md); a scenario
+/// without any is an error naming the file and the key.
 pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, LabError> {
-    use StrategyKind::{Always, Greedy, M2011, MAgu, Never};
-    let n = sc.robots;
-    let mut references = Vec::new();
-    let (spec, record_strategies): (Vec<RowSpec<'_>>, bool) = match sc.name.as_str() {
-        "partition-sweep" => (
-            vec![
-                row(
-                    Greedy,
-                    "constant-short",
-                    n,
-                    Target::PerRobot {
-                        value: 23.0,
-                        tolerance: 0.2,
-                    },
-                ),
-                row(
-                    Never,
-                    "constant-short",
-                    n,
-                    Target::PerRobotRange { lo: 7.6, hi: 10.6 },
-                ),
-                row(Always, "constant-short", n, Target::Record),
-                row(Always, "constant-long", n, Target::Record),
-                (
-                    Greedy,
-                    "constant-long",
-                    n,
-                    Target::PerRobot {
-                        value: 7.6,
-                        tolerance: 0.2,
-                    },
-                    TopologySpec::Full,
-                ),
-            ],
-            false,
-        ),
-        "partition-small" => (
-            vec![
-                row(
-                    Always,
-                    "constant-short",
-                    n,
-                    Target::Total {
-                        value: 78.0,
-                        tolerance: 0.2,
-                    },
-                ),
-                row(
-                    Always,
-                    "constant-long",
-                    n,
-                    Target::Total {
-                        value: 28.1,
-                        tolerance: 0.2,
-                    },
-                ),
-                row(
-                    Never,
-                    "constant-short",
-                    n,
-                    Target::Total {
-                        value: 39.9,
-                        tolerance: 0.2,
-                    },
-                ),
-            ],
-            true,
-        ),
-        _ => (
-            vec![
-                row(Always, "constant-short", n, Target::Record),
-                row(Always, "constant-long", n, Target::Record),
-                row(Never, "constant-short", n, Target::Record),
-            ],
-            true,
-        ),
-    };
-    let mut spec = spec;
-    if record_strategies {
-        for s in [MAgu, M2011, Greedy] {
-            for ch in ["step-up", "step-down"] {
-                spec.push(row(s, ch, n, Target::Record));
-            }
-        }
+    use StrategyKind::{Always, Greedy, Never};
+    if sc.calibration_rows.is_empty() {
+        return Err(CoreError::scenario(
+            &sc.source,
+            "calibration_rows",
+            "is missing: calibrate runs a scenario's [[calibration_rows]] tables (strategy, challenge, target; see scenarios/partition-sweep.toml)",
+        )
+        .into());
     }
+    let mut references = Vec::new();
+    let spec: Vec<RowSpec<'_>> = sc
+        .calibration_rows
+        .iter()
+        .map(|r| {
+            (
+                r.strategy,
+                r.challenge.as_str(),
+                r.robots.unwrap_or(sc.robots),
+                r.target,
+                r.topology.clone(),
+            )
+        })
+        .collect();
     let rows = measure(sc, &spec, o)?;
     let find =
         |s: StrategyKind, ch: &str| rows.iter().find(|r| r.strategy == s && r.challenge == ch);
@@ -320,3 +228,6 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, LabError> {
         references,
     })
 }
+
+#[cfg(test)]
+mod tests;

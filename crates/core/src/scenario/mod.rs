@@ -4,6 +4,7 @@
 //! or by path; `--set key=value` overrides any value before it is deserialised and validated.
 
 mod builtin;
+mod calibration;
 mod overrides;
 mod validate;
 
@@ -13,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::CoreError;
 pub use builtin::{BUILTIN, builtin_names};
+pub use calibration::{CalibrationRow, CalibrationTarget};
 pub use forage_comms::{GamaParams, MediumParams, TopologySpec};
 pub use forage_decision::DecisionParams;
 
@@ -72,6 +74,9 @@ pub struct Scenario {
     /// Calibration notes: parameter -> reason (kept with the file, printed by `calibrate`).
     #[serde(default)]
     pub calibration: BTreeMap<String, String>,
+    /// The rows `calibrate` runs on this scenario, each with its target (CALIBRATION.md).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub calibration_rows: Vec<CalibrationRow>,
     /// Where the scenario came from (a path or `built-in:<name>`), for error messages.
     #[serde(skip)]
     pub source: String,

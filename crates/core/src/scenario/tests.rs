@@ -1,6 +1,7 @@
 //! Unit tests of scenario loading, overrides and validation.
 
 use super::*;
+use forage_decision::StrategyKind;
 
 #[test]
 fn built_ins_load_with_their_defaults_and_overrides_apply() {
@@ -68,4 +69,108 @@ fn physics_modes_are_typed_and_a_bad_override_names_its_key() {
         );
         assert!(msg.starts_with("built-in:partition-sweep: "), "{msg}");
     }
+}
+
+#[test]
+fn calibration_rows_load_from_the_files_and_round_trip() {
+    let sc = Scenario::load("partition-sweep", &[]).expect("scenario");
+    assert_eq!(sc.calibration_rows.len(), 5);
+    let first = &sc.calibration_rows[0];
+    assert_eq!(first.strategy, StrategyKind::Greedy);
+    assert_eq!(first.challenge, "constant-short");
+    assert_eq!(first.robots, None);
+    assert_eq!(first.topology, TopologySpec::None);
+    assert_eq!(
+        first.target,
+        CalibrationTarget::PerRobot {
+            value: 23.0,
+            tolerance: 0.2
+        }
+    );
+    assert_eq!(sc.calibration_rows[2].target, CalibrationTarget::Record);
+    assert_eq!(sc.calibration_rows[4].topology, TopologySpec::Full);
+    for (name, _) in BUILTIN {
+        let sc = Scenario::load(name, &[]).expect("built-in");
+        assert!(!sc.calibration_rows.is_empty(), "{name}");
+        let back = Scenario::from_toml("again", &sc.to_toml(), &[]).expect("round trip");
+        assert_eq!(back.calibration_rows, sc.calibration_rows, "{name}");
+    }
+}
+
+/// A minimal scenario with one calibration row of `row` (TOML lines).
+fn with_row(row: &str) -> String {
+    format!(
+        "name = \"x\"\nsteps = 10\nrobots = 2\n\n[[calibration_rows]]\nstrategy = \"always\"\n{row}\n"
+    )
+}
+
+#[test]
+fn a_bad_calibration_row_names_the_file_and_the_key() {
+    for (row, key, what) in [
+        (
+            "challenge = \"constant-short\"\ntarget = { kind = \"per-robot\", value = 23.0, tolerance = 2.0 }",
+            "`calibration_rows[0].target.tolerance`",
+            "outside the allowed range [0, 1]",
+        ),
+        (
+            "challenge = \"constant-short\"\ntarget = { kind = \"total\", value = -1.0, tolerance = 0.2 }",
+            "`calibration_rows[0].target.value`",
+            "must be a finite number > 0",
+        ),
+        (
+            "challenge = \"constant-short\"\ntarget = { kind = \"per-robot-range\", lo = 9.0, hi = 7.0 }",
+            "`calibration_rows[0].target.hi`",
+            "outside the allowed range [9,",
+        ),
+        (
+            "challenge = \"sideways\"",
+            "`calibration_rows[0].challenge`",
+            "is not one of constant-short",
+        ),
+        (
+            "challenge = \"step-up\"\nrobots = 0",
+            "`calibration_rows[0].robots`",
+            "must be at least 1",
+        ),
+    ] {
+        let e = Scenario::from_toml("x.toml", &with_row(row), &[]).expect_err(row);
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with(&format!("x.toml: {key} ")) && msg.contains(what),
+            "{msg}"
+        );
+        assert_eq!(msg.lines().count(), 1, "{msg}");
+    }
+    // What serde refuses is named by its line and the offending name.
+    for (row, what) in [
+        (
+            "challenge = \"step-up\"\ntarget = { kind = \"per-robots\", value = 1.0, tolerance = 0.2 }",
+            "per-robots",
+        ),
+        (
+            "challenge = \"step-up\"\ntarget = { kind = \"total\", value = 1.0 }",
+            "tolerance",
+        ),
+        (
+            "challenge = \"step-up\"\ntarget = { kind = \"total\", value = 1.0, tolerance = 0.2, tol = 1 }",
+            "tol",
+        ),
+        (
+            "challenge = \"step-up\"\nstrategy2 = \"never\"",
+            "strategy2",
+        ),
+    ] {
+        let e = Scenario::from_toml("x.toml", &with_row(row), &[]).expect_err(row);
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with("x.toml: ") && msg.contains(what) && msg.contains("line "),
+            "{msg}"
+        );
+    }
+    // A schedule of the scenario is a challenge too.
+    let text = format!(
+        "{}\n[schedules]\nmine = [[0, 10]]\n",
+        with_row("challenge = \"mine\"")
+    );
+    Scenario::from_toml("x.toml", &text, &[]).expect("a schedule is a challenge");
 }

@@ -1,6 +1,7 @@
 //! Range checks of a scenario: each failure names the file, the key and what is allowed.
 
-use super::Scenario;
+use super::{CalibrationTarget, Scenario};
+use crate::challenge::BUILTIN_CHALLENGES;
 use crate::error::CoreError;
 
 struct Checker<'a> {
@@ -145,6 +146,7 @@ impl Scenario {
                 last = *start;
             }
         }
+        self.validate_calibration_rows(&c)?;
         c.range(
             "physics.max_substep_travel",
             self.physics.max_substep_travel,
@@ -155,6 +157,45 @@ impl Scenario {
             source_name: source.to_string(),
             message: e.to_string(),
         })?;
+        Ok(())
+    }
+
+    /// `[[calibration_rows]]`: a known challenge, a team of at least one robot, a target whose
+    /// values are finite and in range.
+    fn validate_calibration_rows(&self, c: &Checker<'_>) -> Result<(), CoreError> {
+        for (i, row) in self.calibration_rows.iter().enumerate() {
+            let key = |k: &str| format!("calibration_rows[{i}].{k}");
+            if !BUILTIN_CHALLENGES.contains(&row.challenge.as_str())
+                && !self.schedules.contains_key(&row.challenge)
+            {
+                let mut allowed: Vec<&str> = BUILTIN_CHALLENGES.to_vec();
+                allowed.extend(self.schedules.keys().map(String::as_str));
+                return Err(CoreError::scenario(
+                    c.source,
+                    &key("challenge"),
+                    format!("= {:?} is not one of {}", row.challenge, allowed.join(", ")),
+                ));
+            }
+            if row.robots == Some(0) {
+                return Err(CoreError::scenario(
+                    c.source,
+                    &key("robots"),
+                    "= 0 must be at least 1",
+                ));
+            }
+            match row.target {
+                CalibrationTarget::PerRobot { value, tolerance }
+                | CalibrationTarget::Total { value, tolerance } => {
+                    c.positive(&key("target.value"), value)?;
+                    c.range(&key("target.tolerance"), tolerance, 0.0, 1.0)?;
+                }
+                CalibrationTarget::PerRobotRange { lo, hi } => {
+                    c.range(&key("target.lo"), lo, 0.0, f64::MAX)?;
+                    c.range(&key("target.hi"), hi, lo, f64::MAX)?;
+                }
+                CalibrationTarget::Record => {}
+            }
+        }
         Ok(())
     }
 }
