@@ -123,7 +123,31 @@ fn unknown_challenge_lists_the_builtin_challenges() {
 fn negative_delay_names_the_key_and_the_allowed_range() {
     let dir = case_dir("negative-delay");
     let line = rejected(&dir, &["--set", "delays.long=-5"]);
-    assert_mentions(&line, &["partition-sweep", "delays.long", "-5", ">= 0"]);
+    assert_mentions(
+        &line,
+        &["partition-sweep", "`delays.long`", "-5", "expected u64"],
+    );
+}
+
+#[test]
+fn negative_delay_in_a_file_names_the_file_the_key_and_the_line() {
+    let dir = case_dir("negative-delay-file");
+    let path = write_scenario(
+        &dir,
+        "negative.toml",
+        "name = \"tiny\"\nsteps = 100\nrobots = 4\n[delays]\nshort = -1\n",
+    );
+    let line = rejected(&dir, &["--scenario", path.to_str().unwrap()]);
+    assert_mentions(
+        &line,
+        &[
+            &path.display().to_string(),
+            "`delays.short`",
+            "-1",
+            "expected u64",
+            "line 5",
+        ],
+    );
 }
 
 #[test]

@@ -26,9 +26,9 @@ impl Schedule {
     /// Builds the schedule of a built-in challenge, or of one written in the scenario file.
     pub fn from_name(name: &str, scenario: &Scenario, steps: u64) -> Result<Schedule, CoreError> {
         let d = &scenario.delays;
-        let (short, long) = (d.short.max(0) as u64, d.long.max(0) as u64);
+        let (short, long) = (d.short, d.long);
         let change = if d.change_step > 0 {
-            d.change_step as u64
+            d.change_step
         } else {
             steps / 2
         };
@@ -41,7 +41,7 @@ impl Schedule {
             "reoccurring" => vec![(0, long), (third, short), (2 * third, long)],
             "reoccurring-sls" => vec![(0, short), (third, long), (2 * third, short)],
             other => match scenario.schedules.get(other) {
-                Some(s) => s.iter().map(|(a, b)| (*a as u64, *b as u64)).collect(),
+                Some(s) => s.clone(),
                 None => {
                     let mut allowed: Vec<String> = BUILTIN_CHALLENGES
                         .iter()

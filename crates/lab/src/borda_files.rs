@@ -52,7 +52,7 @@ pub fn references(rows: &[RankRow], spec: &GridSpec) -> Vec<Reference> {
             continue;
         };
         let steps = spec.steps.unwrap_or(sc.steps);
-        let short = sc.delays.short.max(0) as u64;
+        let short = sc.delays.short;
         for ch in &spec.challenges {
             let Ok(sched) = Schedule::from_name(ch, &sc, steps) else {
                 continue;

@@ -190,7 +190,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, LabError> {
     ) {
         let steps = sc.steps;
         let change = if sc.delays.change_step > 0 {
-            sc.delays.change_step as u64
+            sc.delays.change_step
         } else {
             steps / 2
         };

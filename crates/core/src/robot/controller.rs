@@ -292,8 +292,8 @@ impl StepCx<'_> {
         }
         let d = &self.scenario.delays;
         let delays = TamDelays {
-            source: d.source.max(0) as u64,
-            nest: d.nest.max(0) as u64,
+            source: d.source,
+            nest: d.nest,
             cache: self.cache_delay,
         };
         match self.tams.enter(self.arena, e, r.id, self.t, delays) {

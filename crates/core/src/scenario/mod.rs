@@ -58,7 +58,7 @@ pub struct Scenario {
     pub delays: DelayParams,
     /// Schedules written in the file, usable as `--challenge NAME`: a list of [start step, delay].
     #[serde(default)]
-    pub schedules: BTreeMap<String, Vec<(i64, i64)>>,
+    pub schedules: BTreeMap<String, Vec<(u64, u64)>>,
     /// The decision mathematics (MODEL.md §2.3-2.6).
     #[serde(default)]
     pub decision: DecisionParams,
@@ -257,20 +257,21 @@ impl Default for PathParams {
     }
 }
 
-/// Service delays and cache delays (MODEL.md §1.3, §2.7).
+/// Service delays and cache delays (MODEL.md §1.3, §2.7), in steps: unsigned, so a negative
+/// value is refused when the scenario is read.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DelayParams {
     /// Steps a robot spends inside a source.
-    pub source: i64,
+    pub source: u64,
     /// Steps a robot spends inside a nest.
-    pub nest: i64,
+    pub nest: u64,
     /// The short cache delay of the challenges.
-    pub short: i64,
+    pub short: u64,
     /// The long cache delay of the challenges.
-    pub long: i64,
+    pub long: u64,
     /// Step of the change of `step-up` / `step-down` (0 = the middle of the episode).
-    pub change_step: i64,
+    pub change_step: u64,
 }
 
 impl Default for DelayParams {
@@ -354,8 +355,15 @@ impl Scenario {
             message,
         };
         let mut scenario: Scenario = if overrides.is_empty() {
-            // Straight from the user's text, so that errors cite its real lines.
-            toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?
+            // Straight from the user's text, so that errors cite its real lines; the path
+            // names the key.
+            let de =
+                toml::Deserializer::parse(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
+            serde_path_to_error::deserialize(de).map_err(
+                |e: serde_path_to_error::Error<toml::de::Error>| {
+                    parse_err(keyed(&e.path().to_string(), e.inner(), text))
+                },
+            )?
         } else {
             let mut value: toml::Table =
                 toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
@@ -385,6 +393,24 @@ impl Scenario {
     pub fn to_toml(&self) -> String {
         toml::to_string(self).unwrap_or_default()
     }
+}
+
+/// A deserialisation error of a scenario file as "`key` message (line L, column C)": the
+/// dotted key serde_path_to_error followed (none at the top level) and the place in `text`
+/// the TOML span points at.
+fn keyed(path: &str, e: &toml::de::Error, text: &str) -> String {
+    let mut m = if path == "." {
+        String::new()
+    } else {
+        format!("`{path}` ")
+    };
+    m.push_str(&one_line(e.message()));
+    if let Some(before) = e.span().and_then(|span| text.get(..span.start)) {
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        m.push_str(&format!(" (line {line}, column {column})"));
+    }
+    m
 }
 
 fn one_line(s: &str) -> String {

@@ -174,3 +174,68 @@ fn a_bad_calibration_row_names_the_file_and_the_key() {
     );
     Scenario::from_toml("x.toml", &text, &[]).expect("a schedule is a challenge");
 }
+
+#[test]
+fn a_negative_delay_is_refused_by_serde_naming_the_key_in_a_file_and_after_set() {
+    let text = BUILTIN[0].1.replace("short = 10\n", "short = -1\n");
+    let line = text
+        .lines()
+        .position(|l| l == "short = -1")
+        .expect("the edited line")
+        + 1;
+    let msg = Scenario::from_toml("neg.toml", &text, &[])
+        .expect_err("negative in the file")
+        .to_string();
+    assert!(
+        msg.starts_with("neg.toml: `delays.short` invalid value: integer `-1`, expected u64")
+            && msg.ends_with(&format!("(line {line}, column 9)")),
+        "{msg}"
+    );
+    assert_eq!(msg.lines().count(), 1, "{msg}");
+    let msg = Scenario::load("partition-sweep", &["delays.short=-1".into()])
+        .expect_err("negative after --set")
+        .to_string();
+    assert_eq!(
+        msg,
+        "built-in:partition-sweep: `delays.short` invalid value: integer `-1`, expected u64 \
+         (after --set delays.short=-1)"
+    );
+    for key in ["source", "nest", "long", "change_step"] {
+        let set = format!("delays.{key}=-5");
+        let msg = Scenario::load("partition-sweep", std::slice::from_ref(&set))
+            .expect_err(&set)
+            .to_string();
+        assert!(
+            msg.contains(&format!("`delays.{key}`")) && msg.contains("`-5`"),
+            "{msg}"
+        );
+    }
+    // A schedule's start step or delay, in a file and after --set.
+    let text = "name = \"x\"\nsteps = 10\nrobots = 2\n[schedules]\nmine = [[0, 10], [5, -3]]\n";
+    let msg = Scenario::from_toml("s.toml", text, &[])
+        .expect_err("negative schedule delay")
+        .to_string();
+    assert!(
+        msg.starts_with("s.toml: `schedules.mine[1][1]` invalid value: integer `-3`")
+            && msg.contains("(line 5, column 22)"),
+        "{msg}"
+    );
+    let msg = Scenario::load("partition-sweep", &["schedules.mine=[[-1, 10]]".into()])
+        .expect_err("negative start")
+        .to_string();
+    assert!(
+        msg.contains("`schedules.mine[0][0]`") && msg.contains("`-1`"),
+        "{msg}"
+    );
+    // Start steps must still increase.
+    let msg = Scenario::load(
+        "partition-sweep",
+        &["schedules.mine=[[0, 10], [0, 20]]".into()],
+    )
+    .expect_err("not increasing")
+    .to_string();
+    assert!(
+        msg.contains("`schedules.mine[1]` start steps must increase"),
+        "{msg}"
+    );
+}

@@ -31,17 +31,6 @@ impl Checker<'_> {
             ))
         }
     }
-    fn non_negative(&self, key: &str, v: i64) -> Result<(), CoreError> {
-        if v >= 0 {
-            Ok(())
-        } else {
-            Err(CoreError::scenario(
-                self.source,
-                key,
-                format!("= {v} must be >= 0 (a number of steps)"),
-            ))
-        }
-    }
 }
 
 impl Scenario {
@@ -112,12 +101,6 @@ impl Scenario {
         c.range("robot.slow_radius", r.slow_radius, 0.0, 10.0)?;
         c.positive("path.length", self.path.length)?;
         c.range("path.speed_factor", self.path.speed_factor, 0.01, 10.0)?;
-        let d = &self.delays;
-        c.non_negative("delays.source", d.source)?;
-        c.non_negative("delays.nest", d.nest)?;
-        c.non_negative("delays.short", d.short)?;
-        c.non_negative("delays.long", d.long)?;
-        c.non_negative("delays.change_step", d.change_step)?;
         for (name, sched) in &self.schedules {
             if sched.is_empty() {
                 return Err(CoreError::scenario(
@@ -126,24 +109,16 @@ impl Scenario {
                     "is empty: give a list of [start step, delay], the first at step 0",
                 ));
             }
-            let mut last = -1;
-            for (i, (start, delay)) in sched.iter().enumerate() {
-                let key = format!("schedules.{name}[{i}]");
-                if *start < 0 || *delay < 0 {
+            let mut last: Option<u64> = None;
+            for (i, (start, _)) in sched.iter().enumerate() {
+                if last.is_some_and(|l| *start <= l) {
                     return Err(CoreError::scenario(
                         source,
-                        &key,
-                        format!("= [{start}, {delay}]: start step and delay must be >= 0"),
-                    ));
-                }
-                if *start <= last {
-                    return Err(CoreError::scenario(
-                        source,
-                        &key,
+                        &format!("schedules.{name}[{i}]"),
                         "start steps must increase",
                     ));
                 }
-                last = *start;
+                last = Some(*start);
             }
         }
         self.validate_calibration_rows(&c)?;
