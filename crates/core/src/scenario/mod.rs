@@ -4,6 +4,7 @@
 //! or by path; `--set key=value` overrides any value before it is deserialised and validated.
 
 mod builtin;
+mod calibration;
 mod overrides;
 mod validate;
 
@@ -13,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::CoreError;
 pub use builtin::{BUILTIN, builtin_names};
+pub use calibration::{CalibrationRow, CalibrationTarget};
 pub use forage_comms::{GamaParams, MediumParams, TopologySpec};
 pub use forage_decision::DecisionParams;
 
@@ -56,7 +58,7 @@ pub struct Scenario {
     pub delays: DelayParams,
     /// Schedules written in the file, usable as `--challenge NAME`: a list of [start step, delay].
     #[serde(default)]
-    pub schedules: BTreeMap<String, Vec<(i64, i64)>>,
+    pub schedules: BTreeMap<String, Vec<(u64, u64)>>,
     /// The decision mathematics (MODEL.md §2.3-2.6).
     #[serde(default)]
     pub decision: DecisionParams,
@@ -72,6 +74,9 @@ pub struct Scenario {
     /// Calibration notes: parameter -> reason (kept with the file, printed by `calibrate`).
     #[serde(default)]
     pub calibration: BTreeMap<String, String>,
+    /// The rows `calibrate` runs on this scenario, each with its target (CALIBRATION.md).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub calibration_rows: Vec<CalibrationRow>,
     /// Where the scenario came from (a path or `built-in:<name>`), for error messages.
     #[serde(skip)]
     pub source: String,
@@ -252,20 +257,21 @@ impl Default for PathParams {
     }
 }
 
-/// Service delays and cache delays (MODEL.md §1.3, §2.7).
+/// Service delays and cache delays (MODEL.md §1.3, §2.7), in steps: unsigned, so a negative
+/// value is refused when the scenario is read.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DelayParams {
     /// Steps a robot spends inside a source.
-    pub source: i64,
+    pub source: u64,
     /// Steps a robot spends inside a nest.
-    pub nest: i64,
+    pub nest: u64,
     /// The short cache delay of the challenges.
-    pub short: i64,
+    pub short: u64,
     /// The long cache delay of the challenges.
-    pub long: i64,
+    pub long: u64,
     /// Step of the change of `step-up` / `step-down` (0 = the middle of the episode).
-    pub change_step: i64,
+    pub change_step: u64,
 }
 
 impl Default for DelayParams {
@@ -349,8 +355,15 @@ impl Scenario {
             message,
         };
         let mut scenario: Scenario = if overrides.is_empty() {
-            // Straight from the user's text, so that errors cite its real lines.
-            let scenario = toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
+            // Straight from the user's text, so that errors cite its real lines; the path
+            // names the key.
+            let de =
+                toml::Deserializer::parse(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
+            let scenario = serde_path_to_error::deserialize(de).map_err(
+                |e: serde_path_to_error::Error<toml::de::Error>| {
+                    parse_err(keyed(&e.path().to_string(), e.inner(), text))
+                },
+            )?;
             let value: toml::Table =
                 toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
             if let Some((key, v)) = non_finite(&value, "") {
@@ -426,6 +439,24 @@ fn non_finite(table: &toml::Table, prefix: &str) -> Option<(String, f64)> {
         };
         walk(v, key)
     })
+}
+
+/// A deserialisation error of a scenario file as "`key` message (line L, column C)": the
+/// dotted key serde_path_to_error followed (none at the top level) and the place in `text`
+/// the TOML span points at.
+fn keyed(path: &str, e: &toml::de::Error, text: &str) -> String {
+    let mut m = if path == "." {
+        String::new()
+    } else {
+        format!("`{path}` ")
+    };
+    m.push_str(&one_line(e.message()));
+    if let Some(before) = e.span().and_then(|span| text.get(..span.start)) {
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        m.push_str(&format!(" (line {line}, column {column})"));
+    }
+    m
 }
 
 fn one_line(s: &str) -> String {

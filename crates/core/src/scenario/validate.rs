@@ -1,6 +1,7 @@
 //! Range checks of a scenario: each failure names the file, the key and what is allowed.
 
-use super::Scenario;
+use super::{CalibrationTarget, Scenario};
+use crate::challenge::BUILTIN_CHALLENGES;
 use crate::error::CoreError;
 
 struct Checker<'a> {
@@ -27,17 +28,6 @@ impl Checker<'_> {
                 self.source,
                 key,
                 format!("= {v} is outside the allowed range [{lo}, {hi}]"),
-            ))
-        }
-    }
-    fn non_negative(&self, key: &str, v: i64) -> Result<(), CoreError> {
-        if v >= 0 {
-            Ok(())
-        } else {
-            Err(CoreError::scenario(
-                self.source,
-                key,
-                format!("= {v} must be >= 0 (a number of steps)"),
             ))
         }
     }
@@ -106,12 +96,6 @@ impl Scenario {
         c.range("robot.slow_radius", r.slow_radius, 0.0, 10.0)?;
         c.positive("path.length", self.path.length)?;
         c.range("path.speed_factor", self.path.speed_factor, 0.01, 10.0)?;
-        let d = &self.delays;
-        c.non_negative("delays.source", d.source)?;
-        c.non_negative("delays.nest", d.nest)?;
-        c.non_negative("delays.short", d.short)?;
-        c.non_negative("delays.long", d.long)?;
-        c.non_negative("delays.change_step", d.change_step)?;
         for (name, sched) in &self.schedules {
             if sched.is_empty() {
                 return Err(CoreError::scenario(
@@ -120,26 +104,19 @@ impl Scenario {
                     "is empty: give a list of [start step, delay], the first at step 0",
                 ));
             }
-            let mut last = -1;
-            for (i, (start, delay)) in sched.iter().enumerate() {
-                let key = format!("schedules.{name}[{i}]");
-                if *start < 0 || *delay < 0 {
+            let mut last: Option<u64> = None;
+            for (i, (start, _)) in sched.iter().enumerate() {
+                if last.is_some_and(|l| *start <= l) {
                     return Err(CoreError::scenario(
                         source,
-                        &key,
-                        format!("= [{start}, {delay}]: start step and delay must be >= 0"),
-                    ));
-                }
-                if *start <= last {
-                    return Err(CoreError::scenario(
-                        source,
-                        &key,
+                        &format!("schedules.{name}[{i}]"),
                         "start steps must increase",
                     ));
                 }
-                last = *start;
+                last = Some(*start);
             }
         }
+        self.validate_calibration_rows(&c)?;
         c.range(
             "physics.max_substep_travel",
             self.physics.max_substep_travel,
@@ -164,6 +141,45 @@ impl Scenario {
                     key,
                     format!("= {value}; allowed: {allowed}"),
                 ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `[[calibration_rows]]`: a known challenge, a team of at least one robot, a target whose
+    /// values are finite and in range.
+    fn validate_calibration_rows(&self, c: &Checker<'_>) -> Result<(), CoreError> {
+        for (i, row) in self.calibration_rows.iter().enumerate() {
+            let key = |k: &str| format!("calibration_rows[{i}].{k}");
+            if !BUILTIN_CHALLENGES.contains(&row.challenge.as_str())
+                && !self.schedules.contains_key(&row.challenge)
+            {
+                let mut allowed: Vec<&str> = BUILTIN_CHALLENGES.to_vec();
+                allowed.extend(self.schedules.keys().map(String::as_str));
+                return Err(CoreError::scenario(
+                    c.source,
+                    &key("challenge"),
+                    format!("= {:?} is not one of {}", row.challenge, allowed.join(", ")),
+                ));
+            }
+            if row.robots == Some(0) {
+                return Err(CoreError::scenario(
+                    c.source,
+                    &key("robots"),
+                    "= 0 must be at least 1",
+                ));
+            }
+            match row.target {
+                CalibrationTarget::PerRobot { value, tolerance }
+                | CalibrationTarget::Total { value, tolerance } => {
+                    c.positive(&key("target.value"), value)?;
+                    c.range(&key("target.tolerance"), tolerance, 0.0, 1.0)?;
+                }
+                CalibrationTarget::PerRobotRange { lo, hi } => {
+                    c.range(&key("target.lo"), lo, 0.0, f64::MAX)?;
+                    c.range(&key("target.hi"), hi, lo, f64::MAX)?;
+                }
+                CalibrationTarget::Record => {}
             }
         }
         Ok(())
