@@ -81,7 +81,9 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         record_every: Some(a.record_every),
     };
     let mut cfg = options.build().map_err(|e| match e {
-        RunOptionError::Option { option, message } => {
+        RunOptionError::Option {
+            option, message, ..
+        } => {
             let flag = match option {
                 "timeseries_every" => "--every".to_string(),
                 other => format!("--{}", other.replace('_', "-")),

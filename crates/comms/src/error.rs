@@ -6,9 +6,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, PartialEq, Error)]
 pub enum CommsError {
     /// A topology name that is not one of the known ones.
-    #[error(
-        "unknown topology \"{given}\"; allowed: none, ring, regular:K, small-world[:P], full, gama"
-    )]
+    #[error("unknown topology \"{given}\"; allowed: {}", crate::TopologySpec::NAMES.join(", "))]
     UnknownTopology {
         /// The text that was given.
         given: String,

@@ -29,6 +29,16 @@ pub enum TopologySpec {
 impl TopologySpec {
     /// The default rewiring probability of `small-world`.
     pub const DEFAULT_SMALL_WORLD_P: f64 = 0.2;
+
+    /// The structures as they are written, with their parameters' forms.
+    pub const NAMES: [&'static str; 6] = [
+        "none",
+        "ring",
+        "regular:K",
+        "small-world[:P]",
+        "full",
+        "gama",
+    ];
 }
 
 impl FromStr for TopologySpec {

@@ -504,6 +504,7 @@ impl Episode {
                 emitter,
                 began,
                 completed,
+                estimates: self.robots[i].est.t,
             };
             if let Some(t) = self.recorders.robot_trace.as_mut()
                 && t.traces(robot)

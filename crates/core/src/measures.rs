@@ -194,6 +194,8 @@ pub struct RobotTraceRow {
     /// Whether that activity was completed (false: given up or abandoned; `t_M` is then a
     /// lower bound).
     pub completed: bool,
+    /// The robot's estimates after the event (Eq. 14), in task order PS, DC, PC, DN, S, H.
+    pub estimates: [f64; 6],
 }
 
 /// The team's degrees after one step, for the tracking measures of an adaptive structure

@@ -12,6 +12,7 @@ pub mod error;
 pub mod output;
 pub mod recording;
 pub mod run_options;
+pub mod scenario_keys;
 pub mod stats;
 pub mod sweep;
 pub mod sweep_folder;

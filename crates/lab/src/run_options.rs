@@ -44,15 +44,21 @@ pub enum RunOptionError {
         option: &'static str,
         /// What is wrong and what is allowed.
         message: String,
+        /// The allowed values (names, or the one rule such as `an integer >= 1`).
+        allowed: Vec<String>,
     },
 }
 
-fn bad(option: &'static str, message: impl ToString) -> RunOptionError {
+fn bad(option: &'static str, message: impl ToString, allowed: Vec<String>) -> RunOptionError {
     RunOptionError::Option {
         option,
         message: message.to_string(),
+        allowed,
     }
 }
+
+/// The one rule of a step interval.
+const STEPS_RULE: &str = "a number of steps >= 1";
 
 impl RunOptions {
     /// The episode these options describe (not yet built: `Episode::new` checks the rest).
@@ -63,17 +69,33 @@ impl RunOptions {
             .as_deref()
             .unwrap_or(sc.strategy.as_str())
             .parse()
-            .map_err(|e| bad("strategy", e))?;
+            .map_err(|e| {
+                bad(
+                    "strategy",
+                    e,
+                    StrategyKind::ALL.map(|k| k.name().to_string()).into(),
+                )
+            })?;
         for (option, every) in [
             ("timeseries_every", self.timeseries_every),
             ("record_every", self.record_every),
         ] {
             if every == Some(0) {
-                return Err(bad(option, "0 is not allowed (a number of steps >= 1)"));
+                return Err(bad(
+                    option,
+                    format!("0 is not allowed ({STEPS_RULE})"),
+                    vec![STEPS_RULE.to_string()],
+                ));
             }
         }
         let topology: TopologySpec = match &self.topology {
-            Some(t) => t.parse().map_err(|e| bad("topology", e))?,
+            Some(t) => t.parse().map_err(|e| {
+                bad(
+                    "topology",
+                    e,
+                    TopologySpec::NAMES.map(str::to_string).into(),
+                )
+            })?,
             None => sc.topology.clone(),
         };
         let challenge = self

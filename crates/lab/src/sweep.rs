@@ -16,6 +16,7 @@ use std::collections::BTreeMap;
 
 use crate::borda::{Entry, Standing, borda, default_points, rank_cell};
 use crate::error::LabError;
+use crate::run_options::RunOptions;
 use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
 use forage_core::CoreError;
 use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
@@ -164,8 +165,71 @@ impl GridSpec {
         Ok(Scenario::load(&self.scenario, &set)?)
     }
 
+    /// Checks what the names alone do not: every list of the grid has an entry, `reps` and
+    /// `steps` are at least 1, every extra dimension has a key and values. The errors name the
+    /// grid's field (`strategies`, `reps`, `grid`, ...), as [`GridSpec::episodes`]'s do.
+    pub fn check(&self) -> Result<(), LabError> {
+        let bad =
+            |key: &str, e: &str| Err(LabError::from(CoreError::scenario("command line", key, e)));
+        for (key, empty) in [
+            ("strategies", self.strategies.is_empty()),
+            ("topologies", self.topologies.is_empty()),
+            ("robots", self.robots.is_empty()),
+            ("challenges", self.challenges.is_empty()),
+        ] {
+            if empty {
+                return bad(key, "is empty (allowed: a list of at least one value)");
+            }
+        }
+        if self.robots.contains(&0) {
+            return bad("robots", "holds 0 (allowed: team sizes >= 1)");
+        }
+        if self.reps == 0 {
+            return bad("reps", "= 0 (allowed: a number of replicates >= 1)");
+        }
+        if self.steps == Some(0) {
+            return bad("steps", "= 0 (allowed: a number of steps >= 1)");
+        }
+        for (k, values) in &self.grid {
+            if k.is_empty() {
+                return bad(
+                    "grid",
+                    "has an empty key (allowed: a scenario key, e.g. robot.speed)",
+                );
+            }
+            if values.is_empty() {
+                return bad(
+                    "grid",
+                    &format!("`{k}` has no values (allowed: a list of at least one value)"),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// The run options of the episode `key` with seed `seed` of this grid: built, they give the
+    /// episode's configuration (`forage.run`'s keywords, or one cell sent to another process).
+    pub fn run_options(&self, key: &SweepKey, seed: u64) -> RunOptions {
+        let mut set = self.set.clone();
+        for ((k, _), v) in self.grid.iter().zip(&key.grid) {
+            set.push(format!("{k}={v}"));
+        }
+        RunOptions {
+            scenario: self.scenario.clone(),
+            set,
+            strategy: Some(key.strategy.clone()),
+            challenge: Some(key.challenge.clone()),
+            robots: Some(key.robots),
+            seed,
+            steps: self.steps,
+            topology: Some(key.topology.clone()),
+            ..RunOptions::default()
+        }
+    }
+
     /// Every episode of the grid with its key, sorted by key (baselines included).
     pub fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
+        self.check()?;
         let bad =
             |key: &str, e: String| LabError::from(CoreError::scenario("command line", key, e));
         let strategies = self

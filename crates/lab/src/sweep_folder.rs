@@ -14,7 +14,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use forage_core::EpisodeConfig;
+use forage_core::{EpisodeConfig, EpisodeResult};
 
 use crate::borda_files::rank_and_write;
 use crate::error::LabError;
@@ -37,6 +37,26 @@ pub fn parse_shard(s: &str) -> Result<Shard, String> {
         return Err(bad());
     }
     Ok((k, n))
+}
+
+/// One finished episode as the folder records it: its `episodes.csv` and `timings.csv` lines
+/// (no newline). What another process sends back for one cell of a sweep.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FinishedRow {
+    /// The `episodes.csv` line.
+    pub episode: String,
+    /// The `timings.csv` line.
+    pub timing: String,
+}
+
+impl FinishedRow {
+    /// The rows of the finished episode `k`.
+    pub fn of(k: &SweepKey, r: &EpisodeResult) -> FinishedRow {
+        FinishedRow {
+            episode: episode_line(k, r),
+            timing: timing_line(k, r),
+        }
+    }
 }
 
 /// What a run reports as it goes.
@@ -214,6 +234,25 @@ impl SweepFolder {
     where
         P: Fn(Progress) + Sync,
     {
+        self.run_with(
+            |episodes, done| run_streaming(episodes, jobs, |k, r| done(k, FinishedRow::of(k, r))),
+            progress,
+        )
+    }
+
+    /// Runs what is missing through `exec`, then finalises as [`SweepFolder::run`] does.
+    /// `exec` is handed the pending episodes and calls `done` once for each finished one (from
+    /// any thread, in any order); each row is appended and flushed as it comes. A row that is
+    /// not of a pending episode, or pending episodes that never came back, are an error and
+    /// leave the folder unfinished (a resume runs what is missing). Returns the number run.
+    pub fn run_with<E, P>(&self, exec: E, progress: P) -> Result<usize, LabError>
+    where
+        E: FnOnce(
+            Vec<(SweepKey, EpisodeConfig)>,
+            &(dyn Fn(&SweepKey, FinishedRow) + Sync),
+        ) -> Result<(), LabError>,
+        P: Fn(Progress) + Sync,
+    {
         if self.is_finished() {
             return Ok(0);
         }
@@ -230,27 +269,50 @@ impl SweepFolder {
                 .open(p)
                 .map_err(|e| LabError::io(p, format!("cannot open: {e}")))
         };
-        let files = Mutex::new((open(&partial)?, open(&timings_partial)?, 0usize));
+        let ngrid = self.spec.grid.len();
+        let waiting: BTreeSet<String> = episodes.iter().map(|(k, _)| k.text()).collect();
+        let files = Mutex::new((open(&partial)?, open(&timings_partial)?, waiting));
         let write_error: Mutex<Option<String>> = Mutex::new(None);
-        run_streaming(episodes, jobs, |k, r| {
-            let Ok(mut g) = files.lock() else { return };
-            let (ep, ti, n) = &mut *g;
-            let res = writeln!(ep, "{}", episode_line(k, r))
-                .and_then(|_| ep.flush())
-                .and_then(|_| writeln!(ti, "{}", timing_line(k, r)))
-                .and_then(|_| ti.flush());
-            if let Err(e) = res
-                && let Ok(mut w) = write_error.lock()
+        let fail = |m: String| {
+            if let Ok(mut w) = write_error.lock()
+                && w.is_none()
             {
-                *w = Some(e.to_string());
+                *w = Some(m);
             }
-            *n += 1;
-            progress(Progress::Episode { n: *n, total });
+        };
+        exec(episodes, &|k: &SweepKey, row: FinishedRow| {
+            let Ok(mut g) = files.lock() else { return };
+            let (ep, ti, waiting) = &mut *g;
+            let key = k.text();
+            if line_key(&row.episode, ngrid) != key || !waiting.remove(&key) {
+                fail(format!(
+                    "a row for {key} that is not a pending episode of this sweep"
+                ));
+                return;
+            }
+            let res = writeln!(ep, "{}", row.episode)
+                .and_then(|_| ep.flush())
+                .and_then(|_| writeln!(ti, "{}", row.timing))
+                .and_then(|_| ti.flush());
+            if let Err(e) = res {
+                fail(format!("writing failed: {e}"));
+            }
+            progress(Progress::Episode {
+                n: total - waiting.len(),
+                total,
+            });
         })?;
         if let Some(e) = write_error.lock().ok().and_then(|w| w.clone()) {
-            return Err(LabError::io(&partial, format!("writing failed: {e}")));
+            return Err(LabError::io(&partial, e));
         }
+        let missing = files.lock().map(|g| g.2.len()).unwrap_or(total);
         drop(files);
+        if missing > 0 {
+            return Err(LabError::folder(
+                &self.dir,
+                format!("{missing} of {total} episodes did not come back; resume to run them"),
+            ));
+        }
         self.finalise()?;
         Ok(total)
     }

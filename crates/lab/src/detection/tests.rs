@@ -17,6 +17,7 @@ fn row(step: u64, task: Task, began: u64, detection: Option<Detection>) -> Robot
         emitter: 0,
         began,
         completed: true,
+        estimates: [0.0; 6],
     }
 }
 

@@ -259,3 +259,111 @@ fn the_tie_break_order_is_the_grids() {
         assert_eq!(report.overall.0[0].candidate, order[0]);
     }
 }
+
+#[test]
+fn run_options_of_a_cell_build_its_episode() {
+    let mut s = spec();
+    s.grid = vec![("robot.speed".into(), vec!["0.02".into(), "0.03".into()])];
+    for (k, cfg) in s.episodes().expect("episodes") {
+        let built = s.run_options(&k, cfg.seed).build().expect("build");
+        assert_eq!(built, cfg, "{}", k.text());
+    }
+}
+
+#[test]
+fn empty_grid_lists_are_refused_naming_the_field() {
+    for (field, s) in [
+        (
+            "strategies",
+            GridSpec {
+                strategies: vec![],
+                ..spec()
+            },
+        ),
+        (
+            "topologies",
+            GridSpec {
+                topologies: vec![],
+                ..spec()
+            },
+        ),
+        (
+            "robots",
+            GridSpec {
+                robots: vec![],
+                ..spec()
+            },
+        ),
+        (
+            "challenges",
+            GridSpec {
+                challenges: vec![],
+                ..spec()
+            },
+        ),
+        ("reps", GridSpec { reps: 0, ..spec() }),
+        (
+            "grid",
+            GridSpec {
+                grid: vec![("robot.speed".into(), vec![])],
+                ..spec()
+            },
+        ),
+    ] {
+        let e = s.episodes().expect_err(field);
+        assert!(
+            e.to_string().contains(&format!("`{field}`")),
+            "{field}: {e}"
+        );
+    }
+}
+
+#[test]
+fn rows_from_another_executor_give_the_same_bytes() {
+    let a = tmp("exec-a");
+    finished(&a, None);
+    let b = tmp("exec-b");
+    let f = SweepFolder::create(&b, spec(), None, "test", "provenance\n").expect("create");
+    // Rows computed elsewhere and handed back in reverse order.
+    let n = f
+        .run_with(
+            |episodes, done| {
+                for (k, cfg) in episodes.into_iter().rev() {
+                    let r = forage_core::Episode::new(cfg)?.run();
+                    done(&k, FinishedRow::of(&k, &r));
+                }
+                Ok(())
+            },
+            |_| {},
+        )
+        .expect("run_with");
+    assert_eq!(n, 12);
+    assert_eq!(read(a.join(EPISODES)), read(b.join(EPISODES)));
+    // An executor that loses a row leaves the folder unfinished; a resume completes it.
+    let c = tmp("exec-c");
+    let f = SweepFolder::create(&c, spec(), None, "test", "provenance\n").expect("create");
+    let e = f
+        .run_with(
+            |episodes, done| {
+                for (k, cfg) in episodes.into_iter().skip(1) {
+                    done(
+                        &k,
+                        FinishedRow::of(&k, &forage_core::Episode::new(cfg)?.run()),
+                    );
+                }
+                Ok(())
+            },
+            |_| {},
+        )
+        .expect_err("one missing");
+    assert!(
+        e.to_string().contains("1 of 12 episodes did not come back"),
+        "{e}"
+    );
+    assert!(!f.is_finished());
+    assert_eq!(f.run(1, |_| {}).expect("resume"), 1);
+    assert_eq!(read(a.join(EPISODES)), read(c.join(EPISODES)));
+    for d in [a, b, c] {
+        std::fs::remove_dir_all(d).ok();
+    }
+}

@@ -26,6 +26,7 @@ fn row(step: u64, robot: u32, aimed: u32) -> RobotTraceRow {
         emitter: robot,
         began: 0,
         completed: true,
+        estimates: [0.0; 6],
     }
 }
 
