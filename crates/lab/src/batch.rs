@@ -1,6 +1,8 @@
 //! Running many episodes in parallel (rayon): results come back in the order of the inputs,
 //! and each episode depends on its own seed only, so the thread count changes nothing.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use rayon::prelude::*;
 
 use crate::error::LabError;
@@ -8,10 +10,27 @@ use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
 
 /// Runs every configuration; `jobs` worker threads (0 = all cores).
 pub fn run_all(configs: Vec<EpisodeConfig>, jobs: usize) -> Result<Vec<EpisodeResult>, LabError> {
+    run_all_with(configs, jobs, |_| {})
+}
+
+/// [`run_all`], calling `done(n)` (from a worker thread) as the n-th episode finishes.
+pub fn run_all_with<F>(
+    configs: Vec<EpisodeConfig>,
+    jobs: usize,
+    done: F,
+) -> Result<Vec<EpisodeResult>, LabError>
+where
+    F: Fn(usize) + Sync,
+{
+    let finished = AtomicUsize::new(0);
     let work = || -> Result<Vec<EpisodeResult>, LabError> {
         configs
             .into_par_iter()
-            .map(|c| Ok(Episode::new(c)?.run()))
+            .map(|c| {
+                let r = Episode::new(c)?.run();
+                done(finished.fetch_add(1, Ordering::Relaxed) + 1);
+                Ok(r)
+            })
             .collect()
     };
     if jobs == 0 {

@@ -1,0 +1,284 @@
+"""`forage.sweep` (a sweep folder of forage-lab, in-process or through an executor) and
+`forage.borda` (the Borda count of any DataFrame of episodes)."""
+
+from __future__ import annotations
+
+import io
+import os
+import tempfile
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+from . import _args, _native
+from ._errors import ForageError
+
+#: The defaults of `forage.sweep`'s grid (the CLI's, but seed 1).
+DEFAULTS: Dict[str, Any] = {
+    "scenario": "partition-sweep",
+    "strategies": ["greedy", "m-agu", "m-2011"],
+    "topologies": ["none", "ring", "small-world", "full", "gama"],
+    "robots": [10, 14, 20, 24, 30],
+    "challenges": ["reoccurring"],
+    "reps": 20,
+    "steps": None,
+    "seed": 1,
+    "grid": {},
+    "set": [],
+    "baselines": False,
+}
+
+_RANK_WORDS = ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth",
+               "ninth", "tenth")
+
+
+def _rank_word(i: int) -> str:
+    return _RANK_WORDS[i] if i < len(_RANK_WORDS) else f"rank_{i + 1}"
+
+
+class Sweep:
+    """A finished sweep: `.episodes` (the rows of `episodes.csv` as a DataFrame), `.timeseries`
+    (long format: one row per episode and recorded step, with the episode's key; None unless
+    `timeseries_every` was given), `.borda()` (the Borda tables of `borda.csv`), `.borda_md`
+    (`borda.md`), `.dir` (the sweep folder, None for a temporary one), `.grid` (`grid.json`)."""
+
+    def __init__(self, episodes, timeseries, borda_table, borda_md: str, dir: Optional[str],
+                 grid: Dict[str, Any], ran: int):
+        self.episodes = episodes
+        self.timeseries = timeseries
+        self._borda = borda_table
+        self.borda_md = borda_md
+        self.dir = dir
+        self.grid = grid
+        self.ran = ran
+
+    def borda(self):
+        """The Borda tables (`borda.csv`): per strategy and over all (`strategy` = "all"), each
+        structure's rank counts (`first`, `second`, ...), `points` and `links_held`."""
+        return self._borda.copy()
+
+    def __repr__(self) -> str:
+        return f"<Sweep {len(self.episodes)} episodes in {self.dir or 'a temporary folder'}>"
+
+
+def _grid(grid: Any) -> List[list]:
+    if grid is None:
+        return []
+    if not isinstance(grid, Mapping):
+        raise ForageError("grid: a dict {scenario key: [values]}", "grid",
+                          ["a dict {scenario key: [values]}"])
+    out = []
+    for k, values in grid.items():
+        if not isinstance(k, str) or not k:
+            raise ForageError(f"grid: {k!r} is not a scenario key", "grid", ["a scenario key"])
+        if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+            values = [values]
+        values = [_args._toml(v) for v in values]
+        if not values:
+            raise ForageError(f"grid: `{k}` has no values (allowed: a list of at least one "
+                              "value)", "grid", ["a list of at least one value"])
+        out.append([k, values])
+    return out
+
+
+def _spec(scenario, strategies, topologies, robots, challenges, reps, steps, seed, grid, set,
+          baselines) -> Dict[str, Any]:
+    d = DEFAULTS
+    pick = lambda v, k: d[k] if v is None else v  # noqa: E731
+    challenges = pick(challenges, "challenges")
+    if challenges == "all":
+        challenges = _native.challenges()
+    return {
+        "scenario": _args.text("scenario", pick(scenario, "scenario")),
+        "set": _args.overrides(pick(set, "set")),
+        "strategies": _args.texts("strategies", pick(strategies, "strategies")),
+        "topologies": _args.texts("topologies", pick(topologies, "topologies")),
+        "robots": _args.integers("robots", pick(robots, "robots"), 1, _args.U32),
+        "challenges": _args.texts("challenges", challenges),
+        "reps": _args.integer("reps", pick(reps, "reps"), 1, _args.U64),
+        "steps": _args.integer("steps", steps, 1, _args.U64, none=True),
+        "seed": _args.integer("seed", pick(seed, "seed"), 0, _args.U64),
+        "grid": _grid(pick(grid, "grid")),
+        "baselines": bool(pick(baselines, "baselines")),
+    }
+
+
+def _read_csv(path: str):
+    import pandas as pd
+
+    # Keep every field as written (readaptation_steps is text; numbers stay numbers).
+    return pd.read_csv(path, dtype={"readaptation_steps": str}, keep_default_na=False)
+
+
+def sweep(strategies: Union[str, Sequence[str], None] = None,
+          topologies: Union[str, Sequence[str], None] = None,
+          robots: Union[int, Sequence[int], None] = None,
+          challenges: Union[str, Sequence[str], None] = None,
+          reps: Optional[int] = None, seed: Optional[int] = None,
+          grid: Optional[Mapping[str, Sequence[Any]]] = None, baselines: Optional[bool] = None,
+          out: Optional[str] = None, resume: bool = False, executor: Any = None, *,
+          scenario: Optional[str] = None, steps: Optional[int] = None,
+          set: Union[Sequence[str], Mapping[str, Any], None] = None, jobs: Optional[int] = None,
+          timeseries_every: Optional[int] = None, progress: bool = False,
+          bootstrap: int = 1000, points: Optional[Sequence[float]] = None) -> Sweep:
+    """Runs the topology sweep (MODEL.md §4) and returns a `Sweep`.
+
+    The grid: `strategies` (default greedy, m-agu, m-2011) x `topologies` (none, ring,
+    small-world, full, gama) x `robots` (10, 14, 20, 24, 30) x `challenges` (reoccurring; "all"
+    for every built-in one) x `reps` replicates (20) with paired seeds from `seed` (1), `grid`
+    extra dimensions {scenario key: [values]}, `baselines` (always and never under
+    constant-short for the switching reference), `scenario`, `steps`, `set`.
+
+    `out`: the sweep folder, the same one `forage-cli sweep --out` writes (`episodes.csv` byte
+    for byte, the same journal: `resume=True` and `forage-cli sweep --resume` are
+    interchangeable; `forage-cli borda` reads it). None: a temporary folder. `resume=True`
+    continues the sweep saved in `out`; grid keywords given must agree with it.
+
+    `executor=None` runs in-process on rayon (`jobs` threads, None: all cores, the GIL
+    released). Any `concurrent.futures.Executor` may run the cells instead, each through the
+    picklable `forage._run_cell(dict) -> dict` (a Dask `Client.get_executor()` spreads a sweep
+    over a cluster). `timeseries_every`: record each episode's time series (`.timeseries`).
+    `bootstrap`, `points`: as `forage-cli sweep --bootstrap --points`.
+    """
+    import pandas as pd
+
+    given = {k: v for k, v in dict(strategies=strategies, topologies=topologies, robots=robots,
+                                    challenges=challenges, reps=reps, seed=seed, grid=grid,
+                                    baselines=baselines, scenario=scenario, steps=steps,
+                                    set=set).items() if v is not None}
+    jobs = _args.integer("jobs", jobs, 0, 4096, none=True) or 0
+    every = _args.integer("timeseries_every", timeseries_every, 1, _args.U64, none=True)
+    bootstrap = _args.integer("bootstrap", bootstrap, 0, 10**9)
+    if points is not None:
+        if isinstance(points, (str, bytes)) or not all(
+                isinstance(p, (int, float)) and not isinstance(p, bool) for p in points):
+            raise ForageError("points: a list of numbers (Borda points by rank)", "points",
+                              ["a list of numbers"])
+        points = [float(p) for p in points]
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise ForageError("executor: not a concurrent.futures.Executor (no submit)", "executor",
+                          ["None", "a concurrent.futures.Executor"])
+    if resume:
+        out = _args.path("out", out, none=False) if out is not None else None
+        if out is None:
+            raise ForageError("out: resume=True needs the folder of the sweep to continue",
+                              "out", ["a sweep folder"])
+        saved = _native.grid_of(out)["grid"]
+        spec = None
+        mine = _spec(**{**{k: None for k in ("scenario", "strategies", "topologies", "robots",
+                                             "challenges", "reps", "steps", "seed", "grid",
+                                             "set", "baselines")}, **given})
+        for k in given:
+            if mine[k] != saved[k]:
+                raise ForageError(f"{k}: differs from the grid saved in {out}/grid.json "
+                                  f"({saved[k]!r}); give none of the grid keywords, or the same "
+                                  "values", k, [repr(saved[k])])
+    else:
+        spec = _spec(scenario, strategies, topologies, robots, challenges, reps, steps, seed,
+                     grid, set, baselines)
+        out = _args.path("out", out)
+    command = "forage.sweep(" + ", ".join(f"{k}={v!r}" for k, v in given.items()) + ")"
+    tmp = None
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix="forage-sweep-")
+        folder = os.path.join(tmp.name, "sweep")
+    else:
+        folder = out
+    try:
+        r = _native.sweep_run(spec, folder, bool(resume), jobs, executor, every,
+                              bool(progress), command, bootstrap, points)
+        episodes = _read_csv(os.path.join(folder, "episodes.csv"))
+        table = pd.read_csv(os.path.join(folder, "borda.csv"))
+        grid_saved = _native.grid_of(folder)["grid"]
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+    timeseries = None
+    if every is not None:
+        timeseries = _long_timeseries(r["timeseries"] or [], grid_saved)
+    return Sweep(episodes, timeseries, table, r["borda_md"], out, grid_saved, r["ran"])
+
+
+def _long_timeseries(series: List[dict], grid: Dict[str, Any]):
+    import pandas as pd
+
+    keys = [k for k, _ in grid["grid"]]
+    frames = []
+    for s in series:
+        k = s["key"]
+        n = float(k["robots"])
+        df = pd.DataFrame({c: s[c] for c in ("step", "cache_delay", "delivered")})
+        df["partitioning"] = [p / n for p in s["partitioning"]]
+        for t in ("PS", "DC", "PC", "DN", "S", "H"):
+            df[t] = [c / n for c in s[t]]
+        cols = {"challenge": k["challenge"], "robots": k["robots"]}
+        cols.update(dict(zip(keys, k["grid"])))
+        cols.update(strategy=k["strategy"], topology=k["topology"], rep=k["rep"])
+        for i, (c, v) in enumerate(cols.items()):
+            df.insert(i, c, v)
+        frames.append(df)
+    if not frames:
+        return pd.DataFrame()
+    df = pd.concat(frames, ignore_index=True)
+    return df.sort_values(list(cols) + ["step"], kind="stable").reset_index(drop=True)
+
+
+def _run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
+    """One cell of a sweep, run here: what an executor runs (picklable by reference)."""
+    from ._executor import run_cell
+
+    return run_cell(cell)
+
+
+def borda(episodes, measure: str = "delivered", candidates: str = "topology",
+          by: Sequence[str] = ("challenge", "robots"), cost: Optional[str] = None,
+          points: Optional[Sequence[float]] = None, order: Optional[Sequence[str]] = None):
+    """The Borda count (forage-lab's) of a DataFrame of episodes: in each cell (a group of the
+    `by` columns) the `candidates` are ranked by their mean `measure`, ties broken by mean
+    `cost` (default: links held, mean_degree * robots / 2, when those columns are there), then by
+    `order` (default: the order candidates first appear). Cells with fewer than two candidates
+    are not ranked. `points` by rank default to the thesis's (4/3/2/0/0 for five, 3/2/1/0 for
+    four). Returns the standings, best first: the candidate, its rank counts (`first`,
+    `second`, ...), `points` and the mean cost (`links_held`)."""
+    import pandas as pd
+
+    if not isinstance(episodes, pd.DataFrame):
+        raise ForageError("episodes: a DataFrame of episodes (e.g. Sweep.episodes)", "episodes",
+                          ["a DataFrame"])
+    by = [by] if isinstance(by, str) else list(by)
+    for key, col in [("measure", measure), ("candidates", candidates)] + [("by", b) for b in by]:
+        if not isinstance(col, str) or col not in episodes.columns:
+            raise ForageError(f"{key}: {col!r} is not a column of episodes", key,
+                              [str(c) for c in episodes.columns])
+    df = episodes.copy()
+    if cost is None:
+        if "mean_degree" in df.columns and "robots" in df.columns:
+            df["_cost"] = df["mean_degree"] * df["robots"] / 2.0
+        else:
+            df["_cost"] = 0.0
+    else:
+        if cost not in df.columns:
+            raise ForageError(f"cost: {cost!r} is not a column of episodes", "cost",
+                              [str(c) for c in df.columns])
+        df["_cost"] = df[cost]
+    if order is None:
+        order = list(dict.fromkeys(str(c) for c in df[candidates]))
+    cells = []
+    groups = df.groupby(by, sort=True) if by else [((), df)]
+    for _, g in groups:
+        m = g.groupby(candidates, sort=True).agg(mean=(measure, "mean"), cost=("_cost", "mean"))
+        if len(m) >= 2:
+            cells.append([(str(c), float(r["mean"]), float(r["cost"])) for c, r in m.iterrows()])
+    if not cells:
+        raise ForageError("episodes: no cell with two or more candidates to rank", "episodes",
+                          ["a DataFrame with at least two candidates in a cell"])
+    standings = _native.borda_standings(cells, None if points is None else list(points),
+                                        [str(o) for o in order])
+    ranks = max(5, max(len(s[1]) for s in standings))
+    rows = []
+    for cand, counts, pts, c in standings:
+        row = {candidates: cand}
+        for i in range(ranks):
+            row[_rank_word(i)] = counts[i] if i < len(counts) else 0
+        row["points"] = pts
+        row["links_held" if cost is None else cost] = c
+        rows.append(row)
+    return pd.DataFrame(rows)

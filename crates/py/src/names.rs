@@ -1,0 +1,58 @@
+//! Names and keys: the built-in scenarios, strategies, challenges and structures, and every
+//! key of a scenario with its value and documentation (`forage.scenario`).
+
+use forage_core::{BUILTIN_CHALLENGES, StrategyKind, TopologySpec};
+use pyo3::prelude::*;
+use serde_json::{Value, json};
+
+use crate::from_json;
+
+/// The built-in scenario names.
+#[pyfunction]
+pub fn scenarios() -> Vec<String> {
+    forage_core::scenario::BUILTIN
+        .iter()
+        .map(|(n, _)| (*n).to_string())
+        .collect()
+}
+
+/// The strategy names.
+#[pyfunction]
+pub fn strategies() -> Vec<String> {
+    StrategyKind::ALL
+        .iter()
+        .map(|s| s.name().to_string())
+        .collect()
+}
+
+/// The built-in challenge names.
+#[pyfunction]
+pub fn challenges() -> Vec<String> {
+    BUILTIN_CHALLENGES
+        .iter()
+        .map(|s| (*s).to_string())
+        .collect()
+}
+
+/// The communication structures as written (`regular:K`, `small-world[:P]` with their forms).
+#[pyfunction]
+pub fn topologies() -> Vec<String> {
+    TopologySpec::NAMES.map(str::to_string).into()
+}
+
+/// Every key of the scenario `name` after `set`: a list of (key, value, doc).
+#[pyfunction]
+#[pyo3(signature = (name, set))]
+pub fn scenario_keys<'py>(
+    py: Python<'py>,
+    name: &str,
+    set: Vec<String>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let sc = forage_core::Scenario::load(name, &set)
+        .map_err(|e| crate::errors::core_error(py, &e, &set))?;
+    let rows: Vec<Value> = forage_lab::scenario_keys::scenario_keys(&sc)
+        .into_iter()
+        .map(|k| json!([k.key, k.value, k.doc]))
+        .collect();
+    from_json(py, &Value::Array(rows))
+}

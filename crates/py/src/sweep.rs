@@ -1,0 +1,321 @@
+//! `forage.sweep` and `forage.borda`: the sweep folder of forage-lab run in-process on rayon
+//! (the GIL released) or cell by cell through any `concurrent.futures.Executor` (each cell a
+//! picklable dict for `forage._run_cell`, the rows handed back to the folder's journal), and
+//! the Borda standings of cells the Python side grouped.
+
+use std::cell::RefCell;
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use forage_lab::SweepFolder;
+use forage_lab::borda::{Entry, borda};
+use forage_lab::sweep::{GridSpec, SweepKey};
+use forage_lab::sweep_folder::{FinishedRow, Progress, provenance};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde_json::{Value, json};
+
+use crate::episode::{options_from_dict, report_progress};
+use crate::errors::{forage_error, lab_error, option_error};
+use crate::{from_json, to_json};
+
+fn key_json(k: &SweepKey) -> Value {
+    json!({
+        "challenge": k.challenge, "robots": k.robots, "grid": k.grid,
+        "strategy": k.strategy, "topology": k.topology, "rep": k.rep,
+    })
+}
+
+fn timeseries_json(k: &SweepKey, rows: &[forage_core::TimeRow]) -> Value {
+    let mut v = json!({
+        "key": key_json(k),
+        "step": rows.iter().map(|t| t.step).collect::<Vec<_>>(),
+        "cache_delay": rows.iter().map(|t| t.cache_delay).collect::<Vec<_>>(),
+        "delivered": rows.iter().map(|t| t.delivered).collect::<Vec<_>>(),
+        "partitioning": rows.iter().map(|t| t.partitioning).collect::<Vec<_>>(),
+    });
+    for task in forage_decision::Task::ALL {
+        v[task.code()] = rows.iter().map(|t| t.by_task[task.index()]).collect();
+    }
+    v
+}
+
+/// One cell of a grid as a picklable dict: its index in the pending list, its key and the run
+/// options that build its episode (with the paired seed).
+fn cell_json(i: usize, spec: &GridSpec, k: &SweepKey, seed: u64, every: Option<u64>) -> Value {
+    let o = spec.run_options(k, seed);
+    json!({
+        "index": i,
+        "key": key_json(k),
+        "options": {
+            "scenario": o.scenario, "set": o.set, "strategy": o.strategy,
+            "challenge": o.challenge, "robots": o.robots, "seed": o.seed, "steps": o.steps,
+            "topology": o.topology, "timeseries_every": every,
+        },
+    })
+}
+
+fn key_from(d: &Bound<'_, PyDict>) -> PyResult<SweepKey> {
+    let get = |k: &str| {
+        d.get_item(k)?.ok_or_else(|| {
+            forage_error(
+                d.py(),
+                &format!("cell: no `{k}` in its key"),
+                "cell",
+                Vec::new(),
+            )
+        })
+    };
+    Ok(SweepKey {
+        challenge: get("challenge")?.extract()?,
+        robots: get("robots")?.extract()?,
+        grid: get("grid")?.extract()?,
+        strategy: get("strategy")?.extract()?,
+        topology: get("topology")?.extract()?,
+        rep: get("rep")?.extract()?,
+    })
+}
+
+/// Runs one cell of a sweep (a dict of `folder_cells` / the executor path) and returns its
+/// index, its `episodes.csv` and `timings.csv` lines and, when asked, its time series.
+#[pyfunction]
+pub fn run_cell<'py>(py: Python<'py>, cell: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
+    let field = |k: &str| {
+        cell.get_item(k)?
+            .ok_or_else(|| forage_error(py, &format!("cell: no `{k}`"), "cell", Vec::new()))
+    };
+    let index: usize = field("index")?.extract()?;
+    let key = key_from(field("key")?.cast::<PyDict>()?)?;
+    let options = field("options")?;
+    let o = options_from_dict(options.cast::<PyDict>()?)?;
+    let cfg = o.build().map_err(|e| option_error(py, &e, &o.set))?;
+    let episode =
+        forage_core::Episode::new(cfg).map_err(|e| crate::errors::core_error(py, &e, &o.set))?;
+    let r = py.detach(|| episode.run());
+    let row = FinishedRow::of(&key, &r);
+    let ts = o
+        .timeseries_every
+        .map(|_| timeseries_json(&key, &r.timeseries));
+    from_json(
+        py,
+        &json!({ "index": index, "episode": row.episode, "timing": row.timing, "timeseries": ts }),
+    )
+}
+
+/// The grid saved in a sweep folder, and whether the sweep is finished.
+#[pyfunction]
+pub fn grid_of<'py>(py: Python<'py>, out: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    let f = SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, &[], "out"))?;
+    let spec = serde_json::to_value(f.spec()).unwrap_or(Value::Null);
+    from_json(py, &json!({ "grid": spec, "finished": f.is_finished() }))
+}
+
+/// Every cell of the sweep saved in `out` (all of them, finished or not), as `run_cell` takes
+/// them; `every`: record a time series every this many steps.
+#[pyfunction]
+#[pyo3(signature = (out, every = None))]
+pub fn folder_cells<'py>(
+    py: Python<'py>,
+    out: PathBuf,
+    every: Option<u64>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let f = SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, &[], "out"))?;
+    let spec = f.spec();
+    let eps = spec
+        .episodes()
+        .map_err(|e| lab_error(py, &e, &spec.set, "out"))?;
+    let cells: Vec<Value> = eps
+        .iter()
+        .enumerate()
+        .map(|(i, (k, c))| cell_json(i, spec, k, c.seed, every))
+        .collect();
+    from_json(py, &Value::Array(cells))
+}
+
+/// The cache-delay schedule of a challenge: (start step, delay) pieces.
+#[pyfunction]
+#[pyo3(signature = (scenario, set, challenge, steps = None))]
+pub fn schedule_of(
+    py: Python<'_>,
+    scenario: &str,
+    set: Vec<String>,
+    challenge: &str,
+    steps: Option<u64>,
+) -> PyResult<Vec<(u64, u64)>> {
+    let sc = forage_core::Scenario::load(scenario, &set)
+        .map_err(|e| crate::errors::core_error(py, &e, &set))?;
+    let steps = steps.unwrap_or(sc.steps);
+    forage_core::Schedule::from_name(challenge, &sc, steps)
+        .map(|s| s.pieces)
+        .map_err(|e| crate::errors::core_error(py, &e, &set))
+}
+
+/// Runs a sweep into the folder `out` (created from `spec`, or resumed), in-process on
+/// `jobs` threads or through `executor`, then ranks it as `forage-cli sweep` does. Returns
+/// the episodes run, the Borda Markdown and, with `timeseries_every`, the time series of the
+/// episodes run.
+#[pyfunction]
+#[pyo3(signature = (spec, out, resume, jobs, executor, timeseries_every, progress, command, bootstrap, points))]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "mirrors the keyword arguments of forage.sweep"
+)]
+pub fn sweep_run<'py>(
+    py: Python<'py>,
+    spec: Option<Bound<'py, PyAny>>,
+    out: PathBuf,
+    resume: bool,
+    jobs: usize,
+    executor: Option<Bound<'py, PyAny>>,
+    timeseries_every: Option<u64>,
+    progress: bool,
+    command: &str,
+    bootstrap: usize,
+    points: Option<Vec<f64>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let folder = if resume {
+        SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, &[], "out"))?
+    } else {
+        let spec = spec.ok_or_else(|| forage_error(py, "spec: missing", "spec", Vec::new()))?;
+        let spec: GridSpec = serde_json::from_value(to_json(&spec)?)
+            .map_err(|e| forage_error(py, &format!("grid: {e}"), "grid", Vec::new()))?;
+        let set = spec.set.clone();
+        SweepFolder::create(&out, spec, None, command, &provenance())
+            .map_err(|e| lab_error(py, &e, &set, "out"))?
+    };
+    let spec = folder.spec().clone();
+    let show = |p: Progress| {
+        if let (true, Progress::Episode { n, total }) = (progress, p) {
+            report_progress(n, total, "episodes");
+        }
+    };
+    let series: Mutex<Vec<Value>> = Mutex::new(Vec::new());
+    let ran = match &executor {
+        None => py.detach(|| {
+            folder.run_with(
+                |mut episodes, done| {
+                    for (_, c) in &mut episodes {
+                        c.timeseries_every = timeseries_every;
+                    }
+                    forage_lab::sweep::run_streaming(episodes, jobs, |k, r| {
+                        if timeseries_every.is_some()
+                            && let Ok(mut s) = series.lock()
+                        {
+                            s.push(timeseries_json(k, &r.timeseries));
+                        }
+                        done(k, FinishedRow::of(k, r));
+                    })
+                },
+                show,
+            )
+        }),
+        Some(exec) => {
+            let py_err: RefCell<Option<PyErr>> = RefCell::new(None);
+            let r = folder.run_with(
+                |episodes, done| {
+                    let res = map_cells(py, exec, &spec, episodes, timeseries_every, done, &series);
+                    res.map_err(|e| {
+                        *py_err.borrow_mut() = Some(e);
+                        forage_lab::LabError::Threads("the executor failed".into())
+                    })
+                },
+                show,
+            );
+            if let Some(e) = py_err.into_inner() {
+                return Err(e);
+            }
+            r
+        }
+    }
+    .map_err(|e| lab_error(py, &e, &spec.set, "out"))?;
+    let md = folder
+        .rank(bootstrap, points.as_deref())
+        .map_err(|e| lab_error(py, &e, &spec.set, "out"))?;
+    let ts = timeseries_every.map(|_| series.into_inner().map(Value::Array).unwrap_or(Value::Null));
+    from_json(py, &json!({ "ran": ran, "borda_md": md, "timeseries": ts }))
+}
+
+/// Maps `forage._run_cell` over the pending episodes through `executor`
+/// (`forage._executor.map_cells`), handing each row back as it comes.
+fn map_cells(
+    py: Python<'_>,
+    executor: &Bound<'_, PyAny>,
+    spec: &GridSpec,
+    episodes: Vec<(SweepKey, forage_core::EpisodeConfig)>,
+    every: Option<u64>,
+    done: &(dyn Fn(&SweepKey, FinishedRow) + Sync),
+    series: &Mutex<Vec<Value>>,
+) -> PyResult<()> {
+    let cells: Vec<Value> = episodes
+        .iter()
+        .enumerate()
+        .map(|(i, (k, c))| cell_json(i, spec, k, c.seed, every))
+        .collect();
+    let keys: Vec<SweepKey> = episodes.into_iter().map(|(k, _)| k).collect();
+    let mapper = py.import("forage._executor")?.getattr("map_cells")?;
+    let results = mapper.call1((executor, from_json(py, &Value::Array(cells))?))?;
+    for item in results.try_iter()? {
+        let item = item?;
+        let d = item.cast::<PyDict>()?;
+        let get = |k: &str| {
+            d.get_item(k)?.ok_or_else(|| {
+                forage_error(
+                    py,
+                    &format!("executor: a result without `{k}`"),
+                    "executor",
+                    Vec::new(),
+                )
+            })
+        };
+        let index: usize = get("index")?.extract()?;
+        let key = keys.get(index).ok_or_else(|| {
+            forage_error(py, "executor: a result of no cell", "executor", Vec::new())
+        })?;
+        if every.is_some()
+            && let Some(ts) = d.get_item("timeseries")?
+            && !ts.is_none()
+            && let Ok(mut s) = series.lock()
+        {
+            s.push(to_json(&ts)?);
+        }
+        done(
+            key,
+            FinishedRow {
+                episode: get("episode")?.extract()?,
+                timing: get("timing")?.extract()?,
+            },
+        );
+    }
+    Ok(())
+}
+
+/// Borda standings (forage-lab's `borda`) of `cells`, each a list of (candidate, mean, cost);
+/// `points` by rank (default: the thesis's for the number of candidates); ties after cost by
+/// `order`. Best first: (candidate, rank counts, points, mean cost).
+#[pyfunction]
+#[pyo3(signature = (cells, points, order))]
+pub fn borda_standings(
+    cells: Vec<Vec<(String, f64, f64)>>,
+    points: Option<Vec<f64>>,
+    order: Vec<String>,
+) -> Vec<(String, Vec<u32>, f64, f64)> {
+    let cells: Vec<Vec<Entry>> = cells
+        .into_iter()
+        .map(|c| {
+            c.into_iter()
+                .map(|(candidate, mean, cost)| Entry {
+                    candidate,
+                    mean,
+                    cost,
+                })
+                .collect()
+        })
+        .collect();
+    let points = points
+        .unwrap_or_else(|| forage_lab::borda::default_points(cells.first().map_or(0, Vec::len)));
+    let order: Vec<&str> = order.iter().map(String::as_str).collect();
+    borda(&cells, &points, &order)
+        .into_iter()
+        .map(|s| (s.candidate, s.rank_counts, s.points, s.cost))
+        .collect()
+}
