@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{Value, json};
 
-use crate::errors::{forage_error, lab_error, option_error};
+use crate::errors::{Ctx, forage_error, lab_error, option_error};
 use crate::from_json;
 
 /// Reads one keyword of an options dict (absent or `None`: `None`).
@@ -105,17 +105,19 @@ pub fn run<'py>(
     mcap: Option<std::path::PathBuf>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let o = options_from_dict(options)?;
-    let mut cfg = o.build().map_err(|e| option_error(py, &e, &o.set))?;
+    let mut cfg = o
+        .build()
+        .map_err(|e| option_error(py, &e, Ctx::set(&o.set)))?;
     cfg.record_every = mcap.as_ref().and(o.record_every);
     let keep = cfg.clone();
     let result = match &mcap {
         // A recording streams to its file as the episode runs.
         Some(path) => py
             .detach(|| forage_lab::recording::record(cfg, path))
-            .map_err(|e| lab_error(py, &e, &o.set, "mcap"))?,
+            .map_err(|e| lab_error(py, &e, Ctx::set(&o.set), "mcap"))?,
         None => {
             let episode = forage_core::Episode::new(cfg)
-                .map_err(|e| crate::errors::core_error(py, &e, &o.set))?;
+                .map_err(|e| crate::errors::core_error(py, &e, Ctx::set(&o.set)))?;
             py.detach(|| episode.run())
         }
     };
@@ -148,11 +150,11 @@ pub fn run_many<'py>(
     for (i, d) in configs.iter().enumerate() {
         let o = options_from_dict(d)?;
         let cfg = o.build().map_err(|e| {
-            let err = option_error(py, &e, &o.set);
+            let err = option_error(py, &e, Ctx::set(&o.set));
             prefix(py, err, &format!("configs[{i}]: "))
         })?;
         forage_core::Episode::new(cfg.clone()).map_err(|e| {
-            let err = crate::errors::core_error(py, &e, &o.set);
+            let err = crate::errors::core_error(py, &e, Ctx::set(&o.set));
             prefix(py, err, &format!("configs[{i}]: "))
         })?;
         built.push(cfg);
@@ -167,7 +169,7 @@ pub fn run_many<'py>(
                 }
             })
         })
-        .map_err(|e| lab_error(py, &e, &[], "configs"))?;
+        .map_err(|e| lab_error(py, &e, Ctx::default(), "configs"))?;
     let out: Vec<Value> = keep
         .iter()
         .zip(&results)

@@ -39,34 +39,82 @@ fn allowed_of(key: &str, problem: &str) -> Vec<String> {
     }
 }
 
+/// What an error is about: the overrides given (`set`), the scenario keys of a sweep's extra
+/// dimensions (`grid`), and whether it is a sweep's (whose keywords are plural).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Ctx<'a> {
+    /// `key=value` overrides.
+    pub set: &'a [String],
+    /// The keys of the grid's extra dimensions.
+    pub grid: &'a [String],
+    /// A sweep's error: `challenge` is the `challenges` keyword.
+    pub sweep: bool,
+}
+
+impl<'a> Ctx<'a> {
+    /// The context of one episode with overrides `set`.
+    pub fn set(set: &'a [String]) -> Ctx<'a> {
+        Ctx {
+            set,
+            ..Ctx::default()
+        }
+    }
+}
+
+fn touches(keys: impl IntoIterator<Item = String>, dotted: &str) -> bool {
+    keys.into_iter().any(|k| {
+        k == dotted || dotted.starts_with(&format!("{k}.")) || k.starts_with(&format!("{dotted}."))
+    })
+}
+
+fn set_keys(set: &[String]) -> impl Iterator<Item = String> + '_ {
+    set.iter()
+        .map(|o| o.split('=').next().unwrap_or_default().trim().to_string())
+}
+
 /// The Python keyword of a key in an episode or grid error.
-fn keyword_of(key: &str, set: &[String]) -> String {
+fn keyword_of(key: &str, ctx: Ctx<'_>) -> String {
     match key {
+        "challenge" if ctx.sweep => "challenges".into(),
         "robots" | "steps" | "topology" | "challenge" | "strategy" | "strategies"
         | "topologies" | "challenges" | "reps" | "grid" | "seed" => key.to_string(),
         "trace-robots" => "robot_trace".into(),
-        dotted => {
-            let overridden = set.iter().any(|o| {
-                let k = o.split('=').next().unwrap_or_default().trim();
-                k == dotted
-                    || dotted.starts_with(&format!("{k}."))
-                    || k.starts_with(&format!("{dotted}."))
-            });
-            if overridden { "set" } else { "scenario" }.into()
+        dotted => if touches(ctx.grid.iter().cloned(), dotted) {
+            "grid"
+        } else if touches(set_keys(ctx.set), dotted) {
+            "set"
+        } else {
+            "scenario"
         }
+        .into(),
+    }
+}
+
+/// The keyword of a parse error: the grid's or the overrides' key it names, else `scenario`.
+fn parse_keyword(message: &str, ctx: Ctx<'_>) -> &'static str {
+    let named =
+        |k: &String| message.contains(&format!("`{k}")) || message.contains(&format!("{k}="));
+    if ctx.grid.iter().any(named) {
+        "grid"
+    } else if !ctx.set.is_empty() {
+        "set"
+    } else if !ctx.grid.is_empty() {
+        "grid"
+    } else {
+        "scenario"
     }
 }
 
 /// A model error; `set` are the overrides given (they decide whether a scenario key's error is
 /// about `set` or about the `scenario` itself).
-pub fn core_error(py: Python<'_>, e: &CoreError, set: &[String]) -> PyErr {
+pub fn core_error(py: Python<'_>, e: &CoreError, ctx: Ctx<'_>) -> PyErr {
     match e {
         CoreError::Scenario {
             source_name,
             key,
             problem,
         } => {
-            let kw = keyword_of(key, set);
+            let kw = keyword_of(key, ctx);
             let shown = if key == "trace-robots" {
                 "robot_trace"
             } else {
@@ -83,8 +131,11 @@ pub fn core_error(py: Python<'_>, e: &CoreError, set: &[String]) -> PyErr {
             source_name,
             message,
         } => {
-            let kw = if set.is_empty() { "scenario" } else { "set" };
-            let message = message.replace("--set ", "set=").replace(" set=", ", set=");
+            let kw = parse_keyword(message, ctx);
+            let message = message
+                .replace("(after --set ", "(after set=")
+                .replace(" --set ", ", set=")
+                .replace("--set ", "set=");
             let msg = format!("{kw}: {source_name}: {message}");
             forage_error(py, &msg, kw, Vec::new())
         }
@@ -99,9 +150,9 @@ pub fn core_error(py: Python<'_>, e: &CoreError, set: &[String]) -> PyErr {
 }
 
 /// A run-option error.
-pub fn option_error(py: Python<'_>, e: &RunOptionError, set: &[String]) -> PyErr {
+pub fn option_error(py: Python<'_>, e: &RunOptionError, ctx: Ctx<'_>) -> PyErr {
     match e {
-        RunOptionError::Scenario(c) => core_error(py, c, set),
+        RunOptionError::Scenario(c) => core_error(py, c, ctx),
         RunOptionError::Option {
             option,
             message,
@@ -111,9 +162,9 @@ pub fn option_error(py: Python<'_>, e: &RunOptionError, set: &[String]) -> PyErr
 }
 
 /// An experiment-layer error; `path_key` is the keyword of the folder or file (`out`, ...).
-pub fn lab_error(py: Python<'_>, e: &LabError, set: &[String], path_key: &str) -> PyErr {
+pub fn lab_error(py: Python<'_>, e: &LabError, ctx: Ctx<'_>, path_key: &str) -> PyErr {
     match e {
-        LabError::Core(c) => core_error(py, c, set),
+        LabError::Core(c) => core_error(py, c, ctx),
         LabError::Threads(_) => forage_error(py, &format!("jobs: {e}"), "jobs", Vec::new()),
         LabError::Recording(_) => forage_error(py, &format!("mcap: {e}"), "mcap", Vec::new()),
         LabError::Io { .. } | LabError::Content { .. } | LabError::Folder { .. } => {

@@ -5,6 +5,7 @@ use forage_core::{BUILTIN_CHALLENGES, StrategyKind, TopologySpec};
 use pyo3::prelude::*;
 use serde_json::{Value, json};
 
+use crate::errors::Ctx;
 use crate::from_json;
 
 /// The built-in scenario names.
@@ -49,7 +50,7 @@ pub fn scenario_keys<'py>(
     set: Vec<String>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let sc = forage_core::Scenario::load(name, &set)
-        .map_err(|e| crate::errors::core_error(py, &e, &set))?;
+        .map_err(|e| crate::errors::core_error(py, &e, Ctx::set(&set)))?;
     let rows: Vec<Value> = forage_lab::scenario_keys::scenario_keys(&sc)
         .into_iter()
         .map(|k| json!([k.key, k.value, k.doc]))

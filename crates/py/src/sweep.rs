@@ -16,7 +16,7 @@ use pyo3::types::PyDict;
 use serde_json::{Value, json};
 
 use crate::episode::{options_from_dict, report_progress};
-use crate::errors::{forage_error, lab_error, option_error};
+use crate::errors::{Ctx, forage_error, lab_error, option_error};
 use crate::{from_json, to_json};
 
 fn key_json(k: &SweepKey) -> Value {
@@ -88,9 +88,11 @@ pub fn run_cell<'py>(py: Python<'py>, cell: &Bound<'py, PyDict>) -> PyResult<Bou
     let key = key_from(field("key")?.cast::<PyDict>()?)?;
     let options = field("options")?;
     let o = options_from_dict(options.cast::<PyDict>()?)?;
-    let cfg = o.build().map_err(|e| option_error(py, &e, &o.set))?;
-    let episode =
-        forage_core::Episode::new(cfg).map_err(|e| crate::errors::core_error(py, &e, &o.set))?;
+    let cfg = o
+        .build()
+        .map_err(|e| option_error(py, &e, Ctx::set(&o.set)))?;
+    let episode = forage_core::Episode::new(cfg)
+        .map_err(|e| crate::errors::core_error(py, &e, Ctx::set(&o.set)))?;
     let r = py.detach(|| episode.run());
     let row = FinishedRow::of(&key, &r);
     let ts = o
@@ -105,7 +107,7 @@ pub fn run_cell<'py>(py: Python<'py>, cell: &Bound<'py, PyDict>) -> PyResult<Bou
 /// The grid saved in a sweep folder, and whether the sweep is finished.
 #[pyfunction]
 pub fn grid_of<'py>(py: Python<'py>, out: PathBuf) -> PyResult<Bound<'py, PyAny>> {
-    let f = SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, &[], "out"))?;
+    let f = SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
     let spec = serde_json::to_value(f.spec()).unwrap_or(Value::Null);
     from_json(py, &json!({ "grid": spec, "finished": f.is_finished() }))
 }
@@ -119,11 +121,12 @@ pub fn folder_cells<'py>(
     out: PathBuf,
     every: Option<u64>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let f = SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, &[], "out"))?;
+    let f = SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
     let spec = f.spec();
+    let keys = grid_keys(spec);
     let eps = spec
         .episodes()
-        .map_err(|e| lab_error(py, &e, &spec.set, "out"))?;
+        .map_err(|e| lab_error(py, &e, sweep_ctx(spec, &keys), "out"))?;
     let cells: Vec<Value> = eps
         .iter()
         .enumerate()
@@ -143,11 +146,11 @@ pub fn schedule_of(
     steps: Option<u64>,
 ) -> PyResult<Vec<(u64, u64)>> {
     let sc = forage_core::Scenario::load(scenario, &set)
-        .map_err(|e| crate::errors::core_error(py, &e, &set))?;
+        .map_err(|e| crate::errors::core_error(py, &e, Ctx::set(&set)))?;
     let steps = steps.unwrap_or(sc.steps);
     forage_core::Schedule::from_name(challenge, &sc, steps)
         .map(|s| s.pieces)
-        .map_err(|e| crate::errors::core_error(py, &e, &set))
+        .map_err(|e| crate::errors::core_error(py, &e, Ctx::set(&set)))
 }
 
 /// Runs a sweep into the folder `out` (created from `spec`, or resumed), in-process on
@@ -174,16 +177,18 @@ pub fn sweep_run<'py>(
     points: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let folder = if resume {
-        SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, &[], "out"))?
+        SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?
     } else {
         let spec = spec.ok_or_else(|| forage_error(py, "spec: missing", "spec", Vec::new()))?;
         let spec: GridSpec = serde_json::from_value(to_json(&spec)?)
             .map_err(|e| forage_error(py, &format!("grid: {e}"), "grid", Vec::new()))?;
-        let set = spec.set.clone();
+        let (checked, keys) = (spec.clone(), grid_keys(&spec));
         SweepFolder::create(&out, spec, None, command, &provenance())
-            .map_err(|e| lab_error(py, &e, &set, "out"))?
+            .map_err(|e| lab_error(py, &e, sweep_ctx(&checked, &keys), "out"))?
     };
     let spec = folder.spec().clone();
+    let keys = grid_keys(&spec);
+    let ctx = sweep_ctx(&spec, &keys);
     let show = |p: Progress| {
         if let (true, Progress::Episode { n, total }) = (progress, p) {
             report_progress(n, total, "episodes");
@@ -227,12 +232,24 @@ pub fn sweep_run<'py>(
             r
         }
     }
-    .map_err(|e| lab_error(py, &e, &spec.set, "out"))?;
+    .map_err(|e| lab_error(py, &e, ctx, "out"))?;
     let md = folder
         .rank(bootstrap, points.as_deref())
-        .map_err(|e| lab_error(py, &e, &spec.set, "out"))?;
+        .map_err(|e| lab_error(py, &e, ctx, "out"))?;
     let ts = timeseries_every.map(|_| series.into_inner().map(Value::Array).unwrap_or(Value::Null));
     from_json(py, &json!({ "ran": ran, "borda_md": md, "timeseries": ts }))
+}
+
+fn grid_keys(spec: &GridSpec) -> Vec<String> {
+    spec.grid.iter().map(|(k, _)| k.clone()).collect()
+}
+
+fn sweep_ctx<'a>(spec: &'a GridSpec, keys: &'a [String]) -> Ctx<'a> {
+    Ctx {
+        set: &spec.set,
+        grid: keys,
+        sweep: true,
+    }
 }
 
 /// Maps `forage._run_cell` over the pending episodes through `executor`

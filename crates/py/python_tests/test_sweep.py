@@ -1,0 +1,106 @@
+"""`forage.sweep` writes the sweep folder `forage-cli sweep` writes: byte-identical
+`episodes.csv` in-process and through a Dask cluster, interchangeable resumes, `forage-cli
+borda` reads it; `forage.borda` ranks as forage-lab does."""
+
+import concurrent.futures
+import os
+
+import pandas as pd
+import pytest
+
+import forage
+from conftest import SMALL, cli_args, run_cli
+
+
+def read(p):
+    with open(p, "rb") as f:
+        return f.read()
+
+
+@pytest.fixture(scope="module")
+def cli_sweep(cli, tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli") / "sweep"
+    run_cli(cli, "sweep", *cli_args(SMALL), "--out", str(out), "--quiet", "--bootstrap", "50")
+    return out
+
+
+def test_episodes_csv_is_byte_identical_to_the_cli(cli_sweep, tmp_path):
+    out = tmp_path / "py"
+    sw = forage.sweep(**SMALL, out=str(out), jobs=2, bootstrap=50)
+    assert read(out / "episodes.csv") == read(cli_sweep / "episodes.csv")
+    for f in ("borda.csv", "borda_cells.csv", "borda.md"):
+        assert read(out / f) == read(cli_sweep / f), f
+    assert len(sw.episodes) == 8 and sw.ran == 8
+    assert list(sw.episodes.columns[:8]) == ["scenario", "challenge", "robots", "strategy",
+                                             "topology", "rep", "seed", "steps"]
+    # The same rows without a folder.
+    tmp = forage.sweep(**SMALL, jobs=1, bootstrap=50)
+    assert tmp.dir is None
+    pd.testing.assert_frame_equal(tmp.episodes, sw.episodes)
+    assert set(sw.borda()["strategy"]) == {"m-agu", "greedy", "all"}
+
+
+def test_the_same_sweep_through_a_dask_cluster(cli_sweep, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        sw = forage.sweep(**SMALL, out=str(tmp_path / "dask"), executor=client.get_executor(),
+                          bootstrap=50, timeseries_every=100)
+        assert len(client.scheduler_info()["workers"]) == 2
+    assert read(tmp_path / "dask" / "episodes.csv") == read(cli_sweep / "episodes.csv")
+    ts = sw.timeseries
+    assert len(ts) == 8 * 4 and list(ts.columns[:6]) == ["challenge", "robots", "strategy",
+                                                         "topology", "rep", "step"]
+
+
+def test_a_thread_pool_is_an_executor_too(cli_sweep, tmp_path):
+    with concurrent.futures.ThreadPoolExecutor(2) as ex:
+        forage.sweep(**SMALL, out=str(tmp_path / "threads"), executor=ex, bootstrap=50)
+    assert read(tmp_path / "threads" / "episodes.csv") == read(cli_sweep / "episodes.csv")
+
+
+def test_resume_is_interchangeable_with_the_cli(cli, cli_sweep, tmp_path):
+    # A Python sweep interrupted (its executor fails half way) is finished by the CLI ...
+    class Failing(concurrent.futures.ThreadPoolExecutor):
+        n = 0
+
+        def submit(self, fn, *args):
+            Failing.n += 1
+            if Failing.n > 3:
+                raise RuntimeError("cluster lost")
+            return super().submit(fn, *args)
+
+    a = tmp_path / "a"
+    with Failing(1) as ex, pytest.raises(RuntimeError, match="cluster lost"):
+        forage.sweep(**SMALL, out=str(a), executor=ex)
+    assert not (a / "episodes.csv").exists()
+    run_cli(cli, "sweep", "--resume", str(a), "--quiet", "--bootstrap", "50")
+    assert read(a / "episodes.csv") == read(cli_sweep / "episodes.csv")
+    # ... and a CLI sweep's folder resumes from Python (finished: nothing more to run).
+    sw = forage.sweep(out=str(cli_sweep), resume=True, bootstrap=50)
+    assert sw.ran == 0 and len(sw.episodes) == 8
+    # The grid keywords given on resume must agree with the saved grid.
+    with pytest.raises(forage.ForageError) as e:
+        forage.sweep(out=str(cli_sweep), resume=True, seed=6)
+    assert e.value.key == "seed"
+    # forage-cli borda reads the Python folder.
+    md = run_cli(cli, "borda", str(a / "episodes.csv"), "--bootstrap", "50").stdout
+    assert "### Borda ranking: m-agu" in md
+
+
+def test_borda_ranks_as_forage_lab(small_sweep):
+    ep = pd.read_csv(small_sweep / "episodes.csv")
+    table = pd.read_csv(small_sweep / "borda.csv")
+    ep = ep[ep["strategy"] != "always"]
+    for strategy in ("m-agu", "greedy"):
+        mine = forage.borda(ep[(ep["strategy"] == strategy) & (ep["challenge"] == "step-down")])
+        lab = table[table["strategy"] == strategy].reset_index(drop=True)
+        assert list(mine["topology"]) == list(lab["topology"])
+        assert list(mine["points"]) == list(lab["points"])
+        for c in ("first", "second", "third", "fourth", "fifth"):
+            assert list(mine[c]) == list(lab[c])
+        assert mine["links_held"].tolist() == pytest.approx(lab["links_held"].tolist())
+    # Any measure and candidates.
+    s = forage.borda(ep, measure="give_ups", candidates="strategy", by=["topology", "challenge"])
+    assert set(s["strategy"]) <= {"m-agu", "greedy", "never"}
