@@ -1,0 +1,433 @@
+"""Figures (matplotlib), each from a finished sweep folder (a path or a `Sweep`) or from
+`Episode` objects:
+
+- `partitioning`: the share of robots partitioning over time per strategy, the schedule's
+  long cache delay shaded (the thesis's Fig. 30);
+- `robot_trace`: one robot's PnP, gamma with its detections, and aimed / realised degree over
+  its learning events (Fig. 33);
+- `borda`: the Borda tables (structures x rank counts, with points);
+- `delivered`: delivered objects per structure and team size with 95% intervals;
+- `decision`: P? and the give-up curves of the strategies under both readings (Fig. 19).
+
+The allocation model (MODEL.md §3) is not built yet, so its figures (diminishing returns,
+Fig. 22, and the robots per room over the periods) are not here.
+
+Every function returns a `matplotlib.figure.Figure` (no pyplot state: it works under any
+backend); `fig.savefig(path)` writes it. Figures from a sweep folder that need time series
+or traces re-run the folder's own cells (the same paired seeds), since a sweep folder keeps
+only per-episode rows.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any, Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _native
+from ._episode import TASKS, Episode
+from ._errors import ForageError
+
+Source = Any
+
+
+def _figure(w: float, h: float):
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(w, h), layout="constrained")
+
+
+def _folder(source: Source) -> Optional[str]:
+    from ._sweep import Sweep
+
+    if isinstance(source, Sweep):
+        if source.dir is None:
+            return None
+        return source.dir
+    if isinstance(source, (str, os.PathLike)):
+        return os.fspath(source)
+    return None
+
+
+def _episodes(source: Source):
+    """The episode rows of a source: a folder, a Sweep, a DataFrame or Episodes."""
+    import pandas as pd
+
+    from ._sweep import Sweep, _read_csv
+
+    if isinstance(source, Sweep):
+        return source.episodes
+    if isinstance(source, pd.DataFrame):
+        return source
+    folder = _folder(source)
+    if folder is not None:
+        path = os.path.join(folder, "episodes.csv")
+        if not os.path.exists(path):
+            raise ForageError(f"source: {folder} holds no episodes.csv (a finished sweep folder)",
+                              "source", ["a finished sweep folder", "a Sweep", "Episodes"])
+        return _read_csv(path)
+    eps = _episode_list(source)
+    rows = []
+    for e in eps:
+        row = {k: v for k, v in e.summary.items() if k not in ("parameters", "schedule")}
+        row["rep"] = row["seed"]
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _episode_list(source: Source) -> List[Episode]:
+    if isinstance(source, Episode):
+        return [source]
+    if isinstance(source, (list, tuple)) and source and all(isinstance(e, Episode) for e in source):
+        return list(source)
+    raise ForageError("source: a sweep folder, a Sweep or a list of Episodes", "source",
+                      ["a sweep folder", "a Sweep", "a list of Episodes"])
+
+
+def _grid(folder: str) -> Dict[str, Any]:
+    return _native.grid_of(folder)["grid"]
+
+
+def _pick(values: Sequence[Any], want: Any, prefer: Sequence[Any] = ()) -> Any:
+    if want is not None:
+        return want
+    for p in prefer:
+        if p in values:
+            return p
+    return values[len(values) // 2] if values else None
+
+
+def _cells(folder: str, every: Optional[int], **match: Any) -> List[dict]:
+    cells = _native.folder_cells(folder, every)
+    return [c for c in cells if all(c["key"][k] == v for k, v in match.items() if v is not None)]
+
+
+def _shade(ax, schedule: Sequence[Sequence[int]], steps: int, label: bool = True) -> None:
+    """Shades the pieces of the schedule with the longest delay."""
+    if not schedule:
+        return
+    delays = [d for _, d in schedule]
+    long = max(delays)
+    if long == min(delays):
+        return
+    first = True
+    for i, (start, d) in enumerate(schedule):
+        end = schedule[i + 1][0] if i + 1 < len(schedule) else steps
+        if d == long and end > start:
+            ax.axvspan(start, min(end, steps), color="0.85", zorder=0,
+                       label=f"cache delay {long} steps" if first and label else None)
+            first = False
+
+
+def partitioning(source: Source, robots: Optional[int] = None, topology: Optional[str] = None,
+                 challenge: Optional[str] = None, reps: int = 3, every: int = 50):
+    """The share of robots partitioning (PS, DC, PC, DN) over time, one line per strategy
+    (the mean over replicates), with the long cache delay shaded: Fig. 30.
+
+    From Episodes (with time series): grouped by strategy. From a sweep folder: the first
+    `reps` replicates of each strategy at `robots` (default: the middle team size), `topology`
+    (default gama) and `challenge` (default the grid's first) are re-run with a time series
+    every `every` steps (a `Sweep` with `.timeseries` is used as it is)."""
+    import pandas as pd
+
+    from ._sweep import Sweep
+
+    series: Dict[str, List[Any]] = {}
+    title = ""
+    schedule: List[List[int]] = []
+    steps = 0
+    if isinstance(source, Sweep) and source.timeseries is not None and len(source.timeseries):
+        ts = source.timeseries
+        challenge = _pick(sorted(set(ts["challenge"])), challenge)
+        robots = _pick(sorted(set(ts["robots"])), robots)
+        topology = _pick(list(dict.fromkeys(ts["topology"])), topology, ("gama",))
+        ts = ts[(ts["challenge"] == challenge) & (ts["robots"] == robots)
+                & (ts["topology"] == topology)]
+        for s, g in ts.groupby("strategy", sort=False):
+            m = g.groupby("step")["partitioning"].mean()
+            series[s] = [m.index.to_numpy(), m.to_numpy()]
+        grid = source.grid
+        schedule = _native.schedule_of(grid["scenario"], grid["set"], challenge, grid["steps"])
+        steps = int(ts["step"].max())
+    elif _folder(source) is not None:
+        folder = _folder(source)
+        grid = _grid(folder)
+        challenge = _pick(grid["challenges"], challenge, grid["challenges"][:1])
+        robots = _pick(sorted(grid["robots"]), robots)
+        topology = _pick(grid["topologies"], topology, ("gama",))
+        cells = [c for c in _cells(folder, every, challenge=challenge, robots=robots)
+                 if c["key"]["rep"] < reps and c["key"]["strategy"] in grid["strategies"]
+                 and _same_topology(c["key"]["topology"], topology)]
+        if not cells:
+            raise ForageError(f"source: no cells of {challenge}, {robots} robots, {topology} in "
+                              f"{folder}", "source", [])
+        results = _native.run_many([c["options"] for c in cells], 0, False)
+        by: Dict[str, List[np.ndarray]] = {}
+        for c, r in zip(cells, results):
+            t = r["timeseries"]
+            by.setdefault(c["key"]["strategy"], []).append(
+                (np.asarray(t["step"]), np.asarray(t["partitioning"]) / c["key"]["robots"]))
+        for s, runs in by.items():
+            series[s] = [runs[0][0], np.mean([p for _, p in runs], axis=0)]
+        schedule = results[0]["schedule"]
+        steps = results[0]["summary"]["steps"]
+    else:
+        eps = _episode_list(source)
+        by = {}
+        for e in eps:
+            ts = e.timeseries()
+            by.setdefault(e["strategy"], []).append((ts["step"].to_numpy(),
+                                                     ts["partitioning"].to_numpy()))
+        for s, runs in by.items():
+            n = min(len(p) for _, p in runs)
+            series[s] = [runs[0][0][:n], np.mean([p[:n] for _, p in runs], axis=0)]
+        schedule = eps[0]["schedule"]
+        steps = eps[0]["steps"]
+        robots, topology, challenge = eps[0]["robots"], eps[0]["topology"], eps[0]["challenge"]
+    fig = _figure(7, 3.6)
+    ax = fig.add_subplot()
+    _shade(ax, schedule, steps)
+    for s, (x, y) in series.items():
+        ax.plot(x, y, label=s, lw=1.4)
+    ax.set_xlim(0, steps)
+    ax.set_ylim(0, 1)
+    ax.set_xlabel("step")
+    ax.set_ylabel("share partitioning")
+    ax.set_title(f"{challenge}, {robots} robots, {topology}")
+    ax.legend(loc="best", fontsize="small")
+    return fig
+
+
+def _same_topology(a: str, b: str) -> bool:
+    return a == b or a.split(":")[0] == b.split(":")[0]
+
+
+def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
+                topology: str = "gama", robots: Optional[int] = None,
+                challenge: Optional[str] = None, rep: int = 0):
+    """One robot's PnP, Gama's gamma with its detections (up ▲, down ▼), and its aimed and
+    realised degree over its learning events: Fig. 33.
+
+    From an Episode traced with `robot_trace`: that robot. From a sweep folder: the cell
+    (`strategy`, default m-agu; `topology`, default gama; `robots`; `challenge`; `rep`) re-run
+    with the robot traced."""
+    folder = _folder(source)
+    if folder is not None:
+        grid = _grid(folder)
+        strategy = _pick(grid["strategies"], strategy, ("m-agu",))
+        robots = _pick(sorted(grid["robots"]), robots)
+        challenge = _pick(grid["challenges"], challenge, grid["challenges"][:1])
+        cells = [c for c in _cells(folder, None, strategy=strategy, robots=robots,
+                                   challenge=challenge, rep=rep)
+                 if _same_topology(c["key"]["topology"], topology)]
+        if not cells:
+            raise ForageError(f"source: no cell {strategy}, {topology}, {robots} robots, "
+                              f"{challenge} in {folder}", "source", [])
+        options = dict(cells[0]["options"], robot_trace=[robot])
+        result = _native.run(options, None)
+        ep = Episode(result, options["set"])
+    else:
+        eps = _episode_list(source)
+        ep = eps[0]
+    tr = ep.trace()
+    tr = tr[tr["robot"] == robot].reset_index(drop=True)
+    if tr.empty:
+        raise ForageError(f"robot: robot {robot} has no learning events in this trace", "robot",
+                          [str(r) for r in sorted(set(ep.trace()["robot"]))])
+    x = np.arange(len(tr))
+    fig = _figure(7, 5.4)
+    ax1, ax2, ax3 = fig.subplots(3, 1, sharex=True)
+    ax1.plot(x, tr["pnp"], lw=1.0, color="tab:blue")
+    ax1.axhline(1.0, color="0.6", lw=0.8, ls=":")
+    ax1.set_ylabel("PnP")
+    gamma = tr["gamma"].astype(float)
+    ax2.plot(x, gamma, lw=1.0, color="tab:purple", label="gamma")
+    beta = ep["parameters"].get("gama.beta")
+    if beta is not None:
+        for b in (beta, -beta):
+            ax2.axhline(b, color="0.6", lw=0.8, ls=":")
+    for kind, marker, color in (("up", "^", "tab:red"), ("down", "v", "tab:green")):
+        sel = tr["detection"] == kind
+        if sel.any():
+            ax2.scatter(x[sel.to_numpy()], gamma[sel], marker=marker, color=color, zorder=3,
+                        label=f"detection {kind}")
+    ax2.set_ylabel("gamma")
+    ax2.legend(loc="best", fontsize="x-small")
+    aimed = tr["aimed_degree"].astype(float)
+    ax3.step(x, aimed, where="post", label="aimed", color="tab:orange")
+    ax3.step(x, tr["degree"], where="post", label="realised", color="tab:gray")
+    ax3.set_ylabel("degree")
+    ax3.set_xlabel(f"learning event of robot {robot}")
+    ax3.legend(loc="best", fontsize="x-small")
+    ax1.set_title(f"robot {robot}: {ep['strategy']}, {ep['topology']}, {ep['challenge']}, "
+                  f"{ep['robots']} robots")
+    return fig
+
+
+def _borda_table(source: Source):
+    import pandas as pd
+
+    from ._sweep import Sweep
+
+    if isinstance(source, Sweep):
+        return source.borda()
+    folder = _folder(source)
+    if folder is not None:
+        path = os.path.join(folder, "borda.csv")
+        if not os.path.exists(path):
+            raise ForageError(f"source: {folder} holds no borda.csv (a finished, ranked sweep)",
+                              "source", ["a finished sweep folder"])
+        return pd.read_csv(path)
+    if isinstance(source, pd.DataFrame):
+        return source
+    # Episodes: rank their structures, cells by challenge and team size, per strategy.
+    from ._sweep import borda as rank
+
+    df = _episodes(source)
+    parts = []
+    for s, g in df.groupby("strategy", sort=False):
+        t = rank(g)
+        t.insert(0, "strategy", s)
+        parts.append(t)
+    return pd.concat(parts, ignore_index=True)
+
+
+def borda(source: Source):
+    """The Borda tables: for each strategy (and over all, "all") the structures' rank counts
+    (how many cells ranked each first, second, ...) as a heat map, with the points."""
+    table = _borda_table(source)
+    ranks = [c for c in table.columns if c not in ("strategy", "topology", "points",
+                                                   "links_held")]
+    strategies = list(dict.fromkeys(table["strategy"]))
+    n = len(strategies)
+    fig = _figure(3.2 * n, 2.9)
+    axes = fig.subplots(1, n, squeeze=False)[0]
+    for ax, s in zip(axes, strategies):
+        t = table[table["strategy"] == s]
+        counts = t[ranks].to_numpy(dtype=float)
+        ax.imshow(counts, cmap="Blues", aspect="auto", vmin=0)
+        top = counts.max() if counts.size else 0
+        for i in range(counts.shape[0]):
+            for j in range(counts.shape[1]):
+                dark = top > 0 and counts[i, j] > 0.6 * top
+                ax.text(j, i, f"{int(counts[i, j])}", ha="center", va="center", fontsize=8,
+                        color="white" if dark else "black")
+            ax.text(counts.shape[1] - 0.3, i, f" {t['points'].iloc[i]:g} pts", ha="left",
+                    va="center", fontsize=8)
+        ax.set_xticks(range(len(ranks)), [f"{i + 1}" for i in range(len(ranks))])
+        ax.set_yticks(range(len(t)), list(t["topology"]))
+        ax.set_xlabel("rank (cells)")
+        ax.set_ylabel("structure")
+        ax.set_title(s if s != "all" else "all strategies")
+    return fig
+
+
+_T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+         2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+         2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def _half_width(values: np.ndarray) -> float:
+    """Half the width of the 95% t interval of the mean."""
+    n = len(values)
+    if n < 2:
+        return 0.0
+    t = _T975[n - 2] if n - 2 < len(_T975) else 1.96
+    return float(t * np.std(values, ddof=1) / math.sqrt(n))
+
+
+def delivered(source: Source, challenge: Optional[str] = None, measure: str = "delivered"):
+    """Delivered objects (or `measure`) per structure and team size, mean with its 95% t
+    interval over the replicates, one panel per strategy (`challenge`: default the first)."""
+    df = _episodes(source)
+    if measure not in df.columns:
+        raise ForageError(f"measure: {measure!r} is not a column of the episodes", "measure",
+                          [str(c) for c in df.columns])
+    challenges = list(dict.fromkeys(df["challenge"]))
+    challenge = _pick([c for c in challenges if c != "constant-short"] or challenges, challenge,
+                      ([c for c in challenges if c != "constant-short"] or challenges)[:1])
+    df = df[df["challenge"] == challenge]
+    strategies = [s for s in dict.fromkeys(df["strategy"])]
+    n = len(strategies)
+    fig = _figure(3.3 * n, 3.2)
+    axes = fig.subplots(1, n, squeeze=False, sharey=True)[0]
+    for ax, s in zip(axes, strategies):
+        g = df[df["strategy"] == s]
+        tops = list(dict.fromkeys(g["topology"]))
+        sizes = sorted(set(g["robots"]))
+        step = min(np.diff(sizes)) if len(sizes) > 1 else 1.0
+        for i, (t, h) in enumerate(g.groupby("topology", sort=False)):
+            # Dodged a little, so that the intervals do not hide one another.
+            dx = (i - (len(tops) - 1) / 2) * 0.06 * step
+            xs, ms, hs = [], [], []
+            for r, k in sorted(h.groupby("robots"), key=lambda x: x[0]):
+                v = k[measure].to_numpy(dtype=float)
+                xs.append(r + dx)
+                ms.append(v.mean())
+                hs.append(_half_width(v))
+            ax.errorbar(xs, ms, yerr=hs, marker="o", ms=3, capsize=3, lw=1.2, label=t)
+        ax.set_xticks(sizes)
+        ax.set_xlabel("team size (robots)")
+        ax.set_title(f"{s}, {challenge}")
+        ax.legend(fontsize="x-small")
+    axes[0].set_ylabel(f"{measure} (mean, 95% CI)")
+    return fig
+
+
+def _decision_params(source: Source) -> Dict[str, float]:
+    """The decision parameters in force for a source (its scenario's), as `decision.params`
+    takes them."""
+    from . import scenario as scenario_keys
+
+    p: Dict[str, Any] = {}
+    if source is None:
+        return p
+    folder = _folder(source)
+    if folder is not None:
+        g = _grid(folder)
+        values = {k: v["value"] for k, v in scenario_keys(g["scenario"], g["set"]).items()}
+    else:
+        values = _episode_list(source)[0]["parameters"]
+    for key, name in (("decision.s", "s"), ("decision.give_up.k", "k"),
+                      ("decision.give_up.o", "o"), ("decision.m_2011", "m_2011"),
+                      ("decision.m_sgu", "m_sgu"),
+                      ("decision.threshold_factor", "threshold_factor")):
+        if key in values:
+            p[name] = values[key]
+    return p
+
+
+def decision(source: Source = None, strategies: Sequence[str] = ("m-2011", "m-sgu", "m-agu",
+                                                                 "m-2013"),
+             t_phi1: float = 400.0, t_phi2: float = 600.0, t_Phi: float = 2000.0):
+    """P? (Eq. 17) against the cost ratio, and the give-up of `strategies` over the time t_M
+    spent dropping at a cache, under both readings (per-look P_g, threshold G): Fig. 19. The
+    estimates: t_PS = t_DC = t_phi1 / 2, t_PC = t_DN = t_phi2 / 2, t_S = t_H = t_Phi / 2; the
+    parameters are those of `source`'s scenario (default: `DecisionParams`' defaults)."""
+    from . import decision as d
+
+    p = _decision_params(source)
+    fig = _figure(10, 3.2)
+    ax1, ax2, ax3 = fig.subplots(1, 3)
+    ratio = np.linspace(0.2, 4.0, 300)
+    ax1.plot(ratio, d.partition_probability(1000.0, 1000.0 * ratio, s=p.get("s")), color="k")
+    ax1.axvline(1.0, color="0.6", lw=0.8, ls=":")
+    ax1.axhline(0.5, color="0.6", lw=0.8, ls=":")
+    ax1.set_xlabel("t_Phi / (t_phi1 + t_phi2)")
+    ax1.set_ylabel("P? (probability of partitioning)")
+    ax1.set_title("Eq. 17")
+    est = dict(t_PS=t_phi1 / 2, t_DC=t_phi1 / 2, t_PC=t_phi2 / 2, t_DN=t_phi2 / 2,
+               t_S=t_Phi / 2, t_H=t_Phi / 2)
+    t = np.linspace(0.0, 4000.0, 401)
+    for ax, reading in ((ax2, "per-look"), (ax3, "threshold")):
+        for s in strategies:
+            ax.plot(t, d.give_up(s, t, **est, reading=reading, **p), label=s, lw=1.3)
+        ax.axvline(t_phi1 / 2, color="0.6", lw=0.8, ls=":")
+        ax.set_xlabel("t_M, time at the cache (steps)")
+        ax.set_ylabel("P_g per look" if reading == "per-look" else "G, given up by t_M")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_title(f"give-up, {reading} reading")
+        ax.legend(fontsize="x-small")
+    return fig

@@ -1,0 +1,105 @@
+"""Every `forage.plot` figure from a small sweep folder (and from Episodes): a non-empty PNG
+with its axis labels; `python -m forage.report` writes them all with an index.html."""
+
+import io
+import subprocess
+import sys
+
+import pytest
+
+import forage
+from forage import plot
+
+PLOT_GRID = dict(strategies=["m-agu", "greedy"], topologies=["none", "gama"], robots=[4, 6],
+                 challenges=["step-down"], reps=2, seed=3, steps=600, baselines=True)
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory):
+    out = tmp_path_factory.mktemp("plots") / "sweep"
+    forage.sweep(**PLOT_GRID, out=str(out), bootstrap=20)
+    return out
+
+
+def png(fig):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=60)
+    data = buf.getvalue()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 2000
+    import matplotlib.image
+
+    img = matplotlib.image.imread(io.BytesIO(data), format="png")
+    assert img.shape[0] > 50 and img.shape[1] > 50
+    assert img.std() > 0.01, "a blank picture"
+    return data
+
+
+def labels(fig):
+    return [(ax.get_xlabel(), ax.get_ylabel()) for ax in fig.axes]
+
+
+def test_partitioning_share_over_time(folder):
+    fig = plot.partitioning(folder, reps=2, every=50)
+    png(fig)
+    ax = fig.axes[0]
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("step", "share partitioning")
+    assert {t.get_text() for t in ax.get_legend().get_texts()} >= {"m-agu", "greedy"}
+    # The long delay of step-down (steps 0-300) is shaded.
+    assert any(t.get_text().startswith("cache delay") for t in ax.get_legend().get_texts())
+
+
+def test_partitioning_from_episodes():
+    eps = [forage.run(strategy=s, robots=4, steps=600, seed=k, challenge="step-up",
+                      timeseries_every=50) for s in ("m-agu", "never") for k in (1, 2)]
+    fig = plot.partitioning(eps)
+    png(fig)
+    assert labels(fig)[0] == ("step", "share partitioning")
+
+
+def test_robot_trace(folder):
+    fig = plot.robot_trace(folder, robot=1)
+    png(fig)
+    assert [y for _, y in labels(fig)] == ["PnP", "gamma", "degree"]
+    assert labels(fig)[2][0] == "learning event of robot 1"
+    ep = forage.run(robots=4, steps=600, topology="gama", challenge="step-up", robot_trace=[0])
+    png(plot.robot_trace(ep, robot=0))
+
+
+def test_borda_tables(folder):
+    fig = plot.borda(folder)
+    png(fig)
+    assert {ax.get_title() for ax in fig.axes} == {"m-agu", "greedy", "all strategies"}
+    assert all(l == ("rank (cells)", "structure") for l in labels(fig))
+
+
+def test_delivered_with_intervals(folder):
+    fig = plot.delivered(folder)
+    png(fig)
+    assert labels(fig)[0] == ("team size (robots)", "delivered (mean, 95% CI)")
+    assert len(fig.axes) == 2
+
+
+def test_decision_curves(folder):
+    fig = plot.decision(folder)
+    png(fig)
+    assert labels(fig) == [("t_Phi / (t_phi1 + t_phi2)", "P? (probability of partitioning)"),
+                           ("t_M, time at the cache (steps)", "P_g per look"),
+                           ("t_M, time at the cache (steps)", "G, given up by t_M")]
+    png(plot.decision())
+
+
+def test_report_writes_every_figure_and_an_index(folder, tmp_path):
+    out = tmp_path / "report"
+    r = subprocess.run([sys.executable, "-m", "forage.report", str(folder), "--out", str(out),
+                        "--dpi", "50", "--reps", "1"], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    names = {"partitioning", "robot_trace", "borda", "delivered", "decision"}
+    for n in names:
+        data = (out / f"{n}.png").read_bytes()
+        assert data[:4] == b"\x89PNG" and len(data) > 2000
+    index = (out / "index.html").read_text()
+    assert all(f'src="{n}.png"' in index for n in names)
+    assert "allocation model" in index
+    bad = subprocess.run([sys.executable, "-m", "forage.report", str(tmp_path / "none")],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "out:" in bad.stderr
