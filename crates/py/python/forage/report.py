@@ -52,6 +52,14 @@ def write(sweep_dir: str, out: Optional[str] = None, dpi: int = 90, reps: int = 
     if os.path.exists(borda_md):
         with open(borda_md, encoding="utf-8") as fh:
             md = fh.read()
+    command = ""
+    command_txt = os.path.join(sweep_dir, "command.txt")
+    if os.path.exists(command_txt):
+        with open(command_txt, encoding="utf-8") as fh:
+            command = fh.read().strip()
+        # The command as typed, without the machine's paths to the binary.
+        first, _, rest = command.partition(" ")
+        command = f"{os.path.basename(first)} {rest}".strip()
     body = "\n".join(
         f'<figure><img src="{n}.png" alt="{html.escape(c)}"><figcaption>{html.escape(c)}'
         f"</figcaption></figure>" for n, c in items)
@@ -59,7 +67,7 @@ def write(sweep_dir: str, out: Optional[str] = None, dpi: int = 90, reps: int = 
 <html><head><meta charset="utf-8"><title>forage sweep report</title>
 <style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}img{{max-width:100%}}
 figure{{margin:1.5em 0}}pre{{background:#f6f6f6;padding:1em;overflow:auto}}</style></head>
-<body><h1>forage sweep report</h1><p>Sweep folder: {html.escape(os.path.abspath(sweep_dir))}</p>
+<body><h1>forage sweep report</h1><p>The sweep: <code>{html.escape(command)}</code></p>
 {body}
 <p>Not shown: the allocation model's figures (diminishing returns, Fig. 22; robots per room over
 the periods): that model is not built yet.</p>
