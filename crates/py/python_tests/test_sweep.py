@@ -104,3 +104,15 @@ def test_borda_ranks_as_forage_lab(small_sweep):
     # Any measure and candidates.
     s = forage.borda(ep, measure="give_ups", candidates="strategy", by=["topology", "challenge"])
     assert set(s["strategy"]) <= {"m-agu", "greedy", "never"}
+
+
+def test_grid_dimensions_and_baselines_through_an_executor(cli, tmp_path):
+    grid = {"robot.speed": [0.03, 0.025]}
+    run_cli(cli, "sweep", *cli_args(SMALL), "--grid", "robot.speed=0.03,0.025", "--baselines",
+            "--out", str(tmp_path / "cli"), "--quiet", "--bootstrap", "20")
+    with concurrent.futures.ThreadPoolExecutor(2) as ex:
+        sw = forage.sweep(**SMALL, grid=grid, baselines=True, out=str(tmp_path / "py"),
+                          executor=ex, bootstrap=20)
+    assert read(tmp_path / "py" / "episodes.csv") == read(tmp_path / "cli" / "episodes.csv")
+    assert read(tmp_path / "py" / "borda.md") == read(tmp_path / "cli" / "borda.md")
+    assert "robot.speed" in sw.episodes.columns and len(sw.episodes) == 2 * (8 + 2 * 2)

@@ -215,3 +215,13 @@ def run_many(configs: Any, jobs: Optional[int] = None, progress: bool = False):
         row["change_steps"] = list(r["change_steps"])
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _keys_doc() -> str:
+    return "\n\nSummary keys (units):\n\n" + "\n".join(
+        f"    {k}: {v}" for k, v in SUMMARY_KEYS.items())
+
+
+# The docstrings list every summary key with its unit (one definition: SUMMARY_KEYS).
+for _f in (run, Episode):
+    _f.__doc__ = (_f.__doc__ or "").rstrip() + _keys_doc()
