@@ -16,6 +16,7 @@ pub mod plugins;
 pub mod recording;
 pub mod run_csv;
 pub mod run_options;
+pub mod scenario_keys;
 pub mod stats;
 pub mod sweep;
 pub mod sweep_folder;

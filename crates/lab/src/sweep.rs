@@ -16,6 +16,7 @@ use std::collections::BTreeMap;
 use crate::borda::{Entry, Standing, borda, default_points, rank_cell};
 use crate::error::LabError;
 use crate::plugins::Plugins;
+use crate::run_options::RunOptions;
 use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
 use crate::table::Table;
 use forage_core::CoreError;
@@ -200,9 +201,93 @@ impl GridSpec {
         Ok(Scenario::load(&self.scenario, &set)?)
     }
 
+    /// Checks what the names alone do not: every list of the grid has an entry, `reps` and
+    /// `steps` are at least 1, every extra dimension has a key and values. The errors name the
+    /// grid's field (`strategies`, `reps`, `grid`, ...), as [`GridSpec::episodes`]'s do.
+    pub fn check(&self) -> Result<(), LabError> {
+        let bad = |key: &'static str, message: String, allowed: &str| {
+            Err(LabError::Invalid {
+                key,
+                message,
+                allowed: allowed.to_string(),
+            })
+        };
+        for (key, empty) in [
+            ("strategies", self.strategies.is_empty()),
+            ("topologies", self.topologies.is_empty()),
+            ("robots", self.robots.is_empty()),
+            ("challenges", self.challenges.is_empty()),
+        ] {
+            if empty {
+                return bad(key, "is empty".into(), "a list of at least one value");
+            }
+        }
+        if let Some(&n) = self
+            .robots
+            .iter()
+            .find(|&&n| forage_core::limits::check_robots(n).is_err())
+        {
+            let why = forage_core::limits::check_robots(n)
+                .err()
+                .unwrap_or_default();
+            return bad(
+                "robots",
+                format!("holds {n}: {why}"),
+                &format!("team sizes 1 to {}", forage_core::limits::MAX_ROBOTS),
+            );
+        }
+        crate::limits::check_reps(self.reps)?;
+        if let Some(steps) = self.steps
+            && let Err(why) = forage_core::limits::check_steps(steps)
+        {
+            return bad(
+                "steps",
+                why,
+                &format!("1 to {} steps", forage_core::limits::MAX_STEPS),
+            );
+        }
+        for (k, values) in &self.grid {
+            if k.is_empty() {
+                return bad(
+                    "grid",
+                    "has an empty key".into(),
+                    "a scenario key, e.g. robot.speed",
+                );
+            }
+            if values.is_empty() {
+                return bad(
+                    "grid",
+                    format!("`{k}` has no values"),
+                    "a list of at least one value",
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// The run options of the episode `key` with seed `seed` of this grid: built, they give the
+    /// episode's configuration (`forage.run`'s keywords, or one cell sent to another process).
+    pub fn run_options(&self, key: &SweepKey, seed: u64) -> RunOptions {
+        let mut set = self.set.clone();
+        for ((k, _), v) in self.grid.iter().zip(&key.grid) {
+            set.push(format!("{k}={v}"));
+        }
+        RunOptions {
+            scenario: self.scenario.clone(),
+            set,
+            strategy: Some(key.strategy.clone()),
+            challenge: Some(key.challenge.clone()),
+            robots: Some(key.robots),
+            seed,
+            steps: self.steps,
+            topology: Some(key.topology.clone()),
+            ..RunOptions::default()
+        }
+    }
+
     /// Every episode of the grid with its key, sorted by key (baselines included).
     pub fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
-        crate::limits::check_reps(self.reps)?;
+        self.check()?;
         let per_combo = self.strategies.len() as u128
             * self.topologies.len() as u128
             * self.challenges.len() as u128;

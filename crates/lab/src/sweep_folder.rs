@@ -13,7 +13,7 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use forage_core::EpisodeConfig;
+use forage_core::{EpisodeConfig, EpisodeResult};
 
 use crate::borda_files::rank_and_write;
 use crate::error::LabError;
@@ -38,6 +38,26 @@ pub fn parse_shard(s: &str) -> Result<Shard, String> {
         return Err(bad());
     }
     Ok((k, n))
+}
+
+/// One finished episode as the folder records it: its `episodes.csv` and `timings.csv` rows
+/// (pre-formatted fields). What another process sends back for one cell of a sweep.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FinishedRow {
+    /// The `episodes.csv` row.
+    pub episode: Vec<String>,
+    /// The `timings.csv` row.
+    pub timing: Vec<String>,
+}
+
+impl FinishedRow {
+    /// The rows of the finished episode `k`.
+    pub fn of(k: &SweepKey, r: &EpisodeResult) -> FinishedRow {
+        FinishedRow {
+            episode: episode_record(k, r),
+            timing: timing_record(k, r),
+        }
+    }
 }
 
 /// What a run reports as it goes.
@@ -224,6 +244,25 @@ impl SweepFolder {
     where
         P: Fn(Progress) + Sync,
     {
+        self.run_with(
+            |episodes, done| run_streaming(episodes, jobs, |k, r| done(k, FinishedRow::of(k, r))),
+            progress,
+        )
+    }
+
+    /// Runs what is missing through `exec`, then finalises as [`SweepFolder::run`] does.
+    /// `exec` is handed the pending episodes and calls `done` once for each finished one (from
+    /// any thread, in any order); each row is appended and flushed as it comes. A row that is
+    /// not of a pending episode, or pending episodes that never came back, are an error and
+    /// leave the folder unfinished (a resume runs what is missing). Returns the number run.
+    pub fn run_with<E, P>(&self, exec: E, progress: P) -> Result<usize, LabError>
+    where
+        E: FnOnce(
+            Vec<(SweepKey, EpisodeConfig)>,
+            &(dyn Fn(&SweepKey, FinishedRow) + Sync),
+        ) -> Result<(), LabError>,
+        P: Fn(Progress) + Sync,
+    {
         if self.is_finished() {
             return Ok(0);
         }
@@ -241,30 +280,60 @@ impl SweepFolder {
                 .map(csv::Writer::from_writer)
                 .map_err(|e| LabError::io(p, format!("cannot open: {e}")))
         };
-        let files = Mutex::new((open(&partial)?, open(&timings_partial)?, 0usize));
+        let ngrid = self.spec.grid.len();
+        let waiting: BTreeSet<Vec<String>> = episodes.iter().map(|(k, _)| k.fields()).collect();
+        let files = Mutex::new((open(&partial)?, open(&timings_partial)?, waiting));
         let write_error: Mutex<Option<String>> = Mutex::new(None);
-        run_streaming(episodes, jobs, |k, r| {
+        let fail = |m: String| {
+            if let Ok(mut w) = write_error.lock()
+                && w.is_none()
+            {
+                *w = Some(m);
+            }
+        };
+        exec(episodes, &|k: &SweepKey, row: FinishedRow| {
             let Ok(mut g) = files.lock() else { return };
-            let (ep, ti, n) = &mut *g;
+            let (ep, ti, waiting) = &mut *g;
+            let key = k.fields();
+            let row_key: Vec<String> = row
+                .episode
+                .iter()
+                .skip(1)
+                .take(5 + ngrid)
+                .cloned()
+                .collect();
+            if row_key != key || !waiting.remove(&key) {
+                fail(format!(
+                    "a row for {} that is not a pending episode of this sweep",
+                    key.join(",")
+                ));
+                return;
+            }
             let mut append = || -> csv::Result<()> {
-                ep.write_record(episode_record(k, r))?;
+                ep.write_record(&row.episode)?;
                 ep.flush()?;
-                ti.write_record(timing_record(k, r))?;
+                ti.write_record(&row.timing)?;
                 Ok(ti.flush()?)
             };
-            let res = append();
-            if let Err(e) = res
-                && let Ok(mut w) = write_error.lock()
-            {
-                *w = Some(e.to_string());
+            if let Err(e) = append() {
+                fail(format!("writing failed: {e}"));
             }
-            *n += 1;
-            progress(Progress::Episode { n: *n, total });
+            progress(Progress::Episode {
+                n: total - waiting.len(),
+                total,
+            });
         })?;
         if let Some(e) = write_error.lock().ok().and_then(|w| w.clone()) {
-            return Err(LabError::io(&partial, format!("writing failed: {e}")));
+            return Err(LabError::io(&partial, e));
         }
+        let missing = files.lock().map(|g| g.2.len()).unwrap_or(total);
         drop(files);
+        if missing > 0 {
+            return Err(LabError::folder(
+                &self.dir,
+                format!("{missing} of {total} episodes did not come back; resume to run them"),
+            ));
+        }
         self.finalise()?;
         Ok(total)
     }
