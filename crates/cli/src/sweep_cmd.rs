@@ -11,6 +11,7 @@ use std::time::Instant;
 use clap::Args;
 use forage_core::BUILTIN_CHALLENGES;
 use forage_lab::borda_files::borda_of_file;
+use forage_lab::journal::{Ranking, ResumeRequest};
 use forage_lab::sweep::GridSpec;
 use forage_lab::sweep_folder::{
     Progress, Shard, SweepFolder, default_dir, merge, parse_shard as parse_shard_text, provenance,
@@ -65,10 +66,10 @@ pub struct SweepArgs {
     /// Run only the K-th of N deterministic slices of the grid (K/N, 1-based).
     #[arg(long)]
     shard: Option<String>,
-    /// Bootstrap resamples for the winners' stability.
-    #[arg(long, default_value_t = 1000)]
-    bootstrap: usize,
-    /// Borda points by rank, e.g. 4,3,2,0,0 [default: 4/3/2/0/0 for five structures, 3/2/1/0 for four].
+    /// Bootstrap resamples for the winners' stability [default: 1000; a resume uses the recorded value].
+    #[arg(long)]
+    bootstrap: Option<usize>,
+    /// Borda points by rank, e.g. 4,3,2,0,0 [default: 4/3/2/0/0 for five structures, 3/2/1/0 for four; a resume uses the recorded ones].
     #[arg(long, value_delimiter = ',')]
     points: Option<Vec<f64>>,
     /// No progress lines.
@@ -165,6 +166,7 @@ fn spec_from_flags(a: &SweepArgs) -> anyhow::Result<GridSpec> {
         grid: parse_grid(&a.grid)?,
         baselines: a.baselines,
         plugins: forage_lab::Plugins::new(),
+        scenario_text: None,
     })
 }
 
@@ -216,12 +218,20 @@ fn check_agrees(a: &SweepArgs, saved: &GridSpec) -> anyhow::Result<()> {
 /// Runs `sweep`.
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     forage_lab::limits::check_jobs(a.jobs)?;
-    forage_lab::limits::check_bootstrap(a.bootstrap)?;
+    if let Some(b) = a.bootstrap {
+        forage_lab::limits::check_bootstrap(b)?;
+    }
     forage_lab::limits::check_points(a.points.as_deref())?;
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
     let folder = match &a.resume {
         Some(dir) => {
             let folder = SweepFolder::open(dir, shard)?;
+            folder.check_resume(&ResumeRequest {
+                shard,
+                out: a.out.as_deref(),
+                bootstrap: a.bootstrap,
+                points: a.points.as_deref(),
+            })?;
             check_agrees(&a, folder.spec())?;
             folder
         }
@@ -229,7 +239,18 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
             let spec = spec_from_flags(&a)?;
             let dir = a.out.clone().unwrap_or_else(default_dir);
             let command: Vec<String> = std::env::args().collect();
-            SweepFolder::create(&dir, spec, shard, &command.join(" "), &provenance())?
+            let ranking = Ranking {
+                bootstrap: a.bootstrap.unwrap_or(Ranking::default().bootstrap),
+                points: a.points.clone(),
+            };
+            SweepFolder::create_with(
+                &dir,
+                spec,
+                shard,
+                ranking,
+                &command.join(" "),
+                &provenance(),
+            )?
         }
     };
     let start = Instant::now();
@@ -243,6 +264,11 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         match p {
             Progress::Resuming { done, total } => {
                 eprintln!("resuming: {done} episodes already done, {total} to run");
+            }
+            Progress::Dropped { line, reason } => {
+                eprintln!(
+                    "warning: episodes.partial.csv line {line} dropped ({reason}); its episode runs again"
+                );
             }
             Progress::Episode { n, total } => {
                 let every = (total / 20).max(1);
@@ -264,7 +290,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         }
     })?;
     let wall = start.elapsed().as_secs_f64();
-    let mut msg = folder.rank(a.bootstrap, a.points.as_deref())?;
+    let mut msg = folder.rank_recorded()?;
     let _ = writeln!(
         msg,
         "{ran} episodes run in {wall:.1} s ({:.2} episodes/s); results in {}",

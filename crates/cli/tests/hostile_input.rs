@@ -274,3 +274,248 @@ fn command_line_errors_are_one_line_and_name_their_flag() {
         &["`comms.loss`", "[0, 1]"],
     );
 }
+
+fn forage_ok(dir: &Path, args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// A small sweep (8 episodes) into `out` (relative to the case folder).
+const SMALL: &[&str] = &[
+    "sweep",
+    "--challenge",
+    "step-down",
+    "--robots",
+    "6",
+    "--reps",
+    "2",
+    "--steps",
+    "800",
+    "--strategies",
+    "greedy,m-agu",
+    "--topologies",
+    "none,full",
+    "--quiet",
+    "--jobs",
+    "1",
+    "--bootstrap",
+    "50",
+];
+
+fn small(dir: &Path, out: &str, extra: &[&str]) {
+    let mut a: Vec<&str> = SMALL.to_vec();
+    a.extend(["--out", out]);
+    a.extend(extra);
+    forage_ok(dir, &a);
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap()
+}
+
+/// Puts a finished folder back to "interrupted": the rows become the partial file.
+fn unfinish(d: &Path) {
+    std::fs::rename(d.join("episodes.csv"), d.join("episodes.partial.csv")).unwrap();
+    std::fs::rename(d.join("timings.csv"), d.join("timings.partial.csv")).unwrap();
+}
+
+#[test]
+fn a_resume_checks_every_row_and_the_recorded_values() {
+    let dir = case_dir("resume");
+    small(&dir, "full", &[]);
+    let reference = read(&dir.join("full/episodes.csv"));
+    let borda = read(&dir.join("full/borda.md"));
+    // Appended garbage and an edited seed: dropped with a warning naming the line, rerun.
+    small(&dir, "r", &[]);
+    unfinish(&dir.join("r"));
+    let p = dir.join("r/episodes.partial.csv");
+    let mut lines: Vec<String> = read(&p).lines().map(str::to_string).collect();
+    let mut f: Vec<String> = lines[2].split(',').map(str::to_string).collect();
+    f[6] = "4242".into();
+    lines[2] = f.join(",");
+    lines.push("garbage,that,is,not,a,row".into());
+    std::fs::write(&p, lines.join("\n") + "\n").unwrap();
+    let warnings = forage_ok(&dir, &["sweep", "--resume", "r"]);
+    assert!(
+        warnings.contains("line 3 dropped (a seed other than the cell's paired seed)"),
+        "{warnings}"
+    );
+    assert!(
+        warnings.contains("line 10 dropped (a field is missing or extra)"),
+        "{warnings}"
+    );
+    assert_eq!(read(&dir.join("r/episodes.csv")), reference);
+    assert_eq!(
+        read(&dir.join("r/borda.md")),
+        borda,
+        "the recorded --bootstrap 50 was used"
+    );
+    // Flags that disagree with the record are refused; nothing changes.
+    unfinish(&dir.join("r"));
+    refused(
+        &dir,
+        &["sweep", "--resume", "r", "--shard", "1/2"],
+        &["--shard", "1/2", "no shard"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--resume", "r", "--out", "elsewhere"],
+        &["--out", "elsewhere"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--resume", "r", "--bootstrap", "1000"],
+        &["--bootstrap", "50"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--resume", "r", "--points", "1,0"],
+        &["--points"],
+    );
+    // A shard resumed as another shard is refused.
+    small(&dir, "s1", &["--shard", "1/2"]);
+    unfinish(&dir.join("s1"));
+    refused(
+        &dir,
+        &["sweep", "--resume", "s1", "--shard", "2/2"],
+        &["--shard", "2/2", "1/2"],
+    );
+    // An edited scenario file is refused by name.
+    std::fs::write(dir.join("s.toml"), forage_core_scenario()).unwrap();
+    small(&dir, "f", &["--scenario", "s.toml"]);
+    unfinish(&dir.join("f"));
+    std::fs::write(
+        dir.join("s.toml"),
+        forage_core_scenario().replace("speed = 0.03 ", "speed = 0.02 "),
+    )
+    .unwrap();
+    refused(
+        &dir,
+        &["sweep", "--resume", "f"],
+        &["--scenario", "s.toml", "was edited"],
+    );
+}
+
+/// The built-in scenario's text, as a user would copy it.
+fn forage_core_scenario() -> String {
+    std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/partition-sweep.toml"
+    ))
+    .unwrap()
+}
+
+#[test]
+fn a_second_run_of_one_folder_is_refused() {
+    let dir = case_dir("lock");
+    small(&dir, "r", &[]);
+    unfinish(&dir.join("r"));
+    std::fs::write(dir.join("r/lock"), "pid 1 host another-machine\n").unwrap();
+    refused(
+        &dir,
+        &["sweep", "--resume", "r"],
+        &["in use by pid 1 on host another-machine"],
+    );
+}
+
+#[test]
+fn merge_refuses_misuse_and_leaves_no_output() {
+    let dir = case_dir("merge");
+    small(&dir, "s1", &["--shard", "1/2"]);
+    small(&dir, "s2", &["--shard", "2/2"]);
+    refused(&dir, &["merge", "s1", "s1", "--out", "m"], &["given twice"]);
+    refused(
+        &dir,
+        &["merge", "s1", "s2", "--out", "s1"],
+        &["one of the inputs"],
+    );
+    refused(
+        &dir,
+        &["merge", "s1", "--out", "m"],
+        &["a shard is missing"],
+    );
+    // A foreign row in an input is named by file and line.
+    let p = dir.join("s2/episodes.csv");
+    let original = read(&p);
+    let mut lines: Vec<String> = original.lines().map(str::to_string).collect();
+    let mut f: Vec<String> = lines[1].split(',').map(str::to_string).collect();
+    f[2] = "99".into();
+    lines[1] = f.join(",");
+    std::fs::write(&p, lines.join("\n") + "\n").unwrap();
+    refused(
+        &dir,
+        &["merge", "s1", "s2", "--out", "m"],
+        &["s2/episodes.csv", "line 2", "not a cell"],
+    );
+    std::fs::write(&p, "a,b\n1,2\n").unwrap();
+    refused(
+        &dir,
+        &["merge", "s1", "s2", "--out", "m"],
+        &["s2/episodes.csv"],
+    );
+    std::fs::write(&p, original).unwrap();
+    forage_ok(&dir, &["merge", "s1", "s2", "--out", "m"]);
+    small(&dir, "full", &[]);
+    assert_eq!(
+        read(&dir.join("m/episodes.csv")),
+        read(&dir.join("full/episodes.csv"))
+    );
+}
+
+/// Kills an uninterrupted sweep at 20 moments spread over its run (finalisation and
+/// ranking included) and resumes each: the same `episodes.csv` and Borda files every time.
+#[test]
+fn kill_and_resume_at_twenty_moments_gives_the_same_bytes() {
+    let dir = case_dir("kill");
+    let start = std::time::Instant::now();
+    small(&dir, "full", &[]);
+    let whole = start.elapsed();
+    let files = ["episodes.csv", "borda.md", "borda.csv", "borda_cells.csv"];
+    let want: Vec<String> = files
+        .iter()
+        .map(|f| read(&dir.join("full").join(f)))
+        .collect();
+    let mut killed_before_end = 0;
+    for i in 1..=20u32 {
+        let out = format!("k{i}");
+        let mut args: Vec<&str> = SMALL.to_vec();
+        args.extend(["--out", &out]);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
+            .current_dir(&dir)
+            .args(&args)
+            .stderr(std::process::Stdio::null())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(whole * i / 21);
+        if child.try_wait().unwrap().is_none() {
+            killed_before_end += 1;
+        }
+        child.kill().ok();
+        child.wait().unwrap();
+        let d = dir.join(&out);
+        if !d.join("grid.json").exists() {
+            // Killed before the folder was made: there is nothing to resume; start again.
+            small(&dir, &out, &[]);
+        } else {
+            forage_ok(&dir, &["sweep", "--resume", &out, "--quiet"]);
+        }
+        for (f, w) in files.iter().zip(&want) {
+            assert_eq!(&read(&d.join(f)), w, "kill {i}: {f}");
+        }
+    }
+    assert!(
+        killed_before_end >= 10,
+        "most kills hit a running sweep ({killed_before_end})"
+    );
+}

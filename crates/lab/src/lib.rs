@@ -9,6 +9,7 @@ pub mod borda_files;
 pub mod calibrate;
 pub mod detection;
 pub mod error;
+pub mod journal;
 pub mod limits;
 pub mod lock;
 pub mod output;

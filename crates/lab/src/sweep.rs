@@ -56,6 +56,10 @@ pub struct GridSpec {
     /// saved in `grid.json`: a folder of a plugin sweep is opened with the same plugins).
     #[serde(skip)]
     pub plugins: Plugins,
+    /// The scenario text to run instead of loading `scenario` (source name, text): a
+    /// resumed sweep runs from the copy its folder recorded. Not saved in `grid.json`.
+    #[serde(skip)]
+    pub scenario_text: Option<(String, String)>,
 }
 
 /// Where an episode sits in the grid; orders the result files.
@@ -198,7 +202,11 @@ impl GridSpec {
         for ((k, _), v) in self.grid.iter().zip(combo) {
             set.push(format!("{k}={v}"));
         }
-        Ok(Scenario::load(&self.scenario, &set)?)
+        Ok(match &self.scenario_text {
+            // A resumed sweep runs from the copy its folder recorded.
+            Some((source, text)) => Scenario::from_toml(source, text, &set)?,
+            None => Scenario::load(&self.scenario, &set)?,
+        })
     }
 
     /// Checks what the names alone do not: every list of the grid has an entry, `reps` and

@@ -9,7 +9,7 @@
 //! `episodes.csv` depends on the seeds alone: a resume, a shard merge or another thread count
 //! gives the same bytes.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -17,6 +17,8 @@ use forage_core::{EpisodeConfig, EpisodeResult};
 
 use crate::borda_files::rank_and_write;
 use crate::error::LabError;
+use crate::journal::{JOURNAL, Journal, Ranking, ResumeRequest, SCENARIO_COPY, text_hash};
+use crate::lock::FolderLock;
 use crate::output::write_atomic;
 use crate::plugins::Plugins;
 use crate::sweep::{GridSpec, SweepKey, episode_record, row_key, run_streaming, timing_record};
@@ -60,6 +62,64 @@ impl FinishedRow {
     }
 }
 
+/// What a resume finds in a folder: the episodes still to run, how many are done, and the
+/// rows of `episodes.partial.csv` that failed their checks (line, reason).
+#[derive(Debug)]
+pub struct Pending {
+    /// The episodes to run.
+    pub episodes: Vec<(SweepKey, EpisodeConfig)>,
+    /// Episodes already on disk and kept.
+    pub done: usize,
+    /// Rows dropped: (line, reason).
+    pub dropped: Vec<(u64, &'static str)>,
+}
+
+/// The checks of one `episodes.partial.csv` row (see [`SweepFolder::pending`]); its key, or
+/// why it is dropped.
+fn check_row(
+    r: &csv::StringRecord,
+    fields: usize,
+    ngrid: usize,
+    expected: &BTreeMap<Vec<String>, (String, String)>,
+    done: &BTreeSet<Vec<String>>,
+) -> Result<Vec<String>, &'static str> {
+    if r.len() != fields {
+        return Err("a field is missing or extra");
+    }
+    let key = row_key(r, ngrid);
+    let Some((scenario, seed)) = expected.get(&key) else {
+        return Err("not a cell of this sweep and shard");
+    };
+    if done.contains(&key) {
+        return Err("a second row for one cell");
+    }
+    if r.get(0) != Some(scenario.as_str()) {
+        return Err("another scenario's row");
+    }
+    if r.get(6 + ngrid) != Some(seed.as_str()) {
+        return Err("a seed other than the cell's paired seed");
+    }
+    let measures: Vec<&str> = r.iter().skip(7 + ngrid).collect();
+    let (last, numbers) = measures.split_last().ok_or("a field is missing or extra")?;
+    let finite = |f: &str| f.parse::<f64>().is_ok_and(f64::is_finite);
+    if !numbers.iter().all(|f| finite(f)) {
+        return Err("a measure that is not a finite number");
+    }
+    // readaptation_steps: `;`-separated steps or `-`, one per change.
+    if !last.split(';').all(|f| f == "-" || finite(f)) {
+        return Err("a measure that is not a finite number");
+    }
+    Ok(key)
+}
+
+fn read_or_empty(p: &Path) -> Result<String, LabError> {
+    if p.exists() {
+        std::fs::read_to_string(p).map_err(|e| LabError::io(p, format!("cannot read: {e}")))
+    } else {
+        Ok(String::new())
+    }
+}
+
 /// What a run reports as it goes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Progress {
@@ -77,6 +137,14 @@ pub enum Progress {
         /// Episodes to run in this run.
         total: usize,
     },
+    /// A row of `episodes.partial.csv` failed the resume's checks; it was dropped and its
+    /// episode runs again.
+    Dropped {
+        /// Its line in the file (1 is the header).
+        line: u64,
+        /// Why.
+        reason: &'static str,
+    },
 }
 
 /// A sweep folder (see the module docs).
@@ -85,6 +153,7 @@ pub struct SweepFolder {
     dir: PathBuf,
     spec: GridSpec,
     shard: Option<Shard>,
+    journal: Journal,
 }
 
 const GRID: &str = "grid.json";
@@ -95,9 +164,8 @@ const TIMINGS: &str = "timings.csv";
 const TIMINGS_PARTIAL: &str = "timings.partial.csv";
 
 impl SweepFolder {
-    /// Creates the folder of a new sweep and writes what defines it (`grid.json`,
-    /// `scenario.toml`, `command.txt`, `provenance.txt`, `shard.txt` for a shard). Refuses a
-    /// folder that already holds a sweep. The grid is checked (every episode built) first.
+    /// Creates the folder of a new sweep with the default ranking (see
+    /// [`create_with`](SweepFolder::create_with)).
     pub fn create(
         dir: &Path,
         spec: GridSpec,
@@ -105,54 +173,131 @@ impl SweepFolder {
         command: &str,
         provenance: &str,
     ) -> Result<SweepFolder, LabError> {
-        if dir.join(GRID).exists() {
-            return Err(LabError::folder(
+        SweepFolder::create_with(dir, spec, shard, Ranking::default(), command, provenance)
+    }
+
+    /// Creates the folder of a new sweep and writes what defines it: `grid.json`, the journal
+    /// (shard, ranking, the scenario's source and hash) with a copy of the scenario text,
+    /// `scenario.toml` (the scenario in force), `command.txt`, `provenance.txt`. The whole
+    /// grid is checked first (every cell built), so a bad value leaves no folder. Refuses a
+    /// folder that already holds a sweep, or that another process holds.
+    pub fn create_with(
+        dir: &Path,
+        mut spec: GridSpec,
+        shard: Option<Shard>,
+        ranking: Ranking,
+        command: &str,
+        provenance: &str,
+    ) -> Result<SweepFolder, LabError> {
+        crate::limits::check_bootstrap(ranking.bootstrap)?;
+        crate::limits::check_points(ranking.points.as_deref())?;
+        let exists = |dir: &Path| {
+            LabError::folder(
                 dir,
                 format!(
                     "already holds a sweep; continue it with --resume {}",
                     dir.display()
                 ),
-            ));
+            )
+        };
+        if dir.join(GRID).exists() {
+            return Err(exists(dir));
         }
+        let (source, text) = match &spec.scenario_text {
+            Some(st) => st.clone(),
+            None => forage_core::scenario::resolve(&spec.scenario)?,
+        };
+        spec.scenario_text = Some((source.clone(), text.clone()));
         let first: Vec<String> = spec.grid.iter().map(|(_, v)| v[0].clone()).collect();
         let scenario = spec.scenario_for(&first)?;
         spec.validate_cells()?;
+        let made = !dir.exists();
         std::fs::create_dir_all(dir)
             .map_err(|e| LabError::io(dir, format!("cannot create the output folder: {e}")))?;
-        let json = serde_json::to_string_pretty(&spec).map_err(|e| LabError::io(dir, e))?;
-        write_atomic(&dir.join(GRID), json.as_bytes())?;
-        write_atomic(&dir.join("scenario.toml"), scenario.to_toml().as_bytes())?;
-        write_atomic(&dir.join("command.txt"), format!("{command}\n").as_bytes())?;
-        write_atomic(&dir.join("provenance.txt"), provenance.as_bytes())?;
-        if let Some((k, n)) = shard {
-            write_atomic(&dir.join(SHARD), format!("{k}/{n}\n").as_bytes())?;
+        let lock = FolderLock::acquire(dir)?;
+        if dir.join(GRID).exists() {
+            return Err(exists(dir));
         }
+        let journal = Journal {
+            version: 1,
+            shard,
+            ranking,
+            scenario_source: source,
+            scenario_hash: text_hash(&text),
+        };
+        let write = || -> Result<(), LabError> {
+            let json = serde_json::to_string_pretty(&journal).map_err(|e| LabError::io(dir, e))?;
+            write_atomic(&dir.join(SCENARIO_COPY), text.as_bytes())?;
+            write_atomic(&dir.join(JOURNAL), json.as_bytes())?;
+            write_atomic(&dir.join("scenario.toml"), scenario.to_toml().as_bytes())?;
+            write_atomic(&dir.join("command.txt"), format!("{command}\n").as_bytes())?;
+            write_atomic(&dir.join("provenance.txt"), provenance.as_bytes())?;
+            if let Some((k, n)) = shard {
+                write_atomic(&dir.join(SHARD), format!("{k}/{n}\n").as_bytes())?;
+            }
+            // grid.json last: a folder holds a sweep once it is there.
+            let json = serde_json::to_string_pretty(&spec).map_err(|e| LabError::io(dir, e))?;
+            write_atomic(&dir.join(GRID), json.as_bytes())
+        };
+        if let Err(e) = write() {
+            drop(lock);
+            if made {
+                let _ = std::fs::remove_dir_all(dir);
+            }
+            return Err(e);
+        }
+        drop(lock);
         Ok(SweepFolder {
             dir: dir.to_path_buf(),
             spec,
             shard,
+            journal,
         })
     }
 
-    /// Opens the sweep saved in `dir`. The shard is `shard` when given, else the one recorded
-    /// in `shard.txt`, else none.
+    /// Opens the sweep saved in `dir`, from its journal. A `shard` given must be the one the
+    /// folder was made with (see [`check_resume`](SweepFolder::check_resume) for the rest).
+    /// The sweep runs from the scenario copy the folder recorded.
     pub fn open(dir: &Path, shard: Option<Shard>) -> Result<SweepFolder, LabError> {
-        let spec = read_grid(dir, "is this a sweep folder?")?;
-        let shard_file = dir.join(SHARD);
-        let shard = match shard {
-            Some(s) => Some(s),
-            None if shard_file.exists() => {
-                let text = std::fs::read_to_string(&shard_file)
-                    .map_err(|e| LabError::io(&shard_file, e))?;
-                Some(parse_shard(text.trim()).map_err(|m| LabError::folder(&shard_file, m))?)
-            }
-            None => None,
-        };
+        let mut spec = read_grid(dir, "is this a sweep folder?")?;
+        let journal = Journal::read(dir)?;
+        journal.check_resume(
+            dir,
+            &ResumeRequest {
+                shard,
+                ..ResumeRequest::default()
+            },
+        )?;
+        let copy = dir.join(SCENARIO_COPY);
+        let text = std::fs::read_to_string(&copy)
+            .map_err(|_| LabError::folder(&copy, "missing: the folder's scenario copy is gone"))?;
+        if text_hash(&text) != journal.scenario_hash {
+            return Err(LabError::folder(
+                &copy,
+                format!(
+                    "does not hold the text the journal recorded ({}); the folder was altered",
+                    journal.scenario_hash
+                ),
+            ));
+        }
+        spec.scenario_text = Some((journal.scenario_source.clone(), text));
         Ok(SweepFolder {
             dir: dir.to_path_buf(),
             spec,
-            shard,
+            shard: journal.shard,
+            journal,
         })
+    }
+
+    /// Checks a resume's other values against the journal (an output folder, the ranking,
+    /// an edited scenario file); see [`Journal::check_resume`].
+    pub fn check_resume(&self, req: &ResumeRequest<'_>) -> Result<(), LabError> {
+        self.journal.check_resume(&self.dir, req)
+    }
+
+    /// The journal.
+    pub fn journal(&self) -> &Journal {
+        &self.journal
     }
 
     /// The same folder with `plugins` to resolve its strategy and topology names (a folder
@@ -196,45 +341,86 @@ impl SweepFolder {
         })
     }
 
-    /// Repairs the partial files (a torn last row is dropped; a missing file gets its header)
-    /// and returns the episodes still to run and how many were already done. A partial file
-    /// whose header is not this sweep's, or with a row the parser refuses (a wrong field
-    /// count), is an error and is left untouched.
-    pub fn pending(&self) -> Result<(Vec<(SweepKey, EpisodeConfig)>, usize), LabError> {
+    /// Checks and repairs the partial files, and returns the episodes still to run, how many
+    /// were already done, and the rows dropped. Every row of `episodes.partial.csv` is parsed
+    /// and checked against the grid: its key must be a pending cell of this grid and shard, its
+    /// scenario and seed the cell's, its fields complete and its numbers finite, and it must be
+    /// the first row of its cell. A row that fails is dropped (its episode runs again): a torn
+    /// last row silently, any other with its line and reason. A partial file whose header is
+    /// not this sweep's is an error and is left untouched.
+    pub fn pending(&self) -> Result<Pending, LabError> {
         let mut episodes = self.shard_episodes()?;
         let ngrid = self.spec.grid.len();
+        let expected: BTreeMap<Vec<String>, (String, String)> = episodes
+            .iter()
+            .map(|(k, c)| (k.fields(), (c.scenario.name.clone(), c.seed.to_string())))
+            .collect();
         let partial = self.dir.join(PARTIAL);
-        let mut done = BTreeSet::new();
-        for (p, header) in [
-            (partial.clone(), self.spec.episode_columns()),
-            (self.dir.join(TIMINGS_PARTIAL), self.spec.timing_columns()),
-        ] {
-            let text = if p.exists() {
-                std::fs::read_to_string(&p)
-                    .map_err(|e| LabError::io(&p, format!("cannot read: {e}")))?
-            } else {
-                String::new()
-            };
-            let clean = table::complete(&text);
-            let found = first_record(clean);
-            if p == partial && !found.is_empty() && found != header {
-                return Err(LabError::folder(
-                    &p,
-                    "its header is not this sweep's; the file was left as it is",
-                ));
+        let header = self.spec.episode_columns();
+        let text = read_or_empty(&partial)?;
+        let clean = table::complete(&text);
+        let found = first_record(clean);
+        if !found.is_empty() && found != header {
+            return Err(LabError::folder(
+                &partial,
+                "its header is not this sweep's; the file was left as it is",
+            ));
+        }
+        let mut good = Table::new(&header);
+        let mut dropped = Vec::new();
+        let mut done: BTreeSet<Vec<String>> = BTreeSet::new();
+        let mut rdr = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(true)
+            .from_reader(clean.as_bytes());
+        let mut record = csv::StringRecord::new();
+        loop {
+            let line = rdr.position().line();
+            match rdr.read_record(&mut record) {
+                Ok(false) => break,
+                Ok(true) => {}
+                Err(_) => {
+                    dropped.push((line, "not a CSV row"));
+                    continue;
+                }
             }
-            let t = Table::parse(&p.display().to_string(), clean)?;
-            if p == partial {
-                done.extend(t.rows.iter().map(|r| row_key(r, ngrid)));
-            }
-            if t.header.is_empty() {
-                write_atomic(&p, &Table::new(&header).to_csv(&p)?)?;
-            } else {
-                write_atomic(&p, clean.as_bytes())?;
+            let line = record.position().map_or(line, |p| p.line());
+            match check_row(&record, header.len(), ngrid, &expected, &done) {
+                Ok(key) => {
+                    done.insert(key);
+                    good.rows.push(record.clone());
+                }
+                Err(reason) => dropped.push((line, reason)),
             }
         }
+        // Timings: the rows of the cells kept, once each; the rest is dropped without a word
+        // (timings are not results).
+        let tpartial = self.dir.join(TIMINGS_PARTIAL);
+        let theader = self.spec.timing_columns();
+        let ttext = read_or_empty(&tpartial)?;
+        let tclean = table::complete(&ttext);
+        let mut tgood = Table::new(&theader);
+        if first_record(tclean) == theader {
+            let mut seen = BTreeSet::new();
+            let mut rdr = csv::ReaderBuilder::new()
+                .has_headers(true)
+                .flexible(true)
+                .from_reader(tclean.as_bytes());
+            for r in rdr.records().flatten() {
+                let key: Vec<String> = r.iter().take(5 + ngrid).map(str::to_string).collect();
+                if r.len() == theader.len() && done.contains(&key) && seen.insert(key) {
+                    tgood.rows.push(r);
+                }
+            }
+        }
+        write_atomic(&partial, &good.to_csv(&partial)?)?;
+        write_atomic(&tpartial, &tgood.to_csv(&tpartial)?)?;
         episodes.retain(|(k, _)| !done.contains(&k.fields()));
-        Ok((episodes, done.len()))
+        Ok(Pending {
+            episodes,
+            done: done.len(),
+            dropped,
+        })
     }
 
     /// Runs what is missing on `jobs` threads (0 = all cores), appending and flushing each
@@ -263,10 +449,19 @@ impl SweepFolder {
         ) -> Result<(), LabError>,
         P: Fn(Progress) + Sync,
     {
+        let _lock = FolderLock::acquire(&self.dir)?;
         if self.is_finished() {
+            self.remove_leftovers();
             return Ok(0);
         }
-        let (episodes, done) = self.pending()?;
+        let Pending {
+            episodes,
+            done,
+            dropped,
+        } = self.pending()?;
+        for (line, reason) in dropped {
+            progress(Progress::Dropped { line, reason });
+        }
         let total = episodes.len();
         if done > 0 {
             progress(Progress::Resuming { done, total });
@@ -338,24 +533,41 @@ impl SweepFolder {
         Ok(total)
     }
 
-    /// Sorts the partial files into `episodes.csv` and `timings.csv` (removing them).
+    /// Sorts the partial files into `timings.csv` and then `episodes.csv` (whose presence
+    /// marks the folder finished), and only then removes them: a kill at any moment leaves
+    /// either the partial files whole or the finished files whole.
     pub fn finalise(&self) -> Result<(), LabError> {
         let key_fields = 5 + self.spec.grid.len();
-        finalise(
-            &self.dir.join(PARTIAL),
+        write_sorted(
+            Table::read(&self.dir.join(TIMINGS_PARTIAL))?,
+            &self.dir.join(TIMINGS),
+            key_fields,
+        )?;
+        write_sorted(
+            Table::read(&self.dir.join(PARTIAL))?,
             &self.dir.join(EPISODES),
             key_fields,
         )?;
-        finalise(
-            &self.dir.join(TIMINGS_PARTIAL),
-            &self.dir.join(TIMINGS),
-            key_fields,
-        )
+        self.remove_leftovers();
+        Ok(())
+    }
+
+    /// Removes the partial files of a finished folder.
+    fn remove_leftovers(&self) {
+        for f in [PARTIAL, TIMINGS_PARTIAL] {
+            let _ = std::fs::remove_file(self.dir.join(f));
+        }
     }
 
     /// Ranks the finished sweep and writes the Borda files; returns the Markdown.
     pub fn rank(&self, bootstrap: usize, points: Option<&[f64]>) -> Result<String, LabError> {
         rank_and_write(&self.dir, &self.spec, bootstrap, points)
+    }
+
+    /// Ranks with the points and resamples the folder was made with.
+    pub fn rank_recorded(&self) -> Result<String, LabError> {
+        let r = &self.journal.ranking;
+        self.rank(r.bootstrap, r.points.as_deref())
     }
 }
 
@@ -429,14 +641,6 @@ fn first_record(text: &str) -> Vec<String> {
     }
 }
 
-/// Sorts the rows of the CSV file `from` by their first `key_fields` configuration fields
-/// (numbers as numbers; the scenario column is skipped) into `to`, atomically; removes `from`.
-fn finalise(from: &Path, to: &Path, key_fields: usize) -> Result<(), LabError> {
-    write_sorted(Table::read(from)?, to, key_fields)?;
-    std::fs::remove_file(from).ok();
-    Ok(())
-}
-
 /// Writes `table`'s header and its rows sorted by configuration key (duplicates of one key
 /// kept once) to `to`, atomically.
 pub fn write_sorted(mut table: Table, to: &Path, key_fields: usize) -> Result<(), LabError> {
@@ -457,8 +661,10 @@ pub fn write_sorted(mut table: Table, to: &Path, key_fields: usize) -> Result<()
 }
 
 /// Joins the finished shard folders `dirs` of one sweep into the sweep folder `out` and ranks
-/// it; returns the Borda Markdown. Every shard must be of the same grid and finished, and
-/// together they must hold every episode of the grid.
+/// it; returns the Borda Markdown. Refused, before anything is written: a folder given twice,
+/// an output that is one of the inputs or already holds a sweep, shards of different grids or
+/// journals, a file with a foreign header, a row that is not a cell of the recorded grid
+/// (named by file and line), a cell held twice, a shard missing. A failure leaves no output.
 pub fn merge(
     dirs: &[PathBuf],
     out: &Path,
@@ -467,56 +673,140 @@ pub fn merge(
 ) -> Result<String, LabError> {
     crate::limits::check_bootstrap(bootstrap)?;
     crate::limits::check_points(points)?;
-    let mut spec: Option<GridSpec> = None;
-    let (mut episodes, mut timings) = (Table::default(), Table::default());
+    let real = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    let mut seen = BTreeSet::new();
     for d in dirs {
-        let s = read_grid(d, "is this a sweep folder?")?;
-        if let Some(first) = &spec
-            && *first != s
-        {
+        if !seen.insert(real(d)) {
+            return Err(LabError::folder(
+                d,
+                "merge: given twice; give each shard once",
+            ));
+        }
+    }
+    if seen.contains(&real(out)) {
+        return Err(LabError::folder(
+            out,
+            "merge: the output is one of the inputs; give a new folder",
+        ));
+    }
+    if out.join(GRID).exists() {
+        return Err(LabError::folder(
+            out,
+            "merge: already holds a sweep; give a new folder",
+        ));
+    }
+    let first = dirs
+        .first()
+        .ok_or_else(|| LabError::folder(out, "merge: no folders given"))?;
+    let folder = SweepFolder::open(first, None)?;
+    let spec = folder.spec().clone();
+    let journal = folder.journal().clone();
+    let ngrid = spec.grid.len();
+    let cells: BTreeMap<Vec<String>, String> = spec
+        .episodes()?
+        .iter()
+        .map(|(k, c)| (k.fields(), c.seed.to_string()))
+        .collect();
+    let (mut episodes, mut timings) = (
+        Table::new(spec.episode_columns()),
+        Table::new(spec.timing_columns()),
+    );
+    let mut held: BTreeMap<Vec<String>, String> = BTreeMap::new();
+    for d in dirs {
+        let f = SweepFolder::open(d, None)?;
+        if f.spec() != &spec {
             return Err(LabError::folder(
                 &d.join(GRID),
                 format!(
                     "a shard of another sweep (its grid differs from {})",
-                    dirs[0].display()
+                    first.display()
                 ),
             ));
         }
-        spec = Some(s);
+        let j = f.journal();
+        if (j.ranking != journal.ranking) || j.scenario_hash != journal.scenario_hash {
+            return Err(LabError::folder(
+                &d.join(JOURNAL),
+                format!(
+                    "a shard of another sweep (its ranking or scenario differs from {})",
+                    first.display()
+                ),
+            ));
+        }
         for (file, all) in [(EPISODES, &mut episodes), (TIMINGS, &mut timings)] {
             let p = d.join(file);
             let text = std::fs::read_to_string(&p).map_err(|_| {
                 LabError::folder(&p, "missing: finish that shard first (sweep --resume)")
             })?;
             let t = Table::parse(&p.display().to_string(), &text)?;
-            all.header = t.header;
+            let want = if file == EPISODES {
+                spec.episode_columns()
+            } else {
+                spec.timing_columns()
+            };
+            if t.header.iter().collect::<Vec<_>>()
+                != want.iter().map(String::as_str).collect::<Vec<_>>()
+            {
+                return Err(LabError::folder(&p, "its header is not this sweep's"));
+            }
+            if file == EPISODES {
+                for (i, r) in t.rows.iter().enumerate() {
+                    let line = i + 2;
+                    let key = row_key(r, ngrid);
+                    let bad = |why: &str| {
+                        LabError::folder(&p, format!("line {line}: {why}; nothing was merged"))
+                    };
+                    match cells.get(&key) {
+                        None => return Err(bad("not a cell of the recorded grid")),
+                        Some(seed) if r.get(6 + ngrid) != Some(seed.as_str()) => {
+                            return Err(bad("a seed other than the cell's paired seed"));
+                        }
+                        Some(_) => {}
+                    }
+                    if let Some(other) = held.insert(key, d.display().to_string()) {
+                        return Err(bad(&format!("a cell {other} also holds")));
+                    }
+                }
+            }
             all.rows.extend(t.rows);
         }
     }
-    let spec = spec.ok_or_else(|| LabError::folder(out, "merge: no folders given"))?;
-    let expected = spec.episodes()?.len();
-    let ngrid = spec.grid.len();
-    let keys: BTreeSet<Vec<String>> = episodes.rows.iter().map(|r| row_key(r, ngrid)).collect();
-    if keys.len() != expected {
+    if held.len() != cells.len() {
         return Err(LabError::folder(
             out,
             format!(
-                "merge: the shards hold {} of the grid's {expected} episodes; a shard is missing",
-                keys.len()
+                "merge: the shards hold {} of the grid's {} episodes; a shard is missing",
+                held.len(),
+                cells.len()
             ),
         ));
     }
-    std::fs::create_dir_all(out).map_err(|e| LabError::io(out, format!("cannot create: {e}")))?;
-    write_sorted(episodes, &out.join(EPISODES), 5 + ngrid)?;
-    write_sorted(timings, &out.join(TIMINGS), 5 + ngrid)?;
-    let json = serde_json::to_string_pretty(&spec).map_err(|e| LabError::io(out, e))?;
-    write_atomic(&out.join(GRID), json.as_bytes())?;
-    for f in ["scenario.toml", "provenance.txt"] {
-        if let Ok(t) = std::fs::read(dirs[0].join(f)) {
-            write_atomic(&out.join(f), &t)?;
+    let made = !out.exists();
+    let write = || -> Result<String, LabError> {
+        std::fs::create_dir_all(out)
+            .map_err(|e| LabError::io(out, format!("cannot create: {e}")))?;
+        write_sorted(episodes, &out.join(EPISODES), 5 + ngrid)?;
+        write_sorted(timings, &out.join(TIMINGS), 5 + ngrid)?;
+        let merged = Journal {
+            shard: None,
+            ..journal.clone()
+        };
+        let json = serde_json::to_string_pretty(&merged).map_err(|e| LabError::io(out, e))?;
+        write_atomic(&out.join(JOURNAL), json.as_bytes())?;
+        for f in [SCENARIO_COPY, "scenario.toml", "provenance.txt"] {
+            if let Ok(t) = std::fs::read(first.join(f)) {
+                write_atomic(&out.join(f), &t)?;
+            }
         }
-    }
-    rank_and_write(out, &spec, bootstrap, points)
+        let json = serde_json::to_string_pretty(&spec).map_err(|e| LabError::io(out, e))?;
+        write_atomic(&out.join(GRID), json.as_bytes())?;
+        rank_and_write(out, &spec, bootstrap, points)
+    };
+    write().inspect_err(|_| {
+        if made {
+            let _ = std::fs::remove_dir_all(out);
+        }
+    })
 }
 
 #[cfg(test)]

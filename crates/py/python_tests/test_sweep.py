@@ -73,10 +73,15 @@ def test_resume_is_interchangeable_with_the_cli(cli, cli_sweep, tmp_path):
 
     a = tmp_path / "a"
     with Failing(1) as ex, pytest.raises(RuntimeError, match="cluster lost"):
-        forage.sweep(**SMALL, out=str(a), executor=ex)
+        forage.sweep(**SMALL, out=str(a), executor=ex, bootstrap=50)
     assert not (a / "episodes.csv").exists()
     run_cli(cli, "sweep", "--resume", str(a), "--quiet", "--bootstrap", "50")
     assert read(a / "episodes.csv") == read(cli_sweep / "episodes.csv")
+    assert read(a / "borda.md") == read(cli_sweep / "borda.md")
+    # The folder recorded its ranking: another one on resume is refused, naming the keyword.
+    with pytest.raises(forage.ForageError) as e:
+        forage.sweep(out=str(a), resume=True, bootstrap=51)
+    assert e.value.key == "bootstrap" and "50" in str(e.value)
     # ... and a CLI sweep's folder resumes from Python (finished: nothing more to run).
     sw = forage.sweep(out=str(cli_sweep), resume=True, bootstrap=50)
     assert sw.ran == 0 and len(sw.episodes) == 8

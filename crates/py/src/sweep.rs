@@ -9,6 +9,7 @@ use std::sync::Mutex;
 
 use forage_lab::SweepFolder;
 use forage_lab::borda::{Entry, borda};
+use forage_lab::journal::{Ranking, ResumeRequest};
 use forage_lab::sweep::{GridSpec, SweepKey};
 use forage_lab::sweep_folder::{FinishedRow, Progress, provenance};
 use pyo3::prelude::*;
@@ -173,17 +174,29 @@ pub fn sweep_run<'py>(
     timeseries_every: Option<u64>,
     progress: bool,
     command: &str,
-    bootstrap: usize,
+    bootstrap: Option<usize>,
     points: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let folder = if resume {
-        SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?
+        let f =
+            SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
+        f.check_resume(&ResumeRequest {
+            bootstrap,
+            points: points.as_deref(),
+            ..ResumeRequest::default()
+        })
+        .map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
+        f
     } else {
         let spec = spec.ok_or_else(|| forage_error(py, "spec: missing", "spec", Vec::new()))?;
         let spec: GridSpec = serde_json::from_value(to_json(&spec)?)
             .map_err(|e| forage_error(py, &format!("grid: {e}"), "grid", Vec::new()))?;
         let (checked, keys) = (spec.clone(), grid_keys(&spec));
-        SweepFolder::create(&out, spec, None, command, &provenance())
+        let ranking = Ranking {
+            bootstrap: bootstrap.unwrap_or(Ranking::default().bootstrap),
+            points: points.clone(),
+        };
+        SweepFolder::create_with(&out, spec, None, ranking, command, &provenance())
             .map_err(|e| lab_error(py, &e, sweep_ctx(&checked, &keys), "out"))?
     };
     let spec = folder.spec().clone();
@@ -234,7 +247,7 @@ pub fn sweep_run<'py>(
     }
     .map_err(|e| lab_error(py, &e, ctx, "out"))?;
     let md = folder
-        .rank(bootstrap, points.as_deref())
+        .rank_recorded()
         .map_err(|e| lab_error(py, &e, ctx, "out"))?;
     let ts = timeseries_every.map(|_| series.into_inner().map(Value::Array).unwrap_or(Value::Null));
     from_json(py, &json!({ "ran": ran, "borda_md": md, "timeseries": ts }))

@@ -108,6 +108,7 @@ pub fn grid(reps: u64, steps: u64) -> GridSpec {
         grid: Vec::new(),
         baselines: false,
         plugins: plugins(),
+        scenario_text: None,
     }
 }
 

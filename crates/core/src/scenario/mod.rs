@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::error::CoreError;
-pub use builtin::{BUILTIN, builtin_names};
+pub use builtin::{BUILTIN, builtin_names, resolve};
 pub use calibration::{CalibrationRow, CalibrationTarget};
 pub use forage_comms::{GamaParams, MediumParams, TopologySpec};
 pub use forage_decision::DecisionParams;

@@ -2,6 +2,7 @@
 //! merge, finalise, refusals.
 
 use super::*;
+use crate::journal::{Ranking, ResumeRequest};
 
 /// A fresh, empty temporary folder for one test.
 fn tmp(name: &str) -> PathBuf {
@@ -26,6 +27,7 @@ fn spec() -> GridSpec {
         grid: Vec::new(),
         baselines: false,
         plugins: crate::Plugins::new(),
+        scenario_text: None,
     }
 }
 
@@ -92,8 +94,9 @@ fn resume_repairs_a_torn_line_and_gives_the_same_bytes() {
     partial.push_str(&rows[6][..rows[6].len() / 2]);
     std::fs::write(d.join(PARTIAL), partial).expect("write");
     let reopened = SweepFolder::open(&d, None).expect("open");
-    let (todo, done) = reopened.pending().expect("pending");
-    assert_eq!((todo.len(), done), (7, 5));
+    let pending = reopened.pending().expect("pending");
+    assert_eq!((pending.episodes.len(), pending.done), (7, 5));
+    assert!(pending.dropped.is_empty(), "a torn last row goes silently");
     let seen = std::sync::Mutex::new(Vec::new());
     reopened
         .run(2, |p| {
@@ -160,20 +163,157 @@ fn a_foreign_partial_file_is_refused_and_left_alone() {
 }
 
 #[test]
-fn a_garbage_row_in_the_partial_file_is_refused_naming_its_line() {
-    let d = tmp("garbage");
+fn rows_that_fail_the_checks_are_dropped_by_line_and_run_again() {
+    let reference = tmp("journal-ref");
+    finished(&reference, None);
+    let rows: Vec<String> = read(reference.join(EPISODES))
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect();
+    let d = tmp("journal");
     let f = SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
     let header = spec().episode_columns().join(",");
-    let text = format!("{header}\nnot,a,row\n");
+    let ngrid = 0;
+    let mut fields: Vec<String> = rows[1].split(',').map(str::to_string).collect();
+    fields[6 + ngrid] = "12345".into(); // an edited seed
+    let mut nan: Vec<String> = rows[2].split(',').map(str::to_string).collect();
+    nan[9] = "NaN".into(); // delivered_per_robot
+    let mut foreign: Vec<String> = rows[3].split(',').map(str::to_string).collect();
+    foreign[2] = "99".into(); // a team size not in the grid
+    let text = format!(
+        "{header}\n{}\nnot,a,row\n{}\n{}\n{}\n{}\n",
+        rows[0],
+        fields.join(","),
+        nan.join(","),
+        foreign.join(","),
+        rows[0]
+    );
     std::fs::write(d.join(PARTIAL), &text).expect("write");
-    let e = f.run(1, |_| {}).expect_err("garbage row");
-    let fields = spec().episode_columns().len();
+    let dropped = std::sync::Mutex::new(Vec::new());
+    f.run(1, |p| {
+        if let Progress::Dropped { line, reason } = p {
+            dropped.lock().expect("lock").push((line, reason));
+        }
+    })
+    .expect("resume");
+    assert_eq!(
+        dropped.into_inner().expect("lock"),
+        vec![
+            (3, "a field is missing or extra"),
+            (4, "a seed other than the cell's paired seed"),
+            (5, "a measure that is not a finite number"),
+            (6, "not a cell of this sweep and shard"),
+            (7, "a second row for one cell"),
+        ]
+    );
+    assert_eq!(read(d.join(EPISODES)), read(reference.join(EPISODES)));
+    for dir in [d, reference] {
+        std::fs::remove_dir_all(dir).ok();
+    }
+}
+
+#[test]
+fn a_resume_uses_the_recorded_values_and_refuses_others() {
+    let d = tmp("recorded");
+    let ranking = Ranking {
+        bootstrap: 50,
+        points: Some(vec![2.0, 1.0]),
+    };
+    let f = SweepFolder::create_with(&d, spec(), Some((1, 2)), ranking, "t", "p").expect("create");
+    let again = SweepFolder::open(&d, None).expect("open");
+    assert_eq!(again.shard(), Some((1, 2)), "the recorded shard");
+    let e = SweepFolder::open(&d, Some((2, 2))).expect_err("another shard");
+    assert!(matches!(e, LabError::Invalid { key: "shard", .. }), "{e}");
+    let req = |b, p, o| ResumeRequest {
+        shard: None,
+        out: o,
+        bootstrap: b,
+        points: p,
+    };
     assert!(
-        e.to_string()
-            .ends_with(&format!("line 2: 3 fields, the header has {fields}")),
+        f.check_resume(&req(Some(50), Some(&[2.0, 1.0][..]), Some(&d)))
+            .is_ok()
+    );
+    for (r, key) in [
+        (req(Some(51), None, None), "bootstrap"),
+        (req(None, Some(&[3.0, 1.0][..]), None), "points"),
+        (req(None, None, Some(Path::new("/tmp/elsewhere"))), "out"),
+    ] {
+        let e = f.check_resume(&r).expect_err(key);
+        assert!(
+            matches!(e, LabError::Invalid { key: k, .. } if k == key),
+            "{e}"
+        );
+    }
+    std::fs::remove_dir_all(&d).ok();
+    // An edited scenario file is refused by name; the folder runs from its copy otherwise.
+    let d = tmp("edited");
+    std::fs::create_dir_all(&d).expect("mkdir");
+    let file = d.join("s.toml");
+    std::fs::write(&file, forage_core::scenario::BUILTIN[0].1).expect("write");
+    let mut g = spec();
+    g.scenario = file.display().to_string();
+    let out = d.join("sweep");
+    SweepFolder::create(&out, g, None, "t", "p").expect("create");
+    std::fs::write(
+        &file,
+        forage_core::scenario::BUILTIN[0]
+            .1
+            .replace("speed = 0.03 ", "speed = 0.02 "),
+    )
+    .expect("edit");
+    let e = SweepFolder::open(&out, None).expect_err("edited");
+    assert!(
+        matches!(
+            &e,
+            LabError::Invalid {
+                key: "scenario",
+                ..
+            }
+        ) && e.to_string().contains("was edited"),
         "{e}"
     );
-    assert_eq!(read(d.join(PARTIAL)), text, "left as it was");
+    std::fs::remove_file(&file).expect("remove");
+    let f = SweepFolder::open(&out, None).expect("runs from its copy when the file is gone");
+    f.run(1, |_| {}).expect("run");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn a_kill_during_finalisation_resumes_to_the_same_bytes() {
+    let reference = tmp("fin-ref");
+    finished(&reference, None);
+    // Killed after timings.csv was written, before episodes.csv: the partial files are whole.
+    let d = tmp("fin");
+    let f = SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
+    f.run(1, |_| {}).expect("run");
+    let partial = read(reference.join(EPISODES));
+    std::fs::write(d.join(PARTIAL), &partial).expect("partial back");
+    std::fs::write(d.join(TIMINGS_PARTIAL), read(d.join(TIMINGS))).expect("timings back");
+    std::fs::remove_file(d.join(EPISODES)).expect("unfinish");
+    assert!(!f.is_finished());
+    assert_eq!(f.run(1, |_| {}).expect("resume"), 0);
+    assert_eq!(read(d.join(EPISODES)), read(reference.join(EPISODES)));
+    assert!(!d.join(PARTIAL).exists() && !d.join(TIMINGS_PARTIAL).exists());
+    // Killed after episodes.csv, before the partial files went: they are removed.
+    std::fs::write(d.join(PARTIAL), &partial).expect("leftover");
+    assert_eq!(f.run(1, |_| {}).expect("finished"), 0);
+    assert!(!d.join(PARTIAL).exists());
+    for dir in [d, reference] {
+        std::fs::remove_dir_all(dir).ok();
+    }
+}
+
+#[test]
+fn a_second_run_of_one_folder_is_refused_while_the_first_holds_it() {
+    let d = tmp("locked");
+    let f = SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
+    let held = crate::lock::FolderLock::acquire(&d).expect("hold");
+    let e = f.run(1, |_| {}).expect_err("locked");
+    assert!(e.to_string().contains("is in use by pid"), "{e}");
+    drop(held);
+    f.run(1, |_| {}).expect("free again");
     std::fs::remove_dir_all(&d).ok();
 }
 

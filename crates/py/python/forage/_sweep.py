@@ -118,7 +118,7 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
           scenario: Optional[str] = None, steps: Optional[int] = None,
           set: Union[Sequence[str], Mapping[str, Any], None] = None, jobs: Optional[int] = None,
           timeseries_every: Optional[int] = None, progress: bool = False,
-          bootstrap: int = 1000, points: Optional[Sequence[float]] = None) -> Sweep:
+          bootstrap: Optional[int] = None, points: Optional[Sequence[float]] = None) -> Sweep:
     """Runs the topology sweep (MODEL.md §4) and returns a `Sweep`.
 
     The grid: `strategies` (default greedy, m-agu, m-2011) x `topologies` (none, ring,
@@ -136,7 +136,8 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
     released). Any `concurrent.futures.Executor` may run the cells instead, each through the
     picklable `forage._run_cell(dict) -> dict` (a Dask `Client.get_executor()` spreads a sweep
     over a cluster). `timeseries_every`: record each episode's time series (`.timeseries`).
-    `bootstrap`, `points`: as `forage-cli sweep --bootstrap --points`.
+    `bootstrap`, `points`: as `forage-cli sweep --bootstrap --points` (default 1,000 resamples
+    and the thesis's points; recorded in the folder, and a resume uses the recorded ones).
     """
     import pandas as pd
 
@@ -146,7 +147,8 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
                                     set=set).items() if v is not None}
     jobs = _args.integer("jobs", jobs, 0, 4096, none=True) or 0
     every = _args.integer("timeseries_every", timeseries_every, 1, _args.U64, none=True)
-    bootstrap = _args.integer("bootstrap", bootstrap, 0, 10**9)
+    if bootstrap is not None:
+        bootstrap = _args.integer("bootstrap", bootstrap, 1, 100_000)
     if points is not None:
         if isinstance(points, (str, bytes)) or not all(
                 isinstance(p, (int, float)) and not isinstance(p, bool) for p in points):

@@ -1,0 +1,175 @@
+//! What defines a sweep's result beyond its grid, recorded when its folder is made
+//! (`journal.json`, beside `grid.json`), and the checks a resume makes against it.
+//!
+//! Recorded: the shard, the Borda points and bootstrap resamples of the ranking, and the
+//! scenario text the sweep runs (its source, its hash, and a copy, `scenario.source.toml`).
+//! A resume runs from the recorded copy and ranks with the recorded values; a value given
+//! again must agree, and a scenario file edited since the sweep began is refused, naming
+//! what differs.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::LabError;
+
+/// The journal's file name in a sweep folder.
+pub const JOURNAL: &str = "journal.json";
+
+/// The copy of the scenario text a sweep runs.
+pub const SCENARIO_COPY: &str = "scenario.source.toml";
+
+/// How the finished sweep is ranked.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ranking {
+    /// Bootstrap resamples of the winner's share.
+    pub bootstrap: usize,
+    /// Borda points by rank (the thesis's for the number of candidates when `None`).
+    pub points: Option<Vec<f64>>,
+}
+
+impl Default for Ranking {
+    fn default() -> Ranking {
+        Ranking {
+            bootstrap: 1000,
+            points: None,
+        }
+    }
+}
+
+/// The journal of one sweep folder.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Journal {
+    /// Format version (1).
+    pub version: u32,
+    /// The shard `[K, N]` this folder runs, or none.
+    pub shard: Option<(usize, usize)>,
+    /// How it is ranked.
+    pub ranking: Ranking,
+    /// The scenario's source as the grid names it resolved (`built-in:NAME` or the file).
+    pub scenario_source: String,
+    /// FNV-1a hash of the scenario text, `fnv1a64:` and 16 hex digits.
+    pub scenario_hash: String,
+}
+
+/// The hash the journal records of a text.
+pub fn text_hash(text: &str) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("fnv1a64:{h:016x}")
+}
+
+/// What a resume was asked with; each value given must agree with the journal.
+#[derive(Clone, Debug, Default)]
+pub struct ResumeRequest<'a> {
+    /// The shard given again.
+    pub shard: Option<(usize, usize)>,
+    /// An output folder given beside the folder resumed.
+    pub out: Option<&'a Path>,
+    /// Bootstrap resamples given again.
+    pub bootstrap: Option<usize>,
+    /// Borda points given again.
+    pub points: Option<&'a [f64]>,
+}
+
+fn differs(key: &'static str, given: String, recorded: String) -> LabError {
+    LabError::Invalid {
+        key,
+        message: format!("= {given} differs from the {recorded} this sweep folder was made with"),
+        allowed: format!("{recorded} (the recorded value), or leave it out"),
+    }
+}
+
+fn shard_text(s: Option<(usize, usize)>) -> String {
+    s.map_or_else(|| "no shard".to_string(), |(k, n)| format!("{k}/{n}"))
+}
+
+impl Journal {
+    /// Reads the journal of the folder `dir`.
+    pub fn read(dir: &Path) -> Result<Journal, LabError> {
+        let p = dir.join(JOURNAL);
+        let text = std::fs::read_to_string(&p).map_err(|_| {
+            LabError::folder(
+                &p,
+                "missing: the folder was made by an older forage or is not a sweep folder; \
+                 start the sweep again in a new folder",
+            )
+        })?;
+        serde_json::from_str(&text)
+            .map_err(|e| LabError::folder(&p, format!("not a forage journal: {e}")))
+    }
+
+    /// Checks a resume of the folder `dir` against the journal: every value given must agree,
+    /// and a scenario file that is still there must hold the recorded text.
+    pub fn check_resume(&self, dir: &Path, req: &ResumeRequest<'_>) -> Result<(), LabError> {
+        if let Some(out) = req.out {
+            let same = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+            if same(out) != same(dir) {
+                return Err(LabError::Invalid {
+                    key: "out",
+                    message: format!(
+                        "= {} is not the folder resumed ({}); a resume writes into its own folder",
+                        out.display(),
+                        dir.display()
+                    ),
+                    allowed: "the resumed folder itself, or leave it out".into(),
+                });
+            }
+        }
+        if let Some(s) = req.shard
+            && Some(s) != self.shard
+        {
+            return Err(differs(
+                "shard",
+                shard_text(Some(s)),
+                shard_text(self.shard),
+            ));
+        }
+        if let Some(b) = req.bootstrap
+            && b != self.ranking.bootstrap
+        {
+            return Err(differs(
+                "bootstrap",
+                b.to_string(),
+                self.ranking.bootstrap.to_string(),
+            ));
+        }
+        if let Some(p) = req.points
+            && Some(p) != self.ranking.points.as_deref()
+        {
+            let show = |p: &[f64]| p.iter().map(f64::to_string).collect::<Vec<_>>().join(",");
+            let recorded = self
+                .ranking
+                .points
+                .as_deref()
+                .map_or_else(|| "default points".to_string(), show);
+            return Err(differs("points", show(p), recorded));
+        }
+        let file = Path::new(&self.scenario_source);
+        if !self.scenario_source.starts_with("built-in:")
+            && file.is_file()
+            && let Ok(text) = std::fs::read_to_string(file)
+            && text_hash(&text) != self.scenario_hash
+        {
+            return Err(LabError::Invalid {
+                key: "scenario",
+                message: format!(
+                    "file {} was edited since the sweep began (hash {} then, {} now)",
+                    file.display(),
+                    self.scenario_hash,
+                    text_hash(&text)
+                ),
+                allowed: format!(
+                    "the file as it was (a copy is {} in the sweep folder), or a new sweep",
+                    SCENARIO_COPY
+                ),
+            });
+        }
+        Ok(())
+    }
+}
