@@ -12,7 +12,7 @@ use clap::Args;
 use forage_core::BUILTIN_CHALLENGES;
 use forage_lab::borda_files::borda_of_file;
 use forage_lab::journal::{Ranking, ResumeRequest};
-use forage_lab::sweep::GridSpec;
+use forage_lab::sweep::{GridSpec, parse_dimension};
 use forage_lab::sweep_folder::{
     Progress, Shard, SweepFolder, default_dir, merge, parse_shard as parse_shard_text, provenance,
 };
@@ -112,20 +112,7 @@ pub struct MergeArgs {
 fn parse_grid(items: &[String]) -> anyhow::Result<Vec<(String, Vec<String>)>> {
     items
         .iter()
-        .map(|g| {
-            let (k, v) = g
-                .split_once('=')
-                .ok_or_else(|| anyhow::anyhow!("--grid {g}: expected KEY=V1,V2,..."))?;
-            let values: Vec<String> = v
-                .split(',')
-                .map(|x| x.trim().to_string())
-                .filter(|x| !x.is_empty())
-                .collect();
-            if values.is_empty() {
-                anyhow::bail!("--grid {g}: no values");
-            }
-            Ok((k.trim().to_string(), values))
-        })
+        .map(|g| parse_dimension(g).map_err(|m| anyhow::anyhow!("--grid {g}: {m}")))
         .collect()
 }
 
@@ -172,40 +159,25 @@ fn spec_from_flags(a: &SweepArgs) -> anyhow::Result<GridSpec> {
 
 /// With `--resume`, every grid flag given must agree with the saved grid.
 fn check_agrees(a: &SweepArgs, saved: &GridSpec) -> anyhow::Result<()> {
-    let flags = spec_from_flags(a)?;
-    let mut bad = Vec::new();
-    let mut check = |name: &str, given: bool, same: bool| {
-        if given && !same {
-            bad.push(name.to_string());
-        }
-    };
-    check(
-        "--challenge",
-        a.challenge.is_some(),
-        flags.challenges == saved.challenges,
-    );
-    check(
-        "--scenario",
-        a.scenario.is_some(),
-        flags.scenario == saved.scenario,
-    );
-    check(
-        "--strategies",
-        a.strategies.is_some(),
-        flags.strategies == saved.strategies,
-    );
-    check(
-        "--topologies",
-        a.topologies.is_some(),
-        flags.topologies == saved.topologies,
-    );
-    check("--robots", a.robots.is_some(), flags.robots == saved.robots);
-    check("--reps", a.reps.is_some(), flags.reps == saved.reps);
-    check("--steps", a.steps.is_some(), flags.steps == saved.steps);
-    check("--seed", a.seed.is_some(), flags.seed == saved.seed);
-    check("--grid", !a.grid.is_empty(), flags.grid == saved.grid);
-    check("--set", !a.set.is_empty(), flags.set == saved.set);
-    check("--baselines", a.baselines, saved.baselines);
+    let given = [
+        ("challenges", "--challenge", a.challenge.is_some()),
+        ("scenario", "--scenario", a.scenario.is_some()),
+        ("strategies", "--strategies", a.strategies.is_some()),
+        ("topologies", "--topologies", a.topologies.is_some()),
+        ("robots", "--robots", a.robots.is_some()),
+        ("reps", "--reps", a.reps.is_some()),
+        ("steps", "--steps", a.steps.is_some()),
+        ("seed", "--seed", a.seed.is_some()),
+        ("grid", "--grid", !a.grid.is_empty()),
+        ("set", "--set", !a.set.is_empty()),
+        ("baselines", "--baselines", a.baselines),
+    ];
+    let differ = spec_from_flags(a)?.differing_fields(saved);
+    let bad: Vec<&str> = given
+        .iter()
+        .filter(|(field, _, given)| *given && differ.contains(field))
+        .map(|(_, flag, _)| *flag)
+        .collect();
     if !bad.is_empty() {
         anyhow::bail!(
             "--resume: {} differ(s) from the grid saved in grid.json; give none of them, or the same values",

@@ -519,3 +519,49 @@ fn kill_and_resume_at_twenty_moments_gives_the_same_bytes() {
         "most kills hit a running sweep ({killed_before_end})"
     );
 }
+
+#[test]
+fn a_refusal_names_the_file_key_or_grid_dimension_it_came_from() {
+    let dir = case_dir("origins");
+    let base = forage_core_scenario();
+    std::fs::write(
+        dir.join("bad-strategy.toml"),
+        base.replace("strategy = \"m-agu\"", "strategy = \"nope\""),
+    )
+    .unwrap();
+    refused(
+        &dir,
+        &["run", "--scenario", "bad-strategy.toml"],
+        &["bad-strategy.toml", "`strategy`", "nope"],
+    );
+    std::fs::write(
+        dir.join("shadow.toml"),
+        format!("{base}\n[schedules]\nconstant-short = [[0, 500]]\n"),
+    )
+    .unwrap();
+    refused(
+        &dir,
+        &["run", "--scenario", "shadow.toml"],
+        &["shadow.toml", "`schedules.constant-short`", "built-in"],
+    );
+    std::fs::write(
+        dir.join("late.toml"),
+        format!("{base}\n[schedules]\nlate = [[100, 10]]\n"),
+    )
+    .unwrap();
+    refused(
+        &dir,
+        &["run", "--scenario", "late.toml"],
+        &["late.toml", "`schedules.late[0]`", "step 0"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--grid", "robot.speed=abc", "--out", "o"],
+        &["--grid robot.speed=abc", "`robot.speed`"],
+    );
+    refused(
+        &dir,
+        &["sweep", "--set", "robot.speed=abc", "--out", "o"],
+        &["--set robot.speed=abc"],
+    );
+}

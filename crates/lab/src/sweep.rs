@@ -198,15 +198,20 @@ impl GridSpec {
 
     /// The scenario of one grid combination (overrides, then the grid values).
     pub fn scenario_for(&self, combo: &[String]) -> Result<Scenario, LabError> {
-        let mut set = self.set.clone();
-        for ((k, _), v) in self.grid.iter().zip(combo) {
-            set.push(format!("{k}={v}"));
-        }
-        Ok(match &self.scenario_text {
+        let grid: Vec<String> = self
+            .grid
+            .iter()
+            .zip(combo)
+            .map(|((k, _), v)| format!("{k}={v}"))
+            .collect();
+        let mut set: Vec<(&str, &str)> = self.set.iter().map(|o| ("--set", o.as_str())).collect();
+        set.extend(grid.iter().map(|o| ("--grid", o.as_str())));
+        let (source, text) = match &self.scenario_text {
             // A resumed sweep runs from the copy its folder recorded.
-            Some((source, text)) => Scenario::from_toml(source, text, &set)?,
-            None => Scenario::load(&self.scenario, &set)?,
-        })
+            Some(st) => st.clone(),
+            None => forage_core::scenario::resolve(&self.scenario)?,
+        };
+        Ok(Scenario::from_toml_labelled(&source, &text, &set)?)
     }
 
     /// Checks what the names alone do not: every list of the grid has an entry, `reps` and
@@ -370,7 +375,63 @@ impl GridSpec {
     }
 }
 
+/// Parses one extra grid dimension, `KEY=V1,V2,...`: the values are split at the commas
+/// outside brackets, braces and quotes, so that a TOML array or inline table (a schedule,
+/// `[[0, 10], [500, 1000]]`) stays one value. `Err` says what is wrong.
+pub fn parse_dimension(text: &str) -> Result<(String, Vec<String>), String> {
+    let (k, v) = text
+        .split_once('=')
+        .ok_or_else(|| "expected KEY=V1,V2,...".to_string())?;
+    let (mut values, mut depth, mut quoted, mut start) = (Vec::new(), 0i32, false, 0);
+    let mut push = |s: &str| {
+        let s = s.trim();
+        if !s.is_empty() {
+            values.push(s.to_string());
+        }
+    };
+    for (i, c) in v.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            '[' | '{' if !quoted => depth += 1,
+            ']' | '}' if !quoted => depth -= 1,
+            ',' if !quoted && depth == 0 => {
+                push(&v[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    push(&v[start..]);
+    if values.is_empty() {
+        return Err("no values".into());
+    }
+    Ok((k.trim().to_string(), values))
+}
+
 impl GridSpec {
+    /// The fields in which `self` and `other` differ, by name (`challenges`, `scenario`,
+    /// `strategies`, `topologies`, `robots`, `reps`, `steps`, `seed`, `grid`, `set`,
+    /// `baselines`): what a resume given other values would change.
+    pub fn differing_fields(&self, other: &GridSpec) -> Vec<&'static str> {
+        [
+            ("challenges", self.challenges == other.challenges),
+            ("scenario", self.scenario == other.scenario),
+            ("strategies", self.strategies == other.strategies),
+            ("topologies", self.topologies == other.topologies),
+            ("robots", self.robots == other.robots),
+            ("reps", self.reps == other.reps),
+            ("steps", self.steps == other.steps),
+            ("seed", self.seed == other.seed),
+            ("grid", self.grid == other.grid),
+            ("set", self.set == other.set),
+            ("baselines", self.baselines == other.baselines),
+        ]
+        .into_iter()
+        .filter(|(_, same)| !same)
+        .map(|(f, _)| f)
+        .collect()
+    }
+
     /// Checks every cell of the grid as an episode (its first replicate is built, not run):
     /// every value of every dimension and every scenario key for every topology, so that a
     /// bad value is refused before a sweep folder is made.
@@ -727,5 +788,29 @@ pub fn borda_report(
         cells: out_cells,
         per_strategy,
         overall: (t, share),
+    }
+}
+
+#[cfg(test)]
+mod dimension_tests {
+    use super::parse_dimension;
+
+    #[test]
+    fn a_dimension_keeps_arrays_and_tables_whole() {
+        assert_eq!(
+            parse_dimension("robot.speed=0.02, 0.03").expect("plain"),
+            ("robot.speed".into(), vec!["0.02".into(), "0.03".into()])
+        );
+        assert_eq!(
+            parse_dimension("schedules.mine=[[0, 10], [50, 1000]],[[0, 1000]]")
+                .expect("schedules")
+                .1,
+            vec!["[[0, 10], [50, 1000]]".to_string(), "[[0, 1000]]".into()]
+        );
+        assert_eq!(
+            parse_dimension("k=\"a,b\",c").expect("quoted").1,
+            vec!["\"a,b\"", "c"]
+        );
+        assert!(parse_dimension("nokey").is_err() && parse_dimension("k=,").is_err());
     }
 }

@@ -135,7 +135,8 @@ pub fn core_error(py: Python<'_>, e: &CoreError, ctx: Ctx<'_>) -> PyErr {
             let message = message
                 .replace("(after --set ", "(after set=")
                 .replace(" --set ", ", set=")
-                .replace("--set ", "set=");
+                .replace("--set ", "set=")
+                .replace("--grid ", "grid ");
             let msg = format!("{kw}: {source_name}: {message}");
             forage_error(py, &msg, kw, Vec::new())
         }

@@ -344,11 +344,22 @@ impl Scenario {
         Scenario::from_toml(&source_name, &text, overrides)
     }
 
-    /// Parses TOML text (named `source_name` in errors), applies overrides, validates.
+    /// Parses TOML text (named `source_name` in errors), applies `--set` overrides, validates.
     pub fn from_toml(
         source_name: &str,
         text: &str,
         overrides: &[String],
+    ) -> Result<Scenario, CoreError> {
+        let labelled: Vec<(&str, &str)> = overrides.iter().map(|o| ("--set", o.as_str())).collect();
+        Scenario::from_toml_labelled(source_name, text, &labelled)
+    }
+
+    /// [`from_toml`](Scenario::from_toml) with each override named by where it came from
+    /// (`--set`, `--grid`): the errors say which.
+    pub fn from_toml_labelled(
+        source_name: &str,
+        text: &str,
+        overrides: &[(&str, &str)],
     ) -> Result<Scenario, CoreError> {
         let parse_err = |message: String| CoreError::Parse {
             source_name: source_name.to_string(),
@@ -384,22 +395,26 @@ impl Scenario {
                     format!("= {v}: {FINITE}"),
                 ));
             }
-            for o in overrides {
+            for (origin, o) in overrides {
                 overrides::apply(&mut value, o)
-                    .map_err(|problem| parse_err(format!("--set {o}: {problem}")))?;
+                    .map_err(|problem| parse_err(format!("{origin} {o}: {problem}")))?;
                 if let Some((key, v)) = non_finite(&value, "") {
-                    return Err(parse_err(format!("--set {o}: `{key}` = {v}: {FINITE}")));
+                    return Err(parse_err(format!("{origin} {o}: `{key}` = {v}: {FINITE}")));
                 }
             }
             // The file parsed on its own, so a failure here comes from an override; the
             // path names the key.
             serde_path_to_error::deserialize(toml::Value::Table(value)).map_err(
                 |e: serde_path_to_error::Error<toml::de::Error>| {
+                    let after: Vec<String> = overrides
+                        .iter()
+                        .map(|(origin, o)| format!("{origin} {o}"))
+                        .collect();
                     parse_err(format!(
-                        "`{}` {} (after --set {})",
+                        "`{}` {} (after {})",
                         e.path(),
                         one_line(e.inner().message()),
-                        overrides.join(" --set ")
+                        after.join(" ")
                     ))
                 },
             )?

@@ -104,6 +104,23 @@ impl Scenario {
                     "is empty: give a list of [start step, delay], the first at step 0",
                 ));
             }
+            if crate::challenge::BUILTIN_CHALLENGES.contains(&name.as_str()) {
+                return Err(CoreError::scenario(
+                    source,
+                    &format!("schedules.{name}"),
+                    "is a built-in challenge's name; give the schedule a name of its own",
+                ));
+            }
+            if sched[0].0 != 0 {
+                return Err(CoreError::scenario(
+                    source,
+                    &format!("schedules.{name}[0]"),
+                    format!(
+                        "starts at step {}; the first [start step, delay] must start at step 0",
+                        sched[0].0
+                    ),
+                ));
+            }
             let mut last: Option<u64> = None;
             for (i, (start, _)) in sched.iter().enumerate() {
                 if last.is_some_and(|l| *start <= l) {
@@ -115,6 +132,12 @@ impl Scenario {
                 }
                 last = Some(*start);
             }
+        }
+        if let Err(e) = self.strategy.parse::<forage_decision::StrategyKind>() {
+            return Err(CoreError::scenario(source, "strategy", e.to_string()));
+        }
+        if let Err(e) = self.challenge_known() {
+            return Err(CoreError::scenario(source, "challenge", e));
         }
         self.validate_calibration_rows(&c)?;
         c.range(
@@ -183,5 +206,24 @@ impl Scenario {
             }
         }
         Ok(())
+    }
+}
+
+impl Scenario {
+    /// Whether the scenario's own `challenge` is a built-in one or one of its schedules; the
+    /// error lists what is allowed.
+    fn challenge_known(&self) -> Result<(), String> {
+        let known = crate::challenge::BUILTIN_CHALLENGES.contains(&self.challenge.as_str())
+            || self.schedules.contains_key(&self.challenge);
+        if known {
+            return Ok(());
+        }
+        let mut allowed: Vec<&str> = crate::challenge::BUILTIN_CHALLENGES.to_vec();
+        allowed.extend(self.schedules.keys().map(String::as_str));
+        Err(format!(
+            "unknown challenge \"{}\"; allowed: {}",
+            self.challenge,
+            allowed.join(", ")
+        ))
     }
 }
