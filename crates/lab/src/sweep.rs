@@ -240,12 +240,9 @@ impl GridSpec {
             .iter()
             .find(|&&n| forage_core::limits::check_robots(n).is_err())
         {
-            let why = forage_core::limits::check_robots(n)
-                .err()
-                .unwrap_or_default();
             return bad(
                 "robots",
-                format!("holds {n}: {why}"),
+                format!("holds {n}"),
                 &format!("team sizes 1 to {}", forage_core::limits::MAX_ROBOTS),
             );
         }

@@ -420,7 +420,29 @@ impl Scenario {
             )?
         };
         scenario.source = source_name.to_string();
-        scenario.validate(source_name)?;
+        scenario.validate(source_name).map_err(|e| match e {
+            // A value out of range that an override set says which override set it.
+            CoreError::Scenario {
+                source_name,
+                key,
+                problem,
+            } => {
+                let from = overrides
+                    .iter()
+                    .rev()
+                    .find(|(_, o)| o.split_once('=').is_some_and(|(k, _)| k.trim() == key));
+                let problem = match from {
+                    Some((origin, o)) => format!("{problem} (from {origin} {o})"),
+                    None => problem,
+                };
+                CoreError::Scenario {
+                    source_name,
+                    key,
+                    problem,
+                }
+            }
+            other => other,
+        })?;
         Ok(scenario)
     }
 
