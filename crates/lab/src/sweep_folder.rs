@@ -671,6 +671,18 @@ pub fn merge(
     bootstrap: usize,
     points: Option<&[f64]>,
 ) -> Result<String, LabError> {
+    merge_with(dirs, out, bootstrap, points, &Plugins::new())
+}
+
+/// [`merge`] of the shards of a sweep that names a user crate's strategies or topologies
+/// (`plugins` resolves them, as [`SweepFolder::with_plugins`] does).
+pub fn merge_with(
+    dirs: &[PathBuf],
+    out: &Path,
+    bootstrap: usize,
+    points: Option<&[f64]>,
+    plugins: &Plugins,
+) -> Result<String, LabError> {
     crate::limits::check_bootstrap(bootstrap)?;
     crate::limits::check_points(points)?;
     let real = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
@@ -698,7 +710,7 @@ pub fn merge(
     let first = dirs
         .first()
         .ok_or_else(|| LabError::folder(out, "merge: no folders given"))?;
-    let folder = SweepFolder::open(first, None)?;
+    let folder = SweepFolder::open(first, None)?.with_plugins(plugins.clone());
     let spec = folder.spec().clone();
     let journal = folder.journal().clone();
     let ngrid = spec.grid.len();
@@ -713,7 +725,7 @@ pub fn merge(
     );
     let mut held: BTreeMap<Vec<String>, String> = BTreeMap::new();
     for d in dirs {
-        let f = SweepFolder::open(d, None)?;
+        let f = SweepFolder::open(d, None)?.with_plugins(plugins.clone());
         if f.spec() != &spec {
             return Err(LabError::folder(
                 &d.join(GRID),

@@ -120,6 +120,10 @@ pub fn core_error(py: Python<'_>, e: &CoreError, ctx: Ctx<'_>) -> PyErr {
             } else {
                 key
             };
+            // The override that set a value is named in Python's words.
+            let problem = &problem
+                .replace("(from --set ", "(from set=")
+                .replace("(from --grid ", "(from grid ");
             let msg = if source_name == "command line" {
                 format!("{kw}: `{shown}` {problem}")
             } else {

@@ -70,3 +70,25 @@ fn plugin_names_may_not_shadow_built_ins() {
     let g = grid(1, 10);
     assert_eq!(g.candidate_order(), vec!["star", "ring", "full"]);
 }
+
+#[test]
+fn the_shards_of_a_plugin_sweep_merge_to_the_whole_sweep() {
+    use forage_lab::SweepFolder;
+    let (whole, s1, s2, merged) = (temp("whole"), temp("s1"), temp("s2"), temp("merged"));
+    sweep(&whole, 1, 600, 1).expect("whole");
+    for (dir, shard) in [(&s1, (1, 2)), (&s2, (2, 2))] {
+        let f = SweepFolder::create(dir, grid(1, 600), Some(shard), "t", "p").expect("shard");
+        f.run(1, |_| {}).expect("run");
+    }
+    let dirs = [s1.clone(), s2.clone()];
+    assert!(
+        forage_lab::sweep_folder::merge(&dirs, &merged, 200, None).is_err(),
+        "without the plugins their names are unknown"
+    );
+    forage_lab::sweep_folder::merge_with(&dirs, &merged, 200, None, &plugins()).expect("merge");
+    let read = |d: &std::path::Path| std::fs::read_to_string(d.join("episodes.csv")).expect("read");
+    assert_eq!(read(&merged), read(&whole));
+    for d in [whole, s1, s2, merged] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
