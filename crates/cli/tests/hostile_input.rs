@@ -477,18 +477,25 @@ fn merge_refuses_misuse_and_leaves_no_output() {
 #[test]
 fn kill_and_resume_at_twenty_moments_gives_the_same_bytes() {
     let dir = case_dir("kill");
+    // SMALL with longer episodes, so that most kills land while episodes run.
+    let long: Vec<&str> = SMALL
+        .iter()
+        .map(|a| if *a == "800" { "4000" } else { a })
+        .collect();
     let start = std::time::Instant::now();
-    small(&dir, "full", &[]);
+    let mut full = long.clone();
+    full.extend(["--out", "full"]);
+    forage_ok(&dir, &full);
     let whole = start.elapsed();
     let files = ["episodes.csv", "borda.md", "borda.csv", "borda_cells.csv"];
     let want: Vec<String> = files
         .iter()
         .map(|f| read(&dir.join("full").join(f)))
         .collect();
-    let mut killed_before_end = 0;
+    let (mut killed_before_end, mut resumed_with_rows) = (0, 0);
     for i in 1..=20u32 {
         let out = format!("k{i}");
-        let mut args: Vec<&str> = SMALL.to_vec();
+        let mut args: Vec<&str> = long.clone();
         args.extend(["--out", &out]);
         let mut child = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
             .current_dir(&dir)
@@ -506,8 +513,13 @@ fn kill_and_resume_at_twenty_moments_gives_the_same_bytes() {
         let d = dir.join(&out);
         if !d.join("grid.json").exists() {
             // Killed before the folder was made: there is nothing to resume; start again.
-            small(&dir, &out, &[]);
+            forage_ok(&dir, &args);
         } else {
+            let partial =
+                std::fs::read_to_string(d.join("episodes.partial.csv")).unwrap_or_default();
+            if partial.lines().count() > 1 {
+                resumed_with_rows += 1;
+            }
             forage_ok(&dir, &["sweep", "--resume", &out, "--quiet"]);
         }
         for (f, w) in files.iter().zip(&want) {
@@ -517,6 +529,10 @@ fn kill_and_resume_at_twenty_moments_gives_the_same_bytes() {
     assert!(
         killed_before_end >= 10,
         "most kills hit a running sweep ({killed_before_end})"
+    );
+    assert!(
+        resumed_with_rows >= 5,
+        "kills left finished rows to keep ({resumed_with_rows})"
     );
 }
 

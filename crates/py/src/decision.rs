@@ -55,6 +55,15 @@ pub fn partition_probability(a: Vec<f64>, b: Vec<f64>, s: Vec<f64>) -> Vec<f64> 
         .collect()
 }
 
+/// The give-up constants `k`, `o` with the other defaults.
+fn give_up_params(k: f64, o: f64) -> GiveUpParams {
+    GiveUpParams {
+        k,
+        o,
+        ..GiveUpParams::default()
+    }
+}
+
 /// Eq. 18-19, elementwise: P_g at `t_m` with `t_hat`, `t_phi_sum`, `m`, `k`, `o`.
 #[pyfunction]
 pub fn give_up_probability(
@@ -67,11 +76,7 @@ pub fn give_up_probability(
 ) -> Vec<f64> {
     (0..t_m.len())
         .map(|i| {
-            let p = GiveUpParams {
-                k: k[i],
-                o: o[i],
-                ..GiveUpParams::default()
-            };
+            let p = give_up_params(k[i], o[i]);
             forage_decision::give_up_probability(t_m[i], t_hat[i], t_phi_sum[i], m[i], &p)
         })
         .collect()
@@ -96,11 +101,7 @@ pub fn adaptive_give_up_probability(
 ) -> Vec<f64> {
     (0..t_m.len())
         .map(|i| {
-            let p = GiveUpParams {
-                k: k[i],
-                o: o[i],
-                ..GiveUpParams::default()
-            };
+            let p = give_up_params(k[i], o[i]);
             forage_decision::give_up_probability_adaptive(t_m[i], t_hat[i], t_big_phi[i], &p)
         })
         .collect()

@@ -365,6 +365,15 @@ impl Scenario {
             source_name: source_name.to_string(),
             message,
         };
+        // A NaN or infinite number in the file names its key.
+        let finite = |value: &toml::Table| match non_finite(value, "") {
+            Some((key, v)) => Err(CoreError::scenario(
+                source_name,
+                &key,
+                format!("= {v}: {FINITE}"),
+            )),
+            None => Ok(()),
+        };
         let mut scenario: Scenario = if overrides.is_empty() {
             // Straight from the user's text, so that errors cite its real lines; the path
             // names the key.
@@ -377,24 +386,12 @@ impl Scenario {
             )?;
             let value: toml::Table =
                 toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
-            if let Some((key, v)) = non_finite(&value, "") {
-                return Err(CoreError::scenario(
-                    source_name,
-                    &key,
-                    format!("= {v}: {FINITE}"),
-                ));
-            }
+            finite(&value)?;
             scenario
         } else {
             let mut value: toml::Table =
                 toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
-            if let Some((key, v)) = non_finite(&value, "") {
-                return Err(CoreError::scenario(
-                    source_name,
-                    &key,
-                    format!("= {v}: {FINITE}"),
-                ));
-            }
+            finite(&value)?;
             for (origin, o) in overrides {
                 overrides::apply(&mut value, o)
                     .map_err(|problem| parse_err(format!("{origin} {o}: {problem}")))?;
