@@ -12,31 +12,34 @@
 use forage_physics::{Vec2, WallRect};
 
 use crate::error::CoreError;
-use crate::scenario::{EntranceLayout, Scenario};
+use crate::scenario::{EntranceLayout, ModelKind, Scenario};
 
-/// Which region an element or robot is in.
+mod rooms;
+pub use rooms::{Door, Hallway};
+
+/// Which region (room) an element or robot is in, by index into the arena's regions: the
+/// partition arena has two ([`Region::SOURCE`], [`Region::NEST`]), the allocation arena three
+/// rooms. Its name is [`Arena::region_names`]'s.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Region {
-    /// The blue region with the sources (and the caches' receiver sides).
-    Source,
-    /// The red region with the nests (and the caches' deliverer sides).
-    Nest,
-}
+pub struct Region(pub u8);
 
 impl Region {
-    /// The other region.
+    /// Task partitioning: the blue region with the sources (and the caches' receiver sides).
+    pub const SOURCE: Region = Region(0);
+    /// Task partitioning: the red region with the nests (and the caches' deliverer sides).
+    pub const NEST: Region = Region(1);
+
+    /// Task partitioning: the other region.
     pub fn other(self) -> Region {
-        match self {
-            Region::Source => Region::Nest,
-            Region::Nest => Region::Source,
+        if self == Region::SOURCE {
+            Region::NEST
+        } else {
+            Region::SOURCE
         }
     }
-    /// 0 for the source region, 1 for the nest region.
+    /// The region's index (0 for the source region, 1 for the nest region; a room's number).
     pub fn index(self) -> usize {
-        match self {
-            Region::Source => 0,
-            Region::Nest => 1,
-        }
+        usize::from(self.0)
     }
 }
 
@@ -53,6 +56,8 @@ pub enum ElementKind {
     CacheDeliverer,
     /// The cyan landmark at a path entrance.
     Landmark,
+    /// The lit switch beside a door (task allocation), one on each side of each hallway.
+    DoorSwitch,
 }
 
 impl ElementKind {
@@ -79,7 +84,7 @@ pub struct Element {
     pub view_point: Vec2,
     /// Unit vector pointing from the element into its region.
     pub outward: Vec2,
-    /// Index of its TAM (source, nest or cache index) or of its path entrance.
+    /// Index of its TAM (source, nest or cache index), of its path entrance, or of its door.
     pub index: usize,
 }
 
@@ -114,7 +119,9 @@ pub struct Arena {
     /// Every element; indices are stable.
     pub elements: Vec<Element>,
     /// Element indices per region (by `Region::index`), for sensing.
-    pub by_region: [Vec<usize>; 2],
+    pub by_region: Vec<Vec<usize>>,
+    /// Each region's name (`Source`, `Nest`; the rooms' floor colours).
+    pub region_names: Vec<String>,
     /// Element index of each source TAM.
     pub sources: Vec<usize>,
     /// Element index of each nest TAM.
@@ -124,9 +131,13 @@ pub struct Arena {
     /// The path entrances.
     pub entrances: Vec<Entrance>,
     /// Region bounds (x0, x1, y0, y1) by `Region::index`.
-    pub bounds: [(f32, f32, f32, f32); 2],
+    pub bounds: Vec<(f32, f32, f32, f32)>,
     /// Steps a robot spends travelling the path.
     pub path_steps: u64,
+    /// Task allocation: the doors, two per hallway (empty for task partitioning).
+    pub doors: Vec<Door>,
+    /// Task allocation: the hallways between the rooms.
+    pub hallways: Vec<Hallway>,
 }
 
 /// Number of sources (= nests), caches and path entrances per region for n robots (MODEL.md §2.1).
@@ -249,13 +260,13 @@ fn entrance_places(
 }
 
 /// Distance between a robot's surface and the wall face when it stands at a TAM or landmark spot.
-const LANDMARK_GAP: f64 = 0.004;
+pub(crate) const LANDMARK_GAP: f64 = 0.004;
 
-fn v(x: f64, y: f64) -> Vec2 {
+pub(crate) fn v(x: f64, y: f64) -> Vec2 {
     Vec2::new(x as f32, y as f32)
 }
 
-fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> WallRect {
+pub(crate) fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> WallRect {
     WallRect {
         center: v((x0 + x1) / 2.0, (y0 + y1) / 2.0),
         half_extents: v((x1 - x0) / 2.0, (y1 - y0) / 2.0),
@@ -266,6 +277,9 @@ impl Arena {
     /// Builds the arena of `scenario` for a team of `n` robots; a scenario error when its
     /// path entrances do not fit (`arena.entrance_layout = "spread"`).
     pub fn build(scenario: &Scenario, n: u32) -> Result<Arena, CoreError> {
+        if scenario.model == ModelKind::Allocation {
+            return Ok(rooms::build(scenario));
+        }
         let a = &scenario.arena;
         let r = scenario.robot.radius;
         let gap = LANDMARK_GAP;
@@ -290,7 +304,7 @@ impl Arena {
             sources.push(elements.len());
             elements.push(Element {
                 kind: ElementKind::Source,
-                region: Region::Source,
+                region: Region::SOURCE,
                 spot: v(r + gap, y),
                 view_point: v(0.002, y),
                 outward: v(1.0, 0.0),
@@ -299,7 +313,7 @@ impl Arena {
             nests.push(elements.len());
             elements.push(Element {
                 kind: ElementKind::Nest,
-                region: Region::Nest,
+                region: Region::NEST,
                 spot: v(x_right - r - gap, y),
                 view_point: v(x_right - 0.002, y),
                 outward: v(-1.0, 0.0),
@@ -311,7 +325,7 @@ impl Arena {
             let rx = elements.len();
             elements.push(Element {
                 kind: ElementKind::CacheReceiver,
-                region: Region::Source,
+                region: Region::SOURCE,
                 spot: v(d - r - gap, y),
                 view_point: v(d - 0.002, y),
                 outward: v(-1.0, 0.0),
@@ -320,7 +334,7 @@ impl Arena {
             let dx = elements.len();
             elements.push(Element {
                 kind: ElementKind::CacheDeliverer,
-                region: Region::Nest,
+                region: Region::NEST,
                 spot: v(d + w + r + gap, y),
                 view_point: v(d + w + 0.002, y),
                 outward: v(1.0, 0.0),
@@ -340,7 +354,7 @@ impl Arena {
             let ls = elements.len();
             elements.push(Element {
                 kind: ElementKind::Landmark,
-                region: Region::Source,
+                region: Region::SOURCE,
                 spot: v(xs, y_spot),
                 view_point: v(xs, y_view),
                 outward,
@@ -349,7 +363,7 @@ impl Arena {
             let ln = elements.len();
             elements.push(Element {
                 kind: ElementKind::Landmark,
-                region: Region::Nest,
+                region: Region::NEST,
                 spot: v(xn, y_spot),
                 view_point: v(xn, y_view),
                 outward,
@@ -364,10 +378,7 @@ impl Arena {
                 wall,
             });
         }
-        let mut by_region = [Vec::new(), Vec::new()];
-        for (i, e) in elements.iter().enumerate() {
-            by_region[e.region.index()].push(i);
-        }
+        let by_region = group_by_region(&elements, 2);
         let path_speed = scenario.robot.speed * scenario.path.speed_factor;
         let path_steps = (scenario.path.length / path_speed).ceil().max(1.0) as u64;
         Ok(Arena {
@@ -378,23 +389,23 @@ impl Arena {
             nests,
             caches,
             entrances,
-            bounds: [
+            bounds: vec![
                 (0.0, d as f32, 0.0, h as f32),
                 ((d + w) as f32, x_right as f32, 0.0, h as f32),
             ],
+            region_names: vec!["Source".into(), "Nest".into()],
             path_steps,
+            doors: Vec::new(),
+            hallways: Vec::new(),
         })
     }
 
     /// The region containing point `p`, if any.
     pub fn region_of(&self, p: Vec2) -> Option<Region> {
-        for region in [Region::Source, Region::Nest] {
-            let (x0, x1, y0, y1) = self.bounds[region.index()];
-            if p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1 {
-                return Some(region);
-            }
-        }
-        None
+        self.bounds
+            .iter()
+            .position(|&(x0, x1, y0, y1)| p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1)
+            .map(|i| Region(i as u8))
     }
 
     /// Whether `p` is inside the arena's regions, allowing `slack` metres outside.
@@ -408,14 +419,23 @@ impl Arena {
     pub fn entrance_of_landmark(&self, landmark: usize) -> Option<(usize, Region)> {
         self.entrances.iter().enumerate().find_map(|(j, e)| {
             if e.landmark[0] == landmark {
-                Some((j, Region::Source))
+                Some((j, Region::SOURCE))
             } else if e.landmark[1] == landmark {
-                Some((j, Region::Nest))
+                Some((j, Region::NEST))
             } else {
                 None
             }
         })
     }
+}
+
+/// Element indices per region, for `regions` regions.
+pub(crate) fn group_by_region(elements: &[Element], regions: usize) -> Vec<Vec<usize>> {
+    let mut by_region = vec![Vec::new(); regions];
+    for (i, e) in elements.iter().enumerate() {
+        by_region[e.region.index()].push(i);
+    }
+    by_region
 }
 
 #[cfg(test)]

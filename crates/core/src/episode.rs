@@ -24,7 +24,9 @@ use crate::recorders::{
     DegreeSeries, FrameRecorder, Recorders, RobotTrace, TimeSeries, TraceDigest, traced_mask,
 };
 use crate::rng::{SimRng, stream, stream_rng};
-use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
+use crate::robot::{
+    ActivityEnd, Cycle, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps,
+};
 use crate::scenario::{PhysicsMode, Scenario};
 use crate::tam::Tams;
 
@@ -208,9 +210,9 @@ impl Episode {
         let r = sc.robot.radius as f32;
         for i in 0..n {
             let region = if i < n_source {
-                Region::Source
+                Region::SOURCE
             } else {
-                Region::Nest
+                Region::NEST
             };
             let (x0, x1, y0, y1) = arena.bounds[region.index()];
             let margin = r + 0.03;
@@ -371,6 +373,7 @@ impl Episode {
                 cache_delay,
                 cos_half_fov: self.cos_half_fov,
                 per_look_give_up: self.per_look_give_up,
+                cycle: Cycle::Partitioned,
             };
             for r in self.robots.iter_mut() {
                 cx.step(r);

@@ -4,6 +4,7 @@
 //! logarithms go through `libm` so results are bit-identical across machines.
 
 mod adaptive_m;
+pub mod allocation;
 mod estimates;
 mod give_up;
 mod initial_estimates;
@@ -18,6 +19,7 @@ pub use adaptive_m::{
     adaptive_give_up_cdf, adaptive_give_up_probability, adaptive_m, eq20_m,
     give_up_probability_adaptive,
 };
+pub use allocation::{AllocationKind, UnknownAllocation};
 pub use estimates::Estimates;
 pub use give_up::{
     give_up_probability, rescale, static_m_give_up_cdf, static_m_give_up_probability,

@@ -84,12 +84,21 @@ fn arena_scene(arena: &Arena) -> Value {
             })
         })
         .collect();
+    // Task allocation: the doors, drawn like walls but lower (a door is shut unless a robot
+    // is crossing it).
+    for d in &arena.doors {
+        cubes.push(json!({
+            "pose": pose(f64::from(d.rect.center.x), f64::from(d.rect.center.y), 0.015, 0.0),
+            "size": { "x": 2.0 * f64::from(d.rect.half_extents.x), "y": 2.0 * f64::from(d.rect.half_extents.y), "z": 0.03 },
+            "color": colour(LANDMARK, 0.6),
+        }));
+    }
     for e in &arena.elements {
         let rgb = match e.kind {
             ElementKind::Source => SOURCE,
             ElementKind::Nest => NEST,
             ElementKind::CacheReceiver | ElementKind::CacheDeliverer => CACHE,
-            ElementKind::Landmark => LANDMARK,
+            ElementKind::Landmark | ElementKind::DoorSwitch => LANDMARK,
         };
         cubes.push(json!({
             "pose": pose(f64::from(e.view_point.x), f64::from(e.view_point.y), 0.01, 0.0),
@@ -196,7 +205,7 @@ impl ArenaMessage {
                 .map(|e| ElementMessage {
                     index: e.index,
                     kind: format!("{:?}", e.kind),
-                    region: format!("{:?}", e.region),
+                    region: arena.region_names[e.region.index()].clone(),
                     view_x: f64::from(e.view_point.x),
                     view_y: f64::from(e.view_point.y),
                     x: f64::from(e.spot.x),

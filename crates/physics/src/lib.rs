@@ -5,6 +5,7 @@
 
 mod arena;
 mod contacts;
+mod doors;
 mod params;
 mod parking;
 mod robot;

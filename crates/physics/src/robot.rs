@@ -22,14 +22,21 @@ pub(crate) enum Tag {
     Wall,
     /// A robot disc, by index.
     Robot(u32),
+    /// A door (task allocation), by index.
+    Door(u32),
 }
 
+/// The `user_data` bit that marks a door.
+const DOOR_BIT: u128 = 1 << 64;
+
 impl Tag {
-    /// Encodes the tag into collider `user_data` (0 = wall, i + 1 = robot i).
+    /// Encodes the tag into collider `user_data` (0 = wall, i + 1 = robot i, 2^64 + i =
+    /// door i).
     pub(crate) fn encode(self) -> u128 {
         match self {
             Tag::Wall => 0,
             Tag::Robot(i) => u128::from(i) + 1,
+            Tag::Door(i) => DOOR_BIT | u128::from(i),
         }
     }
 
@@ -37,6 +44,8 @@ impl Tag {
     pub(crate) fn decode(user_data: u128) -> Tag {
         if user_data == 0 {
             Tag::Wall
+        } else if user_data & DOOR_BIT != 0 {
+            Tag::Door((user_data & u128::from(u32::MAX)) as u32)
         } else {
             // Robot ids are u32, so user_data - 1 always fits.
             Tag::Robot((user_data - 1) as u32)

@@ -37,7 +37,7 @@ impl World {
     /// Whether the collider with this user data is a wall or an active robot.
     fn is_solid(&self, user_data: u128) -> bool {
         match Tag::decode(user_data) {
-            Tag::Wall => true,
+            Tag::Wall | Tag::Door(_) => true,
             Tag::Robot(i) => self.robots.get(i as usize).is_some_and(|r| !r.parked),
         }
     }
@@ -105,7 +105,7 @@ impl World {
                     robot: Some(RobotId(j)),
                 })
             }
-            Tag::Wall => {
+            Tag::Wall | Tag::Door(_) => {
                 let to = proj.point - c;
                 let dist = to.length();
                 let (direction, centre_dist) = if proj.is_inside {

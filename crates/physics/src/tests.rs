@@ -442,3 +442,41 @@ fn same_calls_give_bit_identical_positions() {
         assert_eq!(determinism_run(mode), determinism_run(mode), "{mode:?}");
     }
 }
+
+/// A door across the middle of a 2 m box (x = 1): robots that are not crossing stop at it, a
+/// crossing robot passes and still meets walls; queries see the door as a wall.
+#[test]
+fn doors_stop_every_robot_but_the_crossing_one() {
+    for mode in [SubstepMode::Solver, SubstepMode::Pipeline] {
+        let mut w = box_world(2.0, mode);
+        w.add_doors(&[WallRect::from_corners(
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.02, 2.0),
+        )]);
+        let stopped = w.add_robot(Vec2::new(0.8, 0.5));
+        let crossing = w.add_robot(Vec2::new(0.8, 1.5));
+        w.set_crossing(crossing, true);
+        assert_eq!(
+            w.line_of_sight(stopped, Vec2::new(1.5, 0.5)),
+            Sight::Wall,
+            "a shut door blocks the view"
+        );
+        for _ in 0..100 {
+            w.set_velocity(stopped, Vec2::new(SPEED, 0.0));
+            w.set_velocity(crossing, Vec2::new(SPEED, 0.0));
+            w.step();
+        }
+        let (a, b) = (w.position(stopped), w.position(crossing));
+        assert!(a.x <= 1.0 - R + 0.003, "{mode:?}: stopped at the door, x = {}", a.x);
+        assert!(b.x > 1.5, "{mode:?}: the crossing robot passed, x = {}", b.x);
+        assert!(b.x <= 2.0 - R + 0.003, "{mode:?}: and still meets the wall, x = {}", b.x);
+        // Shut again for it: from the far side it now stops at the door.
+        w.set_crossing(crossing, false);
+        for _ in 0..100 {
+            w.set_velocity(crossing, Vec2::new(-SPEED, 0.0));
+            w.step();
+        }
+        let b = w.position(crossing);
+        assert!(b.x >= 1.02 + R - 0.003, "{mode:?}: shut again, x = {}", b.x);
+    }
+}

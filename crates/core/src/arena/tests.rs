@@ -46,7 +46,7 @@ fn tams_and_entrances_scale_with_the_team() {
         );
         // Every landmark and exit lane lies inside its own region.
         for e in &a.entrances {
-            for region in [Region::Source, Region::Nest] {
+            for region in [Region::SOURCE, Region::NEST] {
                 let l = a.elements[e.landmark[region.index()]];
                 assert_eq!(a.region_of(l.spot), Some(region), "landmark of n = {n}");
                 assert_eq!(
@@ -89,7 +89,7 @@ fn spread_landmarks_are_apart_on_both_walls_and_inside_their_region() {
         let a = Arena::build(&sc, n).expect("the arena builds");
         assert_eq!(a.entrances.len(), ne, "n = {n}");
         let h = a.bounds[0].3;
-        for region in [Region::Source, Region::Nest] {
+        for region in [Region::SOURCE, Region::NEST] {
             let ls = landmarks(&a, region);
             for (i, p) in ls.iter().enumerate() {
                 for q in &ls[i + 1..] {
@@ -226,7 +226,7 @@ fn bottom_keeps_the_earlier_positions() {
     }
     // At 30 robots the three entrances are 0.28 m apart, within 0.56 m of the outer corner.
     let arena = Arena::build(&sc, 30).expect("the arena builds");
-    let xs: Vec<f32> = landmarks(&arena, Region::Source)
+    let xs: Vec<f32> = landmarks(&arena, Region::SOURCE)
         .iter()
         .map(|l| l.spot.x)
         .collect();

@@ -52,6 +52,7 @@ fn step_cx(ep: &mut Episode, t: u64) -> StepCx<'_> {
         cache_delay: 10,
         cos_half_fov: ep.cos_half_fov,
         per_look_give_up: ep.per_look_give_up,
+        cycle: crate::robot::Cycle::Partitioned,
     }
 }
 

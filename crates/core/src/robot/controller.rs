@@ -69,6 +69,19 @@ pub struct StepCx<'a> {
     /// G? is drawn at each look without a cache (MODEL.md §2.5): `decision.give_up.draw =
     /// "per-look"` and a strategy with an Eq. 18-19 P_g; otherwise the per-activity draw.
     pub per_look_give_up: bool,
+    /// The foraging cycle: with caches and the path (task partitioning), or straight from a
+    /// source to a nest of the same room (task allocation).
+    pub cycle: Cycle,
+}
+
+/// What follows a pick and a drop (the upper level of the state machine).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cycle {
+    /// Task partitioning (MODEL.md §2.2): after a pick P? chooses DC or S, after a nest drop
+    /// PC or H.
+    Partitioned,
+    /// Task allocation (MODEL.md §3): pick (PS), then drop in a nest of the room (DN), again.
+    Direct,
 }
 
 impl StepCx<'_> {
@@ -172,6 +185,10 @@ impl StepCx<'_> {
 
     /// The decision after picking (carrying, source region): DC or S.
     fn after_pick(&mut self, r: &mut Robot) {
+        if self.cycle == Cycle::Direct {
+            self.start_activity(r, Task::DN);
+            return;
+        }
         let est = r.est;
         let next = if self.partition(r, &est) {
             Task::DC
@@ -183,6 +200,10 @@ impl StepCx<'_> {
 
     /// The decision after dropping in a nest (empty, nest region): PC or H.
     fn after_nest(&mut self, r: &mut Robot) {
+        if self.cycle == Cycle::Direct {
+            self.start_activity(r, Task::PS);
+            return;
+        }
         let est = r.est;
         let next = if self.partition(r, &est) {
             Task::PC
@@ -266,7 +287,7 @@ impl StepCx<'_> {
                 self.end_activity(r, EndKind::Completed);
                 self.after_nest(r);
             }
-            ElementKind::Landmark => {}
+            ElementKind::Landmark | ElementKind::DoorSwitch => {}
         }
     }
 
@@ -538,40 +559,61 @@ impl StepCx<'_> {
         }
     }
 
+    /// One step of the Lévy walk (MODEL.md §1.2): turn away from a touched obstacle, a new
+    /// run when this one is over, cruise speed along the heading.
+    pub(crate) fn explore(&mut self, r: &mut Robot) {
+        let p = &self.scenario.robot;
+        let id = RobotId(r.id);
+        let fwd = dir(r.heading);
+        if (self.t + u64::from(r.id)).is_multiple_of(u64::from(p.touch_interval))
+            && let Some(o) = self.world.nearest_obstacle(id, p.proximity_range as f32)
+            && o.direction.dot(fwd) > 0.2
+        {
+            r.heading = angle_of(-o.direction) + uniform_angle(&mut r.rng, 1.2);
+            self.new_run(r);
+        }
+        if r.run_left == 0 {
+            r.heading += uniform_angle(&mut r.rng, std::f32::consts::PI);
+            self.new_run(r);
+        }
+        r.run_left = r.run_left.saturating_sub(1);
+        self.world.set_velocity(id, dir(r.heading) * p.speed as f32);
+    }
+
+    /// Steers robot `r` at `pos` toward `spot`, faster when far and slower when near; returns
+    /// `true` (and stops it) once its centre is within the reach tolerance.
+    pub(crate) fn steer_to(&mut self, r: &mut Robot, pos: Vec2, spot: Vec2) -> bool {
+        let p = &self.scenario.robot;
+        let id = RobotId(r.id);
+        let dv = spot - pos;
+        let dist = dv.length();
+        if dist <= p.reach_tolerance as f32 {
+            self.world.set_velocity(id, Vec2::ZERO);
+            return true;
+        }
+        r.heading = angle_of(dv);
+        let slow = (p.slow_radius as f32).max(1e-6);
+        let sp = (p.speed as f32 * (dist / slow).clamp(0.35, 1.0)).min(dist);
+        self.world.set_velocity(id, dv / dist * sp);
+        false
+    }
+
+    /// A new Lévy run for robot `r` (after a turn it made itself).
+    pub(crate) fn start_run(&self, r: &mut Robot) {
+        self.new_run(r);
+    }
+
     fn move_robot(&mut self, r: &mut Robot, pos: Vec2) {
         let p = &self.scenario.robot;
         let id = RobotId(r.id);
         let speed = p.speed as f32;
         match r.mode {
-            Mode::Explore => {
-                let fwd = dir(r.heading);
-                if (self.t + u64::from(r.id)).is_multiple_of(u64::from(p.touch_interval))
-                    && let Some(o) = self.world.nearest_obstacle(id, p.proximity_range as f32)
-                    && o.direction.dot(fwd) > 0.2
-                {
-                    r.heading = angle_of(-o.direction) + uniform_angle(&mut r.rng, 1.2);
-                    self.new_run(r);
-                }
-                if r.run_left == 0 {
-                    r.heading += uniform_angle(&mut r.rng, std::f32::consts::PI);
-                    self.new_run(r);
-                }
-                r.run_left = r.run_left.saturating_sub(1);
-                self.world.set_velocity(id, dir(r.heading) * speed);
-            }
+            Mode::Explore => self.explore(r),
             Mode::Approach { element, .. } => {
                 let spot = self.arena.elements[element].spot;
-                let dv = spot - pos;
-                let dist = dv.length();
-                if dist <= p.reach_tolerance as f32 {
-                    self.world.set_velocity(id, Vec2::ZERO);
+                if self.steer_to(r, pos, spot) {
                     self.arrive(r, element);
-                    return;
                 }
-                r.heading = angle_of(dv);
-                let slow = (p.slow_radius as f32).max(1e-6);
-                let sp = (speed * (dist / slow).clamp(0.35, 1.0)).min(dist);
-                self.world.set_velocity(id, dv / dist * sp);
             }
             Mode::Queue { element, .. } => {
                 let el = self.arena.elements[element];
@@ -595,8 +637,8 @@ impl StepCx<'_> {
 /// those on the top wall, `x` metres from its start.
 fn lane_point(arena: &Arena, wall: EntranceWall, from: Region, x: f32) -> Vec2 {
     let off = match from {
-        Region::Source => 0.5,
-        Region::Nest => 0.8,
+        Region::SOURCE => 0.5,
+        _ => 0.8,
     };
     let y = match wall {
         EntranceWall::Bottom => -off,
@@ -608,7 +650,7 @@ fn lane_point(arena: &Arena, wall: EntranceWall, from: Region, x: f32) -> Vec2 {
 /// The region a robot starts in and its first activity (MODEL.md §2.2).
 pub fn first_task(region: Region, strategy: &dyn Strategy) -> Task {
     match region {
-        Region::Source => Task::PS,
-        Region::Nest => strategy.first_nest_task(),
+        Region::SOURCE => Task::PS,
+        _ => strategy.first_nest_task(),
     }
 }

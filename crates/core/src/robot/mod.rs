@@ -4,7 +4,7 @@ mod controller;
 mod navigation;
 mod sensing;
 
-pub use controller::{ActivityEnd, EndKind, StepCx, first_task};
+pub use controller::{ActivityEnd, Cycle, EndKind, StepCx, first_task};
 pub use navigation::levy_run_steps;
 pub use sensing::Sighting;
 

@@ -3,6 +3,7 @@
 //! A scenario is selected by built-in name (`partition-sweep`, `partition-small`, `partition-large`)
 //! or by path; `--set key=value` overrides any value before it is deserialised and validated.
 
+mod allocation;
 mod builtin;
 mod calibration;
 mod overrides;
@@ -13,6 +14,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::error::CoreError;
+pub use allocation::{AllocationParams, DOOR_WALLS, ModelKind, ROOMS, RoomWall};
 pub use builtin::{BUILTIN, builtin_names, resolve};
 pub use calibration::{CalibrationRow, CalibrationTarget};
 pub use forage_comms::{GamaParams, MediumParams, TopologySpec};
@@ -27,6 +29,9 @@ pub struct Scenario {
     /// A sentence saying what it stands for.
     #[serde(default)]
     pub description: String,
+    /// Which model: `partition` (MODEL.md §2, the default) or `allocation` (§3).
+    #[serde(default)]
+    pub model: ModelKind,
     /// Seconds one step stands for (display only).
     #[serde(default = "one")]
     pub seconds_per_step: f64,
@@ -50,6 +55,9 @@ pub struct Scenario {
     /// The robots: body, sensing and navigation.
     #[serde(default)]
     pub robot: RobotParams,
+    /// The task-allocation world (rooms, doors, production); used when `model = "allocation"`.
+    #[serde(default)]
+    pub allocation: AllocationParams,
     /// The alternative path between the regions.
     #[serde(default)]
     pub path: PathParams,

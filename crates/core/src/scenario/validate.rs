@@ -133,9 +133,22 @@ impl Scenario {
                 last = Some(*start);
             }
         }
-        if let Err(e) = self.strategy.parse::<forage_decision::StrategyKind>() {
-            return Err(CoreError::scenario(source, "strategy", e.to_string()));
+        let strategy = match self.model {
+            super::ModelKind::Partition => self
+                .strategy
+                .parse::<forage_decision::StrategyKind>()
+                .map(|_| ())
+                .map_err(|e| e.to_string()),
+            super::ModelKind::Allocation => self
+                .strategy
+                .parse::<forage_decision::AllocationKind>()
+                .map(|_| ())
+                .map_err(|e| e.to_string()),
+        };
+        if let Err(e) = strategy {
+            return Err(CoreError::scenario(source, "strategy", e));
         }
+        self.validate_allocation(source)?;
         if let Err(e) = self.challenge_known() {
             return Err(CoreError::scenario(source, "challenge", e));
         }

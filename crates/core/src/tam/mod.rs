@@ -22,8 +22,11 @@ pub struct Tams {
     pub nests: Vec<Nest>,
     /// Caches.
     pub caches: Vec<Cache>,
-    /// The robot occupying each landmark element (indexed by element), if any.
+    /// The robot occupying each landmark or door-switch element (indexed by element), if any.
     pub landmark_occupant: Vec<Option<u32>>,
+    /// Whether a source is emptied by each pick and waits for production (task allocation,
+    /// MODEL.md §3.2); task partitioning's sources are endless.
+    pub finite_sources: bool,
 }
 
 impl Tams {
@@ -34,6 +37,7 @@ impl Tams {
             nests: vec![Nest::default(); arena.nests.len()],
             caches: vec![Cache::default(); arena.caches.len()],
             landmark_occupant: vec![None; arena.elements.len()],
+            finite_sources: false,
         }
     }
 
@@ -45,7 +49,7 @@ impl Tams {
             ElementKind::Nest => self.nests[el.index].is_free(),
             ElementKind::CacheReceiver => self.caches[el.index].receiver_free(),
             ElementKind::CacheDeliverer => self.caches[el.index].object_ready(),
-            ElementKind::Landmark => self.landmark_occupant[e].is_none(),
+            ElementKind::Landmark | ElementKind::DoorSwitch => self.landmark_occupant[e].is_none(),
         }
     }
 
@@ -69,7 +73,7 @@ impl Tams {
             ElementKind::CacheDeliverer => {
                 self.caches[el.index].enter_deliverer(robot, now, delays.cache)
             }
-            ElementKind::Landmark => None,
+            ElementKind::Landmark | ElementKind::DoorSwitch => None,
         }
     }
 
@@ -77,12 +81,18 @@ impl Tams {
     pub fn leave(&mut self, arena: &Arena, e: usize) {
         let el = &arena.elements[e];
         match el.kind {
-            ElementKind::Source => self.sources[el.index].leave(),
+            ElementKind::Source => self.sources[el.index].leave(self.finite_sources),
             ElementKind::Nest => self.nests[el.index].leave(),
             ElementKind::CacheReceiver => self.caches[el.index].leave_receiver(),
             ElementKind::CacheDeliverer => self.caches[el.index].leave_deliverer(),
-            ElementKind::Landmark => {}
+            ElementKind::Landmark | ElementKind::DoorSwitch => {}
         }
+    }
+
+    /// Objects waiting in sources (task allocation: full sources, including one being
+    /// served, whose object leaves with the robot).
+    pub fn objects_in_sources(&self) -> u64 {
+        self.sources.iter().filter(|s| !s.empty).count() as u64
     }
 
     /// Objects held by caches (ready, or being delivered).

@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use super::{Strategy, StrategyKind, UnknownStrategy, build};
 use crate::DecisionParams;
+use crate::allocation::AllocationKind;
 
 /// Makes a user-defined strategy: the plugin point for a strategy that is not built into
 /// forage ([`StrategySpec::Custom`]). The strategy must be deterministic (no RNG of its
@@ -26,6 +27,9 @@ pub enum StrategySpec {
     Builtin(StrategyKind),
     /// A strategy from outside forage.
     Custom(Arc<dyn StrategyFactory>),
+    /// A task-allocation strategy (MODEL.md §3.4): it moves robots between rooms; inside a
+    /// room the robots forage without partitioning.
+    Allocation(AllocationKind),
 }
 
 impl StrategySpec {
@@ -34,6 +38,15 @@ impl StrategySpec {
         match self {
             StrategySpec::Builtin(k) => k.name(),
             StrategySpec::Custom(f) => f.name(),
+            StrategySpec::Allocation(k) => k.name(),
+        }
+    }
+
+    /// The allocation kind, or `None` for a task-partitioning strategy.
+    pub fn allocation(&self) -> Option<AllocationKind> {
+        match self {
+            StrategySpec::Allocation(k) => Some(*k),
+            _ => None,
         }
     }
 
@@ -41,15 +54,18 @@ impl StrategySpec {
     pub fn builtin(&self) -> Option<StrategyKind> {
         match self {
             StrategySpec::Builtin(k) => Some(*k),
-            StrategySpec::Custom(_) => None,
+            StrategySpec::Custom(_) | StrategySpec::Allocation(_) => None,
         }
     }
 
-    /// Builds the strategy with `params`' constants.
+    /// Builds the strategy with `params`' constants. For an allocation strategy this is the
+    /// foraging cycle inside a room, which never partitions: `never`'s decisions (the
+    /// allocation episode takes no P? or G? decision from it).
     pub fn build(&self, params: &DecisionParams) -> Box<dyn Strategy> {
         match self {
             StrategySpec::Builtin(k) => build(*k, params),
             StrategySpec::Custom(f) => f.build(params),
+            StrategySpec::Allocation(_) => build(StrategyKind::Never, params),
         }
     }
 }
@@ -59,6 +75,7 @@ impl PartialEq for StrategySpec {
         match (self, other) {
             (StrategySpec::Builtin(a), StrategySpec::Builtin(b)) => a == b,
             (StrategySpec::Custom(a), StrategySpec::Custom(b)) => a.name() == b.name(),
+            (StrategySpec::Allocation(a), StrategySpec::Allocation(b)) => a == b,
             _ => false,
         }
     }
@@ -76,12 +93,22 @@ impl From<StrategyKind> for StrategySpec {
     }
 }
 
-/// Parses a built-in strategy's name (custom ones are resolved by their front end).
+impl From<AllocationKind> for StrategySpec {
+    fn from(k: AllocationKind) -> StrategySpec {
+        StrategySpec::Allocation(k)
+    }
+}
+
+/// Parses a built-in strategy's name, of either model (custom ones are resolved by their front
+/// end; whether the strategy fits the scenario's model is the episode's check).
 impl FromStr for StrategySpec {
     type Err = UnknownStrategy;
 
     fn from_str(s: &str) -> Result<StrategySpec, UnknownStrategy> {
-        s.parse::<StrategyKind>().map(StrategySpec::Builtin)
+        match s.parse::<AllocationKind>() {
+            Ok(k) => Ok(StrategySpec::Allocation(k)),
+            Err(_) => s.parse::<StrategyKind>().map(StrategySpec::Builtin),
+        }
     }
 }
 

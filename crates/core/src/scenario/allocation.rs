@@ -1,0 +1,254 @@
+//! `[allocation]`: the task-allocation model's world (MODEL.md §3.1-3.3): three rooms with their
+//! production rates and starting teams, the doors and hallways between them, production and
+//! periods. Sizes in metres, times in steps.
+
+use serde::{Deserialize, Serialize};
+
+use super::Scenario;
+use crate::error::CoreError;
+
+/// Which of the two models a scenario is (MODEL.md §2 or §3); the engine is the same.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelKind {
+    /// Task partitioning: two regions, caches, the path (MODEL.md §2).
+    #[default]
+    Partition,
+    /// Task allocation: three rooms joined by hallways with doors (MODEL.md §3).
+    Allocation,
+}
+
+impl ModelKind {
+    /// The config name (`partition`, `allocation`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Partition => "partition",
+            ModelKind::Allocation => "allocation",
+        }
+    }
+}
+
+/// A wall of a square room, for the TAM rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RoomWall {
+    /// x = x0.
+    Left,
+    /// x = x1.
+    Right,
+    /// y = y0.
+    Bottom,
+    /// y = y1.
+    Top,
+}
+
+/// The allocation model's world. The rooms are laid out as a triangle of squares: room 0 at
+/// the origin, room 1 to its right, room 2 above the hallway between them; the 0-1 hallway is
+/// horizontal, the 0-2 and 1-2 hallways vertical (`docs/allocation.md` draws it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AllocationParams {
+    /// Room names (floor colours), one per room.
+    pub rooms: Vec<String>,
+    /// Object production rate of each room, percent (Op_i; the thesis uses 20..100 by 20).
+    pub rates: Vec<u32>,
+    /// Robots in each room at step 0 (they must add up to the team size).
+    pub start: Vec<u32>,
+    /// Side of each square room.
+    pub room_side: f64,
+    /// Source TAMs per room.
+    pub sources: u32,
+    /// Nest TAMs per room.
+    pub nests: u32,
+    /// The wall each room's sources are on (one per room; not a wall with a door).
+    pub source_walls: Vec<RoomWall>,
+    /// The wall each room's nests are on (one per room; not a wall with a door).
+    pub nest_walls: Vec<RoomWall>,
+    /// Hallway length between the two doors.
+    pub hallway_length: f64,
+    /// Hallway width (two lanes, one per direction).
+    pub hallway_width: f64,
+    /// Distance along the wall from a door's centre to its switch.
+    pub switch_offset: f64,
+    /// Steps a door takes to open once a robot is at its switch.
+    pub door_open_steps: u64,
+    /// Steps a robot may take from its door to the far one before it turns back.
+    pub hallway_timeout: u64,
+    /// Every this many steps each empty source produces with its room's probability.
+    pub production_interval: u64,
+    /// Steps of one period (the TAMs' utilities and the decisions).
+    pub period: u64,
+    /// `move` test strategy: robots set off at the end of every this-many-th period.
+    pub move_every: u32,
+    /// `move` test strategy: robots sent from each room each time.
+    pub move_count: u32,
+}
+
+impl Default for AllocationParams {
+    fn default() -> Self {
+        AllocationParams {
+            rooms: vec!["red".into(), "gray".into(), "blue".into()],
+            rates: vec![20, 40, 80],
+            start: vec![5, 5, 6],
+            room_side: 1.5,
+            sources: 5,
+            nests: 5,
+            source_walls: vec![RoomWall::Left, RoomWall::Right, RoomWall::Top],
+            nest_walls: vec![RoomWall::Bottom, RoomWall::Bottom, RoomWall::Left],
+            hallway_length: 0.5,
+            hallway_width: 0.3,
+            switch_offset: 0.25,
+            door_open_steps: 30,
+            hallway_timeout: 600,
+            production_interval: 200,
+            period: 1000,
+            move_every: 1,
+            move_count: 1,
+        }
+    }
+}
+
+/// The number of rooms of the layout.
+pub const ROOMS: usize = 3;
+
+/// The walls of each room that hold a door (room 0: right to room 1, top to room 2; room 1:
+/// left to room 0, top to room 2; room 2: bottom to both).
+pub const DOOR_WALLS: [&[RoomWall]; ROOMS] = [
+    &[RoomWall::Right, RoomWall::Top],
+    &[RoomWall::Left, RoomWall::Top],
+    &[RoomWall::Bottom],
+];
+
+impl Scenario {
+    /// The `[allocation]` checks of an allocation scenario (nothing for a partition one).
+    pub(super) fn validate_allocation(&self, source: &str) -> Result<(), CoreError> {
+        if self.model != ModelKind::Allocation {
+            return Ok(());
+        }
+        let a = &self.allocation;
+        let err =
+            |key: &str, m: String| CoreError::scenario(source, &format!("allocation.{key}"), m);
+        for (key, len) in [
+            ("rooms", a.rooms.len()),
+            ("rates", a.rates.len()),
+            ("start", a.start.len()),
+            ("source_walls", a.source_walls.len()),
+            ("nest_walls", a.nest_walls.len()),
+        ] {
+            if len != ROOMS {
+                return Err(err(
+                    key,
+                    format!("has {len} values; allowed: exactly {ROOMS}, one per room"),
+                ));
+            }
+        }
+        if let Some((i, r)) = a.rates.iter().enumerate().find(|(_, r)| **r > 100) {
+            return Err(err(
+                &format!("rates[{i}]"),
+                format!("= {r}; allowed: a percentage 0 to 100"),
+            ));
+        }
+        let total: u64 = a.start.iter().map(|&s| u64::from(s)).sum();
+        if total != u64::from(self.robots) {
+            return Err(err(
+                "start",
+                format!(
+                    "= {:?} adds up to {total} robots but the team is {}; allowed: a start that adds up to the team",
+                    a.start, self.robots
+                ),
+            ));
+        }
+        for (key, walls) in [
+            ("source_walls", &a.source_walls),
+            ("nest_walls", &a.nest_walls),
+        ] {
+            for (i, w) in walls.iter().enumerate() {
+                if DOOR_WALLS[i].contains(w) {
+                    return Err(err(
+                        &format!("{key}[{i}]"),
+                        format!(
+                            "= {w:?} holds a door of room {i}; allowed: a wall without a door ({})",
+                            free_walls(i)
+                        ),
+                    ));
+                }
+            }
+        }
+        if a.source_walls
+            .iter()
+            .zip(&a.nest_walls)
+            .any(|(s, n)| s == n)
+        {
+            return Err(err(
+                "nest_walls",
+                "puts nests on the sources' wall; allowed: a different wall".into(),
+            ));
+        }
+        let c = |key: &str, v: f64, lo: f64, hi: f64| {
+            if v.is_finite() && v >= lo && v <= hi {
+                Ok(())
+            } else {
+                Err(err(
+                    key,
+                    format!("= {v} is outside the allowed range [{lo}, {hi}]"),
+                ))
+            }
+        };
+        c("room_side", a.room_side, 0.6, 50.0)?;
+        let d = 2.0 * self.robot.radius;
+        c(
+            "hallway_width",
+            a.hallway_width,
+            2.0 * d + 0.02,
+            a.room_side / 4.0,
+        )?;
+        // Rooms 0 and 2 (and 1 and 2) overlap by (side - length) / 2 in x: the vertical
+        // hallways need that much room.
+        c(
+            "hallway_length",
+            a.hallway_length,
+            0.1,
+            a.room_side - 2.0 * a.hallway_width - 0.2,
+        )?;
+        c(
+            "switch_offset",
+            a.switch_offset,
+            a.hallway_width / 2.0 + d,
+            a.room_side / 3.0,
+        )?;
+        for (key, v) in [
+            ("sources", a.sources),
+            ("nests", a.nests),
+            ("move_every", a.move_every),
+        ] {
+            if v == 0 {
+                return Err(err(key, "= 0 must be at least 1".into()));
+            }
+        }
+        for (key, v) in [
+            ("production_interval", a.production_interval),
+            ("period", a.period),
+            ("hallway_timeout", a.hallway_timeout),
+        ] {
+            if v == 0 {
+                return Err(err(key, "= 0 must be at least 1".into()));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The walls of room `i` without a door, for messages.
+fn free_walls(i: usize) -> String {
+    [
+        RoomWall::Left,
+        RoomWall::Right,
+        RoomWall::Bottom,
+        RoomWall::Top,
+    ]
+    .into_iter()
+    .filter(|w| !DOOR_WALLS[i].contains(w))
+    .map(|w| format!("{w:?}").to_lowercase())
+    .collect::<Vec<_>>()
+    .join(", ")
+}

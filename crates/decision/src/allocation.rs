@@ -1,0 +1,93 @@
+//! The task-allocation model's strategies (MODEL.md §3.4): how robots move between rooms once
+//! per period. Part 1 has the two reference strategies that take no decision from utilities:
+//! `stay` (nobody moves) and `move` (a fixed schedule sends robots round the rooms, for tests of
+//! the doors and the TAMs' bookkeeping). The learning strategies (D, SS, SS-TAM, P) come with
+//! the learning of §3.3.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// An allocation strategy by name.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Deserialize, serde::Serialize,
+)]
+#[serde(try_from = "String", into = "&'static str")]
+pub enum AllocationKind {
+    /// `stay`: every robot keeps its room (the doors are never used).
+    Stay,
+    /// `move`: a test schedule. At the end of every `allocation.move_every`-th period, the
+    /// `allocation.move_count` lowest-numbered robots of each room that are not already
+    /// travelling set off for the next room (room i to room i + 1, cyclically).
+    Move,
+}
+
+impl AllocationKind {
+    /// All kinds, in declaration order.
+    pub const ALL: [AllocationKind; 2] = [AllocationKind::Stay, AllocationKind::Move];
+
+    /// The name used in configs and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            AllocationKind::Stay => "stay",
+            AllocationKind::Move => "move",
+        }
+    }
+
+    /// The allowed names, comma-separated, for error messages.
+    pub fn allowed() -> String {
+        AllocationKind::ALL.map(AllocationKind::name).join(", ")
+    }
+}
+
+impl fmt::Display for AllocationKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is not one of [`AllocationKind::ALL`]'s names.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown allocation strategy \"{0}\"; allowed: {allowed}", allowed = AllocationKind::allowed())]
+pub struct UnknownAllocation(pub String);
+
+impl FromStr for AllocationKind {
+    type Err = UnknownAllocation;
+
+    /// Exact (case-sensitive) match on [`AllocationKind::name`].
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        AllocationKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| UnknownAllocation(s.to_string()))
+    }
+}
+
+impl TryFrom<String> for AllocationKind {
+    type Error = UnknownAllocation;
+    fn try_from(s: String) -> Result<Self, Self::Error> {
+        s.parse()
+    }
+}
+
+impl From<AllocationKind> for &'static str {
+    fn from(k: AllocationKind) -> &'static str {
+        k.name()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_and_unknown_names_list_the_allowed_ones() {
+        for k in AllocationKind::ALL {
+            assert_eq!(k.name().parse::<AllocationKind>(), Ok(k));
+        }
+        let e = "m-agu".parse::<AllocationKind>().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "unknown allocation strategy \"m-agu\"; allowed: stay, move"
+        );
+    }
+}
