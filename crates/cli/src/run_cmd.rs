@@ -121,7 +121,15 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         write_atomic(p, &csv).with_context(|| "--robot-trace")?;
     }
     let s = &result.summary;
-    let text = if a.json {
+    let text = if let Some(al) = &result.allocation {
+        if a.json {
+            let mut v = serde_json::to_value(s)?;
+            v["allocation"] = serde_json::to_value(al)?;
+            serde_json::to_string(&v)?
+        } else {
+            allocation_text(s, al)
+        }
+    } else if a.json {
         serde_json::to_string(s)?
     } else {
         format!(
@@ -180,6 +188,74 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         println!("{text}");
     }
     Ok(())
+}
+
+/// The terminal summary of a task-allocation episode: totals, then one line per period.
+fn allocation_text(
+    s: &forage_core::Summary,
+    al: &forage_core::allocation::AllocationSummary,
+) -> String {
+    let rooms = |v: &[String]| v.join("/");
+    let nums = |v: &[u64]| v.iter().map(u64::to_string).collect::<Vec<_>>().join("/");
+    let mut t = format!(
+        "{} | {} | {} | {} robots | {} steps | seed {}\n\
+         rooms               {} at {} % \n\
+         delivered           {} ({:.2} per robot; per room {})\n\
+         produced            {}\n\
+         travels             {} ({} turned back)\n\
+         robots at the end   {}\n\
+         messages            {} sent, {} received, mean degree {:.2}\n\
+         speed               {:.0} robot-steps/s ({:.2} s)\n\
+         period  end    delivered     robots (floor)  robots (TAMs)  in hallways",
+        s.scenario,
+        s.strategy,
+        s.topology,
+        s.robots,
+        s.steps,
+        s.seed,
+        rooms(&al.rooms),
+        al.rates
+            .iter()
+            .map(u32::to_string)
+            .collect::<Vec<_>>()
+            .join("/"),
+        s.delivered,
+        s.delivered_per_robot,
+        nums(&al.delivered_per_room),
+        al.produced,
+        al.travels,
+        al.failed_travels,
+        al.final_robots
+            .iter()
+            .map(u32::to_string)
+            .collect::<Vec<_>>()
+            .join("/"),
+        s.messages_sent,
+        s.messages_received,
+        s.mean_degree,
+        s.robot_steps_per_s,
+        s.wall_s,
+    );
+    for p in &al.periods {
+        t.push_str(&format!(
+            "\n{:>6}  {:>5}  {:<12}  {:<14}  {:<13}  {}",
+            p.period,
+            p.end_step,
+            nums(&p.delivered),
+            p.robots
+                .iter()
+                .map(u32::to_string)
+                .collect::<Vec<_>>()
+                .join("/"),
+            p.tam_robots
+                .iter()
+                .map(i64::to_string)
+                .collect::<Vec<_>>()
+                .join("/"),
+            p.in_hallways
+        ));
+    }
+    t
 }
 
 /// ", half way to the new level N steps after each change" (nothing for a constant challenge).

@@ -59,6 +59,8 @@ pub struct MediumCounters {
     pub updating_sent: u64,
     /// Of `sent`, the link messages (`Hi` / `Bye`).
     pub link_sent: u64,
+    /// Of `sent`, the messages between robots and TAMs (task allocation).
+    pub tam_sent: u64,
 }
 
 /// The medium: carries messages from their emission to their receivers' inboxes.
@@ -205,6 +207,8 @@ fn count_sent(c: &mut MediumCounters, payload: &Payload, k: u64) {
     c.sent += k;
     if payload.is_link() {
         c.link_sent += k;
+    } else if payload.is_tam() {
+        c.tam_sent += k;
     } else {
         c.updating_sent += k;
     }

@@ -23,12 +23,41 @@ pub enum Payload {
     /// Link removal: when delivered, removes the undirected link `from`–`to`.
     /// A no-op if there is no such link.
     Bye,
+    /// Task allocation (MODEL.md §3.3): a robot tells a room's TAMs it has arrived ("Hi" to
+    /// the TAMs; no link). The receiver is the room's TAM node.
+    RoomHi {
+        /// The room.
+        room: u8,
+    },
+    /// Task allocation: a robot tells a room's TAMs it has left through the door ("Bye").
+    RoomBye {
+        /// The room.
+        room: u8,
+    },
+    /// Task allocation: "TAM-Robot updating" at a period end: the room's delivered objects in
+    /// the period (U_i) and its marginal utility as the TAMs know it (s_i).
+    TamRobot {
+        /// The room.
+        room: u8,
+        /// U_i, objects delivered in the room during the period.
+        utility: f64,
+        /// s_i, the room's marginal utility (NaN until the TAMs have learned one).
+        marginal: f64,
+    },
 }
 
 impl Payload {
     /// Whether this is a link message (`Hi` or `Bye`).
     pub fn is_link(&self) -> bool {
         matches!(self, Payload::Hi | Payload::Bye)
+    }
+
+    /// Whether this is a message between robots and TAMs (task allocation).
+    pub fn is_tam(&self) -> bool {
+        matches!(
+            self,
+            Payload::RoomHi { .. } | Payload::RoomBye { .. } | Payload::TamRobot { .. }
+        )
     }
 }
 

@@ -10,6 +10,7 @@ use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, Str
 use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
 
+use crate::allocation::{Allocation, AllocationSummary};
 use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
@@ -24,10 +25,8 @@ use crate::recorders::{
     DegreeSeries, FrameRecorder, Recorders, RobotTrace, TimeSeries, TraceDigest, traced_mask,
 };
 use crate::rng::{SimRng, stream, stream_rng};
-use crate::robot::{
-    ActivityEnd, Cycle, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps,
-};
-use crate::scenario::{PhysicsMode, Scenario};
+use crate::robot::{ActivityEnd, Cycle, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
+use crate::scenario::{ModelKind, PhysicsMode, Scenario};
 use crate::tam::Tams;
 
 #[cfg(test)]
@@ -119,6 +118,8 @@ pub struct EpisodeResult {
     pub frames: Vec<Frame>,
     /// The team's degrees after every step (empty unless `degree_series` was set).
     pub degree_series: Vec<DegreeSample>,
+    /// Task allocation: rooms, travels and periods (`None` for task partitioning).
+    pub allocation: Option<AllocationSummary>,
 }
 
 /// A running episode.
@@ -152,6 +153,8 @@ pub struct Episode {
     recorders: Recorders,
     /// The cache delay of the last step simulated (what observers see at the end).
     last_delay: u64,
+    /// The task-allocation model's state (`None`: task partitioning).
+    allocation: Option<Box<Allocation>>,
 }
 
 /// Steps between two samples of the estimate spread.
@@ -180,6 +183,7 @@ impl Episode {
             }
         }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
+        let allocation_kind = check_model(sc, src, &cfg.strategy, n)?;
         let arena = Arena::build(sc, n)?;
         let speed = sc.robot.speed as f32;
         let substep_travel = sc.physics.max_substep_travel as f32;
@@ -193,6 +197,10 @@ impl Episode {
             substeps: PhysicsParams::substeps_for(speed, substep_travel),
         };
         let mut world = World::new(&arena.walls, params, speed);
+        if !arena.doors.is_empty() {
+            let doors: Vec<_> = arena.doors.iter().map(|d| d.rect).collect();
+            world.add_doors(&doors);
+        }
         let strategy = cfg.strategy.build(&sc.decision);
         // G? is drawn per look under the per-look reading for a strategy whose G? is Eq. 18-19
         // (its `give_up_probability` is `Some` for every context or for none), decided once.
@@ -209,7 +217,9 @@ impl Episode {
         let mut robots = Vec::with_capacity(n as usize);
         let r = sc.robot.radius as f32;
         for i in 0..n {
-            let region = if i < n_source {
+            let region = if allocation_kind.is_some() {
+                Allocation::start_room(&sc.allocation.start, i)
+            } else if i < n_source {
                 Region::SOURCE
             } else {
                 Region::NEST
@@ -250,7 +260,11 @@ impl Episode {
                 sc.robot.levy_max_run,
                 sc.robot.speed,
             );
-            let task = first_task(region, strategy.as_ref());
+            let task = if allocation_kind.is_some() {
+                Task::PS
+            } else {
+                first_task(region, strategy.as_ref())
+            };
             let give_up_u = rng.random::<f64>();
             robots.push(Robot {
                 id: i,
@@ -273,7 +287,8 @@ impl Episode {
                 give_up_rng: stream_rng(cfg.seed, stream::GIVE_UP + u64::from(i)),
             });
         }
-        let tams = Tams::new(&arena);
+        let mut tams = Tams::new(&arena);
+        tams.finite_sources = allocation_kind.is_some();
         // A bad parameter names its own key (`comms.loss`, `gama.beta`); the rest is about
         // the topology itself.
         let comms_err = |e: forage_comms::CommsError| match e {
@@ -291,8 +306,10 @@ impl Episode {
             crate::rng::derive(cfg.seed, stream::TOPOLOGY),
         )
         .map_err(comms_err)?;
+        // Task allocation: one more medium node per room, its TAMs.
+        let nodes = n as usize + allocation_kind.map_or(0, |_| Allocation::TAM_NODES);
         let medium = Medium::new(
-            n as usize,
+            nodes,
             &sc.comms,
             crate::rng::derive(cfg.seed, stream::MEDIUM),
         )
@@ -322,7 +339,18 @@ impl Episode {
             degrees: cfg.degree_series.then(DegreeSeries::default),
             digest: cfg.trace_every.map(TraceDigest::new),
         };
+        let allocation = allocation_kind.map(|kind| {
+            let rooms: Vec<Region> = robots.iter().map(|r| r.region).collect();
+            Box::new(Allocation::new(
+                kind,
+                &sc.allocation,
+                &rooms,
+                stream_rng(cfg.seed, stream::PRODUCTION),
+                arena.doors.len(),
+            ))
+        });
         Ok(Episode {
+            allocation,
             steps,
             arena,
             world,
@@ -357,6 +385,10 @@ impl Episode {
 
     /// Advances one step, showing it to `extra` observers as well as the built-in ones.
     pub fn step_with(&mut self, extra: &mut [&mut dyn Observer]) {
+        if self.allocation.is_some() {
+            self.step_allocation(extra);
+            return;
+        }
         let cache_delay = self.schedule.delay_at(self.t);
         self.hear(extra);
         self.events.clear();
@@ -399,6 +431,61 @@ impl Episode {
         let mut rec = std::mem::take(&mut self.recorders);
         {
             let view = self.view(cache_delay);
+            rec.each(|o| o.on_step(&view));
+            for o in extra.iter_mut() {
+                o.on_step(&view);
+            }
+        }
+        self.recorders = rec;
+    }
+
+    /// One step of the task-allocation model (`allocation/mod.rs` gives the order).
+    fn step_allocation(&mut self, extra: &mut [&mut dyn Observer]) {
+        let Some(mut al) = self.allocation.take() else {
+            return;
+        };
+        self.medium.deliver(self.t, self.topology.as_mut());
+        al.before_controls(self.t, &mut self.tams, &self.arena, &mut self.medium);
+        for i in 0..self.robots.len() {
+            // TAM-Robot updating: read (the learning that uses it is MODEL.md §3.3's).
+            self.medium.drain_inbox(i as u32, &mut self.inbox);
+        }
+        self.events.clear();
+        {
+            let mut cx = StepCx {
+                world: &mut self.world,
+                arena: &self.arena,
+                tams: &mut self.tams,
+                strategy: self.strategy.as_ref(),
+                scenario: &self.cfg.scenario,
+                counters: &mut self.counters,
+                events: &mut self.events,
+                t: self.t,
+                cache_delay: 0,
+                cos_half_fov: self.cos_half_fov,
+                per_look_give_up: false,
+                cycle: Cycle::Direct,
+            };
+            for r in self.robots.iter_mut() {
+                al.step_robot(&mut cx, r, &mut self.medium);
+            }
+        }
+        for k in 0..self.events.len() {
+            let ev = self.events[k];
+            self.recorders.each(|o| o.on_activity_end(&ev));
+            for o in extra.iter_mut() {
+                o.on_activity_end(&ev);
+            }
+        }
+        self.world.step();
+        self.degree_sum += 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
+        self.t += 1;
+        al.after_step(self.t, &self.robots, &mut self.medium);
+        self.allocation = Some(al);
+        self.last_delay = 0;
+        let mut rec = std::mem::take(&mut self.recorders);
+        {
+            let view = self.view(0);
             rec.each(|o| o.on_step(&view));
             for o in extra.iter_mut() {
                 o.on_step(&view);
@@ -690,6 +777,10 @@ impl Episode {
             robot_trace: rec.robot_trace.map(|t| t.rows).unwrap_or_default(),
             frames: rec.frames.map(|f| f.frames).unwrap_or_default(),
             degree_series: rec.degrees.map(|d| d.samples).unwrap_or_default(),
+            allocation: self
+                .allocation
+                .as_ref()
+                .map(|a| a.summary(&self.arena, &self.robots)),
         }
     }
 
@@ -725,8 +816,58 @@ impl Episode {
     pub fn last_events(&self) -> &[ActivityEnd] {
         &self.events
     }
+    /// The task-allocation model's state (`None` for task partitioning).
+    pub fn allocation(&self) -> Option<&Allocation> {
+        self.allocation.as_deref()
+    }
+
     /// Objects carried by robots now.
     pub fn objects_carried(&self) -> u64 {
         self.robots.iter().filter(|r| r.carrying).count() as u64
+    }
+}
+
+/// The strategy must be one of the scenario's model (MODEL.md §2.5 or §3.4), and an
+/// allocation team must be the sum of `allocation.start`. Returns the allocation strategy of
+/// an allocation scenario.
+fn check_model(
+    sc: &Scenario,
+    src: &str,
+    strategy: &StrategySpec,
+    n: u32,
+) -> Result<Option<forage_decision::AllocationKind>, CoreError> {
+    match (sc.model, strategy.allocation()) {
+        (ModelKind::Partition, None) => Ok(None),
+        (ModelKind::Partition, Some(k)) => Err(CoreError::scenario(
+            src,
+            "strategy",
+            format!(
+                "= {k} is a task-allocation strategy but the scenario's model is partition; allowed: {}",
+                forage_decision::StrategyKind::allowed()
+            ),
+        )),
+        (ModelKind::Allocation, None) => Err(CoreError::scenario(
+            src,
+            "strategy",
+            format!(
+                "= {} is a task-partitioning strategy but the scenario's model is allocation; allowed: {}",
+                strategy.name(),
+                forage_decision::AllocationKind::allowed()
+            ),
+        )),
+        (ModelKind::Allocation, Some(k)) => {
+            let total: u64 = sc.allocation.start.iter().map(|&s| u64::from(s)).sum();
+            if total != u64::from(n) {
+                return Err(CoreError::scenario(
+                    src,
+                    "allocation.start",
+                    format!(
+                        "= {:?} adds up to {total} robots but the team is {n}; allowed: a start that adds up to the team",
+                        sc.allocation.start
+                    ),
+                ));
+            }
+            Ok(Some(k))
+        }
     }
 }

@@ -2,6 +2,7 @@
 //! episodes and their measures; it composes `forage-physics`, `forage-decision` and
 //! `forage-comms`, which do not know each other.
 
+pub mod allocation;
 pub mod arena;
 pub mod challenge;
 pub mod episode;
@@ -20,7 +21,7 @@ pub use challenge::{BUILTIN_CHALLENGES, Schedule};
 pub use episode::{Episode, EpisodeConfig, EpisodeResult};
 pub use error::CoreError;
 pub use forage_comms::{Detection, TopologySpec};
-pub use forage_decision::StrategyKind;
+pub use forage_decision::{AllocationKind, StrategyKind, StrategySpec};
 pub use measures::{Summary, TimeRow};
 pub use observer::{Observer, StepView};
 pub use scenario::Scenario;

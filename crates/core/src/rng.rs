@@ -48,6 +48,8 @@ pub mod stream {
     pub const TOPOLOGY: u64 = 2;
     /// Message loss.
     pub const MEDIUM: u64 = 3;
+    /// Task allocation: the sources' production draws.
+    pub const PRODUCTION: u64 = 4;
     /// Base of the per-robot dynamics streams (robot i uses ROBOT + i).
     pub const ROBOT: u64 = 1 << 32;
     /// Base of the per-robot give-up streams of the per-look reading (robot i uses

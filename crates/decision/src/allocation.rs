@@ -84,7 +84,9 @@ mod tests {
         for k in AllocationKind::ALL {
             assert_eq!(k.name().parse::<AllocationKind>(), Ok(k));
         }
-        let e = "m-agu".parse::<AllocationKind>().unwrap_err();
+        let e = "m-agu"
+            .parse::<AllocationKind>()
+            .expect_err("a partition strategy is not an allocation one");
         assert_eq!(
             e.to_string(),
             "unknown allocation strategy \"m-agu\"; allowed: stay, move"

@@ -1,7 +1,10 @@
 //! One builder from a front end's run options to an `EpisodeConfig`, for `forage-cli run` and
 //! `forage.run` alike: names as the user gave them, unset options take the scenario's value.
 
-use forage_core::{CoreError, EpisodeConfig, Scenario, StrategyKind, TopologySpec};
+use forage_core::scenario::ModelKind;
+use forage_core::{
+    AllocationKind, CoreError, EpisodeConfig, Scenario, StrategyKind, StrategySpec, TopologySpec,
+};
 
 /// The options of one episode (`forage-cli run`'s flags, `forage.run`'s keywords).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -64,17 +67,20 @@ impl RunOptions {
     /// The episode these options describe (not yet built: `Episode::new` checks the rest).
     pub fn build(&self) -> Result<EpisodeConfig, RunOptionError> {
         let sc = Scenario::load(&self.scenario, &self.set)?;
-        let strategy: StrategyKind = self
+        // A name of either model; whether it fits the scenario's model is the episode's check.
+        let strategy: StrategySpec = self
             .strategy
             .as_deref()
             .unwrap_or(sc.strategy.as_str())
             .parse()
             .map_err(|e| {
-                bad(
-                    "strategy",
-                    e,
-                    StrategyKind::ALL.map(|k| k.name().to_string()).into(),
-                )
+                let allowed = match sc.model {
+                    ModelKind::Partition => StrategyKind::ALL.map(|k| k.name().to_string()).into(),
+                    ModelKind::Allocation => {
+                        AllocationKind::ALL.map(|k| k.name().to_string()).into()
+                    }
+                };
+                bad("strategy", e, allowed)
             })?;
         for (option, every) in [
             ("timeseries_every", self.timeseries_every),

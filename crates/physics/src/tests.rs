@@ -467,9 +467,21 @@ fn doors_stop_every_robot_but_the_crossing_one() {
             w.step();
         }
         let (a, b) = (w.position(stopped), w.position(crossing));
-        assert!(a.x <= 1.0 - R + 0.003, "{mode:?}: stopped at the door, x = {}", a.x);
-        assert!(b.x > 1.5, "{mode:?}: the crossing robot passed, x = {}", b.x);
-        assert!(b.x <= 2.0 - R + 0.003, "{mode:?}: and still meets the wall, x = {}", b.x);
+        assert!(
+            a.x <= 1.0 - R + 0.003,
+            "{mode:?}: stopped at the door, x = {}",
+            a.x
+        );
+        assert!(
+            b.x > 1.5,
+            "{mode:?}: the crossing robot passed, x = {}",
+            b.x
+        );
+        assert!(
+            b.x <= 2.0 - R + 0.003,
+            "{mode:?}: and still meets the wall, x = {}",
+            b.x
+        );
         // Shut again for it: from the far side it now stops at the door.
         w.set_crossing(crossing, false);
         for _ in 0..100 {

@@ -113,7 +113,7 @@ impl Gama {
         let kind = match msg.payload {
             Payload::Hi => HI,
             Payload::Bye => BYE,
-            Payload::Updating { .. } => return,
+            _ => return,
         };
         self.pending.remove(&(msg.from, msg.to, kind));
     }
@@ -238,7 +238,7 @@ impl Topology for Gama {
             Payload::Bye => {
                 self.links.remove(msg.from, msg.to);
             }
-            Payload::Updating { .. } => return,
+            _ => return,
         }
         self.forget(msg);
     }

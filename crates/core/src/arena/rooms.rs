@@ -86,22 +86,57 @@ pub(super) fn build(scenario: &Scenario) -> Arena {
     // toward the room's inside).
     let places: [[DoorPlace; 2]; 3] = [
         [
-            DoorPlace { room: 0, wall: RoomWall::Right, at: s / 2.0, switch_side: -1.0 },
-            DoorPlace { room: 1, wall: RoomWall::Left, at: s / 2.0, switch_side: -1.0 },
+            DoorPlace {
+                room: 0,
+                wall: RoomWall::Right,
+                at: s / 2.0,
+                switch_side: -1.0,
+            },
+            DoorPlace {
+                room: 1,
+                wall: RoomWall::Left,
+                at: s / 2.0,
+                switch_side: -1.0,
+            },
         ],
         [
-            DoorPlace { room: 0, wall: RoomWall::Top, at: c02, switch_side: -1.0 },
-            DoorPlace { room: 2, wall: RoomWall::Bottom, at: c02, switch_side: 1.0 },
+            DoorPlace {
+                room: 0,
+                wall: RoomWall::Top,
+                at: c02,
+                switch_side: -1.0,
+            },
+            DoorPlace {
+                room: 2,
+                wall: RoomWall::Bottom,
+                at: c02,
+                switch_side: 1.0,
+            },
         ],
         [
-            DoorPlace { room: 1, wall: RoomWall::Top, at: c12, switch_side: 1.0 },
-            DoorPlace { room: 2, wall: RoomWall::Bottom, at: c12, switch_side: -1.0 },
+            DoorPlace {
+                room: 1,
+                wall: RoomWall::Top,
+                at: c12,
+                switch_side: 1.0,
+            },
+            DoorPlace {
+                room: 2,
+                wall: RoomWall::Bottom,
+                at: c12,
+                switch_side: -1.0,
+            },
         ],
     ];
     let mut walls = Vec::new();
     // Each room's four walls, with a gap (filled by a door) per door in it.
     for (i, &(x0, x1, y0, y1)) in rooms.iter().enumerate() {
-        for wall in [RoomWall::Left, RoomWall::Right, RoomWall::Bottom, RoomWall::Top] {
+        for wall in [
+            RoomWall::Left,
+            RoomWall::Right,
+            RoomWall::Bottom,
+            RoomWall::Top,
+        ] {
             let gaps: Vec<f64> = places
                 .iter()
                 .flatten()
@@ -136,7 +171,12 @@ pub(super) fn build(scenario: &Scenario) -> Arena {
     for (i, &(x0, x1, y0, y1)) in rooms.iter().enumerate() {
         let room = Region(i as u8);
         for (kind, wall, count, list) in [
-            (ElementKind::Source, al.source_walls[i], al.sources, &mut sources),
+            (
+                ElementKind::Source,
+                al.source_walls[i],
+                al.sources,
+                &mut sources,
+            ),
             (ElementKind::Nest, al.nest_walls[i], al.nests, &mut nests),
         ] {
             for k in 0..count {

@@ -16,6 +16,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "partition-large",
         include_str!("../../../../scenarios/partition-large.toml"),
     ),
+    (
+        "allocation-small",
+        include_str!("../../../../scenarios/allocation-small.toml"),
+    ),
+    (
+        "allocation-large",
+        include_str!("../../../../scenarios/allocation-large.toml"),
+    ),
 ];
 
 /// The built-in names, comma separated (for error messages).

@@ -56,11 +56,17 @@ fn source_and_nest_admit_one_robot_at_a_time() {
 fn a_finite_source_is_empty_after_a_pick_until_it_produces() {
     let mut s = Source::default();
     assert_eq!(s.enter(0, 0, 25), Some(25));
-    assert!(!s.produce(0.0, 1.0), "a full source being served does not produce");
+    assert!(
+        !s.produce(0.0, 1.0),
+        "a full source being served does not produce"
+    );
     s.leave(true);
     assert!(s.empty && !s.is_available());
     assert_eq!(s.enter(1, 30, 25), None, "an empty source admits nobody");
-    assert!(!s.produce(0.5, 0.4), "a draw above the rate produces nothing");
+    assert!(
+        !s.produce(0.5, 0.4),
+        "a draw above the rate produces nothing"
+    );
     assert!(s.empty);
     assert!(s.produce(0.39, 0.4), "a draw below the rate produces");
     assert!(s.is_available());

@@ -1,0 +1,369 @@
+//! The task-allocation model (MODEL.md §3) on the shared engine: the episode keeps the world,
+//! the arena (three rooms, built by `arena::rooms`), the TAMs, the robots and their foraging
+//! controller (`Cycle::Direct`: pick, then drop in a nest of the same room), the medium and
+//! the topology; this module adds what the second model has and the first has not:
+//! production (§3.2), the periods and the TAMs' bookkeeping from "Hi" / "Bye" (§3.3), the
+//! robots' travels between rooms through doors and hallways (`travel.rs`), and the
+//! allocation strategy that sends them.
+//!
+//! Order within a step (after the episode has delivered the messages due): a production tick
+//! (t = 200 j, j >= 1); the TAMs read their inboxes (Hi / Bye); every robot's control step in
+//! id order (a travelling robot's door-and-hallway step, else its foraging step); the physics
+//! step; at a period end (t = 1000 k) the TAMs close the period (U_i, the robot count) and send
+//! "TAM-Robot updating" to the robots they count, then the strategy decides.
+
+mod travel;
+
+use forage_comms::{Medium, Message, Payload};
+use forage_decision::AllocationKind;
+use forage_physics::RobotId;
+use rand::Rng;
+use serde::Serialize;
+
+use crate::arena::{Arena, Region};
+use crate::rng::SimRng;
+use crate::robot::{Mode, Robot, StepCx};
+use crate::scenario::{AllocationParams, ROOMS};
+use crate::tam::Tams;
+
+pub use travel::{Stage, Travel};
+
+/// One closed period (MODEL.md §3.3, §3.5).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PeriodRow {
+    /// Period number, from 1.
+    pub period: u64,
+    /// Its last step (1000 k).
+    pub end_step: u64,
+    /// U_i: objects delivered in each room during the period.
+    pub delivered: [u64; ROOMS],
+    /// Robots in each room at the period end (their floor; robots in a hallway not counted).
+    pub robots: [u32; ROOMS],
+    /// Robots in each room as the TAMs count them from Hi / Bye.
+    pub tam_robots: [i64; ROOMS],
+    /// Robots in a hallway (or at a door) at the period end.
+    pub in_hallways: u32,
+    /// Objects produced in each room during the period.
+    pub produced: [u64; ROOMS],
+}
+
+/// What an allocation episode adds to the summary.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct AllocationSummary {
+    /// The rooms' names.
+    pub rooms: Vec<String>,
+    /// The rooms' production rates, percent.
+    pub rates: Vec<u32>,
+    /// Objects delivered in each room.
+    pub delivered_per_room: Vec<u64>,
+    /// Completed travels (arrivals in another room).
+    pub travels: u64,
+    /// Travels that turned back in a hallway (`allocation.hallway_timeout`).
+    pub failed_travels: u64,
+    /// Objects produced (sources start full: their first objects are not counted).
+    pub produced: u64,
+    /// Robots in each room at the end.
+    pub final_robots: Vec<u32>,
+    /// Every closed period.
+    pub periods: Vec<PeriodRow>,
+}
+
+/// The allocation model's state in one episode.
+#[derive(Clone, Debug)]
+pub struct Allocation {
+    kind: AllocationKind,
+    params: AllocationParams,
+    /// The TAM node of room i in the medium is `n + i`.
+    n: u32,
+    production_rng: SimRng,
+    /// Each robot's travel, if it is on its way to another room.
+    pub(crate) travel: Vec<Option<Travel>>,
+    /// A robot told to move that first delivers what it carries: the room it goes to.
+    ordered: Vec<Option<Region>>,
+    /// The robot passing through each door, if any (one robot per opening).
+    pub(crate) door_holder: Vec<Option<u32>>,
+    /// Each room's robot count from Hi / Bye.
+    tam_count: [i64; ROOMS],
+    /// Each room's TAMs' roster (robot ids they count), for TAM-Robot updating.
+    roster: [Vec<bool>; ROOMS],
+    /// This period's deliveries and production per room.
+    period_delivered: [u64; ROOMS],
+    period_produced: [u64; ROOMS],
+    /// Every delivery per room.
+    delivered: [u64; ROOMS],
+    produced: u64,
+    travels: u64,
+    failed_travels: u64,
+    periods: Vec<PeriodRow>,
+    inbox: Vec<Message>,
+}
+
+impl Allocation {
+    /// The model for a team of `n` robots whose rooms at step 0 are `rooms` (the TAMs know
+    /// them from the start).
+    pub fn new(
+        kind: AllocationKind,
+        params: &AllocationParams,
+        rooms: &[Region],
+        production_rng: SimRng,
+        doors: usize,
+    ) -> Allocation {
+        let n = rooms.len();
+        let mut roster: [Vec<bool>; ROOMS] = std::array::from_fn(|_| vec![false; n]);
+        let mut tam_count = [0i64; ROOMS];
+        for (i, r) in rooms.iter().enumerate() {
+            roster[r.index()][i] = true;
+            tam_count[r.index()] += 1;
+        }
+        Allocation {
+            kind,
+            params: params.clone(),
+            n: n as u32,
+            production_rng,
+            travel: vec![None; n],
+            ordered: vec![None; n],
+            door_holder: vec![None; doors],
+            tam_count,
+            roster,
+            period_delivered: [0; ROOMS],
+            period_produced: [0; ROOMS],
+            delivered: [0; ROOMS],
+            produced: 0,
+            travels: 0,
+            failed_travels: 0,
+            periods: Vec::new(),
+            inbox: Vec::new(),
+        }
+    }
+
+    /// The room of robot `i` at step 0 under `start` (robots 0.. fill room 0 first).
+    pub fn start_room(start: &[u32], i: u32) -> Region {
+        let mut acc = 0u32;
+        for (k, &s) in start.iter().enumerate() {
+            acc += s;
+            if i < acc {
+                return Region(k as u8);
+            }
+        }
+        Region((start.len().saturating_sub(1)) as u8)
+    }
+
+    /// Medium nodes the model needs besides the robots: one per room's TAMs.
+    pub const TAM_NODES: usize = ROOMS;
+
+    /// Before the control steps of step `t`: a production tick, and the TAMs' inboxes.
+    pub fn before_controls(&mut self, t: u64, tams: &mut Tams, arena: &Arena, medium: &mut Medium) {
+        if t > 0 && t.is_multiple_of(self.params.production_interval) {
+            for (s, &e) in tams.sources.iter_mut().zip(&arena.sources) {
+                let room = arena.elements[e].region.index();
+                let rate = f64::from(self.params.rates[room]) / 100.0;
+                // One draw per source per tick, empty or not, so a source's draws do not
+                // depend on the others' state.
+                let u = self.production_rng.random::<f64>();
+                if s.produce(u, rate) {
+                    self.period_produced[room] += 1;
+                    self.produced += 1;
+                }
+            }
+        }
+        for room in 0..ROOMS {
+            medium.drain_inbox(self.n + room as u32, &mut self.inbox);
+            for m in &self.inbox {
+                match m.payload {
+                    Payload::RoomHi { room } => {
+                        let k = usize::from(room);
+                        self.tam_count[k] += 1;
+                        if let Some(x) = self.roster[k].get_mut(m.from as usize) {
+                            *x = true;
+                        }
+                    }
+                    Payload::RoomBye { room } => {
+                        let k = usize::from(room);
+                        self.tam_count[k] -= 1;
+                        if let Some(x) = self.roster[k].get_mut(m.from as usize) {
+                            *x = false;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+
+    /// Robot `r`'s control step: its travel if it is travelling (or may now set off), else
+    /// its foraging step. Deliveries are counted for the room it is in.
+    pub fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium) {
+        let i = r.id as usize;
+        if self.travel[i].is_none()
+            && let Some(to) = self.ordered[i]
+            && !r.carrying
+            && matches!(
+                r.mode,
+                Mode::Explore | Mode::Approach { .. } | Mode::Queue { .. }
+            )
+        {
+            self.ordered[i] = None;
+            self.set_off(cx, r, to);
+        }
+        if self.travel[i].is_some() {
+            self.travel_step(cx, r, medium);
+            return;
+        }
+        let before = cx.counters.delivered;
+        cx.step(r);
+        let got = cx.counters.delivered - before;
+        if got > 0 {
+            let room = r.region.index();
+            self.delivered[room] += got;
+            self.period_delivered[room] += got;
+        }
+    }
+
+    /// After the physics step, with the clock at `t` (the step just simulated is `t - 1`): at
+    /// a period end, close the period, send TAM-Robot updating, and let the strategy decide.
+    pub fn after_step(&mut self, t: u64, robots: &[Robot], medium: &mut Medium) {
+        if t == 0 || !t.is_multiple_of(self.params.period) {
+            return;
+        }
+        let mut count = [0u32; ROOMS];
+        let mut in_hallways = 0;
+        for (i, r) in robots.iter().enumerate() {
+            if self.travel[i].as_ref().is_some_and(Travel::left_room) {
+                in_hallways += 1;
+            } else {
+                count[r.region.index()] += 1;
+            }
+        }
+        let period = t / self.params.period;
+        self.periods.push(PeriodRow {
+            period,
+            end_step: t,
+            delivered: self.period_delivered,
+            robots: count,
+            tam_robots: self.tam_count,
+            in_hallways,
+            produced: self.period_produced,
+        });
+        // TAM-Robot updating (the robots' payday): U_i and s_i (no s_i is learned yet in this
+        // part of the model: NaN).
+        for room in 0..ROOMS {
+            let payload = Payload::TamRobot {
+                room: room as u8,
+                utility: self.period_delivered[room] as f64,
+                marginal: f64::NAN,
+            };
+            for (i, &here) in self.roster[room].iter().enumerate() {
+                if here {
+                    medium.send(
+                        t,
+                        Message {
+                            from: self.n + room as u32,
+                            to: i as u32,
+                            payload,
+                        },
+                    );
+                }
+            }
+        }
+        self.period_delivered = [0; ROOMS];
+        self.period_produced = [0; ROOMS];
+        self.decide(period, robots);
+    }
+
+    /// The strategy's decision at the end of period `period`.
+    fn decide(&mut self, period: u64, robots: &[Robot]) {
+        match self.kind {
+            AllocationKind::Stay => {}
+            AllocationKind::Move => {
+                if !period.is_multiple_of(u64::from(self.params.move_every)) {
+                    return;
+                }
+                for room in 0..ROOMS {
+                    let to = Region(((room + 1) % ROOMS) as u8);
+                    let movers = robots
+                        .iter()
+                        .filter(|r| {
+                            let i = r.id as usize;
+                            r.region.index() == room
+                                && self.travel[i].is_none()
+                                && self.ordered[i].is_none()
+                        })
+                        .take(self.params.move_count as usize)
+                        .map(|r| r.id as usize)
+                        .collect::<Vec<_>>();
+                    for i in movers {
+                        self.ordered[i] = Some(to);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The robot counts of the rooms now, from the floor (robots in a hallway not counted).
+    pub fn true_counts(&self, robots: &[Robot]) -> [u32; ROOMS] {
+        let mut count = [0u32; ROOMS];
+        for (i, r) in robots.iter().enumerate() {
+            if !self.travel[i].as_ref().is_some_and(Travel::left_room) {
+                count[r.region.index()] += 1;
+            }
+        }
+        count
+    }
+
+    /// The TAMs' counts now.
+    pub fn tam_counts(&self) -> [i64; ROOMS] {
+        self.tam_count
+    }
+
+    /// Whether robot `i` is travelling.
+    pub fn is_travelling(&self, i: usize) -> bool {
+        self.travel[i].is_some()
+    }
+
+    /// Robot `i`'s travel, if any.
+    pub fn travel_of(&self, i: usize) -> Option<&Travel> {
+        self.travel[i].as_ref()
+    }
+
+    /// Objects produced so far.
+    pub fn produced(&self) -> u64 {
+        self.produced
+    }
+
+    /// The summary at the end of the episode.
+    pub fn summary(&self, arena: &Arena, robots: &[Robot]) -> AllocationSummary {
+        AllocationSummary {
+            rooms: arena.region_names.clone(),
+            rates: self.params.rates.clone(),
+            delivered_per_room: self.delivered.to_vec(),
+            travels: self.travels,
+            failed_travels: self.failed_travels,
+            produced: self.produced,
+            final_robots: self.true_counts(robots).to_vec(),
+            periods: self.periods.clone(),
+        }
+    }
+
+    /// Sends a robot-TAM message from robot `from` to room `room`'s TAMs.
+    fn tell_tams(&self, medium: &mut Medium, t: u64, from: u32, room: Region, hi: bool) {
+        let room8 = room.0;
+        let payload = if hi {
+            Payload::RoomHi { room: room8 }
+        } else {
+            Payload::RoomBye { room: room8 }
+        };
+        medium.send(
+            t,
+            Message {
+                from,
+                to: self.n + u32::from(room8),
+                payload,
+            },
+        );
+    }
+
+    /// Robot `id`'s physics handle.
+    fn body(id: u32) -> RobotId {
+        RobotId(id)
+    }
+}

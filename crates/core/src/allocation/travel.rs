@@ -1,0 +1,307 @@
+//! A robot's travel to another room (MODEL.md §3.1, §3.3 "Doors"): it searches its room for
+//! the switch of the door toward the chosen room (seen as any element: vision range, field of
+//! view, line of sight; a robot standing at the switch hides it), waits there while the door
+//! opens (`allocation.door_open_steps`; one robot per opening), drives through the hallway on
+//! its lane (a physical corridor: it meets the robots in it), passes the far door (which opens
+//! for it when nobody else is passing it), and arrives. "Bye" to the old room's TAMs when it
+//! has passed its door, "Hi" to the new room's on arrival. A robot that has not arrived within
+//! `allocation.hallway_timeout` steps of leaving the switch turns back (a failed travel) and
+//! returns to its room ("Hi" again if it had said "Bye").
+
+use forage_comms::Medium;
+use forage_decision::Task;
+use forage_physics::{Sight, Vec2};
+
+use super::Allocation;
+use crate::arena::Region;
+use crate::robot::{Mode, Robot, StepCx};
+
+/// Where a travelling robot is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stage {
+    /// Exploring its room for the switch.
+    Seek,
+    /// Steering to the switch it saw at `last_seen`.
+    Approach {
+        /// The step it last saw the switch.
+        last_seen: u64,
+    },
+    /// At the switch: waiting for the door (held by someone else: `opens` is `None`) or for it
+    /// to open at step `opens`.
+    AtSwitch {
+        /// The step the door is open for it.
+        opens: Option<u64>,
+    },
+    /// Through the door and along the hallway.
+    Hall {
+        /// The step it left the switch (or turned back).
+        since: u64,
+        /// Whether it is past its own door (it said "Bye").
+        passed: bool,
+        /// Whether it holds the door it is heading for (the far one; its own when back).
+        holds_target: bool,
+        /// Whether it turned back.
+        back: bool,
+        /// 0: heading for the point in front of its own door; 1: for the point past the
+        /// target door.
+        leg: u8,
+    },
+}
+
+/// One travel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Travel {
+    /// The room it left.
+    pub from: Region,
+    /// The room it is going to.
+    pub to: Region,
+    /// Its own door (in `from`).
+    pub door: usize,
+    /// Where it is.
+    pub stage: Stage,
+}
+
+impl Travel {
+    /// Whether the robot is out of its room (past its door, in the hallway).
+    pub fn left_room(&self) -> bool {
+        matches!(self.stage, Stage::Hall { passed: true, .. })
+    }
+}
+
+/// How far into a room the travel's end points are, beyond the robot's radius.
+const INTO_ROOM: f32 = 0.08;
+/// How far from a door's face a robot in the hallway asks for it.
+const ASK_DOOR: f32 = 0.1;
+
+impl Allocation {
+    /// Robot `r` sets off for room `to`.
+    pub(super) fn set_off(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, to: Region) {
+        let Some(door) = cx.arena.door_toward(r.region, to) else {
+            return;
+        };
+        r.mode = Mode::Explore;
+        cx.start_run(r);
+        self.travel[r.id as usize] = Some(Travel {
+            from: r.region,
+            to,
+            door,
+            stage: Stage::Seek,
+        });
+    }
+
+    /// One control step of a travelling robot.
+    pub(super) fn travel_step(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium) {
+        let i = r.id as usize;
+        let Some(mut tr) = self.travel[i] else {
+            return;
+        };
+        let id = Allocation::body(r.id);
+        let pos = cx.world.position(id);
+        let door = cx.arena.doors[tr.door];
+        let switch = door.switch;
+        let spot = cx.arena.elements[switch].spot;
+        let p = &cx.scenario.robot;
+        let looks = (cx.t + u64::from(r.id)).is_multiple_of(u64::from(p.look_interval));
+        match tr.stage {
+            Stage::Seek | Stage::Approach { .. } => {
+                cx.counters.steps_searching += 1;
+                let sight = if looks {
+                    sight(cx, r, pos, cx.arena.elements[switch].view_point)
+                } else {
+                    None
+                };
+                if sight == Some(false) {
+                    cx.counters.blocked_sightings += 1;
+                }
+                let seen = sight == Some(true);
+                let free = cx.tams.landmark_occupant[switch].is_none();
+                if seen && free {
+                    tr.stage = Stage::Approach { last_seen: cx.t };
+                }
+                match tr.stage {
+                    Stage::Approach { last_seen } => {
+                        if cx.t - last_seen > p.approach_memory.max(u64::from(p.look_interval)) {
+                            tr.stage = Stage::Seek;
+                            cx.explore(r);
+                        } else if cx.steer_to(r, pos, spot) {
+                            if cx.tams.landmark_occupant[switch].is_none() {
+                                cx.tams.landmark_occupant[switch] = Some(r.id);
+                                tr.stage = Stage::AtSwitch { opens: None };
+                            } else {
+                                tr.stage = Stage::Seek;
+                                r.heading += std::f32::consts::PI;
+                                cx.start_run(r);
+                            }
+                        }
+                    }
+                    _ => cx.explore(r),
+                }
+            }
+            Stage::AtSwitch { opens } => {
+                cx.world.set_velocity(id, Vec2::ZERO);
+                match opens {
+                    None => {
+                        if self.door_holder[tr.door].is_none() {
+                            self.door_holder[tr.door] = Some(r.id);
+                            tr.stage = Stage::AtSwitch {
+                                opens: Some(cx.t + cx.scenario.allocation.door_open_steps),
+                            };
+                        }
+                    }
+                    Some(at) if cx.t >= at => {
+                        cx.tams.landmark_occupant[switch] = None;
+                        cx.world.set_crossing(id, true);
+                        tr.stage = Stage::Hall {
+                            since: cx.t,
+                            passed: false,
+                            holds_target: false,
+                            back: false,
+                            leg: 0,
+                        };
+                    }
+                    Some(_) => {}
+                }
+            }
+            Stage::Hall { .. } => {
+                self.hall_step(cx, r, medium, &mut tr, pos);
+                if self.travel[i].is_none() {
+                    return;
+                }
+            }
+        }
+        self.travel[i] = Some(tr);
+    }
+
+    /// A step in the hallway.
+    fn hall_step(
+        &mut self,
+        cx: &mut StepCx<'_>,
+        r: &mut Robot,
+        medium: &mut Medium,
+        tr: &mut Travel,
+        pos: Vec2,
+    ) {
+        let Stage::Hall {
+            mut since,
+            mut passed,
+            mut holds_target,
+            mut back,
+            mut leg,
+        } = tr.stage
+        else {
+            return;
+        };
+        let id = Allocation::body(r.id);
+        cx.counters.steps_on_path += 1;
+        let near = cx.arena.doors[tr.door];
+        let h = cx.arena.hallways[near.hallway];
+        let end = usize::from(h.doors[1] == tr.door);
+        let far_index = h.doors[1 - end];
+        let far = cx.arena.doors[far_index];
+        let radius = cx.scenario.robot.radius as f32;
+        let wall = cx.scenario.arena.wall_thickness as f32;
+        let axis = if end == 0 { h.axis } else { -h.axis };
+        // Distance travelled along the hallway from its own door's face.
+        let s = (pos - near.mouth).dot(axis);
+        if !back && cx.t - since > cx.scenario.allocation.hallway_timeout {
+            // Turn back: give up the far door, head for its own.
+            back = true;
+            since = cx.t;
+            if holds_target {
+                self.door_holder[far_index] = None;
+            }
+            holds_target = self.door_holder[tr.door] == Some(r.id);
+            leg = 1;
+        }
+        if !passed && !back && s > radius + wall + 0.01 {
+            passed = true;
+            if self.door_holder[tr.door] == Some(r.id) {
+                self.door_holder[tr.door] = None;
+            }
+            self.tell_tams(medium, cx.t, r.id, tr.from, false);
+        }
+        // The door it heads for, and the point past it.
+        let (target_index, target, lane, dist_to_target) = if back {
+            (tr.door, near, h.lane_offset(1 - end), s)
+        } else {
+            (far_index, far, h.lane_offset(end), h.length - s)
+        };
+        let goal = if leg == 0 {
+            near.mouth + near.inward * (radius + 0.02) + lane
+        } else {
+            target.mouth + target.inward * (radius + INTO_ROOM) + lane
+        };
+        let mut wait = false;
+        if !holds_target && leg == 1 && dist_to_target < radius + ASK_DOOR && (passed || !back) {
+            match self.door_holder[target_index] {
+                None => {
+                    self.door_holder[target_index] = Some(r.id);
+                    holds_target = true;
+                }
+                Some(x) if x == r.id => holds_target = true,
+                Some(_) => wait = true,
+            }
+        }
+        if back && !passed {
+            // It never left its room: it still holds its own door.
+            holds_target = true;
+        }
+        if wait {
+            cx.world.set_velocity(id, Vec2::ZERO);
+        } else if cx.steer_to(r, pos, goal) {
+            if leg == 0 {
+                leg = 1;
+            } else {
+                // Arrived (in the new room, or back in its own).
+                if self.door_holder[target_index] == Some(r.id) {
+                    self.door_holder[target_index] = None;
+                }
+                cx.world.set_crossing(id, false);
+                let room = if back { tr.from } else { tr.to };
+                if back {
+                    self.failed_travels += 1;
+                    if passed {
+                        self.tell_tams(medium, cx.t, r.id, room, true);
+                    }
+                } else {
+                    self.travels += 1;
+                    self.tell_tams(medium, cx.t, r.id, room, true);
+                }
+                r.region = room;
+                r.mode = Mode::Explore;
+                r.heading = libm::atan2f(target.inward.y, target.inward.x);
+                cx.start_run(r);
+                cx.start_activity(r, Task::PS);
+                self.travel[r.id as usize] = None;
+                return;
+            }
+        }
+        tr.stage = Stage::Hall {
+            since,
+            passed,
+            holds_target,
+            back,
+            leg,
+        };
+    }
+}
+
+/// What robot `r` at `pos` sees of `point`: `None` outside the vision range or the field of
+/// view or behind a wall or door, `Some(false)` hidden by a robot, `Some(true)` in sight.
+fn sight(cx: &StepCx<'_>, r: &Robot, pos: Vec2, point: Vec2) -> Option<bool> {
+    let p = &cx.scenario.robot;
+    let dv = point - pos;
+    let d = dv.length();
+    if d > p.vision_range as f32 {
+        return None;
+    }
+    let fwd = Vec2::new(libm::cosf(r.heading), libm::sinf(r.heading));
+    if d > 1e-4 && fwd.dot(dv) < cx.cos_half_fov * d {
+        return None;
+    }
+    match cx.world.line_of_sight(Allocation::body(r.id), point) {
+        Sight::Clear => Some(true),
+        Sight::Robot(_) => Some(false),
+        Sight::Wall => None,
+    }
+}
