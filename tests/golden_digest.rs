@@ -179,3 +179,48 @@ fn thread_count_does_not_change_results() {
         assert_eq!(x.counters, y.counters);
     }
 }
+
+/// The behaviour keys of the task-allocation world (MODEL.md §3): physics modes, the doors
+/// and hallways, production and periods.
+const PINNED_ALLOCATION: &[&str] = &[
+    "physics.mode=solver",
+    "physics.tam_robots=parked",
+    "allocation.door_open_steps=30",
+    "allocation.hallway_timeout=600",
+    "allocation.production_interval=200",
+    "allocation.period=1000",
+    "allocation.move_every=1",
+    "allocation.move_count=1",
+];
+
+/// `allocation-small` under the `move` test strategy, seed 7, 4,000 steps.
+const GOLDEN_ALLOCATION_MOVE: u64 = 9_917_710_126_797_879_022;
+
+fn allocation_config(seed: u64) -> EpisodeConfig {
+    let sets: Vec<String> = PINNED_ALLOCATION.iter().map(|s| s.to_string()).collect();
+    let sc = Scenario::load("allocation-small", &sets).expect("built-in scenario");
+    let mut cfg = EpisodeConfig::new(sc, forage::AllocationKind::Move, "constant-short", seed);
+    cfg.steps = Some(4_000);
+    cfg.trace_every = Some(100);
+    cfg
+}
+
+#[test]
+fn the_allocation_golden_digest_with_1_and_2_threads() {
+    let configs: Vec<EpisodeConfig> = (0..4).map(|s| allocation_config(7 + s)).collect();
+    let one = run_all(configs.clone(), 1).expect("one thread");
+    let two = run_all(configs, 2).expect("two threads");
+    for (x, y) in one.iter().zip(&two) {
+        assert_eq!(x.trace_digest, y.trace_digest);
+        assert_eq!(x.counters, y.counters);
+        assert_eq!(x.allocation, y.allocation);
+    }
+    assert_ne!(one[0].trace_digest, one[1].trace_digest, "seeds differ");
+    let travels = one[0].allocation.as_ref().map_or(0, |a| a.travels);
+    assert!(travels > 0, "the move strategy moved robots");
+    assert_eq!(
+        one[0].trace_digest,
+        Some(GOLDEN_ALLOCATION_MOVE),
+        "allocation golden digest"
+    );
+}

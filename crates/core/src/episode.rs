@@ -445,7 +445,7 @@ impl Episode {
             return;
         };
         self.medium.deliver(self.t, self.topology.as_mut());
-        al.before_controls(self.t, &mut self.tams, &self.arena, &mut self.medium);
+        al.before_controls(&mut self.medium);
         for i in 0..self.robots.len() {
             // TAM-Robot updating: read (the learning that uses it is MODEL.md §3.3's).
             self.medium.drain_inbox(i as u32, &mut self.inbox);
@@ -480,7 +480,13 @@ impl Episode {
         self.world.step();
         self.degree_sum += 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
         self.t += 1;
-        al.after_step(self.t, &self.robots, &mut self.medium);
+        al.after_step(
+            self.t,
+            &self.robots,
+            &mut self.tams,
+            &self.arena,
+            &mut self.medium,
+        );
         self.allocation = Some(al);
         self.last_delay = 0;
         let mut rec = std::mem::take(&mut self.recorders);
@@ -819,6 +825,12 @@ impl Episode {
     /// The task-allocation model's state (`None` for task partitioning).
     pub fn allocation(&self) -> Option<&Allocation> {
         self.allocation.as_deref()
+    }
+
+    /// The task-allocation model's state, to change (tests).
+    #[cfg(test)]
+    pub(crate) fn allocation_mut(&mut self) -> Option<&mut Allocation> {
+        self.allocation.as_deref_mut()
     }
 
     /// Objects carried by robots now.

@@ -6,13 +6,17 @@
 //! robots' travels between rooms through doors and hallways (`travel.rs`), and the
 //! allocation strategy that sends them.
 //!
-//! Order within a step (after the episode has delivered the messages due): a production tick
-//! (t = 200 j, j >= 1); the TAMs read their inboxes (Hi / Bye); every robot's control step in
-//! id order (a travelling robot's door-and-hallway step, else its foraging step); the physics
-//! step; at a period end (t = 1000 k) the TAMs close the period (U_i, the robot count) and send
-//! "TAM-Robot updating" to the robots they count, then the strategy decides.
+//! Order within a step (after the episode has delivered the messages due): the TAMs read their
+//! inboxes (Hi / Bye); every robot's control step in id order (a travelling robot's
+//! door-and-hallway step, else its foraging step); the physics step; then, with the clock at
+//! t: a production tick (t = 200 j, j >= 1), and at a period end (t = 1000 k) the TAMs close
+//! the period (U_i, the robot count) and send "TAM-Robot updating" to the robots they count,
+//! then the strategy decides.
 
 mod travel;
+
+#[cfg(test)]
+mod tests;
 
 use forage_comms::{Medium, Message, Payload};
 use forage_decision::AllocationKind;
@@ -88,12 +92,12 @@ pub struct Allocation {
     roster: [Vec<bool>; ROOMS],
     /// This period's deliveries and production per room.
     period_delivered: [u64; ROOMS],
-    period_produced: [u64; ROOMS],
+    pub(crate) period_produced: [u64; ROOMS],
     /// Every delivery per room.
     delivered: [u64; ROOMS],
     produced: u64,
-    travels: u64,
-    failed_travels: u64,
+    pub(crate) travels: u64,
+    pub(crate) failed_travels: u64,
     periods: Vec<PeriodRow>,
     inbox: Vec<Message>,
 }
@@ -151,21 +155,27 @@ impl Allocation {
     /// Medium nodes the model needs besides the robots: one per room's TAMs.
     pub const TAM_NODES: usize = ROOMS;
 
-    /// Before the control steps of step `t`: a production tick, and the TAMs' inboxes.
-    pub fn before_controls(&mut self, t: u64, tams: &mut Tams, arena: &Arena, medium: &mut Medium) {
-        if t > 0 && t.is_multiple_of(self.params.production_interval) {
-            for (s, &e) in tams.sources.iter_mut().zip(&arena.sources) {
-                let room = arena.elements[e].region.index();
-                let rate = f64::from(self.params.rates[room]) / 100.0;
-                // One draw per source per tick, empty or not, so a source's draws do not
-                // depend on the others' state.
-                let u = self.production_rng.random::<f64>();
-                if s.produce(u, rate) {
-                    self.period_produced[room] += 1;
-                    self.produced += 1;
-                }
+    /// A production tick when the clock reaches `t` (t = 200 j, j >= 1, after the step
+    /// `t - 1`: a tick at 1000 k belongs to the period it ends, MODEL.md §3.3).
+    pub(crate) fn produce(&mut self, t: u64, tams: &mut Tams, arena: &Arena) {
+        if t == 0 || !t.is_multiple_of(self.params.production_interval) {
+            return;
+        }
+        for (s, &e) in tams.sources.iter_mut().zip(&arena.sources) {
+            let room = arena.elements[e].region.index();
+            let rate = f64::from(self.params.rates[room]) / 100.0;
+            // One draw per source per tick, empty or not, so a source's draws do not depend
+            // on the others' state.
+            let u = self.production_rng.random::<f64>();
+            if s.produce(u, rate) {
+                self.period_produced[room] += 1;
+                self.produced += 1;
             }
         }
+    }
+
+    /// Before the control steps: the TAMs read their inboxes (Hi / Bye).
+    pub fn before_controls(&mut self, medium: &mut Medium) {
         for room in 0..ROOMS {
             medium.drain_inbox(self.n + room as u32, &mut self.inbox);
             for m in &self.inbox {
@@ -219,9 +229,18 @@ impl Allocation {
         }
     }
 
-    /// After the physics step, with the clock at `t` (the step just simulated is `t - 1`): at
-    /// a period end, close the period, send TAM-Robot updating, and let the strategy decide.
-    pub fn after_step(&mut self, t: u64, robots: &[Robot], medium: &mut Medium) {
+    /// After the physics step, with the clock at `t` (the step just simulated is `t - 1`): a
+    /// production tick; at a period end, close the period, send TAM-Robot updating, and let
+    /// the strategy decide.
+    pub fn after_step(
+        &mut self,
+        t: u64,
+        robots: &[Robot],
+        tams: &mut Tams,
+        arena: &Arena,
+        medium: &mut Medium,
+    ) {
+        self.produce(t, tams, arena);
         if t == 0 || !t.is_multiple_of(self.params.period) {
             return;
         }

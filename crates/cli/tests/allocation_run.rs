@@ -1,0 +1,135 @@
+//! The task-allocation world through the binary (MODEL.md §3): `run` on both built-in
+//! allocation scenarios, and the bad input of the second model (a rate outside 0..100, a start
+//! that does not add up to the team, a strategy of the other model): exit 2, one line naming
+//! the key, no output file.
+#![allow(
+    clippy::unwrap_used,
+    reason = "a test that cannot start the binary or parse its output should fail loudly"
+)]
+
+use std::process::Command;
+
+fn forage(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_forage-cli"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn run_prints_the_rooms_travels_and_periods_of_both_scenarios() {
+    for (scenario, robots, start) in [
+        ("allocation-small", 16, [5, 5, 6]),
+        ("allocation-large", 32, [1, 15, 16]),
+    ] {
+        let out = forage(&[
+            "run",
+            "--scenario",
+            scenario,
+            "--strategy",
+            "move",
+            "--steps",
+            "3000",
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["robots"], robots);
+        let al = &v["allocation"];
+        let periods = al["periods"].as_array().unwrap();
+        assert_eq!(periods.len(), 3, "{scenario}: three periods of 1,000 steps");
+        assert_eq!(periods[0]["end_step"], 1000);
+        let delivered: u64 = al["delivered_per_room"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|d| d.as_u64().unwrap())
+            .sum();
+        assert_eq!(v["delivered"].as_u64().unwrap(), delivered);
+        let final_robots: u64 = al["final_robots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|d| d.as_u64().unwrap())
+            .sum();
+        assert!(
+            final_robots <= robots,
+            "{scenario}: robots in rooms {final_robots}"
+        );
+        assert!(
+            al["travels"].as_u64().unwrap() > 0,
+            "{scenario}: move moved robots"
+        );
+        // The stay strategy keeps the start distribution at every period end.
+        let out = forage(&["run", "--scenario", scenario, "--steps", "2000", "--json"]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        for p in v["allocation"]["periods"].as_array().unwrap() {
+            assert_eq!(
+                p["robots"],
+                serde_json::json!(start),
+                "{scenario} under stay"
+            );
+            assert_eq!(p["tam_robots"], serde_json::json!(start));
+        }
+        // The text summary has one line per period.
+        let out = forage(&["run", "--scenario", scenario, "--steps", "2000"]);
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(text.contains("travels"), "{text}");
+        assert_eq!(
+            text.lines()
+                .filter(|l| l.trim_start().starts_with("2  "))
+                .count(),
+            1,
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn bad_allocation_input_is_one_line_naming_the_key_and_writes_nothing() {
+    let dir = std::env::temp_dir().join(format!("forage-alloc-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ts = dir.join("ts.csv");
+    let ts = ts.to_str().unwrap();
+    for (args, names) in [
+        (
+            vec!["--set", "allocation.rates=[20,40,180]"],
+            "`allocation.rates[2]` = 180; allowed: a percentage 0 to 100",
+        ),
+        (
+            vec!["--set", "allocation.start=[5,5,5]"],
+            "`allocation.start`",
+        ),
+        (vec!["--robots", "17"], "`allocation.start`"),
+        (vec!["--strategy", "m-agu"], "allowed: stay, move"),
+        (
+            vec!["--set", "allocation.rates=[20,40]"],
+            "exactly 3, one per room",
+        ),
+        (
+            vec![
+                "--set",
+                "allocation.source_walls=[\"right\",\"right\",\"top\"]",
+            ],
+            "holds a door",
+        ),
+    ] {
+        let mut all = vec!["run", "--scenario", "allocation-small", "--timeseries", ts];
+        all.extend(args.iter().copied());
+        let out = forage(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(names), "{args:?}: {err}");
+        assert!(!std::path::Path::new(ts).exists(), "{args:?} wrote {ts}");
+    }
+    let out = forage(&["run", "--scenario", "partition-small", "--strategy", "move"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(err.contains("task-allocation strategy"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,0 +1,232 @@
+//! The allocation world's invariants and rules (MODEL.md §3.1-3.3): production statistics,
+//! the TAMs' Hi/Bye bookkeeping, one robot per door opening, the turn-back of a blocked
+//! hallway, conservation of robots and objects, and determinism.
+
+use forage_comms::Medium;
+use forage_decision::AllocationKind;
+
+use super::{Allocation, Stage};
+use crate::arena::{Arena, Region};
+use crate::rng::{stream, stream_rng};
+use crate::robot::Mode;
+use crate::scenario::Scenario;
+use crate::{Episode, EpisodeConfig};
+
+fn scenario(name: &str, sets: &[&str]) -> Scenario {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Scenario::load(name, &sets).expect("scenario")
+}
+
+fn episode(name: &str, kind: AllocationKind, seed: u64, sets: &[&str]) -> Episode {
+    let cfg = EpisodeConfig::new(scenario(name, sets), kind, "constant-short", seed);
+    Episode::new(cfg).expect("episode")
+}
+
+/// A room whose sources are all emptied at once after every tick produces 25 * Op objects per
+/// 1,000 steps on average (5 sources, 5 ticks): 25 at 100 %, 5 at 20 %, within 4 binomial
+/// standard errors over 400 periods.
+#[test]
+fn production_matches_its_rate_when_sources_are_emptied_at_once() {
+    for rates in [[100, 20, 60], [0, 40, 80]] {
+        let sets = [format!(
+            "allocation.rates=[{},{},{}]",
+            rates[0], rates[1], rates[2]
+        )];
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let sc = scenario("allocation-small", &sets);
+        let arena = Arena::build(&sc, sc.robots).expect("arena");
+        let mut tams = crate::tam::Tams::new(&arena);
+        tams.finite_sources = true;
+        let mut medium = Medium::new(sc.robots as usize + 3, &sc.comms, 1).expect("medium");
+        let rooms: Vec<Region> = (0..sc.robots)
+            .map(|i| Allocation::start_room(&sc.allocation.start, i))
+            .collect();
+        let mut al = Allocation::new(
+            AllocationKind::Stay,
+            &sc.allocation,
+            &rooms,
+            stream_rng(9, stream::PRODUCTION),
+            arena.doors.len(),
+        );
+        let periods = 400u64;
+        let mut produced = [0u64; 3];
+        for t in 1..=periods * 1000 {
+            for s in tams.sources.iter_mut() {
+                s.empty = true;
+            }
+            al.before_controls(&mut medium);
+            let before = al.period_produced;
+            al.produce(t, &mut tams, &arena);
+            for k in 0..3 {
+                produced[k] += al.period_produced[k] - before[k];
+            }
+        }
+        for k in 0..3 {
+            let p = f64::from(rates[k]) / 100.0;
+            let draws = (periods * 25) as f64;
+            let mean = produced[k] as f64 / periods as f64;
+            let sd = (draws * p * (1.0 - p)).sqrt() / periods as f64;
+            let want = 25.0 * p;
+            assert!(
+                (mean - want).abs() <= 4.0 * sd + 1e-9,
+                "room {k} at {} %: {mean:.3} objects per period, expected {want} (sd {sd:.3})",
+                rates[k]
+            );
+        }
+    }
+}
+
+/// At every period end the TAMs' count of each room equals the true count `latency` steps
+/// earlier (loss 0), over whole `move` episodes; every robot is in exactly one room or one
+/// hallway; at most one robot passes each door opening at a time.
+#[test]
+fn tams_count_what_the_floor_counted_latency_steps_earlier_and_doors_pass_one_robot() {
+    let mut periods = 0;
+    let mut travels = 0;
+    for seed in 1..=3 {
+        let mut ep = episode("allocation-small", AllocationKind::Move, seed, &[]);
+        let latency = scenario("allocation-small", &[]).comms.latency as usize;
+        let mut history: Vec<[u32; 3]> = Vec::new();
+        while ep.t() < ep.steps() {
+            ep.step();
+            let al = ep.allocation().expect("allocation");
+            history.push(al.true_counts(ep.robots()));
+            if ep.t().is_multiple_of(1000) {
+                let past = history[history.len() - 1 - latency];
+                let tams = al.tam_counts().map(|c| c as u32);
+                assert_eq!(tams, past, "seed {seed}, step {}", ep.t());
+                periods += 1;
+            }
+            let mut through = vec![0u32; ep.arena().doors.len()];
+            for r in ep.robots() {
+                let pos = ep.world().position(forage_physics::RobotId(r.id));
+                let in_room = ep.arena().region_of(pos);
+                let in_hall = ep.arena().hallway_of(pos);
+                let parked = ep.world().is_parked(forage_physics::RobotId(r.id));
+                assert!(
+                    parked || in_room.is_some() != in_hall.is_some(),
+                    "seed {seed} step {}: robot {} at {pos:?} is in room {in_room:?} and hallway {in_hall:?}",
+                    ep.t(),
+                    r.id
+                );
+                if let Some(tr) = al.travel_of(r.id as usize) {
+                    match tr.stage {
+                        Stage::AtSwitch { opens: Some(_) }
+                        | Stage::Hall {
+                            passed: false,
+                            back: false,
+                            ..
+                        } => through[tr.door] += 1,
+                        _ => {}
+                    }
+                }
+            }
+            assert!(
+                through.iter().all(|&k| k <= 1),
+                "seed {seed} step {}: {through:?} robots at one door opening",
+                ep.t()
+            );
+        }
+        travels += ep.allocation().map_or(0, |a| a.travels);
+    }
+    assert_eq!(periods, 30);
+    assert!(travels >= 30, "only {travels} travels in 3 move episodes");
+}
+
+/// A hallway whose far door stays held by someone else ends in a turn-back after
+/// `hallway_timeout`: the robot returns to its room (a failed travel), the TAMs count it
+/// there again, and nobody is stuck in a hallway.
+#[test]
+fn a_blocked_hallway_ends_in_a_turn_back_not_a_stuck_robot() {
+    let mut ep = episode(
+        "allocation-small",
+        AllocationKind::Move,
+        4,
+        &["allocation.hallway_timeout=300"],
+    );
+    // Room i sends robots to room i + 1: hold the far door of each of those hallways.
+    let far: Vec<usize> = (0..3u8)
+        .filter_map(|i| ep.arena().door_toward(Region((i + 1) % 3), Region(i)))
+        .collect();
+    let timeout = 300;
+    let mut hall_since: Vec<Option<u64>> = vec![None; ep.robots().len()];
+    while ep.t() < 6000 {
+        for &d in &far {
+            ep.allocation_mut().expect("allocation").door_holder[d] = Some(u32::MAX);
+        }
+        ep.step();
+        let al = ep.allocation().expect("allocation");
+        for (i, since) in hall_since.iter_mut().enumerate() {
+            let in_hall = matches!(al.travel_of(i).map(|t| t.stage), Some(Stage::Hall { .. }));
+            match (in_hall, *since) {
+                (true, None) => *since = Some(ep.t()),
+                (false, _) => *since = None,
+                (true, Some(s)) => assert!(
+                    ep.t() - s <= 3 * timeout,
+                    "robot {i} has been in a hallway since step {s} (now {})",
+                    ep.t()
+                ),
+            }
+        }
+    }
+    let al = ep.allocation().expect("allocation");
+    assert_eq!(al.travels, 0, "nobody passes a held far door");
+    assert!(al.failed_travels >= 3, "{} turn-backs", al.failed_travels);
+    assert_eq!(
+        al.tam_counts().iter().sum::<i64>()
+            + al.travel
+                .iter()
+                .filter(|t| t.is_some_and(|t| t.left_room()))
+                .count() as i64,
+        16,
+        "every robot counted by a room's TAMs or out in a hallway"
+    );
+}
+
+/// Over 100,000 crowded steps (32 robots, the move strategy every period): robots conserved
+/// and each in one room or hallway, objects conserved (the sources' first objects + produced
+/// = delivered + carried + waiting in sources), no wall penetration beyond 3 mm.
+#[test]
+fn robots_and_objects_are_conserved_over_100000_crowded_steps() {
+    let mut ep = episode(
+        "allocation-large",
+        AllocationKind::Move,
+        11,
+        &["steps=100000", "allocation.move_count=3"],
+    );
+    let initial = ep.tams().sources.len() as u64;
+    let mut worst = 0.0f32;
+    while ep.t() < ep.steps() {
+        ep.step();
+        if ep.t().is_multiple_of(50) {
+            let al = ep.allocation().expect("allocation");
+            let carried = ep.robots().iter().filter(|r| r.carrying).count() as u64;
+            let waiting = ep.tams().objects_in_sources();
+            assert_eq!(
+                initial + al.produced(),
+                ep.counters().delivered + carried + waiting,
+                "step {}",
+                ep.t()
+            );
+            for r in ep.robots() {
+                let id = forage_physics::RobotId(r.id);
+                worst = worst.max(ep.world().wall_penetration(id));
+                if !ep.world().is_parked(id) {
+                    let pos = ep.world().position(id);
+                    assert!(
+                        ep.arena().region_of(pos).is_some() || ep.arena().hallway_of(pos).is_some(),
+                        "step {}: robot {} at {pos:?} outside every room and hallway",
+                        ep.t(),
+                        r.id
+                    );
+                }
+                if matches!(r.mode, Mode::InTam { .. }) {
+                    assert!(ep.world().is_parked(id));
+                }
+            }
+        }
+    }
+    assert!(worst <= 0.003, "wall penetration {worst} m");
+    let al = ep.allocation().expect("allocation");
+    assert!(al.travels > 100, "{} travels", al.travels);
+}
