@@ -511,6 +511,7 @@ impl Episode {
             tams: &self.tams,
             topology: self.topology.as_ref(),
             counters: &self.counters,
+            allocation: self.allocation.as_deref(),
         }
     }
 

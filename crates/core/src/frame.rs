@@ -47,6 +47,23 @@ pub struct Frame {
     pub robots: Vec<RobotPose>,
     /// Every cache (serialised as receiver-free, receiving, object-ready or delivering).
     pub caches: Vec<CacheKind>,
+    /// Task allocation: rooms, doors and each robot's room (absent for task partitioning).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rooms: Option<FrameRooms>,
+}
+
+/// The task-allocation part of a frame.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct FrameRooms {
+    /// The counts of the rooms.
+    pub counts: crate::measures::RoomsRow,
+    /// Each robot's room (by index into the arena's rooms; its floor).
+    pub robot_room: Vec<u8>,
+    /// Each robot's travel stage: "" (not travelling), "seek", "approach", "at-switch", "hall",
+    /// "back".
+    pub travel: Vec<String>,
+    /// The robot passing each door, if any.
+    pub door_holder: Vec<Option<u32>>,
 }
 
 /// The JSON schema of a task as recordings write it: one of the codes of [`Task::ALL`].

@@ -149,6 +149,22 @@ pub struct TimeRow {
     pub partitioning: u32,
     /// Robots per activity, in the order PS, DC, PC, DN, S, H.
     pub by_task: [u32; 6],
+    /// Task allocation: the rooms now (absent for task partitioning).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rooms: Option<RoomsRow>,
+}
+
+/// The rooms of a task-allocation episode at one step (a time-series row's and a frame's).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, schemars::JsonSchema)]
+pub struct RoomsRow {
+    /// Robots in each room (their floor; robots past their door in a hallway not counted).
+    pub robots: [u32; 3],
+    /// Robots in each room as its TAMs count them (Hi / Bye).
+    pub tam_robots: [i64; 3],
+    /// Robots in a hallway.
+    pub in_hallways: u32,
+    /// Full sources in each room.
+    pub full_sources: [u32; 3],
 }
 
 /// The median of a list (0 for an empty one).

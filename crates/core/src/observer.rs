@@ -36,6 +36,8 @@ pub struct StepView<'a> {
     pub topology: &'a dyn Topology,
     /// The event counters so far.
     pub counters: &'a Counters,
+    /// Task allocation: the model's state (`None` for task partitioning).
+    pub allocation: Option<&'a crate::allocation::Allocation>,
 }
 
 impl StepView<'_> {
@@ -56,7 +58,26 @@ impl StepView<'_> {
             delivered: self.counters.delivered,
             partitioning,
             by_task,
+            rooms: self.rooms_row(),
         }
+    }
+
+    /// Task allocation: the rooms now.
+    pub fn rooms_row(&self) -> Option<crate::measures::RoomsRow> {
+        let al = self.allocation?;
+        let mut full_sources = [0u32; 3];
+        for (s, &e) in self.tams.sources.iter().zip(&self.arena.sources) {
+            if !s.empty {
+                full_sources[self.arena.elements[e].region.index()] += 1;
+            }
+        }
+        let robots = al.true_counts(self.robots);
+        Some(crate::measures::RoomsRow {
+            robots,
+            tam_robots: al.tam_counts(),
+            in_hallways: self.robots.len() as u32 - robots.iter().sum::<u32>(),
+            full_sources,
+        })
     }
 
     /// The swarm now, for a recording.
@@ -83,6 +104,16 @@ impl StepView<'_> {
                 })
                 .collect(),
             caches: self.tams.caches.iter().map(|c| (&c.state).into()).collect(),
+            rooms: self.allocation.and_then(|al| {
+                Some(crate::frame::FrameRooms {
+                    counts: self.rooms_row()?,
+                    robot_room: self.robots.iter().map(|r| r.region.0).collect(),
+                    travel: (0..self.robots.len())
+                        .map(|i| al.travel_of(i).map_or("", |t| t.stage_name()).to_string())
+                        .collect(),
+                    door_holder: al.door_holders().to_vec(),
+                })
+            }),
         }
     }
 

@@ -38,7 +38,12 @@ pub const ROBOT_TRACE_COLUMNS: [&str; 12] = [
 
 /// The time series as CSV: one row every `--every` steps, robots per task by task code.
 pub fn timeseries_csv(rows: &[TimeRow]) -> Result<Vec<u8>, csv::Error> {
-    let header = TIMESERIES_COLUMNS.map(String::from).to_vec();
+    let mut header = TIMESERIES_COLUMNS.map(String::from).to_vec();
+    // Task allocation: the rooms' counts after the common columns.
+    let rooms = rows.iter().any(|r| r.rooms.is_some());
+    if rooms {
+        header.extend(ROOM_COLUMNS.map(String::from));
+    }
     to_csv(std::iter::once(header).chain(rows.iter().map(|r| {
         let mut f = vec![
             r.step.to_string(),
@@ -47,9 +52,30 @@ pub fn timeseries_csv(rows: &[TimeRow]) -> Result<Vec<u8>, csv::Error> {
             r.partitioning.to_string(),
         ];
         f.extend(r.by_task.iter().map(u32::to_string));
+        if let Some(x) = &r.rooms {
+            f.extend(x.robots.iter().map(u32::to_string));
+            f.extend(x.tam_robots.iter().map(i64::to_string));
+            f.push(x.in_hallways.to_string());
+            f.extend(x.full_sources.iter().map(u32::to_string));
+        }
         f
     })))
 }
+
+/// The task-allocation columns of a time series, after [`TIMESERIES_COLUMNS`]: robots in each
+/// room (floor), the TAMs' counts, robots in hallways, full sources per room.
+pub const ROOM_COLUMNS: [&str; 10] = [
+    "robots_0",
+    "robots_1",
+    "robots_2",
+    "tam_robots_0",
+    "tam_robots_1",
+    "tam_robots_2",
+    "in_hallways",
+    "full_sources_0",
+    "full_sources_1",
+    "full_sources_2",
+];
 
 /// The robot trace as CSV: one row per learning event; empty fields where a value does not
 /// apply (no Gama filter, no detection, no aimed degree).

@@ -53,6 +53,20 @@ pub fn result_json(cfg: &EpisodeConfig, r: &EpisodeResult) -> Value {
     for task in forage_decision::Task::ALL {
         timeseries[task.code()] = ts.iter().map(|t| t.by_task[task.index()]).collect();
     }
+    // Task allocation: the rooms' columns (the CSV's names).
+    if ts.iter().any(|t| t.rooms.is_some()) {
+        let rooms: Vec<_> = ts
+            .iter()
+            .map(|t| t.rooms.clone().unwrap_or_default())
+            .collect();
+        for k in 0..3 {
+            timeseries[format!("robots_{k}")] = rooms.iter().map(|x| x.robots[k]).collect();
+            timeseries[format!("tam_robots_{k}")] = rooms.iter().map(|x| x.tam_robots[k]).collect();
+            timeseries[format!("full_sources_{k}")] =
+                rooms.iter().map(|x| x.full_sources[k]).collect();
+        }
+        timeseries["in_hallways"] = rooms.iter().map(|x| x.in_hallways).collect();
+    }
     let tr = &r.robot_trace;
     let mut trace = json!({
         "step": tr.iter().map(|t| t.step).collect::<Vec<_>>(),
@@ -93,6 +107,7 @@ pub fn result_json(cfg: &EpisodeConfig, r: &EpisodeResult) -> Value {
         "parameters": parameters,
         "traced": cfg.robot_trace.is_some(),
         "timeseries_every": cfg.timeseries_every,
+        "allocation": serde_json::to_value(&r.allocation).unwrap_or(Value::Null),
     })
 }
 

@@ -344,6 +344,11 @@ impl Allocation {
         self.travel[i].as_ref()
     }
 
+    /// The robot passing each door, if any.
+    pub fn door_holders(&self) -> &[Option<u32>] {
+        &self.door_holder
+    }
+
     /// Objects produced so far.
     pub fn produced(&self) -> u64 {
         self.produced

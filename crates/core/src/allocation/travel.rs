@@ -66,6 +66,17 @@ impl Travel {
     pub fn left_room(&self) -> bool {
         matches!(self.stage, Stage::Hall { passed: true, .. })
     }
+
+    /// The stage's name in recordings: "seek", "approach", "at-switch", "hall", "back".
+    pub fn stage_name(&self) -> &'static str {
+        match self.stage {
+            Stage::Seek => "seek",
+            Stage::Approach { .. } => "approach",
+            Stage::AtSwitch { .. } => "at-switch",
+            Stage::Hall { back: false, .. } => "hall",
+            Stage::Hall { back: true, .. } => "back",
+        }
+    }
 }
 
 /// How far into a room the travel's end points are, beyond the robot's radius.

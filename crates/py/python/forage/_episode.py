@@ -76,6 +76,7 @@ class Episode(Mapping):
         self._trace = result["trace"]
         self._traced = bool(result["traced"])
         self._every = result["timeseries_every"]
+        self._allocation = result.get("allocation")
 
     @property
     def summary(self) -> Dict[str, Any]:
@@ -99,6 +100,37 @@ class Episode(Mapping):
         return (f"<Episode {s['strategy']} {s['topology']} {s['challenge']} {s['robots']} robots "
                 f"{s['steps']} steps seed {s['seed']}: delivered {s['delivered']}>")
 
+    @property
+    def allocation(self) -> Optional[Dict[str, Any]]:
+        """Task allocation (MODEL.md §3): `rooms`, `rates` (percent), `delivered_per_room`,
+        `travels`, `failed_travels` (turned back in a hallway), `produced`, `final_robots` and
+        `periods` (a list of dicts); None for a task-partitioning episode."""
+        return None if self._allocation is None else dict(self._allocation)
+
+    def periods(self):
+        """Task allocation: one row per closed period of 1,000 steps as a DataFrame: `period`,
+        `end_step`, then per room (by its name) `delivered_<room>` (U_i), `robots_<room>` (on its
+        floor), `tam_robots_<room>` (as its TAMs count them), `produced_<room>`, and
+        `in_hallways`."""
+        import pandas as pd
+
+        if self._allocation is None:
+            raise ForageError("periods: this is not a task-allocation episode (its scenario's "
+                              "model is partition)", "scenario",
+                              ["allocation-small", "allocation-large", "a model = \"allocation\" file"])
+        names = self._allocation["rooms"]
+        rows = []
+        for p in self._allocation["periods"]:
+            row = {"period": p["period"], "end_step": p["end_step"]}
+            for k, name in enumerate(names):
+                row[f"delivered_{name}"] = p["delivered"][k]
+                row[f"robots_{name}"] = p["robots"][k]
+                row[f"tam_robots_{name}"] = p["tam_robots"][k]
+                row[f"produced_{name}"] = p["produced"][k]
+            row["in_hallways"] = p["in_hallways"]
+            rows.append(row)
+        return pd.DataFrame(rows)
+
     def timeseries(self):
         """The time series (a row every `timeseries_every` steps) as a DataFrame: `step`,
         `cache_delay` (steps), `delivered` (so far), `partitioning` (share of the team in PS, DC,
@@ -113,6 +145,14 @@ class Episode(Mapping):
         df["partitioning"] = [p / n for p in self._ts["partitioning"]]
         for t in TASKS:
             df[t] = [c / n for c in self._ts[t]]
+        # Task allocation: robots per room (floor and TAMs' counts), full sources, hallways.
+        for k in ("robots", "tam_robots", "full_sources"):
+            for i in range(3):
+                col = f"{k}_{i}"
+                if col in self._ts:
+                    df[col] = self._ts[col]
+        if "in_hallways" in self._ts:
+            df["in_hallways"] = self._ts["in_hallways"]
         return df
 
     def trace(self):

@@ -1,0 +1,43 @@
+"""The task-allocation world from Python (MODEL.md §3): `forage.run` on the allocation
+scenarios returns the rooms, travels and periods, and refuses a strategy of the other model."""
+
+import pytest
+
+import forage
+
+
+def test_run_allocation_small_gives_rooms_travels_and_periods():
+    ep = forage.run(scenario="allocation-small", strategy="move", steps=3000, seed=2,
+                    timeseries_every=500)
+    al = ep.allocation
+    assert al["rooms"] == ["red", "gray", "blue"]
+    assert al["rates"] == [20, 40, 80]
+    assert sum(al["delivered_per_room"]) == ep["delivered"]
+    assert al["travels"] > 0
+    periods = ep.periods()
+    assert list(periods["period"]) == [1, 2, 3]
+    assert list(periods["end_step"]) == [1000, 2000, 3000]
+    assert (periods["delivered_red"] + periods["delivered_gray"] + periods["delivered_blue"]).sum() \
+        <= ep["delivered"]
+    ts = ep.timeseries()
+    assert {"robots_0", "robots_1", "robots_2", "in_hallways"} <= set(ts.columns)
+    counted = ts["robots_0"] + ts["robots_1"] + ts["robots_2"] + ts["in_hallways"]
+    assert (counted == 16).all()
+
+
+def test_stay_keeps_the_start_and_partition_episodes_have_no_periods():
+    ep = forage.run(scenario="allocation-large", steps=2000)
+    periods = ep.periods()
+    assert list(periods["robots_red"]) == [1, 1]
+    assert list(periods["robots_gray"]) == [15, 15]
+    assert list(periods["tam_robots_blue"]) == [16, 16]
+    part = forage.run(scenario="partition-small", steps=200)
+    assert part.allocation is None
+    with pytest.raises(forage.ForageError):
+        part.periods()
+
+
+def test_a_strategy_of_the_other_model_is_refused():
+    with pytest.raises(forage.ForageError) as e:
+        forage.run(scenario="allocation-small", strategy="m-agu", steps=100)
+    assert "stay, move" in str(e.value)
