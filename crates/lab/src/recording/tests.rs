@@ -47,9 +47,23 @@ fn every_message_reads_back_with_its_topic_schema_and_time() {
         if let Err(e) = check(&s, &v, &topic) {
             panic!("{topic} does not fit its schema {}: {e}", schema.name);
         }
+        // Every field of the message is named by the schema, and every field the schema
+        // requires is there (optional ones, such as a frame's task-allocation rooms, may be
+        // absent).
         let named: Vec<&String> = s["properties"].as_object().unwrap().keys().collect();
         let has: Vec<&String> = v.as_object().unwrap().keys().collect();
-        assert_eq!(named, has, "{topic}: the schema names the message's fields");
+        assert!(
+            has.iter().all(|k| named.contains(k)),
+            "{topic}: the schema names the message's fields ({named:?} vs {has:?})"
+        );
+        let required: Vec<&str> = s["required"]
+            .as_array()
+            .map(|r| r.iter().filter_map(Value::as_str).collect())
+            .unwrap_or_default();
+        assert!(
+            required.iter().all(|k| has.iter().any(|h| h.as_str() == *k)),
+            "{topic}: the message has every required field ({required:?} vs {has:?})"
+        );
         match topic.as_str() {
             "/arena" => {
                 assert_eq!(schema.name, "forage.Arena");
