@@ -1,8 +1,9 @@
 //! forage-lab: what runs and analyses many episodes of `forage-core`'s model. Batches on rayon,
 //! the sweep grid with its paired seeds and rows, Borda ranking, statistics, calibration
 //! against CALIBRATION.md, Gama's detection and tracking measures, MCAP recordings and atomic
-//! result files. The front ends (`forage-cli`, the Python binding) call it and print.
+//! result files, and the task-allocation analysis (curves and optimum). The front ends (`forage-cli`, the Python binding) call it and print.
 
+pub mod allocation;
 pub mod batch;
 pub mod borda;
 pub mod borda_files;
