@@ -1,8 +1,10 @@
-//! forage-cli: the command-line front end over forage-core (run, calibrate).
+//! forage-cli: the command-line front end over forage-core and forage-lab (run, calibrate,
+//! detect, sweep, borda, merge, bench, optimum).
 
 mod bench_cmd;
 mod calibrate_cmd;
 mod detect_cmd;
+mod optimum_cmd;
 mod output;
 mod run_cmd;
 mod sweep_cmd;
@@ -31,6 +33,8 @@ enum Command {
     Borda(sweep_cmd::BordaArgs),
     /// Join the outputs of sweep shards (--shard K/N) into one sweep folder.
     Merge(sweep_cmd::MergeArgs),
+    /// The optimal distribution of a team over regions of given rates, from a curves CSV.
+    Optimum(optimum_cmd::OptimumArgs),
     /// Robot-steps per second per core on a fixed episode set, and parallel efficiency.
     Bench(bench_cmd::BenchArgs),
 }
@@ -48,6 +52,7 @@ fn main() {
         Command::Borda(a) => sweep_cmd::run_borda(a),
         Command::Merge(a) => sweep_cmd::run_merge(a),
         Command::Bench(a) => bench_cmd::run(a),
+        Command::Optimum(a) => optimum_cmd::run(a),
     };
     if let Err(e) = result {
         fail(&one_line_error(&e));

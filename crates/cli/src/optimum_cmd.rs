@@ -1,0 +1,116 @@
+//! `forage-cli optimum`: the optimal distribution of a team over regions of given production
+//! rates (MODEL.md §3.5) from a curves CSV: the best distribution, every one within one
+//! standard error of it, the marginal utilities there, and per rate the optimal team size at a
+//! level, the inflection and the concavity exceptions (docs/allocation.md).
+
+use std::path::PathBuf;
+
+use clap::Args;
+use forage_lab::allocation::{CurveKey, check_level, optimum, read_curves, regions_for};
+
+/// Arguments of `optimum`.
+#[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
+pub struct OptimumArgs {
+    /// Team size to distribute.
+    #[arg(long, default_value_t = 16)]
+    robots: u32,
+    /// Production rate of each region in percent (comma list, one region each).
+    #[arg(long, default_value = "20,40,80", value_delimiter = ',')]
+    rates: Vec<u32>,
+    /// The curves CSV (columns kind,curve,robots,f_mean,f_se,s_mean,s_se,n,first_period).
+    #[arg(long, value_name = "FILE")]
+    curves: Option<PathBuf>,
+    /// Level for the optimal team size of a rate: the largest r with s(r) >= level
+    /// (objects per period).
+    #[arg(long, default_value_t = 1.0)]
+    level: f64,
+}
+
+/// A distribution as `3-5-8`.
+fn dashed(d: &[u32]) -> String {
+    d.iter().map(u32::to_string).collect::<Vec<_>>().join("-")
+}
+
+/// Runs `optimum`.
+pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
+    let Some(file) = &a.curves else {
+        anyhow::bail!(
+            "optimum needs --curves FILE (a curves CSV, docs/allocation.md) until the `curves` command exists"
+        );
+    };
+    check_level(a.level)?;
+    let curves = read_curves(file)?;
+    let keys: Vec<CurveKey> = a.rates.iter().map(|&r| CurveKey::Rate(r)).collect();
+    let regions = regions_for(&curves, &keys, a.robots)?;
+    let o = optimum(&regions, a.robots)?;
+    let names: Vec<String> = keys.iter().map(CurveKey::to_string).collect();
+    let mut out = format!(
+        "optimum: {} robots over {} ({}, f over periods {} to the last; {} distributions)\n",
+        a.robots,
+        names.join(", "),
+        file.display(),
+        curves.first_period,
+        o.count
+    );
+    out.push_str(&format!(
+        "best: {}, total {:.3} objects per period (SE {:.3})\n",
+        dashed(&o.best.distribution),
+        o.best.total,
+        o.se
+    ));
+    out.push_str(&format!(
+        "within one SE (total >= {:.3}): {} distributions\n",
+        o.best.total - o.se,
+        o.near.len()
+    ));
+    for s in &o.near {
+        out.push_str(&format!("  {}  {:.3}\n", dashed(&s.distribution), s.total));
+    }
+    out.push_str(
+        "marginal utilities at the best: s = f(r) - f(r - 1) (SE); next robot = f(r + 1) - f(r)\n",
+    );
+    let num = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x:.3}"));
+    for (name, m) in names.iter().zip(&o.margins) {
+        out.push_str(&format!(
+            "  {name}: {} robots, s {} (SE {}), next robot {}\n",
+            m.robots,
+            num(m.marginal),
+            num(m.marginal_se),
+            num(m.gain)
+        ));
+    }
+    out.push_str(&format!(
+        "per rate at level {}: optimal team size, inflection, concavity exceptions (r where s(r+1) > s(r) + 2 SE)\n",
+        a.level
+    ));
+    let mut seen: Vec<&CurveKey> = Vec::new();
+    for k in &keys {
+        if seen.contains(&k) {
+            continue;
+        }
+        seen.push(k);
+        let Some(c) = curves.get(k) else { continue };
+        let size = |x: Option<u32>| x.map_or("none".to_string(), |r| r.to_string());
+        let bumps: Vec<String> = c
+            .concavity_exceptions()
+            .iter()
+            .map(|b| b.robots.to_string())
+            .collect();
+        out.push_str(&format!(
+            "  {k}: optimal size {}, inflection {}, concavity exceptions {}\n",
+            size(c.optimal_size(a.level)),
+            size(c.inflection()),
+            if bumps.is_empty() {
+                "none".to_string()
+            } else {
+                bumps.join(", ")
+            }
+        ));
+    }
+    #[expect(clippy::print_stdout, reason = "the command's output")]
+    {
+        print!("{out}");
+    }
+    Ok(())
+}
