@@ -1,8 +1,9 @@
 //! forage-cli: the command-line front end over forage-core and forage-lab (run, calibrate,
-//! detect, sweep, borda, merge, bench, optimum).
+//! detect, sweep, borda, merge, bench, curves, optimum).
 
 mod bench_cmd;
 mod calibrate_cmd;
+mod curves_cmd;
 mod detect_cmd;
 mod optimum_cmd;
 mod output;
@@ -35,6 +36,8 @@ enum Command {
     Merge(sweep_cmd::MergeArgs),
     /// The optimal distribution of a team over regions of given rates, from a curves CSV.
     Optimum(optimum_cmd::OptimumArgs),
+    /// Diminishing-returns curves: f(r) and s(r) per production rate (one room alone) or for a partition arena
+    Curves(curves_cmd::CurvesArgs),
     /// Robot-steps per second per core on a fixed episode set, and parallel efficiency.
     Bench(bench_cmd::BenchArgs),
 }
@@ -53,6 +56,7 @@ fn main() {
         Command::Merge(a) => sweep_cmd::run_merge(a),
         Command::Bench(a) => bench_cmd::run(a),
         Command::Optimum(a) => optimum_cmd::run(a),
+        Command::Curves(a) => curves_cmd::run(a),
     };
     if let Err(e) = result {
         fail(&one_line_error(&e));

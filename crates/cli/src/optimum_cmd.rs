@@ -25,6 +25,15 @@ pub struct OptimumArgs {
     /// (objects per period).
     #[arg(long, default_value_t = 1.0)]
     level: f64,
+    /// Without --curves: the scenario whose rooms run the curves.
+    #[arg(long, default_value = "allocation-small")]
+    scenario: String,
+    /// Without --curves: replicates per rate and team size.
+    #[arg(long, default_value_t = 30)]
+    reps: u64,
+    /// Without --curves: worker threads (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    jobs: usize,
 }
 
 /// A distribution as `3-5-8`.
@@ -34,13 +43,33 @@ fn dashed(d: &[u32]) -> String {
 
 /// Runs `optimum`.
 pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
-    let Some(file) = &a.curves else {
-        anyhow::bail!(
-            "optimum needs --curves FILE (a curves CSV, docs/allocation.md) until the `curves` command exists"
-        );
-    };
     check_level(a.level)?;
-    let curves = read_curves(file)?;
+    // Without a curves file, run the curves of the rates for teams 1..robots first.
+    let (curves, file) = match &a.curves {
+        Some(file) => (read_curves(file)?, file.display().to_string()),
+        None => {
+            let plan = forage_lab::allocation::CurvesPlan {
+                scenario: a.scenario.clone(),
+                set: Vec::new(),
+                rates: a.rates.clone(),
+                max_robots: a.robots,
+                reps: a.reps,
+                seed: 1,
+                strategy: None,
+                challenge: None,
+                steps: None,
+                first_period: 2,
+            };
+            let (c, wall, n) = crate::curves_cmd::run_plan(&plan, a.jobs)?;
+            (
+                c,
+                format!(
+                    "curves run now: {n} episodes of {} in {wall:.1} s",
+                    a.scenario
+                ),
+            )
+        }
+    };
     let keys: Vec<CurveKey> = a.rates.iter().map(|&r| CurveKey::Rate(r)).collect();
     let regions = regions_for(&curves, &keys, a.robots)?;
     let o = optimum(&regions, a.robots)?;
@@ -49,7 +78,7 @@ pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
         "optimum: {} robots over {} ({}, f over periods {} to the last; {} distributions)\n",
         a.robots,
         names.join(", "),
-        file.display(),
+        file,
         curves.first_period,
         o.count
     );

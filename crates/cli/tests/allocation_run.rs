@@ -133,3 +133,124 @@ fn bad_allocation_input_is_one_line_naming_the_key_and_writes_nothing() {
     assert!(err.contains("task-allocation strategy"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `curves` on one room per rate and on a partition arena, then `optimum` from its file and
+/// without one: the CSV has a row per (rate, team size) with n replicates, the Markdown and the
+/// summary lines are there, and the optimum is one of the enumerated distributions.
+#[test]
+fn curves_then_optimum_end_to_end() {
+    let dir = std::env::temp_dir().join(format!("forage-curves-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("c.csv");
+    let md = dir.join("c.md");
+    let out = forage(&[
+        "curves",
+        "--rates",
+        "20,100",
+        "--robots",
+        "1..4",
+        "--reps",
+        "2",
+        "--steps",
+        "3000",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--markdown",
+        md.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("rate 20%: optimal size"), "{text}");
+    assert!(text.contains("rate 100%: optimal size"), "{text}");
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    let data: Vec<&str> = rows.lines().skip(1).collect();
+    assert_eq!(data.len(), 8, "2 rates x 4 team sizes: {rows}");
+    assert!(
+        data.iter().all(|l| l.split(',').nth(7) == Some("2")),
+        "{rows}"
+    );
+    assert!(std::fs::read_to_string(&md).unwrap().contains('|'));
+    let out = forage(&[
+        "optimum",
+        "--robots",
+        "4",
+        "--rates",
+        "20,100,100",
+        "--curves",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("best: "), "{text}");
+    assert!(
+        text.contains("15 distributions"),
+        "C(6, 2) = 15 ways for 4 robots: {text}"
+    );
+    // Without a file the curves are run first.
+    let out = forage(&[
+        "optimum", "--robots", "3", "--rates", "20,40", "--reps", "2",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        String::from_utf8(out.stdout)
+            .unwrap()
+            .contains("curves run now")
+    );
+    // A partition arena: the team-size sweep, one curve labelled by the scenario.
+    let out = forage(&[
+        "curves",
+        "--scenario",
+        "partition-small",
+        "--robots",
+        "3",
+        "--reps",
+        "2",
+        "--steps",
+        "2000",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--markdown",
+        md.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        String::from_utf8(out.stdout)
+            .unwrap()
+            .contains("partition-small: optimal size")
+    );
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(rows.lines().count(), 4, "{rows}");
+    // Bad input: one reading of a replicate is no standard error; a rate above 100.
+    for (args, names) in [
+        (vec!["--reps", "1"], "reps"),
+        (vec!["--rates", "20,140"], "rates"),
+        (vec!["--robots", "2..5"], "--robots 2..5"),
+    ] {
+        let bad = dir.join("bad.csv");
+        let mut all = vec!["curves", "--steps", "100", "--csv", bad.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let out = forage(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!bad.exists(), "{args:?} wrote {}", bad.display());
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(names), "{args:?}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -139,11 +139,10 @@ fn refusals_are_one_line() {
     let dir = case_dir("refusals");
     let csv = write_curves(&dir);
     let path = csv.to_str().unwrap();
-    let line = refused(&["optimum", "--robots", "4"]);
-    assert!(
-        line.contains("--curves FILE") && line.contains("`curves` command"),
-        "{line}"
-    );
+    // Without --curves the curves are run first (crates/cli/tests/allocation_run.rs); a bad
+    // number of replicates for them is refused before anything runs.
+    let line = refused(&["optimum", "--robots", "4", "--reps", "1"]);
+    assert!(line.contains("reps"), "{line}");
     let line = refused(&[
         "optimum", "--rates", "20,60", "--robots", "4", "--curves", path,
     ]);

@@ -6,6 +6,7 @@
 pub mod curve_files;
 pub mod curves;
 pub mod optimum;
+pub mod run;
 
 pub use curve_files::{
     CURVE_COLUMNS, curves_csv, curves_markdown, parse_curves, read_curves, write_curves,
@@ -15,3 +16,4 @@ pub use optimum::{
     Distribution, MAX_DISTRIBUTIONS, MAX_REGIONS, Margin, Optimum, RegionCurve, Scored,
     count_distributions, distance, optimum, regions_for,
 };
+pub use run::{CurvesPlan, CurvesRun, run_curves};

@@ -61,7 +61,9 @@ fn every_message_reads_back_with_its_topic_schema_and_time() {
             .map(|r| r.iter().filter_map(Value::as_str).collect())
             .unwrap_or_default();
         assert!(
-            required.iter().all(|k| has.iter().any(|h| h.as_str() == *k)),
+            required
+                .iter()
+                .all(|k| has.iter().any(|h| h.as_str() == *k)),
             "{topic}: the message has every required field ({required:?} vs {has:?})"
         );
         match topic.as_str() {

@@ -1,0 +1,184 @@
+//! Running the diminishing-returns curves (MODEL.md §3.5): episodes of one room alone for every
+//! production rate and team size 1..R (the doors stay shut: the `stay` strategy, the other
+//! rooms empty and producing nothing), or, for a task-partitioning scenario, its whole arena for
+//! every team size (the thesis's team-size sweep: delivered per episode and the marginal
+//! delivered per robot added). Replicate k of team size r has the same seed at every rate
+//! (common random numbers), so the rates' curves are paired.
+
+use forage_core::scenario::ModelKind;
+use forage_core::{EpisodeConfig, Scenario, StrategySpec};
+
+use super::curves::{CurveKey, Curves, PeriodCounts, curves};
+use crate::error::LabError;
+
+/// What to run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurvesPlan {
+    /// Built-in scenario name or path.
+    pub scenario: String,
+    /// `key=value` overrides of the scenario.
+    pub set: Vec<String>,
+    /// Production rates in percent (task allocation; ignored for task partitioning).
+    pub rates: Vec<u32>,
+    /// The largest team size R: teams 1..R run.
+    pub max_robots: u32,
+    /// Replicates per (rate, team size).
+    pub reps: u64,
+    /// The base seed.
+    pub seed: u64,
+    /// Task partitioning: the strategy (the scenario's when `None`).
+    pub strategy: Option<String>,
+    /// Task partitioning: the challenge (the scenario's when `None`).
+    pub challenge: Option<String>,
+    /// Episode length (the scenario's when `None`).
+    pub steps: Option<u64>,
+    /// Task allocation: f(r) averages periods `first_period..` (MODEL.md §3.5: 2).
+    pub first_period: usize,
+}
+
+/// The curves and what running them took.
+#[derive(Clone, Debug)]
+pub struct CurvesRun {
+    /// The curves.
+    pub curves: Curves,
+    /// Episodes run.
+    pub episodes: usize,
+    /// Robot-steps simulated.
+    pub robot_steps: f64,
+}
+
+fn invalid(key: &'static str, message: String, allowed: impl Into<String>) -> LabError {
+    LabError::Invalid {
+        key,
+        message,
+        allowed: allowed.into(),
+    }
+}
+
+/// The configurations of `plan`, each with its curve key, team size and replicate.
+fn configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeConfig)>, LabError> {
+    crate::limits::check_reps(plan.reps)?;
+    if plan.reps < 2 {
+        return Err(invalid(
+            "reps",
+            format!(
+                "= {}: a standard error needs at least 2 replicates",
+                plan.reps
+            ),
+            format!("2 to {}", crate::limits::MAX_REPS),
+        ));
+    }
+    forage_core::limits::check_robots(plan.max_robots)
+        .map_err(|m| invalid("robots", m, "1 to 100000"))?;
+    let base = Scenario::load(&plan.scenario, &plan.set)?;
+    let mut out = Vec::new();
+    let seed_of = |sc: &Scenario, r: u32, rep: u64| {
+        forage_core::rng::paired_seed(plan.seed, &sc.name, "curves", r, rep)
+    };
+    match base.model {
+        ModelKind::Allocation => {
+            if plan.rates.is_empty() {
+                return Err(invalid("rates", "are none".into(), "percentages 0 to 100"));
+            }
+            if let Some(r) = plan.rates.iter().find(|r| **r > 100) {
+                return Err(invalid(
+                    "rates",
+                    format!("hold {r}"),
+                    "percentages 0 to 100",
+                ));
+            }
+            crate::limits::check_grid_size(
+                plan.rates.len() as u128 * u128::from(plan.max_robots),
+                plan.reps,
+            )?;
+            for &rate in &plan.rates {
+                for r in 1..=plan.max_robots {
+                    let mut set = plan.set.clone();
+                    set.push(format!("robots={r}"));
+                    set.push(format!("allocation.rates=[{rate},0,0]"));
+                    set.push(format!("allocation.start=[{r},0,0]"));
+                    let sc = Scenario::load(&plan.scenario, &set)?;
+                    for rep in 0..plan.reps {
+                        let seed = seed_of(&sc, r, rep);
+                        let mut cfg = EpisodeConfig::new(
+                            sc.clone(),
+                            forage_core::AllocationKind::Stay,
+                            &sc.challenge,
+                            seed,
+                        );
+                        cfg.steps = plan.steps;
+                        out.push((CurveKey::Rate(rate), r, cfg));
+                    }
+                }
+            }
+        }
+        ModelKind::Partition => {
+            crate::limits::check_grid_size(u128::from(plan.max_robots), plan.reps)?;
+            let strategy: StrategySpec = plan
+                .strategy
+                .as_deref()
+                .unwrap_or(&base.strategy)
+                .parse()
+                .map_err(|e: forage_decision::UnknownStrategy| {
+                    invalid(
+                        "strategy",
+                        e.to_string(),
+                        forage_core::StrategyKind::allowed(),
+                    )
+                })?;
+            let challenge = plan
+                .challenge
+                .clone()
+                .unwrap_or_else(|| base.challenge.clone());
+            for r in 1..=plan.max_robots {
+                for rep in 0..plan.reps {
+                    let mut cfg = EpisodeConfig::new(
+                        base.clone(),
+                        strategy.clone(),
+                        &challenge,
+                        seed_of(&base, r, rep),
+                    );
+                    cfg.robots = r;
+                    cfg.steps = plan.steps;
+                    out.push((CurveKey::Label(base.name.clone()), r, cfg));
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Runs `plan` on `jobs` threads (0 = all cores), calling `done(k, total)` as episodes finish.
+pub fn run_curves(
+    plan: &CurvesPlan,
+    jobs: usize,
+    done: impl Fn(usize, usize) + Sync,
+) -> Result<CurvesRun, LabError> {
+    let cells = configs(plan)?;
+    let total = cells.len();
+    let model = cells.first().map(|c| c.2.scenario.model);
+    let keys: Vec<(CurveKey, u32)> = cells.iter().map(|(k, r, _)| (k.clone(), *r)).collect();
+    let configs: Vec<EpisodeConfig> = cells.into_iter().map(|(_, _, c)| c).collect();
+    let results = crate::batch::run_all_with(configs, jobs, |k| done(k, total))?;
+    let mut counts = PeriodCounts::new();
+    let mut robot_steps = 0.0;
+    for ((key, r), res) in keys.into_iter().zip(&results) {
+        robot_steps += f64::from(res.summary.robots) * res.summary.steps as f64;
+        let periods = match &res.allocation {
+            // Room 0 is the room that runs alone.
+            Some(al) => al.periods.iter().map(|p| p.delivered[0]).collect(),
+            None => vec![res.summary.delivered],
+        };
+        counts.add(key, r, periods);
+    }
+    let first = if model == Some(ModelKind::Allocation) {
+        plan.first_period
+    } else {
+        1
+    };
+    Ok(CurvesRun {
+        curves: curves(&counts, first)?,
+        episodes: total,
+        robot_steps,
+    })
+}
