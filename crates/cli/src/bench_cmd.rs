@@ -51,7 +51,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let same = one.iter().zip(&many).all(|(x, y)| x.counters == y.counters);
     let per_core = robot_steps / s1;
     let parallel = robot_steps / sj;
-    let out = format!(
+    let mut out = format!(
         "bench: {} episodes x 20 robots x {} steps (partition-sweep, m-agu, gama, reoccurring)\n\
          1 thread:  {s1:.2} s, {per_core:.0} robot-steps/s per core\n\
          {j} threads: {sj:.2} s, {parallel:.0} robot-steps/s, parallel efficiency {eff:.0}% ({speedup:.2}x)\n\
@@ -62,6 +62,32 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         eff = 100.0 * parallel / (per_core * a.jobs as f64),
         speedup = parallel / per_core,
     );
+    // The two models' small scenarios, one core each, with their own defaults.
+    for (name, strategy) in [
+        ("partition-small", None),
+        ("allocation-small", Some("move")),
+    ] {
+        let sc = Scenario::load(name, &[])?;
+        let spec: forage_core::StrategySpec = strategy.unwrap_or(sc.strategy.as_str()).parse()?;
+        let configs: Vec<EpisodeConfig> = (1..=a.episodes)
+            .map(|seed| {
+                let mut c = EpisodeConfig::new(sc.clone(), spec.clone(), &sc.challenge, seed);
+                c.steps = Some(a.steps.min(sc.steps));
+                c
+            })
+            .collect();
+        let steps = (u64::from(sc.robots) * a.steps.min(sc.steps) * a.episodes) as f64;
+        let t = Instant::now();
+        run_all(configs, 1)?;
+        let s = t.elapsed().as_secs_f64();
+        out.push_str(&format!(
+            "{name} ({} robots, {}, {} steps): {:.0} robot-steps/s per core\n",
+            sc.robots,
+            spec.name(),
+            a.steps.min(sc.steps),
+            steps / s
+        ));
+    }
     #[expect(clippy::print_stdout, reason = "the command's output")]
     {
         print!("{out}");

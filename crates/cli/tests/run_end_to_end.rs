@@ -375,6 +375,11 @@ fn bench_prints_speed_per_core_and_parallel_efficiency() {
         text.contains("results identical across thread counts: true"),
         "{text}"
     );
+    assert!(
+        text.contains("partition-small (8 robots")
+            && text.contains("allocation-small (16 robots, move"),
+        "both models' small scenarios: {text}"
+    );
 }
 
 #[test]
