@@ -4,6 +4,7 @@ mod bench_cmd;
 mod calibrate_cmd;
 mod detect_cmd;
 mod output;
+mod refusal;
 mod run_cmd;
 mod sweep_cmd;
 
@@ -54,21 +55,11 @@ fn main() {
     }
 }
 
-/// The error as one line; a library option error names its flag.
+/// The error as one line; a refused value names where it came from in the CLI's words
+/// ([`refusal::render`]).
 fn one_line_error(e: &anyhow::Error) -> String {
-    for cause in e.chain() {
-        if let Some(forage_lab::LabError::Invalid {
-            key,
-            message,
-            allowed,
-        }) = cause.downcast_ref::<forage_lab::LabError>()
-        {
-            let flag = match *key {
-                "grid" => "the sweep grid".to_string(),
-                k => format!("--{}", k.replace('_', "-")),
-            };
-            return format!("{flag} {message}; allowed: {allowed}");
-        }
+    if let Some(r) = refusal::find(e) {
+        return refusal::render(r);
     }
     let text = format!("{e:#}");
     text.split_whitespace().collect::<Vec<_>>().join(" ")
@@ -104,4 +95,117 @@ fn fail(message: &str) -> ! {
         eprintln!("error: {message}");
     }
     std::process::exit(2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use forage_core::{Origin, OverrideKind};
+
+    /// The error of the command line `args` (after `forage-cli`), run as `main` runs it.
+    fn error_of(args: &[&str]) -> anyhow::Error {
+        let cli = Cli::try_parse_from(std::iter::once("forage-cli").chain(args.iter().copied()))
+            .expect("the command line parses");
+        let result = match cli.command {
+            Command::Run(a) => run_cmd::run(a),
+            Command::Sweep(a) => sweep_cmd::run(a),
+            Command::Borda(a) => sweep_cmd::run_borda(a),
+            _ => panic!("not a case of this test"),
+        };
+        result.expect_err("refused")
+    }
+
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let d =
+            std::env::temp_dir().join(format!("forage-cli-origin-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&d).expect("scratch folder");
+        d
+    }
+
+    #[test]
+    fn each_refusal_surfaces_with_the_origin_of_its_value() {
+        // A flag's value.
+        let e = error_of(&["run", "--robots", "0"]);
+        let r = refusal::find(&e).expect("a refusal");
+        assert_eq!((&r.origin, r.key.as_str()), (&Origin::Option, "robots"));
+        assert_eq!(r.allowed, vec!["1 to 100000 robots".to_string()]);
+        assert!(
+            one_line_error(&e).starts_with("--robots = 0 "),
+            "{}",
+            one_line_error(&e)
+        );
+
+        // A key of a scenario file.
+        let d = scratch("file");
+        let file = d.join("bad.toml");
+        std::fs::write(
+            &file,
+            "name = \"s\"\nsteps = 10\nrobots = 2\n[robot]\nspeed = -1\n",
+        )
+        .expect("write");
+        let source = file.display().to_string();
+        let e = error_of(&["run", "--scenario", &source]);
+        let r = refusal::find(&e).expect("a refusal");
+        assert_eq!(
+            r.origin,
+            Origin::ScenarioFile {
+                source: source.clone()
+            }
+        );
+        assert_eq!(r.key, "robot.speed");
+        assert_eq!(r.allowed, vec!["[0.0001, 0.2]".to_string()]);
+        assert!(one_line_error(&e).starts_with(&format!("{source}: `robot.speed` = -1 ")));
+
+        // A value of a --grid dimension.
+        let out = d.join("o");
+        let out_s = out.display().to_string();
+        let e = error_of(&["sweep", "--grid", "comms.loss=0.5,1.5", "--out", &out_s]);
+        let r = refusal::find(&e).expect("a refusal");
+        assert_eq!(
+            r.origin,
+            Origin::Override {
+                kind: OverrideKind::Grid,
+                text: "comms.loss=1.5".into(),
+                source: "built-in:partition-sweep".into(),
+            }
+        );
+        assert_eq!(r.key, "comms.loss");
+        assert!(
+            !r.allowed.is_empty() && r.allowed[0].contains("[0, 1]"),
+            "{r:?}"
+        );
+        assert!(
+            one_line_error(&e).starts_with(
+                "--grid comms.loss=1.5 (on built-in:partition-sweep): `comms.loss` = 1.5"
+            ),
+            "{}",
+            one_line_error(&e)
+        );
+        assert!(!out.exists(), "nothing was created");
+
+        // A row of a CSV file.
+        let csv = d.join("episodes.csv");
+        std::fs::write(
+            &csv,
+            "challenge,robots,strategy,topology,rep,delivered,mean_degree\n\
+             x,4,greedy,ring,0,12,1\nx,4,greedy,ring,1,abc,1\n",
+        )
+        .expect("write");
+        let path = csv.display().to_string();
+        let e = error_of(&["borda", &path]);
+        let r = refusal::find(&e).expect("a refusal");
+        assert_eq!(
+            r.origin,
+            Origin::CsvRow {
+                path: path.clone(),
+                line: 3
+            }
+        );
+        assert_eq!(r.key, "delivered");
+        assert_eq!(
+            one_line_error(&e),
+            format!("{path}:3: `delivered` = \"abc\" is not a number; allowed: a number")
+        );
+        std::fs::remove_dir_all(&d).ok();
+    }
 }

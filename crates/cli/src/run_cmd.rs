@@ -6,7 +6,7 @@ use anyhow::Context;
 use clap::Args;
 use forage_core::Episode;
 use forage_lab::LabError;
-use forage_lab::run_options::{RunOptionError, RunOptions};
+use forage_lab::run_options::RunOptions;
 
 use crate::output::{check_outputs, write_atomic};
 
@@ -80,18 +80,8 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         robot_trace: (a.robot_trace.is_some() || a.mcap.is_some()).then(|| a.trace_robots.clone()),
         record_every: Some(a.record_every),
     };
-    let mut cfg = options.build().map_err(|e| match e {
-        RunOptionError::Option {
-            option, message, ..
-        } => {
-            let flag = match option {
-                "timeseries_every" => "--every".to_string(),
-                other => format!("--{}", other.replace('_', "-")),
-            };
-            anyhow::anyhow!("{flag}: {message}")
-        }
-        RunOptionError::Scenario(e) => e.into(),
-    })?;
+    // A refused option or scenario value is rendered in the CLI's words by `main`.
+    let mut cfg = options.build()?;
     cfg.timeseries_every = (a.timeseries.is_some() || a.mcap.is_some()).then_some(a.every);
     cfg.record_every = a.mcap.is_some().then_some(a.record_every);
     let outputs: Vec<(&str, &std::path::Path)> = [

@@ -154,7 +154,11 @@ fn negative_delay_in_a_file_names_the_file_the_key_and_the_line() {
 fn zero_robots_is_rejected() {
     let dir = case_dir("zero-robots");
     let line = rejected(&dir, &["--robots", "0"]);
-    assert_mentions(&line, &["partition-sweep", "`robots`", "0", "at least 1"]);
+    // The value came from the flag: the flag is named, with what is allowed.
+    assert_mentions(
+        &line,
+        &["--robots", "0", "at least 1", "allowed: 1 to 100000"],
+    );
 }
 
 /// The built-in scenarios size their arena to the team (`arena.sources = 0` means ceil(n/2)
@@ -194,10 +198,7 @@ fn unknown_override_key_is_named() {
     let dir = case_dir("unknown-set-key");
     let line = rejected(&dir, &["--set", "robot.bogus=1"]);
     // The message names the key and lists the allowed ones (`speed` is one of them).
-    assert_mentions(
-        &line,
-        &["partition-sweep", "bogus", "expected one of", "speed"],
-    );
+    assert_mentions(&line, &["partition-sweep", "bogus", "allowed: ", "speed"]);
 }
 
 #[test]
@@ -211,7 +212,7 @@ fn unknown_top_level_key_in_a_file_names_the_file_and_the_key() {
     let line = rejected(&dir, &["--scenario", path.to_str().unwrap()]);
     assert_mentions(
         &line,
-        &[&path.display().to_string(), "bogus_key", "expected one of"],
+        &[&path.display().to_string(), "bogus_key", "allowed: "],
     );
 }
 
@@ -247,9 +248,8 @@ fn malformed_toml_names_the_file() {
     assert_mentions(&line, &[&path.display().to_string()]);
 }
 
-/// Every scenario error names the file it came from (`CoreError::Scenario::source_name` is
-/// documented as "the file (or `built-in:<name>`)"), also when the team size comes from the
-/// command line.
+/// A team size from the command line is refused as the flag's value (`Origin::Option`), not
+/// blamed on the scenario file; a value the file holds names the file.
 #[test]
 fn zero_robots_with_a_scenario_file_names_the_file() {
     let dir = case_dir("zero-robots-file");
@@ -262,6 +262,14 @@ fn zero_robots_with_a_scenario_file_names_the_file() {
         &dir,
         &["--scenario", path.to_str().unwrap(), "--robots", "0"],
     );
+    assert_mentions(&line, &["--robots", "at least 1"]);
+    assert!(!line.contains("tiny.toml"), "not the file's value: {line}");
+    let path = write_scenario(
+        &dir,
+        "zero.toml",
+        "name = \"tiny\"\nsteps = 100\nrobots = 0\n",
+    );
+    let line = rejected(&dir, &["--scenario", path.to_str().unwrap()]);
     assert_mentions(
         &line,
         &[&path.display().to_string(), "`robots`", "at least 1"],

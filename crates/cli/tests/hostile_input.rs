@@ -141,7 +141,7 @@ fn bounds_are_checked_before_anything_is_allocated_or_created() {
     refused(
         &dir,
         &["run", "--robots", "4294967295"],
-        &["`robots`", "100000", "GB"],
+        &["--robots", "100000", "GB"],
     );
     refused(
         &dir,

@@ -213,12 +213,15 @@ fn entrance_places(
                         "{head}: {per_wall} on the bottom wall {s} m apart \
                          (arena.spread_spacing) from {} m (arena.entrance_offset) put the last \
                          exit lane at {last_exit:.2} m, past the {limit:.2} m a {d} m deep \
-                         region allows; allowed: at most {} entrances per region here (a larger \
+                         region allows",
+                        a.entrance_offset,
+                    ),
+                    vec![format!(
+                        "at most {} entrances per region here (a larger \
                          arena.robots_per_entrance), a smaller arena.spread_spacing or \
                          arena.entrance_offset, or arena.entrance_layout = \"bottom\"",
-                        a.entrance_offset,
                         2 * fit
-                    ),
+                    )],
                 ));
             }
             let across = h - 2.0 * (scenario.robot.radius + LANDMARK_GAP);
@@ -228,10 +231,13 @@ fn entrance_places(
                     "arena.entrance_layout",
                     format!(
                         "{head}: the regions are {h} m tall, so a bottom and a top landmark \
-                         would be {across:.2} m apart, less than arena.spread_spacing = {s} m; \
-                         allowed: a smaller arena.spread_spacing, one entrance per region, or \
-                         arena.entrance_layout = \"bottom\""
+                         would be {across:.2} m apart, less than arena.spread_spacing = {s} m"
                     ),
+                    vec![
+                        "a smaller arena.spread_spacing, one entrance per region, or \
+                         arena.entrance_layout = \"bottom\""
+                            .to_string(),
+                    ],
                 ));
             }
             Ok((0..ne)

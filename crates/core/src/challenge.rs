@@ -48,10 +48,12 @@ impl Schedule {
                         .map(|s| (*s).to_string())
                         .collect();
                     allowed.extend(scenario.schedules.keys().cloned());
-                    return Err(CoreError::scenario(
-                        "command line",
+                    // The scenario's own challenge was checked when it was loaded: this
+                    // one is a run's or a sweep's option.
+                    return Err(CoreError::option(
                         "challenge",
-                        format!("= {other:?} is not one of {}", allowed.join(", ")),
+                        format!("= {other:?} is not a known challenge"),
+                        allowed,
                     ));
                 }
             },

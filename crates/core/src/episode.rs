@@ -165,16 +165,29 @@ impl Episode {
             sc.source.as_str()
         };
         let n = cfg.robots;
-        limits::check_robots(n).map_err(|m| CoreError::scenario(src, "robots", m))?;
+        // A value the run's options set is refused as the option; one the scenario holds, as
+        // the scenario's key.
+        let refuse = |from_option: bool, key: &str, message: String, allowed: Vec<String>| {
+            if from_option {
+                CoreError::option(key, message, allowed)
+            } else {
+                CoreError::scenario(src, key, message, allowed)
+            }
+        };
+        let robots_given = n != sc.robots;
+        limits::check_robots(n)
+            .map_err(|m| refuse(robots_given, "robots", m, limits::allowed_robots()))?;
         let steps = cfg.steps.unwrap_or(sc.steps);
-        limits::check_steps(steps).map_err(|m| CoreError::scenario(src, "steps", m))?;
+        limits::check_steps(steps)
+            .map_err(|m| refuse(cfg.steps.is_some(), "steps", m, limits::allowed_steps()))?;
         for (key, every) in [
             ("timeseries_every", cfg.timeseries_every),
             ("record_every", cfg.record_every),
             ("trace_every", cfg.trace_every),
         ] {
             if let Some(every) = every {
-                limits::check_every(every, steps).map_err(|m| CoreError::scenario(src, key, m))?;
+                limits::check_every(every, steps)
+                    .map_err(|m| CoreError::option(key, m, limits::allowed_every(steps)))?;
             }
         }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
@@ -226,12 +239,12 @@ impl Episode {
                 }
             }
             let Some(pos) = found else {
+                // The scenario's arena is what cannot hold the team.
                 return Err(CoreError::scenario(
                     src,
                     "robots",
-                    format!(
-                        "= {n}: only {i} robots fit in the arena without overlapping (allowed: a team the regions can hold)"
-                    ),
+                    format!("= {n}: only {i} robots fit in the arena without overlapping"),
+                    vec![format!("at most {i} robots in this arena")],
                 ));
             };
             placed.push(pos);
@@ -279,8 +292,13 @@ impl Episode {
                 key,
                 value,
                 allowed,
-            } => CoreError::scenario(src, key, format!("= {value}; allowed: {allowed}")),
-            other => CoreError::scenario(src, "topology", other.to_string()),
+            } => CoreError::scenario(src, key, format!("= {value}"), vec![allowed.to_string()]),
+            other => refuse(
+                cfg.topology != sc.topology,
+                "topology",
+                other.to_string(),
+                Vec::new(),
+            ),
         };
         let topology = forage_comms::build(
             &cfg.topology,
@@ -296,10 +314,10 @@ impl Episode {
         )
         .map_err(comms_err)?;
         let traced = traced_mask(cfg.robot_trace.as_deref(), n).map_err(|i| {
-            CoreError::scenario(
-                src,
-                "trace-robots",
-                format!("= {i} is not a robot (allowed: 0 to {})", n - 1),
+            CoreError::option(
+                "robot_trace",
+                format!("= {i} is not a robot"),
+                vec![format!("0 to {}", n - 1)],
             )
         })?;
         let cos_half_fov = libm::cos((sc.robot.field_of_view_deg / 2.0).to_radians()) as f32;

@@ -18,7 +18,7 @@ pub mod tam;
 
 pub use challenge::{BUILTIN_CHALLENGES, Schedule};
 pub use episode::{Episode, EpisodeConfig, EpisodeResult};
-pub use error::CoreError;
+pub use error::{CoreError, Origin, OverrideKind, Refusal};
 pub use forage_comms::{Detection, TopologySpec};
 pub use forage_decision::StrategyKind;
 pub use measures::{Summary, TimeRow};

@@ -24,7 +24,25 @@ pub fn memory(bytes: u64) -> String {
     }
 }
 
-/// Checks a team size: `Err` holds what is wrong and what is allowed.
+/// What a team size may be (the allowed set of [`check_robots`]).
+pub fn allowed_robots() -> Vec<String> {
+    vec![format!("1 to {MAX_ROBOTS} robots")]
+}
+
+/// What an episode length may be (the allowed set of [`check_steps`]).
+pub fn allowed_steps() -> Vec<String> {
+    vec![format!("1 to {MAX_STEPS} steps")]
+}
+
+/// What a recording interval over `steps` steps may be (the allowed set of [`check_every`]).
+pub fn allowed_every(steps: u64) -> Vec<String> {
+    vec![format!(
+        "a number of steps >= {}",
+        steps.div_ceil(MAX_SAMPLES).max(1)
+    )]
+}
+
+/// Checks a team size: `Err` holds what is wrong (the allowed set is [`allowed_robots`]).
 pub fn check_robots(n: u32) -> Result<(), String> {
     if n == 0 {
         return Err("= 0 must be at least 1".into());

@@ -152,7 +152,11 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, LabError> {
         return Err(CoreError::scenario(
             &sc.source,
             "calibration_rows",
-            "is missing: calibrate runs a scenario's [[calibration_rows]] tables (strategy, challenge, target; see scenarios/partition-sweep.toml)",
+            "is missing: calibrate runs a scenario's [[calibration_rows]] tables",
+            vec![
+                "[[calibration_rows]] tables of strategy, challenge and target (see scenarios/partition-sweep.toml)"
+                    .into(),
+            ],
         )
         .into());
     }

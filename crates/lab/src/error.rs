@@ -2,15 +2,16 @@
 
 use std::path::Path;
 
-use forage_core::CoreError;
+use forage_core::{CoreError, Refusal};
 use thiserror::Error;
 
 /// An error of the experiment layer.
 #[derive(Debug, Error)]
 pub enum LabError {
-    /// An error of the model (a scenario value, a parse error, a result file).
+    /// An error of the model other than a refused value (a parse error, an unknown scenario,
+    /// a result file). A `CoreError::Refused` converts to [`LabError::Invalid`].
     #[error(transparent)]
-    Core(#[from] CoreError),
+    Core(CoreError),
     /// A file or folder could not be read, created or written.
     #[error("{path}: {message}")]
     Io {
@@ -33,18 +34,12 @@ pub enum LabError {
     /// A recording could not be encoded.
     #[error("MCAP recording: {0}")]
     Recording(String),
-    /// An option outside what is allowed. `key` is its name in the library's words (`jobs`,
-    /// `bootstrap`, `points`, `reps`, `grid`); each front end shows it its own way (`--jobs`,
-    /// `jobs=`). `allowed` says what would be accepted.
-    #[error("{key} {message}; allowed: {allowed}")]
-    Invalid {
-        /// The option.
-        key: &'static str,
-        /// What is wrong with the value given.
-        message: String,
-        /// What is allowed.
-        allowed: String,
-    },
+    /// A refused value: an option outside what is allowed (`Origin::Option`, its key in the
+    /// library's words: `jobs`, `bootstrap`, `points`, `reps`, `grid`, `strategies`, ...), a
+    /// scenario key, an override or a CSV row's field. Each front end shows it its own way
+    /// (`--jobs`, `jobs=`).
+    #[error(transparent)]
+    Invalid(Box<Refusal>),
     /// A sweep folder, or a file in it, is not in a state this operation accepts.
     #[error("{path}: {message}")]
     Folder {
@@ -55,7 +50,36 @@ pub enum LabError {
     },
 }
 
+impl From<CoreError> for LabError {
+    fn from(e: CoreError) -> Self {
+        match e {
+            CoreError::Refused(r) => LabError::Invalid(r),
+            other => LabError::Core(other),
+        }
+    }
+}
+
+impl From<Refusal> for LabError {
+    fn from(r: Refusal) -> Self {
+        LabError::Invalid(Box::new(r))
+    }
+}
+
 impl LabError {
+    /// A refused option `key` (in the library's words) with what would be allowed.
+    pub fn invalid(key: &str, message: impl Into<String>, allowed: impl Into<String>) -> Self {
+        Refusal::option(key, message, vec![allowed.into()]).into()
+    }
+
+    /// The refusal this error is, if it is one.
+    pub fn refusal(&self) -> Option<&Refusal> {
+        match self {
+            LabError::Invalid(r) => Some(r.as_ref()),
+            LabError::Core(c) => c.refusal(),
+            _ => None,
+        }
+    }
+
     /// An I/O error on `path`.
     pub fn io(path: &Path, e: impl std::fmt::Display) -> Self {
         LabError::Io {

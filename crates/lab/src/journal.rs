@@ -78,11 +78,11 @@ pub struct ResumeRequest<'a> {
 }
 
 fn differs(key: &'static str, given: String, recorded: String) -> LabError {
-    LabError::Invalid {
+    LabError::invalid(
         key,
-        message: format!("= {given} differs from the {recorded} this sweep folder was made with"),
-        allowed: format!("{recorded} (the recorded value), or leave it out"),
-    }
+        format!("= {given} differs from the {recorded} this sweep folder was made with"),
+        format!("{recorded} (the recorded value), or leave it out"),
+    )
 }
 
 fn shard_text(s: Option<(usize, usize)>) -> String {
@@ -110,15 +110,15 @@ impl Journal {
         if let Some(out) = req.out {
             let same = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
             if same(out) != same(dir) {
-                return Err(LabError::Invalid {
-                    key: "out",
-                    message: format!(
+                return Err(LabError::invalid(
+                    "out",
+                    format!(
                         "= {} is not the folder resumed ({}); a resume writes into its own folder",
                         out.display(),
                         dir.display()
                     ),
-                    allowed: "the resumed folder itself, or leave it out".into(),
-                });
+                    "the resumed folder itself, or leave it out",
+                ));
             }
         }
         if let Some(s) = req.shard
@@ -156,19 +156,19 @@ impl Journal {
             && let Ok(text) = std::fs::read_to_string(file)
             && text_hash(&text) != self.scenario_hash
         {
-            return Err(LabError::Invalid {
-                key: "scenario",
-                message: format!(
+            return Err(LabError::invalid(
+                "scenario",
+                format!(
                     "file {} was edited since the sweep began (hash {} then, {} now)",
                     file.display(),
                     self.scenario_hash,
                     text_hash(&text)
                 ),
-                allowed: format!(
+                format!(
                     "the file as it was (a copy is {} in the sweep folder), or a new sweep",
                     SCENARIO_COPY
                 ),
-            });
+            ));
         }
         Ok(())
     }

@@ -16,12 +16,8 @@ pub const MAX_REPS: u64 = 100_000;
 /// The most episodes in one grid (each configuration takes a few kilobytes before it runs).
 pub const MAX_GRID_EPISODES: usize = 1_000_000;
 
-fn invalid(key: &'static str, message: String, allowed: String) -> LabError {
-    LabError::Invalid {
-        key,
-        message,
-        allowed,
-    }
+fn invalid(key: &str, message: String, allowed: String) -> LabError {
+    LabError::invalid(key, message, allowed)
 }
 
 /// The cores this process may use (1 when unknown).
@@ -126,7 +122,7 @@ mod tests {
     #[test]
     fn bounds_name_the_option_and_what_is_allowed() {
         let e = check_jobs(100_000).expect_err("jobs");
-        assert!(matches!(e, LabError::Invalid { key: "jobs", .. }), "{e}");
+        assert!(matches!(&e, LabError::Invalid(r) if r.key == "jobs"), "{e}");
         check_jobs(0).expect("all cores");
         check_jobs(JOBS_PER_CORE * cores()).expect("the bound itself");
         for b in [0, MAX_BOOTSTRAP + 1, usize::MAX] {

@@ -1,7 +1,7 @@
 //! One builder from a front end's run options to an `EpisodeConfig`, for `forage-cli run` and
 //! `forage.run` alike: names as the user gave them, unset options take the scenario's value.
 
-use forage_core::{CoreError, EpisodeConfig, Scenario, StrategyKind, TopologySpec};
+use forage_core::{CoreError, EpisodeConfig, Refusal, Scenario, StrategyKind, TopologySpec};
 
 /// The options of one episode (`forage-cli run`'s flags, `forage.run`'s keywords).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -30,72 +30,79 @@ pub struct RunOptions {
     pub record_every: Option<u64>,
 }
 
-/// A run option that cannot be used; `option` is its keyword (`strategy`, `topology`,
-/// `timeseries_every`, `record_every`), which each front end names its own way.
-#[derive(Debug, thiserror::Error)]
-pub enum RunOptionError {
-    /// The scenario (its file, a `set` override, a value).
-    #[error(transparent)]
-    Scenario(#[from] CoreError),
-    /// One option.
-    #[error("{option}: {message}")]
-    Option {
-        /// The option's keyword.
-        option: &'static str,
-        /// What is wrong and what is allowed.
-        message: String,
-        /// The allowed values (names, or the one rule such as `an integer >= 1`).
-        allowed: Vec<String>,
-    },
-}
-
-fn bad(option: &'static str, message: impl ToString, allowed: Vec<String>) -> RunOptionError {
-    RunOptionError::Option {
-        option,
-        message: message.to_string(),
-        allowed,
-    }
+/// A refused name (`strategy`, `topology`, ... or a sweep's `strategies`) from a parser's
+/// message "unknown strategy \"x\"; allowed: a, b (plugins: c)" or "invalid topology \"x\":
+/// RULE": the value in `message`, the names (or the rule) in `allowed`.
+pub fn name_refusal(key: &str, name: &str, parser_message: &str) -> Refusal {
+    let split_names = |list: &str| -> Vec<String> {
+        let (list, plugins) = match list.split_once(" (plugins: ") {
+            Some((l, p)) => (l, p.trim_end_matches(')')),
+            None => (list, ""),
+        };
+        list.split(", ")
+            .chain(plugins.split(", "))
+            .map(str::trim)
+            .filter(|n| !n.is_empty())
+            .map(str::to_string)
+            .collect()
+    };
+    let (head, allowed) = match parser_message.split_once("; allowed: ") {
+        Some((head, list)) => (head, split_names(list)),
+        None => match parser_message.split_once("\": ") {
+            Some((head, rule)) => (head, vec![rule.to_string()]),
+            None => (parser_message, Vec::new()),
+        },
+    };
+    let message = match head.split_whitespace().next() {
+        Some("unknown") => format!(
+            "= {name:?} is not a known {}",
+            head.split_whitespace().nth(1).unwrap_or("name")
+        ),
+        Some("invalid") => format!("= {name:?} is malformed"),
+        _ => format!("= {name:?}: {head}"),
+    };
+    Refusal::option(key, message, allowed)
 }
 
 /// The one rule of a step interval.
 const STEPS_RULE: &str = "a number of steps >= 1";
 
 impl RunOptions {
-    /// The episode these options describe (not yet built: `Episode::new` checks the rest).
-    pub fn build(&self) -> Result<EpisodeConfig, RunOptionError> {
+    /// The episode these options describe (not yet built: `Episode::new` checks the rest). A
+    /// bad option is a [`CoreError::Refused`] with `Origin::Option` and the option's keyword
+    /// (`strategy`, `topology`, `robots`, `steps`, `timeseries_every`, `record_every`); a bad
+    /// scenario or override, one with the scenario's or the override's origin.
+    pub fn build(&self) -> Result<EpisodeConfig, CoreError> {
         let sc = Scenario::load(&self.scenario, &self.set)?;
-        let strategy: StrategyKind = self
-            .strategy
-            .as_deref()
-            .unwrap_or(sc.strategy.as_str())
-            .parse()
-            .map_err(|e| {
-                bad(
-                    "strategy",
-                    e,
-                    StrategyKind::ALL.map(|k| k.name().to_string()).into(),
-                )
+        let strategy_name = self.strategy.as_deref().unwrap_or(sc.strategy.as_str());
+        let strategy = strategy_name
+            .parse::<StrategyKind>()
+            .map_err(|e| name_refusal("strategy", strategy_name, &e.to_string()))?;
+        if let Some(n) = self.robots {
+            forage_core::limits::check_robots(n).map_err(|m| {
+                CoreError::option("robots", m, forage_core::limits::allowed_robots())
             })?;
+        }
+        if let Some(steps) = self.steps {
+            forage_core::limits::check_steps(steps)
+                .map_err(|m| CoreError::option("steps", m, forage_core::limits::allowed_steps()))?;
+        }
         for (option, every) in [
             ("timeseries_every", self.timeseries_every),
             ("record_every", self.record_every),
         ] {
             if every == Some(0) {
-                return Err(bad(
+                return Err(CoreError::option(
                     option,
-                    format!("0 is not allowed ({STEPS_RULE})"),
+                    "= 0 must be at least 1",
                     vec![STEPS_RULE.to_string()],
                 ));
             }
         }
         let topology: TopologySpec = match &self.topology {
-            Some(t) => t.parse().map_err(|e| {
-                bad(
-                    "topology",
-                    e,
-                    TopologySpec::NAMES.map(str::to_string).into(),
-                )
-            })?,
+            Some(t) => t
+                .parse::<TopologySpec>()
+                .map_err(|e| name_refusal("topology", t, &e.to_string()))?,
             None => sc.topology.clone(),
         };
         let challenge = self
@@ -186,7 +193,13 @@ mod tests {
             ),
         ] {
             match o.build() {
-                Err(RunOptionError::Option { option, .. }) => assert_eq!(option, key),
+                Err(CoreError::Refused(r)) => {
+                    assert_eq!(
+                        (&r.origin, r.key.as_str()),
+                        (&forage_core::Origin::Option, key)
+                    );
+                    assert!(!r.allowed.is_empty(), "{key}: {r}");
+                }
                 other => panic!("{key}: {other:?}"),
             }
         }

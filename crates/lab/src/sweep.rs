@@ -19,11 +19,11 @@ use crate::plugins::Plugins;
 use crate::run_options::RunOptions;
 use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
 use crate::table::Table;
-use forage_core::CoreError;
 use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
 use forage_core::rng::paired_seed;
 use forage_core::rng::{derive, label_hash};
 use forage_core::scenario::Scenario;
+use forage_core::{Origin, OverrideKind, Refusal};
 
 /// The grid of a sweep, as saved in its folder (`grid.json`) so that `--resume`, shards and
 /// `merge` know exactly what the sweep is.
@@ -204,8 +204,12 @@ impl GridSpec {
             .zip(combo)
             .map(|((k, _), v)| format!("{k}={v}"))
             .collect();
-        let mut set: Vec<(&str, &str)> = self.set.iter().map(|o| ("--set", o.as_str())).collect();
-        set.extend(grid.iter().map(|o| ("--grid", o.as_str())));
+        let mut set: Vec<(OverrideKind, &str)> = self
+            .set
+            .iter()
+            .map(|o| (OverrideKind::Set, o.as_str()))
+            .collect();
+        set.extend(grid.iter().map(|o| (OverrideKind::Grid, o.as_str())));
         let (source, text) = match &self.scenario_text {
             // A resumed sweep runs from the copy its folder recorded.
             Some(st) => st.clone(),
@@ -219,11 +223,7 @@ impl GridSpec {
     /// grid's field (`strategies`, `reps`, `grid`, ...), as [`GridSpec::episodes`]'s do.
     pub fn check(&self) -> Result<(), LabError> {
         let bad = |key: &'static str, message: String, allowed: &str| {
-            Err(LabError::Invalid {
-                key,
-                message,
-                allowed: allowed.to_string(),
-            })
+            Err(LabError::invalid(key, message, allowed))
         };
         for (key, empty) in [
             ("strategies", self.strategies.is_empty()),
@@ -306,17 +306,26 @@ impl GridSpec {
             cells = cells.saturating_mul(values.len() as u128);
         }
         crate::limits::check_grid_size(cells, self.reps)?;
-        let bad =
-            |key: &str, e: String| LabError::from(CoreError::scenario("command line", key, e));
+        let bad = |key: &str, name: &str, e: String| {
+            LabError::from(crate::run_options::name_refusal(key, name, &e))
+        };
         let strategies = self
             .strategies
             .iter()
-            .map(|s| self.plugins.strategy(s).map_err(|e| bad("strategies", e)))
+            .map(|s| {
+                self.plugins
+                    .strategy(s)
+                    .map_err(|e| bad("strategies", s, e))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let topologies = self
             .topologies
             .iter()
-            .map(|s| self.plugins.topology(s).map_err(|e| bad("topologies", e)))
+            .map(|s| {
+                self.plugins
+                    .topology(s)
+                    .map_err(|e| bad("topologies", s, e))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let mut out: Vec<(SweepKey, EpisodeConfig)> = Vec::new();
         for combo in self.combos() {
@@ -580,9 +589,14 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
         let line = f.position().map_or(0, csv::Position::line);
         let num = |i: usize| {
             f[i].parse::<f64>().map_err(|_| {
-                err(format!(
-                    "line {line}: `{}` = {:?} is not a number",
-                    &table.header[i], &f[i]
+                LabError::from(Refusal::new(
+                    Origin::CsvRow {
+                        path: path.to_string(),
+                        line,
+                    },
+                    &table.header[i],
+                    format!("= {:?} is not a number", &f[i]),
+                    vec!["a number".into()],
                 ))
             })
         };

@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::CoreError;
+use crate::error::{CoreError, Origin, OverrideKind, Refusal};
 pub use builtin::{BUILTIN, builtin_names, resolve};
 pub use calibration::{CalibrationRow, CalibrationTarget};
 pub use forage_comms::{GamaParams, MediumParams, TopologySpec};
@@ -350,27 +350,60 @@ impl Scenario {
         text: &str,
         overrides: &[String],
     ) -> Result<Scenario, CoreError> {
-        let labelled: Vec<(&str, &str)> = overrides.iter().map(|o| ("--set", o.as_str())).collect();
+        let labelled: Vec<(OverrideKind, &str)> = overrides
+            .iter()
+            .map(|o| (OverrideKind::Set, o.as_str()))
+            .collect();
         Scenario::from_toml_labelled(source_name, text, &labelled)
     }
 
     /// [`from_toml`](Scenario::from_toml) with each override named by where it came from
-    /// (`--set`, `--grid`): the errors say which.
+    /// (`--set`, `--grid`): a refused value that an override set is refused with
+    /// [`Origin::Override`], one the text holds with [`Origin::ScenarioFile`].
     pub fn from_toml_labelled(
         source_name: &str,
         text: &str,
-        overrides: &[(&str, &str)],
+        overrides: &[(OverrideKind, &str)],
     ) -> Result<Scenario, CoreError> {
         let parse_err = |message: String| CoreError::Parse {
             source_name: source_name.to_string(),
             message,
         };
+        let flag = |kind: &OverrideKind| match kind {
+            OverrideKind::Set => "--set",
+            OverrideKind::Grid => "--grid",
+        };
+        // The origin of a refused `key`: the last override that set it (or a table holding
+        // it), else the scenario's text.
+        let origin_of = |key: &str| -> Origin {
+            let from = overrides.iter().rev().find(|(_, o)| {
+                o.split_once('=').is_some_and(|(k, _)| {
+                    let k = k.trim();
+                    key == k
+                        || key
+                            .strip_prefix(k)
+                            .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('['))
+                })
+            });
+            match from {
+                Some((kind, o)) => Origin::Override {
+                    kind: *kind,
+                    text: (*o).to_string(),
+                    source: source_name.to_string(),
+                },
+                None => Origin::ScenarioFile {
+                    source: source_name.to_string(),
+                },
+            }
+        };
+        let finite_allowed = || vec![FINITE.to_string()];
         // A NaN or infinite number in the file names its key.
         let finite = |value: &toml::Table| match non_finite(value, "") {
             Some((key, v)) => Err(CoreError::scenario(
                 source_name,
                 &key,
-                format!("= {v}: {FINITE}"),
+                format!("= {v}"),
+                finite_allowed(),
             )),
             None => Ok(()),
         };
@@ -381,7 +414,12 @@ impl Scenario {
                 toml::Deserializer::parse(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
             let scenario = serde_path_to_error::deserialize(de).map_err(
                 |e: serde_path_to_error::Error<toml::de::Error>| {
-                    parse_err(keyed(&e.path().to_string(), e.inner(), text))
+                    let path = e.path().to_string();
+                    if path == "." {
+                        return parse_err(keyed(&path, e.inner(), text));
+                    }
+                    let (message, allowed) = split_expected(&keyed(".", e.inner(), text));
+                    CoreError::scenario(source_name, &path, message, allowed)
                 },
             )?;
             let value: toml::Table =
@@ -392,51 +430,58 @@ impl Scenario {
             let mut value: toml::Table =
                 toml::from_str(text).map_err(|e| parse_err(one_line(&e.to_string())))?;
             finite(&value)?;
-            for (origin, o) in overrides {
-                overrides::apply(&mut value, o)
-                    .map_err(|problem| parse_err(format!("{origin} {o}: {problem}")))?;
+            for (kind, o) in overrides {
+                let origin = Origin::Override {
+                    kind: *kind,
+                    text: (*o).to_string(),
+                    source: source_name.to_string(),
+                };
+                overrides::apply(&mut value, o).map_err(|problem| {
+                    let key = o.split_once('=').map_or(*o, |(k, _)| k.trim());
+                    CoreError::from(Refusal::new(
+                        origin.clone(),
+                        key,
+                        problem,
+                        vec!["key=value with a scenario key (e.g. robot.speed=0.02)".into()],
+                    ))
+                })?;
                 if let Some((key, v)) = non_finite(&value, "") {
-                    return Err(parse_err(format!("{origin} {o}: `{key}` = {v}: {FINITE}")));
+                    return Err(
+                        Refusal::new(origin, key, format!("= {v}"), finite_allowed()).into(),
+                    );
                 }
             }
             // The file parsed on its own, so a failure here comes from an override; the
-            // path names the key.
+            // path names the key, and the override that set it.
             serde_path_to_error::deserialize(toml::Value::Table(value)).map_err(
                 |e: serde_path_to_error::Error<toml::de::Error>| {
-                    let after: Vec<String> = overrides
-                        .iter()
-                        .map(|(origin, o)| format!("{origin} {o}"))
-                        .collect();
-                    parse_err(format!(
-                        "`{}` {} (after {})",
-                        e.path(),
-                        one_line(e.inner().message()),
-                        after.join(" ")
-                    ))
+                    let path = e.path().to_string();
+                    let origin = origin_of(&path);
+                    if path == "." || !matches!(origin, Origin::Override { .. }) {
+                        let after: Vec<String> = overrides
+                            .iter()
+                            .map(|(kind, o)| format!("{} {o}", flag(kind)))
+                            .collect();
+                        return parse_err(format!(
+                            "`{}` {} (after {})",
+                            path,
+                            one_line(e.inner().message()),
+                            after.join(" ")
+                        ));
+                    }
+                    let (message, allowed) = split_expected(&one_line(e.inner().message()));
+                    Refusal::new(origin, path, message, allowed).into()
                 },
             )?
         };
         scenario.source = source_name.to_string();
         scenario.validate(source_name).map_err(|e| match e {
             // A value out of range that an override set says which override set it.
-            CoreError::Scenario {
-                source_name,
-                key,
-                problem,
-            } => {
-                let from = overrides
-                    .iter()
-                    .rev()
-                    .find(|(_, o)| o.split_once('=').is_some_and(|(k, _)| k.trim() == key));
-                let problem = match from {
-                    Some((origin, o)) => format!("{problem} (from {origin} {o})"),
-                    None => problem,
-                };
-                CoreError::Scenario {
-                    source_name,
-                    key,
-                    problem,
+            CoreError::Refused(mut r) => {
+                if matches!(r.origin, Origin::ScenarioFile { .. }) {
+                    r.origin = origin_of(&r.key);
                 }
+                CoreError::Refused(r)
             }
             other => other,
         })?;
@@ -450,7 +495,7 @@ impl Scenario {
 }
 
 /// What a number in a scenario must be.
-const FINITE: &str = "numbers must be finite (not nan or inf)";
+const FINITE: &str = "a finite number (not nan or inf)";
 
 /// The first key (dotted, in table order) holding a NaN or infinite number, with the value.
 fn non_finite(table: &toml::Table, prefix: &str) -> Option<(String, f64)> {
@@ -491,6 +536,33 @@ fn keyed(path: &str, e: &toml::de::Error, text: &str) -> String {
         m.push_str(&format!(" (line {line}, column {column})"));
     }
     m
+}
+
+/// A serde message split into what is wrong and the names it expected: "unknown field `x`,
+/// expected one of `a`, `b`" is ("unknown field `x`", [a, b]); "..., expected `a` or `b`" is
+/// ("...", [a, b]). Other messages (a type's, "expected f64") keep their text and no list.
+fn split_expected(message: &str) -> (String, Vec<String>) {
+    let names = |list: &str| -> Vec<String> {
+        list.split(", ")
+            .flat_map(|n| n.split(" or "))
+            .map(|n| n.trim().trim_matches('`').to_string())
+            .filter(|n| !n.is_empty())
+            .collect()
+    };
+    // A trailing "(line L, column C)" stays with the message.
+    let (body, place) = match message.rfind(" (line ") {
+        Some(i) if message.ends_with(')') => message.split_at(i),
+        _ => (message, ""),
+    };
+    if let Some((head, list)) = body.split_once(", expected one of ") {
+        return (format!("{head}{place}"), names(list));
+    }
+    if let Some((head, list)) = body.split_once(", expected `")
+        && list.contains("` or `")
+    {
+        return (format!("{head}{place}"), names(&format!("`{list}")));
+    }
+    (message.to_string(), Vec::new())
 }
 
 fn one_line(s: &str) -> String {

@@ -92,7 +92,20 @@ fn physics_modes_are_typed_and_a_bad_override_names_its_key() {
             msg.contains(key) && msg.contains("unknown variant"),
             "{msg}"
         );
-        assert!(msg.starts_with("built-in:partition-sweep: "), "{msg}");
+        assert!(
+            msg.starts_with(&format!("set {set} (on built-in:partition-sweep): ")),
+            "{msg}"
+        );
+        let r = e.refusal().expect("a refusal");
+        assert_eq!(
+            r.origin,
+            crate::Origin::Override {
+                kind: crate::OverrideKind::Set,
+                text: set.to_string(),
+                source: "built-in:partition-sweep".into(),
+            }
+        );
+        assert!(!r.allowed.is_empty(), "the variants: {msg}");
     }
 }
 
@@ -135,22 +148,22 @@ fn a_bad_calibration_row_names_the_file_and_the_key() {
         (
             "challenge = \"constant-short\"\ntarget = { kind = \"per-robot\", value = 23.0, tolerance = 2.0 }",
             "`calibration_rows[0].target.tolerance`",
-            "outside the allowed range [0, 1]",
+            "outside the allowed range; allowed: [0, 1]",
         ),
         (
             "challenge = \"constant-short\"\ntarget = { kind = \"total\", value = -1.0, tolerance = 0.2 }",
             "`calibration_rows[0].target.value`",
-            "must be a finite number > 0",
+            "allowed: a finite number > 0",
         ),
         (
             "challenge = \"constant-short\"\ntarget = { kind = \"per-robot-range\", lo = 9.0, hi = 7.0 }",
             "`calibration_rows[0].target.hi`",
-            "outside the allowed range [9,",
+            "outside the allowed range; allowed: [9,",
         ),
         (
             "challenge = \"sideways\"",
             "`calibration_rows[0].challenge`",
-            "is not one of constant-short",
+            "is not a known challenge; allowed: constant-short",
         ),
         (
             "challenge = \"step-up\"\nrobots = 0",
@@ -222,8 +235,8 @@ fn a_negative_delay_is_refused_by_serde_naming_the_key_in_a_file_and_after_set()
         .to_string();
     assert_eq!(
         msg,
-        "built-in:partition-sweep: `delays.short` invalid value: integer `-1`, expected u64 \
-         (after --set delays.short=-1)"
+        "set delays.short=-1 (on built-in:partition-sweep): `delays.short` invalid value: \
+         integer `-1`, expected u64"
     );
     for key in ["source", "nest", "long", "change_step"] {
         let set = format!("delays.{key}=-5");

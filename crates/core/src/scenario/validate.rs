@@ -4,6 +4,9 @@ use super::{CalibrationTarget, Scenario};
 use crate::challenge::BUILTIN_CHALLENGES;
 use crate::error::CoreError;
 
+/// The allowed values of a count that must be at least 1.
+const AT_LEAST_ONE: &str = "an integer >= 1";
+
 struct Checker<'a> {
     source: &'a str,
 }
@@ -16,7 +19,8 @@ impl Checker<'_> {
             Err(CoreError::scenario(
                 self.source,
                 key,
-                format!("= {v} must be a finite number > 0"),
+                format!("= {v} is not > 0"),
+                vec!["a finite number > 0".into()],
             ))
         }
     }
@@ -27,7 +31,8 @@ impl Checker<'_> {
             Err(CoreError::scenario(
                 self.source,
                 key,
-                format!("= {v} is outside the allowed range [{lo}, {hi}]"),
+                format!("= {v} is outside the allowed range"),
+                vec![format!("[{lo}, {hi}]")],
             ))
         }
     }
@@ -42,10 +47,12 @@ impl Scenario {
                 source,
                 "steps",
                 "= 0 must be at least 1",
+                vec![AT_LEAST_ONE.into()],
             ));
         }
-        crate::limits::check_robots(self.robots)
-            .map_err(|m| CoreError::scenario(source, "robots", m))?;
+        crate::limits::check_robots(self.robots).map_err(|m| {
+            CoreError::scenario(source, "robots", m, crate::limits::allowed_robots())
+        })?;
         c.positive("seconds_per_step", self.seconds_per_step)?;
         let a = &self.arena;
         c.range("arena.region_depth", a.region_depth, 0.3, 100.0)?;
@@ -71,6 +78,7 @@ impl Scenario {
                 source,
                 "robot.look_interval",
                 "= 0 must be at least 1",
+                vec![AT_LEAST_ONE.into()],
             ));
         }
         if r.touch_interval == 0 {
@@ -78,6 +86,7 @@ impl Scenario {
                 source,
                 "robot.touch_interval",
                 "= 0 must be at least 1",
+                vec![AT_LEAST_ONE.into()],
             ));
         }
         c.range("robot.levy_exponent", r.levy_exponent, 1.01, 3.0)?;
@@ -88,6 +97,7 @@ impl Scenario {
                 source,
                 "robot.search_timeout",
                 "= 0 must be at least 1",
+                vec![AT_LEAST_ONE.into()],
             ));
         }
         c.range("robot.queue_range", r.queue_range, 0.0, 10.0)?;
@@ -101,24 +111,27 @@ impl Scenario {
                 return Err(CoreError::scenario(
                     source,
                     &format!("schedules.{name}"),
-                    "is empty: give a list of [start step, delay], the first at step 0",
+                    "is empty",
+                    vec!["a list of [start step, delay], the first at step 0".into()],
                 ));
             }
             if crate::challenge::BUILTIN_CHALLENGES.contains(&name.as_str()) {
                 return Err(CoreError::scenario(
                     source,
                     &format!("schedules.{name}"),
-                    "is a built-in challenge's name; give the schedule a name of its own",
+                    "is a built-in challenge's name",
+                    vec![format!(
+                        "a name of its own (not {})",
+                        crate::challenge::BUILTIN_CHALLENGES.join(", ")
+                    )],
                 ));
             }
             if sched[0].0 != 0 {
                 return Err(CoreError::scenario(
                     source,
                     &format!("schedules.{name}[0]"),
-                    format!(
-                        "starts at step {}; the first [start step, delay] must start at step 0",
-                        sched[0].0
-                    ),
+                    format!("starts at step {}", sched[0].0),
+                    vec!["a first [start step, delay] at step 0".into()],
                 ));
             }
             let mut last: Option<u64> = None;
@@ -128,16 +141,33 @@ impl Scenario {
                         source,
                         &format!("schedules.{name}[{i}]"),
                         "start steps must increase",
+                        vec!["a start step after the one before".into()],
                     ));
                 }
                 last = Some(*start);
             }
         }
-        if let Err(e) = self.strategy.parse::<forage_decision::StrategyKind>() {
-            return Err(CoreError::scenario(source, "strategy", e.to_string()));
+        if self
+            .strategy
+            .parse::<forage_decision::StrategyKind>()
+            .is_err()
+        {
+            return Err(CoreError::scenario(
+                source,
+                "strategy",
+                format!("= {:?} is not a known strategy", self.strategy),
+                forage_decision::StrategyKind::ALL
+                    .map(|k| k.name().to_string())
+                    .into(),
+            ));
         }
-        if let Err(e) = self.challenge_known() {
-            return Err(CoreError::scenario(source, "challenge", e));
+        if let Err(allowed) = self.challenge_known() {
+            return Err(CoreError::scenario(
+                source,
+                "challenge",
+                format!("= {:?} is not a known challenge", self.challenge),
+                allowed,
+            ));
         }
         self.validate_calibration_rows(&c)?;
         c.range(
@@ -162,7 +192,8 @@ impl Scenario {
                 return Err(CoreError::scenario(
                     source,
                     key,
-                    format!("= {value}; allowed: {allowed}"),
+                    format!("= {value}"),
+                    vec![allowed.to_string()],
                 ));
             }
         }
@@ -182,7 +213,8 @@ impl Scenario {
                 return Err(CoreError::scenario(
                     c.source,
                     &key("challenge"),
-                    format!("= {:?} is not one of {}", row.challenge, allowed.join(", ")),
+                    format!("= {:?} is not a known challenge", row.challenge),
+                    allowed.iter().map(|s| (*s).to_string()).collect(),
                 ));
             }
             if row.robots == Some(0) {
@@ -190,6 +222,7 @@ impl Scenario {
                     c.source,
                     &key("robots"),
                     "= 0 must be at least 1",
+                    vec![AT_LEAST_ONE.into()],
                 ));
             }
             match row.target {
@@ -212,18 +245,17 @@ impl Scenario {
 impl Scenario {
     /// Whether the scenario's own `challenge` is a built-in one or one of its schedules; the
     /// error lists what is allowed.
-    fn challenge_known(&self) -> Result<(), String> {
+    fn challenge_known(&self) -> Result<(), Vec<String>> {
         let known = crate::challenge::BUILTIN_CHALLENGES.contains(&self.challenge.as_str())
             || self.schedules.contains_key(&self.challenge);
         if known {
             return Ok(());
         }
-        let mut allowed: Vec<&str> = crate::challenge::BUILTIN_CHALLENGES.to_vec();
-        allowed.extend(self.schedules.keys().map(String::as_str));
-        Err(format!(
-            "unknown challenge \"{}\"; allowed: {}",
-            self.challenge,
-            allowed.join(", ")
-        ))
+        let mut allowed: Vec<String> = crate::challenge::BUILTIN_CHALLENGES
+            .iter()
+            .map(|s| (*s).to_string())
+            .collect();
+        allowed.extend(self.schedules.keys().cloned());
+        Err(allowed)
     }
 }

@@ -224,7 +224,10 @@ fn a_resume_uses_the_recorded_values_and_refuses_others() {
     let again = SweepFolder::open(&d, None).expect("open");
     assert_eq!(again.shard(), Some((1, 2)), "the recorded shard");
     let e = SweepFolder::open(&d, Some((2, 2))).expect_err("another shard");
-    assert!(matches!(e, LabError::Invalid { key: "shard", .. }), "{e}");
+    assert!(
+        matches!(&e, LabError::Invalid(r) if r.key == "shard"),
+        "{e}"
+    );
     let req = |b, p, o| ResumeRequest {
         shard: None,
         out: o,
@@ -241,10 +244,7 @@ fn a_resume_uses_the_recorded_values_and_refuses_others() {
         (req(None, None, Some(Path::new("/tmp/elsewhere"))), "out"),
     ] {
         let e = f.check_resume(&r).expect_err(key);
-        assert!(
-            matches!(e, LabError::Invalid { key: k, .. } if k == key),
-            "{e}"
-        );
+        assert!(matches!(&e, LabError::Invalid(r) if r.key == key), "{e}");
     }
     std::fs::remove_dir_all(&d).ok();
     // An edited scenario file is refused by name; the folder runs from its copy otherwise.
@@ -267,10 +267,7 @@ fn a_resume_uses_the_recorded_values_and_refuses_others() {
     assert!(
         matches!(
             &e,
-            LabError::Invalid {
-                key: "scenario",
-                ..
-            }
+            LabError::Invalid(r) if r.key == "scenario"
         ) && e.to_string().contains("was edited"),
         "{e}"
     );
@@ -500,7 +497,7 @@ fn empty_grid_lists_are_refused_naming_the_field() {
     ] {
         let e = s.episodes().expect_err(field);
         assert!(
-            matches!(&e, LabError::Invalid { key, .. } if *key == field),
+            matches!(&e, LabError::Invalid(r) if r.key == field),
             "{field}: {e}"
         );
     }
