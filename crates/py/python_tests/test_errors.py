@@ -97,6 +97,38 @@ def test_a_sweep_folder_is_not_overwritten(small_sweep):
 def test_errors_pickle_with_their_key():
     import pickle
 
-    e = forage.ForageError("robots: bad", "robots", ["an integer >= 1"])
+    e = forage.ForageError("robots: bad", "robots", ["an integer >= 1"], "option")
     f = pickle.loads(pickle.dumps(e))
-    assert (str(f), f.key, f.allowed) == ("robots: bad", "robots", ["an integer >= 1"])
+    assert (str(f), f.key, f.allowed, f.origin) == ("robots: bad", "robots", ["an integer >= 1"], "option")
+
+
+def test_errors_carry_the_origin_of_the_refused_value(tmp_path):
+    # A keyword's value: the keyword, in Python's words.
+    with pytest.raises(forage.ForageError) as e:
+        forage.run(robots=4, steps=10, strategy="fastest")
+    assert (e.value.origin, e.value.key) == ("option", "strategy")
+    assert str(e.value).startswith('strategy: "fastest" is not a known strategy; allowed: ')
+    assert "m-agu" in e.value.allowed
+    with pytest.raises(forage.ForageError) as e:
+        forage.run(robots=0, steps=10)
+    assert (e.value.origin, e.value.key) == ("option", "robots")
+    # A key of a scenario file: the file and the key.
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "s"\nsteps = 10\nrobots = 2\n[robot]\nspeed = -1\n')
+    with pytest.raises(forage.ForageError) as e:
+        forage.run(scenario=str(bad), robots=2, steps=10)
+    assert (e.value.origin, e.value.key, e.value.allowed) == ("scenario", "scenario", ["[0.0001, 0.2]"])
+    assert str(e.value) == (f"scenario: {bad}: `robot.speed` = -1 is outside the allowed range; "
+                            "allowed: [0.0001, 0.2]")
+    # An override: set={...} and grid={...} in Python's words.
+    with pytest.raises(forage.ForageError) as e:
+        forage.run(set={"comms.loss": 1.5}, **RUN)
+    assert (e.value.origin, e.value.key) == ("override", "set")
+    assert str(e.value).startswith("set: `comms.loss` = 1.5; allowed: a probability in [0, 1] "
+                                   '(from set={"comms.loss": 1.5}, on built-in:partition-sweep)'), str(e.value)
+    with pytest.raises(forage.ForageError) as e:
+        forage.sweep(**SMALL, grid={"comms.loss": [0.5, 1.5]})
+    assert (e.value.origin, e.value.key) == ("override", "grid")
+    assert '(from grid={"comms.loss": [..., 1.5, ...]}' in str(e.value), str(e.value)
+    # Not about one value: no origin.
+    assert forage.ForageError("x", "out").origin is None

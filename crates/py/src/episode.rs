@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{Value, json};
 
-use crate::errors::{Ctx, forage_error, lab_error, option_error};
+use crate::errors::{Ctx, core_error, forage_error, lab_error};
 use crate::json::from_json;
 
 /// Reads one keyword of an options dict (absent or `None`: `None`).
@@ -107,7 +107,7 @@ pub fn run<'py>(
     let o = options_from_dict(options)?;
     let mut cfg = o
         .build()
-        .map_err(|e| option_error(py, &e, Ctx::set(&o.set)))?;
+        .map_err(|e| core_error(py, &e, Ctx::set(&o.set)))?;
     cfg.record_every = mcap.as_ref().and(o.record_every);
     let keep = cfg.clone();
     let result = match &mcap {
@@ -116,8 +116,8 @@ pub fn run<'py>(
             .detach(|| forage_lab::recording::record(cfg, path))
             .map_err(|e| lab_error(py, &e, Ctx::set(&o.set), "mcap"))?,
         None => {
-            let episode = forage_core::Episode::new(cfg)
-                .map_err(|e| crate::errors::core_error(py, &e, Ctx::set(&o.set)))?;
+            let episode =
+                forage_core::Episode::new(cfg).map_err(|e| core_error(py, &e, Ctx::set(&o.set)))?;
             py.detach(|| episode.run())
         }
     };
@@ -150,11 +150,11 @@ pub fn run_many<'py>(
     for (i, d) in configs.iter().enumerate() {
         let o = options_from_dict(d)?;
         let cfg = o.build().map_err(|e| {
-            let err = option_error(py, &e, Ctx::set(&o.set));
+            let err = core_error(py, &e, Ctx::set(&o.set));
             prefix(py, err, &format!("configs[{i}]: "))
         })?;
         forage_core::Episode::new(cfg.clone()).map_err(|e| {
-            let err = crate::errors::core_error(py, &e, Ctx::set(&o.set));
+            let err = core_error(py, &e, Ctx::set(&o.set));
             prefix(py, err, &format!("configs[{i}]: "))
         })?;
         built.push(cfg);

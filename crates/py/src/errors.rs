@@ -1,41 +1,33 @@
-//! forage's errors as `forage.ForageError(message, key, allowed)`: the Python keyword the
-//! error is about and the allowed values, taken from the same error data the CLI prints
-//! (`RunOptionError`, `CoreError`, `LabError`), in Python's words (keywords, not flags).
+//! forage's errors as `forage.ForageError(message, key, allowed, origin)`: the Python keyword
+//! the error is about, the allowed values and where the value came from, taken from the same
+//! error data the CLI prints (a [`Refusal`], or a `CoreError` / `LabError` that is not one), in
+//! Python's words (keywords, not flags).
 
-use forage_core::{BUILTIN_CHALLENGES, CoreError, StrategyKind, TopologySpec};
+use forage_core::{CoreError, Origin, OverrideKind, Refusal};
 use forage_lab::LabError;
-use forage_lab::run_options::RunOptionError;
 use pyo3::prelude::*;
 
-/// A `forage.ForageError` (a `ValueError`) naming `key`.
+/// A `forage.ForageError` (a `ValueError`) naming `key`, with no origin.
 pub fn forage_error(py: Python<'_>, message: &str, key: &str, allowed: Vec<String>) -> PyErr {
+    forage_error_from(py, message, key, allowed, None)
+}
+
+/// A `forage.ForageError` naming `key` and the origin of the value (`option`, `scenario`,
+/// `override`, `csv`).
+fn forage_error_from(
+    py: Python<'_>,
+    message: &str,
+    key: &str,
+    allowed: Vec<String>,
+    origin: Option<&str>,
+) -> PyErr {
     let err = py
         .import("forage._errors")
         .and_then(|m| m.getattr("ForageError"))
-        .and_then(|c| c.call1((message, key, allowed)));
+        .and_then(|c| c.call1((message, key, allowed, origin)));
     match err {
         Ok(e) => PyErr::from_value(e),
         Err(e) => e,
-    }
-}
-
-/// The allowed values of a keyword, from the types that check it.
-fn allowed_of(key: &str, problem: &str) -> Vec<String> {
-    let names = |v: &[&str]| v.iter().map(|s| (*s).to_string()).collect::<Vec<_>>();
-    match key {
-        "strategy" | "strategies" => names(&StrategyKind::ALL.map(StrategyKind::name)),
-        "topology" | "topologies" => names(&TopologySpec::NAMES),
-        "challenge" | "challenges" => match problem.split_once("is not one of ") {
-            Some((_, list)) => list.split(", ").map(str::to_string).collect(),
-            None => names(BUILTIN_CHALLENGES),
-        },
-        _ => match problem.rsplit_once("allowed: ") {
-            Some((_, rule)) => vec![rule.trim_end_matches(')').to_string()],
-            None => match problem.split_once("must be ") {
-                Some((_, rule)) => vec![rule.to_string()],
-                None => Vec::new(),
-            },
-        },
     }
 }
 
@@ -72,22 +64,76 @@ fn set_keys(set: &[String]) -> impl Iterator<Item = String> + '_ {
         .map(|o| o.split('=').next().unwrap_or_default().trim().to_string())
 }
 
-/// The Python keyword of a key in an episode or grid error.
-fn keyword_of(key: &str, ctx: Ctx<'_>) -> String {
+/// The Python keyword of an option (a library name: `robots`, `timeseries_every`, a sweep's
+/// `challenge` is `challenges`, `robot_trace`).
+fn option_keyword(key: &str, ctx: Ctx<'_>) -> String {
     match key {
         "challenge" if ctx.sweep => "challenges".into(),
-        "robots" | "steps" | "topology" | "challenge" | "strategy" | "strategies"
-        | "topologies" | "challenges" | "reps" | "grid" | "seed" => key.to_string(),
         "trace-robots" => "robot_trace".into(),
-        dotted => if touches(ctx.grid.iter().cloned(), dotted) {
-            "grid"
-        } else if touches(set_keys(ctx.set), dotted) {
-            "set"
-        } else {
-            "scenario"
-        }
-        .into(),
+        k => k.to_string(),
     }
+}
+
+/// The Python keyword of a scenario key the scenario's text holds: `grid` or `set` when one of
+/// their keys holds it or is held by it (a key derived from theirs), else `scenario`.
+fn scenario_keyword(dotted: &str, ctx: Ctx<'_>) -> &'static str {
+    if touches(ctx.grid.iter().cloned(), dotted) {
+        "grid"
+    } else if touches(set_keys(ctx.set), dotted) {
+        "set"
+    } else {
+        "scenario"
+    }
+}
+
+/// A `k=v` override in Python's words: `set={"k": v}` or `grid={"k": [..., v, ...]}`.
+fn override_words(kind: OverrideKind, text: &str) -> String {
+    let (k, v) = text.split_once('=').unwrap_or((text, ""));
+    match kind {
+        OverrideKind::Set => format!("set={{\"{}\": {}}}", k.trim(), v.trim()),
+        OverrideKind::Grid => format!("grid={{\"{}\": [..., {}, ...]}}", k.trim(), v.trim()),
+    }
+}
+
+/// A refusal in Python's words: (keyword, message). An option is its keyword (`robots: 0 must
+/// be at least 1`), a scenario key `scenario: FILE: `key` ...`, an override `set: `key` ...
+/// (from set={"k": v}, on FILE)` or `grid: ...`, a CSV row `PATH_KEY: FILE:LINE: `column` ...`.
+pub fn python_words(r: &Refusal, ctx: Ctx<'_>, path_key: &str) -> (String, String) {
+    let what = r.message_and_allowed();
+    let key = &r.key;
+    match &r.origin {
+        Origin::Option => {
+            let kw = option_keyword(key, ctx);
+            let what = what.strip_prefix("= ").unwrap_or(&what);
+            let msg = format!("{kw}: {what}");
+            (kw, msg)
+        }
+        Origin::ScenarioFile { source } => {
+            let kw = scenario_keyword(key, ctx);
+            (kw.into(), format!("{kw}: {source}: `{key}` {what}"))
+        }
+        Origin::Override { kind, text, source } => {
+            let kw = match kind {
+                OverrideKind::Set => "set",
+                OverrideKind::Grid => "grid",
+            };
+            let from = override_words(*kind, text);
+            (
+                kw.into(),
+                format!("{kw}: `{key}` {what} (from {from}, on {source})"),
+            )
+        }
+        Origin::CsvRow { path, line } => (
+            path_key.to_string(),
+            format!("{path_key}: {path}:{line}: `{key}` {what}"),
+        ),
+    }
+}
+
+/// A refusal as a `ForageError` (with `.origin`).
+pub fn refusal_error(py: Python<'_>, r: &Refusal, ctx: Ctx<'_>, path_key: &str) -> PyErr {
+    let (kw, msg) = python_words(r, ctx, path_key);
+    forage_error_from(py, &msg, &kw, r.allowed.clone(), Some(r.origin.kind_name()))
 }
 
 /// The keyword of a parse error: the grid's or the overrides' key it names, else `scenario`.
@@ -105,32 +151,11 @@ fn parse_keyword(message: &str, ctx: Ctx<'_>) -> &'static str {
     }
 }
 
-/// A model error; `set` are the overrides given (they decide whether a scenario key's error is
-/// about `set` or about the `scenario` itself).
+/// A model error; `ctx` holds the overrides given (a scenario key's error some of them touch
+/// is about `set` or `grid`).
 pub fn core_error(py: Python<'_>, e: &CoreError, ctx: Ctx<'_>) -> PyErr {
     match e {
-        CoreError::Scenario {
-            source_name,
-            key,
-            problem,
-        } => {
-            let kw = keyword_of(key, ctx);
-            let shown = if key == "trace-robots" {
-                "robot_trace"
-            } else {
-                key
-            };
-            // The override that set a value is named in Python's words.
-            let problem = &problem
-                .replace("(from --set ", "(from set=")
-                .replace("(from --grid ", "(from grid ");
-            let msg = if source_name == "command line" {
-                format!("{kw}: `{shown}` {problem}")
-            } else {
-                format!("{kw}: {source_name}: `{shown}` {problem}")
-            };
-            forage_error(py, &msg, &kw, allowed_of(key, problem))
-        }
+        CoreError::Refused(r) => refusal_error(py, r, ctx, "scenario"),
         CoreError::Parse {
             source_name,
             message,
@@ -154,34 +179,13 @@ pub fn core_error(py: Python<'_>, e: &CoreError, ctx: Ctx<'_>) -> PyErr {
     }
 }
 
-/// A run-option error.
-pub fn option_error(py: Python<'_>, e: &RunOptionError, ctx: Ctx<'_>) -> PyErr {
-    match e {
-        RunOptionError::Scenario(c) => core_error(py, c, ctx),
-        RunOptionError::Option {
-            option,
-            message,
-            allowed,
-        } => forage_error(py, &format!("{option}: {message}"), option, allowed.clone()),
-    }
-}
-
 /// An experiment-layer error; `path_key` is the keyword of the folder or file (`out`, ...).
 pub fn lab_error(py: Python<'_>, e: &LabError, ctx: Ctx<'_>, path_key: &str) -> PyErr {
     match e {
         LabError::Core(c) => core_error(py, c, ctx),
+        LabError::Invalid(r) => refusal_error(py, r, ctx, path_key),
         LabError::Threads(_) => forage_error(py, &format!("jobs: {e}"), "jobs", Vec::new()),
         LabError::Recording(_) => forage_error(py, &format!("mcap: {e}"), "mcap", Vec::new()),
-        LabError::Invalid {
-            key,
-            message,
-            allowed,
-        } => forage_error(
-            py,
-            &format!("{key} {message}; allowed: {allowed}"),
-            key,
-            vec![allowed.clone()],
-        ),
         LabError::Io { .. } | LabError::Content { .. } | LabError::Folder { .. } => {
             let msg = e.to_string().replace("--resume", "resume=True");
             forage_error(py, &format!("{path_key}: {msg}"), path_key, Vec::new())

@@ -17,7 +17,7 @@ use pyo3::types::PyDict;
 use serde_json::{Value, json};
 
 use crate::episode::{options_from_dict, report_progress};
-use crate::errors::{Ctx, forage_error, lab_error, option_error};
+use crate::errors::{Ctx, core_error, forage_error, lab_error};
 use crate::json::{from_json, to_json};
 
 fn key_json(k: &SweepKey) -> Value {
@@ -91,9 +91,9 @@ pub fn run_cell<'py>(py: Python<'py>, cell: &Bound<'py, PyDict>) -> PyResult<Bou
     let o = options_from_dict(options.cast::<PyDict>()?)?;
     let cfg = o
         .build()
-        .map_err(|e| option_error(py, &e, Ctx::set(&o.set)))?;
-    let episode = forage_core::Episode::new(cfg)
-        .map_err(|e| crate::errors::core_error(py, &e, Ctx::set(&o.set)))?;
+        .map_err(|e| core_error(py, &e, Ctx::set(&o.set)))?;
+    let episode =
+        forage_core::Episode::new(cfg).map_err(|e| core_error(py, &e, Ctx::set(&o.set)))?;
     let r = py.detach(|| episode.run());
     let row = FinishedRow::of(&key, &r);
     let ts = o
@@ -147,11 +147,11 @@ pub fn schedule_of(
     steps: Option<u64>,
 ) -> PyResult<Vec<(u64, u64)>> {
     let sc = forage_core::Scenario::load(scenario, &set)
-        .map_err(|e| crate::errors::core_error(py, &e, Ctx::set(&set)))?;
+        .map_err(|e| core_error(py, &e, Ctx::set(&set)))?;
     let steps = steps.unwrap_or(sc.steps);
     forage_core::Schedule::from_name(challenge, &sc, steps)
         .map(|s| s.pieces)
-        .map_err(|e| crate::errors::core_error(py, &e, Ctx::set(&set)))
+        .map_err(|e| core_error(py, &e, Ctx::set(&set)))
 }
 
 /// Runs a sweep into the folder `out` (created from `spec`, or resumed), in-process on

@@ -8,7 +8,12 @@ import numbers
 import os
 from typing import Any, List, Mapping, Optional, Sequence, Union
 
-from ._errors import ForageError
+from ._errors import ForageError as _ForageError
+
+
+def ForageError(message: str, key: str, allowed: Sequence[str] = ()) -> _ForageError:
+    """A refused keyword value (`origin` "option")."""
+    return _ForageError(message, key, allowed, "option")
 
 U32 = 2**32 - 1
 U64 = 2**64 - 1
