@@ -126,8 +126,14 @@ impl Scenario {
             return Ok(());
         }
         let a = &self.allocation;
-        let err =
-            |key: &str, m: String| CoreError::scenario(source, &format!("allocation.{key}"), m);
+        let err = |key: &str, m: String, allowed: &str| {
+            CoreError::scenario(
+                source,
+                &format!("allocation.{key}"),
+                m,
+                vec![allowed.to_string()],
+            )
+        };
         for (key, len) in [
             ("rooms", a.rooms.len()),
             ("rates", a.rates.len()),
@@ -138,14 +144,16 @@ impl Scenario {
             if len != ROOMS {
                 return Err(err(
                     key,
-                    format!("has {len} values; allowed: exactly {ROOMS}, one per room"),
+                    format!("has {len} values"),
+                    "exactly 3, one per room",
                 ));
             }
         }
         if let Some((i, r)) = a.rates.iter().enumerate().find(|(_, r)| **r > 100) {
             return Err(err(
                 &format!("rates[{i}]"),
-                format!("= {r}; allowed: a percentage 0 to 100"),
+                format!("= {r}"),
+                "a percentage 0 to 100",
             ));
         }
         let total: u64 = a.start.iter().map(|&s| u64::from(s)).sum();
@@ -153,9 +161,10 @@ impl Scenario {
             return Err(err(
                 "start",
                 format!(
-                    "= {:?} adds up to {total} robots but the team is {}; allowed: a start that adds up to the team",
+                    "= {:?} adds up to {total} robots but the team is {}",
                     a.start, self.robots
                 ),
+                "a start that adds up to the team",
             ));
         }
         for (key, walls) in [
@@ -166,10 +175,8 @@ impl Scenario {
                 if DOOR_WALLS[i].contains(w) {
                     return Err(err(
                         &format!("{key}[{i}]"),
-                        format!(
-                            "= {w:?} holds a door of room {i}; allowed: a wall without a door ({})",
-                            free_walls(i)
-                        ),
+                        format!("= {w:?} holds a door of room {i}"),
+                        &format!("a wall without a door ({})", free_walls(i)),
                     ));
                 }
             }
@@ -181,7 +188,8 @@ impl Scenario {
         {
             return Err(err(
                 "nest_walls",
-                "puts nests on the sources' wall; allowed: a different wall".into(),
+                "puts nests on the sources' wall".into(),
+                "a different wall from the sources'",
             ));
         }
         let c = |key: &str, v: f64, lo: f64, hi: f64| {
@@ -190,7 +198,8 @@ impl Scenario {
             } else {
                 Err(err(
                     key,
-                    format!("= {v} is outside the allowed range [{lo}, {hi}]"),
+                    format!("= {v} is outside the allowed range"),
+                    &format!("[{lo}, {hi}]"),
                 ))
             }
         };
@@ -217,21 +226,15 @@ impl Scenario {
             a.room_side / 3.0,
         )?;
         for (key, v) in [
-            ("sources", a.sources),
-            ("nests", a.nests),
-            ("move_every", a.move_every),
-        ] {
-            if v == 0 {
-                return Err(err(key, "= 0 must be at least 1".into()));
-            }
-        }
-        for (key, v) in [
+            ("sources", u64::from(a.sources)),
+            ("nests", u64::from(a.nests)),
+            ("move_every", u64::from(a.move_every)),
             ("production_interval", a.production_interval),
             ("period", a.period),
             ("hallway_timeout", a.hallway_timeout),
         ] {
             if v == 0 {
-                return Err(err(key, "= 0 must be at least 1".into()));
+                return Err(err(key, "= 0 must be at least 1".into(), "at least 1"));
             }
         }
         Ok(())

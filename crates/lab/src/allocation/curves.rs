@@ -215,11 +215,7 @@ pub fn check_level(level: f64) -> Result<(), LabError> {
 }
 
 fn invalid(key: &'static str, message: String, allowed: &str) -> LabError {
-    LabError::Invalid {
-        key,
-        message,
-        allowed: allowed.into(),
-    }
+    LabError::invalid(key, message, allowed)
 }
 
 /// The curves of `counts`: for each replicate, the mean of its periods `first_period..` (1-based,

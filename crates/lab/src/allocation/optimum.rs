@@ -41,15 +41,15 @@ impl RegionCurve {
     /// naming the curve when it stops short.
     pub fn from_curve(curve: &Curve, robots: u32) -> Result<RegionCurve, LabError> {
         if curve.max_robots() < robots {
-            return Err(LabError::Invalid {
-                key: "robots",
-                message: format!(
+            return Err(LabError::invalid(
+                "robots",
+                format!(
                     "= {robots}, but the curve of {} reaches {} robots",
                     curve.key,
                     curve.max_robots()
                 ),
-                allowed: format!("at most {} with these curves", curve.max_robots()),
-            });
+                format!("at most {} with these curves", curve.max_robots()),
+            ));
         }
         let used = curve.points.iter().take(robots as usize);
         Ok(RegionCurve {
@@ -70,15 +70,12 @@ pub fn regions_for(
 ) -> Result<Vec<RegionCurve>, LabError> {
     keys.iter()
         .map(|k| {
-            let c = curves.get(k).ok_or_else(|| LabError::Invalid {
-                key: "rates",
-                message: format!("holds {k}, which has no curve"),
-                allowed: curves
-                    .curves
-                    .iter()
-                    .map(|c| c.key.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", "),
+            let c = curves.get(k).ok_or_else(|| {
+                LabError::Invalid(Box::new(forage_core::Refusal::option(
+                    "rates",
+                    format!("holds {k}, which has no curve"),
+                    curves.curves.iter().map(|c| c.key.to_string()).collect(),
+                )))
             })?;
             RegionCurve::from_curve(c, robots)
         })
@@ -158,11 +155,7 @@ fn next(d: &mut [u32]) -> bool {
 }
 
 fn invalid(key: &'static str, message: String, allowed: String) -> LabError {
-    LabError::Invalid {
-        key,
-        message,
-        allowed,
-    }
+    LabError::invalid(key, message, allowed)
 }
 
 /// The optimum of `robots` robots over `regions` (module docs for the order and the SE).

@@ -48,11 +48,7 @@ pub struct CurvesRun {
 }
 
 fn invalid(key: &'static str, message: String, allowed: impl Into<String>) -> LabError {
-    LabError::Invalid {
-        key,
-        message,
-        allowed: allowed.into(),
-    }
+    LabError::invalid(key, message, allowed)
 }
 
 /// The configurations of `plan`, each with its curve key, team size and replicate.
