@@ -370,3 +370,50 @@ fn the_derived_schemas_are_titled_with_their_names() {
         assert_eq!(schema["type"], "object");
     }
 }
+
+/// An allocation recording: every frame has the rooms (each robot's room and travel stage,
+/// the doors' holders, counts that add up to the team), the arena message names the rooms and
+/// draws the doors, and the messages fit their schemas.
+#[test]
+fn an_allocation_recording_has_rooms_doors_and_robots_by_room() {
+    let sc = Scenario::load("allocation-small", &[]).unwrap();
+    let mut cfg = EpisodeConfig::new(sc, forage_core::AllocationKind::Move, "constant-short", 3);
+    cfg.steps = Some(2500);
+    cfg.record_every = Some(50);
+    cfg.timeseries_every = Some(100);
+    let result = Episode::new(cfg.clone()).unwrap().run();
+    let mut travelling = 0;
+    for f in &result.frames {
+        let rooms = f.rooms.as_ref().expect("an allocation frame has rooms");
+        assert_eq!(rooms.robot_room.len(), 16);
+        assert_eq!(rooms.door_holder.len(), 6, "two doors per hallway");
+        let c = &rooms.counts;
+        assert_eq!(c.robots.iter().sum::<u32>() + c.in_hallways, 16);
+        travelling += rooms.travel.iter().filter(|t| !t.is_empty()).count();
+    }
+    assert!(
+        travelling > 0,
+        "the move strategy shows travels in the frames"
+    );
+    let bytes = mcap_bytes(&cfg, &result).unwrap();
+    let mut saw_rooms = false;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let v: Value = serde_json::from_slice(&m.data).unwrap();
+        let s: Value = serde_json::from_slice(&m.channel.schema.as_ref().unwrap().data).unwrap();
+        if let Err(e) = check(&s, &v, &m.channel.topic) {
+            panic!("{} does not fit its schema: {e}", m.channel.topic);
+        }
+        if m.channel.topic == "/arena" {
+            let regions: Vec<&str> = v["elements"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter_map(|e| e["region"].as_str())
+                .collect();
+            assert!(["red", "gray", "blue"].iter().all(|r| regions.contains(r)));
+        }
+        saw_rooms |= m.channel.topic == "/frames" && v["rooms"].is_object();
+    }
+    assert!(saw_rooms);
+}
