@@ -1,8 +1,14 @@
 //! The task-allocation model's strategies (MODEL.md §3.4): how robots move between rooms once
-//! per period. Part 1 has the two reference strategies that take no decision from utilities:
-//! `stay` (nobody moves) and `move` (a fixed schedule sends robots round the rooms, for tests of
-//! the doors and the TAMs' bookkeeping). The learning strategies (D, SS, SS-TAM, P) come with
-//! the learning of §3.3.
+//! per period. [`AllocationKind`] names the two reference strategies that take no decision from
+//! utilities: `stay` (nobody moves) and `move` (a fixed schedule sends robots round the rooms,
+//! for tests of the doors and the TAMs' bookkeeping). The pure mathematics of the learning
+//! strategies lives beside it: the learning of §3.3 (`learning.rs`: EMAs, the TAMs' f_i(r) and
+//! s_i, r_hat), the rules of §3.4 (`strategies.rs`: D, SS / SS-TAM, P, Eq. 13's door give-up)
+//! and their parameters (`params.rs`).
+
+mod params;
+
+pub use params::{AllocationDecisionParams, DParams, DRule, DoorGiveUpParams, Estimator};
 
 use std::fmt;
 use std::str::FromStr;

@@ -19,7 +19,7 @@ pub use adaptive_m::{
     adaptive_give_up_cdf, adaptive_give_up_probability, adaptive_m, eq20_m,
     give_up_probability_adaptive,
 };
-pub use allocation::{AllocationKind, UnknownAllocation};
+pub use allocation::{AllocationDecisionParams, AllocationKind, UnknownAllocation};
 pub use estimates::Estimates;
 pub use give_up::{
     give_up_probability, rescale, static_m_give_up_cdf, static_m_give_up_probability,

@@ -106,7 +106,8 @@ pub struct ParamError {
     pub allowed: &'static str,
 }
 
-fn check(
+/// `Ok` when `ok`, else a [`ParamError`] naming `key`, the value and what is allowed.
+pub(crate) fn check(
     ok: bool,
     key: &'static str,
     value: impl std::fmt::Debug,

@@ -1,0 +1,206 @@
+//! The task-allocation decision parameters (MODEL.md §3.3-3.4), their defaults and their
+//! validation. Meant for the config section `allocation.decision`, the name its errors use.
+
+#[cfg(test)]
+mod tests;
+
+use crate::ParamError;
+use crate::params::check;
+
+/// D's rule, config key `allocation.decision.d.rule` (MODEL.md §3.4's `d.rule`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DRule {
+    /// `thesis` (default): the thesis's D-R1/D-R2,
+    /// [`d_thesis_order`](super::d_thesis_order).
+    #[default]
+    Thesis,
+    /// `gain`: loss against the best neighbour's gain, with a dead band,
+    /// [`d_gain_order`](super::d_gain_order).
+    Gain,
+}
+
+impl DRule {
+    /// The config name (`thesis`, `gain`).
+    pub fn name(self) -> &'static str {
+        match self {
+            DRule::Thesis => "thesis",
+            DRule::Gain => "gain",
+        }
+    }
+}
+
+/// Where the rooms' marginal utilities come from, config key `allocation.decision.estimator`
+/// (MODEL.md §3.3's `estimator`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Estimator {
+    /// `learned` (default): the TAMs' learned f_i(r), [`TamCurve`](super::TamCurve).
+    #[default]
+    Learned,
+    /// `curve`: the measured curves of §3.5 (perfect knowledge),
+    /// [`ReferenceCurve`](super::ReferenceCurve).
+    Curve,
+}
+
+impl Estimator {
+    /// The config name (`learned`, `curve`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Estimator::Learned => "learned",
+            Estimator::Curve => "curve",
+        }
+    }
+}
+
+/// D's parameters, config section `allocation.decision.d`.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DParams {
+    /// Which rule (default `thesis`).
+    pub rule: DRule,
+    /// The gain rule's dead band under `estimator = "curve"` (default 0), finite >= 0.
+    pub dead_band_curve: f64,
+    /// The gain rule's dead band under `estimator = "learned"` (default 0.5), finite >= 0.
+    pub dead_band_learned: f64,
+}
+
+impl Default for DParams {
+    fn default() -> Self {
+        DParams {
+            rule: DRule::Thesis,
+            dead_band_curve: 0.0,
+            dead_band_learned: 0.5,
+        }
+    }
+}
+
+/// Eq. 13's constants, config section `allocation.decision.give_up`:
+/// `P_g = 1/(1+exp(K (M (t_i - t_hat)/t_hat + O)))`.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DoorGiveUpParams {
+    /// K, the steepness (default -0.6), finite < 0 so that P_g grows with the search time.
+    pub k: f64,
+    /// M, the scale of the relative excess time (default 5), finite >= 0.
+    pub m: f64,
+    /// O, the offset (default -5), finite.
+    pub o: f64,
+}
+
+impl Default for DoorGiveUpParams {
+    fn default() -> Self {
+        DoorGiveUpParams {
+            k: -0.6,
+            m: 5.0,
+            o: -5.0,
+        }
+    }
+}
+
+/// All constants of the task-allocation decision mathematics. Every field has a default (the
+/// spec's value). Named apart from `forage_core`'s scenario `AllocationParams` (the world).
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AllocationDecisionParams {
+    /// Lambda, the TAMs' learning rate of Eq. 8 (default 0.6), in (0, 1].
+    pub lambda: f64,
+    /// alpha, the robots' learning rate of Eq. 7 and of Eq. 13's t_hat (default 0.6), in (0, 1].
+    pub alpha: f64,
+    /// phi, D's robots per object per period (default 1), finite > 0.
+    pub phi: f64,
+    /// phi_l, SS / SS-TAM's scale of the leaving probability (default 1), finite > 0.
+    pub phi_l: f64,
+    /// rho, the steepness of P's thresholds (default 4/3), finite > 0.
+    pub rho: f64,
+    /// How many hops a "Robot-Robot updating" report is relayed at most (default 3), in
+    /// [0, 64] (0: only the origin's own neighbours hear it).
+    pub relay_hops: u32,
+    /// D's rule and dead bands.
+    pub d: DParams,
+    /// Where s_i comes from (default `learned`).
+    pub estimator: Estimator,
+    /// Eq. 13's K, M and O.
+    pub give_up: DoorGiveUpParams,
+}
+
+impl Default for AllocationDecisionParams {
+    fn default() -> Self {
+        AllocationDecisionParams {
+            lambda: 0.6,
+            alpha: 0.6,
+            phi: 1.0,
+            phi_l: 1.0,
+            rho: 4.0 / 3.0,
+            relay_hops: 3,
+            d: DParams::default(),
+            estimator: Estimator::Learned,
+            give_up: DoorGiveUpParams::default(),
+        }
+    }
+}
+
+/// The largest `relay_hops` accepted: far above the diameter of any structure over the teams
+/// of MODEL.md (a ring of 32 has diameter 16).
+const MAX_RELAY_HOPS: u32 = 64;
+
+fn check_rate(x: f64, key: &'static str) -> Result<(), ParamError> {
+    check(x > 0.0 && x <= 1.0, key, x, "a number in (0, 1]")
+}
+
+fn check_positive(x: f64, key: &'static str) -> Result<(), ParamError> {
+    check(x.is_finite() && x > 0.0, key, x, "a finite number > 0")
+}
+
+fn check_non_negative(x: f64, key: &'static str) -> Result<(), ParamError> {
+    check(x.is_finite() && x >= 0.0, key, x, "a finite number >= 0")
+}
+
+impl AllocationDecisionParams {
+    /// The gain rule's dead band for the configured estimator (`d.dead_band_curve` or
+    /// `d.dead_band_learned`).
+    pub fn dead_band(&self) -> f64 {
+        match self.estimator {
+            Estimator::Curve => self.d.dead_band_curve,
+            Estimator::Learned => self.d.dead_band_learned,
+        }
+    }
+
+    /// Checks every field; the first violation is returned, naming its key and what is allowed.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_rate(self.lambda, "allocation.decision.lambda")?;
+        check_rate(self.alpha, "allocation.decision.alpha")?;
+        check_positive(self.phi, "allocation.decision.phi")?;
+        check_positive(self.phi_l, "allocation.decision.phi_l")?;
+        check_positive(self.rho, "allocation.decision.rho")?;
+        check(
+            self.relay_hops <= MAX_RELAY_HOPS,
+            "allocation.decision.relay_hops",
+            self.relay_hops,
+            "an integer in [0, 64]",
+        )?;
+        check_non_negative(
+            self.d.dead_band_curve,
+            "allocation.decision.d.dead_band_curve",
+        )?;
+        check_non_negative(
+            self.d.dead_band_learned,
+            "allocation.decision.d.dead_band_learned",
+        )?;
+        let k = self.give_up.k;
+        check(
+            k.is_finite() && k < 0.0,
+            "allocation.decision.give_up.k",
+            k,
+            "a finite number < 0",
+        )?;
+        check_non_negative(self.give_up.m, "allocation.decision.give_up.m")?;
+        let o = self.give_up.o;
+        check(
+            o.is_finite(),
+            "allocation.decision.give_up.o",
+            o,
+            "a finite number",
+        )
+    }
+}

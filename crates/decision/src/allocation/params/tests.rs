@@ -1,0 +1,170 @@
+//! Unit tests for `AllocationDecisionParams`: defaults, serde (deny_unknown_fields), validation.
+
+use super::*;
+
+#[test]
+fn defaults_are_the_spec_values_and_valid() {
+    let p = AllocationDecisionParams::default();
+    assert_eq!(p.lambda, 0.6);
+    assert_eq!(p.alpha, 0.6);
+    assert_eq!(p.phi, 1.0);
+    assert_eq!(p.phi_l, 1.0);
+    assert_eq!(p.rho, 4.0 / 3.0);
+    assert_eq!(p.relay_hops, 3);
+    assert_eq!(p.d.rule, DRule::Thesis);
+    assert_eq!(p.d.dead_band_curve, 0.0);
+    assert_eq!(p.d.dead_band_learned, 0.5);
+    assert_eq!(p.estimator, Estimator::Learned);
+    assert_eq!(
+        p.give_up,
+        DoorGiveUpParams {
+            k: -0.6,
+            m: 5.0,
+            o: -5.0
+        }
+    );
+    assert_eq!(p.validate(), Ok(()));
+}
+
+#[test]
+fn the_dead_band_follows_the_estimator() {
+    let mut p = AllocationDecisionParams::default();
+    assert_eq!(p.dead_band(), 0.5);
+    p.estimator = Estimator::Curve;
+    assert_eq!(p.dead_band(), 0.0);
+}
+
+#[test]
+fn serde_defaults_partial_names_and_round_trip() {
+    let p: AllocationDecisionParams = serde_json::from_str("{}").expect("empty object");
+    assert_eq!(p, AllocationDecisionParams::default());
+    let p: AllocationDecisionParams = serde_json::from_str(
+        r#"{"rho": 2, "d": {"rule": "gain"}, "estimator": "curve", "give_up": {"m": 3}}"#,
+    )
+    .expect("partial");
+    assert_eq!(p.rho, 2.0);
+    assert_eq!(p.d.rule, DRule::Gain);
+    assert_eq!(p.d.dead_band_learned, 0.5);
+    assert_eq!(p.estimator, Estimator::Curve);
+    assert_eq!(p.give_up.m, 3.0);
+    assert_eq!(p.give_up.k, -0.6);
+    let back: AllocationDecisionParams =
+        serde_json::from_str(&serde_json::to_string(&p).expect("ser")).expect("de");
+    assert_eq!(back, p);
+    for (r, name) in [(DRule::Thesis, "thesis"), (DRule::Gain, "gain")] {
+        assert_eq!(r.name(), name);
+        assert_eq!(
+            serde_json::to_string(&r).expect("ser"),
+            format!("\"{name}\"")
+        );
+    }
+    for (e, name) in [(Estimator::Learned, "learned"), (Estimator::Curve, "curve")] {
+        assert_eq!(e.name(), name);
+        assert_eq!(
+            serde_json::to_string(&e).expect("ser"),
+            format!("\"{name}\"")
+        );
+    }
+}
+
+#[test]
+fn unknown_fields_and_names_rejected() {
+    for bad in [
+        r#"{"lamda": 0.5}"#,
+        r#"{"d": {"dead_band": 1}}"#,
+        r#"{"give_up": {"draw": "per-look"}}"#,
+    ] {
+        let err = serde_json::from_str::<AllocationDecisionParams>(bad).expect_err(bad);
+        assert!(err.to_string().contains("unknown field"), "{bad}: {err}");
+    }
+    for bad in [r#"{"d": {"rule": "Thesis"}}"#, r#"{"estimator": "tam"}"#] {
+        let err = serde_json::from_str::<AllocationDecisionParams>(bad).expect_err(bad);
+        assert!(err.to_string().contains("unknown variant"), "{bad}: {err}");
+    }
+}
+
+#[test]
+fn validation_names_the_key_and_the_allowed_range() {
+    type Edit = fn(&mut AllocationDecisionParams);
+    let cases: [(Edit, &str, &str); 14] = [
+        (|p| p.lambda = 0.0, "allocation.decision.lambda", "(0, 1]"),
+        (|p| p.lambda = 1.5, "allocation.decision.lambda", "(0, 1]"),
+        (
+            |p| p.alpha = f64::NAN,
+            "allocation.decision.alpha",
+            "(0, 1]",
+        ),
+        (|p| p.phi = 0.0, "allocation.decision.phi", "> 0"),
+        (
+            |p| p.phi_l = f64::INFINITY,
+            "allocation.decision.phi_l",
+            "> 0",
+        ),
+        (|p| p.rho = -1.0, "allocation.decision.rho", "> 0"),
+        (
+            |p| p.relay_hops = 65,
+            "allocation.decision.relay_hops",
+            "[0, 64]",
+        ),
+        (
+            |p| p.d.dead_band_curve = -0.1,
+            "allocation.decision.d.dead_band_curve",
+            ">= 0",
+        ),
+        (
+            |p| p.d.dead_band_learned = f64::NAN,
+            "allocation.decision.d.dead_band_learned",
+            ">= 0",
+        ),
+        (
+            |p| p.give_up.k = 0.0,
+            "allocation.decision.give_up.k",
+            "< 0",
+        ),
+        (
+            |p| p.give_up.k = f64::NEG_INFINITY,
+            "allocation.decision.give_up.k",
+            "< 0",
+        ),
+        (
+            |p| p.give_up.m = -1.0,
+            "allocation.decision.give_up.m",
+            ">= 0",
+        ),
+        (
+            |p| p.give_up.o = f64::NAN,
+            "allocation.decision.give_up.o",
+            "finite",
+        ),
+        (
+            |p| p.give_up.o = f64::INFINITY,
+            "allocation.decision.give_up.o",
+            "finite",
+        ),
+    ];
+    for (edit, key, allowed) in cases {
+        let mut p = AllocationDecisionParams::default();
+        edit(&mut p);
+        let e = p.validate().expect_err(key);
+        assert_eq!(e.key, key);
+        assert!(e.allowed.contains(allowed), "{key}: {}", e.allowed);
+        assert!(
+            e.to_string().starts_with(&format!("invalid {key} = ")),
+            "{e}"
+        );
+    }
+    // the edges that are allowed
+    let mut p = AllocationDecisionParams {
+        lambda: 1.0,
+        relay_hops: 0,
+        give_up: DoorGiveUpParams {
+            m: 0.0,
+            o: 2.0,
+            ..DoorGiveUpParams::default()
+        },
+        ..AllocationDecisionParams::default()
+    };
+    assert_eq!(p.validate(), Ok(()));
+    p.relay_hops = 64;
+    assert_eq!(p.validate(), Ok(()));
+}
