@@ -6,8 +6,13 @@
 //! s_i, r_hat), the rules of §3.4 (`strategies.rs`: D, SS / SS-TAM, P, Eq. 13's door give-up)
 //! and their parameters (`params.rs`).
 
+mod learning;
 mod params;
 
+pub use learning::{
+    FULL_RATE_OBJECTS, ReferenceCurve, TamCurve, ema, ema_of_mean, period_count,
+    production_ceiling, r_hat_ss, r_hat_ss_tam,
+};
 pub use params::{AllocationDecisionParams, DParams, DRule, DoorGiveUpParams, Estimator};
 
 use std::fmt;
