@@ -9,7 +9,7 @@
 #[cfg(test)]
 mod tests;
 
-use crate::allocation::DoorGiveUpParams;
+use crate::allocation::params::DoorGiveUpParams;
 use crate::sigmoid::logistic;
 
 /// The neighbour with the highest value (ties: the lowest index), NaN values skipped.
