@@ -1,8 +1,24 @@
 //! The task-allocation model's strategies (MODEL.md §3.4): how robots move between rooms once
-//! per period. Part 1 has the two reference strategies that take no decision from utilities:
-//! `stay` (nobody moves) and `move` (a fixed schedule sends robots round the rooms, for tests of
-//! the doors and the TAMs' bookkeeping). The learning strategies (D, SS, SS-TAM, P) come with
-//! the learning of §3.3.
+//! per period. [`AllocationKind`] names the two reference strategies that take no decision from
+//! utilities: `stay` (nobody moves) and `move` (a fixed schedule sends robots round the rooms,
+//! for tests of the doors and the TAMs' bookkeeping). The pure mathematics of the learning
+//! strategies lives beside it: the learning of §3.3 (`learning.rs`: EMAs, the TAMs' f_i(r) and
+//! s_i, r_hat), the rules of §3.4 (`strategies.rs`: D, SS / SS-TAM, P, Eq. 13's door give-up)
+//! and their parameters (`params.rs`).
+
+mod learning;
+mod params;
+mod strategies;
+
+pub use learning::{
+    FULL_RATE_OBJECTS, ReferenceCurve, TamCurve, ema, ema_of_mean, period_count,
+    production_ceiling, r_hat_ss, r_hat_ss_tam,
+};
+pub use params::{AllocationDecisionParams, DParams, DRule, DoorGiveUpParams, Estimator};
+pub use strategies::{
+    Departure, Order, d_gain_order, d_thesis_order, door_give_up_probability, initial_door_t_hat,
+    p_choice, p_ratio, p_stay_closes_below, p_theta_1, p_theta_2, ss_departure,
+};
 
 use std::fmt;
 use std::str::FromStr;
