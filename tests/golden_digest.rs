@@ -224,3 +224,48 @@ fn the_allocation_golden_digest_with_1_and_2_threads() {
         "allocation golden digest"
     );
 }
+
+/// The learning strategies' keys (MODEL.md §3.3-3.4), pinned beside the world's.
+const PINNED_ALLOCATION_LEARNING: &[&str] = &[
+    "allocation.decision.lambda=0.6",
+    "allocation.decision.alpha=0.6",
+    "allocation.decision.phi=1.0",
+    "allocation.decision.phi_l=1.0",
+    "allocation.decision.relay_hops=3",
+    "allocation.decision.d.rule=thesis",
+    "allocation.decision.estimator=learned",
+    "allocation.decision.give_up.k=-0.6",
+    "allocation.decision.give_up.m=5.0",
+    "allocation.decision.give_up.o=-5.0",
+];
+
+/// One golden digest per learning strategy family: `allocation-small`, `regular:3`, seed 7,
+/// 4,000 steps.
+const GOLDEN_ALLOCATION_LEARNING: [(&str, u64); 4] = [
+    ("d", 1_262_828_872_749_492_552),
+    ("ss", 15_226_640_843_472_444_192),
+    ("ss-tam", 11_524_032_214_038_624_744),
+    ("p", 4_132_496_662_940_472_920),
+];
+
+#[test]
+fn the_allocation_strategies_golden_digests() {
+    for (name, golden) in GOLDEN_ALLOCATION_LEARNING {
+        let sets: Vec<String> = PINNED_ALLOCATION
+            .iter()
+            .chain(PINNED_ALLOCATION_LEARNING)
+            .map(|s| s.to_string())
+            .collect();
+        let sc = Scenario::load("allocation-small", &sets).expect("built-in scenario");
+        let spec: forage::StrategySpec = name.parse().expect("strategy");
+        let mut cfg = EpisodeConfig::new(sc, spec, "constant-short", 7);
+        cfg.steps = Some(4_000);
+        cfg.trace_every = Some(100);
+        cfg.topology = "regular:3".parse().expect("topology");
+        let one = run_all(vec![cfg.clone(), cfg.clone()], 1).expect("one thread");
+        let two = run_all(vec![cfg.clone(), cfg], 2).expect("two threads");
+        assert_eq!(one[0].trace_digest, two[1].trace_digest, "{name}");
+        assert_eq!(one[0].allocation, two[0].allocation, "{name}");
+        assert_eq!(one[0].trace_digest, Some(golden), "{name} golden digest");
+    }
+}

@@ -34,6 +34,34 @@ pub enum Payload {
         /// The room.
         room: u8,
     },
+    /// Task allocation: "Robot-Robot updating" (MODEL.md §3.3): robot `origin`'s estimate of
+    /// room `room` at the end of period `period` (and, under SS-TAM, the TAMs' s of that room;
+    /// NaN otherwise), `hops` hops from its origin; relayed once per (origin, period).
+    Report {
+        /// The robot whose estimate it is.
+        origin: u32,
+        /// The period it closes.
+        period: u32,
+        /// The room it is about.
+        room: u8,
+        /// The origin's s^l of that room.
+        estimate: f64,
+        /// The TAMs' s of that room as the origin knew it (NaN when not relayed).
+        tam: f64,
+        /// Hops from the origin (1 for its own neighbours).
+        hops: u8,
+    },
+    /// Task allocation: D's "TAM-Robot order to leave" toward room `to`.
+    Order {
+        /// The room to go to.
+        to: u8,
+    },
+    /// Task allocation: a robot's answer to an order: "Positive" (it leaves) or "Negative"
+    /// (it carries an object, or gave the door up).
+    Answer {
+        /// Whether it accepted.
+        positive: bool,
+    },
     /// Task allocation: "TAM-Robot updating" at a period end: the room's delivered objects in
     /// the period (U_i) and its marginal utility as the TAMs know it (s_i).
     TamRobot {
@@ -56,7 +84,11 @@ impl Payload {
     pub fn is_tam(&self) -> bool {
         matches!(
             self,
-            Payload::RoomHi { .. } | Payload::RoomBye { .. } | Payload::TamRobot { .. }
+            Payload::RoomHi { .. }
+                | Payload::RoomBye { .. }
+                | Payload::TamRobot { .. }
+                | Payload::Order { .. }
+                | Payload::Answer { .. }
         )
     }
 }

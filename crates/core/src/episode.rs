@@ -363,8 +363,13 @@ impl Episode {
                 kind,
                 &sc.allocation,
                 &rooms,
-                stream_rng(cfg.seed, stream::PRODUCTION),
                 arena.doors.len(),
+                cfg.seed,
+                u64::from(sc.comms.latency),
+                forage_decision::allocation::initial_door_t_hat(
+                    sc.delays.source as f64,
+                    sc.delays.nest as f64,
+                ),
             ))
         });
         Ok(Episode {
@@ -463,10 +468,19 @@ impl Episode {
             return;
         };
         self.medium.deliver(self.t, self.topology.as_mut());
-        al.before_controls(&mut self.medium);
+        al.before_controls(self.t, &mut self.medium);
         for i in 0..self.robots.len() {
-            // TAM-Robot updating: read (the learning that uses it is MODEL.md §3.3's).
+            // Reports (relayed), D's orders; the TAM-Robot payday is applied at the period end.
             self.medium.drain_inbox(i as u32, &mut self.inbox);
+            for m in &self.inbox {
+                al.robot_hears(
+                    &self.robots[i],
+                    m,
+                    self.t,
+                    &mut self.medium,
+                    self.topology.as_ref(),
+                );
+            }
         }
         self.events.clear();
         {
@@ -504,6 +518,7 @@ impl Episode {
             &mut self.tams,
             &self.arena,
             &mut self.medium,
+            self.topology.as_ref(),
         );
         self.allocation = Some(al);
         self.last_delay = 0;

@@ -55,6 +55,9 @@ pub mod stream {
     /// Base of the per-robot give-up streams of the per-look reading (robot i uses
     /// GIVE_UP + i), so that a give-up draw never shifts a robot's dynamics stream.
     pub const GIVE_UP: u64 = 2 << 32;
+    /// Task allocation: base of the per-robot decision streams (robot i uses DECIDE + i), so
+    /// that a T? draw never shifts a robot's dynamics stream.
+    pub const DECIDE: u64 = 3 << 32;
 }
 
 /// A generator for one stream of one episode.

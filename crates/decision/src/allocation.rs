@@ -35,17 +35,36 @@ pub enum AllocationKind {
     /// `allocation.move_count` lowest-numbered robots of each room that are not already
     /// travelling set off for the next room (room i to room i + 1, cyclically).
     Move,
+    /// `d`: deterministic, the rooms' TAMs order robots out (MODEL.md §3.4, `d.rule`).
+    D,
+    /// `ss`: semi-stochastic on the robots' own and heard estimates.
+    Ss,
+    /// `ss-tam`: semi-stochastic on the TAMs' marginal utilities.
+    SsTam,
+    /// `p`: probabilistic, three options at once (Bonabeau-style thresholds).
+    P,
 }
 
 impl AllocationKind {
     /// All kinds, in declaration order.
-    pub const ALL: [AllocationKind; 2] = [AllocationKind::Stay, AllocationKind::Move];
+    pub const ALL: [AllocationKind; 6] = [
+        AllocationKind::Stay,
+        AllocationKind::Move,
+        AllocationKind::D,
+        AllocationKind::Ss,
+        AllocationKind::SsTam,
+        AllocationKind::P,
+    ];
 
     /// The name used in configs and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             AllocationKind::Stay => "stay",
             AllocationKind::Move => "move",
+            AllocationKind::D => "d",
+            AllocationKind::Ss => "ss",
+            AllocationKind::SsTam => "ss-tam",
+            AllocationKind::P => "p",
         }
     }
 
@@ -105,7 +124,7 @@ mod tests {
             .expect_err("a partition strategy is not an allocation one");
         assert_eq!(
             e.to_string(),
-            "unknown allocation strategy \"m-agu\"; allowed: stay, move"
+            "unknown allocation strategy \"m-agu\"; allowed: stay, move, d, ss, ss-tam, p"
         );
     }
 }

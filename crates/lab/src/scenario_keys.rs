@@ -17,9 +17,10 @@ pub struct ScenarioKey {
 }
 
 /// The sources of the parameter structs a scenario is made of.
-const SOURCES: [&str; 6] = [
+const SOURCES: [&str; 7] = [
     include_str!("../../core/src/scenario/mod.rs"),
     include_str!("../../core/src/scenario/allocation.rs"),
+    include_str!("../../decision/src/allocation/params.rs"),
     include_str!("../../decision/src/params.rs"),
     include_str!("../../decision/src/initial_estimates.rs"),
     include_str!("../../comms/src/medium.rs"),

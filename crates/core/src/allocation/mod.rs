@@ -13,6 +13,7 @@
 //! the period (U_i, the robot count) and send "TAM-Robot updating" to the robots they count,
 //! then the strategy decides.
 
+mod learn;
 mod travel;
 
 #[cfg(test)]
@@ -30,7 +31,13 @@ use crate::robot::{Mode, Robot, StepCx};
 use crate::scenario::{AllocationParams, ROOMS};
 use crate::tam::Tams;
 
+pub use learn::{RobotLearning, TamLearning};
 pub use travel::{Stage, Travel};
+
+/// Eq. 7's EMA on a defined estimate (t_hat starts defined).
+fn learn_ema(prev: f64, x: f64, rate: f64) -> f64 {
+    forage_decision::allocation::ema(Some(prev), x, rate)
+}
 
 /// One closed period (MODEL.md §3.3, §3.5).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -64,6 +71,14 @@ pub struct AllocationSummary {
     pub travels: u64,
     /// Travels that turned back in a hallway (`allocation.hallway_timeout`).
     pub failed_travels: u64,
+    /// Door searches given up (Eq. 13; the learning strategies).
+    pub door_give_ups: u64,
+    /// D: orders to leave the TAMs sent.
+    pub orders: u64,
+    /// D: orders accepted ("Positive").
+    pub accepted: u64,
+    /// D: orders refused ("Negative": carrying, or the door given up).
+    pub refusals: u64,
     /// Objects produced (sources start full: their first objects are not counted).
     pub produced: u64,
     /// Robots in each room at the end.
@@ -100,17 +115,36 @@ pub struct Allocation {
     pub(crate) failed_travels: u64,
     periods: Vec<PeriodRow>,
     inbox: Vec<Message>,
+    /// What each robot has learned and heard.
+    pub(crate) learn: Vec<learn::RobotLearning>,
+    /// The TAMs' learning.
+    pub(crate) tams_learning: learn::TamLearning,
+    /// Each robot's decision stream (T? draws, Eq. 13 draws).
+    pub(crate) decision_rng: Vec<SimRng>,
+    /// The step of the robots' next T?.
+    pub(crate) decide_at: Option<u64>,
+    /// The medium's latency, in steps.
+    pub(crate) latency: u64,
+    /// Door searches given up (Eq. 13).
+    pub(crate) door_give_ups: u64,
+    /// D: orders to leave sent, and the answers.
+    pub(crate) orders: u64,
+    pub(crate) accepted: u64,
+    pub(crate) refusals: u64,
 }
 
 impl Allocation {
     /// The model for a team of `n` robots whose rooms at step 0 are `rooms` (the TAMs know
-    /// them from the start).
+    /// them from the start): `doors` doors, the episode's `seed` (production and decision
+    /// streams), the medium's `latency` and the robots' first t_hat (Eq. 13).
     pub fn new(
         kind: AllocationKind,
         params: &AllocationParams,
         rooms: &[Region],
-        production_rng: SimRng,
         doors: usize,
+        seed: u64,
+        latency: u64,
+        t_hat: f64,
     ) -> Allocation {
         let n = rooms.len();
         let mut roster: [Vec<bool>; ROOMS] = std::array::from_fn(|_| vec![false; n]);
@@ -123,7 +157,7 @@ impl Allocation {
             kind,
             params: params.clone(),
             n: n as u32,
-            production_rng,
+            production_rng: crate::rng::stream_rng(seed, crate::rng::stream::PRODUCTION),
             travel: vec![None; n],
             ordered: vec![None; n],
             door_holder: vec![None; doors],
@@ -137,6 +171,24 @@ impl Allocation {
             failed_travels: 0,
             periods: Vec::new(),
             inbox: Vec::new(),
+            learn: rooms
+                .iter()
+                .map(|&r| learn::RobotLearning {
+                    whole_period_in: Some(r),
+                    t_hat,
+                    ..learn::RobotLearning::default()
+                })
+                .collect(),
+            tams_learning: learn::TamLearning::new(params.decision.lambda, &params.rates, n),
+            decision_rng: (0..n as u64)
+                .map(|i| crate::rng::stream_rng(seed, crate::rng::stream::DECIDE + i))
+                .collect(),
+            decide_at: None,
+            latency,
+            door_give_ups: 0,
+            orders: 0,
+            accepted: 0,
+            refusals: 0,
         }
     }
 
@@ -175,7 +227,7 @@ impl Allocation {
     }
 
     /// Before the control steps: the TAMs read their inboxes (Hi / Bye).
-    pub fn before_controls(&mut self, medium: &mut Medium) {
+    pub fn before_controls(&mut self, t: u64, medium: &mut Medium) {
         for room in 0..ROOMS {
             medium.drain_inbox(self.n + room as u32, &mut self.inbox);
             for m in &self.inbox {
@@ -197,7 +249,13 @@ impl Allocation {
                     _ => {}
                 }
             }
+            let inbox = std::mem::take(&mut self.inbox);
+            for m in &inbox {
+                self.tam_hears(room, m, t, medium);
+            }
+            self.inbox = inbox;
         }
+        self.note_counts();
     }
 
     /// Robot `r`'s control step: its travel if it is travelling (or may now set off), else
@@ -213,7 +271,9 @@ impl Allocation {
             )
         {
             self.ordered[i] = None;
-            self.set_off(cx, r, to);
+            if to != r.region {
+                self.set_off(cx, r, to);
+            }
         }
         if self.travel[i].is_some() {
             self.travel_step(cx, r, medium);
@@ -226,6 +286,11 @@ impl Allocation {
             let room = r.region.index();
             self.delivered[room] += got;
             self.period_delivered[room] += got;
+            let l = &mut self.learn[i];
+            l.delivered_in_period += got;
+            let took = (cx.t + 1 - l.cycle_start) as f64;
+            l.t_hat = learn_ema(l.t_hat, took, self.params.decision.alpha);
+            l.cycle_start = cx.t + 1;
         }
     }
 
@@ -239,8 +304,13 @@ impl Allocation {
         tams: &mut Tams,
         arena: &Arena,
         medium: &mut Medium,
+        topology: &dyn forage_comms::Topology,
     ) {
         self.produce(t, tams, arena);
+        if self.decide_at == Some(t) {
+            self.decide_at = None;
+            self.robots_decide(robots);
+        }
         if t == 0 || !t.is_multiple_of(self.params.period) {
             return;
         }
@@ -284,15 +354,24 @@ impl Allocation {
                 }
             }
         }
+        let delivered = self.period_delivered;
         self.period_delivered = [0; ROOMS];
         self.period_produced = [0; ROOMS];
+        if self.learns() {
+            self.period_learning(t, period, delivered, robots, medium, topology);
+        }
         self.decide(period, robots);
     }
 
     /// The strategy's decision at the end of period `period`.
     fn decide(&mut self, period: u64, robots: &[Robot]) {
         match self.kind {
-            AllocationKind::Stay => {}
+            // The learning strategies decide in `learn.rs`.
+            AllocationKind::Stay
+            | AllocationKind::D
+            | AllocationKind::Ss
+            | AllocationKind::SsTam
+            | AllocationKind::P => {}
             AllocationKind::Move => {
                 if !period.is_multiple_of(u64::from(self.params.move_every)) {
                     return;
@@ -357,6 +436,10 @@ impl Allocation {
     /// The summary at the end of the episode.
     pub fn summary(&self, arena: &Arena, robots: &[Robot]) -> AllocationSummary {
         AllocationSummary {
+            door_give_ups: self.door_give_ups,
+            orders: self.orders,
+            accepted: self.accepted,
+            refusals: self.refusals,
             rooms: arena.region_names.clone(),
             rates: self.params.rates.clone(),
             delivered_per_room: self.delivered.to_vec(),
@@ -384,6 +467,16 @@ impl Allocation {
                 payload,
             },
         );
+    }
+
+    /// What robot `i` has learned and heard.
+    pub fn learning_of(&self, i: usize) -> &learn::RobotLearning {
+        &self.learn[i]
+    }
+
+    /// The TAMs' learning.
+    pub fn tams_learning(&self) -> &learn::TamLearning {
+        &self.tams_learning
     }
 
     /// Robot `id`'s physics handle.

@@ -7,7 +7,6 @@ use forage_decision::AllocationKind;
 
 use super::{Allocation, Stage};
 use crate::arena::{Arena, Region};
-use crate::rng::{stream, stream_rng};
 use crate::robot::Mode;
 use crate::scenario::Scenario;
 use crate::{Episode, EpisodeConfig};
@@ -45,8 +44,10 @@ fn production_matches_its_rate_when_sources_are_emptied_at_once() {
             AllocationKind::Stay,
             &sc.allocation,
             &rooms,
-            stream_rng(9, stream::PRODUCTION),
             arena.doors.len(),
+            9,
+            1,
+            300.0,
         );
         let periods = 400u64;
         let mut produced = [0u64; 3];
@@ -54,7 +55,7 @@ fn production_matches_its_rate_when_sources_are_emptied_at_once() {
             for s in tams.sources.iter_mut() {
                 s.empty = true;
             }
-            al.before_controls(&mut medium);
+            al.before_controls(t, &mut medium);
             let before = al.period_produced;
             al.produce(t, &mut tams, &arena);
             for k in 0..3 {
@@ -229,4 +230,104 @@ fn robots_and_objects_are_conserved_over_100000_crowded_steps() {
     assert!(worst <= 0.003, "wall penetration {worst} m");
     let al = ep.allocation().expect("allocation");
     assert!(al.travels > 100, "{} travels", al.travels);
+}
+
+/// D's decisions use no robot links: over `full`, `regular:3` and `ring` the trajectories are
+/// the same (delivered, travels, every period's distribution); only the messages differ.
+#[test]
+fn d_over_three_structures_gives_identical_trajectories() {
+    for seed in [1, 2] {
+        let run = |topology: &str| {
+            let mut cfg = EpisodeConfig::new(
+                scenario("allocation-small", &[]),
+                AllocationKind::D,
+                "constant-short",
+                seed,
+            );
+            cfg.topology = topology.parse().expect("topology");
+            cfg.steps = Some(6000);
+            Episode::new(cfg).expect("episode").run()
+        };
+        let full = run("full");
+        for other in ["regular:3", "ring"] {
+            let o = run(other);
+            assert_eq!(o.summary.delivered, full.summary.delivered, "{other}");
+            let (a, b) = (
+                o.allocation.as_ref().expect("allocation"),
+                full.allocation.as_ref().expect("allocation"),
+            );
+            assert_eq!(a.travels, b.travels, "{other}");
+            assert_eq!(a.periods, b.periods, "{other}");
+            assert_ne!(o.summary.messages_sent, full.summary.messages_sent);
+        }
+    }
+}
+
+/// D's protocol: every order is answered; a refusal ("Negative": the robot carries an object
+/// or gave its door up) makes the TAMs order another robot; each robot is ordered at most once
+/// per period.
+#[test]
+fn d_orders_are_answered_and_a_refusing_robot_is_replaced() {
+    let mut refusals = 0;
+    let mut orders = 0;
+    for seed in 1..=4 {
+        let mut ep = episode("allocation-small", AllocationKind::D, seed, &[]);
+        while ep.t() < ep.steps() {
+            ep.step();
+        }
+        let al = ep.allocation().expect("allocation");
+        // Every order is answered once; a robot that accepted and then gave its door up
+        // (Eq. 13) answers "Negative" once more.
+        let answers = al.accepted + al.refusals;
+        assert!(al.orders + al.door_give_ups >= answers, "seed {seed}");
+        // Answers still in flight at the end are at most one latency's worth.
+        assert!(al.orders + al.door_give_ups - answers <= 16, "seed {seed}");
+        refusals += al.refusals;
+        orders += al.orders;
+        let s = al.summary(ep.arena(), ep.robots());
+        assert!(
+            s.travels <= al.accepted,
+            "a travel follows an accepted order"
+        );
+    }
+    assert!(
+        orders > 0 && refusals > 0,
+        "{orders} orders, {refusals} refusals"
+    );
+}
+
+/// The robot strategies learn: after a few periods every robot that stayed in its room has an
+/// estimate of it, reports reached robots of other rooms, and SS-TAM's robots hold the TAMs'
+/// values of the rooms they heard about; the TAMs learned f_i at the counts they held.
+#[test]
+fn robots_and_tams_learn_their_estimates() {
+    for kind in [AllocationKind::Ss, AllocationKind::SsTam, AllocationKind::P] {
+        let mut ep = episode("allocation-small", kind, 3, &["steps=4100"]);
+        while ep.t() < ep.steps() {
+            ep.step();
+        }
+        let al = ep.allocation().expect("allocation");
+        let mut heard_other = 0;
+        for r in ep.robots() {
+            let l = al.learning_of(r.id as usize);
+            if !al.is_travelling(r.id as usize) && l.estimate[r.region.index()].is_some() {
+                heard_other += (0..3)
+                    .filter(|&k| k != r.region.index() && l.estimate[k].is_some())
+                    .count();
+            }
+            if kind == AllocationKind::SsTam {
+                assert!(l.payday.is_some(), "robot {} was paid", r.id);
+            }
+        }
+        assert!(heard_other > 10, "{kind}: {heard_other} heard estimates");
+        let tl = al.tams_learning();
+        for room in 0..3 {
+            assert!(tl.marginal[room] >= 0.0);
+            let start = [5u32, 5, 6][room];
+            assert!(
+                tl.curve[room].f(start).is_some(),
+                "{kind}: room {room} learned f({start})"
+            );
+        }
+    }
 }

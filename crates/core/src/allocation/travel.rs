@@ -11,6 +11,7 @@
 use forage_comms::Medium;
 use forage_decision::Task;
 use forage_physics::{Sight, Vec2};
+use rand::Rng;
 
 use super::Allocation;
 use crate::arena::Region;
@@ -92,6 +93,9 @@ impl Allocation {
         };
         r.mode = Mode::Explore;
         cx.start_run(r);
+        let l = &mut self.learn[r.id as usize];
+        l.whole_period_in = None;
+        l.door_search = 0;
         self.travel[r.id as usize] = Some(Travel {
             from: r.region,
             to,
@@ -126,6 +130,38 @@ impl Allocation {
                 }
                 let seen = sight == Some(true);
                 let free = cx.tams.landmark_occupant[switch].is_none();
+                // Eq. 13 (the learning strategies): t_i counts the steps without the switch in
+                // view; at each look a fresh draw below P_g gives the door up.
+                if self.learns() && matches!(tr.stage, Stage::Seek) {
+                    let l = &mut self.learn[i];
+                    if !seen {
+                        l.door_search += 1;
+                    }
+                    if looks && !seen {
+                        let pg = forage_decision::allocation::door_give_up_probability(
+                            l.door_search as f64,
+                            l.t_hat,
+                            &self.params.decision.give_up,
+                        );
+                        if self.decision_rng[i].random::<f64>() < pg {
+                            self.door_give_ups += 1;
+                            self.travel[i] = None;
+                            r.mode = Mode::Explore;
+                            if self.kind == forage_decision::AllocationKind::D {
+                                // "Negative": the TAMs order another.
+                                medium.send(
+                                    cx.t,
+                                    forage_comms::Message {
+                                        from: r.id,
+                                        to: self.n + u32::from(r.region.0),
+                                        payload: forage_comms::Payload::Answer { positive: false },
+                                    },
+                                );
+                            }
+                            return;
+                        }
+                    }
+                }
                 if seen && free {
                     tr.stage = Stage::Approach { last_seen: cx.t };
                 }
@@ -279,6 +315,9 @@ impl Allocation {
                     self.tell_tams(medium, cx.t, r.id, room, true);
                 }
                 r.region = room;
+                let l = &mut self.learn[r.id as usize];
+                l.cycle_start = cx.t;
+                l.whole_period_in = None;
                 r.mode = Mode::Explore;
                 r.heading = libm::atan2f(target.inward.y, target.inward.x);
                 cx.start_run(r);

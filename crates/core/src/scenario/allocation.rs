@@ -2,6 +2,7 @@
 //! production rates and starting teams, the doors and hallways between them, production and
 //! periods. Sizes in metres, times in steps.
 
+use forage_decision::AllocationDecisionParams;
 use serde::{Deserialize, Serialize};
 
 use super::Scenario;
@@ -82,6 +83,9 @@ pub struct AllocationParams {
     pub move_every: u32,
     /// `move` test strategy: robots sent from each room each time.
     pub move_count: u32,
+    /// The learning and decision constants (MODEL.md §3.3-3.4): lambda, alpha, phi, phi_l,
+    /// rho, relay_hops, d.rule, the dead bands, the estimator, Eq. 13's K, M, O.
+    pub decision: AllocationDecisionParams,
 }
 
 impl Default for AllocationParams {
@@ -104,6 +108,7 @@ impl Default for AllocationParams {
             period: 1000,
             move_every: 1,
             move_count: 1,
+            decision: AllocationDecisionParams::default(),
         }
     }
 }
@@ -236,6 +241,12 @@ impl Scenario {
             if v == 0 {
                 return Err(err(key, "= 0 must be at least 1".into(), "at least 1"));
             }
+        }
+        if let Err(e) = a.decision.validate() {
+            return Err(CoreError::Parse {
+                source_name: source.to_string(),
+                message: e.to_string(),
+            });
         }
         Ok(())
     }

@@ -1,0 +1,364 @@
+//! Learning and the decision strategies of the allocation model (MODEL.md §3.3-3.4) on the
+//! engine: the TAMs' f_i(r) and s_i (Eq. 8), the robots' own and heard estimates (Eq. 7),
+//! "Robot-Robot updating" reports relayed hop by hop (each (origin, period) applied and relayed
+//! once), the TAM-Robot payday, D's order / answer protocol, and the robots' T? (SS, SS-TAM,
+//! P) at step 1000 k + relay_hops * latency + 1. The rules themselves are
+//! `forage_decision::allocation`'s.
+
+use std::collections::BTreeSet;
+
+use forage_comms::{Medium, Message, Payload, Topology};
+use forage_decision::AllocationKind;
+use forage_decision::allocation::{
+    DRule, TamCurve, d_gain_order, d_thesis_order, ema, ema_of_mean, p_choice, period_count,
+    r_hat_ss, r_hat_ss_tam, ss_departure,
+};
+use rand::Rng;
+
+use super::Allocation;
+use crate::arena::Region;
+use crate::robot::Robot;
+use crate::scenario::ROOMS;
+
+/// What one robot has learned and heard.
+#[derive(Clone, Debug, Default)]
+pub struct RobotLearning {
+    /// s^l of each room: its own objects per period while wholly in it (Eq. 7), and the
+    /// heard estimates of the others.
+    pub estimate: [Option<f64>; ROOMS],
+    /// The TAMs' s of each room as it heard them (SS-TAM's relayed values).
+    pub tam_heard: [Option<f64>; ROOMS],
+    /// The last TAM-Robot updating of its room: (U_i, s_i).
+    pub payday: Option<(f64, f64)>,
+    /// The room it was in for the whole of this period so far (`None` once it set off).
+    pub(crate) whole_period_in: Option<Region>,
+    /// Whether it may take T? after this period end (it spent the whole period in its room).
+    pub(crate) eligible: bool,
+    /// Objects it delivered in this period.
+    pub(crate) delivered_in_period: u64,
+    /// Reports received in this window, per room (the origins' estimates; the TAMs' values).
+    pub(crate) reports: [Vec<f64>; ROOMS],
+    pub(crate) tam_reports: [Vec<f64>; ROOMS],
+    /// (origin, period) of every report applied (and relayed) already.
+    pub(crate) seen: BTreeSet<(u32, u32)>,
+    /// Origins of its own room it heard from in this window (SS's r_hat).
+    pub(crate) heard_here: BTreeSet<u32>,
+    /// t_hat (Eq. 13): its EMA of the time to pick and drop one object here.
+    pub t_hat: f64,
+    /// The step its current pick-and-drop cycle began.
+    pub(crate) cycle_start: u64,
+    /// Steps of door search without the switch in view (Eq. 13's t_i).
+    pub(crate) door_search: u64,
+}
+
+/// The TAMs' learning of each room.
+#[derive(Clone, Debug)]
+pub struct TamLearning {
+    /// f_i(r) per room.
+    pub curve: [TamCurve; ROOMS],
+    /// s_i per room, as of the last period end (25 Op_i before the first).
+    pub marginal: [f64; ROOMS],
+    /// (count, steps) held in this period, per room.
+    held: [Vec<(u32, u64)>; ROOMS],
+    /// D: per room, the target room and the orders still to give this period.
+    orders: [Option<(Region, u32)>; ROOMS],
+    /// D: robots already asked this period.
+    asked: Vec<bool>,
+}
+
+impl TamLearning {
+    /// Fresh TAMs for `n` robots.
+    pub fn new(lambda: f64, rates: &[u32], n: usize) -> TamLearning {
+        TamLearning {
+            curve: std::array::from_fn(|_| TamCurve::new(lambda)),
+            marginal: std::array::from_fn(|i| {
+                forage_decision::allocation::production_ceiling(rates[i])
+            }),
+            held: std::array::from_fn(|_| Vec::new()),
+            orders: [None; ROOMS],
+            asked: vec![false; n],
+        }
+    }
+}
+
+impl Allocation {
+    /// Whether the strategy learns (and so reports, decides and may give a door up).
+    pub(crate) fn learns(&self) -> bool {
+        !matches!(self.kind, AllocationKind::Stay | AllocationKind::Move)
+    }
+
+    /// Each step, after the TAMs read their inboxes: the count they hold now.
+    pub(super) fn note_counts(&mut self) {
+        for room in 0..ROOMS {
+            let c = self.tam_count[room].max(0) as u32;
+            let held = &mut self.tams_learning.held[room];
+            match held.last_mut() {
+                Some((k, steps)) if *k == c => *steps += 1,
+                _ => held.push((c, 1)),
+            }
+        }
+    }
+
+    /// A TAM-node message: D's answers.
+    pub(super) fn tam_hears(&mut self, room: usize, m: &Message, t: u64, medium: &mut Medium) {
+        match m.payload {
+            Payload::Answer { positive: false } => {
+                // "Negative": order another robot (each at most once per period).
+                self.refusals += 1;
+                self.d_ask(room, 1, t, medium);
+            }
+            Payload::Answer { positive: true } => self.accepted += 1,
+            _ => {}
+        }
+    }
+
+    /// Robot `r` reads one message of its inbox.
+    pub fn robot_hears(
+        &mut self,
+        r: &Robot,
+        m: &Message,
+        t: u64,
+        medium: &mut Medium,
+        topology: &dyn Topology,
+    ) {
+        let i = r.id as usize;
+        match m.payload {
+            Payload::Report {
+                origin,
+                period,
+                room,
+                estimate,
+                tam,
+                hops,
+            } => {
+                let l = &mut self.learn[i];
+                if origin == r.id || !l.seen.insert((origin, period)) {
+                    return;
+                }
+                let k = usize::from(room);
+                if k == r.region.index() {
+                    l.heard_here.insert(origin);
+                } else {
+                    l.reports[k].push(estimate);
+                    if tam.is_finite() {
+                        l.tam_reports[k].push(tam);
+                    }
+                }
+                if u32::from(hops) < self.params.decision.relay_hops {
+                    let payload = Payload::Report {
+                        origin,
+                        period,
+                        room,
+                        estimate,
+                        tam,
+                        hops: hops.saturating_add(1),
+                    };
+                    medium.broadcast(t, r.id, topology, payload);
+                }
+            }
+            Payload::Order { to } => {
+                let positive = !r.carrying && self.travel[i].is_none();
+                if positive {
+                    self.ordered[i] = Some(Region(to));
+                }
+                medium.send(
+                    t,
+                    Message {
+                        from: r.id,
+                        to: m.from,
+                        payload: Payload::Answer { positive },
+                    },
+                );
+            }
+            _ => {}
+        }
+    }
+
+    /// D: the TAMs of `room` order `k` more robots of their roster (lowest ids first, each
+    /// robot at most once per period) toward their order's room.
+    fn d_ask(&mut self, room: usize, k: u32, t: u64, medium: &mut Medium) {
+        let Some((to, _)) = self.tams_learning.orders[room] else {
+            return;
+        };
+        let mut left = k;
+        for i in 0..self.roster[room].len() {
+            if left == 0 {
+                break;
+            }
+            if self.roster[room][i] && !self.tams_learning.asked[i] {
+                self.tams_learning.asked[i] = true;
+                self.orders += 1;
+                medium.send(
+                    t,
+                    Message {
+                        from: self.n + room as u32,
+                        to: i as u32,
+                        payload: Payload::Order { to: to.0 },
+                    },
+                );
+                left -= 1;
+            }
+        }
+    }
+
+    /// At a period end (step `t`, period `period`): the TAMs learn and send the payday, the
+    /// robots learn their own room and report it, D's TAMs give their orders.
+    pub(super) fn period_learning(
+        &mut self,
+        t: u64,
+        period: u64,
+        delivered: [u64; ROOMS],
+        robots: &[Robot],
+        medium: &mut Medium,
+        topology: &dyn Topology,
+    ) {
+        let dp = self.params.decision.clone();
+        let tl = &mut self.tams_learning;
+        for (room, &u) in delivered.iter().enumerate() {
+            let held = std::mem::take(&mut tl.held[room]);
+            let r = period_count(&held);
+            tl.curve[room].observe(r, u as f64);
+            let now = self.tam_count[room].max(0) as u32;
+            tl.marginal[room] = tl.curve[room].marginal(now, self.params.rates[room]);
+        }
+        tl.asked.iter_mut().for_each(|a| *a = false);
+        for (i, r) in robots.iter().enumerate() {
+            let room = r.region.index();
+            let l = &mut self.learn[i];
+            if self.roster[room][i] {
+                l.payday = Some((delivered[room] as f64, tl.marginal[room]));
+            }
+            l.eligible = l.whole_period_in == Some(r.region) && self.travel[i].is_none();
+            if l.eligible {
+                l.estimate[room] = Some(ema(
+                    l.estimate[room],
+                    l.delivered_in_period as f64,
+                    dp.alpha,
+                ));
+                let tam = if self.kind == AllocationKind::SsTam {
+                    tl.marginal[room]
+                } else {
+                    f64::NAN
+                };
+                let p32 = period as u32;
+                l.seen.insert((r.id, p32));
+                if let Some(estimate) = l.estimate[room] {
+                    medium.broadcast(
+                        t,
+                        r.id,
+                        topology,
+                        Payload::Report {
+                            origin: r.id,
+                            period: p32,
+                            room: r.region.0,
+                            estimate,
+                            tam,
+                            hops: 1,
+                        },
+                    );
+                }
+            }
+            l.seen.retain(|&(_, p)| u64::from(p) + 1 >= period);
+            l.delivered_in_period = 0;
+            l.heard_here.clear();
+            l.whole_period_in = if self.travel[i].is_none() {
+                Some(r.region)
+            } else {
+                None
+            };
+        }
+        if self.kind == AllocationKind::D {
+            for room in 0..ROOMS {
+                let s_i = tl.marginal[room];
+                let r_i = self.tam_count[room].max(0) as u32;
+                let others: Vec<usize> = (0..ROOMS).filter(|&k| k != room).collect();
+                let order = match dp.d.rule {
+                    DRule::Thesis => {
+                        let nb: Vec<(usize, f64)> =
+                            others.iter().map(|&k| (k, tl.marginal[k])).collect();
+                        d_thesis_order(s_i, r_i, &nb, dp.phi)
+                    }
+                    DRule::Gain => {
+                        let gains: Vec<(usize, f64)> = others
+                            .iter()
+                            .map(|&k| {
+                                let rk = self.tam_count[k].max(0) as u32;
+                                (k, tl.curve[k].gain(rk, self.params.rates[k]))
+                            })
+                            .collect();
+                        d_gain_order(s_i, r_i, &gains, dp.dead_band(), dp.phi)
+                    }
+                };
+                tl.orders[room] = order.map(|o| (Region(o.to as u8), o.robots));
+            }
+            for room in 0..ROOMS {
+                if let Some((_, k)) = self.tams_learning.orders[room] {
+                    self.d_ask(room, k, t, medium);
+                }
+            }
+        }
+        self.decide_at = Some(t + u64::from(dp.relay_hops) * self.latency + 1);
+    }
+
+    /// T? of the robot strategies (SS, SS-TAM, P), after the reports have arrived: Eq. 7 on
+    /// the mean of each room's reports, then the rule.
+    pub(super) fn robots_decide(&mut self, robots: &[Robot]) {
+        let dp = self.params.decision.clone();
+        for (i, r) in robots.iter().enumerate() {
+            let room = r.region.index();
+            let l = &mut self.learn[i];
+            for k in 0..ROOMS {
+                if k == room {
+                    continue;
+                }
+                l.estimate[k] = ema_of_mean(l.estimate[k], &l.reports[k], dp.alpha);
+                l.tam_heard[k] = ema_of_mean(l.tam_heard[k], &l.tam_reports[k], dp.alpha);
+                l.reports[k].clear();
+                l.tam_reports[k].clear();
+            }
+            if !l.eligible || self.travel[i].is_some() || self.ordered[i].is_some() {
+                continue;
+            }
+            let others: Vec<usize> = (0..ROOMS).filter(|&k| k != room).collect();
+            let go = match self.kind {
+                AllocationKind::Ss | AllocationKind::SsTam => {
+                    let (s_i, nb, r_hat) = if self.kind == AllocationKind::Ss {
+                        let nb: Vec<(usize, f64)> = others
+                            .iter()
+                            .filter_map(|&k| l.estimate[k].map(|s| (k, s)))
+                            .collect();
+                        (l.estimate[room], nb, r_hat_ss(l.heard_here.len()))
+                    } else {
+                        let nb: Vec<(usize, f64)> = others
+                            .iter()
+                            .filter_map(|&k| l.tam_heard[k].map(|s| (k, s)))
+                            .collect();
+                        let (u, s) = l.payday.unwrap_or((0.0, f64::NAN));
+                        let own = l.estimate[room].unwrap_or(0.0);
+                        (Some(s).filter(|s| s.is_finite()), nb, r_hat_ss_tam(u, own))
+                    };
+                    match s_i.and_then(|s| ss_departure(r_hat, s, &nb, dp.phi_l)) {
+                        Some(dep) => {
+                            let u = self.decision_rng[i].random::<f64>();
+                            dep.decide(u)
+                        }
+                        None => None,
+                    }
+                }
+                AllocationKind::P => match l.estimate[room] {
+                    Some(s_i) => {
+                        let j = l.estimate[others[0]].map(|s| (others[0], s));
+                        let k = l.estimate[others[1]].map(|s| (others[1], s));
+                        let u = self.decision_rng[i].random::<f64>();
+                        p_choice(s_i, j, k, dp.rho, u)
+                    }
+                    None => None,
+                },
+                _ => None,
+            };
+            if let Some(k) = go {
+                self.ordered[i] = Some(Region(k as u8));
+            }
+        }
+    }
+}
