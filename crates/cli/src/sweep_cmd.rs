@@ -75,6 +75,10 @@ pub struct SweepArgs {
     /// No progress lines.
     #[arg(long)]
     quiet: bool,
+    /// Allocation scenarios: the curves CSV whose optimum the distances are measured to
+    /// [default: the built-in reference curves, docs/data/allocation-curves.csv].
+    #[arg(long, value_name = "FILE")]
+    curves: Option<PathBuf>,
 }
 
 /// Arguments of `borda`.
@@ -190,6 +194,38 @@ fn check_agrees(a: &SweepArgs, saved: &GridSpec) -> anyhow::Result<()> {
 /// Runs `sweep`.
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     forage_lab::limits::check_jobs(a.jobs)?;
+    if let Some(name) = a.scenario.as_deref()
+        && crate::allocation_sweep::is_allocation(name, &a.set)
+    {
+        let unsupported = [
+            ("--resume", a.resume.is_some()),
+            ("--shard", a.shard.is_some()),
+            ("--grid", !a.grid.is_empty()),
+            ("--baselines", a.baselines),
+            ("--robots", a.robots.is_some()),
+            ("--challenge", a.challenge.is_some()),
+            ("--bootstrap", a.bootstrap.is_some()),
+            ("--points", a.points.is_some()),
+        ];
+        if let Some((flag, _)) = unsupported.iter().find(|(_, on)| *on) {
+            anyhow::bail!(
+                "{flag}: not available for an allocation sweep yet; allowed: --strategies, --topologies, --reps, --steps, --seed, --set, --jobs, --out, --curves, --quiet"
+            );
+        }
+        return crate::allocation_sweep::run(crate::allocation_sweep::AllocationSweep {
+            scenario: name.to_string(),
+            set: a.set.clone(),
+            strategies: a.strategies.clone(),
+            topologies: a.topologies.clone(),
+            reps: a.reps,
+            seed: a.seed,
+            steps: a.steps,
+            jobs: a.jobs,
+            out: a.out.clone(),
+            curves: a.curves.clone(),
+            quiet: a.quiet,
+        });
+    }
     if let Some(b) = a.bootstrap {
         forage_lab::limits::check_bootstrap(b)?;
     }

@@ -254,3 +254,57 @@ fn curves_then_optimum_end_to_end() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `sweep --scenario allocation-small`: the comparison's files, one row per configuration,
+/// D identical over its structures, the optimum stated; partition-only flags refused.
+#[test]
+fn the_allocation_sweep_writes_its_comparison() {
+    let dir = std::env::temp_dir().join(format!("forage-alloc-sweep-{}", std::process::id()));
+    let out = forage(&[
+        "sweep",
+        "--scenario",
+        "allocation-small",
+        "--reps",
+        "2",
+        "--steps",
+        "3000",
+        "--strategies",
+        "d,ss,p",
+        "--topologies",
+        "full,ring",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let md = std::fs::read_to_string(dir.join("allocation.md")).unwrap();
+    assert!(
+        md.contains("Optimum (from built-in:allocation-curves"),
+        "{md}"
+    );
+    assert!(md.contains("**3-4-9**"), "{md}");
+    let csv = std::fs::read_to_string(dir.join("allocation.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 6, "3 strategies x 2 structures: {csv}");
+    let d: Vec<&Vec<&str>> = rows.iter().filter(|r| r[0] == "d").collect();
+    assert_eq!(
+        d[0][3..8],
+        d[1][3..8],
+        "D: the same trajectories over full and ring"
+    );
+    for (flag, value) in [("--shard", "1/2"), ("--robots", "10")] {
+        let out = forage(&["sweep", "--scenario", "allocation-small", flag, value]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(flag) && err.lines().count() == 1, "{err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -3,11 +3,15 @@
 //! ([`curves`]), the optimal distribution of a team over regions by exhaustive enumeration and
 //! the distance to it ([`optimum`]), and the curves' CSV and Markdown files ([`curve_files`]).
 
+pub mod compare;
 pub mod curve_files;
 pub mod curves;
 pub mod optimum;
 pub mod run;
 
+pub use compare::{
+    ComparePlan, Comparison, ConfigRow, final_distance, run_compare, settling_period,
+};
 pub use curve_files::{
     CURVE_COLUMNS, curves_csv, curves_markdown, parse_curves, read_curves, write_curves,
 };

@@ -56,6 +56,9 @@ pub struct PeriodRow {
     pub in_hallways: u32,
     /// Objects produced in each room during the period.
     pub produced: [u64; ROOMS],
+    /// Each room's marginal utility s_i as its TAMs learned it at the period end (`None`
+    /// under `stay` and `move`, which learn nothing).
+    pub marginal: Option<[f64; ROOMS]>,
 }
 
 /// What an allocation episode adds to the summary.
@@ -332,6 +335,7 @@ impl Allocation {
             tam_robots: self.tam_count,
             in_hallways,
             produced: self.period_produced,
+            marginal: None,
         });
         // TAM-Robot updating (the robots' payday): U_i and s_i (no s_i is learned yet in this
         // part of the model: NaN).
@@ -359,6 +363,9 @@ impl Allocation {
         self.period_produced = [0; ROOMS];
         if self.learns() {
             self.period_learning(t, period, delivered, robots, medium, topology);
+            if let Some(row) = self.periods.last_mut() {
+                row.marginal = Some(self.tams_learning.marginal);
+            }
         }
         self.decide(period, robots);
     }

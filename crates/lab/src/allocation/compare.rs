@@ -1,0 +1,364 @@
+//! The thesis's task-allocation comparison (MODEL.md §3.5, §4): strategies x structures x
+//! replicates on one allocation scenario with paired seeds (replicate k has the same seed in
+//! every configuration), and per configuration delivered and travels (mean, sd), the final
+//! distance to the optimum (the mean over the last three periods of the distance to the
+//! nearest distribution within one SE of the best; median and mean over replicates), the
+//! settling period of the marginal utilities, and messages; Welch t-tests of each
+//! configuration against the best and of each structure pair within a strategy (not for D,
+//! whose structures give the same trajectories).
+
+use forage_core::allocation::{AllocationSummary, PeriodRow};
+use forage_core::{EpisodeConfig, Scenario, StrategySpec, TopologySpec};
+
+use super::curves::{CurveKey, Curves};
+use super::optimum::{Distribution, Optimum, distance, optimum, regions_for};
+use crate::error::LabError;
+use crate::stats::welch_t;
+
+/// What to compare.
+#[derive(Clone, Debug)]
+pub struct ComparePlan {
+    /// Built-in allocation scenario name or path.
+    pub scenario: String,
+    /// `key=value` overrides.
+    pub set: Vec<String>,
+    /// Strategy names (allocation strategies).
+    pub strategies: Vec<String>,
+    /// Structure names.
+    pub topologies: Vec<String>,
+    /// Replicates per configuration.
+    pub reps: u64,
+    /// Base seed.
+    pub seed: u64,
+    /// Episode length (the scenario's when `None`).
+    pub steps: Option<u64>,
+}
+
+/// One configuration's measures over its replicates.
+#[derive(Clone, Debug)]
+pub struct ConfigRow {
+    /// Strategy name.
+    pub strategy: String,
+    /// Structure name.
+    pub topology: String,
+    /// Delivered objects per replicate.
+    pub delivered: Vec<f64>,
+    /// Travels per replicate.
+    pub travels: Vec<f64>,
+    /// Final distance to the optimum per replicate.
+    pub distance: Vec<f64>,
+    /// Settling period per replicate (`None`: the spread never settled).
+    pub settling: Vec<Option<u64>>,
+    /// Messages sent per replicate.
+    pub messages: Vec<f64>,
+}
+
+/// The comparison.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The team size and the rooms' rates.
+    pub robots: u32,
+    /// The rates, percent.
+    pub rates: Vec<u32>,
+    /// The optimum used.
+    pub optimum: Optimum,
+    /// Where its curves came from.
+    pub curves_source: String,
+    /// One row per configuration, in plan order (strategy-major).
+    pub rows: Vec<ConfigRow>,
+}
+
+/// The mean over the last three periods of the distance from each period's distribution (the
+/// robots on each floor) to the nearest of `near` (MODEL.md §3.5).
+pub fn final_distance(periods: &[PeriodRow], near: &[Distribution]) -> f64 {
+    let last: Vec<f64> = periods
+        .iter()
+        .rev()
+        .take(3)
+        .map(|p| distance(&p.robots, near))
+        .collect();
+    if last.is_empty() {
+        return f64::NAN;
+    }
+    last.iter().sum::<f64>() / last.len() as f64
+}
+
+/// The settling period: the first period after which the spread (max - min) of the rooms'
+/// marginal utilities stays within 1 object for every later period; `None` when it never does
+/// or nothing was learned.
+pub fn settling_period(periods: &[PeriodRow]) -> Option<u64> {
+    let spread: Vec<f64> = periods
+        .iter()
+        .map(|p| {
+            p.marginal.map_or(f64::INFINITY, |m| {
+                let hi = m.iter().copied().fold(f64::MIN, f64::max);
+                let lo = m.iter().copied().fold(f64::MAX, f64::min);
+                hi - lo
+            })
+        })
+        .collect();
+    let mut first = None;
+    for (k, s) in spread.iter().enumerate() {
+        if *s <= 1.0 {
+            first.get_or_insert(k);
+        } else {
+            first = None;
+        }
+    }
+    first.map(|k| periods[k].period)
+}
+
+/// Runs the comparison of `plan` against the optimum of `curves` (rates of the scenario) on
+/// `jobs` threads, calling `done(k, total)` as episodes finish.
+pub fn run_compare(
+    plan: &ComparePlan,
+    curves: &Curves,
+    curves_source: &str,
+    jobs: usize,
+    done: impl Fn(usize, usize) + Sync,
+) -> Result<Comparison, LabError> {
+    crate::limits::check_reps(plan.reps)?;
+    let sc = Scenario::load(&plan.scenario, &plan.set)?;
+    if sc.model != forage_core::scenario::ModelKind::Allocation {
+        return Err(LabError::invalid(
+            "scenario",
+            format!("{} is a task-partitioning scenario", plan.scenario),
+            "an allocation scenario (allocation-small, allocation-large)",
+        ));
+    }
+    let keys: Vec<CurveKey> = sc
+        .allocation
+        .rates
+        .iter()
+        .map(|&r| CurveKey::Rate(r))
+        .collect();
+    let regions = regions_for(curves, &keys, sc.robots)?;
+    let opt = optimum(&regions, sc.robots)?;
+    let near: Vec<Distribution> = opt.near.iter().map(|s| s.distribution.clone()).collect();
+    let mut configs = Vec::new();
+    let mut labels = Vec::new();
+    for s in &plan.strategies {
+        let spec: StrategySpec = s.parse().map_err(|e: forage_decision::UnknownStrategy| {
+            LabError::invalid(
+                "strategies",
+                e.to_string(),
+                forage_core::AllocationKind::allowed(),
+            )
+        })?;
+        for t in &plan.topologies {
+            let topology: TopologySpec = t.parse().map_err(|e: forage_comms::CommsError| {
+                LabError::invalid("topologies", e.to_string(), TopologySpec::NAMES.join(", "))
+            })?;
+            labels.push((spec.name().to_string(), topology.to_string()));
+            for rep in 0..plan.reps {
+                let seed = forage_core::rng::paired_seed(
+                    plan.seed,
+                    &sc.name,
+                    "allocation",
+                    sc.robots,
+                    rep,
+                );
+                let mut cfg = EpisodeConfig::new(sc.clone(), spec.clone(), &sc.challenge, seed);
+                cfg.topology = topology.clone();
+                cfg.steps = plan.steps;
+                configs.push(cfg);
+            }
+        }
+    }
+    crate::limits::check_grid_size(labels.len() as u128, plan.reps)?;
+    let total = configs.len();
+    let results = crate::batch::run_all_with(configs, jobs, |k| done(k, total))?;
+    let reps = plan.reps as usize;
+    let rows = labels
+        .into_iter()
+        .zip(results.chunks(reps))
+        .map(|((strategy, topology), rs)| {
+            let al: Vec<&AllocationSummary> =
+                rs.iter().filter_map(|r| r.allocation.as_ref()).collect();
+            ConfigRow {
+                strategy,
+                topology,
+                delivered: rs.iter().map(|r| r.summary.delivered as f64).collect(),
+                travels: al.iter().map(|a| a.travels as f64).collect(),
+                distance: al
+                    .iter()
+                    .map(|a| final_distance(&a.periods, &near))
+                    .collect(),
+                settling: al.iter().map(|a| settling_period(&a.periods)).collect(),
+                messages: rs.iter().map(|r| r.summary.messages_sent as f64).collect(),
+            }
+        })
+        .collect();
+    Ok(Comparison {
+        scenario: sc.name.clone(),
+        robots: sc.robots,
+        rates: sc.allocation.rates.clone(),
+        optimum: opt,
+        curves_source: curves_source.to_string(),
+        rows,
+    })
+}
+
+fn mean_sd(xs: &[f64]) -> (f64, f64) {
+    crate::batch::mean_sd(xs)
+}
+
+fn median(xs: &[f64]) -> f64 {
+    let mut v: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        (v[m - 1] + v[m]) / 2.0
+    }
+}
+
+fn dashed(d: &[u32]) -> String {
+    d.iter().map(u32::to_string).collect::<Vec<_>>().join("-")
+}
+
+impl Comparison {
+    /// The best configuration by mean delivered (ties: the first).
+    pub fn best(&self) -> Option<&ConfigRow> {
+        self.rows
+            .iter()
+            .fold(None, |best: Option<&ConfigRow>, r| match best {
+                Some(b) if mean_sd(&b.delivered).0 >= mean_sd(&r.delivered).0 => Some(b),
+                _ => Some(r),
+            })
+    }
+
+    /// `allocation.csv`: one row per configuration.
+    pub fn csv(&self) -> Result<Vec<u8>, csv::Error> {
+        let header: Vec<String> = [
+            "strategy",
+            "topology",
+            "reps",
+            "delivered_mean",
+            "delivered_sd",
+            "travels_mean",
+            "travels_sd",
+            "distance_mean",
+            "distance_median",
+            "settled_share",
+            "settling_mean",
+            "messages_mean",
+        ]
+        .map(String::from)
+        .to_vec();
+        let rows = self.rows.iter().map(|r| {
+            let (dm, ds) = mean_sd(&r.delivered);
+            let (tm, ts) = mean_sd(&r.travels);
+            let settled: Vec<f64> = r.settling.iter().flatten().map(|&p| p as f64).collect();
+            vec![
+                r.strategy.clone(),
+                r.topology.clone(),
+                r.delivered.len().to_string(),
+                dm.to_string(),
+                ds.to_string(),
+                tm.to_string(),
+                ts.to_string(),
+                mean_sd(&r.distance).0.to_string(),
+                median(&r.distance).to_string(),
+                (settled.len() as f64 / r.settling.len().max(1) as f64).to_string(),
+                if settled.is_empty() {
+                    String::new()
+                } else {
+                    mean_sd(&settled).0.to_string()
+                },
+                mean_sd(&r.messages).0.to_string(),
+            ]
+        });
+        crate::table::to_csv(std::iter::once(header).chain(rows))
+    }
+
+    /// `allocation.md`: the optimum used, the table, the t-tests.
+    pub fn markdown(&self) -> String {
+        let o = &self.optimum;
+        let mut m = format!(
+            "# Task allocation: {} ({} robots, rates {} %)\n\n\
+             Optimum (from {}): **{}**, {:.2} objects per period (SE {:.2}); within one SE: {}.\n\
+             Final distance: the mean over the last three periods of the distance to the nearest of these.\n\n\
+             | strategy | structure | n | delivered (sd) | travels (sd) | distance mean / median | settled (mean period) | messages |\n\
+             |---|---|---:|---:|---:|---:|---:|---:|\n",
+            self.scenario,
+            self.robots,
+            self.rates
+                .iter()
+                .map(u32::to_string)
+                .collect::<Vec<_>>()
+                .join("/"),
+            self.curves_source,
+            dashed(&o.best.distribution),
+            o.best.total,
+            o.se,
+            o.near
+                .iter()
+                .map(|s| dashed(&s.distribution))
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
+        for r in &self.rows {
+            let (dm, ds) = mean_sd(&r.delivered);
+            let (tm, ts) = mean_sd(&r.travels);
+            let settled: Vec<f64> = r.settling.iter().flatten().map(|&p| p as f64).collect();
+            m.push_str(&format!(
+                "| {} | {} | {} | {dm:.1} ({ds:.1}) | {tm:.1} ({ts:.1}) | {:.2} / {:.2} | {}/{} ({}) | {:.0} |\n",
+                r.strategy,
+                r.topology,
+                r.delivered.len(),
+                mean_sd(&r.distance).0,
+                median(&r.distance),
+                settled.len(),
+                r.settling.len(),
+                if settled.is_empty() {
+                    "-".to_string()
+                } else {
+                    format!("{:.1}", mean_sd(&settled).0)
+                },
+                mean_sd(&r.messages).0,
+            ));
+        }
+        if let Some(best) = self.best() {
+            m.push_str(&format!(
+                "\nWelch t-tests of delivered against the best ({} / {}):\n\n| configuration | t | df | p |\n|---|---:|---:|---:|\n",
+                best.strategy, best.topology
+            ));
+            for r in &self.rows {
+                if std::ptr::eq(r, best) {
+                    continue;
+                }
+                if let Some(t) = welch_t(&r.delivered, &best.delivered) {
+                    m.push_str(&format!(
+                        "| {} / {} | {:.2} | {:.1} | {:.3} |\n",
+                        r.strategy, r.topology, t.t, t.df, t.p
+                    ));
+                }
+            }
+        }
+        m.push_str("\nStructure pairs within a strategy (delivered; not for D, whose structures give the same trajectories):\n\n| strategy | pair | t | df | p |\n|---|---|---:|---:|---:|\n");
+        for (i, a) in self.rows.iter().enumerate() {
+            for b in self.rows.iter().skip(i + 1) {
+                if a.strategy != b.strategy || a.strategy == "d" {
+                    continue;
+                }
+                if let Some(t) = welch_t(&a.delivered, &b.delivered) {
+                    m.push_str(&format!(
+                        "| {} | {} vs {} | {:.2} | {:.1} | {:.3} |\n",
+                        a.strategy, a.topology, b.topology, t.t, t.df, t.p
+                    ));
+                }
+            }
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests;
