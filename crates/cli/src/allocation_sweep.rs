@@ -44,10 +44,11 @@ pub fn run(a: AllocationSweep) -> anyhow::Result<()> {
     let plan = ComparePlan {
         scenario: a.scenario.clone(),
         set: a.set.clone(),
-        strategies: a
-            .strategies
-            .clone()
-            .unwrap_or_else(|| ["d", "ss", "ss-tam", "p"].map(String::from).to_vec()),
+        strategies: a.strategies.clone().unwrap_or_else(|| {
+            ["d", "ss", "ss-s", "ss-tam", "ss-tam-s", "p", "p-s"]
+                .map(String::from)
+                .to_vec()
+        }),
         topologies: a
             .topologies
             .clone()

@@ -32,5 +32,6 @@ pub use message::{Message, Outbox, Payload, RobotIndex};
 pub use spec::TopologySpec;
 pub use topology::{
     ChangeMeasure, Detection, EventNote, FilterFeed, FixedTopology, Full, Gama, GamaFilter,
-    GamaParams, GamaRule, LearningEvent, LinkChoice, PnpSource, Topology, TopologyFactory,
+    GamaParams, GamaRule, LearningEvent, LinkChoice, MAX_SWITCHING_ROBOTS, PnpSource, Switching,
+    Topology, TopologyFactory,
 };

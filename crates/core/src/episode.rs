@@ -317,13 +317,25 @@ impl Episode {
                 Vec::new(),
             ),
         };
-        let topology = forage_comms::build(
+        let mut topology = forage_comms::build(
             &cfg.topology,
             n as usize,
             &sc.gama,
             crate::rng::derive(cfg.seed, stream::TOPOLOGY),
         )
         .map_err(comms_err)?;
+        // Task allocation's `-s` strategies: the structure's links change on arrival.
+        if allocation_kind.is_some_and(|k| k.switching()) {
+            topology =
+                Box::new(forage_comms::Switching::from_base(topology.as_ref()).map_err(comms_err)?);
+        }
+        let nominal_degree = match cfg.topology {
+            TopologySpec::None => 0,
+            TopologySpec::Ring => 2,
+            TopologySpec::Regular(k) => k as usize,
+            TopologySpec::Full => n.saturating_sub(1) as usize,
+            _ => topology.degree(0),
+        };
         // Task allocation: one more medium node per room, its TAMs.
         let nodes = n as usize + allocation_kind.map_or(0, |_| Allocation::TAM_NODES);
         let medium = Medium::new(
@@ -359,7 +371,7 @@ impl Episode {
         };
         let allocation = allocation_kind.map(|kind| {
             let rooms: Vec<Region> = robots.iter().map(|r| r.region).collect();
-            Box::new(Allocation::new(
+            let mut al = Box::new(Allocation::new(
                 kind,
                 &sc.allocation,
                 &rooms,
@@ -370,7 +382,9 @@ impl Episode {
                     sc.delays.source as f64,
                     sc.delays.nest as f64,
                 ),
-            ))
+            ));
+            al.set_nominal_degree(nominal_degree);
+            al
         });
         Ok(Episode {
             allocation,
@@ -856,6 +870,11 @@ impl Episode {
     pub fn last_events(&self) -> &[ActivityEnd] {
         &self.events
     }
+    /// The communication structure.
+    pub fn topology(&self) -> &dyn Topology {
+        self.topology.as_ref()
+    }
+
     /// The task-allocation model's state (`None` for task partitioning).
     pub fn allocation(&self) -> Option<&Allocation> {
         self.allocation.as_deref()

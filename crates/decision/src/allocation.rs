@@ -43,18 +43,46 @@ pub enum AllocationKind {
     SsTam,
     /// `p`: probabilistic, three options at once (Bonabeau-style thresholds).
     P,
+    /// `ss-s`: `ss` with switching links (on arrival a robot drops its links and links to
+    /// robots of its new room).
+    SsS,
+    /// `ss-tam-s`: `ss-tam` with switching links.
+    SsTamS,
+    /// `p-s`: `p` with switching links.
+    PS,
 }
 
 impl AllocationKind {
     /// All kinds, in declaration order.
-    pub const ALL: [AllocationKind; 6] = [
+    pub const ALL: [AllocationKind; 9] = [
         AllocationKind::Stay,
         AllocationKind::Move,
         AllocationKind::D,
         AllocationKind::Ss,
+        AllocationKind::SsS,
         AllocationKind::SsTam,
+        AllocationKind::SsTamS,
         AllocationKind::P,
+        AllocationKind::PS,
     ];
+
+    /// Whether robots re-draw their links on arrival in a room (the `-s` variants).
+    pub fn switching(self) -> bool {
+        matches!(
+            self,
+            AllocationKind::SsS | AllocationKind::SsTamS | AllocationKind::PS
+        )
+    }
+
+    /// The decision rule, without the switching property (`ss-s` decides as `ss`).
+    pub fn rule(self) -> AllocationKind {
+        match self {
+            AllocationKind::SsS => AllocationKind::Ss,
+            AllocationKind::SsTamS => AllocationKind::SsTam,
+            AllocationKind::PS => AllocationKind::P,
+            k => k,
+        }
+    }
 
     /// The name used in configs and on the command line.
     pub fn name(self) -> &'static str {
@@ -65,6 +93,9 @@ impl AllocationKind {
             AllocationKind::Ss => "ss",
             AllocationKind::SsTam => "ss-tam",
             AllocationKind::P => "p",
+            AllocationKind::SsS => "ss-s",
+            AllocationKind::SsTamS => "ss-tam-s",
+            AllocationKind::PS => "p-s",
         }
     }
 
@@ -124,7 +155,7 @@ mod tests {
             .expect_err("a partition strategy is not an allocation one");
         assert_eq!(
             e.to_string(),
-            "unknown allocation strategy \"m-agu\"; allowed: stay, move, d, ss, ss-tam, p"
+            "unknown allocation strategy \"m-agu\"; allowed: stay, move, d, ss, ss-s, ss-tam, ss-tam-s, p, p-s"
         );
     }
 }

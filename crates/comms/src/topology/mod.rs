@@ -14,6 +14,7 @@ mod none;
 mod regular;
 mod ring;
 mod small_world;
+mod switching;
 
 pub use fixed::FixedTopology;
 pub use full::Full;
@@ -26,6 +27,7 @@ pub(crate) use none::none;
 pub(crate) use regular::regular;
 pub(crate) use ring::ring;
 pub(crate) use small_world::small_world;
+pub use switching::{MAX_SWITCHING_ROBOTS, Switching};
 
 use crate::error::CommsError;
 use crate::message::{Message, Outbox, RobotIndex};

@@ -235,7 +235,7 @@ impl Allocation {
                     l.delivered_in_period as f64,
                     dp.alpha,
                 ));
-                let tam = if self.kind == AllocationKind::SsTam {
+                let tam = if self.kind.rule() == AllocationKind::SsTam {
                     tl.marginal[room]
                 } else {
                     f64::NAN
@@ -267,7 +267,7 @@ impl Allocation {
                 None
             };
         }
-        if self.kind == AllocationKind::D {
+        if self.kind.rule() == AllocationKind::D {
             for room in 0..ROOMS {
                 let s_i = tl.marginal[room];
                 let r_i = self.tam_count[room].max(0) as u32;
@@ -320,9 +320,9 @@ impl Allocation {
                 continue;
             }
             let others: Vec<usize> = (0..ROOMS).filter(|&k| k != room).collect();
-            let go = match self.kind {
+            let go = match self.kind.rule() {
                 AllocationKind::Ss | AllocationKind::SsTam => {
-                    let (s_i, nb, r_hat) = if self.kind == AllocationKind::Ss {
+                    let (s_i, nb, r_hat) = if self.kind.rule() == AllocationKind::Ss {
                         let nb: Vec<(usize, f64)> = others
                             .iter()
                             .filter_map(|&k| l.estimate[k].map(|s| (k, s)))
@@ -358,6 +358,48 @@ impl Allocation {
             };
             if let Some(k) = go {
                 self.ordered[i] = Some(Region(k as u8));
+            }
+        }
+    }
+}
+
+impl Allocation {
+    /// The `-s` variants: robots that arrived in a room this step say "bye" over all their
+    /// links and "hi" to up to the structure's nominal degree robots of the new room, chosen at
+    /// random (their own decision stream) from the TAMs' roster (MODEL.md §3.4).
+    pub(super) fn switch_links(&mut self, t: u64, medium: &mut Medium, topology: &dyn Topology) {
+        for (robot, room) in std::mem::take(&mut self.arrived) {
+            let mut old = Vec::new();
+            topology.for_each_neighbour(robot, &mut |m| old.push(m));
+            for m in old {
+                medium.send(
+                    t,
+                    Message {
+                        from: robot,
+                        to: m,
+                        payload: Payload::Bye,
+                    },
+                );
+            }
+            let mut pool: Vec<u32> = self.roster[room.index()]
+                .iter()
+                .enumerate()
+                .filter(|&(i, &here)| here && i as u32 != robot)
+                .map(|(i, _)| i as u32)
+                .collect();
+            let rng = &mut self.decision_rng[robot as usize];
+            let want = self.nominal_degree.min(pool.len());
+            for k in 0..want {
+                let j = k + rng.random_range(0..pool.len() - k);
+                pool.swap(k, j);
+                medium.send(
+                    t,
+                    Message {
+                        from: robot,
+                        to: pool[k],
+                        payload: Payload::Hi,
+                    },
+                );
             }
         }
     }

@@ -130,6 +130,10 @@ pub struct Allocation {
     pub(crate) latency: u64,
     /// Door searches given up (Eq. 13).
     pub(crate) door_give_ups: u64,
+    /// The `-s` variants: robots that arrived this step, with their new room.
+    pub(crate) arrived: Vec<(u32, Region)>,
+    /// The `-s` variants: links a robot makes in its new room (the structure's degree).
+    pub(crate) nominal_degree: usize,
     /// D: orders to leave sent, and the answers.
     pub(crate) orders: u64,
     pub(crate) accepted: u64,
@@ -189,6 +193,8 @@ impl Allocation {
             decide_at: None,
             latency,
             door_give_ups: 0,
+            arrived: Vec::new(),
+            nominal_degree: 0,
             orders: 0,
             accepted: 0,
             refusals: 0,
@@ -310,6 +316,9 @@ impl Allocation {
         topology: &dyn forage_comms::Topology,
     ) {
         self.produce(t, tams, arena);
+        if !self.arrived.is_empty() {
+            self.switch_links(t, medium, topology);
+        }
         if self.decide_at == Some(t) {
             self.decide_at = None;
             self.robots_decide(robots);
@@ -378,7 +387,10 @@ impl Allocation {
             | AllocationKind::D
             | AllocationKind::Ss
             | AllocationKind::SsTam
-            | AllocationKind::P => {}
+            | AllocationKind::P
+            | AllocationKind::SsS
+            | AllocationKind::SsTamS
+            | AllocationKind::PS => {}
             AllocationKind::Move => {
                 if !period.is_multiple_of(u64::from(self.params.move_every)) {
                     return;
@@ -418,6 +430,11 @@ impl Allocation {
     /// The TAMs' counts now.
     pub fn tam_counts(&self) -> [i64; ROOMS] {
         self.tam_count
+    }
+
+    /// The `-s` variants: set the number of links a robot makes in its new room.
+    pub fn set_nominal_degree(&mut self, k: usize) {
+        self.nominal_degree = k;
     }
 
     /// Whether robot `i` is travelling.

@@ -331,3 +331,58 @@ fn robots_and_tams_learn_their_estimates() {
         }
     }
 }
+
+/// The `-s` variants: a robot that arrives in a room drops its links and links to robots of
+/// its new room only, up to the structure's degree (ring 2, regular:3 3, full: the room);
+/// the plain variant keeps its links.
+#[test]
+fn after_arrival_a_switching_robots_links_are_to_its_new_room_only() {
+    for (topology, degree) in [("ring", 2usize), ("regular:3", 3), ("full", 15)] {
+        let mut cfg = EpisodeConfig::new(
+            scenario("allocation-small", &[]),
+            AllocationKind::PS,
+            "constant-short",
+            5,
+        );
+        cfg.topology = topology.parse().expect("topology");
+        let mut ep = Episode::new(cfg).expect("episode");
+        let mut rooms: Vec<Region> = ep.robots().iter().map(|r| r.region).collect();
+        let mut due: Vec<(usize, u64, Region)> = Vec::new();
+        let mut checked = 0;
+        while ep.t() < ep.steps() {
+            ep.step();
+            for (i, r) in ep.robots().iter().enumerate() {
+                if r.region != rooms[i] {
+                    due.push((i, ep.t() + 2, r.region));
+                    rooms[i] = r.region;
+                }
+            }
+            let now = ep.t();
+            let al = ep.allocation().expect("allocation");
+            for &(i, at, room) in due.iter().filter(|d| d.1 == now) {
+                if al.is_travelling(i) {
+                    continue;
+                }
+                let mut nb = Vec::new();
+                ep.topology()
+                    .for_each_neighbour(i as u32, &mut |m| nb.push(m));
+                assert!(
+                    nb.len() <= degree.max(1),
+                    "{topology}: robot {i} has {} links",
+                    nb.len()
+                );
+                for m in nb {
+                    let other = &ep.robots()[m as usize];
+                    assert!(
+                        other.region == room || al.is_travelling(m as usize),
+                        "{topology} step {at}: robot {i} (room {room:?}) linked to robot {m} in room {:?}",
+                        other.region
+                    );
+                }
+                checked += 1;
+            }
+            due.retain(|d| d.1 > now);
+        }
+        assert!(checked >= 3, "{topology}: only {checked} arrivals checked");
+    }
+}

@@ -313,6 +313,9 @@ impl Allocation {
                 } else {
                     self.travels += 1;
                     self.tell_tams(medium, cx.t, r.id, room, true);
+                    if self.kind.switching() {
+                        self.arrived.push((r.id, room));
+                    }
                 }
                 r.region = room;
                 let l = &mut self.learn[r.id as usize];
