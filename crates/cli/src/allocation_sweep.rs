@@ -4,11 +4,7 @@
 
 use std::path::PathBuf;
 
-use forage_lab::allocation::{ComparePlan, parse_curves, read_curves, run_compare};
-
-/// The built-in reference curves (docs/data/allocation-curves.csv: 5 rates x 32 team sizes x
-/// 30 replicates of allocation-small's room 0).
-const REFERENCE_CURVES: &str = include_str!("../../../docs/data/allocation-curves.csv");
+use forage_lab::allocation::{ComparePlan, read_curves, reference_curves, run_compare};
 
 /// An allocation sweep's options.
 pub struct AllocationSweep {
@@ -37,7 +33,7 @@ pub fn run(a: AllocationSweep) -> anyhow::Result<()> {
     let (curves, source) = match &a.curves {
         Some(p) => (read_curves(p)?, p.display().to_string()),
         None => (
-            parse_curves("built-in:allocation-curves", REFERENCE_CURVES)?,
+            reference_curves()?,
             "built-in:allocation-curves (docs/data/allocation-curves.csv)".to_string(),
         ),
     };

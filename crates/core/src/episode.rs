@@ -930,6 +930,21 @@ fn check_model(
                     vec![format!("a start that adds up to the team ({n} robots)")],
                 ));
             }
+            let a = &sc.allocation;
+            if a.decision.estimator == forage_decision::allocation::Estimator::Curve
+                && (a.reference.len() != crate::scenario::ROOMS
+                    || a.reference.iter().any(|c| c.is_empty()))
+            {
+                return Err(CoreError::scenario(
+                    src,
+                    "allocation.reference",
+                    format!(
+                        "holds {} curves; estimator = \"curve\" needs one per room",
+                        a.reference.len()
+                    ),
+                    vec!["3 lists of f(1), f(2), ... (filled from a curves file by `run` and `sweep`)".into()],
+                ));
+            }
             Ok(Some(k))
         }
     }

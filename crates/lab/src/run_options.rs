@@ -76,7 +76,21 @@ impl RunOptions {
     /// (`strategy`, `topology`, `robots`, `steps`, `timeseries_every`, `record_every`); a bad
     /// scenario or override, one with the scenario's or the override's origin.
     pub fn build(&self) -> Result<EpisodeConfig, CoreError> {
-        let sc = Scenario::load(&self.scenario, &self.set)?;
+        let mut sc = Scenario::load(&self.scenario, &self.set)?;
+        // `estimator = "curve"` runs on the built-in reference curves unless the scenario
+        // has its own.
+        if sc.model == ModelKind::Allocation
+            && sc.allocation.decision.estimator == forage_decision::allocation::Estimator::Curve
+        {
+            let curves = crate::allocation::reference_curves().map_err(|e| CoreError::Parse {
+                source_name: "built-in:allocation-curves".into(),
+                message: e.to_string(),
+            })?;
+            crate::allocation::apply_reference(&mut sc, &curves).map_err(|e| CoreError::Parse {
+                source_name: self.scenario.clone(),
+                message: e.to_string(),
+            })?;
+        }
         let strategy_name = self.strategy.as_deref().unwrap_or(sc.strategy.as_str());
         // A name of either model; whether it fits the scenario's model is the episode's check.
         let strategy: StrategySpec =

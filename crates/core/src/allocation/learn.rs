@@ -219,7 +219,10 @@ impl Allocation {
             let r = period_count(&held);
             tl.curve[room].observe(r, u as f64);
             let now = self.tam_count[room].max(0) as u32;
-            tl.marginal[room] = tl.curve[room].marginal(now, self.params.rates[room]);
+            tl.marginal[room] = match &self.reference {
+                Some(refs) => refs[room].marginal(now, self.params.rates[room]),
+                None => tl.curve[room].marginal(now, self.params.rates[room]),
+            };
         }
         tl.asked.iter_mut().for_each(|a| *a = false);
         for (i, r) in robots.iter().enumerate() {
@@ -283,7 +286,11 @@ impl Allocation {
                             .iter()
                             .map(|&k| {
                                 let rk = self.tam_count[k].max(0) as u32;
-                                (k, tl.curve[k].gain(rk, self.params.rates[k]))
+                                let g = match &self.reference {
+                                    Some(refs) => refs[k].gain(rk, self.params.rates[k]),
+                                    None => tl.curve[k].gain(rk, self.params.rates[k]),
+                                };
+                                (k, g)
                             })
                             .collect();
                         d_gain_order(s_i, r_i, &gains, dp.dead_band(), dp.phi)

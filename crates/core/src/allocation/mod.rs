@@ -130,6 +130,8 @@ pub struct Allocation {
     pub(crate) latency: u64,
     /// Door searches given up (Eq. 13).
     pub(crate) door_give_ups: u64,
+    /// `estimator = "curve"`: the rooms' reference curves.
+    pub(crate) reference: Option<[forage_decision::allocation::ReferenceCurve; ROOMS]>,
     /// The `-s` variants: robots that arrived this step, with their new room.
     pub(crate) arrived: Vec<(u32, Region)>,
     /// The `-s` variants: links a robot makes in its new room (the structure's degree).
@@ -194,6 +196,15 @@ impl Allocation {
             latency,
             door_give_ups: 0,
             arrived: Vec::new(),
+            reference: (params.decision.estimator == forage_decision::allocation::Estimator::Curve
+                && params.reference.len() == ROOMS)
+                .then(|| {
+                    std::array::from_fn(|i| {
+                        forage_decision::allocation::ReferenceCurve::new(
+                            params.reference[i].clone(),
+                        )
+                    })
+                }),
             nominal_degree: 0,
             orders: 0,
             accepted: 0,

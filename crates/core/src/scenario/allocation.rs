@@ -86,6 +86,10 @@ pub struct AllocationParams {
     /// The learning and decision constants (MODEL.md §3.3-3.4): lambda, alpha, phi, phi_l,
     /// rho, relay_hops, d.rule, the dead bands, the estimator, Eq. 13's K, M, O.
     pub decision: AllocationDecisionParams,
+    /// `decision.estimator = "curve"`: each room's measured f(1), f(2), ... (objects per
+    /// period; MODEL.md §3.5). Empty: filled from the curves file by `sweep` and `run` (the
+    /// built-in reference curves unless `--curves` names one).
+    pub reference: Vec<Vec<f64>>,
 }
 
 impl Default for AllocationParams {
@@ -109,6 +113,7 @@ impl Default for AllocationParams {
             move_every: 1,
             move_count: 1,
             decision: AllocationDecisionParams::default(),
+            reference: Vec::new(),
         }
     }
 }

@@ -120,7 +120,8 @@ pub fn run_compare(
     done: impl Fn(usize, usize) + Sync,
 ) -> Result<Comparison, LabError> {
     crate::limits::check_reps(plan.reps)?;
-    let sc = Scenario::load(&plan.scenario, &plan.set)?;
+    let mut sc = Scenario::load(&plan.scenario, &plan.set)?;
+    super::apply_reference(&mut sc, curves)?;
     if sc.model != forage_core::scenario::ModelKind::Allocation {
         return Err(LabError::invalid(
             "scenario",

@@ -47,3 +47,33 @@ fn the_settling_period_is_the_first_after_which_the_spread_stays_within_one() {
     let never = vec![row(1, [0; 3], Some([0.0, 2.0, 0.0])), row(2, [0; 3], None)];
     assert_eq!(settling_period(&never), None);
 }
+
+/// `estimator = "curve"`: `run` fills each room's reference from the built-in curves at its
+/// rate; an episode without them is refused naming `allocation.reference`.
+#[test]
+fn the_curve_estimator_reads_the_reference_curves() {
+    let o = crate::run_options::RunOptions {
+        scenario: "allocation-small".into(),
+        set: vec!["allocation.decision.estimator=curve".into()],
+        steps: Some(10),
+        ..Default::default()
+    };
+    let cfg = o.build().expect("options");
+    let refs = &cfg.scenario.allocation.reference;
+    assert_eq!(refs.len(), 3);
+    let curves = crate::allocation::reference_curves().expect("built-in curves");
+    let at80 = curves.get(&CurveKey::Rate(80)).expect("80 %");
+    assert_eq!(refs[2][0], at80.points[0].f_mean, "room 2 runs at 80 %");
+    assert_eq!(refs[2].len(), 32);
+    assert!(forage_core::Episode::new(cfg).is_ok());
+    let sc = Scenario::load(
+        "allocation-small",
+        &["allocation.decision.estimator=curve".into()],
+    )
+    .expect("scenario");
+    let bare = EpisodeConfig::new(sc, forage_core::AllocationKind::D, "constant-short", 1);
+    let err = forage_core::Episode::new(bare)
+        .err()
+        .expect("no reference curves");
+    assert!(err.to_string().contains("allocation.reference"), "{err}");
+}
