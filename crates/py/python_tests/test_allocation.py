@@ -41,3 +41,33 @@ def test_a_strategy_of_the_other_model_is_refused():
     with pytest.raises(forage.ForageError) as e:
         forage.run(scenario="allocation-small", strategy="m-agu", steps=100)
     assert "stay, move" in str(e.value)
+
+
+def test_an_allocation_sweep_compares_strategies_and_structures():
+    s = forage.sweep(scenario="allocation-small", strategies=["d", "ss", "p-s"],
+                     topologies=["full", "ring"], reps=2, steps=3000)
+    assert isinstance(s, forage.AllocationSweep)
+    assert s.optimum == [3, 4, 9]
+    assert len(s.episodes) == 3 * 2 * 2
+    t = s.table()
+    assert list(t["n"]) == [2] * 6
+    d = t[t["strategy"] == "d"]
+    assert d["delivered"].nunique() == 1 and d["travels"].nunique() == 1
+    assert (s.episodes["distance"] >= 0).all()
+    assert "Optimum" in s.markdown
+
+
+def test_an_allocation_sweep_refuses_partition_keywords():
+    with pytest.raises(forage.ForageError) as e:
+        forage.sweep(scenario="allocation-small", robots=[10])
+    assert e.value.key == "robots"
+
+
+def test_the_allocation_figure_is_built_from_a_small_sweep():
+    import forage.plot
+
+    s = forage.sweep(scenario="allocation-small", strategies=["d", "p"], topologies=["ring"],
+                     reps=2, steps=2000)
+    fig = forage.plot.allocation(s)
+    assert len(fig.axes) == 2
+    assert fig.axes[1].get_xticklabels()[0].get_text() == "d"

@@ -4,6 +4,7 @@
 //! Python executor), the Borda count, the decision maths over arrays, the scenario's keys.
 //! Errors become `forage.ForageError`s built from the same data as the CLI's messages.
 
+mod allocation;
 mod decision;
 mod episode;
 mod errors;
@@ -16,6 +17,8 @@ use pyo3::prelude::*;
 /// The native module.
 #[pymodule]
 mod _native {
+    #[pymodule_export]
+    use crate::allocation::allocation_sweep;
     #[pymodule_export]
     use crate::decision::{
         adaptive_give_up_probability, decision_defaults, eq20_m, give_up_probability, learn,

@@ -18,6 +18,9 @@ def run_many(configs: Sequence[Mapping[str, Any]], jobs: int = 0,
              progress: bool = False) -> List[Dict[str, Any]]: ...
 
 # Sweeps: the sweep folder of forage-lab.
+def allocation_sweep(scenario: str, set: Sequence[str], strategies: Sequence[str],
+                     topologies: Sequence[str], reps: int, seed: int, steps: Optional[int],
+                     jobs: int, curves: Optional[_Path]) -> Dict[str, Any]: ...
 def sweep_run(spec: Optional[Mapping[str, Any]], out: _Path, resume: bool, jobs: int,
               executor: Any, timeseries_every: Optional[int], progress: bool, command: str,
               bootstrap: int, points: Optional[Sequence[float]]) -> Dict[str, Any]: ...

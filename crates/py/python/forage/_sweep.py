@@ -118,7 +118,8 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
           scenario: Optional[str] = None, steps: Optional[int] = None,
           set: Union[Sequence[str], Mapping[str, Any], None] = None, jobs: Optional[int] = None,
           timeseries_every: Optional[int] = None, progress: bool = False,
-          bootstrap: Optional[int] = None, points: Optional[Sequence[float]] = None) -> Sweep:
+          bootstrap: Optional[int] = None, points: Optional[Sequence[float]] = None,
+          curves: Optional[str] = None) -> Sweep:
     """Runs the topology sweep (MODEL.md §4) and returns a `Sweep`.
 
     The grid: `strategies` (default greedy, m-agu, m-2011) x `topologies` (none, ring,
@@ -138,8 +139,25 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
     over a cluster). `timeseries_every`: record each episode's time series (`.timeseries`).
     `bootstrap`, `points`: as `forage-cli sweep --bootstrap --points` (default 1,000 resamples
     and the thesis's points; recorded in the folder, and a resume uses the recorded ones).
+
+    An allocation `scenario` (allocation-small, allocation-large) runs the task-allocation
+    comparison instead and returns a `forage.AllocationSweep`: `strategies` (default the
+    thesis's d, ss, ss-s, ss-tam, ss-tam-s, p, p-s) x `topologies` (full, regular:3, ring) x
+    `reps` (30), against the optimum of `curves` (default the built-in reference curves).
     """
     import pandas as pd
+
+    from . import _allocation
+
+    if scenario is not None and _allocation.is_allocation(scenario, _args.overrides(set)):
+        _allocation.refuse_partition_keywords(dict(
+            robots=robots, challenges=challenges, grid=grid, baselines=baselines,
+            bootstrap=bootstrap, points=points, executor=executor,
+            timeseries_every=timeseries_every, resume=resume))
+        return _allocation.sweep(scenario, strategies, topologies, reps, seed, steps,
+                                 _args.overrides(set),
+                                 _args.integer("jobs", jobs, 0, 4096, none=True) or 0, curves,
+                                 _args.path("out", out))
 
     given = {k: v for k, v in dict(strategies=strategies, topologies=topologies, robots=robots,
                                     challenges=challenges, reps=reps, seed=seed, grid=grid,

@@ -431,3 +431,34 @@ def decision(source: Source = None, strategies: Sequence[str] = ("m-2011", "m-sg
         ax.set_title(f"give-up, {reading} reading")
         ax.legend(fontsize="x-small")
     return fig
+
+
+def allocation(sweep):
+    """The task-allocation comparison (an `AllocationSweep`): per configuration, delivered
+    objects and the final distance to the optimum (mean and standard error over replicates),
+    one bar per structure within each strategy. Returns the matplotlib Figure."""
+    table = sweep.table()
+    fig = _figure(10.0, 6.0)
+    axes = fig.subplots(2, 1, sharex=True)
+    strategies = list(dict.fromkeys(table["strategy"]))
+    topologies = list(dict.fromkeys(table["topology"]))
+    width = 0.8 / max(len(topologies), 1)
+    x = np.arange(len(strategies))
+    for k, top in enumerate(topologies):
+        rows = [table[(table["strategy"] == s) & (table["topology"] == top)] for s in strategies]
+        for ax, col, sd in ((axes[0], "delivered", "delivered_sd"), (axes[1], "distance", None)):
+            means = [float(r[col].iloc[0]) if len(r) else np.nan for r in rows]
+            if sd is not None:
+                errs = [float(r[sd].iloc[0]) / math.sqrt(float(r["n"].iloc[0])) if len(r) else 0.0
+                        for r in rows]
+            else:
+                errs = None
+            ax.bar(x + (k - (len(topologies) - 1) / 2) * width, means, width, yerr=errs,
+                   label=top, capsize=2)
+    axes[0].set_ylabel("delivered objects")
+    axes[1].set_ylabel("final distance to the optimum")
+    axes[1].set_xticks(x)
+    axes[1].set_xticklabels(strategies)
+    axes[0].legend(title="structure", fontsize=8)
+    axes[0].set_title(f"{sweep.scenario}: optimum {'-'.join(map(str, sweep.optimum))}")
+    return fig
