@@ -117,6 +117,37 @@ fn bad_allocation_input_is_one_line_naming_the_key_and_writes_nothing() {
             ],
             "holds a door",
         ),
+        (
+            vec![
+                "--strategy",
+                "d",
+                "--set",
+                "allocation.decision.relay_hops=100",
+            ],
+            "relay_hops",
+        ),
+        (
+            vec!["--strategy", "p", "--set", "allocation.decision.alpha=0"],
+            "allocation.decision.alpha",
+        ),
+        (
+            vec![
+                "--strategy",
+                "d",
+                "--set",
+                "allocation.decision.d.rule=fancy",
+            ],
+            "allowed: thesis, gain",
+        ),
+        (
+            vec![
+                "--strategy",
+                "ss-s",
+                "--set",
+                "allocation.decision.estimator=exact",
+            ],
+            "allowed: learned, curve",
+        ),
     ] {
         let mut all = vec!["run", "--scenario", "allocation-small", "--timeseries", ts];
         all.extend(args.iter().copied());

@@ -184,52 +184,63 @@ fn a_blocked_hallway_ends_in_a_turn_back_not_a_stuck_robot() {
     );
 }
 
-/// Over 100,000 crowded steps (32 robots, the move strategy every period): robots conserved
-/// and each in one room or hallway, objects conserved (the sources' first objects + produced
-/// = delivered + carried + waiting in sources), no wall penetration beyond 3 mm.
+/// Over 100,000 crowded steps (32 robots; the move strategy sending 3 robots per room every
+/// period, and each learning strategy family): robots conserved and each in one room or
+/// hallway, objects conserved (the sources' first objects + produced = delivered + carried +
+/// waiting in sources), no wall penetration beyond 3 mm.
 #[test]
 fn robots_and_objects_are_conserved_over_100000_crowded_steps() {
-    let mut ep = episode(
-        "allocation-large",
-        AllocationKind::Move,
-        11,
-        &["steps=100000", "allocation.move_count=3"],
-    );
-    let initial = ep.tams().sources.len() as u64;
-    let mut worst = 0.0f32;
-    while ep.t() < ep.steps() {
-        ep.step();
-        if ep.t().is_multiple_of(50) {
-            let al = ep.allocation().expect("allocation");
-            let carried = ep.robots().iter().filter(|r| r.carrying).count() as u64;
-            let waiting = ep.tams().objects_in_sources();
-            assert_eq!(
-                initial + al.produced(),
-                ep.counters().delivered + carried + waiting,
-                "step {}",
-                ep.t()
-            );
-            for r in ep.robots() {
-                let id = forage_physics::RobotId(r.id);
-                worst = worst.max(ep.world().wall_penetration(id));
-                if !ep.world().is_parked(id) {
-                    let pos = ep.world().position(id);
-                    assert!(
-                        ep.arena().region_of(pos).is_some() || ep.arena().hallway_of(pos).is_some(),
-                        "step {}: robot {} at {pos:?} outside every room and hallway",
-                        ep.t(),
-                        r.id
-                    );
-                }
-                if matches!(r.mode, Mode::InTam { .. }) {
-                    assert!(ep.world().is_parked(id));
+    // The least travels each should make (SS-TAM barely moves: docs/allocation.md).
+    for (kind, steps, least) in [
+        (AllocationKind::Move, 100_000, 100),
+        (AllocationKind::D, 100_000, 10),
+        (AllocationKind::SsTamS, 100_000, 1),
+        (AllocationKind::PS, 100_000, 10),
+    ] {
+        let steps_key = format!("steps={steps}");
+        let mut ep = episode(
+            "allocation-large",
+            kind,
+            11,
+            &[steps_key.as_str(), "allocation.move_count=3"],
+        );
+        let initial = ep.tams().sources.len() as u64;
+        let mut worst = 0.0f32;
+        while ep.t() < ep.steps() {
+            ep.step();
+            if ep.t().is_multiple_of(50) {
+                let al = ep.allocation().expect("allocation");
+                let carried = ep.robots().iter().filter(|r| r.carrying).count() as u64;
+                let waiting = ep.tams().objects_in_sources();
+                assert_eq!(
+                    initial + al.produced(),
+                    ep.counters().delivered + carried + waiting,
+                    "{kind} step {}",
+                    ep.t()
+                );
+                for r in ep.robots() {
+                    let id = forage_physics::RobotId(r.id);
+                    worst = worst.max(ep.world().wall_penetration(id));
+                    if !ep.world().is_parked(id) {
+                        let pos = ep.world().position(id);
+                        assert!(
+                            ep.arena().region_of(pos).is_some()
+                                || ep.arena().hallway_of(pos).is_some(),
+                            "{kind} step {}: robot {} at {pos:?} outside every room and hallway",
+                            ep.t(),
+                            r.id
+                        );
+                    }
+                    if matches!(r.mode, Mode::InTam { .. }) {
+                        assert!(ep.world().is_parked(id));
+                    }
                 }
             }
         }
+        assert!(worst <= 0.003, "{kind}: wall penetration {worst} m");
+        let al = ep.allocation().expect("allocation");
+        assert!(al.travels >= least, "{kind}: {} travels", al.travels);
     }
-    assert!(worst <= 0.003, "wall penetration {worst} m");
-    let al = ep.allocation().expect("allocation");
-    assert!(al.travels > 100, "{} travels", al.travels);
 }
 
 /// D's decisions use no robot links: over `full`, `regular:3` and `ring` the trajectories are
