@@ -73,6 +73,31 @@ pub fn parse_max_robots(s: &str) -> anyhow::Result<u32> {
         .map_err(|_| anyhow::anyhow!("--robots {s}: not a team size; allowed: 1..R or R, R >= 1"))
 }
 
+/// A team size, or "none".
+pub fn size_text(x: Option<u32>) -> String {
+    x.map_or("none".to_string(), |r| r.to_string())
+}
+
+/// A curve's concavity exceptions (`detailed`: with the rise and its SE), or "none".
+pub fn exceptions_text(c: &forage_lab::allocation::Curve, detailed: bool) -> String {
+    let bumps: Vec<String> = c
+        .concavity_exceptions()
+        .iter()
+        .map(|b| {
+            if detailed {
+                format!("{} (+{:.2}, SE {:.2})", b.robots, b.rise, b.se)
+            } else {
+                b.robots.to_string()
+            }
+        })
+        .collect();
+    if bumps.is_empty() {
+        "none".to_string()
+    } else {
+        bumps.join(", ")
+    }
+}
+
 /// Runs the curves of a plan with a progress line on stderr.
 pub fn run_plan(plan: &CurvesPlan, jobs: usize) -> anyhow::Result<(Curves, f64, usize)> {
     let start = std::time::Instant::now();
@@ -116,26 +141,16 @@ pub fn run(a: CurvesArgs) -> anyhow::Result<()> {
         a.csv.display(),
         a.markdown.display()
     );
-    let size = |x: Option<u32>| x.map_or("none".to_string(), |r| r.to_string());
     for c in &curves.curves {
-        let bumps: Vec<String> = c
-            .concavity_exceptions()
-            .iter()
-            .map(|b| format!("{} (+{:.2}, SE {:.2})", b.robots, b.rise, b.se))
-            .collect();
         out.push_str(&format!(
             "{}: optimal size at level {} {}, inflection {}, f({}) = {:.2}, concavity exceptions {}\n",
             c.key,
             a.level,
-            size(c.optimal_size(a.level)),
-            size(c.inflection()),
+            size_text(c.optimal_size(a.level)),
+            size_text(c.inflection()),
             c.max_robots(),
             c.point(c.max_robots()).map_or(0.0, |p| p.f_mean),
-            if bumps.is_empty() {
-                "none".to_string()
-            } else {
-                bumps.join(", ")
-            }
+            exceptions_text(c, true)
         ));
     }
     #[expect(clippy::print_stdout, reason = "the command's output")]

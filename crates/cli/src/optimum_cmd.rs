@@ -6,6 +6,8 @@
 use std::path::PathBuf;
 
 use clap::Args;
+
+use crate::curves_cmd::{exceptions_text, size_text};
 use forage_lab::allocation::{CurveKey, check_level, optimum, read_curves, regions_for};
 
 /// Arguments of `optimum`.
@@ -120,21 +122,11 @@ pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
         }
         seen.push(k);
         let Some(c) = curves.get(k) else { continue };
-        let size = |x: Option<u32>| x.map_or("none".to_string(), |r| r.to_string());
-        let bumps: Vec<String> = c
-            .concavity_exceptions()
-            .iter()
-            .map(|b| b.robots.to_string())
-            .collect();
         out.push_str(&format!(
             "  {k}: optimal size {}, inflection {}, concavity exceptions {}\n",
-            size(c.optimal_size(a.level)),
-            size(c.inflection()),
-            if bumps.is_empty() {
-                "none".to_string()
-            } else {
-                bumps.join(", ")
-            }
+            size_text(c.optimal_size(a.level)),
+            size_text(c.inflection()),
+            exceptions_text(c, false)
         ));
     }
     #[expect(clippy::print_stdout, reason = "the command's output")]

@@ -464,16 +464,7 @@ impl Episode {
         self.partitioning_sum += partitioning;
         self.partitioning_series
             .push(partitioning as f32 / self.robots.len() as f32);
-        self.last_delay = cache_delay;
-        let mut rec = std::mem::take(&mut self.recorders);
-        {
-            let view = self.view(cache_delay);
-            rec.each(|o| o.on_step(&view));
-            for o in extra.iter_mut() {
-                o.on_step(&view);
-            }
-        }
-        self.recorders = rec;
+        self.show_step(cache_delay, extra);
     }
 
     /// One step of the task-allocation model (`allocation/mod.rs` gives the order).
@@ -535,10 +526,16 @@ impl Episode {
             self.topology.as_ref(),
         );
         self.allocation = Some(al);
-        self.last_delay = 0;
+        self.show_step(0, extra);
+    }
+
+    /// The step just simulated (with `cache_delay` in force) shown to the built-in and
+    /// `extra` observers.
+    fn show_step(&mut self, cache_delay: u64, extra: &mut [&mut dyn Observer]) {
+        self.last_delay = cache_delay;
         let mut rec = std::mem::take(&mut self.recorders);
         {
-            let view = self.view(0);
+            let view = self.view(cache_delay);
             rec.each(|o| o.on_step(&view));
             for o in extra.iter_mut() {
                 o.on_step(&view);

@@ -4,24 +4,21 @@
 //! model chooses whom); receivers do not trim. The links are stored as an explicit set, so a
 //! switching `full` over n robots holds up to n(n-1)/2 links: [`MAX_SWITCHING_ROBOTS`].
 
-use super::Topology;
+use super::{FixedTopology, Topology};
 use crate::error::CommsError;
 use crate::links::Links;
-use crate::message::{Message, Payload, RobotIndex};
+use crate::message::RobotIndex;
 
 /// The largest team a switching structure is built for (its links are explicit).
 pub const MAX_SWITCHING_ROBOTS: usize = 5_000;
 
-/// A structure whose links change with delivered `Hi` / `Bye`.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Switching {
-    name: String,
-    links: Links,
-}
+/// The switching variant of a structure: a [`FixedTopology`] that follows every delivered
+/// `Hi` / `Bye`.
+pub struct Switching;
 
 impl Switching {
     /// The switching variant of `base` (its current links, its name).
-    pub fn from_base(base: &dyn Topology) -> Result<Switching, CommsError> {
+    pub fn from_base(base: &dyn Topology) -> Result<FixedTopology, CommsError> {
         let n = base.n();
         if n > MAX_SWITCHING_ROBOTS {
             return Err(CommsError::InvalidParam {
@@ -38,57 +35,14 @@ impl Switching {
                 }
             });
         }
-        Ok(Switching {
-            name: base.name(),
-            links,
-        })
-    }
-}
-
-impl Topology for Switching {
-    fn name(&self) -> String {
-        self.name.clone()
-    }
-
-    fn n(&self) -> usize {
-        self.links.n()
-    }
-
-    fn degree(&self, robot: RobotIndex) -> usize {
-        self.links.degree(robot)
-    }
-
-    fn for_each_neighbour(&self, robot: RobotIndex, f: &mut dyn FnMut(RobotIndex)) {
-        self.links.neighbours(robot).iter().for_each(|&m| f(m));
-    }
-
-    fn is_linked(&self, a: RobotIndex, b: RobotIndex) -> bool {
-        self.links.contains(a, b)
-    }
-
-    fn links_held(&self) -> u64 {
-        self.links.count()
-    }
-
-    fn apply_link(&mut self, msg: &Message) {
-        if (msg.from as usize) >= self.links.n() || (msg.to as usize) >= self.links.n() {
-            return;
-        }
-        match msg.payload {
-            Payload::Hi => {
-                self.links.add(msg.from, msg.to);
-            }
-            Payload::Bye => {
-                self.links.remove(msg.from, msg.to);
-            }
-            _ => {}
-        }
+        Ok(FixedTopology::following(base.name(), links))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::message::{Message, Payload};
     use crate::topology::ring;
 
     #[test]
