@@ -7,7 +7,7 @@ use forage_comms::{
     FilterFeed, LearningEvent, Medium, Message, Outbox, Payload, PnpSource, Topology, TopologySpec,
 };
 use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, StrategySpec, Task};
-use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, World};
+use forage_physics::{Contacts, PhysicsParams, Queries, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
 
 use crate::allocation::{Allocation, AllocationSummary};
@@ -26,7 +26,7 @@ use crate::recorders::{
 };
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, Cycle, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
-use crate::scenario::{ModelKind, PhysicsMode, Scenario};
+use crate::scenario::{ContactsMode, ModelKind, PhysicsMode, QueriesMode, Scenario};
 use crate::tam::Tams;
 
 #[cfg(test)]
@@ -208,6 +208,16 @@ impl Episode {
                 PhysicsMode::Solver => SubstepMode::Solver,
             },
             substeps: PhysicsParams::substeps_for(speed, substep_travel),
+            contacts: match sc.physics.contacts {
+                ContactsMode::Rapier => Contacts::Rapier,
+                ContactsMode::Discs => Contacts::Discs,
+                ContactsMode::None => Contacts::None,
+            },
+            queries: match sc.physics.queries {
+                QueriesMode::Rapier => Queries::Rapier,
+                QueriesMode::Grid => Queries::Grid,
+            },
+            robots_block_sight: sc.sensing.robots_block,
         };
         let mut world = World::new(&arena.walls, params, speed);
         if !arena.doors.is_empty() {

@@ -8,6 +8,7 @@ use rapier2d::prelude::*;
 
 use crate::arena::WallRect;
 use crate::robot::{RobotId, Tag};
+use crate::shapes::Wall;
 use crate::world::World;
 
 /// Robots that are not crossing a door.
@@ -44,6 +45,8 @@ impl World {
                 .restitution(0.0)
                 .collision_groups(door_groups())
                 .user_data(Tag::Door(i as u32).encode());
+            self.walls.add(Wall::new(d, Some(i as u32)));
+            self.sight_walls.add(Wall::new(d, Some(i as u32)));
             let handle = w
                 .colliders
                 .insert_with_parent(collider, ground, &mut w.bodies);
@@ -56,7 +59,8 @@ impl World {
 
     /// Lets the robot through doors (`true`) or shuts them for it again (`false`).
     pub fn set_crossing(&mut self, id: RobotId, crossing: bool) {
-        let entry = &self.robots[id.index()];
+        let entry = &mut self.robots[id.index()];
+        entry.crossing = crossing;
         if let Some(co) = self.rapier.colliders.get_mut(entry.collider) {
             co.set_collision_groups(robot_groups(crossing));
         }

@@ -5,15 +5,19 @@
 
 mod arena;
 mod contacts;
+mod discs;
 mod doors;
+mod grid;
 mod params;
 mod parking;
 mod robot;
 mod sensing;
+mod sensing_grid;
+mod shapes;
 mod world;
 
 pub use arena::WallRect;
-pub use params::{ParamsError, PhysicsParams, SubstepMode};
+pub use params::{Contacts, ParamsError, PhysicsParams, Queries, SubstepMode};
 pub use robot::RobotId;
 pub use sensing::{Obstacle, Sight};
 pub use world::World;

@@ -14,6 +14,32 @@ pub enum SubstepMode {
     Pipeline,
 }
 
+/// Who resolves robot-robot contacts (`physics.contacts`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Contacts {
+    /// Rapier's pipeline steps every active robot and resolves all contacts (the reference).
+    #[default]
+    Rapier,
+    /// forage's own disc solver: robots that can touch nothing this step (no wall and no
+    /// other robot within a step's reach) move by their velocity with no solver work; the
+    /// others are resolved as frictionless discs by position projection in every substep.
+    Discs,
+    /// Robots pass through one another; walls (and doors) still stop them. The NetLogo-like
+    /// reference of the thesis's sweeps.
+    None,
+}
+
+/// Which structures answer the sensing queries (`physics.queries`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Queries {
+    /// Rapier's BVH query pipeline over the colliders (the reference; needs
+    /// [`Contacts::Rapier`], since the BVH moves with rapier's step).
+    #[default]
+    Rapier,
+    /// A uniform grid of robots and an analytic test of the axis-aligned walls.
+    Grid,
+}
+
 /// Parameters of the physics world.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PhysicsParams {
@@ -25,6 +51,12 @@ pub struct PhysicsParams {
     pub mode: SubstepMode,
     /// Physics substeps per model step, set by the caller with [`PhysicsParams::substeps_for`].
     pub substeps: u32,
+    /// Who resolves robot-robot contacts.
+    pub contacts: Contacts,
+    /// Which structures answer the sensing queries.
+    pub queries: Queries,
+    /// Whether robots block lines of sight (walls always do).
+    pub robots_block_sight: bool,
 }
 
 impl Default for PhysicsParams {
@@ -34,6 +66,9 @@ impl Default for PhysicsParams {
             max_substep_travel: 0.005,
             mode: SubstepMode::Solver,
             substeps: 1,
+            contacts: Contacts::Rapier,
+            queries: Queries::Rapier,
+            robots_block_sight: true,
         }
     }
 }
@@ -50,6 +85,10 @@ pub enum ParamsError {
     /// `substeps` is zero.
     #[error("substeps must be at least 1")]
     Substeps,
+    /// Rapier's queries without rapier's contacts: its BVH follows the robots only when rapier
+    /// steps them.
+    #[error("queries = rapier needs contacts = rapier (the BVH moves with rapier's step)")]
+    QueriesWithoutRapier,
 }
 
 /// Penetration recovery speed cap (m per model step).
@@ -79,6 +118,9 @@ impl PhysicsParams {
         }
         if self.substeps == 0 {
             return Err(ParamsError::Substeps);
+        }
+        if self.queries == Queries::Rapier && self.contacts != Contacts::Rapier {
+            return Err(ParamsError::QueriesWithoutRapier);
         }
         Ok(())
     }

@@ -19,6 +19,7 @@ impl World {
         rb.set_enabled(false);
         let i = id.0;
         self.near.retain(|p| p.a != i && p.b != i);
+        self.grid.remove(i);
     }
 
     /// Whether the robot is parked.
@@ -36,6 +37,8 @@ impl World {
         let entry = &mut self.robots[id.index()];
         entry.parked = false;
         entry.velocity = Vec2::ZERO;
+        entry.pos = pos;
+        self.grid.place(id.0, pos);
         let rb = &mut self.rapier.bodies[entry.body];
         rb.set_enabled(true);
         rb.set_translation(pos, true);
@@ -50,8 +53,12 @@ impl World {
         if !pos.is_finite() {
             return;
         }
-        let entry = &self.robots[id.index()];
+        let entry = &mut self.robots[id.index()];
+        entry.pos = pos;
         let active = !entry.parked;
+        if active {
+            self.grid.place(id.0, pos);
+        }
         self.rapier.bodies[entry.body].set_translation(pos, active);
         self.refresh_query_aabb(id);
     }

@@ -60,8 +60,12 @@ pub(crate) struct RobotEntry {
     pub body: RigidBodyHandle,
     /// The disc collider attached to `body`.
     pub collider: ColliderHandle,
+    /// Current centre (the bodies' after a rapier step; parked robots keep their last one).
+    pub pos: Vec2,
     /// Commanded velocity (m per model step), re-applied before every pipeline step.
     pub velocity: Vec2,
     /// Whether the robot is taken out of the simulation.
     pub parked: bool,
+    /// Whether doors let this robot through.
+    pub crossing: bool,
 }

@@ -3,6 +3,7 @@
 use rapier2d::prelude::*;
 
 use crate::Vec2;
+use crate::params::Queries;
 use crate::robot::{RobotId, Tag};
 use crate::world::World;
 
@@ -29,7 +30,7 @@ pub struct Obstacle {
 }
 
 /// Unit vector of `v`, or +x when `v` is (nearly) zero.
-fn unit_or_x(v: Vec2) -> Vec2 {
+pub(crate) fn unit_or_x(v: Vec2) -> Vec2 {
     v.try_normalize().unwrap_or(Vec2::X)
 }
 
@@ -49,6 +50,11 @@ impl World {
         if let Some(id) = exclude {
             filter = filter.exclude_collider(self.robots[id.index()].collider);
         }
+        self.with_filter(filter, f)
+    }
+
+    /// Runs `f` with a query pipeline under `filter`.
+    fn with_filter<T>(&self, filter: QueryFilter<'_>, f: impl FnOnce(QueryPipeline<'_>) -> T) -> T {
         let r = &self.rapier;
         let qp = r.broad_phase.as_query_pipeline(
             r.narrow_phase.query_dispatcher(),
@@ -69,8 +75,25 @@ impl World {
         if !(len > 0.0 && len.is_finite()) {
             return Sight::Clear;
         }
-        let ray = Ray::new(origin, delta / len);
-        let hit = self.with_query(Some(from), |qp| qp.cast_ray(&ray, len, true));
+        match self.params.queries {
+            Queries::Rapier => self.bvh_line_of_sight(from, origin, delta / len, len),
+            Queries::Grid => self.grid_line_of_sight(from, origin, delta / len, len),
+        }
+    }
+
+    /// [`World::line_of_sight`] through rapier's BVH.
+    fn bvh_line_of_sight(&self, from: RobotId, origin: Vec2, dir: Vec2, len: f32) -> Sight {
+        let ray = Ray::new(origin, dir);
+        let hit = if self.params.robots_block_sight {
+            self.with_query(Some(from), |qp| qp.cast_ray(&ray, len, true))
+        } else {
+            let walls = |_h: ColliderHandle, co: &Collider| {
+                matches!(Tag::decode(co.user_data), Tag::Wall | Tag::Door(_))
+            };
+            self.with_filter(QueryFilter::new().predicate(&walls), |qp| {
+                qp.cast_ray(&ray, len, true)
+            })
+        };
         match hit {
             None => Sight::Clear,
             Some((h, _)) => match self
@@ -91,6 +114,14 @@ impl World {
         if self.is_parked(id) || range.is_nan() || range < 0.0 {
             return None;
         }
+        match self.params.queries {
+            Queries::Rapier => self.bvh_nearest_obstacle(id, range),
+            Queries::Grid => self.grid_nearest_obstacle(id, range),
+        }
+    }
+
+    /// [`World::nearest_obstacle`] through rapier's BVH.
+    fn bvh_nearest_obstacle(&self, id: RobotId, range: f32) -> Option<Obstacle> {
         let r = self.params.robot_radius;
         let c = self.position(id);
         let (h, proj) = self.with_query(Some(id), |qp| qp.project_point(c, r + range, false))?;
@@ -134,6 +165,9 @@ impl World {
         if radius.is_nan() || radius < 0.0 || !point.is_finite() {
             return None;
         }
+        if self.params.queries == Queries::Grid {
+            return self.grid_robot_near(point, radius, exclude);
+        }
         let half = Vec2::splat(radius + self.params.robot_radius);
         let aabb = Aabb::new(point - half, point + half);
         self.with_query(exclude, |qp| {
@@ -157,6 +191,9 @@ impl World {
         if !pos.is_finite() {
             return false;
         }
+        if self.params.queries == Queries::Grid {
+            return self.grid_is_free(pos, exclude);
+        }
         let ball = Ball::new(self.params.robot_radius);
         self.with_query(exclude, |qp| {
             qp.intersect_shape(Pose::from_translation(pos), &ball)
@@ -173,6 +210,9 @@ impl World {
         }
         let r = self.params.robot_radius;
         let c = self.position(id);
+        if self.params.queries == Queries::Grid {
+            return self.grid_wall_penetration(c);
+        }
         let walls_only = |_h: ColliderHandle, co: &Collider| Tag::decode(co.user_data) == Tag::Wall;
         let rp = &self.rapier;
         let qp = rp.broad_phase.as_query_pipeline(

@@ -5,8 +5,11 @@ use rapier2d::prelude::*;
 use crate::Vec2;
 use crate::arena::{WallRect, insert_walls};
 use crate::contacts::{ContactEvents, NearPair, TOUCH_OFF, TOUCH_ON};
-use crate::params::PhysicsParams;
+use crate::discs::{Scratch, reach};
+use crate::grid::{Frame, RobotGrid, WallGrid};
+use crate::params::{Contacts, PhysicsParams, Queries};
 use crate::robot::{RobotEntry, RobotId, Tag};
+use crate::shapes::Wall;
 
 /// The rapier2d world of one simulation: static walls plus robot discs.
 ///
@@ -24,7 +27,17 @@ pub struct World {
     /// Robot pairs with an active rapier contact, sorted by `(a, b)`.
     pub(crate) near: Vec<NearPair>,
     /// Cumulative robot-robot touch starts.
-    contacts_started: u64,
+    pub(crate) contacts_started: u64,
+    /// Active robots by cell (kept current in every mode).
+    pub(crate) grid: RobotGrid,
+    /// Walls and doors by cell.
+    pub(crate) walls: WallGrid,
+    /// The same by coarse cells, for lines of sight up to [`SIGHT_CELL`] long.
+    pub(crate) sight_walls: WallGrid,
+    /// The largest commanded speed the world was built for (m per model step).
+    pub(crate) max_speed: f32,
+    /// Buffers of forage's own solver, reused across steps.
+    pub(crate) scratch: Scratch,
 }
 
 impl World {
@@ -34,6 +47,10 @@ impl World {
     pub fn new(walls: &[WallRect], params: PhysicsParams, max_speed_per_step: f32) -> World {
         let mut params = params;
         params.substeps = params.substeps.max(1);
+        if params.contacts != Contacts::Rapier {
+            // Rapier's BVH follows the robots only when rapier steps them.
+            params.queries = Queries::Grid;
+        }
         let mut rapier = PhysicsWorld::new();
         rapier.gravity = Vec2::ZERO;
         rapier.broad_phase = rapier2d::geometry::BroadPhaseBvh::with_optimization_strategy(
@@ -41,13 +58,26 @@ impl World {
         );
         rapier.integration_parameters = params.integration_parameters(max_speed_per_step);
         insert_walls(&mut rapier, walls);
+        let max_speed = if max_speed_per_step.is_finite() {
+            max_speed_per_step.abs()
+        } else {
+            0.0
+        };
+        let frame = arena_frame(walls, params.robot_radius, max_speed);
+        let boxes: Vec<Wall> = walls.iter().map(|w| Wall::new(w, None)).collect();
+        let coarse = Frame::new(frame.min(), frame.max(), SIGHT_CELL);
         World {
             rapier,
             robots: Vec::new(),
-            params,
             events: ContactEvents::default(),
             near: Vec::new(),
             contacts_started: 0,
+            grid: RobotGrid::new(frame.clone()),
+            sight_walls: WallGrid::new(coarse, boxes.clone()),
+            walls: WallGrid::new(frame, boxes),
+            max_speed,
+            scratch: Scratch::default(),
+            params,
         }
     }
 
@@ -70,9 +100,12 @@ impl World {
         self.robots.push(RobotEntry {
             body,
             collider,
+            pos,
             velocity: Vec2::ZERO,
             parked: false,
+            crossing: false,
         });
+        self.grid.place(id.0, pos);
         // Make the new disc visible to queries before the next step.
         self.refresh_query_aabb(id);
         id
@@ -85,7 +118,7 @@ impl World {
 
     /// Current centre of the robot (parked robots keep their last position).
     pub fn position(&self, id: RobotId) -> Vec2 {
-        self.rapier.bodies[self.robots[id.index()].body].translation()
+        self.robots[id.index()].pos
     }
 
     /// Sets the commanded velocity (m per model step); it is held until changed.
@@ -115,12 +148,31 @@ impl World {
 
     /// Advances one model step (all substeps).
     pub fn step(&mut self) {
-        for _ in 0..self.params.pipeline_steps() {
-            self.apply_velocities();
-            self.rapier.step_with_events(&(), &self.events);
-            self.events.drain_into(&mut self.near);
+        match self.params.contacts {
+            Contacts::Rapier => {
+                for _ in 0..self.params.pipeline_steps() {
+                    self.apply_velocities();
+                    self.rapier.step_with_events(&(), &self.events);
+                    self.events.drain_into(&mut self.near);
+                }
+                self.follow_rapier();
+                self.update_touching();
+            }
+            Contacts::Discs | Contacts::None => {
+                self.step_discs();
+            }
         }
-        self.update_touching();
+    }
+
+    /// Copies the bodies' positions (rapier stepped them) into the robot table and the grid.
+    fn follow_rapier(&mut self) {
+        for (i, entry) in self.robots.iter_mut().enumerate() {
+            if entry.parked {
+                continue;
+            }
+            entry.pos = self.rapier.bodies[entry.body].translation();
+            self.grid.place(i as u32, entry.pos);
+        }
     }
 
     /// Writes the commanded velocities (m per model step) into the bodies as rapier
@@ -142,8 +194,8 @@ impl World {
         let limit_on = 2.0 * self.params.robot_radius + TOUCH_ON;
         let limit_off = 2.0 * self.params.robot_radius + TOUCH_OFF;
         for pair in &mut self.near {
-            let pa = self.rapier.bodies[self.robots[pair.a as usize].body].translation();
-            let pb = self.rapier.bodies[self.robots[pair.b as usize].body].translation();
+            let pa = self.robots[pair.a as usize].pos;
+            let pb = self.robots[pair.b as usize].pos;
             let d = pa.distance(pb);
             if !pair.touching && d <= limit_on {
                 pair.touching = true;
@@ -173,4 +225,25 @@ impl World {
             .broad_phase
             .set_aabb(&self.rapier.integration_parameters, entry.collider, aabb);
     }
+}
+
+/// The cell side of the coarse wall grid of the line-of-sight queries (m): a ray up to this
+/// long meets only walls listed around its origin's cell.
+const SIGHT_CELL: f32 = 0.5;
+
+/// The grid cells over the walls' extent (padded by a step's reach), each as large as the
+/// reach of two robots closing head-on in one step, so that a robot's possible contacts are in
+/// the 3 x 3 cells around it.
+fn arena_frame(walls: &[WallRect], radius: f32, max_speed: f32) -> Frame {
+    let cell = reach(radius, max_speed).max(2.0 * radius);
+    let (mut min, mut max) = (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN));
+    for w in walls {
+        let h = w.half_extents.abs();
+        min = min.min(w.center - h);
+        max = max.max(w.center + h);
+    }
+    if walls.is_empty() || !(min.is_finite() && max.is_finite()) {
+        (min, max) = (Vec2::splat(-1.0), Vec2::splat(1.0));
+    }
+    Frame::new(min - Vec2::splat(cell), max + Vec2::splat(cell), cell)
 }

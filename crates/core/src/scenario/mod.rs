@@ -73,6 +73,9 @@ pub struct Scenario {
     /// Physics settings.
     #[serde(default)]
     pub physics: PhysicsSettings,
+    /// What blocks a robot's view.
+    #[serde(default)]
+    pub sensing: SensingSettings,
     /// The message medium (latency, loss).
     #[serde(default)]
     pub comms: MediumParams,
@@ -309,6 +312,51 @@ pub struct PhysicsSettings {
     /// Robots on the path: `parked` (out of the physics world for the travel time) or `bodies`
     /// (they ride physical lanes below the arena: the fidelity reference).
     pub path_robots: BodyMode,
+    /// Who resolves robot-robot contacts: `rapier` (the reference), `discs` (forage's own
+    /// solver: only robots that can touch something this step do solver work) or `none`
+    /// (robots pass through one another; walls still stop them: the NetLogo-like reference).
+    pub contacts: ContactsMode,
+    /// Which structures answer the sensing queries: `rapier` (its BVH, the reference; needs
+    /// `contacts = "rapier"`) or `grid` (a uniform robot grid and analytic walls).
+    pub queries: QueriesMode,
+}
+
+/// Who resolves robot-robot contacts (`physics.contacts`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactsMode {
+    /// Rapier's pipeline steps every active robot (the reference).
+    #[default]
+    Rapier,
+    /// forage's own frictionless-disc solver, paid only where contacts can happen.
+    Discs,
+    /// No robot-robot contacts; walls still stop robots.
+    None,
+}
+
+/// Which structures answer the sensing queries (`physics.queries`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum QueriesMode {
+    /// Rapier's BVH (the reference).
+    #[default]
+    Rapier,
+    /// A uniform grid of robots and analytic axis-aligned walls.
+    Grid,
+}
+
+/// What blocks a robot's view (`sensing`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensingSettings {
+    /// Whether other robots block lines of sight (walls always do).
+    pub robots_block: bool,
+}
+
+impl Default for SensingSettings {
+    fn default() -> Self {
+        SensingSettings { robots_block: true }
+    }
 }
 
 /// How the substeps of one model step are run (`physics.mode`).
@@ -341,6 +389,8 @@ impl Default for PhysicsSettings {
             mode: PhysicsMode::Solver,
             tam_robots: BodyMode::Parked,
             path_robots: BodyMode::Parked,
+            contacts: ContactsMode::Rapier,
+            queries: QueriesMode::Rapier,
         }
     }
 }

@@ -1,6 +1,6 @@
 //! Range checks of a scenario: each failure names the file, the key and what is allowed.
 
-use super::{CalibrationTarget, Scenario};
+use super::{CalibrationTarget, ContactsMode, QueriesMode, Scenario};
 use crate::challenge::BUILTIN_CHALLENGES;
 use crate::error::CoreError;
 
@@ -189,6 +189,17 @@ impl Scenario {
             1e-4,
             0.05,
         )?;
+        if self.physics.queries == QueriesMode::Rapier
+            && self.physics.contacts != ContactsMode::Rapier
+        {
+            return Err(CoreError::scenario(
+                source,
+                "physics.queries",
+                "= \"rapier\" needs physics.contacts = \"rapier\" (rapier's BVH moves only with \
+                 rapier's own step)",
+                vec!["\"grid\" with contacts = \"discs\" or \"none\"".into()],
+            ));
+        }
         self.decision.validate().map_err(|e| CoreError::Parse {
             source_name: source.to_string(),
             message: e.to_string(),
