@@ -1,15 +1,40 @@
 //! Invariants of the crowded case over 100,000 steps (partition-sweep, 30 robots, `always`,
-//! `constant-long`): objects are conserved, no robot leaves the arena, wall penetration stays
-//! under 3 mm, the 99th percentile of robot-robot overlap under 5 mm, a cache never holds two
-//! objects.
+//! `constant-long`), under each contact structure: objects are conserved, no robot leaves the
+//! arena, wall penetration stays under 3 mm, a cache never holds two objects, and, where robots
+//! collide (`physics.contacts = "rapier"` and `"discs"`), the 99th percentile of robot-robot
+//! overlap under 5 mm.
 
 use forage::robot::Mode;
 use forage::{Episode, EpisodeConfig, Scenario, StrategyKind};
 use forage_physics::RobotId;
 
 #[test]
-fn crowded_episode_keeps_every_invariant_for_100000_steps() {
-    let sc = Scenario::load("partition-sweep", &[]).expect("built-in scenario");
+fn crowded_episode_keeps_every_invariant_for_100000_steps_with_rapier_contacts() {
+    crowded(
+        &["physics.contacts=\"rapier\"", "physics.queries=\"rapier\""],
+        true,
+    );
+}
+
+#[test]
+fn crowded_episode_keeps_every_invariant_for_100000_steps_with_the_disc_solver() {
+    crowded(
+        &["physics.contacts=\"discs\"", "physics.queries=\"grid\""],
+        true,
+    );
+}
+
+#[test]
+fn without_contacts_walls_and_conservation_hold_for_100000_steps() {
+    crowded(
+        &["physics.contacts=\"none\"", "physics.queries=\"grid\""],
+        false,
+    );
+}
+
+fn crowded(sets: &[&str], collide: bool) {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let sc = Scenario::load("partition-sweep", &sets).expect("built-in scenario");
     let mut cfg = EpisodeConfig::new(sc, StrategyKind::Always, "constant-long", 11);
     cfg.robots = 30;
     cfg.steps = Some(100_000);
@@ -73,9 +98,16 @@ fn crowded_episode_keeps_every_invariant_for_100000_steps() {
     } else {
         overlaps[(overlaps.len() * 99 / 100).min(overlaps.len() - 1)]
     };
-    assert!(
-        p99 < 0.005,
-        "99th percentile overlap {p99} m over {touching_samples} overlapping pairs"
-    );
+    if collide {
+        assert!(
+            p99 < 0.005,
+            "99th percentile overlap {p99} m over {touching_samples} overlapping pairs"
+        );
+    } else {
+        assert!(
+            p99 > 0.01,
+            "robots pass through one another: p99 overlap {p99} m"
+        );
+    }
     assert!(max_cache_objects <= 1);
 }

@@ -159,6 +159,72 @@ fn the_gama_banded_golden_digest_at_20_robots() {
     assert_ne!(d, run(&no_dwell), "the dwell is in effect");
 }
 
+/// The physics defaults since the speed issue: forage's disc solver and the grid queries, in
+/// place of the reference modes `COMMON` pins (its keys come after and override them).
+const PINNED_DISCS: &[&str] = &[
+    "physics.contacts=discs",
+    "physics.queries=grid",
+    "sensing.robots_block=true",
+];
+
+/// The banded-Gama configuration (20 robots, 9,000 steps, seed 7) under the disc solver and
+/// the grid queries.
+const GOLDEN_DISCS_GAMA_20: u64 = 11_905_339_635_382_173_471;
+
+/// `allocation-small` under `move` (seed 7, 4,000 steps) with the disc solver and the grid
+/// queries.
+const GOLDEN_DISCS_ALLOCATION_MOVE: u64 = 677_674_708_854_291_412;
+
+#[test]
+fn the_disc_solver_golden_digests_with_1_and_2_threads() {
+    let keys: Vec<&str> = PINNED_GAMA_BANDED
+        .iter()
+        .chain(PINNED_DISCS)
+        .copied()
+        .collect();
+    let mut cfg = config_of(&keys, StrategyKind::MAgu, "reoccurring", 7, 20);
+    cfg.topology = TopologySpec::Gama;
+    cfg.steps = Some(9_000);
+    let mut rooms = allocation_config(7);
+    let sets: Vec<String> = PINNED_ALLOCATION
+        .iter()
+        .chain(PINNED_DISCS)
+        .map(|s| s.to_string())
+        .collect();
+    rooms.scenario = Scenario::load("allocation-small", &sets).expect("built-in scenario");
+    let configs = vec![cfg.clone(), rooms.clone(), cfg, rooms];
+    let one = run_all(configs.clone(), 1).expect("one thread");
+    let two = run_all(configs, 2).expect("two threads");
+    for (x, y) in one.iter().zip(&two) {
+        assert_eq!(x.trace_digest, y.trace_digest);
+        assert_eq!(x.counters, y.counters);
+    }
+    eprintln!(
+        "discs digests: {:?} {:?}",
+        one[0].trace_digest, one[1].trace_digest
+    );
+    assert_ne!(
+        one[0].trace_digest,
+        Some(GOLDEN_GAMA_BANDED_20),
+        "the solver is in effect"
+    );
+    assert_eq!(
+        one[0].trace_digest,
+        Some(GOLDEN_DISCS_GAMA_20),
+        "disc solver golden digest"
+    );
+    assert_ne!(
+        one[1].trace_digest,
+        Some(GOLDEN_ALLOCATION_MOVE),
+        "in effect in the rooms"
+    );
+    assert_eq!(
+        one[1].trace_digest,
+        Some(GOLDEN_DISCS_ALLOCATION_MOVE),
+        "disc solver allocation golden digest"
+    );
+}
+
 #[test]
 fn thread_count_does_not_change_results() {
     let configs: Vec<EpisodeConfig> = (0..4)

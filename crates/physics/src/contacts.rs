@@ -1,4 +1,4 @@
-//! Robot-robot contact counting: rapier collision events give the candidate pairs, a touch test with hysteresis counts contact starts.
+//! Robot-robot contacts: counting touch starts (rapier collision events give the candidate pairs, a touch test with hysteresis counts them), and the reach and buffers of forage's own solver.
 //!
 //! With the large contact prediction distance of [`crate::SubstepMode::Solver`], rapier reports a
 //! collision `Started` as soon as two discs come within the prediction distance (several
@@ -91,4 +91,32 @@ impl EventHandler for ContactEvents {
     }
 
     fn handle_soft_body_tear_event(&self, _soft_bodies: &SoftBodySet, _event: &SoftBodyTearEvent) {}
+}
+
+/// Extra reach beyond two robots' step lengths (m): covers a robot pushed a little further
+/// than its own speed.
+pub(crate) const MARGIN: f32 = 0.01;
+/// Projection passes per substep.
+pub(crate) const PASSES: usize = 2;
+
+/// The centre distance within which two robots may touch during one step at `max_speed`.
+pub(crate) fn reach(radius: f32, max_speed: f32) -> f32 {
+    2.0 * radius + 2.0 * max_speed + MARGIN
+}
+
+/// Reused buffers of forage's own solver (`World::step_discs`).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Scratch {
+    /// Robot pairs `(a, b)`, `a < b`, within reach at the step's start, sorted.
+    pub pairs: Vec<(u32, u32)>,
+    /// `(robot, wall)` within reach at the step's start, sorted.
+    pub walls: Vec<(u32, u32)>,
+    /// The robots with a pair or a wall, ascending.
+    pub bound: Vec<u32>,
+    /// Walls near one robot.
+    pub near: Vec<u32>,
+    /// Robot pairs touching at the end of the last step, sorted.
+    pub touching: Vec<(u32, u32)>,
+    /// The same, being rebuilt.
+    pub next_touching: Vec<(u32, u32)>,
 }

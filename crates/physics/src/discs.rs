@@ -11,37 +11,9 @@
 //! walls are visited in index order, so the result depends only on the state.
 
 use crate::Vec2;
-use crate::contacts::{TOUCH_OFF, TOUCH_ON};
+use crate::contacts::{MARGIN, PASSES, Scratch, TOUCH_OFF, TOUCH_ON, reach};
 use crate::params::Contacts;
 use crate::world::World;
-
-/// Extra reach beyond two robots' step lengths (m): covers a robot pushed a little further
-/// than its own speed.
-const MARGIN: f32 = 0.01;
-/// Projection passes per substep.
-const PASSES: usize = 2;
-
-/// The centre distance within which two robots may touch during one step at `max_speed`.
-pub(crate) fn reach(radius: f32, max_speed: f32) -> f32 {
-    2.0 * radius + 2.0 * max_speed + MARGIN
-}
-
-/// Reused buffers of [`World::step_discs`].
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Scratch {
-    /// Robot pairs `(a, b)`, `a < b`, within reach at the step's start, sorted.
-    pairs: Vec<(u32, u32)>,
-    /// `(robot, wall)` within reach at the step's start, sorted.
-    walls: Vec<(u32, u32)>,
-    /// The robots with a pair or a wall, ascending.
-    bound: Vec<u32>,
-    /// Walls near one robot.
-    near: Vec<u32>,
-    /// Robot pairs touching at the end of the last step, sorted.
-    touching: Vec<(u32, u32)>,
-    /// The same, being rebuilt.
-    next_touching: Vec<(u32, u32)>,
-}
 
 impl World {
     /// One model step of forage's own solver.

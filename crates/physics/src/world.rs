@@ -4,8 +4,7 @@ use rapier2d::prelude::*;
 
 use crate::Vec2;
 use crate::arena::{WallRect, insert_walls};
-use crate::contacts::{ContactEvents, NearPair, TOUCH_OFF, TOUCH_ON};
-use crate::discs::{Scratch, reach};
+use crate::contacts::{ContactEvents, NearPair, Scratch, TOUCH_OFF, TOUCH_ON, reach};
 use crate::grid::{Frame, RobotGrid, WallGrid};
 use crate::params::{Contacts, PhysicsParams, Queries};
 use crate::robot::{RobotEntry, RobotId, Tag};

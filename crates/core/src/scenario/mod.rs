@@ -326,9 +326,10 @@ pub struct PhysicsSettings {
 #[serde(rename_all = "kebab-case")]
 pub enum ContactsMode {
     /// Rapier's pipeline steps every active robot (the reference).
-    #[default]
     Rapier,
-    /// forage's own frictionless-disc solver, paid only where contacts can happen.
+    /// forage's own frictionless-disc solver, paid only where contacts can happen (the
+    /// default: tests/fidelity_shortcuts.rs).
+    #[default]
     Discs,
     /// No robot-robot contacts; walls still stop robots.
     None,
@@ -339,9 +340,9 @@ pub enum ContactsMode {
 #[serde(rename_all = "kebab-case")]
 pub enum QueriesMode {
     /// Rapier's BVH (the reference).
-    #[default]
     Rapier,
-    /// A uniform grid of robots and analytic axis-aligned walls.
+    /// A uniform grid of robots and analytic axis-aligned walls (the default).
+    #[default]
     Grid,
 }
 
@@ -389,8 +390,8 @@ impl Default for PhysicsSettings {
             mode: PhysicsMode::Solver,
             tam_robots: BodyMode::Parked,
             path_robots: BodyMode::Parked,
-            contacts: ContactsMode::Rapier,
-            queries: QueriesMode::Rapier,
+            contacts: ContactsMode::Discs,
+            queries: QueriesMode::Grid,
         }
     }
 }
