@@ -15,6 +15,8 @@
 //! - The disc solver: forage's own contact solver (`physics.contacts = "discs"`) against
 //!   rapier's, at 10 and 30 robots.
 
+#![allow(clippy::print_stderr)] // the A/B tests report their figures with --nocapture
+
 use forage::arena::EntranceWall;
 use forage::batch::{mean_sd, run_all};
 use forage::rng::paired_seed;
