@@ -199,10 +199,6 @@ fn the_disc_solver_golden_digests_with_1_and_2_threads() {
         assert_eq!(x.trace_digest, y.trace_digest);
         assert_eq!(x.counters, y.counters);
     }
-    eprintln!(
-        "discs digests: {:?} {:?}",
-        one[0].trace_digest, one[1].trace_digest
-    );
     assert_ne!(
         one[0].trace_digest,
         Some(GOLDEN_GAMA_BANDED_20),
