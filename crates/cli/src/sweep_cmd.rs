@@ -305,6 +305,14 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         ran as f64 / wall.max(1e-9),
         folder.dir().display()
     );
+    let effects = folder.dir().join("grid_effects.md");
+    if effects.exists() {
+        let _ = writeln!(
+            msg,
+            "what the --grid dimensions change (paired t-tests): {}",
+            effects.display()
+        );
+    }
     #[expect(clippy::print_stdout, reason = "the command's output")]
     {
         print!("{msg}");

@@ -69,7 +69,8 @@ pub fn references(rows: &[RankRow], spec: &GridSpec) -> Vec<Reference> {
 }
 
 /// Ranks the sweep folder `dir`'s `episodes.csv` and writes `borda.md`, `borda.csv` and
-/// `borda_cells.csv` there; returns the Markdown.
+/// `borda_cells.csv` there (and `grid_effects.md` / `.csv` for a sweep with `--grid`
+/// dimensions); returns the Borda Markdown.
 pub fn rank_and_write(
     dir: &Path,
     spec: &GridSpec,
@@ -86,6 +87,7 @@ pub fn rank_and_write(
     let md = render(&report, &refs);
     write_borda(dir, &report)?;
     write_atomic(&dir.join("borda.md"), md.as_bytes())?;
+    crate::grid_effects::write(dir, &path.display().to_string(), &text, spec)?;
     Ok(md)
 }
 
