@@ -21,7 +21,7 @@ pub use rooms::{Door, Hallway};
 /// partition arena has two ([`Region::SOURCE`], [`Region::NEST`]), the allocation arena three
 /// rooms. Its name is [`Arena::region_names`]'s.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct Region(pub u8);
+pub struct Region(pub u16);
 
 impl Region {
     /// Task partitioning: the blue region with the sources (and the caches' receiver sides).
@@ -29,13 +29,18 @@ impl Region {
     /// Task partitioning: the red region with the nests (and the caches' deliverer sides).
     pub const NEST: Region = Region(1);
 
-    /// Task partitioning: the other region.
+    /// Task partitioning: the other region of the same tile (source 2t and nest 2t + 1).
     pub fn other(self) -> Region {
-        if self == Region::SOURCE {
-            Region::NEST
-        } else {
-            Region::SOURCE
-        }
+        Region(self.0 ^ 1)
+    }
+    /// Task partitioning: whether this is a source region (of any tile).
+    pub fn is_source(self) -> bool {
+        self.0.is_multiple_of(2)
+    }
+    /// Task partitioning: 0 for a source region, 1 for a nest region (the index into an
+    /// entrance's two sides).
+    pub fn side(self) -> usize {
+        usize::from(self.0 % 2)
     }
     /// The region's index (0 for the source region, 1 for the nest region; a room's number).
     pub fn index(self) -> usize {
@@ -286,6 +291,104 @@ impl Arena {
         if scenario.model == ModelKind::Allocation {
             return Ok(rooms::build(scenario));
         }
+        let k = scenario.arena.tile_robots;
+        if k == 0 {
+            return Arena::build_one(scenario, n);
+        }
+        let tile = Arena::build_one(scenario, k)?;
+        Ok(tile.tiled(n.div_ceil(k) as usize, scenario.arena.tile_gap as f32))
+    }
+
+    /// The tile robot `i` of a team of `n` belongs to (0 for a single arena), and the robots
+    /// of that tile.
+    pub fn tile_of(scenario: &Scenario, n: u32, i: u32) -> (u32, u32) {
+        match scenario.arena.tile_robots {
+            0 => (0, n),
+            k => (i / k, k.min(n - (i / k) * k)),
+        }
+    }
+
+    /// `count` copies of this (single) arena in rows of ceil(sqrt(count)), `gap` apart: tile
+    /// t's regions are 2t (source) and 2t + 1 (nest), its TAMs and entrances numbered after
+    /// those of the tiles before it.
+    fn tiled(self, count: usize, gap: f32) -> Arena {
+        if count <= 1 {
+            return self;
+        }
+        let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN));
+        for w in &self.walls {
+            lo = lo.min(w.center - w.half_extents.abs());
+            hi = hi.max(w.center + w.half_extents.abs());
+        }
+        let pitch = hi - lo + Vec2::splat(gap);
+        let cols = (count as f64).sqrt().ceil() as usize;
+        let (ne, ns, nn, nc) = (
+            self.elements.len(),
+            self.sources.len(),
+            self.nests.len(),
+            self.caches.len(),
+        );
+        let mut out = Arena {
+            walls: Vec::with_capacity(self.walls.len() * count),
+            elements: Vec::with_capacity(ne * count),
+            by_region: Vec::new(),
+            sources: Vec::with_capacity(ns * count),
+            nests: Vec::with_capacity(nn * count),
+            caches: Vec::with_capacity(nc * count),
+            entrances: Vec::with_capacity(self.entrances.len() * count),
+            bounds: Vec::with_capacity(2 * count),
+            region_names: Vec::with_capacity(2 * count),
+            path_steps: self.path_steps,
+            doors: Vec::new(),
+            hallways: Vec::new(),
+        };
+        for t in 0..count {
+            let off = Vec2::new((t % cols) as f32 * pitch.x, (t / cols) as f32 * pitch.y);
+            let base = t * ne;
+            out.walls.extend(self.walls.iter().map(|w| WallRect {
+                center: w.center + off,
+                half_extents: w.half_extents,
+            }));
+            for e in &self.elements {
+                let index = e.index
+                    + t * match e.kind {
+                        ElementKind::Source => ns,
+                        ElementKind::Nest => nn,
+                        ElementKind::CacheReceiver | ElementKind::CacheDeliverer => nc,
+                        ElementKind::Landmark | ElementKind::DoorSwitch => self.entrances.len(),
+                    };
+                out.elements.push(Element {
+                    region: Region(e.region.0 + 2 * t as u16),
+                    spot: e.spot + off,
+                    view_point: e.view_point + off,
+                    index,
+                    ..*e
+                });
+            }
+            out.sources.extend(self.sources.iter().map(|&e| e + base));
+            out.nests.extend(self.nests.iter().map(|&e| e + base));
+            out.caches
+                .extend(self.caches.iter().map(|&(a, b)| (a + base, b + base)));
+            out.entrances
+                .extend(self.entrances.iter().map(|en| Entrance {
+                    landmark: [en.landmark[0] + base, en.landmark[1] + base],
+                    exit_spot: [en.exit_spot[0] + off, en.exit_spot[1] + off],
+                    wall: en.wall,
+                }));
+            out.bounds.extend(
+                self.bounds
+                    .iter()
+                    .map(|&(x0, x1, y0, y1)| (x0 + off.x, x1 + off.x, y0 + off.y, y1 + off.y)),
+            );
+            out.region_names
+                .extend(self.region_names.iter().map(|n| format!("{n} {t}")));
+        }
+        out.by_region = group_by_region(&out.elements, 2 * count);
+        out
+    }
+
+    /// One partition arena built for `n` robots.
+    fn build_one(scenario: &Scenario, n: u32) -> Result<Arena, CoreError> {
         let a = &scenario.arena;
         let r = scenario.robot.radius;
         let gap = LANDMARK_GAP;
@@ -411,7 +514,7 @@ impl Arena {
         self.bounds
             .iter()
             .position(|&(x0, x1, y0, y1)| p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1)
-            .map(|i| Region(i as u8))
+            .map(|i| Region(i as u16))
     }
 
     /// Whether `p` is inside the arena's regions, allowing `slack` metres outside.
@@ -423,15 +526,10 @@ impl Arena {
 
     /// The entrance whose landmark is element `landmark`, and its region.
     pub fn entrance_of_landmark(&self, landmark: usize) -> Option<(usize, Region)> {
-        self.entrances.iter().enumerate().find_map(|(j, e)| {
-            if e.landmark[0] == landmark {
-                Some((j, Region::SOURCE))
-            } else if e.landmark[1] == landmark {
-                Some((j, Region::NEST))
-            } else {
-                None
-            }
-        })
+        let el = self.elements.get(landmark)?;
+        let j = el.index;
+        (el.kind == ElementKind::Landmark && self.entrances.get(j)?.landmark.contains(&landmark))
+            .then_some((j, el.region))
     }
 }
 

@@ -235,17 +235,20 @@ impl Episode {
         let per_look_give_up = sc.decision.give_up.draw == GiveUpDraw::PerLook
             && strategy.give_up_probability(&probe).is_some();
         let mut setup = stream_rng(cfg.seed, stream::SETUP);
-        let n_source = n.div_ceil(2);
-        let mut placed: Vec<Vec2> = Vec::with_capacity(n as usize);
+        // Robots already placed, by region (a new one is checked against its region's only).
+        let mut placed: Vec<Vec<Vec2>> = vec![Vec::new(); arena.bounds.len()];
         let mut robots = Vec::with_capacity(n as usize);
         let r = sc.robot.radius as f32;
         for i in 0..n {
             let region = if allocation_kind.is_some() {
                 Allocation::start_room(&sc.allocation.start, i)
-            } else if i < n_source {
-                Region::SOURCE
             } else {
-                Region::NEST
+                // A tile's first ceil(k / 2) robots start in its source region (one arena:
+                // the team's first ceil(n / 2)).
+                let (tile, k) = Arena::tile_of(sc, n, i);
+                let first = tile * sc.arena.tile_robots;
+                let side = u16::from(i - first >= k.div_ceil(2));
+                Region(2 * tile as u16 + side)
             };
             let (x0, x1, y0, y1) = arena.bounds[region.index()];
             let margin = r + 0.03;
@@ -255,7 +258,10 @@ impl Episode {
                     x0 + margin + setup.random::<f32>() * (x1 - x0 - 2.0 * margin),
                     y0 + margin + setup.random::<f32>() * (y1 - y0 - 2.0 * margin),
                 );
-                if placed.iter().all(|q| (*q - p).length() >= 2.0 * r + 0.01) {
+                if placed[region.index()]
+                    .iter()
+                    .all(|q| (*q - p).length() >= 2.0 * r + 0.01)
+                {
                     found = Some(p);
                     break;
                 }
@@ -269,7 +275,7 @@ impl Episode {
                     vec![format!("at most {i} robots in this arena")],
                 ));
             };
-            placed.push(pos);
+            placed[region.index()].push(pos);
             let id = world.add_robot(pos);
             debug_assert_eq!(id, RobotId(i));
             let heading = setup.random::<f32>() * std::f32::consts::TAU;

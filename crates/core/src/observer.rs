@@ -107,7 +107,7 @@ impl StepView<'_> {
             rooms: self.allocation.and_then(|al| {
                 Some(crate::frame::FrameRooms {
                     counts: self.rooms_row()?,
-                    robot_room: self.robots.iter().map(|r| r.region.0).collect(),
+                    robot_room: self.robots.iter().map(|r| r.region.0 as u8).collect(),
                     travel: (0..self.robots.len())
                         .map(|i| al.travel_of(i).map_or("", |t| t.stage_name()).to_string())
                         .collect(),

@@ -116,11 +116,7 @@ impl World {
                 }
             }
         }
-        for (i, e) in self.robots.iter().enumerate() {
-            if !e.parked {
-                self.grid.place(i as u32, e.pos);
-            }
-        }
+        self.rebuild_grid();
         if discs {
             self.count_touches(&mut s);
         }

@@ -91,58 +91,165 @@ impl Frame {
     }
 }
 
-/// Active robots by cell, updated as they move, park and come back.
+/// Items by cell in one array (compressed rows): cell `c`'s items are
+/// `items[starts[c]..starts[c + 1]]`, so neighbouring cells' lists are neighbours in memory.
+#[derive(Clone, Debug, Default)]
+struct Csr {
+    starts: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Csr {
+    /// Builds from `(cell, item)` pairs; within a cell the items keep the pairs' order.
+    fn build(&mut self, cells: usize, pairs: &[(u32, u32)]) {
+        self.starts.clear();
+        self.starts.resize(cells + 1, 0);
+        for &(c, _) in pairs {
+            self.starts[c as usize + 1] += 1;
+        }
+        for c in 0..cells {
+            self.starts[c + 1] += self.starts[c];
+        }
+        self.items.clear();
+        self.items.resize(pairs.len(), 0);
+        // `starts[c]` serves as cell c's write cursor, then is shifted back.
+        for &(c, item) in pairs {
+            let at = &mut self.starts[c as usize];
+            self.items[*at as usize] = item;
+            *at += 1;
+        }
+        for c in (1..=cells).rev() {
+            self.starts[c] = self.starts[c - 1];
+        }
+        self.starts[0] = 0;
+    }
+
+    #[inline]
+    fn get(&self, c: usize) -> &[u32] {
+        &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]
+    }
+}
+
+/// Most robots kept beside the compact lists before they are merged into them.
+const MAX_EXTRA: usize = 4096;
+
+/// Active robots by cell. Rebuilt from every active robot's position after each step; a robot
+/// placed or removed between rebuilds (teleported, parked, unparked) is kept in a short list
+/// beside it until the next rebuild, so queries always see the current positions.
 #[derive(Clone, Debug)]
 pub(crate) struct RobotGrid {
     frame: Frame,
-    /// The robots in each cell.
-    cells: Vec<Vec<u32>>,
-    /// Each robot's cell, or `None` when it is not in the grid (parked).
-    cell_of: Vec<Option<u32>>,
+    /// The robots by cell at the last rebuild.
+    csr: Csr,
+    /// Each robot's cell in `csr`, or `None` when it is not listed there (never was, parked,
+    /// or moved since the rebuild).
+    listed: Vec<Option<u32>>,
+    /// Whether each robot is in `extra`.
+    in_extra: Vec<bool>,
+    /// One bit per cell: whether a robot of `extra` may be in it (queries over cells without
+    /// one skip `extra`).
+    dirty: Vec<u64>,
+    /// Robots placed since the rebuild, with their cells.
+    extra: Vec<(u32, u32)>,
+    /// Rebuild buffer.
+    pairs: Vec<(u32, u32)>,
+    /// `extra` is merged into `csr` past this many robots ([`MAX_EXTRA`]).
+    max_extra: usize,
 }
 
 impl RobotGrid {
     pub(crate) fn new(frame: Frame) -> RobotGrid {
+        let mut csr = Csr::default();
+        csr.build(frame.len(), &[]);
         RobotGrid {
-            cells: vec![Vec::new(); frame.len()],
+            csr,
+            listed: Vec::new(),
+            in_extra: Vec::new(),
+            dirty: vec![0; frame.len().div_ceil(64)],
+            extra: Vec::new(),
+            pairs: Vec::new(),
+            max_extra: MAX_EXTRA,
             frame,
-            cell_of: Vec::new(),
         }
+    }
+
+    /// Forgets `extra` (its robots are listed again or gone) and clears its cells' bits.
+    fn clear_extra(&mut self) {
+        for &(j, c) in &self.extra {
+            self.in_extra[j as usize] = false;
+            self.dirty[c as usize / 64] = 0;
+        }
+        self.extra.clear();
+    }
+
+    /// Lists exactly the given robots at their positions (every active robot, after a step).
+    pub(crate) fn rebuild(&mut self, robots: impl Iterator<Item = (u32, Vec2)>) {
+        self.pairs.clear();
+        for slot in &mut self.listed {
+            *slot = None;
+        }
+        for (i, p) in robots {
+            let c = self.frame.cell_of(p) as u32;
+            self.pairs.push((c, i));
+            let idx = i as usize;
+            if self.listed.len() <= idx {
+                self.listed.resize(idx + 1, None);
+            }
+            self.listed[idx] = Some(c);
+        }
+        self.csr.build(self.frame.len(), &self.pairs);
+        self.clear_extra();
     }
 
     /// Puts robot `i` at `p` (inserting it if it is not in the grid).
     pub(crate) fn place(&mut self, i: u32, p: Vec2) {
+        let c = self.frame.cell_of(p) as u32;
+        if self.listed.get(i as usize).copied().flatten() == Some(c) {
+            return;
+        }
+        self.remove(i);
         let idx = i as usize;
-        if self.cell_of.len() <= idx {
-            self.cell_of.resize(idx + 1, None);
+        if self.in_extra.len() <= idx {
+            self.in_extra.resize(idx + 1, false);
         }
-        let new = self.frame.cell_of(p) as u32;
-        match self.cell_of[idx] {
-            Some(old) if old == new => {}
-            Some(old) => {
-                self.remove_from(old, i);
-                self.cells[new as usize].push(i);
-                self.cell_of[idx] = Some(new);
-            }
-            None => {
-                self.cells[new as usize].push(i);
-                self.cell_of[idx] = Some(new);
+        self.in_extra[idx] = true;
+        self.extra.push((i, c));
+        self.dirty[c as usize / 64] |= 1 << (c % 64);
+        if self.extra.len() > self.max_extra {
+            self.compact();
+        }
+    }
+
+    /// Lists the robots of `extra` in `csr` with the others (their cells are known), leaving
+    /// `extra` empty: the short list stays short when many robots are placed between steps
+    /// (a team being set up).
+    fn compact(&mut self) {
+        self.pairs.clear();
+        for (i, c) in self.listed.iter().enumerate() {
+            if let Some(c) = c {
+                self.pairs.push((*c, i as u32));
             }
         }
+        for &(i, c) in &self.extra {
+            self.pairs.push((c, i));
+            if self.listed.len() <= i as usize {
+                self.listed.resize(i as usize + 1, None);
+            }
+            self.listed[i as usize] = Some(c);
+        }
+        self.clear_extra();
+        self.csr.build(self.frame.len(), &self.pairs);
     }
 
     /// Takes robot `i` out of the grid.
     pub(crate) fn remove(&mut self, i: u32) {
-        if let Some(Some(old)) = self.cell_of.get(i as usize).copied() {
-            self.remove_from(old, i);
-            self.cell_of[i as usize] = None;
+        let idx = i as usize;
+        if let Some(slot) = self.listed.get_mut(idx) {
+            *slot = None;
         }
-    }
-
-    fn remove_from(&mut self, cell: u32, i: u32) {
-        let list = &mut self.cells[cell as usize];
-        if let Some(k) = list.iter().position(|&j| j == i) {
-            list.swap_remove(k);
+        if self.in_extra.get(idx).copied().unwrap_or(false) {
+            self.extra.retain(|&(j, _)| j != i);
+            self.in_extra[idx] = false;
         }
     }
 
@@ -152,12 +259,30 @@ impl RobotGrid {
     pub(crate) fn for_each_near(&self, min: Vec2, max: Vec2, mut f: impl FnMut(u32)) {
         let (x0, y0) = self.frame.coords(min);
         let (x1, y1) = self.frame.coords(max);
+        let mut dirty = false;
         for y in y0..=y1 {
             let row = y * self.frame.nx;
-            for x in x0..=x1 {
-                for &j in &self.cells[row + x] {
+            // One row's cells are contiguous: one slice.
+            let (a, b) = (
+                self.csr.starts[row + x0] as usize,
+                self.csr.starts[row + x1 + 1] as usize,
+            );
+            for &j in &self.csr.items[a..b] {
+                if self.listed[j as usize].is_some() {
                     f(j);
                 }
+            }
+            if !self.extra.is_empty() {
+                dirty |= (row + x0..=row + x1).any(|c| self.dirty[c / 64] & (1 << (c % 64)) != 0);
+            }
+        }
+        if !dirty {
+            return;
+        }
+        for &(j, c) in &self.extra {
+            let (x, y) = (c as usize % self.frame.nx, c as usize / self.frame.nx);
+            if (x0..=x1).contains(&x) && (y0..=y1).contains(&y) {
+                f(j);
             }
         }
     }
@@ -168,11 +293,10 @@ impl RobotGrid {
 #[derive(Clone, Debug)]
 pub(crate) struct WallGrid {
     frame: Frame,
-    /// Indices into `walls` per cell: the walls overlapping the cell.
-    cells: Vec<Vec<u32>>,
-    /// Indices into `walls` per cell, ascending: the walls overlapping the cell grown by one
-    /// cell side on every side.
-    around: Vec<Vec<u32>>,
+    /// The walls overlapping each cell.
+    cells: Csr,
+    /// The walls overlapping each cell grown by one cell side on every side, ascending.
+    around: Csr,
     /// Every wall and door.
     pub walls: Vec<Wall>,
 }
@@ -180,28 +304,42 @@ pub(crate) struct WallGrid {
 impl WallGrid {
     pub(crate) fn new(frame: Frame, walls: Vec<Wall>) -> WallGrid {
         let mut g = WallGrid {
-            cells: vec![Vec::new(); frame.len()],
-            around: vec![Vec::new(); frame.len()],
+            cells: Csr::default(),
+            around: Csr::default(),
             frame,
-            walls: Vec::new(),
+            walls,
         };
-        for w in walls {
-            g.add(w);
-        }
+        g.index();
         g
     }
 
     /// Adds a wall (or door) after the others.
     pub(crate) fn add(&mut self, wall: Wall) {
-        let k = self.walls.len() as u32;
-        for c in self.frame.cells_in(wall.min, wall.max) {
-            self.cells[c].push(k);
-        }
-        let pad = Vec2::splat(self.frame.cell);
-        for c in self.frame.cells_in(wall.min - pad, wall.max + pad) {
-            self.around[c].push(k);
-        }
         self.walls.push(wall);
+        self.index();
+    }
+
+    /// Rebuilds both cell lists from `walls`.
+    fn index(&mut self) {
+        let pad = Vec2::splat(self.frame.cell);
+        let mut pairs = Vec::new();
+        for (k, w) in self.walls.iter().enumerate() {
+            pairs.extend(
+                self.frame
+                    .cells_in(w.min, w.max)
+                    .map(|c| (c as u32, k as u32)),
+            );
+        }
+        self.cells.build(self.frame.len(), &pairs);
+        pairs.clear();
+        for (k, w) in self.walls.iter().enumerate() {
+            pairs.extend(
+                self.frame
+                    .cells_in(w.min - pad, w.max + pad)
+                    .map(|c| (c as u32, k as u32)),
+            );
+        }
+        self.around.build(self.frame.len(), &pairs);
     }
 
     /// How far from a point [`WallGrid::around`] is complete (one cell side).
@@ -213,21 +351,16 @@ impl WallGrid {
     /// once, ascending.
     #[inline]
     pub(crate) fn around(&self, p: Vec2) -> &[u32] {
-        &self.around[self.frame.cell_of(p)]
+        self.around.get(self.frame.cell_of(p))
     }
 
     /// Calls `f` with the walls overlapping the cells of the box `[min, max]`, a wall spanning
     /// several of those cells once per cell (harmless for the nearest-hit and any-overlap
     /// queries).
     pub(crate) fn for_each_near(&self, min: Vec2, max: Vec2, mut f: impl FnMut(&Wall)) {
-        let (x0, y0) = self.frame.coords(min);
-        let (x1, y1) = self.frame.coords(max);
-        for y in y0..=y1 {
-            let row = y * self.frame.nx;
-            for x in x0..=x1 {
-                for &k in &self.cells[row + x] {
-                    f(&self.walls[k as usize]);
-                }
+        for c in self.frame.cells_in(min, max) {
+            for &k in self.cells.get(c) {
+                f(&self.walls[k as usize]);
             }
         }
     }
@@ -236,7 +369,7 @@ impl WallGrid {
     pub(crate) fn near(&self, min: Vec2, max: Vec2, out: &mut Vec<u32>) {
         out.clear();
         for c in self.frame.cells_in(min, max) {
-            out.extend_from_slice(&self.cells[c]);
+            out.extend_from_slice(self.cells.get(c));
         }
         out.sort_unstable();
         out.dedup();
@@ -273,6 +406,56 @@ mod tests {
         // Outside the frame: the border cell.
         g.place(2, Vec2::new(-5.0, 0.1));
         assert!(g.near(Vec2::ZERO, Vec2::new(0.1, 0.1)).any(|i| i == 2));
+    }
+
+    /// Random placements, removals and rebuilds (past the short list's limit too): the grid
+    /// finds exactly the robots a brute-force scan finds.
+    #[test]
+    fn the_grid_finds_what_a_scan_finds() {
+        let frame = Frame::new(Vec2::ZERO, Vec2::new(3.0, 2.0), 0.15);
+        let mut g = RobotGrid::new(frame);
+        // Merge the short list often, so that merging is exercised too.
+        g.max_extra = 40;
+        let mut pos: Vec<Option<Vec2>> = vec![None; 300];
+        let mut seed = 7u64;
+        let mut unit = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        for round in 0..20_000 {
+            let i = (unit() * 300.0) as usize % 300;
+            match (unit() * 10.0) as u32 {
+                0 => {
+                    g.remove(i as u32);
+                    pos[i] = None;
+                }
+                _ => {
+                    let p = Vec2::new(unit() * 3.2 - 0.1, unit() * 2.2 - 0.1);
+                    g.place(i as u32, p);
+                    pos[i] = Some(p);
+                }
+            }
+            if round % 997 == 0 {
+                let active = pos
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, p)| Some((i as u32, (*p)?)));
+                g.rebuild(active);
+            }
+            let c = Vec2::new(unit() * 3.0, unit() * 2.0);
+            let r = unit() * 0.3;
+            let mut found = Vec::new();
+            g.for_each_near(c - Vec2::splat(r), c + Vec2::splat(r), |j| {
+                if pos[j as usize].is_some_and(|p| p.distance(c) <= r) {
+                    found.push(j);
+                }
+            });
+            found.sort_unstable();
+            let expected: Vec<u32> = (0..300u32)
+                .filter(|&j| pos[j as usize].is_some_and(|p| p.distance(c) <= r))
+                .collect();
+            assert_eq!(found, expected, "round {round}");
+        }
     }
 
     #[test]

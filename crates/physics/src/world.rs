@@ -165,13 +165,18 @@ impl World {
 
     /// Copies the bodies' positions (rapier stepped them) into the robot table and the grid.
     fn follow_rapier(&mut self) {
-        for (i, entry) in self.robots.iter_mut().enumerate() {
-            if entry.parked {
-                continue;
+        for entry in &mut self.robots {
+            if !entry.parked {
+                entry.pos = self.rapier.bodies[entry.body].translation();
             }
-            entry.pos = self.rapier.bodies[entry.body].translation();
-            self.grid.place(i as u32, entry.pos);
         }
+        self.rebuild_grid();
+    }
+
+    /// Lists every active robot in the grid at its position.
+    pub(crate) fn rebuild_grid(&mut self) {
+        let active = self.robots.iter().enumerate().filter(|(_, e)| !e.parked);
+        self.grid.rebuild(active.map(|(i, e)| (i as u32, e.pos)));
     }
 
     /// Writes the commanded velocities (m per model step) into the bodies as rapier

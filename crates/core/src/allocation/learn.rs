@@ -159,7 +159,7 @@ impl Allocation {
             Payload::Order { to } => {
                 let positive = !r.carrying && self.travel[i].is_none();
                 if positive {
-                    self.ordered[i] = Some(Region(to));
+                    self.ordered[i] = Some(Region(u16::from(to)));
                 }
                 medium.send(
                     t,
@@ -193,7 +193,7 @@ impl Allocation {
                     Message {
                         from: self.n + room as u32,
                         to: i as u32,
-                        payload: Payload::Order { to: to.0 },
+                        payload: Payload::Order { to: to.0 as u8 },
                     },
                 );
                 left -= 1;
@@ -253,7 +253,7 @@ impl Allocation {
                         Payload::Report {
                             origin: r.id,
                             period: p32,
-                            room: r.region.0,
+                            room: r.region.0 as u8,
                             estimate,
                             tam,
                             hops: 1,
@@ -296,7 +296,7 @@ impl Allocation {
                         d_gain_order(s_i, r_i, &gains, dp.dead_band(), dp.phi)
                     }
                 };
-                tl.orders[room] = order.map(|o| (Region(o.to as u8), o.robots));
+                tl.orders[room] = order.map(|o| (Region(o.to as u16), o.robots));
             }
             for room in 0..ROOMS {
                 if let Some((_, k)) = self.tams_learning.orders[room] {
@@ -364,7 +364,7 @@ impl Allocation {
                 _ => None,
             };
             if let Some(k) = go {
-                self.ordered[i] = Some(Region(k as u8));
+                self.ordered[i] = Some(Region(k as u16));
             }
         }
     }

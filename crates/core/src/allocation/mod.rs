@@ -218,10 +218,10 @@ impl Allocation {
         for (k, &s) in start.iter().enumerate() {
             acc += s;
             if i < acc {
-                return Region(k as u8);
+                return Region(k as u16);
             }
         }
-        Region((start.len().saturating_sub(1)) as u8)
+        Region((start.len().saturating_sub(1)) as u16)
     }
 
     /// Medium nodes the model needs besides the robots: one per room's TAMs.
@@ -407,7 +407,7 @@ impl Allocation {
                     return;
                 }
                 for room in 0..ROOMS {
-                    let to = Region(((room + 1) % ROOMS) as u8);
+                    let to = Region(((room + 1) % ROOMS) as u16);
                     let movers = robots
                         .iter()
                         .filter(|r| {
@@ -488,7 +488,7 @@ impl Allocation {
 
     /// Sends a robot-TAM message from robot `from` to room `room`'s TAMs.
     fn tell_tams(&self, medium: &mut Medium, t: u64, from: u32, room: Region, hi: bool) {
-        let room8 = room.0;
+        let room8 = room.0 as u8;
         let payload = if hi {
             Payload::RoomHi { room: room8 }
         } else {

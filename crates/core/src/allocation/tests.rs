@@ -146,7 +146,7 @@ fn a_blocked_hallway_ends_in_a_turn_back_not_a_stuck_robot() {
         &["allocation.hallway_timeout=300"],
     );
     // Room i sends robots to room i + 1: hold the far door of each of those hallways.
-    let far: Vec<usize> = (0..3u8)
+    let far: Vec<usize> = (0..3u16)
         .filter_map(|i| ep.arena().door_toward(Region((i + 1) % 3), Region(i)))
         .collect();
     let timeout = 300;

@@ -169,7 +169,7 @@ pub(super) fn build(scenario: &Scenario) -> Arena {
     let mut nests = Vec::new();
     // TAMs: evenly along their wall, flush with it.
     for (i, &(x0, x1, y0, y1)) in rooms.iter().enumerate() {
-        let room = Region(i as u8);
+        let room = Region(i as u16);
         for (kind, wall, count, list) in [
             (
                 ElementKind::Source,
@@ -249,7 +249,7 @@ pub(super) fn build(scenario: &Scenario) -> Arena {
             let switch = elements.len();
             elements.push(Element {
                 kind: ElementKind::DoorSwitch,
-                region: Region(p.room as u8),
+                region: Region(p.room as u16),
                 spot: sw + inward * (r + LANDMARK_GAP) as f32,
                 view_point: sw + inward * 0.002,
                 outward: inward,
@@ -257,9 +257,9 @@ pub(super) fn build(scenario: &Scenario) -> Arena {
             });
             idx[e] = doors.len();
             doors.push(Door {
-                room: Region(p.room as u8),
+                room: Region(p.room as u16),
                 hallway: h,
-                to: Region(ends[1 - e].room as u8),
+                to: Region(ends[1 - e].room as u16),
                 rect: door_rect,
                 mouth,
                 inward,

@@ -275,3 +275,59 @@ fn spread_entrances_that_do_not_fit_are_a_scenario_error() {
     let err = crate::Episode::new(cfg).err().expect("an episode error");
     assert!(err.to_string().contains("arena.entrance_layout"), "{err}");
 }
+
+/// `partition-scale`: ceil(n / 10) copies of the 10-robot arena, apart, each with its own
+/// regions, TAMs and entrances, numbered tile by tile.
+#[test]
+fn tiles_copy_the_ten_robot_arena_side_by_side() {
+    let sc = Scenario::load("partition-scale", &[]).expect("built-in");
+    let one = Arena::build_one(&sc, 10).expect("one tile");
+    let a = Arena::build(&sc, 95).expect("tiles");
+    let k = 10;
+    assert_eq!(a.walls.len(), k * one.walls.len());
+    assert_eq!(a.elements.len(), k * one.elements.len());
+    assert_eq!(a.sources.len(), k * one.sources.len());
+    assert_eq!(a.caches.len(), k * one.caches.len());
+    assert_eq!(a.entrances.len(), k * one.entrances.len());
+    assert_eq!((a.bounds.len(), a.by_region.len()), (2 * k, 2 * k));
+    // Every TAM index once; every element in its tile's regions and bounds.
+    let mut source_index: Vec<usize> = a.sources.iter().map(|&e| a.elements[e].index).collect();
+    source_index.sort_unstable();
+    assert_eq!(source_index, (0..a.sources.len()).collect::<Vec<_>>());
+    for e in &a.elements {
+        assert_eq!(a.region_of(e.spot), Some(e.region), "{e:?}");
+    }
+    // Landmarks lead to their own entrance, and its exits are in the same tile.
+    for (j, en) in a.entrances.iter().enumerate() {
+        for side in 0..2 {
+            let (jj, region) = a.entrance_of_landmark(en.landmark[side]).expect("landmark");
+            assert_eq!((jj, region.side()), (j, side));
+            let exit_region = a.region_of(en.exit_spot[side]).expect("exit in a region");
+            assert_eq!(exit_region.0 / 2, region.0 / 2, "same tile");
+        }
+    }
+    // Tiles do not overlap: the regions' boxes are disjoint.
+    for (i, p) in a.bounds.iter().enumerate() {
+        for q in &a.bounds[i + 1..] {
+            assert!(
+                p.1 < q.0 || q.1 < p.0 || p.3 < q.2 || q.3 < p.2,
+                "{p:?} {q:?}"
+            );
+        }
+    }
+    // A tile's robots: 10 each, the last tile the rest.
+    assert_eq!(Arena::tile_of(&sc, 95, 0), (0, 10));
+    assert_eq!(Arena::tile_of(&sc, 95, 94), (9, 5));
+    // A team of 10 is one tile: the partition-sweep arena of 10 robots.
+    assert_eq!(Arena::build(&sc, 10).expect("one").walls, one.walls);
+}
+
+#[test]
+fn tiles_refuse_the_physical_path_lanes() {
+    let err = Scenario::load(
+        "partition-scale",
+        &["physics.path_robots=\"bodies\"".into()],
+    )
+    .expect_err("refused");
+    assert!(err.to_string().contains("arena.tile_robots"), "{err}");
+}

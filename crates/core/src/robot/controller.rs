@@ -395,7 +395,7 @@ impl StepCx<'_> {
             } => {
                 self.counters.steps_on_path += 1;
                 if self.t >= until {
-                    let spot = self.arena.entrances[entrance].exit_spot[to.index()];
+                    let spot = self.arena.entrances[entrance].exit_spot[to.side()];
                     let out = if self.world.is_parked(id) {
                         self.world.unpark(id, spot)
                     } else {
@@ -636,10 +636,7 @@ impl StepCx<'_> {
 /// lane per direction, below the arena for the entrances on the bottom wall and above it for
 /// those on the top wall, `x` metres from its start.
 fn lane_point(arena: &Arena, wall: EntranceWall, from: Region, x: f32) -> Vec2 {
-    let off = match from {
-        Region::SOURCE => 0.5,
-        _ => 0.8,
-    };
+    let off = if from.is_source() { 0.5 } else { 0.8 };
     let y = match wall {
         EntranceWall::Bottom => -off,
         EntranceWall::Top => arena.bounds[from.index()].3 + off,
@@ -649,8 +646,9 @@ fn lane_point(arena: &Arena, wall: EntranceWall, from: Region, x: f32) -> Vec2 {
 
 /// The region a robot starts in and its first activity (MODEL.md §2.2).
 pub fn first_task(region: Region, strategy: &dyn Strategy) -> Task {
-    match region {
-        Region::SOURCE => Task::PS,
-        _ => strategy.first_nest_task(),
+    if region.is_source() {
+        Task::PS
+    } else {
+        strategy.first_nest_task()
     }
 }

@@ -13,6 +13,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../../../scenarios/partition-small.toml"),
     ),
     (
+        "partition-scale",
+        include_str!("../../../../scenarios/partition-scale.toml"),
+    ),
+    (
         "partition-large",
         include_str!("../../../../scenarios/partition-large.toml"),
     ),

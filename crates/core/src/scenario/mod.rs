@@ -134,6 +134,13 @@ pub struct ArenaParams {
     pub spread_spacing: f64,
     /// Distance along the wall from a landmark to the lane where robots leave the path.
     pub exit_lane_offset: f64,
+    /// 0 (the default): one arena built for the whole team. k > 0: ceil(n / k) tiles, each the
+    /// arena built for k robots with its own k robots, side by side in one world (rows of
+    /// ceil(sqrt(tiles)) tiles, `tile_gap` apart) under one communication network: the robots
+    /// per area stay constant as the team grows (`partition-scale`).
+    pub tile_robots: u32,
+    /// Space between neighbouring tiles (m).
+    pub tile_gap: f64,
 }
 
 /// `arena.entrance_layout`: where a region's path entrances are (MODEL.md §2.1 fixes the
@@ -175,6 +182,8 @@ impl Default for ArenaParams {
             entrance_spacing: 0.35,
             spread_spacing: 0.40,
             exit_lane_offset: 0.14,
+            tile_robots: 0,
+            tile_gap: 0.3,
         }
     }
 }

@@ -67,6 +67,19 @@ impl Scenario {
         c.range("arena.entrance_spacing", a.entrance_spacing, 0.2, 100.0)?;
         c.range("arena.spread_spacing", a.spread_spacing, 0.2, 100.0)?;
         c.range("arena.exit_lane_offset", a.exit_lane_offset, 0.09, 1.0)?;
+        c.range("arena.tile_gap", a.tile_gap, 0.0, 100.0)?;
+        if a.tile_robots > 0 && self.physics.path_robots == super::BodyMode::Bodies {
+            return Err(CoreError::scenario(
+                source,
+                "arena.tile_robots",
+                format!(
+                    "= {}: tiled arenas have no room for the physical path lanes of \
+                     physics.path_robots = \"bodies\"",
+                    a.tile_robots
+                ),
+                vec!["0 (one arena) with path_robots = \"bodies\"".into()],
+            ));
+        }
         let r = &self.robot;
         c.range("robot.radius", r.radius, 0.005, 0.2)?;
         c.range("robot.speed", r.speed, 1e-4, 0.2)?;
