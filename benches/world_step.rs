@@ -1,4 +1,5 @@
-//! Criterion bench: the cost of one `forage_physics::World::step` with 10 to 10,000 wandering robots.
+//! Criterion bench: the cost of one `forage_physics::World::step` with 10 to 10,000 wandering
+//! robots, under rapier's contacts, forage's disc solver and no robot contacts.
 //!
 //! Each team gets an arena built for the purpose: a square box of walls sized so the density is
 //! about 8 robots per square metre, the robots placed on a grid inside it. Robots cruise at the
@@ -11,7 +12,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_main};
-use forage_physics::{PhysicsParams, RobotId, SubstepMode, Vec2, WallRect, World};
+use forage_physics::{
+    Contacts, PhysicsParams, Queries, RobotId, SubstepMode, Vec2, WallRect, World,
+};
 
 /// Cruise speed of the real scenarios (m per model step).
 const SPEED: f32 = 0.03;
@@ -24,8 +27,9 @@ const WALL: f32 = 0.02;
 /// A robot picks a new heading every this many steps.
 const TURN_EVERY: u64 = 8;
 
-/// A square box of walls holding `n` robots at [`DENSITY`], robots on a grid, ready to step.
-fn build_world(n: u32) -> World {
+/// A square box of walls holding `n` robots at [`DENSITY`], robots on a grid, ready to step,
+/// with the given contact structure (and the queries that go with it).
+fn build_world(n: u32, contacts: Contacts) -> World {
     let side = (n as f32 / DENSITY).sqrt();
     let walls = [
         WallRect::from_corners(Vec2::new(-WALL, -WALL), Vec2::new(side + WALL, 0.0)),
@@ -35,6 +39,12 @@ fn build_world(n: u32) -> World {
     ];
     let params = PhysicsParams {
         mode: SubstepMode::Solver,
+        contacts,
+        queries: if contacts == Contacts::Rapier {
+            Queries::Rapier
+        } else {
+            Queries::Grid
+        },
         substeps: PhysicsParams::substeps_for(SPEED, SUBSTEP_TRAVEL),
         ..PhysicsParams::default()
     };
@@ -75,22 +85,40 @@ fn world_step(c: &mut Criterion) {
         .sample_size(10)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    for n in [10_u32, 30, 1_000, 10_000] {
-        let mut world = build_world(n);
+    for (name, contacts) in [
+        ("rapier", Contacts::Rapier),
+        ("discs", Contacts::Discs),
+        ("none", Contacts::None),
+    ] {
+        for n in [10_u32, 30, 1_000, 10_000] {
+            bench_team(&mut group, name, contacts, n);
+        }
+    }
+    group.finish();
+}
+
+/// The step of a team of `n` under `contacts`.
+fn bench_team(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    contacts: Contacts,
+    n: u32,
+) {
+    {
+        let mut world = build_world(n, contacts);
         let mut t = 0_u64;
         // Let the team spread out and build its contact set before measuring.
         for _ in 0..20 {
             wander_step(&mut world, n, &mut t);
         }
         group.throughput(Throughput::Elements(u64::from(n)));
-        group.bench_function(BenchmarkId::from_parameter(n), |b| {
+        group.bench_function(BenchmarkId::new(name, n), |b| {
             b.iter(|| {
                 wander_step(&mut world, n, &mut t);
                 black_box(world.contacts_started())
             });
         });
     }
-    group.finish();
 }
 
 /// The criterion group, in a private module (the macro's `pub fn` carries no doc comment).

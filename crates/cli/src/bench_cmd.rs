@@ -1,6 +1,9 @@
-//! `forage-cli bench`: robot-steps per second per core on a fixed episode set, and the parallel
-//! efficiency with several worker threads. (Criterion benches in `benches/` time the pieces.)
+//! `forage-cli bench`: robot-steps per second per core under each contact structure, for the
+//! sweep's team sizes (`partition-sweep`) and for large teams at constant density
+//! (`partition-scale`), the parallel efficiency, and the two models' small scenarios.
+//! (Criterion benches in `benches/` time the pieces.)
 
+use std::fmt::Write as _;
 use std::time::Instant;
 
 use clap::Args;
@@ -11,56 +14,183 @@ use forage_lab::batch::run_all;
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct BenchArgs {
-    /// Episodes in the fixed set (partition-sweep, 20 robots, m-agu, gama, reoccurring, 15,000 steps, seeds 1..N).
+    /// Episodes per `partition-sweep` measurement (m-agu, gama, reoccurring, seeds 1..N).
     #[arg(long, default_value_t = 4)]
     episodes: u64,
     /// Worker threads of the parallel run.
     #[arg(long, default_value_t = 2)]
     jobs: usize,
-    /// Episode length.
+    /// `partition-sweep` episode length.
     #[arg(long, default_value_t = 15_000)]
     steps: u64,
+    /// `partition-scale` episode length (one episode per team size).
+    #[arg(long, default_value_t = 300)]
+    scale_steps: u64,
+    /// `partition-scale` team sizes.
+    #[arg(long, value_delimiter = ',', default_value = "100,1000,10000")]
+    scale_robots: Vec<u32>,
 }
 
-fn set(a: &BenchArgs) -> anyhow::Result<Vec<EpisodeConfig>> {
-    let sc = Scenario::load("partition-sweep", &[])?;
-    Ok((1..=a.episodes)
+/// The contact structures compared: the default first.
+const CONTACTS: [(&str, &[&str]); 3] = [
+    (
+        "discs",
+        &["physics.contacts=\"discs\"", "physics.queries=\"grid\""],
+    ),
+    (
+        "rapier",
+        &["physics.contacts=\"rapier\"", "physics.queries=\"rapier\""],
+    ),
+    (
+        "none",
+        &["physics.contacts=\"none\"", "physics.queries=\"grid\""],
+    ),
+];
+
+/// `episodes` episodes of `scenario` with `sets`, `robots` robots, `steps` steps.
+fn set(
+    scenario: &str,
+    sets: &[&str],
+    robots: u32,
+    steps: u64,
+    episodes: u64,
+) -> anyhow::Result<Vec<EpisodeConfig>> {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let sc = Scenario::load(scenario, &sets)?;
+    let gama = scenario == "partition-sweep";
+    Ok((1..=episodes)
         .map(|seed| {
-            let mut c = EpisodeConfig::new(sc.clone(), StrategyKind::MAgu, "reoccurring", seed);
-            c.robots = 20;
-            c.steps = Some(a.steps);
-            c.topology = TopologySpec::Gama;
+            let challenge = if gama {
+                "reoccurring"
+            } else {
+                "constant-short"
+            };
+            let mut c = EpisodeConfig::new(sc.clone(), StrategyKind::MAgu, challenge, seed);
+            c.robots = robots;
+            c.steps = Some(steps);
+            c.topology = if gama {
+                TopologySpec::Gama
+            } else {
+                sc.topology.clone()
+            };
             c
         })
         .collect())
 }
 
+/// Robot-steps per second of `configs` on `jobs` threads, and the results' counters.
+fn time(
+    configs: Vec<EpisodeConfig>,
+    jobs: usize,
+) -> anyhow::Result<(f64, Vec<forage_core::measures::Counters>)> {
+    let robot_steps: f64 = configs
+        .iter()
+        .map(|c| f64::from(c.robots) * c.steps.unwrap_or(0) as f64)
+        .sum();
+    let t = Instant::now();
+    let results = run_all(configs, jobs)?;
+    let s = t.elapsed().as_secs_f64();
+    Ok((
+        robot_steps / s.max(1e-9),
+        results.into_iter().map(|r| r.counters).collect(),
+    ))
+}
+
+/// Peak resident memory of this process so far (MB), where the system tells it.
+fn peak_rss_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
 /// Runs `bench`.
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     forage_lab::limits::check_jobs(a.jobs)?;
-    if a.episodes == 0 || a.jobs == 0 || a.steps == 0 {
-        anyhow::bail!("--episodes, --jobs and --steps must be >= 1");
+    if a.episodes == 0 || a.jobs == 0 || a.steps == 0 || a.scale_steps == 0 {
+        anyhow::bail!("--episodes, --jobs, --steps and --scale-steps must be >= 1");
     }
-    let robot_steps = (20 * a.steps * a.episodes) as f64;
-    let t = Instant::now();
-    let one = run_all(set(&a)?, 1)?;
-    let s1 = t.elapsed().as_secs_f64();
-    let t = Instant::now();
-    let many = run_all(set(&a)?, a.jobs)?;
-    let sj = t.elapsed().as_secs_f64();
-    let same = one.iter().zip(&many).all(|(x, y)| x.counters == y.counters);
-    let per_core = robot_steps / s1;
-    let parallel = robot_steps / sj;
-    let mut out = format!(
-        "bench: {} episodes x 20 robots x {} steps (partition-sweep, m-agu, gama, reoccurring)\n\
-         1 thread:  {s1:.2} s, {per_core:.0} robot-steps/s per core\n\
-         {j} threads: {sj:.2} s, {parallel:.0} robot-steps/s, parallel efficiency {eff:.0}% ({speedup:.2}x)\n\
-         results identical across thread counts: {same}\n",
-        a.episodes,
-        a.steps,
+    if let Some(&n) = a.scale_robots.iter().find(|&&n| n == 0 || n > 100_000) {
+        anyhow::bail!("--scale-robots: {n} is not a team size (allowed: 1 to 100000)");
+    }
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "bench: robot-steps/s per core (one thread)\n\
+         partition-sweep, m-agu, gama, reoccurring, {} steps, {} episodes per figure:",
+        a.steps, a.episodes
+    );
+    let _ = writeln!(
+        out,
+        "| robots | discs (default) | rapier | none |\n|---:|---:|---:|---:|"
+    );
+    let mut twenty = 0.0;
+    for robots in [10, 20, 30] {
+        let mut row = format!("| {robots} |");
+        for (name, sets) in CONTACTS {
+            let (rate, _) = time(
+                set("partition-sweep", sets, robots, a.steps, a.episodes)?,
+                1,
+            )?;
+            if robots == 20 && name == "discs" {
+                twenty = rate;
+            }
+            let _ = write!(row, " {rate:.0} |");
+        }
+        let _ = writeln!(out, "{row}");
+    }
+    let _ = writeln!(
+        out,
+        "partition-scale (constant density), m-agu, ring, constant-short, {} steps, one episode:",
+        a.scale_steps
+    );
+    let _ = writeln!(
+        out,
+        "| robots | discs (default) | steps/s | rapier | none |\n|---:|---:|---:|---:|---:|"
+    );
+    let mut per_robot = Vec::new();
+    for &robots in &a.scale_robots {
+        let mut row = format!("| {robots} |");
+        for (name, sets) in CONTACTS {
+            let (rate, _) = time(set("partition-scale", sets, robots, a.scale_steps, 1)?, 1)?;
+            let _ = write!(row, " {rate:.0} |");
+            if name == "discs" {
+                let _ = write!(row, " {:.0} |", rate / f64::from(robots));
+                per_robot.push((robots, rate));
+            }
+        }
+        let _ = writeln!(out, "{row}");
+    }
+    if let (Some(&(n0, r0)), Some(&(n1, r1))) = (per_robot.first(), per_robot.last())
+        && n1 > n0
+    {
+        let _ = writeln!(
+            out,
+            "per-robot cost at {n1} robots: {:.2}x that at {n0} (discs)",
+            r0 / r1.max(1e-9)
+        );
+    }
+    if let Some(mb) = peak_rss_mb() {
+        let _ = writeln!(out, "peak resident memory so far: {mb:.0} MB");
+    }
+    // Parallel efficiency: the 20-robot set on `jobs` threads against one.
+    let episodes = a.episodes.max(a.jobs as u64);
+    let sets = CONTACTS[0].1;
+    let (one_rate, one) = time(set("partition-sweep", sets, 20, a.steps, episodes)?, 1)?;
+    let (many_rate, many) = time(set("partition-sweep", sets, 20, a.steps, episodes)?, a.jobs)?;
+    let _ = writeln!(
+        out,
+        "parallel: {episodes} episodes x 20 robots (discs): 1 thread {one_rate:.0}, {j} threads \
+         {many_rate:.0} robot-steps/s, parallel efficiency {eff:.0}% ({speedup:.2}x)\n\
+         results identical across thread counts: {same}",
         j = a.jobs,
-        eff = 100.0 * parallel / (per_core * a.jobs as f64),
-        speedup = parallel / per_core,
+        eff = 100.0 * many_rate / (one_rate * a.jobs as f64),
+        speedup = many_rate / one_rate,
+        same = one == many,
+    );
+    let _ = writeln!(
+        out,
+        "20-robot partition-sweep episode (discs): {twenty:.0} robot-steps/s per core"
     );
     // The two models' small scenarios, one core each, with their own defaults.
     for (name, strategy) in [
@@ -69,24 +199,21 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     ] {
         let sc = Scenario::load(name, &[])?;
         let spec: forage_core::StrategySpec = strategy.unwrap_or(sc.strategy.as_str()).parse()?;
+        let steps = a.steps.min(sc.steps);
         let configs: Vec<EpisodeConfig> = (1..=a.episodes)
             .map(|seed| {
                 let mut c = EpisodeConfig::new(sc.clone(), spec.clone(), &sc.challenge, seed);
-                c.steps = Some(a.steps.min(sc.steps));
+                c.steps = Some(steps);
                 c
             })
             .collect();
-        let steps = (u64::from(sc.robots) * a.steps.min(sc.steps) * a.episodes) as f64;
-        let t = Instant::now();
-        run_all(configs, 1)?;
-        let s = t.elapsed().as_secs_f64();
-        out.push_str(&format!(
-            "{name} ({} robots, {}, {} steps): {:.0} robot-steps/s per core\n",
+        let (rate, _) = time(configs, 1)?;
+        let _ = writeln!(
+            out,
+            "{name} ({} robots, {}, {steps} steps): {rate:.0} robot-steps/s per core",
             sc.robots,
             spec.name(),
-            a.steps.min(sc.steps),
-            steps / s
-        ));
+        );
     }
     #[expect(clippy::print_stdout, reason = "the command's output")]
     {

@@ -365,10 +365,34 @@ fn gama_run_reports_communication_and_writes_the_robot_trace() {
 
 #[test]
 fn bench_prints_speed_per_core_and_parallel_efficiency() {
-    let out = forage(&["bench", "--episodes", "2", "--steps", "500", "--jobs", "2"]);
+    let out = forage(&[
+        "bench",
+        "--episodes",
+        "2",
+        "--steps",
+        "500",
+        "--jobs",
+        "2",
+        "--scale-robots",
+        "20,40",
+        "--scale-steps",
+        "50",
+    ]);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
         text.contains("robot-steps/s per core") && text.contains("parallel efficiency"),
+        "{text}"
+    );
+    // One row per team size, a figure per contact structure.
+    for robots in ["10", "20", "30"] {
+        let row = text
+            .lines()
+            .find(|l| l.starts_with(&format!("| {robots} |")))
+            .unwrap_or_else(|| panic!("no row for {robots}: {text}"));
+        assert_eq!(row.matches('|').count(), 5, "{row}");
+    }
+    assert!(
+        text.contains("| 40 |") && text.contains("per-robot cost at 40 robots"),
         "{text}"
     );
     assert!(
