@@ -1,14 +1,20 @@
-//! `forage-cli sweep --scenario allocation-small`: the thesis's task-allocation comparison
-//! (forage_lab::allocation::compare): strategies x structures x replicates with paired seeds,
-//! `allocation.csv` and `allocation.md` in the output folder.
+//! `forage-cli sweep --scenario allocation-small` (any allocation scenario, or `--resume` of an
+//! allocation sweep folder): the thesis's task-allocation comparison in a sweep folder
+//! (forage_lab::allocation::AllocationFolder, with the partition sweep's journal, lock,
+//! resume and shards): flags to a `ComparePlan`, progress lines, the printed `allocation.md`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
-use forage_lab::allocation::{ComparePlan, read_curves, reference_curves, run_compare};
+use forage_lab::allocation::{AllocationFolder, ComparePlan};
+use forage_lab::journal::ResumeRequest;
+use forage_lab::sweep_folder::{Shard, default_dir, holds, provenance};
 
-/// An allocation sweep's options.
+use crate::sweep_cmd::{print_progress, refuse_disagreeing};
+
+/// An allocation sweep's options (`None`: not given).
 pub struct AllocationSweep {
-    pub scenario: String,
+    pub scenario: Option<String>,
     pub set: Vec<String>,
     pub strategies: Option<Vec<String>>,
     pub topologies: Option<Vec<String>>,
@@ -17,6 +23,8 @@ pub struct AllocationSweep {
     pub steps: Option<u64>,
     pub jobs: usize,
     pub out: Option<PathBuf>,
+    pub resume: Option<PathBuf>,
+    pub shard: Option<Shard>,
     pub curves: Option<PathBuf>,
     pub quiet: bool,
 }
@@ -28,65 +36,87 @@ pub fn is_allocation(name: &str, set: &[String]) -> bool {
         .is_ok_and(|sc| sc.model == forage_core::scenario::ModelKind::Allocation)
 }
 
-/// Runs the comparison and writes its files.
-pub fn run(a: AllocationSweep) -> anyhow::Result<()> {
-    let (curves, source) = match &a.curves {
-        Some(p) => (read_curves(p)?, p.display().to_string()),
-        None => (
-            reference_curves()?,
-            "built-in:allocation-curves (docs/data/allocation-curves.csv)".to_string(),
-        ),
-    };
-    let plan = ComparePlan {
-        scenario: a.scenario.clone(),
+/// Whether the folder `dir` holds an allocation sweep.
+pub fn holds_allocation(dir: &Path) -> bool {
+    holds::<ComparePlan>(dir)
+}
+
+/// The plan of the flags, the thesis's comparison where a flag is not given.
+fn plan_of(a: &AllocationSweep, scenario: &str) -> ComparePlan {
+    let thesis = ComparePlan::thesis(scenario);
+    ComparePlan {
         set: a.set.clone(),
-        strategies: a.strategies.clone().unwrap_or_else(|| {
-            ["d", "ss", "ss-s", "ss-tam", "ss-tam-s", "p", "p-s"]
-                .map(String::from)
-                .to_vec()
-        }),
-        topologies: a
-            .topologies
-            .clone()
-            .unwrap_or_else(|| ["full", "regular:3", "ring"].map(String::from).to_vec()),
-        reps: a.reps.unwrap_or(30),
-        seed: a.seed.unwrap_or(1),
+        strategies: a.strategies.clone().unwrap_or(thesis.strategies.clone()),
+        topologies: a.topologies.clone().unwrap_or(thesis.topologies.clone()),
+        reps: a.reps.unwrap_or(thesis.reps),
+        seed: a.seed.unwrap_or(thesis.seed),
         steps: a.steps,
-    };
-    let dir = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("runs/{}", a.scenario)));
-    let csv_path = dir.join("allocation.csv");
-    let md_path = dir.join("allocation.md");
-    let start = std::time::Instant::now();
-    let quiet = a.quiet;
-    let cmp = run_compare(&plan, &curves, &source, a.jobs, |k, total| {
-        if !quiet && (k.is_multiple_of(50) || k == total) {
-            #[expect(clippy::print_stderr, reason = "progress")]
-            {
-                eprint!("\rallocation sweep: {k}/{total} episodes");
-                if k == total {
-                    eprintln!();
-                }
-            }
+        curves: a.curves.clone(),
+        ..thesis
+    }
+}
+
+/// Runs (or resumes) the comparison in its folder, writes its files and prints the report.
+pub fn run(a: AllocationSweep) -> anyhow::Result<()> {
+    let folder = match &a.resume {
+        Some(dir) => {
+            let folder = AllocationFolder::open(dir, a.shard)?;
+            folder.check_resume(&ResumeRequest {
+                shard: a.shard,
+                out: a.out.as_deref(),
+                curves: a.curves.as_deref(),
+                ..ResumeRequest::default()
+            })?;
+            let saved = folder.spec();
+            let given = [
+                ("scenario", "--scenario", a.scenario.is_some()),
+                ("set", "--set", !a.set.is_empty()),
+                ("strategies", "--strategies", a.strategies.is_some()),
+                ("topologies", "--topologies", a.topologies.is_some()),
+                ("reps", "--reps", a.reps.is_some()),
+                ("seed", "--seed", a.seed.is_some()),
+                ("steps", "--steps", a.steps.is_some()),
+            ];
+            let mine = plan_of(&a, a.scenario.as_deref().unwrap_or(&saved.scenario));
+            refuse_disagreeing(&given, &mine.differing_fields(saved))?;
+            folder
         }
-    })?;
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| anyhow::anyhow!("{}: cannot create the folder: {e}", dir.display()))?;
-    let csv = cmp.csv()?;
-    forage_lab::output::write_atomic(&csv_path, &csv)?;
-    let md = cmp.markdown();
-    forage_lab::output::write_atomic(&md_path, md.as_bytes())?;
+        None => {
+            let scenario = a.scenario.clone().unwrap_or_default();
+            let dir = a.out.clone().unwrap_or_else(default_dir);
+            let command: Vec<String> = std::env::args().collect();
+            AllocationFolder::create(
+                &dir,
+                plan_of(&a, &scenario),
+                a.shard,
+                &command.join(" "),
+                &provenance(),
+            )?
+        }
+    };
+    let start = Instant::now();
+    let ran = folder.run(a.jobs, print_progress(a.quiet, start))?;
+    let wall = start.elapsed().as_secs_f64();
+    if folder.shard().is_some() {
+        #[expect(clippy::print_stdout, reason = "the command's output")]
+        {
+            println!(
+                "{ran} episodes run in {wall:.1} s; shard {} of the sweep in {} (merge the shards to report)",
+                folder
+                    .shard()
+                    .map_or_else(String::new, |(k, n)| format!("{k}/{n}")),
+                folder.dir().display()
+            );
+        }
+        return Ok(());
+    }
+    let md = folder.report()?.markdown();
     #[expect(clippy::print_stdout, reason = "the command's output")]
     {
         print!("{md}");
         println!(
-            "\n{} episodes in {:.1} s; {} and {}",
-            cmp.rows.iter().map(|r| r.delivered.len()).sum::<usize>(),
-            start.elapsed().as_secs_f64(),
-            csv_path.display(),
-            md_path.display()
+            "\n{ran} episodes run in {wall:.1} s; results in {} (allocation.md, allocation.csv)",
+            folder.dir().display()
         );
     }
     Ok(())

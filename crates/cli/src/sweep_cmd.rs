@@ -1,7 +1,8 @@
 //! `forage-cli sweep` (the thesis's topology sweep with the Borda ranking, MODEL.md §4),
 //! `forage-cli borda` (the ranking recomputed from an `episodes.csv`) and `forage-cli merge`
 //! (shard outputs joined into one sweep): flags to a `GridSpec`, progress lines and the
-//! printed report. The sweep folder itself is `forage_lab::sweep_folder`.
+//! printed report. The sweep folder itself is `forage_lab::sweep_folder`; an allocation
+//! scenario or folder goes to `allocation_sweep`.
 
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -60,10 +61,12 @@ pub struct SweepArgs {
     /// Output folder (default: runs/sweep-<unix time>).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Continue the sweep saved in this folder: run only what is missing.
+    /// Continue the sweep saved in this folder (a partition or an allocation sweep): run only
+    /// what is missing.
     #[arg(long)]
     resume: Option<PathBuf>,
-    /// Run only the K-th of N deterministic slices of the grid (K/N, 1-based).
+    /// Run only the K-th of N deterministic slices of the grid (K/N, 1-based); `merge` joins
+    /// the shard folders.
     #[arg(long)]
     shard: Option<String>,
     /// Bootstrap resamples for the winners' stability [default: 1000; a resume uses the recorded value].
@@ -161,6 +164,26 @@ fn spec_from_flags(a: &SweepArgs) -> anyhow::Result<GridSpec> {
     })
 }
 
+/// With `--resume`, every grid flag given must agree with the saved grid: `given` lists
+/// (grid field, flag, whether it was given), `differ` the fields that differ.
+pub(crate) fn refuse_disagreeing(
+    given: &[(&str, &str, bool)],
+    differ: &[&str],
+) -> anyhow::Result<()> {
+    let bad: Vec<&str> = given
+        .iter()
+        .filter(|(field, _, given)| *given && differ.contains(field))
+        .map(|(_, flag, _)| *flag)
+        .collect();
+    if !bad.is_empty() {
+        anyhow::bail!(
+            "--resume: {} differ(s) from the grid saved in grid.json; give none of them, or the same values",
+            bad.join(", ")
+        );
+    }
+    Ok(())
+}
+
 /// With `--resume`, every grid flag given must agree with the saved grid.
 fn check_agrees(a: &SweepArgs, saved: &GridSpec) -> anyhow::Result<()> {
     let given = [
@@ -176,95 +199,13 @@ fn check_agrees(a: &SweepArgs, saved: &GridSpec) -> anyhow::Result<()> {
         ("set", "--set", !a.set.is_empty()),
         ("baselines", "--baselines", a.baselines),
     ];
-    let differ = spec_from_flags(a)?.differing_fields(saved);
-    let bad: Vec<&str> = given
-        .iter()
-        .filter(|(field, _, given)| *given && differ.contains(field))
-        .map(|(_, flag, _)| *flag)
-        .collect();
-    if !bad.is_empty() {
-        anyhow::bail!(
-            "--resume: {} differ(s) from the grid saved in grid.json; give none of them, or the same values",
-            bad.join(", ")
-        );
-    }
-    Ok(())
+    refuse_disagreeing(&given, &spec_from_flags(a)?.differing_fields(saved))
 }
 
-/// Runs `sweep`.
-pub fn run(a: SweepArgs) -> anyhow::Result<()> {
-    forage_lab::limits::check_jobs(a.jobs)?;
-    if let Some(name) = a.scenario.as_deref()
-        && crate::allocation_sweep::is_allocation(name, &a.set)
-    {
-        let unsupported = [
-            ("--resume", a.resume.is_some()),
-            ("--shard", a.shard.is_some()),
-            ("--grid", !a.grid.is_empty()),
-            ("--baselines", a.baselines),
-            ("--robots", a.robots.is_some()),
-            ("--challenge", a.challenge.is_some()),
-            ("--bootstrap", a.bootstrap.is_some()),
-            ("--points", a.points.is_some()),
-        ];
-        if let Some((flag, _)) = unsupported.iter().find(|(_, on)| *on) {
-            anyhow::bail!(
-                "{flag}: not available for an allocation sweep yet; allowed: --strategies, --topologies, --reps, --steps, --seed, --set, --jobs, --out, --curves, --quiet"
-            );
-        }
-        return crate::allocation_sweep::run(crate::allocation_sweep::AllocationSweep {
-            scenario: name.to_string(),
-            set: a.set.clone(),
-            strategies: a.strategies.clone(),
-            topologies: a.topologies.clone(),
-            reps: a.reps,
-            seed: a.seed,
-            steps: a.steps,
-            jobs: a.jobs,
-            out: a.out.clone(),
-            curves: a.curves.clone(),
-            quiet: a.quiet,
-        });
-    }
-    if let Some(b) = a.bootstrap {
-        forage_lab::limits::check_bootstrap(b)?;
-    }
-    forage_lab::limits::check_points(a.points.as_deref())?;
-    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
-    let folder = match &a.resume {
-        Some(dir) => {
-            let folder = SweepFolder::open(dir, shard)?;
-            folder.check_resume(&ResumeRequest {
-                shard,
-                out: a.out.as_deref(),
-                bootstrap: a.bootstrap,
-                points: a.points.as_deref(),
-            })?;
-            check_agrees(&a, folder.spec())?;
-            folder
-        }
-        None => {
-            let spec = spec_from_flags(&a)?;
-            let dir = a.out.clone().unwrap_or_else(default_dir);
-            let command: Vec<String> = std::env::args().collect();
-            let ranking = Ranking {
-                bootstrap: a.bootstrap.unwrap_or(Ranking::default().bootstrap),
-                points: a.points.clone(),
-            };
-            SweepFolder::create_with(
-                &dir,
-                spec,
-                shard,
-                ranking,
-                &command.join(" "),
-                &provenance(),
-            )?
-        }
-    };
-    let start = Instant::now();
+/// The progress lines of a sweep's run (none when `quiet`), timed from `start`.
+pub(crate) fn print_progress(quiet: bool, start: Instant) -> impl Fn(Progress) + Sync {
     let terminal = std::io::stderr().is_terminal();
-    let quiet = a.quiet;
-    let ran = folder.run(a.jobs, |p| {
+    move |p| {
         if quiet {
             return;
         }
@@ -296,7 +237,85 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
                 }
             }
         }
-    })?;
+    }
+}
+
+/// Runs `sweep`.
+pub fn run(a: SweepArgs) -> anyhow::Result<()> {
+    forage_lab::limits::check_jobs(a.jobs)?;
+    let allocation = match (&a.resume, a.scenario.as_deref()) {
+        (Some(dir), _) => crate::allocation_sweep::holds_allocation(dir),
+        (None, Some(name)) => crate::allocation_sweep::is_allocation(name, &a.set),
+        (None, None) => false,
+    };
+    if allocation {
+        let unsupported = [
+            ("--grid", !a.grid.is_empty()),
+            ("--baselines", a.baselines),
+            ("--robots", a.robots.is_some()),
+            ("--challenge", a.challenge.is_some()),
+            ("--bootstrap", a.bootstrap.is_some()),
+            ("--points", a.points.is_some()),
+        ];
+        if let Some((flag, _)) = unsupported.iter().find(|(_, on)| *on) {
+            anyhow::bail!(
+                "{flag}: not available for an allocation sweep; allowed: --strategies, --topologies, --reps, --steps, --seed, --set, --jobs, --out, --resume, --shard, --curves, --quiet"
+            );
+        }
+        return crate::allocation_sweep::run(crate::allocation_sweep::AllocationSweep {
+            scenario: a.scenario.clone(),
+            set: a.set.clone(),
+            strategies: a.strategies.clone(),
+            topologies: a.topologies.clone(),
+            reps: a.reps,
+            seed: a.seed,
+            steps: a.steps,
+            jobs: a.jobs,
+            out: a.out.clone(),
+            resume: a.resume.clone(),
+            shard: a.shard.as_deref().map(parse_shard).transpose()?,
+            curves: a.curves.clone(),
+            quiet: a.quiet,
+        });
+    }
+    if let Some(b) = a.bootstrap {
+        forage_lab::limits::check_bootstrap(b)?;
+    }
+    forage_lab::limits::check_points(a.points.as_deref())?;
+    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let folder = match &a.resume {
+        Some(dir) => {
+            let folder = SweepFolder::open(dir, shard)?;
+            folder.check_resume(&ResumeRequest {
+                shard,
+                out: a.out.as_deref(),
+                bootstrap: a.bootstrap,
+                points: a.points.as_deref(),
+                curves: None,
+            })?;
+            check_agrees(&a, folder.spec())?;
+            folder
+        }
+        None => {
+            let spec = spec_from_flags(&a)?;
+            let dir = a.out.clone().unwrap_or_else(default_dir);
+            let command: Vec<String> = std::env::args().collect();
+            let ranking = Ranking {
+                bootstrap: a.bootstrap.unwrap_or(Ranking::default().bootstrap),
+                points: a.points.clone(),
+            };
+            SweepFolder::create_with(
+                &dir,
+                spec,
+                shard,
+                ranking,
+                &command.join(" "),
+                &provenance(),
+            )?
+        }
+    };
+    let start = Instant::now();
+    let ran = folder.run(a.jobs, print_progress(a.quiet, start))?;
     let wall = start.elapsed().as_secs_f64();
     let mut msg = folder.rank_recorded()?;
     let _ = writeln!(
@@ -324,7 +343,15 @@ pub fn run_borda(a: BordaArgs) -> anyhow::Result<()> {
 
 /// Runs `merge`.
 pub fn run_merge(a: MergeArgs) -> anyhow::Result<()> {
-    let msg = merge(&a.dirs, &a.out, a.bootstrap, a.points.as_deref())?;
+    let allocation = a
+        .dirs
+        .first()
+        .is_some_and(|d| crate::allocation_sweep::holds_allocation(d));
+    let msg = if allocation {
+        forage_lab::allocation::merge_allocation(&a.dirs, &a.out)?
+    } else {
+        merge(&a.dirs, &a.out, a.bootstrap, a.points.as_deref())?
+    };
     #[expect(clippy::print_stdout, reason = "the command's output")]
     {
         print!("{msg}");

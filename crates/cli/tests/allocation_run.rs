@@ -331,7 +331,7 @@ fn the_allocation_sweep_writes_its_comparison() {
         d[1][3..8],
         "D: the same trajectories over full and ring"
     );
-    for (flag, value) in [("--shard", "1/2"), ("--robots", "10")] {
+    for (flag, value) in [("--bootstrap", "50"), ("--robots", "10")] {
         let out = forage(&["sweep", "--scenario", "allocation-small", flag, value]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{err}");

@@ -4,13 +4,15 @@
 //! the distance to it ([`optimum`]), and the curves' CSV and Markdown files ([`curve_files`]).
 
 pub mod compare;
+pub mod compare_plan;
 pub mod curve_files;
 pub mod curves;
 pub mod optimum;
 pub mod run;
 
-pub use compare::{
-    ComparePlan, Comparison, ConfigRow, final_distance, run_compare, settling_period,
+pub use compare::{Comparison, ConfigRow, final_distance, settling_period};
+pub use compare_plan::{
+    ALLOCATION_COLUMNS, AllocationFolder, ComparePlan, Target, merge_allocation,
 };
 pub use curve_files::{
     CURVE_COLUMNS, curves_csv, curves_markdown, parse_curves, read_curves, write_curves,

@@ -1,11 +1,12 @@
 //! What defines a sweep's result beyond its grid, recorded when its folder is made
 //! (`journal.json`, beside `grid.json`), and the checks a resume makes against it.
 //!
-//! Recorded: the shard, the Borda points and bootstrap resamples of the ranking, and the
-//! scenario text the sweep runs (its source, its hash, and a copy, `scenario.source.toml`).
-//! A resume runs from the recorded copy and ranks with the recorded values; a value given
-//! again must agree, and a scenario file edited since the sweep began is refused, naming
-//! what differs.
+//! Recorded: the shard, the Borda points and bootstrap resamples of the ranking, the
+//! scenario text the sweep runs (its source, its hash, and a copy, `scenario.source.toml`)
+//! and, for the task-allocation comparison, the curves its distances are measured against
+//! (source, hash, and a copy, `curves.source.csv`). A resume runs from the recorded copies and
+//! ranks with the recorded values; a value given again must agree, and a scenario or curves
+//! file edited since the sweep began is refused, naming what differs.
 
 use std::path::Path;
 
@@ -18,6 +19,9 @@ pub const JOURNAL: &str = "journal.json";
 
 /// The copy of the scenario text a sweep runs.
 pub const SCENARIO_COPY: &str = "scenario.source.toml";
+
+/// The copy of the curves an allocation sweep measures against.
+pub const CURVES_COPY: &str = "curves.source.csv";
 
 /// How the finished sweep is ranked.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -52,6 +56,13 @@ pub struct Journal {
     pub scenario_source: String,
     /// FNV-1a hash of the scenario text, `fnv1a64:` and 16 hex digits.
     pub scenario_hash: String,
+    /// The curves' source (`built-in:allocation-curves` or the file), for a grid that has
+    /// them (the task-allocation comparison); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curves_source: Option<String>,
+    /// FNV-1a hash of the curves text.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curves_hash: Option<String>,
 }
 
 /// The hash the journal records of a text.
@@ -75,6 +86,8 @@ pub struct ResumeRequest<'a> {
     pub bootstrap: Option<usize>,
     /// Borda points given again.
     pub points: Option<&'a [f64]>,
+    /// A curves file given again (the task-allocation comparison).
+    pub curves: Option<&'a Path>,
 }
 
 fn differs(key: &'static str, given: String, recorded: String) -> LabError {
@@ -83,6 +96,28 @@ fn differs(key: &'static str, given: String, recorded: String) -> LabError {
         format!("= {given} differs from the {recorded} this sweep folder was made with"),
         format!("{recorded} (the recorded value), or leave it out"),
     )
+}
+
+/// Refuses a resume whose `key`'s file (`source`, unless built in) is still there and no
+/// longer holds the text of `hash`.
+fn edited(key: &'static str, source: &str, hash: &str, copy: &str) -> Result<(), LabError> {
+    let file = Path::new(source);
+    if !source.starts_with("built-in:")
+        && file.is_file()
+        && let Ok(text) = std::fs::read_to_string(file)
+        && text_hash(&text) != hash
+    {
+        return Err(LabError::invalid(
+            key,
+            format!(
+                "file {} was edited since the sweep began (hash {hash} then, {} now)",
+                file.display(),
+                text_hash(&text)
+            ),
+            format!("the file as it was (a copy is {copy} in the sweep folder), or a new sweep"),
+        ));
+    }
+    Ok(())
 }
 
 fn shard_text(s: Option<(usize, usize)>) -> String {
@@ -150,25 +185,29 @@ impl Journal {
                 .map_or_else(|| "default points".to_string(), show);
             return Err(differs("points", show(p), recorded));
         }
-        let file = Path::new(&self.scenario_source);
-        if !self.scenario_source.starts_with("built-in:")
-            && file.is_file()
-            && let Ok(text) = std::fs::read_to_string(file)
-            && text_hash(&text) != self.scenario_hash
-        {
-            return Err(LabError::invalid(
-                "scenario",
-                format!(
-                    "file {} was edited since the sweep began (hash {} then, {} now)",
-                    file.display(),
-                    self.scenario_hash,
-                    text_hash(&text)
-                ),
-                format!(
-                    "the file as it was (a copy is {} in the sweep folder), or a new sweep",
-                    SCENARIO_COPY
-                ),
-            ));
+        if let Some(c) = req.curves {
+            let text = std::fs::read_to_string(c)
+                .map_err(|e| LabError::io(c, format!("cannot read: {e}")))?;
+            let recorded = self.curves_source.as_deref().unwrap_or("no curves");
+            if self.curves_hash.as_deref() != Some(text_hash(&text).as_str()) {
+                return Err(differs(
+                    "curves",
+                    format!("{} (hash {})", c.display(), text_hash(&text)),
+                    format!(
+                        "{recorded} (hash {})",
+                        self.curves_hash.as_deref().unwrap_or("none")
+                    ),
+                ));
+            }
+        }
+        edited(
+            "scenario",
+            &self.scenario_source,
+            &self.scenario_hash,
+            SCENARIO_COPY,
+        )?;
+        if let (Some(source), Some(hash)) = (&self.curves_source, &self.curves_hash) {
+            edited("curves", source, hash, CURVES_COPY)?;
         }
         Ok(())
     }

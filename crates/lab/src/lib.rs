@@ -22,8 +22,10 @@ pub mod scenario_keys;
 pub mod stats;
 pub mod sweep;
 pub mod sweep_folder;
+pub mod sweep_grid;
 pub mod table;
 
 pub use error::LabError;
 pub use plugins::Plugins;
 pub use sweep_folder::SweepFolder;
+pub use sweep_grid::SweepGrid;

@@ -1,9 +1,12 @@
-//! The sweep folder: a sweep on disk, as `forage-cli sweep` and the Python binding write it.
+//! The sweep folder: a sweep on disk, as `forage-cli sweep` and the Python binding write it,
+//! for any [`SweepGrid`] (the partition sweep's [`GridSpec`], [`SweepFolder`]; the
+//! task-allocation comparison's `ComparePlan`, `allocation::AllocationFolder`).
 //!
 //! A folder holds `grid.json` (what the sweep is), `scenario.toml`, `command.txt`,
 //! `provenance.txt` and, for a shard, `shard.txt`; while it runs, `episodes.partial.csv` and
 //! `timings.partial.csv` (each finished episode appended and flushed); once finished, the
-//! sorted `episodes.csv` and `timings.csv` and the Borda files (`borda_files`).
+//! sorted `episodes.csv` and `timings.csv` and the grid's report (the Borda files,
+//! `borda_files`, or `allocation.md` / `allocation.csv`).
 //!
 //! **Invariant:** every finished episode is on disk before the next result is written, and
 //! `episodes.csv` depends on the seeds alone: a resume, a shard merge or another thread count
@@ -17,11 +20,15 @@ use forage_core::{EpisodeConfig, EpisodeResult};
 
 use crate::borda_files::rank_and_write;
 use crate::error::LabError;
-use crate::journal::{JOURNAL, Journal, Ranking, ResumeRequest, SCENARIO_COPY, text_hash};
+use crate::journal::{
+    CURVES_COPY, JOURNAL, Journal, Ranking, ResumeRequest, SCENARIO_COPY, text_hash,
+};
 use crate::lock::FolderLock;
 use crate::output::write_atomic;
 use crate::plugins::Plugins;
-use crate::sweep::{GridSpec, SweepKey, episode_record, row_key, run_streaming, timing_record};
+use crate::sweep::{GridSpec, SweepKey, episode_record, run_streaming, timing_record};
+pub use crate::sweep_grid::FinishedRow;
+use crate::sweep_grid::{RowMaker, SweepGrid, finite};
 use crate::table::{self, Table};
 
 /// The K-th of N deterministic slices of a grid (1-based): episode i belongs to it when
@@ -42,23 +49,69 @@ pub fn parse_shard(s: &str) -> Result<Shard, String> {
     Ok((k, n))
 }
 
-/// One finished episode as the folder records it: its `episodes.csv` and `timings.csv` rows
-/// (pre-formatted fields). What another process sends back for one cell of a sweep.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct FinishedRow {
-    /// The `episodes.csv` row.
-    pub episode: Vec<String>,
-    /// The `timings.csv` row.
-    pub timing: Vec<String>,
-}
-
 impl FinishedRow {
-    /// The rows of the finished episode `k`.
+    /// The rows of the finished partition-sweep episode `k`.
     pub fn of(k: &SweepKey, r: &EpisodeResult) -> FinishedRow {
         FinishedRow {
             episode: episode_record(k, r),
             timing: timing_record(k, r),
         }
+    }
+}
+
+/// The partition sweep: rows of `sweep::MEASURE_COLUMNS`, ranked with the Borda files.
+impl SweepGrid for GridSpec {
+    fn scenario(&self) -> &str {
+        &self.scenario
+    }
+
+    fn scenario_text(&self) -> Option<&(String, String)> {
+        self.scenario_text.as_ref()
+    }
+
+    fn set_scenario_text(&mut self, source_text: (String, String)) {
+        self.scenario_text = Some(source_text);
+    }
+
+    fn scenario_in_force(&self) -> Result<forage_core::Scenario, LabError> {
+        let first: Vec<String> = self.grid.iter().map(|(_, v)| v[0].clone()).collect();
+        self.scenario_for(&first)
+    }
+
+    fn validate_cells(&self) -> Result<(), LabError> {
+        GridSpec::validate_cells(self)
+    }
+
+    fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
+        GridSpec::episodes(self)
+    }
+
+    fn episode_columns(&self) -> Vec<String> {
+        GridSpec::episode_columns(self)
+    }
+
+    fn timing_columns(&self) -> Vec<String> {
+        GridSpec::timing_columns(self)
+    }
+
+    fn key_len(&self) -> usize {
+        5 + self.grid.len()
+    }
+
+    fn row_maker(&self) -> Result<RowMaker<'_>, LabError> {
+        Ok(Box::new(FinishedRow::of))
+    }
+
+    fn check_measures(&self, measures: &[&str]) -> Result<(), &'static str> {
+        let (last, numbers) = measures.split_last().ok_or("a field is missing or extra")?;
+        if !numbers.iter().all(|f| finite(f)) {
+            return Err("a measure that is not a finite number");
+        }
+        // readaptation_steps: `;`-separated steps or `-`, one per change.
+        if !last.split(';').all(|f| f == "-" || finite(f)) {
+            return Err("a measure that is not a finite number");
+        }
+        Ok(())
     }
 }
 
@@ -74,19 +127,20 @@ pub struct Pending {
     pub dropped: Vec<(u64, &'static str)>,
 }
 
-/// The checks of one `episodes.partial.csv` row (see [`SweepFolder::pending`]); its key, or
-/// why it is dropped.
-fn check_row(
+/// The checks of one `episodes.partial.csv` row (see [`Folder::pending`]); its key, or why it
+/// is dropped.
+fn check_row<G: SweepGrid>(
+    grid: &G,
     r: &csv::StringRecord,
     fields: usize,
-    ngrid: usize,
     expected: &BTreeMap<Vec<String>, (String, String)>,
     done: &BTreeSet<Vec<String>>,
 ) -> Result<Vec<String>, &'static str> {
     if r.len() != fields {
         return Err("a field is missing or extra");
     }
-    let key = row_key(r, ngrid);
+    let key_len = grid.key_len();
+    let key: Vec<String> = r.iter().skip(1).take(key_len).map(str::to_string).collect();
     let Some((scenario, seed)) = expected.get(&key) else {
         return Err("not a cell of this sweep and shard");
     };
@@ -96,19 +150,11 @@ fn check_row(
     if r.get(0) != Some(scenario.as_str()) {
         return Err("another scenario's row");
     }
-    if r.get(6 + ngrid) != Some(seed.as_str()) {
+    if r.get(1 + key_len) != Some(seed.as_str()) {
         return Err("a seed other than the cell's paired seed");
     }
-    let measures: Vec<&str> = r.iter().skip(7 + ngrid).collect();
-    let (last, numbers) = measures.split_last().ok_or("a field is missing or extra")?;
-    let finite = |f: &str| f.parse::<f64>().is_ok_and(f64::is_finite);
-    if !numbers.iter().all(|f| finite(f)) {
-        return Err("a measure that is not a finite number");
-    }
-    // readaptation_steps: `;`-separated steps or `-`, one per change.
-    if !last.split(';').all(|f| f == "-" || finite(f)) {
-        return Err("a measure that is not a finite number");
-    }
+    let measures: Vec<&str> = r.iter().skip(2 + key_len).collect();
+    grid.check_measures(&measures)?;
     Ok(key)
 }
 
@@ -147,14 +193,17 @@ pub enum Progress {
     },
 }
 
-/// A sweep folder (see the module docs).
+/// A sweep folder of the grid `G` (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
-pub struct SweepFolder {
+pub struct Folder<G: SweepGrid> {
     dir: PathBuf,
-    spec: GridSpec,
+    spec: G,
     shard: Option<Shard>,
     journal: Journal,
 }
+
+/// The partition sweep's folder (ranked with the Borda files).
+pub type SweepFolder = Folder<GridSpec>;
 
 const GRID: &str = "grid.json";
 const SHARD: &str = "shard.txt";
@@ -163,32 +212,33 @@ const PARTIAL: &str = "episodes.partial.csv";
 const TIMINGS: &str = "timings.csv";
 const TIMINGS_PARTIAL: &str = "timings.partial.csv";
 
-impl SweepFolder {
+impl<G: SweepGrid> Folder<G> {
     /// Creates the folder of a new sweep with the default ranking (see
-    /// [`create_with`](SweepFolder::create_with)).
+    /// [`create_with`](Folder::create_with)).
     pub fn create(
         dir: &Path,
-        spec: GridSpec,
+        spec: G,
         shard: Option<Shard>,
         command: &str,
         provenance: &str,
-    ) -> Result<SweepFolder, LabError> {
-        SweepFolder::create_with(dir, spec, shard, Ranking::default(), command, provenance)
+    ) -> Result<Folder<G>, LabError> {
+        Folder::create_with(dir, spec, shard, Ranking::default(), command, provenance)
     }
 
     /// Creates the folder of a new sweep and writes what defines it: `grid.json`, the journal
-    /// (shard, ranking, the scenario's source and hash) with a copy of the scenario text,
-    /// `scenario.toml` (the scenario in force), `command.txt`, `provenance.txt`. The whole
-    /// grid is checked first (every cell built), so a bad value leaves no folder. Refuses a
-    /// folder that already holds a sweep, or that another process holds.
+    /// (shard, ranking, the scenario's source and hash, and the curves' for a grid that has
+    /// them) with a copy of the scenario text (and of the curves), `scenario.toml` (the
+    /// scenario in force), `command.txt`, `provenance.txt`. The whole grid is checked first
+    /// (every cell built), so a bad value leaves no folder. Refuses a folder that already
+    /// holds a sweep, or that another process holds.
     pub fn create_with(
         dir: &Path,
-        mut spec: GridSpec,
+        mut spec: G,
         shard: Option<Shard>,
         ranking: Ranking,
         command: &str,
         provenance: &str,
-    ) -> Result<SweepFolder, LabError> {
+    ) -> Result<Folder<G>, LabError> {
         crate::limits::check_bootstrap(ranking.bootstrap)?;
         crate::limits::check_points(ranking.points.as_deref())?;
         let exists = |dir: &Path| {
@@ -203,13 +253,16 @@ impl SweepFolder {
         if dir.join(GRID).exists() {
             return Err(exists(dir));
         }
-        let (source, text) = match &spec.scenario_text {
+        let (source, text) = match spec.scenario_text() {
             Some(st) => st.clone(),
-            None => forage_core::scenario::resolve(&spec.scenario)?,
+            None => forage_core::scenario::resolve(spec.scenario())?,
         };
-        spec.scenario_text = Some((source.clone(), text.clone()));
-        let first: Vec<String> = spec.grid.iter().map(|(_, v)| v[0].clone()).collect();
-        let scenario = spec.scenario_for(&first)?;
+        spec.set_scenario_text((source.clone(), text.clone()));
+        let curves = spec.curves_input()?;
+        if let Some(c) = &curves {
+            spec.set_curves_text(c.clone());
+        }
+        let scenario = spec.scenario_in_force()?;
         spec.validate_cells()?;
         let made = !dir.exists();
         std::fs::create_dir_all(dir)
@@ -224,10 +277,15 @@ impl SweepFolder {
             ranking,
             scenario_source: source,
             scenario_hash: text_hash(&text),
+            curves_source: curves.as_ref().map(|(s, _)| s.clone()),
+            curves_hash: curves.as_ref().map(|(_, t)| text_hash(t)),
         };
         let write = || -> Result<(), LabError> {
             let json = serde_json::to_string_pretty(&journal).map_err(|e| LabError::io(dir, e))?;
             write_atomic(&dir.join(SCENARIO_COPY), text.as_bytes())?;
+            if let Some((_, t)) = &curves {
+                write_atomic(&dir.join(CURVES_COPY), t.as_bytes())?;
+            }
             write_atomic(&dir.join(JOURNAL), json.as_bytes())?;
             write_atomic(&dir.join("scenario.toml"), scenario.to_toml().as_bytes())?;
             write_atomic(&dir.join("command.txt"), format!("{command}\n").as_bytes())?;
@@ -247,7 +305,7 @@ impl SweepFolder {
             return Err(e);
         }
         drop(lock);
-        Ok(SweepFolder {
+        Ok(Folder {
             dir: dir.to_path_buf(),
             spec,
             shard,
@@ -256,10 +314,10 @@ impl SweepFolder {
     }
 
     /// Opens the sweep saved in `dir`, from its journal. A `shard` given must be the one the
-    /// folder was made with (see [`check_resume`](SweepFolder::check_resume) for the rest).
-    /// The sweep runs from the scenario copy the folder recorded.
-    pub fn open(dir: &Path, shard: Option<Shard>) -> Result<SweepFolder, LabError> {
-        let mut spec = read_grid(dir, "is this a sweep folder?")?;
+    /// folder was made with (see [`check_resume`](Folder::check_resume) for the rest).
+    /// The sweep runs from the scenario copy (and curves copy) the folder recorded.
+    pub fn open(dir: &Path, shard: Option<Shard>) -> Result<Folder<G>, LabError> {
+        let mut spec: G = read_grid(dir, "is this a sweep folder?")?;
         let journal = Journal::read(dir)?;
         journal.check_resume(
             dir,
@@ -268,20 +326,13 @@ impl SweepFolder {
                 ..ResumeRequest::default()
             },
         )?;
-        let copy = dir.join(SCENARIO_COPY);
-        let text = std::fs::read_to_string(&copy)
-            .map_err(|_| LabError::folder(&copy, "missing: the folder's scenario copy is gone"))?;
-        if text_hash(&text) != journal.scenario_hash {
-            return Err(LabError::folder(
-                &copy,
-                format!(
-                    "does not hold the text the journal recorded ({}); the folder was altered",
-                    journal.scenario_hash
-                ),
-            ));
+        let text = read_copy(dir, SCENARIO_COPY, "scenario", &journal.scenario_hash)?;
+        spec.set_scenario_text((journal.scenario_source.clone(), text));
+        if let (Some(source), Some(hash)) = (&journal.curves_source, &journal.curves_hash) {
+            let text = read_copy(dir, CURVES_COPY, "curves", hash)?;
+            spec.set_curves_text((source.clone(), text));
         }
-        spec.scenario_text = Some((journal.scenario_source.clone(), text));
-        Ok(SweepFolder {
+        Ok(Folder {
             dir: dir.to_path_buf(),
             spec,
             shard: journal.shard,
@@ -300,20 +351,13 @@ impl SweepFolder {
         &self.journal
     }
 
-    /// The same folder with `plugins` to resolve its strategy and topology names (a folder
-    /// opened from disk knows only forage's own; a plugin sweep is resumed with its plugins).
-    pub fn with_plugins(mut self, plugins: Plugins) -> SweepFolder {
-        self.spec.plugins = plugins;
-        self
-    }
-
     /// The folder.
     pub fn dir(&self) -> &Path {
         &self.dir
     }
 
     /// The grid.
-    pub fn spec(&self) -> &GridSpec {
+    pub fn spec(&self) -> &G {
         &self.spec
     }
 
@@ -350,7 +394,7 @@ impl SweepFolder {
     /// not this sweep's is an error and is left untouched.
     pub fn pending(&self) -> Result<Pending, LabError> {
         let mut episodes = self.shard_episodes()?;
-        let ngrid = self.spec.grid.len();
+        let key_len = self.spec.key_len();
         let expected: BTreeMap<Vec<String>, (String, String)> = episodes
             .iter()
             .map(|(k, c)| (k.fields(), (c.scenario.name.clone(), c.seed.to_string())))
@@ -385,7 +429,7 @@ impl SweepFolder {
                 }
             }
             let line = record.position().map_or(line, |p| p.line());
-            match check_row(&record, header.len(), ngrid, &expected, &done) {
+            match check_row(&self.spec, &record, header.len(), &expected, &done) {
                 Ok(key) => {
                     done.insert(key);
                     good.rows.push(record.clone());
@@ -407,7 +451,7 @@ impl SweepFolder {
                 .flexible(true)
                 .from_reader(tclean.as_bytes());
             for r in rdr.records().flatten() {
-                let key: Vec<String> = r.iter().take(5 + ngrid).map(str::to_string).collect();
+                let key: Vec<String> = r.iter().take(key_len).map(str::to_string).collect();
                 if r.len() == theader.len() && done.contains(&key) && seen.insert(key) {
                     tgood.rows.push(r);
                 }
@@ -430,13 +474,14 @@ impl SweepFolder {
     where
         P: Fn(Progress) + Sync,
     {
+        let rows: RowMaker<'_> = self.spec.row_maker()?;
         self.run_with(
-            |episodes, done| run_streaming(episodes, jobs, |k, r| done(k, FinishedRow::of(k, r))),
+            |episodes, done| run_streaming(episodes, jobs, |k, r| done(k, rows(k, r))),
             progress,
         )
     }
 
-    /// Runs what is missing through `exec`, then finalises as [`SweepFolder::run`] does.
+    /// Runs what is missing through `exec`, then finalises as [`Folder::run`] does.
     /// `exec` is handed the pending episodes and calls `done` once for each finished one (from
     /// any thread, in any order); each row is appended and flushed as it comes. A row that is
     /// not of a pending episode, or pending episodes that never came back, are an error and
@@ -475,7 +520,7 @@ impl SweepFolder {
                 .map(csv::Writer::from_writer)
                 .map_err(|e| LabError::io(p, format!("cannot open: {e}")))
         };
-        let ngrid = self.spec.grid.len();
+        let key_len = self.spec.key_len();
         let waiting: BTreeSet<Vec<String>> = episodes.iter().map(|(k, _)| k.fields()).collect();
         let files = Mutex::new((open(&partial)?, open(&timings_partial)?, waiting));
         let write_error: Mutex<Option<String>> = Mutex::new(None);
@@ -490,13 +535,7 @@ impl SweepFolder {
             let Ok(mut g) = files.lock() else { return };
             let (ep, ti, waiting) = &mut *g;
             let key = k.fields();
-            let row_key: Vec<String> = row
-                .episode
-                .iter()
-                .skip(1)
-                .take(5 + ngrid)
-                .cloned()
-                .collect();
+            let row_key: Vec<String> = row.episode.iter().skip(1).take(key_len).cloned().collect();
             if row_key != key || !waiting.remove(&key) {
                 fail(format!(
                     "a row for {} that is not a pending episode of this sweep",
@@ -537,7 +576,7 @@ impl SweepFolder {
     /// marks the folder finished), and only then removes them: a kill at any moment leaves
     /// either the partial files whole or the finished files whole.
     pub fn finalise(&self) -> Result<(), LabError> {
-        let key_fields = 5 + self.spec.grid.len();
+        let key_fields = self.spec.key_len();
         write_sorted(
             Table::read(&self.dir.join(TIMINGS_PARTIAL))?,
             &self.dir.join(TIMINGS),
@@ -557,6 +596,15 @@ impl SweepFolder {
         for f in [PARTIAL, TIMINGS_PARTIAL] {
             let _ = std::fs::remove_file(self.dir.join(f));
         }
+    }
+}
+
+impl SweepFolder {
+    /// The same folder with `plugins` to resolve its strategy and topology names (a folder
+    /// opened from disk knows only forage's own; a plugin sweep is resumed with its plugins).
+    pub fn with_plugins(mut self, plugins: Plugins) -> SweepFolder {
+        self.spec.plugins = plugins;
+        self
     }
 
     /// Ranks the finished sweep and writes the Borda files; returns the Markdown.
@@ -620,11 +668,31 @@ pub fn default_dir() -> PathBuf {
     ))
 }
 
-fn read_grid(dir: &Path, hint: &str) -> Result<GridSpec, LabError> {
+fn read_grid<G: SweepGrid>(dir: &Path, hint: &str) -> Result<G, LabError> {
     let p = dir.join(GRID);
     let text = std::fs::read_to_string(&p)
         .map_err(|_| LabError::folder(&p, format!("cannot read ({hint})")))?;
     serde_json::from_str(&text).map_err(|_| LabError::folder(&p, "not a forage grid.json"))
+}
+
+/// Whether the folder `dir` holds a sweep of the grid `G` (its `grid.json` reads as one).
+pub fn holds<G: SweepGrid>(dir: &Path) -> bool {
+    read_grid::<G>(dir, "").is_ok()
+}
+
+/// The recorded copy `name` of the folder `dir`, checked against the journal's `hash`.
+fn read_copy(dir: &Path, name: &str, what: &str, hash: &str) -> Result<String, LabError> {
+    let copy = dir.join(name);
+    let text = std::fs::read_to_string(&copy).map_err(|_| {
+        LabError::folder(&copy, format!("missing: the folder's {what} copy is gone"))
+    })?;
+    if text_hash(&text) != hash {
+        return Err(LabError::folder(
+            &copy,
+            format!("does not hold the text the journal recorded ({hash}); the folder was altered"),
+        ));
+    }
+    Ok(text)
 }
 
 /// The first record of CSV text (empty for empty text): a file's header, read without the
@@ -685,6 +753,23 @@ pub fn merge_with(
 ) -> Result<String, LabError> {
     crate::limits::check_bootstrap(bootstrap)?;
     crate::limits::check_points(points)?;
+    join(
+        dirs,
+        out,
+        |d| Ok(SweepFolder::open(d, None)?.with_plugins(plugins.clone())),
+        |merged| rank_and_write(merged.dir(), merged.spec(), bootstrap, points),
+    )
+}
+
+/// Joins the finished shard folders `dirs` of one sweep (each opened by `open`) into the sweep
+/// folder `out`, then calls `report` on the joined folder and returns what it returns. The
+/// refusals and guarantees of [`merge`], for any grid: a failure leaves no output.
+pub fn join<G, O, R>(dirs: &[PathBuf], out: &Path, open: O, report: R) -> Result<String, LabError>
+where
+    G: SweepGrid,
+    O: Fn(&Path) -> Result<Folder<G>, LabError>,
+    R: FnOnce(&Folder<G>) -> Result<String, LabError>,
+{
     let real = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
     let mut seen = BTreeSet::new();
     for d in dirs {
@@ -710,10 +795,10 @@ pub fn merge_with(
     let first = dirs
         .first()
         .ok_or_else(|| LabError::folder(out, "merge: no folders given"))?;
-    let folder = SweepFolder::open(first, None)?.with_plugins(plugins.clone());
+    let folder = open(first)?;
     let spec = folder.spec().clone();
     let journal = folder.journal().clone();
-    let ngrid = spec.grid.len();
+    let key_len = spec.key_len();
     let cells: BTreeMap<Vec<String>, String> = spec
         .episodes()?
         .iter()
@@ -725,7 +810,7 @@ pub fn merge_with(
     );
     let mut held: BTreeMap<Vec<String>, String> = BTreeMap::new();
     for d in dirs {
-        let f = SweepFolder::open(d, None)?.with_plugins(plugins.clone());
+        let f = open(d)?;
         if f.spec() != &spec {
             return Err(LabError::folder(
                 &d.join(GRID),
@@ -736,11 +821,14 @@ pub fn merge_with(
             ));
         }
         let j = f.journal();
-        if (j.ranking != journal.ranking) || j.scenario_hash != journal.scenario_hash {
+        if (j.ranking != journal.ranking)
+            || j.scenario_hash != journal.scenario_hash
+            || j.curves_hash != journal.curves_hash
+        {
             return Err(LabError::folder(
                 &d.join(JOURNAL),
                 format!(
-                    "a shard of another sweep (its ranking or scenario differs from {})",
+                    "a shard of another sweep (its ranking, scenario or curves differ from {})",
                     first.display()
                 ),
             ));
@@ -764,13 +852,14 @@ pub fn merge_with(
             if file == EPISODES {
                 for (i, r) in t.rows.iter().enumerate() {
                     let line = i + 2;
-                    let key = row_key(r, ngrid);
+                    let key: Vec<String> =
+                        r.iter().skip(1).take(key_len).map(str::to_string).collect();
                     let bad = |why: &str| {
                         LabError::folder(&p, format!("line {line}: {why}; nothing was merged"))
                     };
                     match cells.get(&key) {
                         None => return Err(bad("not a cell of the recorded grid")),
-                        Some(seed) if r.get(6 + ngrid) != Some(seed.as_str()) => {
+                        Some(seed) if r.get(1 + key_len) != Some(seed.as_str()) => {
                             return Err(bad("a seed other than the cell's paired seed"));
                         }
                         Some(_) => {}
@@ -797,22 +886,32 @@ pub fn merge_with(
     let write = || -> Result<String, LabError> {
         std::fs::create_dir_all(out)
             .map_err(|e| LabError::io(out, format!("cannot create: {e}")))?;
-        write_sorted(episodes, &out.join(EPISODES), 5 + ngrid)?;
-        write_sorted(timings, &out.join(TIMINGS), 5 + ngrid)?;
+        write_sorted(episodes, &out.join(EPISODES), key_len)?;
+        write_sorted(timings, &out.join(TIMINGS), key_len)?;
         let merged = Journal {
             shard: None,
             ..journal.clone()
         };
         let json = serde_json::to_string_pretty(&merged).map_err(|e| LabError::io(out, e))?;
         write_atomic(&out.join(JOURNAL), json.as_bytes())?;
-        for f in [SCENARIO_COPY, "scenario.toml", "provenance.txt"] {
+        for f in [
+            SCENARIO_COPY,
+            CURVES_COPY,
+            "scenario.toml",
+            "provenance.txt",
+        ] {
             if let Ok(t) = std::fs::read(first.join(f)) {
                 write_atomic(&out.join(f), &t)?;
             }
         }
         let json = serde_json::to_string_pretty(&spec).map_err(|e| LabError::io(out, e))?;
         write_atomic(&out.join(GRID), json.as_bytes())?;
-        rank_and_write(out, &spec, bootstrap, points)
+        report(&Folder {
+            dir: out.to_path_buf(),
+            spec: spec.clone(),
+            shard: None,
+            journal: merged,
+        })
     };
     write().inspect_err(|_| {
         if made {

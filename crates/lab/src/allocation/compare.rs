@@ -5,34 +5,13 @@
 //! nearest distribution within one SE of the best; median and mean over replicates), the
 //! settling period of the marginal utilities, and messages; Welch t-tests of each
 //! configuration against the best and of each structure pair within a strategy (not for D,
-//! whose structures give the same trajectories).
+//! whose structures give the same trajectories). The plan and its episodes are
+//! `compare_plan.rs`; this file measures an episode and reports the configurations.
 
-use forage_core::allocation::{AllocationSummary, PeriodRow};
-use forage_core::{EpisodeConfig, Scenario, StrategySpec, TopologySpec};
+use forage_core::allocation::PeriodRow;
 
-use super::curves::{CurveKey, Curves};
-use super::optimum::{Distribution, Optimum, distance, optimum, regions_for};
-use crate::error::LabError;
+use super::optimum::{Distribution, Optimum, distance};
 use crate::stats::welch_t;
-
-/// What to compare.
-#[derive(Clone, Debug)]
-pub struct ComparePlan {
-    /// Built-in allocation scenario name or path.
-    pub scenario: String,
-    /// `key=value` overrides.
-    pub set: Vec<String>,
-    /// Strategy names (allocation strategies).
-    pub strategies: Vec<String>,
-    /// Structure names.
-    pub topologies: Vec<String>,
-    /// Replicates per configuration.
-    pub reps: u64,
-    /// Base seed.
-    pub seed: u64,
-    /// Episode length (the scenario's when `None`).
-    pub steps: Option<u64>,
-}
 
 /// One configuration's measures over its replicates.
 #[derive(Clone, Debug)]
@@ -108,98 +87,6 @@ pub fn settling_period(periods: &[PeriodRow]) -> Option<u64> {
         }
     }
     first.map(|k| periods[k].period)
-}
-
-/// Runs the comparison of `plan` against the optimum of `curves` (rates of the scenario) on
-/// `jobs` threads, calling `done(k, total)` as episodes finish.
-pub fn run_compare(
-    plan: &ComparePlan,
-    curves: &Curves,
-    curves_source: &str,
-    jobs: usize,
-    done: impl Fn(usize, usize) + Sync,
-) -> Result<Comparison, LabError> {
-    crate::limits::check_reps(plan.reps)?;
-    let mut sc = Scenario::load(&plan.scenario, &plan.set)?;
-    super::apply_reference(&mut sc, curves)?;
-    if sc.model != forage_core::scenario::ModelKind::Allocation {
-        return Err(LabError::invalid(
-            "scenario",
-            format!("{} is a task-partitioning scenario", plan.scenario),
-            "an allocation scenario (allocation-small, allocation-large)",
-        ));
-    }
-    let keys: Vec<CurveKey> = sc
-        .allocation
-        .rates
-        .iter()
-        .map(|&r| CurveKey::Rate(r))
-        .collect();
-    let regions = regions_for(curves, &keys, sc.robots)?;
-    let opt = optimum(&regions, sc.robots)?;
-    let near: Vec<Distribution> = opt.near.iter().map(|s| s.distribution.clone()).collect();
-    let mut configs = Vec::new();
-    let mut labels = Vec::new();
-    for s in &plan.strategies {
-        let spec: StrategySpec = s.parse().map_err(|e: forage_decision::UnknownStrategy| {
-            LabError::invalid(
-                "strategies",
-                e.to_string(),
-                forage_core::AllocationKind::allowed(),
-            )
-        })?;
-        for t in &plan.topologies {
-            let topology: TopologySpec = t.parse().map_err(|e: forage_comms::CommsError| {
-                LabError::invalid("topologies", e.to_string(), TopologySpec::NAMES.join(", "))
-            })?;
-            labels.push((spec.name().to_string(), topology.to_string()));
-            for rep in 0..plan.reps {
-                let seed = forage_core::rng::paired_seed(
-                    plan.seed,
-                    &sc.name,
-                    "allocation",
-                    sc.robots,
-                    rep,
-                );
-                let mut cfg = EpisodeConfig::new(sc.clone(), spec.clone(), &sc.challenge, seed);
-                cfg.topology = topology.clone();
-                cfg.steps = plan.steps;
-                configs.push(cfg);
-            }
-        }
-    }
-    crate::limits::check_grid_size(labels.len() as u128, plan.reps)?;
-    let total = configs.len();
-    let results = crate::batch::run_all_with(configs, jobs, |k| done(k, total))?;
-    let reps = plan.reps as usize;
-    let rows = labels
-        .into_iter()
-        .zip(results.chunks(reps))
-        .map(|((strategy, topology), rs)| {
-            let al: Vec<&AllocationSummary> =
-                rs.iter().filter_map(|r| r.allocation.as_ref()).collect();
-            ConfigRow {
-                strategy,
-                topology,
-                delivered: rs.iter().map(|r| r.summary.delivered as f64).collect(),
-                travels: al.iter().map(|a| a.travels as f64).collect(),
-                distance: al
-                    .iter()
-                    .map(|a| final_distance(&a.periods, &near))
-                    .collect(),
-                settling: al.iter().map(|a| settling_period(&a.periods)).collect(),
-                messages: rs.iter().map(|r| r.summary.messages_sent as f64).collect(),
-            }
-        })
-        .collect();
-    Ok(Comparison {
-        scenario: sc.name.clone(),
-        robots: sc.robots,
-        rates: sc.allocation.rates.clone(),
-        optimum: opt,
-        curves_source: curves_source.to_string(),
-        rows,
-    })
 }
 
 fn mean_sd(xs: &[f64]) -> (f64, f64) {

@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::journal::{Ranking, ResumeRequest};
+use crate::sweep::row_key;
 
 /// A fresh, empty temporary folder for one test.
 fn tmp(name: &str) -> PathBuf {
@@ -233,6 +234,7 @@ fn a_resume_uses_the_recorded_values_and_refuses_others() {
         out: o,
         bootstrap: b,
         points: p,
+        curves: None,
     };
     assert!(
         f.check_resume(&req(Some(50), Some(&[2.0, 1.0][..]), Some(&d)))

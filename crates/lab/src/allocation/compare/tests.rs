@@ -1,6 +1,8 @@
 //! The comparison's per-episode measures against hand-computed values.
 
 use super::*;
+use crate::allocation::CurveKey;
+use forage_core::{EpisodeConfig, Scenario};
 
 fn row(period: u64, robots: [u32; 3], marginal: Option<[f64; 3]>) -> PeriodRow {
     PeriodRow {

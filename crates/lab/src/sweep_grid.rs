@@ -1,0 +1,81 @@
+//! What a sweep folder runs (`sweep_folder::Folder`): a grid of episodes with paired seeds and
+//! the row layout of its `episodes.csv`. The partition sweep's `GridSpec` (Borda files) and the
+//! task-allocation comparison's `ComparePlan` (`allocation.md` / `allocation.csv`) are two; the
+//! folder's journal, lock, resume, shards and merge are the same for both.
+//!
+//! A row is the scenario, the episode's [`SweepKey`] fields, its seed, then the grid's measures;
+//! a resume checks the first three against the grid and the measures with
+//! [`SweepGrid::check_measures`].
+
+use forage_core::{EpisodeConfig, EpisodeResult, Scenario};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::error::LabError;
+use crate::sweep::SweepKey;
+
+/// One finished episode as the folder records it: its `episodes.csv` and `timings.csv` rows
+/// (pre-formatted fields). What another process sends back for one cell of a sweep.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FinishedRow {
+    /// The `episodes.csv` row.
+    pub episode: Vec<String>,
+    /// The `timings.csv` row.
+    pub timing: Vec<String>,
+}
+
+/// Turns a finished episode into its rows.
+pub type RowMaker<'a> = Box<dyn Fn(&SweepKey, &EpisodeResult) -> FinishedRow + Send + Sync + 'a>;
+
+/// A grid a sweep folder can run, resume, shard and merge (saved as its `grid.json`).
+pub trait SweepGrid: Clone + PartialEq + std::fmt::Debug + Serialize + DeserializeOwned {
+    /// The scenario as the grid names it (built-in name or path).
+    fn scenario(&self) -> &str;
+
+    /// The scenario text to run instead of loading [`scenario`](SweepGrid::scenario)
+    /// (source name, text): a resumed sweep runs from the copy its folder recorded.
+    fn scenario_text(&self) -> Option<&(String, String)>;
+
+    /// Runs from this scenario text (source name, text).
+    fn set_scenario_text(&mut self, source_text: (String, String));
+
+    /// The scenario in force for the first cell (written as the folder's `scenario.toml`).
+    fn scenario_in_force(&self) -> Result<Scenario, LabError>;
+
+    /// Checks every cell as an episode (built, not run), so that a bad value is refused
+    /// before a folder is made.
+    fn validate_cells(&self) -> Result<(), LabError>;
+
+    /// Every episode of the grid with its key, sorted by key: shards slice this order.
+    fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError>;
+
+    /// The header of `episodes.csv`.
+    fn episode_columns(&self) -> Vec<String>;
+
+    /// The header of `timings.csv`.
+    fn timing_columns(&self) -> Vec<String>;
+
+    /// How many key fields follow the scenario column of a row (`SweepKey::fields`).
+    fn key_len(&self) -> usize;
+
+    /// What turns a finished episode of this grid into its rows (made once per run).
+    fn row_maker(&self) -> Result<RowMaker<'_>, LabError>;
+
+    /// Checks a row's measure fields (after the seed); `Err` says why it is dropped.
+    fn check_measures(&self, measures: &[&str]) -> Result<(), &'static str>;
+
+    /// A file beside the scenario that defines the result (the allocation comparison's
+    /// curves): (source name, text), recorded in the journal with a copy when the folder is
+    /// made. `None`: the grid has none.
+    fn curves_input(&self) -> Result<Option<(String, String)>, LabError> {
+        Ok(None)
+    }
+
+    /// Runs from the recorded copy of the curves (source name, text).
+    fn set_curves_text(&mut self, _source_text: (String, String)) {}
+}
+
+/// Whether a measure field is a finite number.
+pub fn finite(f: &str) -> bool {
+    f.parse::<f64>().is_ok_and(f64::is_finite)
+}
