@@ -185,16 +185,20 @@ fn a_blocked_hallway_ends_in_a_turn_back_not_a_stuck_robot() {
 }
 
 /// Over 100,000 crowded steps (32 robots; the move strategy sending 3 robots per room every
-/// period, and each learning strategy family): robots conserved and each in one room or
-/// hallway, objects conserved (the sources' first objects + produced = delivered + carried +
-/// waiting in sources), no wall penetration beyond 3 mm.
+/// period, and every learning strategy, with and without switching links): robots conserved
+/// and each in one room or hallway, objects conserved (the sources' first objects + produced
+/// = delivered + carried + waiting in sources), no wall penetration beyond 3 mm.
 #[test]
 fn robots_and_objects_are_conserved_over_100000_crowded_steps() {
-    // The least travels each should make (SS-TAM barely moves: docs/allocation.md).
+    // The least travels each should make (SS and SS-TAM barely move: docs/allocation.md).
     for (kind, steps, least) in [
         (AllocationKind::Move, 100_000, 100),
         (AllocationKind::D, 100_000, 10),
+        (AllocationKind::Ss, 100_000, 1),
+        (AllocationKind::SsS, 100_000, 1),
+        (AllocationKind::SsTam, 100_000, 1),
         (AllocationKind::SsTamS, 100_000, 1),
+        (AllocationKind::P, 100_000, 10),
         (AllocationKind::PS, 100_000, 10),
     ] {
         let steps_key = format!("steps={steps}");
