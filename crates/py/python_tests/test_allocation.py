@@ -4,6 +4,7 @@ scenarios returns the rooms, travels and periods, and refuses a strategy of the 
 import pytest
 
 import forage
+from conftest import run_cli
 
 
 def test_run_allocation_small_gives_rooms_travels_and_periods():
@@ -55,6 +56,48 @@ def test_an_allocation_sweep_compares_strategies_and_structures():
     assert d["delivered"].nunique() == 1 and d["travels"].nunique() == 1
     assert (s.episodes["distance"] >= 0).all()
     assert "Optimum" in s.markdown
+
+
+ALLOC = dict(scenario="allocation-small", strategies=["d", "p"], topologies=["ring", "full"],
+             reps=2, steps=2000)
+
+
+def _interrupt(folder, keep):
+    """A finished allocation folder put back to `keep` episodes done, the next one torn."""
+    for done, partial in (("episodes.csv", "episodes.partial.csv"),
+                          ("timings.csv", "timings.partial.csv")):
+        lines = (folder / done).read_text().splitlines()
+        text = "\n".join(lines[:keep + 1]) + "\n" + lines[keep + 1][:10]
+        (folder / partial).write_text(text)
+        (folder / done).unlink()
+    for f in ("allocation.md", "allocation.csv"):
+        (folder / f).unlink()
+
+
+def test_an_allocation_sweep_resumes_its_folder_to_the_same_bytes(tmp_path, cli):
+    a = tmp_path / "a"
+    whole = forage.sweep(**ALLOC, out=str(a))
+    assert whole.dir == str(a) and whole.ran == 8
+    want = {f: (a / f).read_text() for f in ("episodes.csv", "allocation.md", "allocation.csv")}
+    assert whole.markdown == want["allocation.md"]
+    _interrupt(a, 3)
+    again = forage.sweep(out=str(a), resume=True)
+    assert again.ran == 5
+    assert {f: (a / f).read_text() for f in want} == want
+    assert again.episodes.equals(whole.episodes)
+    # The CLI resumes a folder Python began, to the same bytes.
+    _interrupt(a, 5)
+    run_cli(cli, "sweep", "--resume", str(a), "--quiet")
+    assert {f: (a / f).read_text() for f in want} == want
+    # A keyword that disagrees with the folder is refused by name; nothing runs.
+    _interrupt(a, 6)
+    with pytest.raises(forage.ForageError) as e:
+        forage.sweep(out=str(a), resume=True, reps=3)
+    assert e.value.key == "reps"
+    assert not (a / "allocation.md").exists()
+    with pytest.raises(forage.ForageError) as e:
+        forage.sweep(**ALLOC, out=str(a))
+    assert "resume" in str(e.value)
 
 
 def test_an_allocation_sweep_refuses_partition_keywords():

@@ -1,56 +1,102 @@
 //! The task-allocation comparison from Python (`forage.sweep(scenario="allocation-small")`):
-//! forage-lab's `allocation::run_compare`, one row per episode, the optimum it measured to.
+//! forage-lab's `AllocationFolder` (the sweep folder `forage-cli sweep` writes, created or
+//! resumed), one row per episode, the optimum it measured to.
 
 use std::path::PathBuf;
 
-use forage_lab::allocation::{ComparePlan, read_curves, reference_curves, run_compare};
+use forage_lab::allocation::{AllocationFolder, ComparePlan};
+use forage_lab::journal::ResumeRequest;
+use forage_lab::sweep_folder::provenance;
 use pyo3::prelude::*;
 use serde_json::json;
 
-use crate::errors::{Ctx, lab_error};
+use crate::errors::{Ctx, forage_error, lab_error};
 use crate::json::from_json;
 
-/// Runs the comparison; returns {optimum, near, curves, rows: [{strategy, topology, rep,
-/// delivered, travels, distance, settling, messages}]}.
+/// Runs the comparison in the sweep folder `out` (created from the plan, or with `resume`
+/// continued; the grid keywords given, the others `None`, must then agree with the folder's);
+/// returns {optimum, near, curves, ran, markdown, rows: [{strategy, topology, rep, delivered,
+/// travels, distance, settling, messages}]}.
 #[pyfunction]
-#[pyo3(signature = (scenario, set, strategies, topologies, reps, seed, steps, jobs, curves))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (scenario, set, strategies, topologies, reps, seed, steps, jobs, curves, out, resume, command))]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "mirrors the keyword arguments of forage.sweep"
+)]
 pub fn allocation_sweep<'py>(
     py: Python<'py>,
-    scenario: String,
-    set: Vec<String>,
-    strategies: Vec<String>,
-    topologies: Vec<String>,
-    reps: u64,
-    seed: u64,
+    scenario: Option<String>,
+    set: Option<Vec<String>>,
+    strategies: Option<Vec<String>>,
+    topologies: Option<Vec<String>>,
+    reps: Option<u64>,
+    seed: Option<u64>,
     steps: Option<u64>,
     jobs: usize,
     curves: Option<PathBuf>,
+    out: PathBuf,
+    resume: bool,
+    command: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let set_given = set.is_some();
+    let set = set.unwrap_or_default();
     let ctx = Ctx::set(&set);
-    let (c, source) = match &curves {
-        Some(p) => (
-            read_curves(p).map_err(|e| lab_error(py, &e, ctx, "curves"))?,
-            p.display().to_string(),
-        ),
-        None => (
-            reference_curves().map_err(|e| lab_error(py, &e, ctx, "curves"))?,
-            forage_lab::allocation::REFERENCE_CURVES_NAME.to_string(),
-        ),
-    };
-    let plan = ComparePlan {
-        scenario,
+    forage_lab::limits::check_jobs(jobs).map_err(|e| lab_error(py, &e, ctx, "jobs"))?;
+    let thesis = ComparePlan::thesis(scenario.as_deref().unwrap_or_default());
+    let mine = ComparePlan {
         set: set.clone(),
-        strategies,
-        topologies,
-        reps,
-        seed,
+        strategies: strategies.clone().unwrap_or(thesis.strategies.clone()),
+        topologies: topologies.clone().unwrap_or(thesis.topologies.clone()),
+        reps: reps.unwrap_or(thesis.reps),
+        seed: seed.unwrap_or(thesis.seed),
         steps,
+        curves: curves.clone(),
+        ..thesis
     };
-    forage_lab::limits::check_jobs(jobs).map_err(|e| lab_error(py, &e, ctx, "out"))?;
-    let cmp = py
-        .detach(|| run_compare(&plan, &c, &source, jobs, |_, _| {}))
-        .map_err(|e| lab_error(py, &e, Ctx::set(&set), "curves"))?;
+    let folder = if resume {
+        let f = AllocationFolder::open(&out, None).map_err(|e| lab_error(py, &e, ctx, "out"))?;
+        f.check_resume(&ResumeRequest {
+            curves: curves.as_deref(),
+            ..ResumeRequest::default()
+        })
+        .map_err(|e| lab_error(py, &e, ctx, "out"))?;
+        let given = [
+            ("scenario", scenario.is_some()),
+            ("set", set_given),
+            ("strategies", strategies.is_some()),
+            ("topologies", topologies.is_some()),
+            ("reps", reps.is_some()),
+            ("seed", seed.is_some()),
+            ("steps", steps.is_some()),
+        ];
+        let saved = f.spec();
+        let mine = ComparePlan {
+            scenario: scenario.unwrap_or_else(|| saved.scenario.clone()),
+            ..mine
+        };
+        let differ = mine.differing_fields(saved);
+        if let Some((k, _)) = given.iter().find(|(k, g)| *g && differ.contains(k)) {
+            return Err(forage_error(
+                py,
+                &format!(
+                    "{k}: differs from the grid saved in {}/grid.json; give none of the grid keywords, or the same values",
+                    out.display()
+                ),
+                k,
+                Vec::new(),
+            ));
+        }
+        f
+    } else {
+        AllocationFolder::create(&out, mine, None, command, &provenance())
+            .map_err(|e| lab_error(py, &e, ctx, "out"))?
+    };
+    let (ran, cmp) = py
+        .detach(|| {
+            let ran = folder.run(jobs, |_| {})?;
+            folder.report().map(|c| (ran, c))
+        })
+        .map_err(|e| lab_error(py, &e, ctx, "out"))?;
     let mut rows = Vec::new();
     for r in &cmp.rows {
         for k in 0..r.delivered.len() {
@@ -60,7 +106,7 @@ pub fn allocation_sweep<'py>(
                 "rep": k,
                 "delivered": r.delivered[k],
                 "travels": r.travels.get(k),
-                "distance": r.distance.get(k),
+                "distance": r.distance.get(k).filter(|d| d.is_finite()),
                 "settling": r.settling.get(k).copied().flatten(),
                 "messages": r.messages[k],
             }));
@@ -77,9 +123,16 @@ pub fn allocation_sweep<'py>(
             "optimum_total": o.best.total,
             "optimum_se": o.se,
             "near": o.near.iter().map(|s| s.distribution.clone()).collect::<Vec<_>>(),
-            "curves": source,
+            "curves": cmp.curves_source,
+            "ran": ran,
             "rows": rows,
             "markdown": cmp.markdown(),
         }),
     )
+}
+
+/// Whether the folder `out` holds an allocation sweep (its `grid.json` is a comparison plan).
+#[pyfunction]
+pub fn is_allocation_folder(out: PathBuf) -> bool {
+    forage_lab::sweep_folder::holds::<ComparePlan>(&out)
 }

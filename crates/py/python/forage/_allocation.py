@@ -5,6 +5,7 @@ an `AllocationSweep`."""
 from __future__ import annotations
 
 import os
+import tempfile
 from typing import Any, Dict, List, Optional, Sequence
 
 from . import _args, _native
@@ -21,7 +22,8 @@ class AllocationSweep:
     one SE of the optimum, mean over the last three periods; `settling` period or NaN;
     `messages`), `.table()` (per configuration: means and sds), `.optimum` (the best
     distribution), `.near` (every one within one SE), `.curves` (where the curves came from),
-    `.markdown` (the report `forage-cli sweep` writes as `allocation.md`)."""
+    `.markdown` (the report `forage-cli sweep` writes as `allocation.md`), `.dir` (the sweep
+    folder, None for a temporary one), `.ran` (the episodes run, fewer on a resume)."""
 
     def __init__(self, r: Dict[str, Any]):
         import pandas as pd
@@ -34,6 +36,8 @@ class AllocationSweep:
         self.near = [list(d) for d in r["near"]]
         self.curves = r["curves"]
         self.markdown = r["markdown"]
+        self.ran = r["ran"]
+        self.dir: Optional[str] = None
 
     def table(self):
         """Per configuration (in the order run): n, and the mean and sd of delivered, travels,
@@ -60,23 +64,45 @@ def is_allocation(scenario: Optional[str], overrides: List[str]) -> bool:
     return any(k == "model" and v == "allocation" for k, v, _ in keys)
 
 
-def sweep(scenario: str, strategies: Any, topologies: Any, reps: Any, seed: Any, steps: Any,
-          overrides: List[str], jobs: int, curves: Optional[str], out: Optional[str]) -> AllocationSweep:
-    """Runs the comparison (`forage.sweep` with an allocation scenario)."""
-    strategies = list(STRATEGIES) if strategies is None else _args.texts("strategies", strategies)
-    topologies = list(TOPOLOGIES) if topologies is None else _args.texts("topologies", topologies)
-    reps = _args.integer("reps", 30 if reps is None else reps, 1, 100_000)
-    seed = _args.integer("seed", 1 if seed is None else seed)
+def sweep(scenario: Optional[str], strategies: Any, topologies: Any, reps: Any, seed: Any,
+          steps: Any, set: Any, jobs: int, curves: Optional[str], out: Optional[str],
+          resume: bool) -> AllocationSweep:
+    """Runs the comparison (`forage.sweep` with an allocation scenario, or `resume=True` on an
+    allocation sweep folder) in the sweep folder `out` (None: a temporary one), the folder
+    `forage-cli sweep` writes: `resume=True` runs only the missing episodes, and the grid
+    keywords given must agree with the folder's."""
+    given = {k: v for k, v in dict(scenario=scenario, strategies=strategies,
+                                    topologies=topologies, reps=reps, seed=seed, steps=steps,
+                                    set=set, curves=curves).items() if v is not None}
+    strategies = None if strategies is None else _args.texts("strategies", strategies)
+    topologies = None if topologies is None else _args.texts("topologies", topologies)
+    reps = _args.integer("reps", reps, 1, 100_000, none=True)
+    seed = _args.integer("seed", seed, none=True)
     steps = _args.integer("steps", steps, 1, _args.U64, none=True)
+    overrides = None if set is None else _args.overrides(set)
     curves = _args.path("curves", curves)
-    r = _native.allocation_sweep(scenario, overrides, strategies, topologies, reps, seed, steps,
-                                 jobs, curves)
+    out = _args.path("out", out)
+    if resume and out is None:
+        raise ForageError("out: resume=True needs the folder of the sweep to continue", "out",
+                          ["a sweep folder"])
+    if not resume:
+        strategies = list(STRATEGIES) if strategies is None else strategies
+        topologies = list(TOPOLOGIES) if topologies is None else topologies
+    command = "forage.sweep(" + ", ".join(f"{k}={v!r}" for k, v in given.items()) + ")"
+    tmp = None
+    if out is None:
+        tmp = tempfile.TemporaryDirectory(prefix="forage-allocation-")
+        folder = os.path.join(tmp.name, "sweep")
+    else:
+        folder = out
+    try:
+        r = _native.allocation_sweep(scenario, overrides, strategies, topologies, reps, seed,
+                                     steps, jobs, curves, folder, bool(resume), command)
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
     result = AllocationSweep(r)
-    if out is not None:
-        os.makedirs(out, exist_ok=True)
-        result.table().to_csv(os.path.join(out, "allocation-table.csv"), index=False)
-        with open(os.path.join(out, "allocation.md"), "w") as f:
-            f.write(result.markdown)
+    result.dir = out
     return result
 
 
@@ -85,9 +111,7 @@ def refuse_partition_keywords(given: Dict[str, Any]) -> None:
     for k in ("robots", "challenges", "grid", "baselines", "bootstrap", "points", "executor",
               "timeseries_every"):
         if given.get(k) not in (None, False):
-            raise ForageError(f"{k}: not available for an allocation sweep yet", k,
+            raise ForageError(f"{k}: not available for an allocation sweep", k,
                               ["strategies", "topologies", "reps", "seed", "steps", "set",
-                               "jobs", "curves", "out"])
-    if given.get("resume"):
-        raise ForageError("resume: not available for an allocation sweep yet", "resume",
-                          ["False"])
+                               "jobs", "curves", "out", "resume"])
+

@@ -143,21 +143,23 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
     An allocation `scenario` (allocation-small, allocation-large) runs the task-allocation
     comparison instead and returns a `forage.AllocationSweep`: `strategies` (default the
     thesis's d, ss, ss-s, ss-tam, ss-tam-s, p, p-s) x `topologies` (full, regular:3, ring) x
-    `reps` (30), against the optimum of `curves` (default the built-in reference curves).
+    `reps` (30), against the optimum of `curves` (default the built-in reference curves), in
+    the same kind of sweep folder as `forage-cli sweep --scenario allocation-small` (`out`,
+    `resume=True` as above; the folder holds `allocation.md` and `allocation.csv`).
     """
     import pandas as pd
 
     from . import _allocation
 
-    if scenario is not None and _allocation.is_allocation(scenario, _args.overrides(set)):
+    if (_allocation.is_allocation(scenario, _args.overrides(set)) if not resume
+            else out is not None and _native.is_allocation_folder(_args.path("out", out))):
         _allocation.refuse_partition_keywords(dict(
             robots=robots, challenges=challenges, grid=grid, baselines=baselines,
             bootstrap=bootstrap, points=points, executor=executor,
-            timeseries_every=timeseries_every, resume=resume))
-        return _allocation.sweep(scenario, strategies, topologies, reps, seed, steps,
-                                 _args.overrides(set),
+            timeseries_every=timeseries_every))
+        return _allocation.sweep(scenario, strategies, topologies, reps, seed, steps, set,
                                  _args.integer("jobs", jobs, 0, 4096, none=True) or 0, curves,
-                                 _args.path("out", out))
+                                 out, bool(resume))
 
     given = {k: v for k, v in dict(strategies=strategies, topologies=topologies, robots=robots,
                                     challenges=challenges, reps=reps, seed=seed, grid=grid,
