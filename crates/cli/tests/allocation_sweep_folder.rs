@@ -293,7 +293,7 @@ fn a_mismatched_allocation_resume_is_refused() {
         &["sweep", "--resume", "r", "--bootstrap", "50"],
         &["--bootstrap"],
     );
-    let other = curves.replacen("\n", "\n", 1) + "\n";
+    let other = curves.clone() + "\n";
     std::fs::write(dir.join("other.csv"), other).unwrap();
     refused(
         &["sweep", "--resume", "r", "--curves", "other.csv"],
