@@ -471,3 +471,6 @@ pub fn merge_allocation(dirs: &[PathBuf], out: &Path) -> Result<String, LabError
         |f| f.report().map(|c| c.markdown()),
     )
 }
+
+#[cfg(test)]
+mod tests;

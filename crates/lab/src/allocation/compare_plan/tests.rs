@@ -1,0 +1,93 @@
+//! The comparison as a sweep grid: paired seeds, the row checks of a resume, the report read
+//! back from the rows of a folder.
+
+use super::*;
+
+fn plan() -> ComparePlan {
+    ComparePlan {
+        strategies: vec!["d".into(), "p".into()],
+        topologies: vec!["ring".into(), "full".into()],
+        reps: 2,
+        steps: Some(2000),
+        ..ComparePlan::thesis("allocation-small")
+    }
+}
+
+#[test]
+fn replicate_k_has_one_seed_in_every_configuration_and_keys_are_sorted() {
+    let eps = plan().episodes().expect("episodes");
+    assert_eq!(eps.len(), 8);
+    let keys: Vec<&SweepKey> = eps.iter().map(|(k, _)| k).collect();
+    assert!(
+        keys.windows(2).all(|w| w[0] < w[1]),
+        "sorted, no duplicates"
+    );
+    for rep in 0..2 {
+        let seeds: BTreeMap<u64, ()> = eps
+            .iter()
+            .filter(|(k, _)| k.rep == rep)
+            .map(|(_, c)| (c.seed, ()))
+            .collect();
+        assert_eq!(
+            seeds.len(),
+            1,
+            "replicate {rep}: one seed over the configurations"
+        );
+    }
+    assert_ne!(eps[0].1.seed, eps[1].1.seed, "replicates differ");
+}
+
+#[test]
+fn only_distance_and_settling_may_be_missing() {
+    let p = plan();
+    assert!(
+        p.check_measures(&["2000", "12", "1", "-", "-", "300"])
+            .is_ok()
+    );
+    assert!(
+        p.check_measures(&["2000", "12", "1", "0.5", "3", "300"])
+            .is_ok()
+    );
+    for bad in [
+        ["2000", "-", "1", "0.5", "3", "300"],
+        ["2000", "12", "1", "NaN", "3", "300"],
+        ["2000", "12", "1", "0.5", "3", "inf"],
+    ] {
+        assert!(p.check_measures(&bad).is_err(), "{bad:?}");
+    }
+    assert!(p.check_measures(&["2000", "12", "1", "0.5", "3"]).is_err());
+}
+
+#[test]
+fn the_report_reads_the_rows_of_the_folder_in_plan_order() {
+    let d = std::env::temp_dir().join(format!("forage-lab-alloc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    let f = AllocationFolder::create(&d, plan(), None, "test", "test").expect("folder");
+    assert_eq!(f.run(1, |_| {}).expect("run"), 8);
+    let cmp = f.report().expect("report");
+    let labels: Vec<(&str, &str)> = cmp
+        .rows
+        .iter()
+        .map(|r| (r.strategy.as_str(), r.topology.as_str()))
+        .collect();
+    assert_eq!(
+        labels,
+        [("d", "ring"), ("d", "full"), ("p", "ring"), ("p", "full")]
+    );
+    assert_eq!(
+        cmp.rows[0].delivered, cmp.rows[1].delivered,
+        "D: the same trajectories"
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("allocation.md")).expect("md"),
+        cmp.markdown()
+    );
+    // A missing replicate is an error naming it, not a report over fewer rows.
+    let p = d.join("episodes.csv");
+    let text = std::fs::read_to_string(&p).expect("rows");
+    let short: Vec<&str> = text.lines().take(8).collect();
+    let t = Table::parse("episodes.csv", &(short.join("\n") + "\n")).expect("table");
+    let e = f.spec().comparison(&t, &p).expect_err("a row missing");
+    assert!(e.to_string().contains("replicate 1"), "{e}");
+    std::fs::remove_dir_all(&d).expect("clean");
+}
