@@ -98,26 +98,17 @@ pub fn run(a: AllocationSweep) -> anyhow::Result<()> {
     let ran = folder.run(a.jobs, print_progress(a.quiet, start))?;
     let wall = start.elapsed().as_secs_f64();
     if folder.shard().is_some() {
-        #[expect(clippy::print_stdout, reason = "the command's output")]
-        {
-            println!(
-                "{ran} episodes run in {wall:.1} s; shard {} of the sweep in {} (merge the shards to report)",
-                folder
-                    .shard()
-                    .map_or_else(String::new, |(k, n)| format!("{k}/{n}")),
-                folder.dir().display()
-            );
-        }
-        return Ok(());
+        return crate::output::emit(&format!(
+            "{ran} episodes run in {wall:.1} s; shard {} of the sweep in {} (merge the shards to report)\n",
+            folder
+                .shard()
+                .map_or_else(String::new, |(k, n)| format!("{k}/{n}")),
+            folder.dir().display()
+        ));
     }
     let md = folder.report()?.markdown();
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{md}");
-        println!(
-            "\n{ran} episodes run in {wall:.1} s; results in {} (allocation.md, allocation.csv)",
-            folder.dir().display()
-        );
-    }
-    Ok(())
+    crate::output::emit(&format!(
+        "{md}\n{ran} episodes run in {wall:.1} s; results in {} (allocation.md, allocation.csv)\n",
+        folder.dir().display()
+    ))
 }

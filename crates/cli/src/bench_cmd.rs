@@ -215,9 +215,6 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
             spec.name(),
         );
     }
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{out}");
-    }
+    crate::output::emit(&out)?;
     Ok(())
 }

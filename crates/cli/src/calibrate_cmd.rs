@@ -129,10 +129,7 @@ pub fn run(a: CalibrateArgs) -> anyhow::Result<()> {
     } else {
         "calibration: some rows are OFF target\n"
     });
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{out}");
-    }
+    crate::output::emit(&out)?;
     Ok(())
 }
 

@@ -153,9 +153,6 @@ pub fn run(a: CurvesArgs) -> anyhow::Result<()> {
             exceptions_text(c, true)
         ));
     }
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{out}");
-    }
+    crate::output::emit(&out)?;
     Ok(())
 }

@@ -157,10 +157,7 @@ pub fn run(a: DetectArgs) -> anyhow::Result<()> {
             report(&mut out, &base, &pairs, strategy, robots, &a)?;
         }
     }
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{out}");
-    }
+    crate::output::emit(&out)?;
     Ok(())
 }
 

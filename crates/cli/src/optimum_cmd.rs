@@ -129,9 +129,6 @@ pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
             exceptions_text(c, false)
         ));
     }
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{out}");
-    }
+    crate::output::emit(&out)?;
     Ok(())
 }

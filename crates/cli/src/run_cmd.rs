@@ -173,10 +173,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
             sub = s.substeps,
         )
     };
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        println!("{text}");
-    }
+    crate::output::emit(&format!("{text}\n"))?;
     Ok(())
 }
 

@@ -332,20 +332,14 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
             effects.display()
         );
     }
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{msg}");
-    }
+    crate::output::emit(&msg)?;
     Ok(())
 }
 
 /// Runs `borda`.
 pub fn run_borda(a: BordaArgs) -> anyhow::Result<()> {
     let md = borda_of_file(&a.episodes, a.bootstrap, a.points.as_deref())?;
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{md}");
-    }
+    crate::output::emit(&md)?;
     Ok(())
 }
 
@@ -360,9 +354,6 @@ pub fn run_merge(a: MergeArgs) -> anyhow::Result<()> {
     } else {
         merge(&a.dirs, &a.out, a.bootstrap, a.points.as_deref())?
     };
-    #[expect(clippy::print_stdout, reason = "the command's output")]
-    {
-        print!("{msg}");
-    }
+    crate::output::emit(&msg)?;
     Ok(())
 }

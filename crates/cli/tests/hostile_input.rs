@@ -581,3 +581,31 @@ fn a_refusal_names_the_file_key_or_grid_dimension_it_came_from() {
         &["--set robot.speed=abc"],
     );
 }
+
+/// A reader that stops reading (`forage-cli run | head -1`) ends the output quietly: exit 0,
+/// no panic, and the files the command writes are written whole.
+#[test]
+fn a_closed_output_pipe_is_not_a_panic() {
+    use std::process::Stdio;
+    let dir = case_dir("closed-pipe");
+    let ts = dir.join("ts.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
+        .args(["run", "--steps", "500", "--timeseries"])
+        .arg(&ts)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Close the read end before the command prints anything.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "exit {:?}: {stderr}", out.status);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let rows = std::fs::read_to_string(&ts).unwrap().lines().count();
+    assert_eq!(
+        rows,
+        1 + 6,
+        "the time series is whole: header and steps 0 to 500"
+    );
+}
