@@ -130,19 +130,27 @@ impl Csr {
     }
 }
 
-/// Most robots kept beside the compact lists before they are merged into them.
+/// Most robots kept beside the cell lists before they are merged into them.
 const MAX_EXTRA: usize = 4096;
 
-/// Active robots by cell. Rebuilt from every active robot's position after each step; a robot
-/// placed or removed between rebuilds (teleported, parked, unparked) is kept in a short list
-/// beside it until the next rebuild, so queries always see the current positions.
+/// No robot: the end of a cell's list.
+const NONE: u32 = u32::MAX;
+
+/// Active robots by cell: a linked list per cell (each cell's first robot, each robot's next),
+/// rebuilt from every active robot's position after each step at a cost in the robots, not the
+/// cells. A robot placed or removed between rebuilds (teleported, parked, unparked) is kept in a
+/// short list beside them until the next rebuild, so queries always see the current positions.
 #[derive(Clone, Debug)]
 pub(crate) struct RobotGrid {
     frame: Frame,
-    /// The robots by cell at the last rebuild.
-    csr: Csr,
-    /// Each robot's cell in `csr`, or `None` when it is not listed there (never was, parked,
-    /// or moved since the rebuild).
+    /// Each cell's first robot, or [`NONE`].
+    head: Vec<u32>,
+    /// Each robot's next robot in its cell's list, or [`NONE`].
+    next: Vec<u32>,
+    /// The cells whose `head` is set (cleared at the next rebuild).
+    occupied: Vec<u32>,
+    /// Each robot's cell in the lists, or `None` when it is not listed there (never was,
+    /// parked, or moved since the rebuild).
     listed: Vec<Option<u32>>,
     /// Whether each robot is in `extra`.
     in_extra: Vec<bool>,
@@ -151,26 +159,50 @@ pub(crate) struct RobotGrid {
     dirty: Vec<u64>,
     /// Robots placed since the rebuild, with their cells.
     extra: Vec<(u32, u32)>,
-    /// Rebuild buffer.
-    pairs: Vec<(u32, u32)>,
-    /// `extra` is merged into `csr` past this many robots ([`MAX_EXTRA`]).
+    /// `extra` is merged into the lists past this many robots ([`MAX_EXTRA`]).
     max_extra: usize,
 }
 
 impl RobotGrid {
     pub(crate) fn new(frame: Frame) -> RobotGrid {
-        let mut csr = Csr::default();
-        csr.build(frame.len(), &[]);
         RobotGrid {
-            csr,
+            head: vec![NONE; frame.len()],
+            next: Vec::new(),
+            occupied: Vec::new(),
             listed: Vec::new(),
             in_extra: Vec::new(),
             dirty: vec![0; frame.len().div_ceil(64)],
             extra: Vec::new(),
-            pairs: Vec::new(),
             max_extra: MAX_EXTRA,
             frame,
         }
+    }
+
+    /// Empties the lists.
+    fn clear_lists(&mut self) {
+        for &c in &self.occupied {
+            self.head[c as usize] = NONE;
+        }
+        self.occupied.clear();
+        for slot in &mut self.listed {
+            *slot = None;
+        }
+    }
+
+    /// Lists robot `i` in cell `c`.
+    fn list(&mut self, i: u32, c: u32) {
+        let idx = i as usize;
+        if self.next.len() <= idx {
+            self.next.resize(idx + 1, NONE);
+            self.listed.resize(idx + 1, None);
+        }
+        let head = &mut self.head[c as usize];
+        if *head == NONE {
+            self.occupied.push(c);
+        }
+        self.next[idx] = *head;
+        *head = i;
+        self.listed[idx] = Some(c);
     }
 
     /// Forgets `extra` (its robots are listed again or gone) and clears its cells' bits.
@@ -184,21 +216,12 @@ impl RobotGrid {
 
     /// Lists exactly the given robots at their positions (every active robot, after a step).
     pub(crate) fn rebuild(&mut self, robots: impl Iterator<Item = (u32, Vec2)>) {
-        self.pairs.clear();
-        for slot in &mut self.listed {
-            *slot = None;
-        }
+        self.clear_lists();
+        self.clear_extra();
         for (i, p) in robots {
             let c = self.frame.cell_of(p) as u32;
-            self.pairs.push((c, i));
-            let idx = i as usize;
-            if self.listed.len() <= idx {
-                self.listed.resize(idx + 1, None);
-            }
-            self.listed[idx] = Some(c);
+            self.list(i, c);
         }
-        self.csr.build(self.frame.len(), &self.pairs);
-        self.clear_extra();
     }
 
     /// Puts robot `i` at `p` (inserting it if it is not in the grid).
@@ -220,25 +243,22 @@ impl RobotGrid {
         }
     }
 
-    /// Lists the robots of `extra` in `csr` with the others (their cells are known), leaving
-    /// `extra` empty: the short list stays short when many robots are placed between steps
-    /// (a team being set up).
+    /// Lists the robots of `extra` with the others (their cells are known), leaving `extra`
+    /// empty: the short list stays short when many robots are placed between steps (a team
+    /// being set up).
     fn compact(&mut self) {
-        self.pairs.clear();
-        for (i, c) in self.listed.iter().enumerate() {
-            if let Some(c) = c {
-                self.pairs.push((*c, i as u32));
-            }
-        }
-        for &(i, c) in &self.extra {
-            self.pairs.push((c, i));
-            if self.listed.len() <= i as usize {
-                self.listed.resize(i as usize + 1, None);
-            }
-            self.listed[i as usize] = Some(c);
-        }
+        let mut cells: Vec<(u32, u32)> = self
+            .listed
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| Some((i as u32, (*c)?)))
+            .collect();
+        cells.extend(self.extra.iter().copied());
+        self.clear_lists();
         self.clear_extra();
-        self.csr.build(self.frame.len(), &self.pairs);
+        for (i, c) in cells {
+            self.list(i, c);
+        }
     }
 
     /// Takes robot `i` out of the grid.
@@ -262,18 +282,18 @@ impl RobotGrid {
         let mut dirty = false;
         for y in y0..=y1 {
             let row = y * self.frame.nx;
-            // One row's cells are contiguous: one slice.
-            let (a, b) = (
-                self.csr.starts[row + x0] as usize,
-                self.csr.starts[row + x1 + 1] as usize,
-            );
-            for &j in &self.csr.items[a..b] {
-                if self.listed[j as usize].is_some() {
-                    f(j);
+            for c in row + x0..=row + x1 {
+                let mut j = self.head[c];
+                while j != NONE {
+                    // A robot moved or parked since the rebuild is no longer where it is listed.
+                    if self.listed[j as usize] == Some(c as u32) {
+                        f(j);
+                    }
+                    j = self.next[j as usize];
                 }
-            }
-            if !self.extra.is_empty() {
-                dirty |= (row + x0..=row + x1).any(|c| self.dirty[c / 64] & (1 << (c % 64)) != 0);
+                if !self.extra.is_empty() {
+                    dirty |= self.dirty[c / 64] & (1 << (c % 64)) != 0;
+                }
             }
         }
         if !dirty {
