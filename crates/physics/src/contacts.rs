@@ -113,8 +113,6 @@ pub(crate) struct Scratch {
     pub walls: Vec<(u32, u32)>,
     /// The robots with a pair or a wall, ascending.
     pub bound: Vec<u32>,
-    /// Walls near one robot.
-    pub near: Vec<u32>,
     /// Robot pairs touching at the end of the last step, sorted.
     pub touching: Vec<(u32, u32)>,
     /// The same, being rebuilt.

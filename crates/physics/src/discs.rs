@@ -43,20 +43,13 @@ impl World {
             let i = i as u32;
             let p = e.pos;
             let mut bound = false;
-            let walls: &[u32] = if wall_reach <= self.walls.around_reach() {
-                self.walls.around(p)
-            } else {
-                let span = Vec2::splat(wall_reach);
-                self.walls.near(p - span, p + span, &mut s.near);
-                &s.near
-            };
-            for &k in walls {
-                let w = &self.walls.walls[k as usize];
+            let candidates = &mut s.walls;
+            self.walls.for_each_within(p, wall_reach, |k, w| {
                 if (w.door.is_none() || !e.crossing) && w.signed_distance(p).0 < wall_reach {
-                    s.walls.push((i, k));
+                    candidates.push((i, k));
                     bound = true;
                 }
-            }
+            });
             if discs {
                 let span = Vec2::splat(pair_reach);
                 let robots = &self.robots;

@@ -362,31 +362,27 @@ impl WallGrid {
         self.around.build(self.frame.len(), &pairs);
     }
 
-    /// How far from a point [`WallGrid::around`] is complete (one cell side).
-    pub(crate) fn around_reach(&self) -> f32 {
-        self.frame.cell
-    }
-
-    /// Every wall within [`WallGrid::around_reach`] of `p` (and perhaps a few farther), each
-    /// once, ascending.
+    /// Calls `f` with every wall within `reach` of `p` (index and box; perhaps a few farther),
+    /// each once, in index order: the list around `p`'s cell when `reach` is at most a cell
+    /// side (the usual case, no search), else the cells of the box `p ± reach`.
     #[inline]
-    pub(crate) fn around(&self, p: Vec2) -> &[u32] {
-        self.around.get(self.frame.cell_of(p))
-    }
-
-    /// Calls `f` with the walls overlapping the cells of the box `[min, max]`, a wall spanning
-    /// several of those cells once per cell (harmless for the nearest-hit and any-overlap
-    /// queries).
-    pub(crate) fn for_each_near(&self, min: Vec2, max: Vec2, mut f: impl FnMut(&Wall)) {
-        for c in self.frame.cells_in(min, max) {
-            for &k in self.cells.get(c) {
-                f(&self.walls[k as usize]);
+    pub(crate) fn for_each_within(&self, p: Vec2, reach: f32, mut f: impl FnMut(u32, &Wall)) {
+        if reach <= self.frame.cell {
+            for &k in self.around.get(self.frame.cell_of(p)) {
+                f(k, &self.walls[k as usize]);
+            }
+        } else {
+            let span = Vec2::splat(reach);
+            let mut found = Vec::new();
+            self.near(p - span, p + span, &mut found);
+            for k in found {
+                f(k, &self.walls[k as usize]);
             }
         }
     }
 
     /// The walls overlapping the cells of the box `[min, max]`, each once, in index order.
-    pub(crate) fn near(&self, min: Vec2, max: Vec2, out: &mut Vec<u32>) {
+    fn near(&self, min: Vec2, max: Vec2, out: &mut Vec<u32>) {
         out.clear();
         for c in self.frame.cells_in(min, max) {
             out.extend_from_slice(self.cells.get(c));

@@ -5,23 +5,10 @@
 use crate::Vec2;
 use crate::robot::RobotId;
 use crate::sensing::{Obstacle, Sight, unit_or_x};
-use crate::shapes::{Wall, ray_disc};
+use crate::shapes::ray_disc;
 use crate::world::World;
 
 impl World {
-    /// Calls `f` with every wall within `reach` of `p` (perhaps some farther, perhaps twice).
-    #[inline]
-    fn for_each_wall_near(&self, p: Vec2, reach: f32, mut f: impl FnMut(&Wall)) {
-        if reach <= self.walls.around_reach() {
-            for &k in self.walls.around(p) {
-                f(&self.walls.walls[k as usize]);
-            }
-        } else {
-            let span = Vec2::splat(reach);
-            self.walls.for_each_near(p - span, p + span, f);
-        }
-    }
-
     /// [`World::line_of_sight`] through the grids: the nearest hit along the ray, walls (and
     /// doors) before robots at an equal distance, then the lower robot id.
     pub(crate) fn grid_line_of_sight(
@@ -35,20 +22,14 @@ impl World {
         let end = origin + dir * len;
         let (lo, hi) = (origin.min(end), origin.max(end));
         let mut best: Option<(f32, Sight)> = None;
-        let mut wall = |w: &Wall| {
+        // Every wall the ray can meet is within its length of its origin.
+        self.sight_walls.for_each_within(origin, len, |_, w| {
             if let Some(t) = w.ray_hit(origin, dir, len)
                 && best.is_none_or(|(bt, _)| t < bt)
             {
                 best = Some((t, Sight::Wall));
             }
-        };
-        if len <= self.sight_walls.around_reach() {
-            for &k in self.sight_walls.around(origin) {
-                wall(&self.sight_walls.walls[k as usize]);
-            }
-        } else {
-            self.walls.for_each_near(lo, hi, wall);
-        }
+        });
         if self.params.robots_block_sight {
             let span = Vec2::splat(r);
             self.grid.for_each_near(lo - span, hi + span, |j| {
@@ -79,7 +60,7 @@ impl World {
         let reach = r + range;
         // The nearest wall: distance from the centre to its surface, and its direction.
         let mut wall: Option<(f32, Vec2)> = None;
-        self.for_each_wall_near(c, reach, |w| {
+        self.walls.for_each_within(c, reach, |_, w| {
             let (dist, dir) = w.signed_distance(c);
             if dist <= reach && wall.is_none_or(|(bd, _)| dist < bd) {
                 wall = Some((dist, if dist > 0.0 { dir } else { -dir }));
@@ -148,7 +129,8 @@ impl World {
     pub(crate) fn grid_is_free(&self, pos: Vec2, exclude: Option<RobotId>) -> bool {
         let r = self.params.robot_radius;
         let mut free = true;
-        self.for_each_wall_near(pos, r, |w| free &= w.signed_distance(pos).0 > r);
+        self.walls
+            .for_each_within(pos, r, |_, w| free &= w.signed_distance(pos).0 > r);
         if !free {
             return false;
         }
@@ -166,7 +148,7 @@ impl World {
     pub(crate) fn grid_wall_penetration(&self, c: Vec2) -> f32 {
         let r = self.params.robot_radius;
         let mut deepest = 0.0f32;
-        self.for_each_wall_near(c, r, |w| {
+        self.walls.for_each_within(c, r, |_, w| {
             if w.door.is_none() {
                 deepest = deepest.max(r - w.signed_distance(c).0);
             }

@@ -27,7 +27,7 @@ pub struct World {
     pub(crate) near: Vec<NearPair>,
     /// Cumulative robot-robot touch starts.
     pub(crate) contacts_started: u64,
-    /// Active robots by cell (kept current in every mode).
+    /// Active robots by cell (current whenever `queries` is `Grid`, the only reader).
     pub(crate) grid: RobotGrid,
     /// Walls and doors by cell.
     pub(crate) walls: WallGrid,
@@ -62,8 +62,8 @@ impl World {
         } else {
             0.0
         };
-        let frame = arena_frame(walls, params.robot_radius, max_speed);
         let boxes: Vec<Wall> = walls.iter().map(|w| Wall::new(w, None)).collect();
+        let frame = arena_frame(&boxes, params.robot_radius, max_speed);
         let coarse = Frame::new(frame.min(), frame.max(), SIGHT_CELL);
         World {
             rapier,
@@ -163,14 +163,17 @@ impl World {
         }
     }
 
-    /// Copies the bodies' positions (rapier stepped them) into the robot table and the grid.
+    /// Copies the bodies' positions (rapier stepped them) into the robot table, and into the
+    /// grid when the grid answers the queries (under rapier's BVH nothing reads it).
     fn follow_rapier(&mut self) {
         for entry in &mut self.robots {
             if !entry.parked {
                 entry.pos = self.rapier.bodies[entry.body].translation();
             }
         }
-        self.rebuild_grid();
+        if self.params.queries == Queries::Grid {
+            self.rebuild_grid();
+        }
     }
 
     /// Lists every active robot in the grid at its position.
@@ -238,13 +241,12 @@ const SIGHT_CELL: f32 = 0.5;
 /// The grid cells over the walls' extent (padded by a step's reach), each as large as the
 /// reach of two robots closing head-on in one step, so that a robot's possible contacts are in
 /// the 3 x 3 cells around it.
-fn arena_frame(walls: &[WallRect], radius: f32, max_speed: f32) -> Frame {
+fn arena_frame(walls: &[Wall], radius: f32, max_speed: f32) -> Frame {
     let cell = reach(radius, max_speed).max(2.0 * radius);
     let (mut min, mut max) = (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN));
     for w in walls {
-        let h = w.half_extents.abs();
-        min = min.min(w.center - h);
-        max = max.max(w.center + h);
+        min = min.min(w.min);
+        max = max.max(w.max);
     }
     if walls.is_empty() || !(min.is_finite() && max.is_finite()) {
         (min, max) = (Vec2::splat(-1.0), Vec2::splat(1.0));
