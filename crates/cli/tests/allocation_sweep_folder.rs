@@ -7,6 +7,8 @@
     reason = "a test that cannot set up its temp folder or start the binary should fail loudly"
 )]
 
+mod common;
+
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -157,19 +159,9 @@ fn an_interrupted_allocation_sweep_resumes_to_the_same_bytes() {
         let out = format!("k{i}");
         let mut args: Vec<&str> = long.clone();
         args.extend(["--out", &out]);
-        let mut child = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
-            .current_dir(&dir)
-            .args(&args)
-            .stderr(std::process::Stdio::null())
-            .stdout(std::process::Stdio::null())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(whole * i / 9);
-        if child.try_wait().unwrap().is_none() {
+        if common::run_and_kill(&dir, &args, whole * i / 9) {
             killed += 1;
         }
-        child.kill().ok();
-        child.wait().unwrap();
         let d = dir.join(&out);
         for (f, w) in RESULTS.iter().zip(&want_long).skip(1) {
             if let Ok(text) = std::fs::read_to_string(d.join(f)) {

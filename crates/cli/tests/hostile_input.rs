@@ -6,6 +6,8 @@
     reason = "a test that cannot set up its temp folder or start the binary should fail loudly"
 )]
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -497,19 +499,9 @@ fn kill_and_resume_at_twenty_moments_gives_the_same_bytes() {
         let out = format!("k{i}");
         let mut args: Vec<&str> = long.clone();
         args.extend(["--out", &out]);
-        let mut child = Command::new(env!("CARGO_BIN_EXE_forage-cli"))
-            .current_dir(&dir)
-            .args(&args)
-            .stderr(std::process::Stdio::null())
-            .stdout(std::process::Stdio::null())
-            .spawn()
-            .unwrap();
-        std::thread::sleep(whole * i / 21);
-        if child.try_wait().unwrap().is_none() {
+        if common::run_and_kill(&dir, &args, whole * i / 21) {
             killed_before_end += 1;
         }
-        child.kill().ok();
-        child.wait().unwrap();
         let d = dir.join(&out);
         if !d.join("grid.json").exists() {
             // Killed before the folder was made: there is nothing to resume; start again.
