@@ -301,7 +301,9 @@ const PINNED_ALLOCATION_LEARNING: &[&str] = &[
     "allocation.decision.phi_l=1.0",
     "allocation.decision.relay_hops=3",
     "allocation.decision.d.rule=thesis",
+    "allocation.decision.d.pending=ignored",
     "allocation.decision.estimator=learned",
+    "allocation.decision.curve_shape=measured",
     "allocation.decision.give_up.k=-0.6",
     "allocation.decision.give_up.m=5.0",
     "allocation.decision.give_up.o=-5.0",
@@ -336,4 +338,46 @@ fn the_allocation_strategies_golden_digests() {
         assert_eq!(one[0].allocation, two[0].allocation, "{name}");
         assert_eq!(one[0].trace_digest, Some(golden), "{name} golden digest");
     }
+}
+
+/// D under the defaults since the gain-rule work: orders in flight counted
+/// (`allocation.decision.d.pending = "counted"`), the disc solver and the grid queries;
+/// `allocation-small`, `regular:3`, seed 7, 4,000 steps as the learning goldens.
+const GOLDEN_D_PENDING_COUNTED: u64 = 10_339_028_740_705_680_680;
+
+/// D on `allocation-small` with the pinned keys and `d.pending` as given.
+fn d_config(pending: &str) -> EpisodeConfig {
+    let sets: Vec<String> = PINNED_ALLOCATION
+        .iter()
+        .chain(PINNED_DISCS)
+        .chain(PINNED_ALLOCATION_LEARNING)
+        .filter(|s| !s.starts_with("allocation.decision.d.pending="))
+        .map(|s| s.to_string())
+        .chain([format!("allocation.decision.d.pending={pending}")])
+        .collect();
+    let sc = Scenario::load("allocation-small", &sets).expect("built-in scenario");
+    let spec: forage::StrategySpec = "d".parse().expect("strategy");
+    let mut cfg = EpisodeConfig::new(sc, spec, "constant-short", 7);
+    cfg.steps = Some(4_000);
+    cfg.trace_every = Some(100);
+    cfg.topology = "regular:3".parse().expect("topology");
+    cfg
+}
+
+#[test]
+fn the_d_orders_in_flight_golden_digest() {
+    let cfg = d_config("counted");
+    let one = run_all(vec![cfg.clone(), d_config("ignored")], 1).expect("one thread");
+    let two = run_all(vec![d_config("ignored"), cfg], 2).expect("two threads");
+    assert_eq!(one[0].trace_digest, two[1].trace_digest);
+    assert_eq!(one[0].allocation, two[1].allocation);
+    assert_ne!(
+        one[0].trace_digest, one[1].trace_digest,
+        "the key is in effect"
+    );
+    assert_eq!(
+        one[0].trace_digest,
+        Some(GOLDEN_D_PENDING_COUNTED),
+        "D orders-in-flight golden digest"
+    );
 }

@@ -8,7 +8,9 @@ use std::path::PathBuf;
 use clap::Args;
 
 use crate::curves_cmd::{exceptions_text, size_text};
-use forage_lab::allocation::{CurveKey, check_level, optimum, read_curves, regions_for};
+use forage_lab::allocation::{
+    CurveKey, check_level, envelope_best, optimum, read_curves, regions_for,
+};
 
 /// Arguments of `optimum`.
 #[derive(Args, Debug)]
@@ -75,6 +77,7 @@ pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
     let keys: Vec<CurveKey> = a.rates.iter().map(|&r| CurveKey::Rate(r)).collect();
     let regions = regions_for(&curves, &keys, a.robots)?;
     let o = optimum(&regions, a.robots)?;
+    let e = envelope_best(&regions, a.robots, &o)?;
     let names: Vec<String> = keys.iter().map(CurveKey::to_string).collect();
     let mut out = format!(
         "optimum: {} robots over {} ({}, f over periods {} to the last; {} distributions)\n",
@@ -98,6 +101,16 @@ pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
     for s in &o.near {
         out.push_str(&format!("  {}  {:.3}\n", dashed(&s.distribution), s.total));
     }
+    out.push_str(&format!(
+        "best of the concave envelopes (where D's gain rule rests with estimator = curve): {}, measured total {:.3} ({})\n",
+        dashed(&e.best.distribution),
+        e.best.total,
+        if e.within_one_se {
+            "within one SE of the best"
+        } else {
+            "not within one SE of the best"
+        }
+    ));
     out.push_str(
         "marginal utilities at the best: s = f(r) - f(r - 1) (SE); next robot = f(r + 1) - f(r)\n",
     );

@@ -958,6 +958,19 @@ fn check_model(
                     vec!["3 lists of f(1), f(2), ... (filled from a curves file by `run` and `sweep`)".into()],
                 ));
             }
+            if let Some((i, j, x)) = a.reference.iter().enumerate().find_map(|(i, c)| {
+                c.iter()
+                    .enumerate()
+                    .find(|(_, x)| !x.is_finite())
+                    .map(|(j, &x)| (i, j, x))
+            }) {
+                return Err(CoreError::scenario(
+                    src,
+                    &format!("allocation.reference[{i}][{j}]"),
+                    format!("= {x}"),
+                    vec!["finite objects per period".into()],
+                ));
+            }
             Ok(Some(k))
         }
     }

@@ -11,10 +11,12 @@ mod params;
 mod strategies;
 
 pub use learning::{
-    FULL_RATE_OBJECTS, ReferenceCurve, TamCurve, ema, ema_of_mean, period_count,
+    FULL_RATE_OBJECTS, ReferenceCurve, TamCurve, concave_envelope, ema, ema_of_mean, period_count,
     production_ceiling, r_hat_ss, r_hat_ss_tam,
 };
-pub use params::{AllocationDecisionParams, DParams, DRule, DoorGiveUpParams, Estimator};
+pub use params::{
+    AllocationDecisionParams, CurveShape, DParams, DPending, DRule, DoorGiveUpParams, Estimator,
+};
 pub use strategies::{
     Departure, Order, d_gain_order, d_thesis_order, door_give_up_probability, initial_door_t_hat,
     p_choice, p_ratio, p_stay_closes_below, p_theta_1, p_theta_2, ss_departure,

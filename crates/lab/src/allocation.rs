@@ -19,8 +19,8 @@ pub use curve_files::{
 };
 pub use curves::{Bump, Curve, CurveKey, CurvePoint, Curves, PeriodCounts, check_level, curves};
 pub use optimum::{
-    Distribution, MAX_DISTRIBUTIONS, MAX_REGIONS, Margin, Optimum, RegionCurve, Scored,
-    count_distributions, distance, optimum, regions_for,
+    Distribution, EnvelopeBest, MAX_DISTRIBUTIONS, MAX_REGIONS, Margin, Optimum, RegionCurve,
+    Scored, count_distributions, distance, envelope_best, envelopes, optimum, regions_for,
 };
 pub use run::{CurvesPlan, CurvesRun, run_curves};
 

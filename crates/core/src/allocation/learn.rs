@@ -10,8 +10,8 @@ use std::collections::BTreeSet;
 use forage_comms::{Medium, Message, Payload, Topology};
 use forage_decision::AllocationKind;
 use forage_decision::allocation::{
-    DRule, TamCurve, d_gain_order, d_thesis_order, ema, ema_of_mean, p_choice, period_count,
-    r_hat_ss, r_hat_ss_tam, ss_departure,
+    DPending, DRule, TamCurve, d_gain_order, d_thesis_order, ema, ema_of_mean, p_choice,
+    period_count, r_hat_ss, r_hat_ss_tam, ss_departure,
 };
 use rand::Rng;
 
@@ -64,6 +64,21 @@ pub struct TamLearning {
     orders: [Option<(Region, u32)>; ROOMS],
     /// D: robots already asked this period.
     asked: Vec<bool>,
+    /// D: the room each robot was last ordered to.
+    offered: Vec<Option<usize>>,
+    /// D: the robots that accepted an order and have not arrived (nor answered "Negative").
+    committed: Vec<Option<Commitment>>,
+}
+
+/// D: a robot that accepted an order to leave, as its TAMs know it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Commitment {
+    /// The room that ordered it.
+    from: usize,
+    /// The room it was sent to.
+    to: usize,
+    /// Whether it has said "Bye" to `from`.
+    left: bool,
 }
 
 impl TamLearning {
@@ -77,7 +92,41 @@ impl TamLearning {
             held: std::array::from_fn(|_| Vec::new()),
             orders: [None; ROOMS],
             asked: vec![false; n],
+            offered: vec![None; n],
+            committed: vec![None; n],
         }
+    }
+
+    /// D: a robot's "Hi" (it arrived, or came back): it is no longer in flight.
+    pub(super) fn heard_hi(&mut self, robot: u32) {
+        if let Some(c) = self.committed.get_mut(robot as usize) {
+            *c = None;
+        }
+    }
+
+    /// D: a robot's "Bye" to `room`: it has left the room that ordered it.
+    pub(super) fn heard_bye(&mut self, robot: u32, room: usize) {
+        if let Some(Some(c)) = self.committed.get_mut(robot as usize)
+            && c.from == room
+        {
+            c.left = true;
+        }
+    }
+
+    /// D: the robot counts the rules read. `counted`: the TAMs' counts with every robot in
+    /// flight moved from the room that ordered it (unless it has said "Bye" there already) to
+    /// the room it was sent to; `ignored`: the TAMs' counts.
+    fn d_counts(&self, tam_count: &[i64; ROOMS], pending: DPending) -> [u32; ROOMS] {
+        let mut c: [i64; ROOMS] = *tam_count;
+        if pending == DPending::Counted {
+            for m in self.committed.iter().flatten() {
+                if !m.left {
+                    c[m.from] -= 1;
+                }
+                c[m.to] += 1;
+            }
+        }
+        c.map(|x| u32::try_from(x.max(0)).unwrap_or(u32::MAX))
     }
 }
 
@@ -105,9 +154,22 @@ impl Allocation {
             Payload::Answer { positive: false } => {
                 // "Negative": order another robot (each at most once per period).
                 self.refusals += 1;
+                if let Some(c) = self.tams_learning.committed.get_mut(m.from as usize) {
+                    *c = None;
+                }
                 self.d_ask(room, 1, t, medium);
             }
-            Payload::Answer { positive: true } => self.accepted += 1,
+            Payload::Answer { positive: true } => {
+                self.accepted += 1;
+                let tl = &mut self.tams_learning;
+                if let Some(&Some(to)) = tl.offered.get(m.from as usize) {
+                    tl.committed[m.from as usize] = Some(Commitment {
+                        from: room,
+                        to,
+                        left: false,
+                    });
+                }
+            }
             _ => {}
         }
     }
@@ -180,13 +242,17 @@ impl Allocation {
         let Some((to, _)) = self.tams_learning.orders[room] else {
             return;
         };
+        let pending = self.params.decision.d.pending;
         let mut left = k;
         for i in 0..self.roster[room].len() {
             if left == 0 {
                 break;
             }
-            if self.roster[room][i] && !self.tams_learning.asked[i] {
-                self.tams_learning.asked[i] = true;
+            let tl = &mut self.tams_learning;
+            let in_flight = pending == DPending::Counted && tl.committed[i].is_some();
+            if self.roster[room][i] && !tl.asked[i] && !in_flight {
+                tl.asked[i] = true;
+                tl.offered[i] = Some(to.index());
                 self.orders += 1;
                 medium.send(
                     t,
@@ -271,33 +337,38 @@ impl Allocation {
             };
         }
         if self.kind.rule() == AllocationKind::D {
-            for room in 0..ROOMS {
-                let s_i = tl.marginal[room];
-                let r_i = self.tam_count[room].max(0) as u32;
+            let counts = tl.d_counts(&self.tam_count, dp.d.pending);
+            let rates = &self.params.rates;
+            let reference = &self.reference;
+            let curve = &tl.curve;
+            let marginal = |k: usize| match reference {
+                Some(refs) => refs[k].marginal(counts[k], rates[k]),
+                None => curve[k].marginal(counts[k], rates[k]),
+            };
+            let gain = |k: usize| match reference {
+                Some(refs) => refs[k].gain(counts[k], rates[k]),
+                None => curve[k].gain(counts[k], rates[k]),
+            };
+            let mut orders = [None; ROOMS];
+            for (room, order) in orders.iter_mut().enumerate() {
+                let s_i = marginal(room);
+                let r_i = counts[room];
                 let others: Vec<usize> = (0..ROOMS).filter(|&k| k != room).collect();
-                let order = match dp.d.rule {
+                let rule = match dp.d.rule {
                     DRule::Thesis => {
                         let nb: Vec<(usize, f64)> =
-                            others.iter().map(|&k| (k, tl.marginal[k])).collect();
+                            others.iter().map(|&k| (k, marginal(k))).collect();
                         d_thesis_order(s_i, r_i, &nb, dp.phi)
                     }
                     DRule::Gain => {
-                        let gains: Vec<(usize, f64)> = others
-                            .iter()
-                            .map(|&k| {
-                                let rk = self.tam_count[k].max(0) as u32;
-                                let g = match &self.reference {
-                                    Some(refs) => refs[k].gain(rk, self.params.rates[k]),
-                                    None => tl.curve[k].gain(rk, self.params.rates[k]),
-                                };
-                                (k, g)
-                            })
-                            .collect();
+                        let gains: Vec<(usize, f64)> =
+                            others.iter().map(|&k| (k, gain(k))).collect();
                         d_gain_order(s_i, r_i, &gains, dp.dead_band(), dp.phi)
                     }
                 };
-                tl.orders[room] = order.map(|o| (Region(o.to as u16), o.robots));
+                *order = rule.map(|o| (Region(o.to as u16), o.robots));
             }
+            tl.orders = orders;
             for room in 0..ROOMS {
                 if let Some((_, k)) = self.tams_learning.orders[room] {
                     self.d_ask(room, k, t, medium);
@@ -409,5 +480,51 @@ impl Allocation {
                 );
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orders_in_flight_move_robots_between_the_counts() {
+        let mut tl = TamLearning::new(0.6, &[20, 40, 80], 4);
+        // Robot 0 accepted room 0's order to room 2 and is still looking for its door; robot
+        // 1 accepted room 1's order to room 2 and has said "Bye" (the TAMs' count of room 1
+        // already dropped to 4).
+        tl.committed[0] = Some(Commitment {
+            from: 0,
+            to: 2,
+            left: false,
+        });
+        tl.committed[1] = Some(Commitment {
+            from: 1,
+            to: 2,
+            left: false,
+        });
+        tl.heard_bye(1, 0);
+        assert_eq!(
+            tl.committed[1].map(|c| c.left),
+            Some(false),
+            "Bye to another room"
+        );
+        tl.heard_bye(1, 1);
+        let counts = [5, 4, 6];
+        assert_eq!(tl.d_counts(&counts, DPending::Counted), [4, 4, 8]);
+        assert_eq!(tl.d_counts(&counts, DPending::Ignored), [5, 4, 6]);
+        // Robot 1 arrives ("Hi" in room 2: the TAMs' count of room 2 is now 7).
+        tl.heard_hi(1);
+        assert_eq!(tl.d_counts(&[5, 4, 7], DPending::Counted), [4, 4, 8]);
+        // Robot 0 gives its door up ("Negative" clears it as "Hi" does).
+        tl.heard_hi(0);
+        assert_eq!(tl.d_counts(&[5, 4, 7], DPending::Counted), [5, 4, 7]);
+        // Counts never go below 0.
+        tl.committed[2] = Some(Commitment {
+            from: 0,
+            to: 1,
+            left: false,
+        });
+        assert_eq!(tl.d_counts(&[0, 4, 7], DPending::Counted), [0, 5, 7]);
     }
 }

@@ -202,6 +202,7 @@ impl Allocation {
                     std::array::from_fn(|i| {
                         forage_decision::allocation::ReferenceCurve::new(
                             params.reference[i].clone(),
+                            params.decision.curve_shape,
                         )
                     })
                 }),
@@ -255,6 +256,7 @@ impl Allocation {
                     Payload::RoomHi { room } => {
                         let k = usize::from(room);
                         self.tam_count[k] += 1;
+                        self.tams_learning.heard_hi(m.from);
                         if let Some(x) = self.roster[k].get_mut(m.from as usize) {
                             *x = true;
                         }
@@ -262,6 +264,7 @@ impl Allocation {
                     Payload::RoomBye { room } => {
                         let k = usize::from(room);
                         self.tam_count[k] -= 1;
+                        self.tams_learning.heard_bye(m.from, k);
                         if let Some(x) = self.roster[k].get_mut(m.from as usize) {
                             *x = false;
                         }

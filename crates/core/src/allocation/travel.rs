@@ -309,6 +309,16 @@ impl Allocation {
                     self.failed_travels += 1;
                     if passed {
                         self.tell_tams(medium, cx.t, r.id, room, true);
+                    } else if self.kind == forage_decision::AllocationKind::D {
+                        // It never left: "Negative", as for a door given up.
+                        medium.send(
+                            cx.t,
+                            forage_comms::Message {
+                                from: r.id,
+                                to: self.n + u32::from(room.0),
+                                payload: forage_comms::Payload::Answer { positive: false },
+                            },
+                        );
                     }
                 } else {
                     self.travels += 1;

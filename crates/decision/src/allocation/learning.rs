@@ -2,6 +2,8 @@
 //! f_i(r) and marginal utility s_i, the reference curve of `estimator = "curve"`, which robot
 //! count a period belongs to, and the robots' guesses r_hat of their room's head count.
 
+use super::params::CurveShape;
+
 #[cfg(test)]
 mod tests;
 
@@ -172,7 +174,8 @@ impl TamCurve {
 
 /// A measured reference curve for `estimator = "curve"`: MODEL.md §3.3, "s_i is read from the
 /// measured curves of §3.5 (the deterministic model with perfect knowledge)", with
-/// s(r) = f(r) - f(r - 1) clamped at 0.
+/// s(r) = f(r) - f(r - 1) clamped at 0. Under [`CurveShape::Envelope`] (the default) the curve
+/// read is the measured one's [`concave_envelope`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReferenceCurve {
     /// `f[r - 1]` is f(r) for r = 1..=len.
@@ -180,10 +183,14 @@ pub struct ReferenceCurve {
 }
 
 impl ReferenceCurve {
-    /// A curve from f(1), f(2), ..., f(R) (the mean objects per period of §3.5 at 1..R robots;
-    /// f(0) = 0 is implied and must not be included).
-    pub fn new(f_from_one: Vec<f64>) -> Self {
-        ReferenceCurve { f: f_from_one }
+    /// A curve from the measured f(1), f(2), ..., f(R) (the mean objects per period of §3.5 at
+    /// 1..R robots; f(0) = 0 is implied and must not be included), read as `shape` says.
+    pub fn new(f_from_one: Vec<f64>, shape: CurveShape) -> Self {
+        let f = match shape {
+            CurveShape::Measured => f_from_one,
+            CurveShape::Envelope => concave_envelope(&f_from_one),
+        };
+        ReferenceCurve { f }
     }
 
     /// The largest robot count R the curve covers.
@@ -210,4 +217,46 @@ impl ReferenceCurve {
     pub fn gain(&self, r: u32, rate_percent: u32) -> f64 {
         gain_of(|r| self.f(r), r, rate_percent)
     }
+}
+
+/// The least concave majorant of the measured points (0, 0), (1, f(1)), ..., (R, f(R)): the
+/// smallest concave curve on or above every one of them, evaluated at r = 1..=R (the upper
+/// convex hull of the points, linear between its vertices).
+///
+/// Why (docs/allocation.md, "The gain rule and concavity"): MODEL.md §3.5 measures curves of
+/// diminishing returns, but 30 replicates leave rises of a few SE in the measured marginals,
+/// and on such a curve a one-robot hill climb (D's gain rule) can stop at a local optimum.
+/// On the envelope, the marginals s(r) are non-increasing, so a move that gains nothing proves
+/// the optimum of the envelopes; the envelope keeps every measured point that is a vertex
+/// exactly (the points an allocation by marginal prices can select) and bridges the others
+/// with a chord. Its marginals are the antitonic (pool-adjacent-violators) regression of the
+/// measured ones. A concave input is returned unchanged; the first and last points are always
+/// vertices.
+///
+/// Non-finite values make no sense here (callers validate); the result then is unspecified
+/// but the function does not panic.
+pub fn concave_envelope(f_from_one: &[f64]) -> Vec<f64> {
+    let y = |r: usize| if r == 0 { 0.0 } else { f_from_one[r - 1] };
+    // Precision: r <= R, far below 2^53, so the abscissae are exact in an f64.
+    let x = |r: usize| r as f64;
+    let mut hull: Vec<usize> = vec![0];
+    for r in 1..=f_from_one.len() {
+        while let [.., a, b] = hull[..] {
+            // b lies strictly below the chord from a to r: it is no vertex.
+            if (y(b) - y(a)) * (x(r) - x(a)) < (y(r) - y(a)) * (x(b) - x(a)) {
+                hull.pop();
+            } else {
+                break;
+            }
+        }
+        hull.push(r);
+    }
+    let mut out = Vec::with_capacity(f_from_one.len());
+    for w in hull.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let slope = (y(b) - y(a)) / (x(b) - x(a));
+        out.extend((a + 1..b).map(|r| y(a) + slope * (x(r) - x(a))));
+        out.push(y(b));
+    }
+    out
 }

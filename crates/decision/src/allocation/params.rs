@@ -53,6 +53,56 @@ impl Estimator {
     }
 }
 
+/// How `estimator = "curve"` reads the measured curves, config key
+/// `allocation.decision.curve_shape` (a Choice: docs/allocation.md, "The gain rule and
+/// concavity").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CurveShape {
+    /// `envelope` (default): the measured curve's least concave majorant,
+    /// [`concave_envelope`](super::concave_envelope): diminishing returns as MODEL.md §3.5
+    /// assumes them, every measured vertex kept.
+    #[default]
+    Envelope,
+    /// `measured`: the measured means as they are.
+    Measured,
+}
+
+impl CurveShape {
+    /// The config name (`envelope`, `measured`).
+    pub fn name(self) -> &'static str {
+        match self {
+            CurveShape::Envelope => "envelope",
+            CurveShape::Measured => "measured",
+        }
+    }
+}
+
+/// What D's TAMs count of their own earlier orders, config key `allocation.decision.d.pending`
+/// (a Choice: docs/allocation.md, "D's orders in flight").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DPending {
+    /// `counted` (default): a robot that accepted an order and has not arrived (nor answered
+    /// "Negative" since) counts as gone from its room and as arrived in the one it was sent
+    /// to, and is not ordered again: the rule decides on the distribution its orders make.
+    #[default]
+    Counted,
+    /// `ignored`: the rule reads the counts of Hi and Bye only, so an order whose robot has not
+    /// left by the next period end is given again.
+    Ignored,
+}
+
+impl DPending {
+    /// The config name (`counted`, `ignored`).
+    pub fn name(self) -> &'static str {
+        match self {
+            DPending::Counted => "counted",
+            DPending::Ignored => "ignored",
+        }
+    }
+}
+
 /// D's parameters, config section `allocation.decision.d`.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
@@ -63,6 +113,8 @@ pub struct DParams {
     pub dead_band_curve: f64,
     /// The gain rule's dead band under `estimator = "learned"` (default 0.5), finite >= 0.
     pub dead_band_learned: f64,
+    /// What the rules count of the room's orders in flight (default `counted`).
+    pub pending: DPending,
 }
 
 impl Default for DParams {
@@ -71,6 +123,7 @@ impl Default for DParams {
             rule: DRule::Thesis,
             dead_band_curve: 0.0,
             dead_band_learned: 0.5,
+            pending: DPending::Counted,
         }
     }
 }
@@ -120,6 +173,8 @@ pub struct AllocationDecisionParams {
     pub d: DParams,
     /// Where s_i comes from (default `learned`).
     pub estimator: Estimator,
+    /// How `estimator = "curve"` reads the curves (default `envelope`).
+    pub curve_shape: CurveShape,
     /// Eq. 13's K, M and O.
     pub give_up: DoorGiveUpParams,
 }
@@ -135,6 +190,7 @@ impl Default for AllocationDecisionParams {
             relay_hops: 3,
             d: DParams::default(),
             estimator: Estimator::Learned,
+            curve_shape: CurveShape::Envelope,
             give_up: DoorGiveUpParams::default(),
         }
     }

@@ -10,7 +10,7 @@
 
 use forage_core::allocation::PeriodRow;
 
-use super::optimum::{Distribution, Optimum, distance};
+use super::optimum::{Distribution, EnvelopeBest, Optimum, distance};
 use crate::stats::welch_t;
 
 /// One configuration's measures over its replicates.
@@ -43,6 +43,9 @@ pub struct Comparison {
     pub rates: Vec<u32>,
     /// The optimum used.
     pub optimum: Optimum,
+    /// The optimum of the curves' concave envelopes (where D's gain rule rests under
+    /// `estimator = "curve"`).
+    pub envelope: EnvelopeBest,
     /// Where its curves came from.
     pub curves_source: String,
     /// One row per configuration, in plan order (strategy-major).
@@ -107,6 +110,13 @@ fn median(xs: &[f64]) -> f64 {
     }
 }
 
+/// The share of replicates that end at distance 0 (all of the last three periods on a
+/// distribution within one SE of the best).
+fn at_optimum_share(distance: &[f64]) -> f64 {
+    let at = distance.iter().filter(|&&d| d == 0.0).count();
+    at as f64 / distance.len().max(1) as f64
+}
+
 fn dashed(d: &[u32]) -> String {
     d.iter().map(u32::to_string).collect::<Vec<_>>().join("-")
 }
@@ -134,6 +144,7 @@ impl Comparison {
             "travels_sd",
             "distance_mean",
             "distance_median",
+            "at_optimum_share",
             "settled_share",
             "settling_mean",
             "messages_mean",
@@ -154,6 +165,7 @@ impl Comparison {
                 ts.to_string(),
                 mean_sd(&r.distance).0.to_string(),
                 median(&r.distance).to_string(),
+                at_optimum_share(&r.distance).to_string(),
                 (settled.len() as f64 / r.settling.len().max(1) as f64).to_string(),
                 if settled.is_empty() {
                     String::new()
@@ -172,9 +184,12 @@ impl Comparison {
         let mut m = format!(
             "# Task allocation: {} ({} robots, rates {} %)\n\n\
              Optimum (from {}): **{}**, {:.2} objects per period (SE {:.2}); within one SE: {}.\n\
-             Final distance: the mean over the last three periods of the distance to the nearest of these.\n\n\
-             | strategy | structure | n | delivered (sd) | travels (sd) | distance mean / median | settled (mean period) | messages |\n\
-             |---|---|---:|---:|---:|---:|---:|---:|\n",
+             Final distance: the mean over the last three periods of the distance to the nearest of these; \
+             at optimum: the share of replicates at distance 0.\n\
+             Optimum of the curves' concave envelopes (where D's gain rule rests with `estimator = \"curve\"`): \
+             {}, {:.2} on the measured curves ({}).\n\n\
+             | strategy | structure | n | delivered (sd) | travels (sd) | distance mean / median | at optimum | settled (mean period) | messages |\n\
+             |---|---|---:|---:|---:|---:|---:|---:|---:|\n",
             self.scenario,
             self.robots,
             self.rates
@@ -191,18 +206,26 @@ impl Comparison {
                 .map(|s| dashed(&s.distribution))
                 .collect::<Vec<_>>()
                 .join(", "),
+            dashed(&self.envelope.best.distribution),
+            self.envelope.best.total,
+            if self.envelope.within_one_se {
+                "within one SE of the best"
+            } else {
+                "not within one SE of the best"
+            },
         );
         for r in &self.rows {
             let (dm, ds) = mean_sd(&r.delivered);
             let (tm, ts) = mean_sd(&r.travels);
             let settled: Vec<f64> = r.settling.iter().flatten().map(|&p| p as f64).collect();
             m.push_str(&format!(
-                "| {} | {} | {} | {dm:.1} ({ds:.1}) | {tm:.1} ({ts:.1}) | {:.2} / {:.2} | {}/{} ({}) | {:.0} |\n",
+                "| {} | {} | {} | {dm:.1} ({ds:.1}) | {tm:.1} ({ts:.1}) | {:.2} / {:.2} | {:.0} % | {}/{} ({}) | {:.0} |\n",
                 r.strategy,
                 r.topology,
                 r.delivered.len(),
                 mean_sd(&r.distance).0,
                 median(&r.distance),
+                100.0 * at_optimum_share(&r.distance),
                 settled.len(),
                 r.settling.len(),
                 if settled.is_empty() {

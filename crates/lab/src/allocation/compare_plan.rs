@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use super::compare::{Comparison, ConfigRow, final_distance, settling_period};
 use super::curve_files::parse_curves;
 use super::curves::{CurveKey, Curves};
-use super::optimum::{Distribution, Optimum, optimum, regions_for};
+use super::optimum::{Distribution, EnvelopeBest, Optimum, envelope_best, optimum, regions_for};
 use super::{REFERENCE_CURVES, REFERENCE_CURVES_NAME, apply_reference};
 use crate::error::LabError;
 use crate::output::write_atomic;
@@ -79,6 +79,9 @@ pub struct Target {
     pub optimum: Optimum,
     /// Every distribution within one SE of the best.
     pub near: Vec<Distribution>,
+    /// The optimum of the curves' concave envelopes, where D's gain rule rests under
+    /// `estimator = "curve"` (scored on the measured curves).
+    pub envelope: EnvelopeBest,
     /// Where the curves came from.
     pub curves_source: String,
 }
@@ -175,6 +178,7 @@ impl ComparePlan {
             .collect();
         let regions = regions_for(&curves, &keys, sc.robots)?;
         let opt = optimum(&regions, sc.robots)?;
+        let envelope = envelope_best(&regions, sc.robots, &opt)?;
         let near = opt.near.iter().map(|s| s.distribution.clone()).collect();
         let curves_source = if source == REFERENCE_CURVES_NAME {
             format!("{source} (docs/data/allocation-curves.csv)")
@@ -185,6 +189,7 @@ impl ComparePlan {
             scenario: sc,
             optimum: opt,
             near,
+            envelope,
             curves_source,
         })
     }
@@ -284,6 +289,7 @@ impl ComparePlan {
             robots: sc.robots,
             rates: sc.allocation.rates.clone(),
             optimum: target.optimum,
+            envelope: target.envelope,
             curves_source: target.curves_source,
             rows,
         })

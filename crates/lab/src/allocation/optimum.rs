@@ -285,6 +285,53 @@ pub fn optimum(regions: &[RegionCurve], robots: u32) -> Result<Optimum, LabError
     })
 }
 
+/// The regions' curves read as their concave envelopes
+/// ([`forage_decision::allocation::concave_envelope`]; SEs kept): the curves D's gain rule
+/// climbs under `estimator = "curve"` with the default `curve_shape = "envelope"`.
+pub fn envelopes(regions: &[RegionCurve]) -> Vec<RegionCurve> {
+    regions
+        .iter()
+        .map(|r| RegionCurve {
+            f: std::iter::once(0.0)
+                .chain(forage_decision::allocation::concave_envelope(
+                    r.f.get(1..).unwrap_or(&[]),
+                ))
+                .collect(),
+            se: r.se.clone(),
+        })
+        .collect()
+}
+
+/// Where D's gain rule rests on the envelopes: the best distribution of their [`optimum`],
+/// scored on the measured curves (`total`), and whether that is within one SE of the measured
+/// best `of`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvelopeBest {
+    /// The envelopes' best distribution and its measured total.
+    pub best: Scored,
+    /// Whether it is one of `of.near`.
+    pub within_one_se: bool,
+}
+
+/// The optimum of the regions' [`envelopes`], scored on the measured curves; refused as
+/// [`optimum`] refuses.
+pub fn envelope_best(
+    regions: &[RegionCurve],
+    robots: u32,
+    of: &Optimum,
+) -> Result<EnvelopeBest, LabError> {
+    let e = optimum(&envelopes(regions), robots)?;
+    let d = e.best.distribution;
+    let total = regions.iter().zip(&d).map(|(r, &n)| r.f[n as usize]).sum();
+    Ok(EnvelopeBest {
+        within_one_se: of.near.iter().any(|s| s.distribution == d),
+        best: Scored {
+            distribution: d,
+            total,
+        },
+    })
+}
+
 /// The Euclidean distance from `distribution` to the nearest distribution of `set`
 /// (`f64::INFINITY` for an empty set). A region missing from the shorter of two distributions
 /// counts as 0 robots.

@@ -112,7 +112,7 @@ fn gain_uses_f_above_where_learned_else_the_marginal() {
 
 #[test]
 fn reference_curve_reads_the_measured_table() {
-    let c = ReferenceCurve::new(vec![4.0, 7.0, 9.0, 9.5, 9.25]);
+    let c = ReferenceCurve::new(vec![4.0, 7.0, 9.0, 9.5, 9.25], CurveShape::Measured);
     assert_eq!(c.max_robots(), 5);
     assert_eq!(c.f(0), Some(0.0));
     assert_eq!(c.f(1), Some(4.0));
@@ -125,8 +125,30 @@ fn reference_curve_reads_the_measured_table() {
     assert_eq!(c.marginal(7, 40), 9.25 / 5.0);
     assert_eq!(c.gain(2, 40), 2.0);
     assert_eq!(c.gain(5, 40), 0.0, "no f(6): s(5)");
-    let empty = ReferenceCurve::new(Vec::new());
+    let empty = ReferenceCurve::new(Vec::new(), CurveShape::Envelope);
     assert_eq!(empty.marginal(0, 100), 25.0);
+}
+
+#[test]
+fn the_envelope_bridges_a_dip_and_keeps_the_vertices() {
+    // f: 1, 1.5, 3, 3.5, 3.5, whose marginals 1, 0.5, 1.5, 0.5, 0 rise at r = 3. The upper
+    // hull of (0,0) (1,1) (2,1.5) (3,3) (4,3.5) (5,3.5) drops (2,1.5), which lies below the
+    // chord (1,1)-(3,3), and bridges it at 2.0; (1,1), on the chord (0,0)-(3,3), stays.
+    let e = concave_envelope(&[1.0, 1.5, 3.0, 3.5, 3.5]);
+    assert_eq!(e, vec![1.0, 2.0, 3.0, 3.5, 3.5]);
+    // A rise at the start: (1, 0.2), (2, 2): the chord from (0,0) to (2,2) lifts f(1) to 1.
+    assert_eq!(concave_envelope(&[0.2, 2.0, 2.5]), vec![1.0, 2.0, 2.5]);
+    // Concave input: unchanged, bit for bit.
+    let concave = [4.0, 7.0, 9.0, 9.5, 9.25];
+    assert_eq!(concave_envelope(&concave), concave.to_vec());
+    assert!(concave_envelope(&[]).is_empty());
+    assert_eq!(concave_envelope(&[-1.0]), vec![-1.0]);
+    // The reference curve reads the envelope by default: s(2) = 1, g(1) = 1 (measured: 0.5).
+    let c = ReferenceCurve::new(vec![1.0, 1.5, 3.0, 3.5, 3.5], CurveShape::Envelope);
+    assert_eq!(c.marginal(2, 100), 1.0);
+    assert_eq!(c.gain(1, 100), 1.0);
+    let m = ReferenceCurve::new(vec![1.0, 1.5, 3.0, 3.5, 3.5], CurveShape::Measured);
+    assert_eq!(m.gain(1, 100), 0.5);
 }
 
 #[test]
@@ -181,10 +203,43 @@ proptest! {
                 Some(*acc)
             })
             .collect();
-        let reference = ReferenceCurve::new(f.clone());
+        let reference = ReferenceCurve::new(f.clone(), CurveShape::Measured);
         for r in 1..=reference.max_robots() {
             let avg = f[(r - 1) as usize] / f64::from(r);
             prop_assert!(reference.marginal(r, 100) <= avg + 1e-9);
+        }
+    }
+
+    #[test]
+    fn the_envelope_is_the_least_concave_majorant(
+        f in proptest::collection::vec(-5.0f64..20.0, 0..40),
+    ) {
+        let e = concave_envelope(&f);
+        prop_assert_eq!(e.len(), f.len());
+        let at = |v: &[f64], r: usize| if r == 0 { 0.0 } else { v[r - 1] };
+        for r in 1..=f.len() {
+            // on or above every measured point
+            prop_assert!(e[r - 1] >= f[r - 1] - 1e-9, "r = {r}");
+            // concave: non-increasing marginals (f(0) = 0 included)
+            if r >= 2 {
+                let (s_prev, s) = (at(&e, r - 1) - at(&e, r - 2), at(&e, r) - at(&e, r - 1));
+                prop_assert!(s <= s_prev + 1e-9, "r = {r}: {s} > {s_prev}");
+            }
+        }
+        if let Some(last) = f.last() {
+            prop_assert_eq!(e.last(), Some(last), "the last point is a vertex");
+        }
+        // least: the envelope of the envelope is itself, and the envelope touches the
+        // measured curve at every vertex (a point where its marginal drops).
+        let again = concave_envelope(&e);
+        for (a, b) in again.iter().zip(&e) {
+            prop_assert!((a - b).abs() <= 1e-9);
+        }
+        for r in 1..f.len() {
+            let (s, s_next) = (at(&e, r) - at(&e, r - 1), at(&e, r + 1) - at(&e, r));
+            if s_next < s - 1e-9 {
+                prop_assert!((e[r - 1] - f[r - 1]).abs() <= 1e-9, "a kink at r = {r} is measured");
+            }
         }
     }
 

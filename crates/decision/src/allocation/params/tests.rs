@@ -14,7 +14,9 @@ fn defaults_are_the_spec_values_and_valid() {
     assert_eq!(p.d.rule, DRule::Thesis);
     assert_eq!(p.d.dead_band_curve, 0.0);
     assert_eq!(p.d.dead_band_learned, 0.5);
+    assert_eq!(p.d.pending, DPending::Counted);
     assert_eq!(p.estimator, Estimator::Learned);
+    assert_eq!(p.curve_shape, CurveShape::Envelope);
     assert_eq!(
         p.give_up,
         DoorGiveUpParams {
@@ -39,13 +41,14 @@ fn serde_defaults_partial_names_and_round_trip() {
     let p: AllocationDecisionParams = serde_json::from_str("{}").expect("empty object");
     assert_eq!(p, AllocationDecisionParams::default());
     let p: AllocationDecisionParams = serde_json::from_str(
-        r#"{"rho": 2, "d": {"rule": "gain"}, "estimator": "curve", "give_up": {"m": 3}}"#,
+        r#"{"rho": 2, "d": {"rule": "gain"}, "estimator": "curve", "curve_shape": "measured", "give_up": {"m": 3}}"#,
     )
     .expect("partial");
     assert_eq!(p.rho, 2.0);
     assert_eq!(p.d.rule, DRule::Gain);
     assert_eq!(p.d.dead_band_learned, 0.5);
     assert_eq!(p.estimator, Estimator::Curve);
+    assert_eq!(p.curve_shape, CurveShape::Measured);
     assert_eq!(p.give_up.m, 3.0);
     assert_eq!(p.give_up.k, -0.6);
     let back: AllocationDecisionParams =
@@ -55,6 +58,26 @@ fn serde_defaults_partial_names_and_round_trip() {
         assert_eq!(r.name(), name);
         assert_eq!(
             serde_json::to_string(&r).expect("ser"),
+            format!("\"{name}\"")
+        );
+    }
+    for (d, name) in [
+        (DPending::Counted, "counted"),
+        (DPending::Ignored, "ignored"),
+    ] {
+        assert_eq!(d.name(), name);
+        assert_eq!(
+            serde_json::to_string(&d).expect("ser"),
+            format!("\"{name}\"")
+        );
+    }
+    for (c, name) in [
+        (CurveShape::Envelope, "envelope"),
+        (CurveShape::Measured, "measured"),
+    ] {
+        assert_eq!(c.name(), name);
+        assert_eq!(
+            serde_json::to_string(&c).expect("ser"),
             format!("\"{name}\"")
         );
     }
@@ -77,7 +100,11 @@ fn unknown_fields_and_names_rejected() {
         let err = serde_json::from_str::<AllocationDecisionParams>(bad).expect_err(bad);
         assert!(err.to_string().contains("unknown field"), "{bad}: {err}");
     }
-    for bad in [r#"{"d": {"rule": "Thesis"}}"#, r#"{"estimator": "tam"}"#] {
+    for bad in [
+        r#"{"d": {"rule": "Thesis"}}"#,
+        r#"{"estimator": "tam"}"#,
+        r#"{"curve_shape": "smooth"}"#,
+    ] {
         let err = serde_json::from_str::<AllocationDecisionParams>(bad).expect_err(bad);
         assert!(err.to_string().contains("unknown variant"), "{bad}: {err}");
     }

@@ -67,7 +67,7 @@ fn the_curve_estimator_reads_the_reference_curves() {
     let at80 = curves.get(&CurveKey::Rate(80)).expect("80 %");
     assert_eq!(refs[2][0], at80.points[0].f_mean, "room 2 runs at 80 %");
     assert_eq!(refs[2].len(), 32);
-    assert!(forage_core::Episode::new(cfg).is_ok());
+    assert!(forage_core::Episode::new(cfg.clone()).is_ok());
     let sc = Scenario::load(
         "allocation-small",
         &["allocation.decision.estimator=curve".into()],
@@ -78,4 +78,14 @@ fn the_curve_estimator_reads_the_reference_curves() {
         .err()
         .expect("no reference curves");
     assert!(err.to_string().contains("allocation.reference"), "{err}");
+    let mut nan = cfg.clone();
+    nan.scenario.allocation.reference[1][4] = f64::NAN;
+    let err = forage_core::Episode::new(nan)
+        .err()
+        .expect("a non-finite reference value");
+    let text = err.to_string();
+    assert!(
+        text.contains("allocation.reference[1][4]") && text.contains("finite"),
+        "{text}"
+    );
 }

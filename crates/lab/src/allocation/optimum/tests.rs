@@ -109,6 +109,30 @@ fn a_convex_region_gets_the_pair_that_greedy_allocation_misses() {
 }
 
 #[test]
+fn the_envelopes_best_is_scored_on_the_measured_curves() {
+    // Region A's envelope is 0, 5, 10 (its measured 1 lies below the chord to 10).
+    let a = region(&[0.0, 1.0, 10.0], &[0.0; 3]);
+    let b = region(&[0.0, 3.0, 4.0], &[0.0; 3]);
+    let e = envelopes(&[a.clone(), b.clone()]);
+    assert_eq!(e[0].f, [0.0, 5.0, 10.0]);
+    assert_eq!(e[1], b, "a concave curve is its own envelope");
+    // Two robots: both agree on (2, 0), a vertex of A's envelope.
+    let o = optimum(&[a.clone(), b.clone()], 2).expect("optimum");
+    let best = envelope_best(&[a.clone(), b.clone()], 2, &o).expect("envelopes");
+    assert_eq!(best.best.distribution, [2, 0]);
+    assert_eq!(best.best.total, 10.0);
+    assert!(best.within_one_se);
+    // One robot: the envelopes say A (5 > 3), the measured curves B (3 > 1): the envelopes'
+    // best scores 1 there, outside the one-SE set.
+    let o = optimum(&[a.clone(), b.clone()], 1).expect("optimum");
+    assert_eq!(o.best.distribution, [0, 1]);
+    let best = envelope_best(&[a, b], 1, &o).expect("envelopes");
+    assert_eq!(best.best.distribution, [1, 0]);
+    assert_eq!(best.best.total, 1.0);
+    assert!(!best.within_one_se);
+}
+
+#[test]
 fn ties_go_to_the_lexicographically_first_and_the_near_set_is_ordered() {
     let r = region(&[0.0, 3.0, 6.0], &[0.0; 3]);
     let o = optimum(&[r.clone(), r], 2).expect("optimum");
