@@ -114,3 +114,68 @@ def test_the_allocation_figure_is_built_from_a_small_sweep():
     fig = forage.plot.allocation(s)
     assert len(fig.axes) == 2
     assert fig.axes[1].get_xticklabels()[0].get_text() == "d"
+
+
+def test_the_reference_curves_come_with_their_concave_envelopes():
+    c = forage.curves()
+    assert list(c.columns) == ["kind", "curve", "robots", "f_mean", "f_se", "s_mean", "s_se", "n",
+                               "f_envelope"]
+    assert len(c) == 5 * 32 and c.attrs["first_period"] == 2
+    assert (c["f_envelope"] >= c["f_mean"] - 1e-12).all()
+    at80 = c[c["curve"] == "80"].set_index("robots")
+    # The measured 80 % curve rises at 9 robots (docs/allocation.md): 8 lies below the chord.
+    assert at80.loc[8, "f_envelope"] > at80.loc[8, "f_mean"] + 0.1
+    assert at80.loc[9, "f_envelope"] == at80.loc[9, "f_mean"]
+    s = at80["f_envelope"].diff().dropna()
+    assert (s.diff().dropna() <= 1e-9).all(), "concave"
+
+
+def test_a_bad_curves_file_is_refused_naming_it(tmp_path):
+    bad = tmp_path / "c.csv"
+    bad.write_text("kind,curve\nrate,20\n")
+    with pytest.raises(forage.ForageError) as e:
+        forage.curves(bad)
+    assert "c.csv" in str(e.value)
+    with pytest.raises(forage.ForageError):
+        forage.curves(tmp_path / "missing.csv")
+
+
+def test_the_curves_and_rooms_figures_and_an_episode_run_again(tmp_path):
+    import forage.plot
+
+    s = forage.sweep(scenario="allocation-small", strategies=["d", "p"], topologies=["ring"],
+                     reps=2, steps=3000, out=tmp_path / "sw")
+    assert s.envelope_optimum == [3, 4, 9]
+    t = s.table()
+    assert {"at_optimum", "distance_median"} <= set(t.columns)
+    assert ((t["at_optimum"] >= 0) & (t["at_optimum"] <= 1)).all()
+    ep = s.episode("p", "ring", 1)
+    row = s.episodes[(s.episodes["strategy"] == "p") & (s.episodes["rep"] == 1)].iloc[0]
+    assert ep["delivered"] == row["delivered"] and ep.allocation["travels"] == row["travels"]
+    with pytest.raises(forage.ForageError) as e:
+        s.episode("ss", "ring")
+    assert "p / ring" in e.value.allowed
+    fig = forage.plot.rooms([s.episode("d", "ring"), ep], optimum=s.optimum)
+    panels = [a for a in fig.axes if a.get_visible()]
+    assert len(panels) == 2 and len(panels[1].lines) == 3 + 3
+    fig = forage.plot.curves(rates=[20, 80])
+    assert len(fig.axes) == 2 and len(fig.axes[0].lines) == 4
+
+
+def test_the_report_of_an_allocation_sweep_leaves_the_folder_as_it_was(tmp_path):
+    import hashlib
+    import os
+
+    import forage.report
+
+    out = tmp_path / "sw"
+    forage.sweep(scenario="allocation-small", strategies=["d", "ss"], topologies=["ring"],
+                 reps=1, steps=2000, out=out)
+    files = [f for f in os.listdir(out) if os.path.isfile(out / f)]
+    digest = {f: hashlib.sha256((out / f).read_bytes()).hexdigest() for f in files}
+    paths = forage.report.write(str(out))
+    assert sorted(os.path.basename(p) for p in paths) == ["allocation.png", "curves.png",
+                                                          "index.html", "rooms.png"]
+    page = (out / "report" / "index.html").read_text()
+    assert "allocation.md" in page and "Optimum" in page
+    assert digest == {f: hashlib.sha256((out / f).read_bytes()).hexdigest() for f in files}

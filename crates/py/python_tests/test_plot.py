@@ -99,7 +99,7 @@ def test_report_writes_every_figure_and_an_index(folder, tmp_path):
         assert data[:4] == b"\x89PNG" and len(data) > 2000
     index = (out / "index.html").read_text()
     assert all(f'src="{n}.png"' in index for n in names)
-    assert "allocation model" in index
+    assert "Borda ranking (borda.md)" in index and "not built yet" not in index
     bad = subprocess.run([sys.executable, "-m", "forage.report", str(tmp_path / "none")],
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "out:" in bad.stderr

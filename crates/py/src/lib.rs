@@ -18,7 +18,7 @@ use pyo3::prelude::*;
 #[pymodule]
 mod _native {
     #[pymodule_export]
-    use crate::allocation::{allocation_sweep, is_allocation_folder};
+    use crate::allocation::{allocation_sweep, curves_table, is_allocation_folder};
     #[pymodule_export]
     use crate::decision::{
         adaptive_give_up_probability, decision_defaults, eq20_m, give_up_probability, learn,

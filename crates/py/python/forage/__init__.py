@@ -19,14 +19,14 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 from . import _args, _native
 from ._episode import SUMMARY_KEYS, TASKS, Episode, run, run_many
 from ._errors import ForageError
-from ._allocation import AllocationSweep
+from ._allocation import AllocationSweep, curves
 from ._sweep import Sweep, _run_cell, borda, sweep
 
 __version__: str = _native.__version__
 
 __all__ = [
     "AllocationSweep", "Episode", "ForageError", "SUMMARY_KEYS", "Sweep", "TASKS", "borda",
-    "challenges",
+    "challenges", "curves",
     "decision", "run", "run_many", "scenario", "scenarios", "strategies", "sweep", "topologies",
 ]
 

@@ -18,12 +18,15 @@ TOPOLOGIES = ("full", "regular:3", "ring")
 
 class AllocationSweep:
     """A finished task-allocation comparison: `.episodes` (one row per episode: `strategy`,
-    `topology`, `rep`, `delivered`, `travels`, `distance` to the nearest distribution within
-    one SE of the optimum, mean over the last three periods; `settling` period or NaN;
+    `topology`, `rep`, `seed`, `delivered`, `travels`, `distance` to the nearest distribution
+    within one SE of the optimum, mean over the last three periods; `settling` period or NaN;
     `messages`), `.table()` (per configuration: means and sds), `.optimum` (the best
-    distribution), `.near` (every one within one SE), `.curves` (where the curves came from),
-    `.markdown` (the report `forage-cli sweep` writes as `allocation.md`), `.dir` (the sweep
-    folder, None for a temporary one), `.ran` (the episodes run, fewer on a resume)."""
+    distribution), `.near` (every one within one SE), `.envelope_optimum` (the best of the
+    curves' concave envelopes: where D's gain rule rests with `estimator = "curve"`),
+    `.curves` (where the curves came from), `.markdown` (the report `forage-cli sweep` writes
+    as `allocation.md`), `.dir` (the sweep folder, None for a temporary one), `.ran` (the
+    episodes run, fewer on a resume); `.episode(strategy, topology, rep)` runs one of its
+    episodes again, with its periods."""
 
     def __init__(self, r: Dict[str, Any]):
         import pandas as pd
@@ -34,6 +37,10 @@ class AllocationSweep:
         self.rates = list(r["rates"])
         self.optimum = list(r["optimum"])
         self.near = [list(d) for d in r["near"]]
+        self.envelope_optimum = list(r["envelope_optimum"])
+        self._scenario_name = r["scenario_name"]
+        self._set = list(r["set"])
+        self._steps = r["steps"]
         self.curves = r["curves"]
         self.markdown = r["markdown"]
         self.ran = r["ran"]
@@ -41,15 +48,36 @@ class AllocationSweep:
 
     def table(self):
         """Per configuration (in the order run): n, and the mean and sd of delivered, travels,
-        distance and messages, and the share of replicates whose marginal utilities settled."""
+        distance and messages, the share of replicates at distance 0 (`at_optimum`), and the
+        share whose marginal utilities settled."""
         df = self.episodes
         g = df.groupby(["strategy", "topology"], sort=False)
         out = g.agg(n=("delivered", "size"), delivered=("delivered", "mean"),
                     delivered_sd=("delivered", "std"), travels=("travels", "mean"),
                     travels_sd=("travels", "std"), distance=("distance", "mean"),
-                    distance_median=("distance", "median"), messages=("messages", "mean"),
+                    distance_median=("distance", "median"),
+                    at_optimum=("distance", lambda d: float((d == 0).mean())),
+                    messages=("messages", "mean"),
                     settled=("settling", lambda s: float(s.notna().mean())))
         return out.reset_index()
+
+    def episode(self, strategy: str, topology: str, rep: int = 0):
+        """Runs replicate `rep` of (`strategy`, `topology`) again (the same scenario, overrides,
+        length and paired seed) and returns it as an `Episode`, whose `.periods()` give the
+        robots per room period by period (`forage.plot.rooms`). With `estimator = "curve"` it
+        reads the built-in reference curves, as `forage.run` does."""
+        from ._episode import run
+
+        rows = self.episodes[(self.episodes["strategy"] == strategy)
+                             & (self.episodes["topology"] == topology)
+                             & (self.episodes["rep"] == rep)]
+        if rows.empty:
+            have = sorted(set(zip(self.episodes["strategy"], self.episodes["topology"])))
+            raise ForageError(f"episode: no replicate {rep} of {strategy} / {topology} in this "
+                              "sweep", "strategy", [f"{s} / {t}" for s, t in have])
+        return run(scenario=self._scenario_name, strategy=strategy, topology=topology,
+                   seed=int(rows["seed"].iloc[0]), steps=self._steps, set=self._set,
+                   timeseries_every=None)
 
     def __repr__(self) -> str:
         return (f"<AllocationSweep {self.scenario}: {len(self.episodes)} episodes, optimum "
@@ -115,3 +143,20 @@ def refuse_partition_keywords(given: Dict[str, Any]) -> None:
                               ["strategies", "topologies", "reps", "seed", "steps", "set",
                                "jobs", "curves", "out", "resume"])
 
+
+
+def curves(path: Optional[str] = None):
+    """The diminishing-returns curves of MODEL.md §3.5 from a curves CSV (as `forage-cli
+    curves` writes it; None: the built-in reference curves, docs/data/allocation-curves.csv),
+    checked as `forage-cli optimum --curves` checks it, as a DataFrame: `kind` (rate or
+    label), `curve`, `robots`, `f_mean`, `f_se`, `s_mean`, `s_se`, `n`, and `f_envelope` (the
+    curve's concave envelope, which `estimator = "curve"` reads by default). `.attrs` holds
+    `source` and `first_period`."""
+    import pandas as pd
+
+    r = _native.curves_table(_args.path("path", path))
+    order = ["kind", "curve", "robots", "f_mean", "f_se", "s_mean", "s_se", "n", "f_envelope"]
+    df = pd.DataFrame(r["columns"])[order]
+    df.attrs["source"] = r["source"]
+    df.attrs["first_period"] = r["first_period"]
+    return df

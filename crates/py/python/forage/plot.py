@@ -7,10 +7,12 @@
   its learning events (Fig. 33);
 - `borda`: the Borda tables (structures x rank counts, with points);
 - `delivered`: delivered objects per structure and team size with 95% intervals;
-- `decision`: P? and the give-up curves of the strategies under both readings (Fig. 19).
-
-The allocation model (MODEL.md §3) is not built yet, so its figures (diminishing returns,
-Fig. 22, and the robots per room over the periods) are not here.
+- `decision`: P? and the give-up curves of the strategies under both readings (Fig. 19);
+- `allocation`: the task-allocation comparison (delivered and final distance per strategy
+  and structure) from an `AllocationSweep`;
+- `curves`: the diminishing returns f(r) and s(r) per production rate with their SEs and
+  concave envelopes (the thesis's Fig. 22);
+- `rooms`: the robots per room over the periods of allocation episodes, the optimum dashed.
 
 Every function returns a `matplotlib.figure.Figure` (no pyplot state: it works under any
 backend); `fig.savefig(path)` writes it. Figures from a sweep folder that need time series
@@ -461,4 +463,73 @@ def allocation(sweep):
     axes[1].set_xticklabels(strategies)
     axes[0].legend(title="structure", fontsize=8)
     axes[0].set_title(f"{sweep.scenario}: optimum {'-'.join(map(str, sweep.optimum))}")
+    return fig
+
+
+def curves(source=None, rates: Optional[Sequence[int]] = None):
+    """The diminishing returns of MODEL.md §3.5 (the thesis's Fig. 22): f(r), objects per
+    period, and the marginal utility s(r) = f(r) - f(r - 1) against the team size, one line per
+    rate with +-1 SE bands, each curve's concave envelope dashed. `source`: a curves DataFrame
+    (`forage.curves`), a curves CSV path, or None for the built-in reference curves; `rates`:
+    the rates to draw (default all). Returns the matplotlib Figure."""
+    from ._allocation import curves as read_curves
+
+    df = source if hasattr(source, "columns") else read_curves(source)
+    df = df[df["kind"] == "rate"]
+    wanted = None if rates is None else {str(r) for r in rates}
+    fig = _figure(10.0, 4.2)
+    ax_f, ax_s = fig.subplots(1, 2)
+    for name in dict.fromkeys(df["curve"]):
+        if wanted is not None and str(name) not in wanted:
+            continue
+        c = df[df["curve"] == name].sort_values("robots")
+        r = c["robots"].to_numpy()
+        line, = ax_f.plot(r, c["f_mean"], label=f"{name} %")
+        colour = line.get_color()
+        ax_f.fill_between(r, c["f_mean"] - c["f_se"], c["f_mean"] + c["f_se"], color=colour,
+                          alpha=0.2)
+        ax_f.plot(r, c["f_envelope"], linestyle="--", linewidth=0.8, color=colour)
+        ax_s.plot(r, c["s_mean"], color=colour, label=f"{name} %")
+        ax_s.fill_between(r, c["s_mean"] - c["s_se"], c["s_mean"] + c["s_se"], color=colour,
+                          alpha=0.2)
+        env = c["f_envelope"].to_numpy()
+        ax_s.plot(r, np.diff(env, prepend=0.0), linestyle="--", linewidth=0.8, color=colour)
+    ax_f.set_xlabel("robots in the room")
+    ax_f.set_ylabel("f(r), objects per period")
+    ax_s.set_xlabel("robots in the room")
+    ax_s.set_ylabel("s(r) = f(r) - f(r - 1)")
+    ax_s.axhline(0.0, color="grey", linewidth=0.5)
+    ax_f.legend(title="rate", fontsize=8)
+    ax_f.set_title("diminishing returns (dashed: concave envelope)")
+    return fig
+
+
+def rooms(episodes, optimum: Optional[Sequence[int]] = None, titles: Optional[Sequence[str]] = None):
+    """The robots per room over the periods of task-allocation episodes (an `Episode` or a list
+    of them, one panel each), as the rooms' TAMs count them at each period end, with the
+    `optimum` distribution (e.g. `AllocationSweep.optimum`) dashed. Returns the matplotlib
+    Figure."""
+    eps = episodes if isinstance(episodes, (list, tuple)) else [episodes]
+    if not eps:
+        raise ForageError("episodes: no episode to draw", "episodes", ["an allocation Episode"])
+    fig = _figure(4.0 * min(len(eps), 3), 3.4 * math.ceil(len(eps) / 3))
+    axes = np.atleast_1d(fig.subplots(math.ceil(len(eps) / 3), min(len(eps), 3))).ravel()
+    for k, (ax, ep) in enumerate(zip(axes, eps)):
+        periods = ep.periods()
+        names = ep.allocation["rooms"]
+        rates = ep.allocation["rates"]
+        for i, name in enumerate(names):
+            line, = ax.plot(periods["period"], periods[f"tam_robots_{name}"], marker="o",
+                            markersize=3, label=f"{name} ({rates[i]} %)")
+            if optimum is not None and i < len(optimum):
+                ax.axhline(optimum[i], color=line.get_color(), linestyle="--", linewidth=0.8)
+        ax.set_xlabel("period")
+        ax.set_ylabel("robots")
+        ax.xaxis.get_major_locator().set_params(integer=True)
+        ax.set_title(titles[k] if titles is not None and k < len(titles)
+                     else f"{ep['strategy']} / {ep['topology']}", fontsize=9)
+        if k == 0:
+            ax.legend(fontsize=7)
+    for ax in axes[len(eps):]:
+        ax.set_visible(False)
     return fig

@@ -1,8 +1,11 @@
 """`python -m forage.report SWEEP_DIR [--out DIR] [--dpi N] [--reps N]`: every `forage.plot`
-figure of a finished sweep folder as PNGs, with an index.html (and the Borda Markdown).
+figure of a finished sweep folder as PNGs, with an index.html (and the Borda Markdown, or for
+a task-allocation sweep its `allocation.md`).
 
-The allocation model's figures (diminishing returns, Fig. 22; robots per room over the
-periods) are not made: that model (MODEL.md §3) is not built yet.
+A partition sweep gets `FIGURES`; a task-allocation sweep (`forage-cli sweep --scenario
+allocation-small`) gets `ALLOCATION_FIGURES`: the comparison, the diminishing-returns curves
+(Fig. 22) and the robots per room over the periods of replicate 0 of each strategy on the
+sweep's first structure (re-run with its paired seed).
 """
 
 from __future__ import annotations
@@ -29,12 +32,84 @@ FIGURES: List[Tuple[str, str, str]] = [
 ]
 
 
+ALLOCATION_FIGURES: List[Tuple[str, str]] = [
+    ("allocation", "Delivered objects and final distance to the optimum per strategy and "
+                   "structure, mean and SE"),
+    ("curves", "Diminishing returns f(r) and s(r) per rate, +-1 SE, concave envelopes dashed "
+               "(Fig. 22)"),
+    ("rooms", "Robots per room over the periods, replicate 0 of each strategy, the optimum "
+              "dashed"),
+]
+
+
+def _page(title: str, command: str, items: Sequence[Tuple[str, str]], md_name: str,
+          md: str) -> str:
+    body = "\n".join(
+        f'<figure><img src="{n}.png" alt="{html.escape(c)}"><figcaption>{html.escape(c)}'
+        f"</figcaption></figure>" for n, c in items)
+    return f"""<!doctype html>
+<html><head><meta charset="utf-8"><title>{html.escape(title)}</title>
+<style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}img{{max-width:100%}}
+figure{{margin:1.5em 0}}pre{{background:#f6f6f6;padding:1em;overflow:auto}}</style></head>
+<body><h1>{html.escape(title)}</h1><p>The sweep: <code>{html.escape(command)}</code></p>
+{body}
+<h2>{html.escape(md_name)}</h2><pre>{html.escape(md)}</pre></body></html>
+"""
+
+
+def _read(path: str) -> str:
+    if not os.path.exists(path):
+        return ""
+    with open(path, encoding="utf-8") as fh:
+        return fh.read()
+
+
+def _command(sweep_dir: str) -> str:
+    command = _read(os.path.join(sweep_dir, "command.txt")).strip()
+    # The command as typed, without the machine's paths to the binary.
+    first, _, rest = command.partition(" ")
+    return f"{os.path.basename(first)} {rest}".strip()
+
+
+def _write_allocation(sweep_dir: str, out: str, dpi: int, log) -> List[str]:
+    from ._allocation import sweep as allocation_sweep
+
+    s = allocation_sweep(scenario=None, strategies=None, topologies=None, reps=None, seed=None,
+                         steps=None, set=None, jobs=1, curves=None, out=sweep_dir, resume=True)
+    first = s.episodes["topology"].iloc[0]
+    strategies = list(dict.fromkeys(s.episodes["strategy"]))
+    makers = {
+        "allocation": lambda: plot.allocation(s),
+        "curves": lambda: plot.curves(),
+        "rooms": lambda: plot.rooms([s.episode(st, first, 0) for st in strategies],
+                                    optimum=s.optimum),
+    }
+    written = []
+    for name, _ in ALLOCATION_FIGURES:
+        t0 = time.time()
+        path = os.path.join(out, f"{name}.png")
+        makers[name]().savefig(path, dpi=dpi)
+        written.append(path)
+        if log:
+            log(f"{path} ({time.time() - t0:.1f} s)")
+    index = os.path.join(out, "index.html")
+    with open(index, "w", encoding="utf-8") as fh:
+        fh.write(_page("forage task-allocation report", _command(sweep_dir), ALLOCATION_FIGURES,
+                       "allocation.md", _read(os.path.join(sweep_dir, "allocation.md"))))
+    written.append(index)
+    return written
+
+
 def write(sweep_dir: str, out: Optional[str] = None, dpi: int = 90, reps: int = 3,
           log=None) -> List[str]:
     """Writes the figures of the sweep in `sweep_dir` into `out` (default `sweep_dir/report`)
     and its index.html; returns the paths written."""
+    from . import _native
+
     out = out or os.path.join(sweep_dir, "report")
     os.makedirs(out, exist_ok=True)
+    if _native.is_allocation_folder(sweep_dir):
+        return _write_allocation(sweep_dir, out, dpi, log)
     written = []
     items = []
     for name, caption, fn in FIGURES:
@@ -47,32 +122,8 @@ def write(sweep_dir: str, out: Optional[str] = None, dpi: int = 90, reps: int = 
         items.append((name, caption))
         if log:
             log(f"{path} ({time.time() - t0:.1f} s)")
-    md = ""
-    borda_md = os.path.join(sweep_dir, "borda.md")
-    if os.path.exists(borda_md):
-        with open(borda_md, encoding="utf-8") as fh:
-            md = fh.read()
-    command = ""
-    command_txt = os.path.join(sweep_dir, "command.txt")
-    if os.path.exists(command_txt):
-        with open(command_txt, encoding="utf-8") as fh:
-            command = fh.read().strip()
-        # The command as typed, without the machine's paths to the binary.
-        first, _, rest = command.partition(" ")
-        command = f"{os.path.basename(first)} {rest}".strip()
-    body = "\n".join(
-        f'<figure><img src="{n}.png" alt="{html.escape(c)}"><figcaption>{html.escape(c)}'
-        f"</figcaption></figure>" for n, c in items)
-    page = f"""<!doctype html>
-<html><head><meta charset="utf-8"><title>forage sweep report</title>
-<style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}img{{max-width:100%}}
-figure{{margin:1.5em 0}}pre{{background:#f6f6f6;padding:1em;overflow:auto}}</style></head>
-<body><h1>forage sweep report</h1><p>The sweep: <code>{html.escape(command)}</code></p>
-{body}
-<p>Not shown: the allocation model's figures (diminishing returns, Fig. 22; robots per room over
-the periods): that model is not built yet.</p>
-<h2>Borda ranking (borda.md)</h2><pre>{html.escape(md)}</pre></body></html>
-"""
+    page = _page("forage sweep report", _command(sweep_dir), items, "Borda ranking (borda.md)",
+                 _read(os.path.join(sweep_dir, "borda.md")))
     index = os.path.join(out, "index.html")
     with open(index, "w", encoding="utf-8") as fh:
         fh.write(page)
