@@ -99,7 +99,9 @@ fn the_optimum_of_four_robots_over_three_rates() {
         "15 distributions)",
         "best: 0-1-3, total 34.000 objects per period (SE 2.121)",
         "within one SE (total >= 31.879): 2 distributions",
-        "  0-1-3  34.000\n  0-2-2  32.000\nmarginal",
+        "  0-1-3  34.000\n  0-2-2  32.000\nbest of the concave envelopes",
+        // The curves are concave: their envelopes are themselves.
+        "estimator = curve): 0-1-3, measured total 34.000 (within one SE of the best)\nmarginal",
         "  rate 20%: 0 robots, s - (SE -), next robot 4.000",
         "  rate 40%: 1 robots, s 8.000 (SE 1.500), next robot 5.000",
         "  rate 80%: 3 robots, s 7.000 (SE 2.121), next robot 4.000",

@@ -166,10 +166,7 @@ pub fn curves_table(py: Python<'_>, path: Option<PathBuf>) -> PyResult<Bound<'_,
     };
     let mut cols: [Vec<serde_json::Value>; 9] = Default::default();
     for c in &curves.curves {
-        let (kind, name) = match &c.key {
-            forage_lab::allocation::CurveKey::Rate(r) => ("rate", r.to_string()),
-            forage_lab::allocation::CurveKey::Label(l) => ("label", l.clone()),
-        };
+        let (kind, name) = c.key.csv_fields();
         let f: Vec<f64> = c.points.iter().map(|p| p.f_mean).collect();
         let envelope = forage_decision::allocation::concave_envelope(&f);
         for (p, e) in c.points.iter().zip(envelope) {
@@ -189,19 +186,11 @@ pub fn curves_table(py: Python<'_>, path: Option<PathBuf>) -> PyResult<Bound<'_,
             }
         }
     }
-    let names = [
-        "kind",
-        "curve",
-        "robots",
-        "f_mean",
-        "f_se",
-        "s_mean",
-        "s_se",
-        "n",
-        "f_envelope",
-    ];
-    let columns: serde_json::Map<String, serde_json::Value> = names
+    // The curves CSV's columns but `first_period` (given once), then the envelope.
+    let names = forage_lab::allocation::CURVE_COLUMNS[..8]
         .iter()
+        .chain(&["f_envelope"]);
+    let columns: serde_json::Map<String, serde_json::Value> = names
         .zip(cols)
         .map(|(n, c)| (n.to_string(), serde_json::Value::Array(c)))
         .collect();

@@ -31,10 +31,7 @@ pub const CURVE_COLUMNS: [&str; 9] = [
 pub fn curves_csv(curves: &Curves) -> Result<Vec<u8>, csv::Error> {
     let header = CURVE_COLUMNS.map(String::from).to_vec();
     let rows = curves.curves.iter().flat_map(|c| {
-        let (kind, name) = match &c.key {
-            CurveKey::Rate(r) => ("rate", r.to_string()),
-            CurveKey::Label(l) => ("label", l.clone()),
-        };
+        let (kind, name) = c.key.csv_fields();
         c.points.iter().map(move |p| {
             vec![
                 kind.to_string(),

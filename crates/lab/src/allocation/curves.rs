@@ -29,6 +29,17 @@ pub enum CurveKey {
     Label(String),
 }
 
+impl CurveKey {
+    /// The key as a curves CSV writes it: (`kind`, `curve`), `("rate", "20")` or
+    /// `("label", text)`.
+    pub fn csv_fields(&self) -> (&'static str, String) {
+        match self {
+            CurveKey::Rate(r) => ("rate", r.to_string()),
+            CurveKey::Label(l) => ("label", l.clone()),
+        }
+    }
+}
+
 impl fmt::Display for CurveKey {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
