@@ -97,8 +97,9 @@ impl TamLearning {
         }
     }
 
-    /// D: a robot's "Hi" (it arrived, or came back): it is no longer in flight.
-    pub(super) fn heard_hi(&mut self, robot: u32) {
+    /// D: a robot's "Hi" (it arrived, or came back) or "Negative" (it refused, or gave its
+    /// door up): it is no longer in flight.
+    pub(super) fn flight_ended(&mut self, robot: u32) {
         if let Some(c) = self.committed.get_mut(robot as usize) {
             *c = None;
         }
@@ -154,9 +155,7 @@ impl Allocation {
             Payload::Answer { positive: false } => {
                 // "Negative": order another robot (each at most once per period).
                 self.refusals += 1;
-                if let Some(c) = self.tams_learning.committed.get_mut(m.from as usize) {
-                    *c = None;
-                }
+                self.tams_learning.flight_ended(m.from);
                 self.d_ask(room, 1, t, medium);
             }
             Payload::Answer { positive: true } => {
@@ -514,10 +513,10 @@ mod tests {
         assert_eq!(tl.d_counts(&counts, DPending::Counted), [4, 4, 8]);
         assert_eq!(tl.d_counts(&counts, DPending::Ignored), [5, 4, 6]);
         // Robot 1 arrives ("Hi" in room 2: the TAMs' count of room 2 is now 7).
-        tl.heard_hi(1);
+        tl.flight_ended(1);
         assert_eq!(tl.d_counts(&[5, 4, 7], DPending::Counted), [4, 4, 8]);
-        // Robot 0 gives its door up ("Negative" clears it as "Hi" does).
-        tl.heard_hi(0);
+        // Robot 0 gives its door up ("Negative").
+        tl.flight_ended(0);
         assert_eq!(tl.d_counts(&[5, 4, 7], DPending::Counted), [5, 4, 7]);
         // Counts never go below 0.
         tl.committed[2] = Some(Commitment {

@@ -256,7 +256,7 @@ impl Allocation {
                     Payload::RoomHi { room } => {
                         let k = usize::from(room);
                         self.tam_count[k] += 1;
-                        self.tams_learning.heard_hi(m.from);
+                        self.tams_learning.flight_ended(m.from);
                         if let Some(x) = self.roster[k].get_mut(m.from as usize) {
                             *x = true;
                         }
