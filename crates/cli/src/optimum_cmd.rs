@@ -9,7 +9,7 @@ use clap::Args;
 
 use crate::curves_cmd::{exceptions_text, size_text};
 use forage_lab::allocation::{
-    CurveKey, check_level, envelope_best, optimum, read_curves, regions_for,
+    CurveKey, check_level, envelope_best, envelope_regions_for, optimum, read_curves, regions_for,
 };
 
 /// Arguments of `optimum`.
@@ -77,7 +77,8 @@ pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
     let keys: Vec<CurveKey> = a.rates.iter().map(|&r| CurveKey::Rate(r)).collect();
     let regions = regions_for(&curves, &keys, a.robots)?;
     let o = optimum(&regions, a.robots)?;
-    let e = envelope_best(&regions, a.robots, &o)?;
+    let envelopes = envelope_regions_for(&curves, &keys, a.robots)?;
+    let e = envelope_best(&regions, &envelopes, a.robots, &o)?;
     let names: Vec<String> = keys.iter().map(CurveKey::to_string).collect();
     let mut out = format!(
         "optimum: {} robots over {} ({}, f over periods {} to the last; {} distributions)\n",

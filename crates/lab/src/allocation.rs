@@ -20,7 +20,8 @@ pub use curve_files::{
 pub use curves::{Bump, Curve, CurveKey, CurvePoint, Curves, PeriodCounts, check_level, curves};
 pub use optimum::{
     Distribution, EnvelopeBest, MAX_DISTRIBUTIONS, MAX_REGIONS, Margin, Optimum, RegionCurve,
-    Scored, count_distributions, distance, envelope_best, envelopes, optimum, regions_for,
+    Scored, count_distributions, distance, envelope_best, envelope_regions_for, optimum,
+    regions_for,
 };
 pub use run::{CurvesPlan, CurvesRun, run_curves};
 

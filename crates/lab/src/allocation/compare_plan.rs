@@ -15,7 +15,9 @@ use serde::{Deserialize, Serialize};
 use super::compare::{Comparison, ConfigRow, final_distance, settling_period};
 use super::curve_files::parse_curves;
 use super::curves::{CurveKey, Curves};
-use super::optimum::{Distribution, EnvelopeBest, Optimum, envelope_best, optimum, regions_for};
+use super::optimum::{
+    Distribution, EnvelopeBest, Optimum, envelope_best, envelope_regions_for, optimum, regions_for,
+};
 use super::{REFERENCE_CURVES, REFERENCE_CURVES_NAME, apply_reference};
 use crate::error::LabError;
 use crate::output::write_atomic;
@@ -178,7 +180,8 @@ impl ComparePlan {
             .collect();
         let regions = regions_for(&curves, &keys, sc.robots)?;
         let opt = optimum(&regions, sc.robots)?;
-        let envelope = envelope_best(&regions, sc.robots, &opt)?;
+        let envelopes = envelope_regions_for(&curves, &keys, sc.robots)?;
+        let envelope = envelope_best(&regions, &envelopes, sc.robots, &opt)?;
         let near = opt.near.iter().map(|s| s.distribution.clone()).collect();
         let curves_source = if source == REFERENCE_CURVES_NAME {
             format!("{source} (docs/data/allocation-curves.csv)")

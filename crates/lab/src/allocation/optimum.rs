@@ -61,12 +61,46 @@ impl RegionCurve {
     }
 }
 
+impl RegionCurve {
+    /// The concave envelope of `curve` ([`forage_decision::allocation::concave_envelope`] of
+    /// all its points, as `estimator = "curve"` reads it) up to `robots` robots, with the
+    /// curve's SEs; refused as [`RegionCurve::from_curve`] refuses. The envelope is taken over
+    /// the whole curve before it is cut at `robots`, as the episode's reference curve is.
+    pub fn envelope_of(curve: &Curve, robots: u32) -> Result<RegionCurve, LabError> {
+        let mut region = RegionCurve::from_curve(curve, robots)?;
+        let full: Vec<f64> = curve.points.iter().map(|p| p.f_mean).collect();
+        let envelope = forage_decision::allocation::concave_envelope(&full);
+        for (f, e) in region.f.iter_mut().skip(1).zip(envelope) {
+            *f = e;
+        }
+        Ok(region)
+    }
+}
+
 /// The region curves of `keys` (one region each, in order; a key may repeat) from `curves`,
 /// each up to `robots` robots. An absent key is an error listing the curves there are.
 pub fn regions_for(
     curves: &Curves,
     keys: &[CurveKey],
     robots: u32,
+) -> Result<Vec<RegionCurve>, LabError> {
+    regions_with(curves, keys, robots, RegionCurve::from_curve)
+}
+
+/// [`regions_for`] with each curve read as its concave envelope ([`RegionCurve::envelope_of`]).
+pub fn envelope_regions_for(
+    curves: &Curves,
+    keys: &[CurveKey],
+    robots: u32,
+) -> Result<Vec<RegionCurve>, LabError> {
+    regions_with(curves, keys, robots, RegionCurve::envelope_of)
+}
+
+fn regions_with(
+    curves: &Curves,
+    keys: &[CurveKey],
+    robots: u32,
+    region: fn(&Curve, u32) -> Result<RegionCurve, LabError>,
 ) -> Result<Vec<RegionCurve>, LabError> {
     keys.iter()
         .map(|k| {
@@ -77,7 +111,7 @@ pub fn regions_for(
                     curves.curves.iter().map(|c| c.key.to_string()).collect(),
                 )))
             })?;
-            RegionCurve::from_curve(c, robots)
+            region(c, robots)
         })
         .collect()
 }
@@ -285,23 +319,6 @@ pub fn optimum(regions: &[RegionCurve], robots: u32) -> Result<Optimum, LabError
     })
 }
 
-/// The regions' curves read as their concave envelopes
-/// ([`forage_decision::allocation::concave_envelope`]; SEs kept): the curves D's gain rule
-/// climbs under `estimator = "curve"` with the default `curve_shape = "envelope"`.
-pub fn envelopes(regions: &[RegionCurve]) -> Vec<RegionCurve> {
-    regions
-        .iter()
-        .map(|r| RegionCurve {
-            f: std::iter::once(0.0)
-                .chain(forage_decision::allocation::concave_envelope(
-                    r.f.get(1..).unwrap_or(&[]),
-                ))
-                .collect(),
-            se: r.se.clone(),
-        })
-        .collect()
-}
-
 /// Where D's gain rule rests on the envelopes: the best distribution of their [`optimum`],
 /// scored on the measured curves (`total`), and whether that is within one SE of the measured
 /// best `of`.
@@ -313,16 +330,17 @@ pub struct EnvelopeBest {
     pub within_one_se: bool,
 }
 
-/// The optimum of the regions' [`envelopes`], scored on the measured curves; refused as
-/// [`optimum`] refuses.
+/// The optimum of the `envelopes` ([`envelope_regions_for`]) of the `measured` regions,
+/// scored on the measured curves; refused as [`optimum`] refuses.
 pub fn envelope_best(
-    regions: &[RegionCurve],
+    measured: &[RegionCurve],
+    envelopes: &[RegionCurve],
     robots: u32,
     of: &Optimum,
 ) -> Result<EnvelopeBest, LabError> {
-    let e = optimum(&envelopes(regions), robots)?;
+    let e = optimum(envelopes, robots)?;
     let d = e.best.distribution;
-    let total = regions.iter().zip(&d).map(|(r, &n)| r.f[n as usize]).sum();
+    let total = measured.iter().zip(&d).map(|(r, &n)| r.f[n as usize]).sum();
     Ok(EnvelopeBest {
         within_one_se: of.near.iter().any(|s| s.distribution == d),
         best: Scored {

@@ -111,25 +111,40 @@ fn a_convex_region_gets_the_pair_that_greedy_allocation_misses() {
 #[test]
 fn the_envelopes_best_is_scored_on_the_measured_curves() {
     // Region A's envelope is 0, 5, 10 (its measured 1 lies below the chord to 10).
-    let a = region(&[0.0, 1.0, 10.0], &[0.0; 3]);
+    let key = CurveKey::Rate(20);
+    let curve_a = Curve::from_f(key.clone(), &[(1.0, 0.0, 2), (10.0, 0.0, 2)]);
+    let env_a = RegionCurve::envelope_of(&curve_a, 2).expect("envelope");
+    assert_eq!(env_a.f, [0.0, 5.0, 10.0]);
+    let a = RegionCurve::from_curve(&curve_a, 2).expect("measured");
     let b = region(&[0.0, 3.0, 4.0], &[0.0; 3]);
-    let e = envelopes(&[a.clone(), b.clone()]);
-    assert_eq!(e[0].f, [0.0, 5.0, 10.0]);
-    assert_eq!(e[1], b, "a concave curve is its own envelope");
-    // Two robots: both agree on (2, 0), a vertex of A's envelope.
-    let o = optimum(&[a.clone(), b.clone()], 2).expect("optimum");
-    let best = envelope_best(&[a.clone(), b.clone()], 2, &o).expect("envelopes");
+    // Two robots: both agree on (2, 0), a vertex of A's envelope (B is concave: its own).
+    let (measured, env) = ([a.clone(), b.clone()], [env_a.clone(), b.clone()]);
+    let o = optimum(&measured, 2).expect("optimum");
+    let best = envelope_best(&measured, &env, 2, &o).expect("envelopes");
     assert_eq!(best.best.distribution, [2, 0]);
     assert_eq!(best.best.total, 10.0);
     assert!(best.within_one_se);
     // One robot: the envelopes say A (5 > 3), the measured curves B (3 > 1): the envelopes'
     // best scores 1 there, outside the one-SE set.
-    let o = optimum(&[a.clone(), b.clone()], 1).expect("optimum");
+    let one = |r: &RegionCurve| region(&r.f[..2], &r.se[..2]);
+    let (measured, env) = ([one(&a), one(&b)], [one(&env_a), one(&b)]);
+    let o = optimum(&measured, 1).expect("optimum");
     assert_eq!(o.best.distribution, [0, 1]);
-    let best = envelope_best(&[a, b], 1, &o).expect("envelopes");
+    let best = envelope_best(&measured, &env, 1, &o).expect("envelopes");
     assert_eq!(best.best.distribution, [1, 0]);
     assert_eq!(best.best.total, 1.0);
     assert!(!best.within_one_se);
+    // The envelope is taken over the whole curve before the cut: a later point that lifts the
+    // chord, (3, 9) after (1, 1), (2, 2), gives f(1) = 3, f(2) = 6 at a cut of 2 robots.
+    let lifted = Curve::from_f(key, &[(1.0, 0.0, 2), (2.0, 0.0, 2), (9.0, 0.0, 2)]);
+    assert_eq!(
+        RegionCurve::envelope_of(&lifted, 2).expect("envelope").f,
+        [0.0, 3.0, 6.0]
+    );
+    assert_eq!(
+        RegionCurve::from_curve(&lifted, 2).expect("measured").f,
+        [0.0, 1.0, 2.0]
+    );
 }
 
 #[test]
