@@ -10,7 +10,7 @@
 
 use forage_comms::Medium;
 use forage_decision::Task;
-use forage_physics::{Sight, Vec2};
+use forage_physics::Vec2;
 use rand::Rng;
 
 use super::Allocation;
@@ -121,7 +121,16 @@ impl Allocation {
             Stage::Seek | Stage::Approach { .. } => {
                 cx.counters.steps_searching += 1;
                 let sight = if looks {
-                    sight(cx, r, pos, cx.arena.elements[switch].view_point)
+                    let range = p.vision_range as f32;
+                    crate::robot::sees(
+                        cx.world,
+                        r.id,
+                        pos,
+                        crate::robot::dir(r.heading),
+                        cx.arena.elements[switch].view_point,
+                        range * range,
+                        cx.cos_half_fov,
+                    )
                 } else {
                     None
                 };
@@ -346,25 +355,5 @@ impl Allocation {
             back,
             leg,
         };
-    }
-}
-
-/// What robot `r` at `pos` sees of `point`: `None` outside the vision range or the field of
-/// view or behind a wall or door, `Some(false)` hidden by a robot, `Some(true)` in sight.
-fn sight(cx: &StepCx<'_>, r: &Robot, pos: Vec2, point: Vec2) -> Option<bool> {
-    let p = &cx.scenario.robot;
-    let dv = point - pos;
-    let d = dv.length();
-    if d > p.vision_range as f32 {
-        return None;
-    }
-    let fwd = Vec2::new(libm::cosf(r.heading), libm::sinf(r.heading));
-    if d > 1e-4 && fwd.dot(dv) < cx.cos_half_fov * d {
-        return None;
-    }
-    match cx.world.line_of_sight(Allocation::body(r.id), point) {
-        Sight::Clear => Some(true),
-        Sight::Robot(_) => Some(false),
-        Sight::Wall => None,
     }
 }

@@ -5,8 +5,10 @@ mod navigation;
 mod sensing;
 
 pub use controller::{ActivityEnd, Cycle, EndKind, StepCx, first_task};
+pub(crate) use navigation::dir;
 pub use navigation::levy_run_steps;
 pub use sensing::Sighting;
+pub(crate) use sensing::sees;
 
 use forage_decision::{Estimates, Task};
 

@@ -23,6 +23,35 @@ pub struct Sighting {
     pub blocked_by_robot: u32,
 }
 
+/// What robot `id` at `pos`, facing `fwd` (a unit vector), sees of `point`: `None` beyond
+/// `range` (given squared) or outside the field of view (`cos_half_fov`) or behind a wall or
+/// a shut door, `Some(false)` hidden by a robot, `Some(true)` in sight. MODEL.md §1.1's sight
+/// of one element, shared by [`look`] and the allocation model's switch search.
+pub fn sees(
+    world: &World,
+    id: u32,
+    pos: Vec2,
+    fwd: Vec2,
+    point: Vec2,
+    range2: f32,
+    cos_half_fov: f32,
+) -> Option<bool> {
+    let dv = point - pos;
+    let d2 = dv.length_squared();
+    if d2 > range2 {
+        return None;
+    }
+    let d = d2.sqrt();
+    if d > 1e-4 && fwd.dot(dv) < cos_half_fov * d {
+        return None;
+    }
+    match world.line_of_sight(RobotId(id), point) {
+        Sight::Clear => Some(true),
+        Sight::Robot(_) => Some(false),
+        Sight::Wall => None,
+    }
+}
+
 /// Looks from robot `id` at `pos` with `heading` for elements of kind `want`.
 #[allow(clippy::too_many_arguments)]
 pub fn look(
@@ -48,24 +77,15 @@ pub fn look(
         if !is_wanted && !wrong(want, el.kind) {
             continue;
         }
-        let dv = el.view_point - pos;
-        let d2 = dv.length_squared();
-        if d2 > range2 {
-            continue;
-        }
-        let d = d2.sqrt();
-        if d > 1e-4 && fwd.dot(dv) < cos_half_fov * d {
-            continue;
-        }
-        match world.line_of_sight(RobotId(id), el.view_point) {
-            Sight::Clear => {}
-            Sight::Robot(_) => {
+        match sees(world, id, pos, fwd, el.view_point, range2, cos_half_fov) {
+            Some(true) => {}
+            Some(false) => {
                 if is_wanted {
                     s.blocked_by_robot += 1;
                 }
                 continue;
             }
-            Sight::Wall => continue,
+            None => continue,
         }
         if !is_wanted {
             s.wrong_clue = true;
