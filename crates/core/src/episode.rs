@@ -314,6 +314,7 @@ impl Episode {
                 learned: 0,
                 rng,
                 give_up_rng: stream_rng(cfg.seed, stream::GIVE_UP + u64::from(i)),
+                forward_memo: (0, Vec2::ZERO),
             });
         }
         let mut tams = Tams::new(&arena);

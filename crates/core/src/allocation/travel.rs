@@ -126,7 +126,7 @@ impl Allocation {
                         cx.world,
                         r.id,
                         pos,
-                        crate::robot::dir(r.heading),
+                        r.forward(),
                         cx.arena.elements[switch].view_point,
                         range * range,
                         cx.cos_half_fov,

@@ -10,7 +10,7 @@ use forage_decision::{CacheSide, GiveUpCtx, PartitionCtx, Strategy, Task};
 use forage_physics::{RobotId, Vec2, World};
 use rand::Rng;
 
-use super::navigation::{angle_of, dir, levy_run_steps, uniform_angle};
+use super::navigation::{angle_of, levy_run_steps, uniform_angle};
 use super::sensing::{is_wrong_clue, look};
 use super::{Mode, Robot, wanted_kind};
 use crate::arena::{Arena, ElementKind, EntranceWall, Region};
@@ -475,7 +475,7 @@ impl StepCx<'_> {
             self.tams,
             r.id,
             pos,
-            r.heading,
+            r.forward(),
             r.region.index(),
             want,
             is_wrong_clue,
@@ -564,10 +564,9 @@ impl StepCx<'_> {
     pub(crate) fn explore(&mut self, r: &mut Robot) {
         let p = &self.scenario.robot;
         let id = RobotId(r.id);
-        let fwd = dir(r.heading);
         if (self.t + u64::from(r.id)).is_multiple_of(u64::from(p.touch_interval))
             && let Some(o) = self.world.nearest_obstacle(id, p.proximity_range as f32)
-            && o.direction.dot(fwd) > 0.2
+            && o.direction.dot(r.forward()) > 0.2
         {
             r.heading = angle_of(-o.direction) + uniform_angle(&mut r.rng, 1.2);
             self.new_run(r);
@@ -577,7 +576,7 @@ impl StepCx<'_> {
             self.new_run(r);
         }
         r.run_left = r.run_left.saturating_sub(1);
-        self.world.set_velocity(id, dir(r.heading) * p.speed as f32);
+        self.world.set_velocity(id, r.forward() * p.speed as f32);
     }
 
     /// Steers robot `r` at `pos` toward `spot`, faster when far and slower when near; returns

@@ -5,7 +5,6 @@ mod navigation;
 mod sensing;
 
 pub use controller::{ActivityEnd, Cycle, EndKind, StepCx, first_task};
-pub(crate) use navigation::dir;
 pub use navigation::levy_run_steps;
 pub use sensing::Sighting;
 pub(crate) use sensing::sees;
@@ -116,6 +115,20 @@ pub struct Robot {
     /// Its give-up stream: one draw per look without a cache under the per-look reading
     /// (`decision.give_up.draw`), untouched under the threshold reading.
     pub give_up_rng: SimRng,
+    /// The unit vector of the last heading asked for, with that heading's bits: a run keeps
+    /// its heading for many steps, and cos / sin were a sixth of an allocation episode.
+    pub(crate) forward_memo: (u32, forage_physics::Vec2),
+}
+
+impl Robot {
+    /// The unit vector of its heading, `navigation::dir(heading)`, computed once per heading.
+    pub(crate) fn forward(&mut self) -> forage_physics::Vec2 {
+        let bits = self.heading.to_bits();
+        if self.forward_memo.0 != bits || self.forward_memo.1 == forage_physics::Vec2::ZERO {
+            self.forward_memo = (bits, navigation::dir(self.heading));
+        }
+        self.forward_memo.1
+    }
 }
 
 /// The wanted element kind of an activity.

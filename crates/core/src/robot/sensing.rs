@@ -6,8 +6,6 @@ use forage_physics::{RobotId, Sight, Vec2, World};
 use crate::arena::{Arena, ElementKind};
 use crate::tam::Tams;
 
-use super::navigation::dir;
-
 /// What one look found.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sighting {
@@ -52,7 +50,8 @@ pub fn sees(
     }
 }
 
-/// Looks from robot `id` at `pos` with `heading` for elements of kind `want`.
+/// Looks from robot `id` at `pos`, facing `fwd` (its heading's unit vector), for elements of
+/// kind `want`.
 #[allow(clippy::too_many_arguments)]
 pub fn look(
     world: &World,
@@ -60,7 +59,7 @@ pub fn look(
     tams: &Tams,
     id: u32,
     pos: Vec2,
-    heading: f32,
+    fwd: Vec2,
     region: usize,
     want: ElementKind,
     wrong: fn(ElementKind, ElementKind) -> bool,
@@ -69,7 +68,6 @@ pub fn look(
     cos_half_fov: f32,
 ) -> Sighting {
     let mut s = Sighting::default();
-    let fwd = dir(heading);
     let range2 = range * range;
     for &e in &arena.by_region[region] {
         let el = &arena.elements[e];
