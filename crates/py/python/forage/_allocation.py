@@ -4,8 +4,6 @@ an `AllocationSweep`."""
 
 from __future__ import annotations
 
-import os
-import tempfile
 from typing import Any, Dict, List, Optional, Sequence
 
 from . import _args, _native
@@ -116,19 +114,10 @@ def sweep(scenario: Optional[str], strategies: Any, topologies: Any, reps: Any, 
     if not resume:
         strategies = list(STRATEGIES) if strategies is None else strategies
         topologies = list(TOPOLOGIES) if topologies is None else topologies
-    command = "forage.sweep(" + ", ".join(f"{k}={v!r}" for k, v in given.items()) + ")"
-    tmp = None
-    if out is None:
-        tmp = tempfile.TemporaryDirectory(prefix="forage-allocation-")
-        folder = os.path.join(tmp.name, "sweep")
-    else:
-        folder = out
-    try:
+    command = _args.command("forage.sweep", given)
+    with _args.sweep_folder(out, "forage-allocation-") as folder:
         r = _native.allocation_sweep(scenario, overrides, strategies, topologies, reps, seed,
                                      steps, jobs, curves, folder, bool(resume), command)
-    finally:
-        if tmp is not None:
-            tmp.cleanup()
     result = AllocationSweep(r)
     result.dir = out
     return result

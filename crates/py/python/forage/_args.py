@@ -4,9 +4,11 @@ silently dropped or wrapped (no `OverflowError`, no empty list taken as "nothing
 
 from __future__ import annotations
 
+import contextlib
 import numbers
 import os
-from typing import Any, List, Mapping, Optional, Sequence, Union
+import tempfile
+from typing import Any, Iterator, List, Mapping, Optional, Sequence, Union
 
 from ._errors import ForageError as _ForageError
 
@@ -154,3 +156,18 @@ def unknown(kind: str, given: Sequence[str], allowed: Sequence[str]) -> None:
 
 
 Number = Union[int, float]
+
+
+def command(name: str, given: Mapping[str, Any]) -> str:
+    """The call as the sweep folder's `command.txt` records it: `name(k=v, ...)`."""
+    return f"{name}(" + ", ".join(f"{k}={v!r}" for k, v in given.items()) + ")"
+
+
+@contextlib.contextmanager
+def sweep_folder(out: Optional[str], prefix: str) -> Iterator[str]:
+    """The folder a sweep runs in: `out`, or (None) a temporary one, removed afterwards."""
+    if out is not None:
+        yield out
+        return
+    with tempfile.TemporaryDirectory(prefix=prefix) as tmp:
+        yield os.path.join(tmp, "sweep")

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import io
 import os
-import tempfile
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 from . import _args, _native
@@ -197,22 +196,13 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
         spec = _spec(scenario, strategies, topologies, robots, challenges, reps, steps, seed,
                      grid, set, baselines)
         out = _args.path("out", out)
-    command = "forage.sweep(" + ", ".join(f"{k}={v!r}" for k, v in given.items()) + ")"
-    tmp = None
-    if out is None:
-        tmp = tempfile.TemporaryDirectory(prefix="forage-sweep-")
-        folder = os.path.join(tmp.name, "sweep")
-    else:
-        folder = out
-    try:
+    command = _args.command("forage.sweep", given)
+    with _args.sweep_folder(out, "forage-sweep-") as folder:
         r = _native.sweep_run(spec, folder, bool(resume), jobs, executor, every,
                               bool(progress), command, bootstrap, points)
         episodes = _read_csv(os.path.join(folder, "episodes.csv"))
         table = pd.read_csv(os.path.join(folder, "borda.csv"))
         grid_saved = _native.grid_of(folder)["grid"]
-    finally:
-        if tmp is not None:
-            tmp.cleanup()
     timeseries = None
     if every is not None:
         timeseries = _long_timeseries(r["timeseries"] or [], grid_saved)
