@@ -10,8 +10,8 @@ use std::collections::BTreeSet;
 use forage_comms::{Medium, Message, Payload, Topology};
 use forage_decision::AllocationKind;
 use forage_decision::allocation::{
-    DPending, DRule, TamCurve, d_gain_order, d_thesis_order, ema, ema_of_mean, p_choice,
-    period_count, r_hat_ss, r_hat_ss_tam, ss_departure,
+    DPending, DRule, ReferenceCurve, TamCurve, d_gain_order, d_thesis_order, ema, ema_of_mean,
+    p_choice, period_count, r_hat_ss, r_hat_ss_tam, ss_departure,
 };
 use rand::Rng;
 
@@ -68,6 +68,32 @@ pub struct TamLearning {
     offered: Vec<Option<usize>>,
     /// D: the robots that accepted an order and have not arrived (nor answered "Negative").
     committed: Vec<Option<Commitment>>,
+}
+
+/// The curves the rooms' s_i and D's gains are read from: the reference curves under
+/// `estimator = "curve"`, else the TAMs' learned ones.
+struct RoomCurves<'a> {
+    reference: &'a Option<[ReferenceCurve; ROOMS]>,
+    learned: &'a [TamCurve; ROOMS],
+    rates: &'a [u32],
+}
+
+impl RoomCurves<'_> {
+    /// s_k at `r` robots.
+    fn marginal(&self, k: usize, r: u32) -> f64 {
+        match self.reference {
+            Some(refs) => refs[k].marginal(r, self.rates[k]),
+            None => self.learned[k].marginal(r, self.rates[k]),
+        }
+    }
+
+    /// g_k = f_k(r + 1) - f_k(r).
+    fn gain(&self, k: usize, r: u32) -> f64 {
+        match self.reference {
+            Some(refs) => refs[k].gain(r, self.rates[k]),
+            None => self.learned[k].gain(r, self.rates[k]),
+        }
+    }
 }
 
 /// D: a robot that accepted an order to leave, as its TAMs know it.
@@ -283,11 +309,15 @@ impl Allocation {
             let held = std::mem::take(&mut tl.held[room]);
             let r = period_count(&held);
             tl.curve[room].observe(r, u as f64);
+        }
+        let curves = RoomCurves {
+            reference: &self.reference,
+            learned: &tl.curve,
+            rates: &self.params.rates,
+        };
+        for room in 0..ROOMS {
             let now = self.tam_count[room].max(0) as u32;
-            tl.marginal[room] = match &self.reference {
-                Some(refs) => refs[room].marginal(now, self.params.rates[room]),
-                None => tl.curve[room].marginal(now, self.params.rates[room]),
-            };
+            tl.marginal[room] = curves.marginal(room, now);
         }
         tl.asked.iter_mut().for_each(|a| *a = false);
         for (i, r) in robots.iter().enumerate() {
@@ -337,17 +367,13 @@ impl Allocation {
         }
         if self.kind.rule() == AllocationKind::D {
             let counts = tl.d_counts(&self.tam_count, dp.d.pending);
-            let rates = &self.params.rates;
-            let reference = &self.reference;
-            let curve = &tl.curve;
-            let marginal = |k: usize| match reference {
-                Some(refs) => refs[k].marginal(counts[k], rates[k]),
-                None => curve[k].marginal(counts[k], rates[k]),
+            let curves = RoomCurves {
+                reference: &self.reference,
+                learned: &tl.curve,
+                rates: &self.params.rates,
             };
-            let gain = |k: usize| match reference {
-                Some(refs) => refs[k].gain(counts[k], rates[k]),
-                None => curve[k].gain(counts[k], rates[k]),
-            };
+            let marginal = |k: usize| curves.marginal(k, counts[k]);
+            let gain = |k: usize| curves.gain(k, counts[k]);
             let mut orders = [None; ROOMS];
             for (room, order) in orders.iter_mut().enumerate() {
                 let s_i = marginal(room);
