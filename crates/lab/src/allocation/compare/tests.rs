@@ -89,3 +89,51 @@ fn the_curve_estimator_reads_the_reference_curves() {
         "{text}"
     );
 }
+
+/// `at_optimum`: the share of replicates whose final distance is exactly 0, in both files,
+/// beside the envelopes' best.
+#[test]
+fn the_share_at_the_optimum_counts_replicates_at_distance_zero() {
+    let target = crate::allocation::ComparePlan::thesis("allocation-small")
+        .target()
+        .expect("target");
+    let cmp = Comparison {
+        scenario: "allocation-small".into(),
+        robots: 16,
+        rates: vec![20, 40, 80],
+        optimum: target.optimum,
+        envelope: target.envelope,
+        curves_source: "built-in".into(),
+        rows: vec![ConfigRow {
+            strategy: "d".into(),
+            topology: "full".into(),
+            delivered: vec![80.0, 81.0, 79.0, 82.0],
+            travels: vec![3.0; 4],
+            // 1 of the last three periods one robot off: 0.47, not 0.
+            distance: vec![
+                0.0,
+                0.0,
+                std::f64::consts::SQRT_2,
+                std::f64::consts::SQRT_2 / 3.0,
+            ],
+            settling: vec![Some(1); 4],
+            messages: vec![100.0; 4],
+        }],
+    };
+    let csv = String::from_utf8(cmp.csv().expect("csv")).expect("utf-8");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let row: Vec<&str> = lines.next().expect("row").split(',').collect();
+    let i = header
+        .iter()
+        .position(|h| *h == "at_optimum_share")
+        .expect("column");
+    assert_eq!(row[i], "0.5");
+    let md = cmp.markdown();
+    // distance mean (1.414 + 0.471) / 4 = 0.47, median (0 + 0.471) / 2 = 0.24
+    assert!(md.contains("| 0.47 / 0.24 | 50 % |"), "{md}");
+    assert!(
+        md.contains(": 3-4-9, 9.43 on the measured curves (within one SE of the best)"),
+        "{md}"
+    );
+}
