@@ -114,7 +114,7 @@ def test_bad_arguments_name_their_keyword():
         (lambda: d.give_up("m-agu", 0.0, **EST, reading="sometimes"), "reading"),
         (lambda: d.give_up("m-agu", 0.0, **EST, side="XX"), "side"),
         (lambda: d.give_up("m-agu", 0.0, **EST, kk=1.0), "kk"),
-        (lambda: d.give_up("m-agu", 0.0, **EST, k=0.5), "give_up_k"),
+        (lambda: d.give_up("m-agu", 0.0, **EST, k=0.5), "k"),
         (lambda: d.partition("m-agu", **EST, alpha=2.0), "alpha"),
     ]:
         with pytest.raises(forage.ForageError) as e:

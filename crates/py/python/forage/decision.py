@@ -7,12 +7,20 @@ Defaults come from `DecisionParams` (`DEFAULTS`)."""
 from __future__ import annotations
 
 import copy
-from typing import Any, Callable, Dict, Optional
+import numbers
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 
 from . import _native
-from ._errors import ForageError
+from ._args import text as _text
+from ._errors import ForageError as _ForageError
+
+
+def ForageError(message: str, key: str, allowed=()) -> _ForageError:
+    """A refused keyword value (`origin` "option")."""
+    return _ForageError(message, key, allowed, "option")
+
 
 #: `DecisionParams::default()`: alpha, s, give_up {k, o, draw}, m_2011, m_sgu,
 #: threshold_factor, greedy_eps, oracle_crossover_delay, initial.
@@ -20,9 +28,82 @@ DEFAULTS: Dict[str, Any] = _native.decision_defaults()
 
 TASKS = ("PS", "DC", "PC", "DN", "S", "H")
 
+#: The allowed values of each input, as `DecisionParams::validate` and MODEL.md §2.3-2.5 give
+#: them: (rule, test on a float array). Times are steps (finite, >= 0), probabilities in
+#: [0, 1]. `oracle_crossover_delay` may be infinite (the oracle then always partitions), as in
+#: a scenario file.
+_TIME = ("a finite number >= 0 (steps)", lambda a: np.isfinite(a) & (a >= 0))
+_RULES: Dict[str, Tuple[str, Callable]] = {
+    "alpha": ("a number in (0, 1]", lambda a: (a > 0) & (a <= 1)),
+    "s": ("a finite number < 0", lambda a: np.isfinite(a) & (a < 0)),
+    "k": ("a finite number < 0", lambda a: np.isfinite(a) & (a < 0)),
+    "o": ("a finite number < 0", lambda a: np.isfinite(a) & (a < 0)),
+    "m": ("a finite number >= 0", lambda a: np.isfinite(a) & (a >= 0)),
+    "m_2011": ("a finite number >= 0", lambda a: np.isfinite(a) & (a >= 0)),
+    "m_sgu": ("a finite number >= 0", lambda a: np.isfinite(a) & (a >= 0)),
+    "threshold_factor": ("a finite number > 0", lambda a: np.isfinite(a) & (a > 0)),
+    "greedy_eps": ("a number in [0, 1]", lambda a: (a >= 0) & (a <= 1)),
+    "oracle_crossover_delay": ("a number >= 0 (steps)", lambda a: a >= 0),
+    "p_t": ("a probability in [0, 1]", lambda a: (a >= 0) & (a <= 1)),
+    "p_0": ("a probability in [0, 1]", lambda a: (a >= 0) & (a <= 1)),
+}
 
-def _vec(fn: Callable, *arrays: Any):
-    b = np.broadcast_arrays(*[np.asarray(a, dtype=float) for a in arrays])
+
+def _array(key: str, v: Any, rule: Optional[Tuple[str, Callable]] = None) -> np.ndarray:
+    """`v` (a number or a numeric array-like) as a float array, checked against the rule of
+    `key` (a time by default); a refused value raises `ForageError` naming `key`."""
+    words, ok = rule or _RULES.get(key, _TIME)
+    allowed = [f"{words}, or an array of them"]
+
+    def refuse(what: str) -> _ForageError:
+        return ForageError(f"{key}: {what} (allowed: {words}, or an array of them)", key,
+                           allowed)
+
+    if isinstance(v, (str, bytes, bool, np.bool_)) or v is None:
+        raise refuse(f"{_short(v)} is not a number")
+    try:
+        a = np.asarray(v)
+    except (ValueError, TypeError, OverflowError):
+        raise refuse(f"{_short(v)} is not a number or an array of numbers") from None
+    if a.dtype.kind == "O":
+        # Python ints too large for int64, or a mix of types: numbers only.
+        if not all(isinstance(x, numbers.Real) and not isinstance(x, (bool, np.bool_))
+                   for x in a.ravel()):
+            raise refuse(f"{_short(v)} is not a number or an array of numbers")
+        try:
+            a = a.astype(float)
+        except (ValueError, TypeError, OverflowError):
+            raise refuse(f"{_short(v)} is too large") from None
+    if a.dtype.kind not in "iuf":
+        raise refuse(f"{_short(v)} is not a number or an array of numbers")
+    a = a.astype(float)
+    good = ok(a)
+    if not np.all(good):
+        bad = a[~good] if a.ndim else a
+        raise refuse(f"{float(np.ravel(bad)[0])!r} is out of range")
+    return a
+
+
+def _short(v: Any) -> str:
+    r = repr(v)
+    return r if len(r) <= 60 else r[:57] + "..."
+
+
+def _broadcast(named: List[Tuple[str, np.ndarray]]) -> List[np.ndarray]:
+    """The arrays broadcast together; a shape that does not fit names its keyword."""
+    shape: Tuple[int, ...] = ()
+    for key, a in named:
+        try:
+            shape = np.broadcast_shapes(shape, a.shape)
+        except ValueError:
+            raise ForageError(f"{key}: shape {a.shape} does not broadcast with the other "
+                              f"inputs' {shape}", key, ["an array that broadcasts with the "
+                                                        "other inputs"]) from None
+    return [np.broadcast_to(a, shape) for _, a in named]
+
+
+def _vec(fn: Callable, **inputs: Any):
+    b = _broadcast([(k, _array(k, v)) for k, v in inputs.items()])
     shape = b[0].shape
     out = np.asarray(fn(*[x.ravel().tolist() for x in b]), dtype=float).reshape(shape)
     return float(out) if out.ndim == 0 else out
@@ -33,40 +114,44 @@ def _or(v: Optional[float], default: float) -> float:
 
 
 def learn(old, measured, alpha=None):
-    """Eq. 14: `(1 - alpha) * old + alpha * measured` (alpha default 0.6)."""
-    return _vec(_native.learn, old, measured, _or(alpha, DEFAULTS["alpha"]))
+    """Eq. 14: `(1 - alpha) * old + alpha * measured` (alpha default 0.6, in (0, 1]; `old`
+    and `measured` are times: finite, >= 0)."""
+    return _vec(_native.learn, old=old, measured=measured, alpha=_or(alpha, DEFAULTS["alpha"]))
 
 
 def partition_probability(t_phi_sum, t_big_phi, s=None):
     """Eq. 17: P? with A = t_phi1 + t_phi2 (`t_phi_sum`) and B = t_Phi (`t_big_phi`):
     1/(1+exp(S (B/A - 1))) if B > A, else 1/(1+exp(S (1 - A/B))); S default -2.5."""
-    return _vec(_native.partition_probability, t_phi_sum, t_big_phi, _or(s, DEFAULTS["s"]))
+    return _vec(_native.partition_probability, t_phi_sum=t_phi_sum, t_big_phi=t_big_phi,
+                s=_or(s, DEFAULTS["s"]))
 
 
 def give_up_probability(t_m, t_hat, t_phi_sum, m, k=None, o=None):
     """Eq. 18-19: P_g = 1/(1+exp(Theta)), Theta = K (M (t_m - t_hat)/t_phi_sum + O);
     K default -0.6, O default -5."""
     g = DEFAULTS["give_up"]
-    return _vec(_native.give_up_probability, t_m, t_hat, t_phi_sum, m, _or(k, g["k"]),
-                _or(o, g["o"]))
+    return _vec(_native.give_up_probability, t_m=t_m, t_hat=t_hat, t_phi_sum=t_phi_sum, m=m,
+                k=_or(k, g["k"]), o=_or(o, g["o"]))
 
 
 def adaptive_m(t_phi_sum, t_big_phi, t_hat, o=None):
     """Eq. 20 as written: M = -2 O t_phi_sum / (t_Phi - 2 t_hat + 1) (no guard at the pole)."""
-    return _vec(_native.eq20_m, t_phi_sum, t_big_phi, t_hat, _or(o, DEFAULTS["give_up"]["o"]))
+    return _vec(_native.eq20_m, t_phi_sum=t_phi_sum, t_big_phi=t_big_phi, t_hat=t_hat,
+                o=_or(o, DEFAULTS["give_up"]["o"]))
 
 
 def adaptive_give_up_probability(t_m, t_hat, t_big_phi, k=None, o=None):
     """m-agu's closed form of Eq. 18-20: Theta = K O (t_Phi + 1 - 2 t_m) / (t_Phi + 1 - 2 t_hat);
     P_g = 1 when t_hat >= (t_Phi + 1)/2."""
     g = DEFAULTS["give_up"]
-    return _vec(_native.adaptive_give_up_probability, t_m, t_hat, t_big_phi, _or(k, g["k"]),
-                _or(o, g["o"]))
+    return _vec(_native.adaptive_give_up_probability, t_m=t_m, t_hat=t_hat,
+                t_big_phi=t_big_phi, k=_or(k, g["k"]), o=_or(o, g["o"]))
 
 
 def rescale(p_t, p_0):
-    """The threshold reading's CDF: G = (P_t - P_0)/(1 - P_0), clamped to [0, 1]."""
-    return _vec(_native.rescale, p_t, p_0)
+    """The threshold reading's CDF: G = (P_t - P_0)/(1 - P_0), clamped to [0, 1] (`p_t`, `p_0`
+    probabilities in [0, 1])."""
+    return _vec(_native.rescale, p_t=p_t, p_0=p_0)
 
 
 _PARAMS = ("alpha", "s", "k", "o", "m_2011", "m_sgu", "threshold_factor", "greedy_eps",
@@ -75,27 +160,38 @@ _PARAMS = ("alpha", "s", "k", "o", "m_2011", "m_sgu", "threshold_factor", "greed
 
 def params(**overrides: Any) -> Dict[str, Any]:
     """`DEFAULTS` with overrides (alpha, s, k, o, m_2011, m_sgu, threshold_factor, greedy_eps,
-    oracle_crossover_delay), as the strategies take them."""
+    oracle_crossover_delay: numbers in the ranges of `DecisionParams::validate`), as the
+    strategies take them."""
     p = copy.deepcopy(DEFAULTS)
     for key, v in overrides.items():
         if key not in _PARAMS:
             raise ForageError(f"{key}: not a decision parameter (allowed: {', '.join(_PARAMS)})",
                               key, list(_PARAMS))
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ForageError(f"{key}: {v!r} is not a number", key, ["a number"])
+        a = _array(key, v)
+        if a.ndim != 0:
+            words = _RULES[key][0]
+            raise ForageError(f"{key}: {_short(v)} is not one number (allowed: {words})", key,
+                              [words])
         if key in ("k", "o"):
-            p["give_up"][key] = float(v)
+            p["give_up"][key] = float(a)
         else:
-            p[key] = float(v)
+            p[key] = float(a)
     return p
 
 
-def _estimates(t_PS, t_DC, t_PC, t_DN, t_S, t_H, *more):
-    b = np.broadcast_arrays(*[np.asarray(a, dtype=float) for a in (t_PS, t_DC, t_PC, t_DN, t_S,
-                                                                   t_H) + more])
+def _estimates(**inputs: Any):
+    b = _broadcast([(k, _array(k, v)) for k, v in inputs.items()])
     shape = b[0].shape
     est = np.stack([x.ravel() for x in b[:6]], axis=1).tolist()
     return shape, est, [x.ravel().tolist() for x in b[6:]]
+
+
+def _strategy_words(strategy: Any, **names: Any) -> None:
+    """The text keywords of `give_up` / `partition`: strings (their values are checked by
+    forage-decision)."""
+    _text("strategy", strategy)
+    for k, v in names.items():
+        _text(k, v)
 
 
 def give_up(strategy: str, t_m, *, t_PS, t_DC, t_PC, t_DN, t_S, t_H, side: str = "DC",
@@ -104,18 +200,24 @@ def give_up(strategy: str, t_m, *, t_PS, t_DC, t_PC, t_DN, t_S, t_H, side: str =
     estimates t_PS ... t_H. `reading` "per-look" (the default draw): the P_g a robot draws
     against at each look (Eq. 18-19 with the strategy's M; m-agu and oracle the closed form);
     for a strategy without such a P_g (always, never, m-2013, greedy) its per-activity G.
-    "threshold": P_g rescaled into the CDF G (one draw per activity). Overrides: see `params`."""
-    shape, est, (tm,) = _estimates(t_PS, t_DC, t_PC, t_DN, t_S, t_H, t_m)
-    out = np.asarray(_native.strategy_give_up(strategy, reading, side, tm, est,
-                                              params(**overrides)), dtype=float).reshape(shape)
+    "threshold": P_g rescaled into the CDF G (one draw per activity). Overrides: see `params`.
+    Times (t_m and the estimates) are finite and >= 0."""
+    _strategy_words(strategy, side=side, reading=reading)
+    p = params(**overrides)
+    shape, est, (tm,) = _estimates(t_PS=t_PS, t_DC=t_DC, t_PC=t_PC, t_DN=t_DN, t_S=t_S,
+                                   t_H=t_H, t_m=t_m)
+    out = np.asarray(_native.strategy_give_up(strategy, reading, side, tm, est, p),
+                     dtype=float).reshape(shape)
     return float(out) if out.ndim == 0 else out
 
 
 def partition(strategy: str, *, t_PS, t_DC, t_PC, t_DN, t_S, t_H, true_cache_delay=0.0,
               **overrides: Any):
     """A strategy's P? for the estimates (the oracle also looks at `true_cache_delay`)."""
-    shape, est, (d,) = _estimates(t_PS, t_DC, t_PC, t_DN, t_S, t_H, true_cache_delay)
-    out = np.asarray(_native.strategy_partition_probability(strategy, est, d,
-                                                            params(**overrides)),
+    _strategy_words(strategy)
+    p = params(**overrides)
+    shape, est, (d,) = _estimates(t_PS=t_PS, t_DC=t_DC, t_PC=t_PC, t_DN=t_DN, t_S=t_S,
+                                  t_H=t_H, true_cache_delay=true_cache_delay)
+    out = np.asarray(_native.strategy_partition_probability(strategy, est, d, p),
                      dtype=float).reshape(shape)
     return float(out) if out.ndim == 0 else out
