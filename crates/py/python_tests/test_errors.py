@@ -66,7 +66,8 @@ CASES = [
     # borda, scenario.
     ("borda not a DataFrame", lambda: forage.borda([1, 2]), "episodes", None),
     ("borda unknown column", lambda: forage.borda(pd.DataFrame({"topology": ["a"]}), measure="x"), "measure", "topology"),
-    ("scenario unknown", lambda: forage.scenario("nowhere"), "scenario", "partition-sweep"),
+    # forage.scenario's keyword is `name` (forage.run's is `scenario`).
+    ("scenario unknown", lambda: forage.scenario("nowhere"), "name", "partition-sweep"),
     ("scenario bad set", lambda: forage.scenario(set=["delays.long=-5"]), "set", None),
 ]
 

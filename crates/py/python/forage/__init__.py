@@ -35,7 +35,13 @@ def scenario(name: str = "partition-sweep",
              set: Union[Sequence[str], Mapping[str, Any], None] = None) -> Dict[str, Dict[str, Any]]:
     """Every key of the scenario `name` (built-in or a TOML path) after the overrides `set`:
     {dotted key: {"value": ..., "doc": ...}}, the doc taken from the parameter's definition."""
-    rows = _native.scenario_keys(_args.text("scenario", name), _args.overrides(set))
+    name = _args.text("name", name)
+    overrides = _args.overrides(set)
+    try:
+        rows = _native.scenario_keys(name, overrides)
+    except ForageError as e:
+        # forage.run's keyword is `scenario`; this function's is `name`.
+        raise _args.renamed(e, "scenario", "name") from None
     return {k: {"value": v, "doc": d} for k, v, d in rows}
 
 

@@ -5,6 +5,8 @@ silently dropped or wrapped (no `OverflowError`, no empty list taken as "nothing
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Iterable as _Iterable
+import math
 import numbers
 import os
 import tempfile
@@ -34,13 +36,30 @@ def integer(key: str, v: Any, lo: int = 0, hi: int = U64, none: bool = False) ->
     return v
 
 
+def _utf8(key: str, v: str) -> str:
+    """`v` if it can cross into Rust as UTF-8 (no lone surrogates, e.g. from os.fsdecode)."""
+    try:
+        v.encode("utf-8")
+    except UnicodeEncodeError:
+        raise ForageError(f"{key}: {v!r} is not valid UTF-8 text", key,
+                          ["a string of valid Unicode"]) from None
+    return v
+
+
 def text(key: str, v: Any, none: bool = False) -> Optional[str]:
-    """A string."""
+    """A string (valid Unicode)."""
     if v is None and none:
         return None
     if not isinstance(v, str):
         raise ForageError(f"{key}: {v!r} is not a string", key, ["a string"])
-    return v
+    return _utf8(key, v)
+
+
+def flag(key: str, v: Any) -> bool:
+    """True or False (numpy's bools too; no truthy strings or numbers)."""
+    if isinstance(v, bool) or type(v).__name__ == "bool_":
+        return bool(v)
+    raise ForageError(f"{key}: {v!r} is not True or False", key, ["True", "False"])
 
 
 def texts(key: str, v: Any) -> List[str]:
@@ -52,7 +71,7 @@ def texts(key: str, v: Any) -> List[str]:
     if not v:
         raise ForageError(f"{key}: is empty (allowed: a list of at least one name)", key,
                           ["a list of at least one name"])
-    return list(v)
+    return [_utf8(key, x) for x in v]
 
 
 def integers(key: str, v: Any, lo: int, hi: int) -> List[int]:
@@ -66,6 +85,42 @@ def integers(key: str, v: Any, lo: int, hi: int) -> List[int]:
         raise ForageError(f"{key}: is empty (allowed: a list of at least one integer)", key,
                           [f"a list of integers in [{lo}, {hi}]"])
     return [integer(key, x, lo, hi) for x in v]
+
+
+def jobs(v: Any) -> int:
+    """`jobs`: worker threads, None or 0 for all cores, at most forage-lab's threads per core
+    (checked here, before any folder is made)."""
+    from . import _native
+
+    n = integer("jobs", v, 0, 4096, none=True) or 0
+    _native.check_jobs(n)
+    return n
+
+
+def points(v: Any) -> Optional[List[float]]:
+    """`points`: Borda points by rank, a non-empty list of finite numbers (None: the thesis's)."""
+    if v is None:
+        return None
+    rule = "a list of finite numbers (Borda points by rank, e.g. [4, 3, 2, 0, 0])"
+    if isinstance(v, (str, bytes, Mapping)) or not isinstance(v, _Iterable):
+        raise ForageError(f"points: {v!r} is not a list of numbers (allowed: {rule})", "points",
+                          [rule])
+    v = list(v)
+    if not v:
+        raise ForageError(f"points: is empty (allowed: {rule})", "points", [rule])
+    out = []
+    for p in v:
+        if isinstance(p, bool) or not isinstance(p, numbers.Real):
+            raise ForageError(f"points: {p!r} is not a number (allowed: {rule})", "points",
+                              [rule])
+        try:
+            f = float(p)
+        except OverflowError:
+            f = float("inf")
+        if not math.isfinite(f):
+            raise ForageError(f"points: {p!r} is not finite (allowed: {rule})", "points", [rule])
+        out.append(f)
+    return out
 
 
 def _toml(v: Any) -> str:
@@ -88,7 +143,7 @@ def overrides(v: Any) -> List[str]:
         for k, x in v.items():
             if not isinstance(k, str) or not k:
                 raise ForageError(f"set: {k!r} is not a scenario key", "set", ["key=value"])
-            out.append(f"{k}={_toml(x)}")
+            out.append(_utf8("set", f"{k}={_toml(x)}"))
         return out
     if isinstance(v, str):
         v = [v]
@@ -99,16 +154,24 @@ def overrides(v: Any) -> List[str]:
         if "=" not in x:
             raise ForageError(f"set: {x!r}: expected key=value (e.g. robot.speed=0.02)", "set",
                               ["key=value"])
-    return list(v)
+    return [_utf8("set", x) for x in v]
 
 
 def path(key: str, v: Any, none: bool = True) -> Optional[str]:
-    """A path (str or os.PathLike)."""
+    """A path (str or os.PathLike of str): not empty, no NUL character."""
     if v is None and none:
         return None
-    if not isinstance(v, (str, os.PathLike)):
+    if isinstance(v, os.PathLike):
+        try:
+            v = os.fspath(v)
+        except TypeError:
+            v = None
+    if not isinstance(v, str):
         raise ForageError(f"{key}: {v!r} is not a path", key, ["a path"])
-    return os.fspath(v)
+    if not v or "\0" in v:
+        raise ForageError(f"{key}: {v!r} is not a path (empty, or with a NUL character)", key,
+                          ["a path"])
+    return v
 
 
 def traced(v: Any) -> Optional[List[int]]:
@@ -147,9 +210,20 @@ def run_options(scenario: Any = "partition-sweep", strategy: Any = None, challen
     }
 
 
+def renamed(e: _ForageError, old: str, new: str) -> _ForageError:
+    """The error `e` about keyword `old` as one about `new` (the same value under another
+    function's keyword); other errors unchanged."""
+    if e.key != old:
+        return e
+    msg = str(e)
+    if msg.startswith(f"{old}:"):
+        msg = f"{new}:" + msg[len(old) + 1:]
+    return _ForageError(msg, new, e.allowed, e.origin)
+
+
 def unknown(kind: str, given: Sequence[str], allowed: Sequence[str]) -> None:
     """Refuses keywords that are not `allowed`."""
-    bad = [k for k in given if k not in allowed]
+    bad = [k if isinstance(k, str) else repr(k) for k in given if k not in allowed]
     if bad:
         raise ForageError(f"{bad[0]}: not a keyword of {kind} (allowed: {', '.join(allowed)})",
                           bad[0], list(allowed))
