@@ -102,4 +102,6 @@ def test_report_writes_every_figure_and_an_index(folder, tmp_path):
     assert "Borda ranking (borda.md)" in index and "not built yet" not in index
     bad = subprocess.run([sys.executable, "-m", "forage.report", str(tmp_path / "none")],
                          capture_output=True, text=True, timeout=60)
-    assert bad.returncode == 2 and "out:" in bad.stderr
+    assert bad.returncode == 2 and "sweep_dir:" in bad.stderr, bad.stderr
+    # Refused before the report folder is made.
+    assert not (tmp_path / "none").exists()

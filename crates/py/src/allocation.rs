@@ -43,6 +43,10 @@ pub fn allocation_sweep<'py>(
     let set = set.unwrap_or_default();
     let ctx = Ctx::set(&set);
     forage_lab::limits::check_jobs(jobs).map_err(|e| lab_error(py, &e, ctx, "jobs"))?;
+    // The curves file is read here first so that its errors name `curves` (not `out`).
+    if let Some(p) = &curves {
+        forage_lab::allocation::read_curves(p).map_err(|e| lab_error(py, &e, ctx, "curves"))?;
+    }
     let thesis = ComparePlan::thesis(scenario.as_deref().unwrap_or_default());
     let mine = ComparePlan {
         set: set.clone(),

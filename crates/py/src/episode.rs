@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{Value, json};
 
-use crate::errors::{Ctx, core_error, forage_error, lab_error};
+use crate::errors::{Ctx, core_error, forage_error, forage_error_from, lab_error};
 use crate::json::from_json;
 
 /// Reads one keyword of an options dict (absent or `None`: `None`).
@@ -193,14 +193,26 @@ pub fn run_many<'py>(
     from_json(py, &Value::Array(out))
 }
 
-/// The same ForageError with `prefix` before its message.
+/// The same ForageError (key, allowed values, origin) with `prefix` before its message.
 fn prefix(py: Python<'_>, err: PyErr, prefix: &str) -> PyErr {
     let v = err.value(py);
-    let (Ok(key), Ok(allowed)) = (v.getattr("key"), v.getattr("allowed")) else {
+    let (Ok(key), Ok(allowed), Ok(origin)) =
+        (v.getattr("key"), v.getattr("allowed"), v.getattr("origin"))
+    else {
         return err;
     };
-    let (Ok(key), Ok(allowed)) = (key.extract::<String>(), allowed.extract::<Vec<String>>()) else {
+    let (Ok(key), Ok(allowed), Ok(origin)) = (
+        key.extract::<String>(),
+        allowed.extract::<Vec<String>>(),
+        origin.extract::<Option<String>>(),
+    ) else {
         return err;
     };
-    forage_error(py, &format!("{prefix}{v}"), &key, allowed)
+    forage_error_from(
+        py,
+        &format!("{prefix}{v}"),
+        &key,
+        allowed,
+        origin.as_deref(),
+    )
 }

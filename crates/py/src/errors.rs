@@ -14,7 +14,7 @@ pub fn forage_error(py: Python<'_>, message: &str, key: &str, allowed: Vec<Strin
 
 /// A `forage.ForageError` naming `key` and the origin of the value (`option`, `scenario`,
 /// `override`, `csv`).
-fn forage_error_from(
+pub fn forage_error_from(
     py: Python<'_>,
     message: &str,
     key: &str,

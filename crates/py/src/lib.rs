@@ -29,7 +29,9 @@ mod _native {
     #[pymodule_export]
     use crate::names::{challenges, scenario_keys, scenarios, strategies, topologies};
     #[pymodule_export]
-    use crate::sweep::{borda_standings, folder_cells, grid_of, run_cell, schedule_of, sweep_run};
+    use crate::sweep::{
+        borda_standings, check_jobs, folder_cells, grid_of, run_cell, schedule_of, sweep_run,
+    };
     use pyo3::prelude::*;
 
     #[pymodule_init]

@@ -105,6 +105,13 @@ pub fn run_cell<'py>(py: Python<'py>, cell: &Bound<'py, PyDict>) -> PyResult<Bou
     )
 }
 
+/// Checks a thread count (0 = all cores) by forage-lab's rule (at most `JOBS_PER_CORE`
+/// threads per core), so that the Python side refuses it before any folder is made.
+#[pyfunction]
+pub fn check_jobs(py: Python<'_>, jobs: usize) -> PyResult<()> {
+    forage_lab::limits::check_jobs(jobs).map_err(|e| lab_error(py, &e, Ctx::default(), "jobs"))
+}
+
 /// The grid saved in a sweep folder, and whether the sweep is finished.
 #[pyfunction]
 pub fn grid_of<'py>(py: Python<'py>, out: PathBuf) -> PyResult<Bound<'py, PyAny>> {

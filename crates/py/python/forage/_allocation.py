@@ -66,13 +66,22 @@ class AllocationSweep:
         reads the built-in reference curves, as `forage.run` does."""
         from ._episode import run
 
-        rows = self.episodes[(self.episodes["strategy"] == strategy)
-                             & (self.episodes["topology"] == topology)
-                             & (self.episodes["rep"] == rep)]
-        if rows.empty:
-            have = sorted(set(zip(self.episodes["strategy"], self.episodes["topology"])))
-            raise ForageError(f"episode: no replicate {rep} of {strategy} / {topology} in this "
-                              "sweep", "strategy", [f"{s} / {t}" for s, t in have])
+        strategy = _args.text("strategy", strategy)
+        topology = _args.text("topology", topology)
+        rep = _args.integer("rep", rep, 0, _args.U64)
+        df = self.episodes
+        pairs = [f"{s} / {t}" for s, t in dict.fromkeys(zip(df["strategy"], df["topology"]))]
+        same = (df["strategy"] == strategy) & (df["topology"] == topology)
+        # The keyword refused is the first that matches nothing in this sweep.
+        for key, mask, allowed in [
+                ("strategy", df["strategy"] == strategy, pairs),
+                ("topology", same, pairs),
+                ("rep", same & (df["rep"] == rep),
+                 [str(r) for r in dict.fromkeys(df.loc[same, "rep"])])]:
+            if not mask.any():
+                raise ForageError(f"{key}: no replicate {rep} of {strategy!r} / {topology!r} in "
+                                  f"this sweep (allowed: {', '.join(allowed)})", key, allowed)
+        rows = df[mask]
         return run(scenario=self._scenario_name, strategy=strategy, topology=topology,
                    seed=int(rows["seed"].iloc[0]), steps=self._steps, set=self._set,
                    timeseries_every=None)
@@ -127,7 +136,8 @@ def refuse_partition_keywords(given: Dict[str, Any]) -> None:
     """The keywords an allocation sweep does not take yet."""
     for k in ("robots", "challenges", "grid", "baselines", "bootstrap", "points", "executor",
               "timeseries_every"):
-        if given.get(k) not in (None, False):
+        v = given.get(k)
+        if v is not None and v is not False:
             raise ForageError(f"{k}: not available for an allocation sweep", k,
                               ["strategies", "topologies", "reps", "seed", "steps", "set",
                                "jobs", "curves", "out", "resume"])

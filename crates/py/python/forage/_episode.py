@@ -220,11 +220,11 @@ def _configs(configs: Any) -> List[dict]:
     for i, c in enumerate(configs):
         if not isinstance(c, Mapping):
             raise ForageError(f"configs[{i}]: {c!r} is not a dict", "configs", ["a dict"])
-        _args.unknown("forage.run_many", list(c), _args.RUN_KEYWORDS)
         try:
+            _args.unknown("forage.run", list(c), _args.RUN_KEYWORDS)
             out.append(_args.run_options(**c))
         except ForageError as e:
-            raise ForageError(f"configs[{i}]: {e}", e.key, e.allowed) from None
+            raise ForageError(f"configs[{i}]: {e}", e.key, e.allowed, e.origin) from None
     return out
 
 
@@ -246,8 +246,8 @@ def run_many(configs: Any, jobs: Optional[int] = None, progress: bool = False):
     import pandas as pd
 
     options = _configs(configs)
-    jobs = _args.integer("jobs", jobs, 0, 4096, none=True) or 0
-    results = _native.run_many(options, jobs, bool(progress))
+    jobs = _args.jobs(jobs)
+    results = _native.run_many(options, jobs, _args.flag("progress", progress))
     rows = []
     for o, r in zip(options, results):
         row = dict(r["summary"])

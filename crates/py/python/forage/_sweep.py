@@ -7,6 +7,8 @@ import io
 import os
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
+import numpy as np
+
 from . import _args, _native
 from ._errors import ForageError
 
@@ -70,7 +72,8 @@ def _grid(grid: Any) -> List[list]:
             raise ForageError(f"grid: {k!r} is not a scenario key", "grid", ["a scenario key"])
         if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
             values = [values]
-        values = [_args._toml(v) for v in values]
+        _args.text("grid", k)
+        values = [_args.text("grid", _args._toml(v)) for v in values]
         if not values:
             raise ForageError(f"grid: `{k}` has no values (allowed: a list of at least one "
                               "value)", "grid", ["a list of at least one value"])
@@ -83,7 +86,7 @@ def _spec(scenario, strategies, topologies, robots, challenges, reps, steps, see
     d = DEFAULTS
     pick = lambda v, k: d[k] if v is None else v  # noqa: E731
     challenges = pick(challenges, "challenges")
-    if challenges == "all":
+    if isinstance(challenges, str) and challenges == "all":
         challenges = _native.challenges()
     return {
         "scenario": _args.text("scenario", pick(scenario, "scenario")),
@@ -96,7 +99,7 @@ def _spec(scenario, strategies, topologies, robots, challenges, reps, steps, see
         "steps": _args.integer("steps", steps, 1, _args.U64, none=True),
         "seed": _args.integer("seed", pick(seed, "seed"), 0, _args.U64),
         "grid": _grid(pick(grid, "grid")),
-        "baselines": bool(pick(baselines, "baselines")),
+        "baselines": _args.flag("baselines", pick(baselines, "baselines")),
     }
 
 
@@ -150,35 +153,36 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
 
     from . import _allocation
 
+    # Every keyword is checked before a folder is made (a refused call changes no file).
+    resume = _args.flag("resume", resume)
+    progress = _args.flag("progress", progress)
+    scenario = _args.text("scenario", scenario, none=True)
+    out = _args.path("out", out)
     if (_allocation.is_allocation(scenario, _args.overrides(set)) if not resume
-            else out is not None and _native.is_allocation_folder(_args.path("out", out))):
+            else out is not None and _native.is_allocation_folder(out)):
         _allocation.refuse_partition_keywords(dict(
             robots=robots, challenges=challenges, grid=grid, baselines=baselines,
             bootstrap=bootstrap, points=points, executor=executor,
             timeseries_every=timeseries_every))
         return _allocation.sweep(scenario, strategies, topologies, reps, seed, steps, set,
-                                 _args.integer("jobs", jobs, 0, 4096, none=True) or 0, curves,
-                                 out, bool(resume))
+                                 _args.jobs(jobs), curves, out, resume)
 
     given = {k: v for k, v in dict(strategies=strategies, topologies=topologies, robots=robots,
                                     challenges=challenges, reps=reps, seed=seed, grid=grid,
                                     baselines=baselines, scenario=scenario, steps=steps,
                                     set=set).items() if v is not None}
-    jobs = _args.integer("jobs", jobs, 0, 4096, none=True) or 0
+    if curves is not None:
+        raise ForageError("curves: only for an allocation sweep (scenario=\"allocation-small\" "
+                          "or \"allocation-large\")", "curves", ["None"])
+    jobs = _args.jobs(jobs)
     every = _args.integer("timeseries_every", timeseries_every, 1, _args.U64, none=True)
     if bootstrap is not None:
         bootstrap = _args.integer("bootstrap", bootstrap, 1, 100_000)
-    if points is not None:
-        if isinstance(points, (str, bytes)) or not all(
-                isinstance(p, (int, float)) and not isinstance(p, bool) for p in points):
-            raise ForageError("points: a list of numbers (Borda points by rank)", "points",
-                              ["a list of numbers"])
-        points = [float(p) for p in points]
+    points = _args.points(points)
     if executor is not None and not callable(getattr(executor, "submit", None)):
         raise ForageError("executor: not a concurrent.futures.Executor (no submit)", "executor",
                           ["None", "a concurrent.futures.Executor"])
     if resume:
-        out = _args.path("out", out, none=False) if out is not None else None
         if out is None:
             raise ForageError("out: resume=True needs the folder of the sweep to continue",
                               "out", ["a sweep folder"])
@@ -195,7 +199,6 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
     else:
         spec = _spec(scenario, strategies, topologies, robots, challenges, reps, steps, seed,
                      grid, set, baselines)
-        out = _args.path("out", out)
     command = _args.command("forage.sweep", given)
     with _args.sweep_folder(out, "forage-sweep-") as folder:
         r = _native.sweep_run(spec, folder, bool(resume), jobs, executor, every,
@@ -255,22 +258,44 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
     if not isinstance(episodes, pd.DataFrame):
         raise ForageError("episodes: a DataFrame of episodes (e.g. Sweep.episodes)", "episodes",
                           ["a DataFrame"])
-    by = [by] if isinstance(by, str) else list(by)
+    if episodes.empty:
+        raise ForageError("episodes: has no rows (allowed: a DataFrame of episodes)", "episodes",
+                          ["a DataFrame with at least one row"])
+    columns = [str(c) for c in episodes.columns]
+    if isinstance(by, str):
+        by = [by]
+    elif isinstance(by, (list, tuple)):
+        by = list(by)
+    else:
+        raise ForageError(f"by: {by!r} is not a column name or a list of them", "by", columns)
     for key, col in [("measure", measure), ("candidates", candidates)] + [("by", b) for b in by]:
         if not isinstance(col, str) or col not in episodes.columns:
-            raise ForageError(f"{key}: {col!r} is not a column of episodes", key,
-                              [str(c) for c in episodes.columns])
+            raise ForageError(f"{key}: {col!r} is not a column of episodes", key, columns)
+    if candidates in by or len(set(by)) != len(by):
+        raise ForageError(f"by: {by!r} repeats a column or holds the candidates' column "
+                          f"{candidates!r}", "by", [c for c in columns if c != candidates])
+    if cost is not None and (not isinstance(cost, str) or cost not in episodes.columns):
+        raise ForageError(f"cost: {cost!r} is not a column of episodes", "cost", columns)
+    points = _args.points(points)
+    if order is not None and not isinstance(order, (list, tuple)):
+        raise ForageError(f"order: {order!r} is not a list of candidates", "order",
+                          ["a list of candidates"])
     df = episodes.copy()
     if cost is None:
         if "mean_degree" in df.columns and "robots" in df.columns:
-            df["_cost"] = df["mean_degree"] * df["robots"] / 2.0
+            df["_cost"] = _finite_column(df, "mean_degree", "episodes") * \
+                _finite_column(df, "robots", "episodes") / 2.0
         else:
             df["_cost"] = 0.0
     else:
-        if cost not in df.columns:
-            raise ForageError(f"cost: {cost!r} is not a column of episodes", "cost",
-                              [str(c) for c in df.columns])
-        df["_cost"] = df[cost]
+        df["_cost"] = _finite_column(df, cost, "cost")
+    df[measure] = _finite_column(df, measure, "measure")
+    for col in [candidates] + by:
+        if df[col].isna().any():
+            row = df.index[df[col].isna()][0]
+            raise ForageError(f"episodes: column {col!r} is empty at row {row!r} (a cell's key "
+                              "cannot be missing)", "episodes", ["a key in every row"])
+    _refuse_duplicates(df, by, candidates)
     if order is None:
         order = list(dict.fromkeys(str(c) for c in df[candidates]))
     cells = []
@@ -282,8 +307,7 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
     if not cells:
         raise ForageError("episodes: no cell with two or more candidates to rank", "episodes",
                           ["a DataFrame with at least two candidates in a cell"])
-    standings = _native.borda_standings(cells, None if points is None else list(points),
-                                        [str(o) for o in order])
+    standings = _native.borda_standings(cells, points, [str(o) for o in order])
     ranks = max(5, max(len(s[1]) for s in standings))
     rows = []
     for cand, counts, pts, c in standings:
@@ -294,3 +318,49 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
         row["links_held" if cost is None else cost] = c
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _finite_column(df, col: str, key: str):
+    """The column `col` of `df` as floats. A column that is not numeric is refused under `key`
+    (the keyword that chose it: `measure`, `cost`; `episodes` for the default cost's columns),
+    a NaN or infinite value under `episodes` (the frame holds it)."""
+    import pandas as pd
+
+    raw = df[col]
+    kind = raw.dtype.kind
+    values = pd.to_numeric(raw, errors="coerce") if kind == "O" else raw
+    if kind not in "iufO" or (values.isna() & raw.notna()).any():
+        raise ForageError(f"{key}: column {col!r} of episodes is not numeric", key,
+                          ["a column of finite numbers"])
+    values = values.astype(float)
+    bad = ~np.isfinite(values.to_numpy())
+    if bad.any():
+        i = int(bad.argmax())
+        raise ForageError(f"episodes: column {col!r} holds {values.iloc[i]!r} at row "
+                          f"{df.index[i]!r} (allowed: finite numbers)", "episodes",
+                          ["finite numbers in the measure and cost columns"])
+    return values
+
+
+#: The columns that tell one episode of a cell from another (`episodes.csv`'s key: the grid's
+#: dimensions are dotted scenario keys).
+_IDENTITY = ("scenario", "strategy", "rep", "seed")
+
+
+def _refuse_duplicates(df, by: List[str], candidates: str) -> None:
+    """Refuses two rows of one episode: the same `by`, `candidates`, scenario, grid values,
+    strategy and replicate (`rep` or `seed`). A frame without `rep` and `seed` cannot tell
+    replicates apart and is not checked."""
+    if "rep" not in df.columns and "seed" not in df.columns:
+        return
+    key = list(dict.fromkeys(by + [candidates] + [c for c in df.columns if isinstance(c, str)
+                                                  and (c in _IDENTITY or "." in c)]))
+    again = df.duplicated(subset=key, keep="first").to_numpy()
+    if again.any():
+        j = int(again.argmax())
+        same = (df[key] == df[key].iloc[j]).all(axis=1).to_numpy()
+        i = int(same.argmax())
+        rows = [df.index[i], df.index[j]]
+        raise ForageError(f"episodes: rows {rows[0]!r} and {rows[1]!r} are the same episode "
+                          f"(the same {', '.join(map(str, key))}); a cell counts each episode "
+                          "once", "episodes", ["one row per episode"])

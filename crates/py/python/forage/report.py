@@ -104,11 +104,23 @@ def write(sweep_dir: str, out: Optional[str] = None, dpi: int = 90, reps: int = 
           log=None) -> List[str]:
     """Writes the figures of the sweep in `sweep_dir` into `out` (default `sweep_dir/report`)
     and its index.html; returns the paths written."""
-    from . import _native
+    from . import _args, _native
+    from ._errors import ForageError
 
+    # Every argument is checked before the report folder is made.
+    sweep_dir = _args.path("sweep_dir", sweep_dir, none=False)
+    out = _args.path("out", out)
+    dpi = _args.integer("dpi", dpi, 1, 2400)
+    reps = _args.integer("reps", reps, 1, 1000)
+    if log is not None and not callable(log):
+        raise ForageError(f"log: {log!r} is not callable", "log", ["None", "a function"])
+    allocation = _native.is_allocation_folder(sweep_dir)
+    if not allocation and not os.path.isfile(os.path.join(sweep_dir, "episodes.csv")):
+        raise ForageError(f"sweep_dir: {sweep_dir} holds no episodes.csv (a finished sweep "
+                          "folder)", "sweep_dir", ["a finished sweep folder"])
     out = out or os.path.join(sweep_dir, "report")
     os.makedirs(out, exist_ok=True)
-    if _native.is_allocation_folder(sweep_dir):
+    if allocation:
         return _write_allocation(sweep_dir, out, dpi, log)
     written = []
     items = []
