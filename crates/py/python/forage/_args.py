@@ -46,6 +46,20 @@ def _utf8(key: str, v: str) -> str:
     return v
 
 
+def number(key: str, v: Any, lo: float = 0.0) -> float:
+    """A finite number >= lo (bools refused)."""
+    rule = f"a finite number >= {lo:g}"
+    if isinstance(v, bool) or not isinstance(v, numbers.Real):
+        raise ForageError(f"{key}: {v!r} is not a number (allowed: {rule})", key, [rule])
+    try:
+        f = float(v)
+    except OverflowError:
+        f = math.inf
+    if not (math.isfinite(f) and f >= lo):
+        raise ForageError(f"{key}: {v!r} is out of range (allowed: {rule})", key, [rule])
+    return f
+
+
 def text(key: str, v: Any, none: bool = False) -> Optional[str]:
     """A string (valid Unicode)."""
     if v is None and none:

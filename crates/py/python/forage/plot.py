@@ -28,11 +28,16 @@ from typing import Any, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
-from . import _native
+from . import _args, _native
 from ._episode import TASKS, Episode
 from ._errors import ForageError
 
 Source = Any
+
+
+def _short(v: Any) -> str:
+    r = repr(v)
+    return r if len(r) <= 60 else r[:57] + "..."
 
 
 def _figure(w: float, h: float):
@@ -89,7 +94,10 @@ def _episode_list(source: Source) -> List[Episode]:
 
 
 def _grid(folder: str) -> Dict[str, Any]:
-    return _native.grid_of(folder)["grid"]
+    try:
+        return _native.grid_of(folder)["grid"]
+    except ForageError as e:
+        raise _args.renamed(e, "out", "source") from None
 
 
 def _pick(values: Sequence[Any], want: Any, prefer: Sequence[Any] = ()) -> Any:
@@ -102,7 +110,10 @@ def _pick(values: Sequence[Any], want: Any, prefer: Sequence[Any] = ()) -> Any:
 
 
 def _cells(folder: str, every: Optional[int], **match: Any) -> List[dict]:
-    cells = _native.folder_cells(folder, every)
+    try:
+        cells = _native.folder_cells(folder, every)
+    except ForageError as e:
+        raise _args.renamed(e, "out", "source") from None
     return [c for c in cells if all(c["key"][k] == v for k, v in match.items() if v is not None)]
 
 
@@ -136,6 +147,11 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
 
     from ._sweep import Sweep
 
+    robots = _args.integer("robots", robots, 1, _args.U32, none=True)
+    topology = _args.text("topology", topology, none=True)
+    challenge = _args.text("challenge", challenge, none=True)
+    reps = _args.integer("reps", reps, 1, 100_000)
+    every = _args.integer("every", every, 1, _args.U64)
     series: Dict[str, List[Any]] = {}
     title = ""
     schedule: List[List[int]] = []
@@ -215,6 +231,12 @@ def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
     From an Episode traced with `robot_trace`: that robot. From a sweep folder: the cell
     (`strategy`, default m-agu; `topology`, default gama; `robots`; `challenge`; `rep`) re-run
     with the robot traced."""
+    robot = _args.integer("robot", robot, 0, _args.U32)
+    strategy = _args.text("strategy", strategy, none=True)
+    topology = _args.text("topology", topology)
+    robots = _args.integer("robots", robots, 1, _args.U32, none=True)
+    challenge = _args.text("challenge", challenge, none=True)
+    rep = _args.integer("rep", rep, 0, _args.U64)
     folder = _folder(source)
     if folder is not None:
         grid = _grid(folder)
@@ -228,7 +250,10 @@ def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
             raise ForageError(f"source: no cell {strategy}, {topology}, {robots} robots, "
                               f"{challenge} in {folder}", "source", [])
         options = dict(cells[0]["options"], robot_trace=[robot])
-        result = _native.run(options, None)
+        try:
+            result = _native.run(options, None)
+        except ForageError as e:
+            raise _args.renamed(e, "robot_trace", "robot") from None
         ep = Episode(result, options["set"])
     else:
         eps = _episode_list(source)
@@ -343,6 +368,8 @@ def _half_width(values: np.ndarray) -> float:
 def delivered(source: Source, challenge: Optional[str] = None, measure: str = "delivered"):
     """Delivered objects (or `measure`) per structure and team size, mean with its 95% t
     interval over the replicates, one panel per strategy (`challenge`: default the first)."""
+    challenge = _args.text("challenge", challenge, none=True)
+    measure = _args.text("measure", measure)
     df = _episodes(source)
     if measure not in df.columns:
         raise ForageError(f"measure: {measure!r} is not a column of the episodes", "measure",
@@ -350,6 +377,9 @@ def delivered(source: Source, challenge: Optional[str] = None, measure: str = "d
     challenges = list(dict.fromkeys(df["challenge"]))
     challenge = _pick([c for c in challenges if c != "constant-short"] or challenges, challenge,
                       ([c for c in challenges if c != "constant-short"] or challenges)[:1])
+    if challenge not in challenges:
+        raise ForageError(f"challenge: {challenge!r} is not a challenge of these episodes",
+                          "challenge", [str(c) for c in challenges])
     df = df[df["challenge"] == challenge]
     strategies = [s for s in dict.fromkeys(df["strategy"])]
     n = len(strategies)
@@ -410,6 +440,10 @@ def decision(source: Source = None, strategies: Sequence[str] = ("m-2011", "m-sg
     parameters are those of `source`'s scenario (default: `DecisionParams`' defaults)."""
     from . import decision as d
 
+    strategies = _args.texts("strategies", strategies)
+    t_phi1 = _args.number("t_phi1", t_phi1)
+    t_phi2 = _args.number("t_phi2", t_phi2)
+    t_Phi = _args.number("t_Phi", t_Phi)
     p = _decision_params(source)
     fig = _figure(10, 3.2)
     ax1, ax2, ax3 = fig.subplots(1, 3)
@@ -439,6 +473,11 @@ def allocation(sweep):
     """The task-allocation comparison (an `AllocationSweep`): per configuration, delivered
     objects and the final distance to the optimum (mean and standard error over replicates),
     one bar per structure within each strategy. Returns the matplotlib Figure."""
+    from ._allocation import AllocationSweep
+
+    if not isinstance(sweep, AllocationSweep):
+        raise ForageError(f"sweep: {type(sweep).__name__} is not an AllocationSweep", "sweep",
+                          ["a forage.AllocationSweep"])
     table = sweep.table()
     fig = _figure(10.0, 6.0)
     axes = fig.subplots(2, 1, sharex=True)
@@ -472,9 +511,24 @@ def curves(source=None, rates: Optional[Sequence[int]] = None):
     rate with +-1 SE bands, each curve's concave envelope dashed. `source`: a curves DataFrame
     (`forage.curves`), a curves CSV path, or None for the built-in reference curves; `rates`:
     the rates to draw (default all). Returns the matplotlib Figure."""
+    import pandas as pd
+
     from ._allocation import curves as read_curves
 
-    df = source if hasattr(source, "columns") else read_curves(source)
+    if rates is not None:
+        rates = _args.integers("rates", rates, 0, _args.U32)
+    if isinstance(source, pd.DataFrame):
+        missing = [c for c in ("kind", "curve", "robots", "f_mean", "f_se", "s_mean", "s_se",
+                               "f_envelope") if c not in source.columns]
+        if missing:
+            raise ForageError(f"source: the curves DataFrame has no column {missing[0]!r} (as "
+                              "forage.curves returns it)", "source", ["a forage.curves DataFrame"])
+        df = source
+    else:
+        try:
+            df = read_curves(source)
+        except ForageError as e:
+            raise _args.renamed(e, "path", "source") from None
     df = df[df["kind"] == "rate"]
     wanted = None if rates is None else {str(r) for r in rates}
     fig = _figure(10.0, 4.2)
@@ -509,9 +563,17 @@ def rooms(episodes, optimum: Optional[Sequence[int]] = None, titles: Optional[Se
     of them, one panel each), as the rooms' TAMs count them at each period end, with the
     `optimum` distribution (e.g. `AllocationSweep.optimum`) dashed. Returns the matplotlib
     Figure."""
-    eps = episodes if isinstance(episodes, (list, tuple)) else [episodes]
+    eps = list(episodes) if isinstance(episodes, (list, tuple)) else [episodes]
     if not eps:
         raise ForageError("episodes: no episode to draw", "episodes", ["an allocation Episode"])
+    for e in eps:
+        if not isinstance(e, Episode) or e.allocation is None:
+            raise ForageError(f"episodes: {_short(e)} is not a task-allocation Episode",
+                              "episodes", ["an allocation Episode", "a list of them"])
+    if optimum is not None:
+        optimum = _args.integers("optimum", optimum, 0, _args.U32)
+    if titles is not None:
+        titles = _args.texts("titles", titles)
     fig = _figure(4.0 * min(len(eps), 3), 3.4 * math.ceil(len(eps) / 3))
     axes = np.atleast_1d(fig.subplots(math.ceil(len(eps) / 3), min(len(eps), 3))).ravel()
     for k, (ax, ep) in enumerate(zip(axes, eps)):
