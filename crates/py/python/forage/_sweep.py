@@ -336,7 +336,7 @@ def _finite_column(df, col: str, key: str):
     bad = ~np.isfinite(values.to_numpy())
     if bad.any():
         i = int(bad.argmax())
-        raise ForageError(f"episodes: column {col!r} holds {values.iloc[i]!r} at row "
+        raise ForageError(f"episodes: column {col!r} holds {float(values.iloc[i])!r} at row "
                           f"{df.index[i]!r} (allowed: finite numbers)", "episodes",
                           ["finite numbers in the measure and cost columns"])
     return values

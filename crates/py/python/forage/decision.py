@@ -49,15 +49,15 @@ _RULES: Dict[str, Tuple[str, Callable]] = {
 }
 
 
-def _array(key: str, v: Any, rule: Optional[Tuple[str, Callable]] = None) -> np.ndarray:
-    """`v` (a number or a numeric array-like) as a float array, checked against the rule of
-    `key` (a time by default); a refused value raises `ForageError` naming `key`."""
-    words, ok = rule or _RULES.get(key, _TIME)
-    allowed = [f"{words}, or an array of them"]
+def _array(key: str, v: Any, scalar: bool = False) -> np.ndarray:
+    """`v` (a number or, unless `scalar`, a numeric array-like) as a float array, checked
+    against the rule of `key` (a time by default); a refused value raises `ForageError` naming
+    `key`."""
+    words, ok = _RULES.get(key, _TIME)
+    rule = words if scalar else f"{words}, or an array of them"
 
     def refuse(what: str) -> _ForageError:
-        return ForageError(f"{key}: {what} (allowed: {words}, or an array of them)", key,
-                           allowed)
+        return ForageError(f"{key}: {what} (allowed: {rule})", key, [rule])
 
     if isinstance(v, (str, bytes, bool, np.bool_)) or v is None:
         raise refuse(f"{_short(v)} is not a number")
@@ -167,7 +167,7 @@ def params(**overrides: Any) -> Dict[str, Any]:
         if key not in _PARAMS:
             raise ForageError(f"{key}: not a decision parameter (allowed: {', '.join(_PARAMS)})",
                               key, list(_PARAMS))
-        a = _array(key, v)
+        a = _array(key, v, scalar=True)
         if a.ndim != 0:
             words = _RULES[key][0]
             raise ForageError(f"{key}: {_short(v)} is not one number (allowed: {words})", key,
