@@ -279,6 +279,28 @@ JUNK = [None, "", "abc", CONTROL, "\udcff", "m-agu\x00", float("nan"), float("in
         np.array([1.0, np.inf]), np.int64(-3), "regular:-1", 1j]
 
 
+CELL_KEY = dict(challenge="step-down", robots=4, grid=[], strategy="m-agu", topology="none",
+                rep=0)
+CELL_OPTIONS = dict(scenario="partition-sweep", set=[], strategy="m-agu", challenge="step-down",
+                    robots=4, seed=1, steps=10, topology="none", timeseries_every=None)
+
+
+def run_cell(index=0, key=None, **options):
+    """`forage._run_cell` (what an executor runs) on a cell with these parts spoiled."""
+    return forage._run_cell(dict(index=index, key=CELL_KEY if key is None else key,
+                                 options=dict(CELL_OPTIONS, **options)))
+
+
+def test_run_cell_refuses_junk_cells(room):
+    assert run_cell()["index"] == 0
+    refused(lambda: forage._run_cell(None), "cell", room)
+    refused(lambda: forage._run_cell(dict(index=0, key=CELL_KEY)), "cell", room)
+    refused(lambda: run_cell(index="x"), "cell", room)
+    refused(lambda: run_cell(key=dict(CELL_KEY, rep=-1)), "cell", room)
+    refused(lambda: run_cell(robots="x"), "robots", room)
+    refused(lambda: run_cell(bogus=1), "bogus", room)
+
+
 def fuzz_calls(room):
     """(name, function, fixed keywords, keywords to spoil) of the public API."""
     ep = dict(robots=4, steps=10, timeseries_every=None)
@@ -294,6 +316,8 @@ def fuzz_calls(room):
           "baselines", "scenario", "set", "jobs", "timeseries_every", "bootstrap", "points",
           "executor", "resume", "curves"]),
         ("scenario", forage.scenario, {}, ["name", "set"]),
+        ("_run_cell", run_cell, {}, ["index", "key", "scenario", "strategy", "robots", "seed",
+                                     "steps", "topology", "set", "timeseries_every"]),
         ("curves", forage.curves, {}, ["path"]),
         ("borda", lambda episodes=small, **kw: forage.borda(episodes, **kw), {},
          ["episodes", "measure", "candidates", "by", "cost", "points", "order"]),

@@ -8,11 +8,45 @@ import concurrent.futures
 from typing import Any, Dict, Iterable, Iterator
 
 
+def _check_cell(cell: Any) -> None:
+    """The shape of a cell as `folder_cells` makes it: {index, key {challenge, robots, grid,
+    strategy, topology, rep}, options {forage.run's keywords}}; else a `ForageError` (`cell`)."""
+    from ._errors import ForageError
+
+    def bad(what: str) -> ForageError:
+        return ForageError(f"cell: {what} (a cell of a sweep, as forage.sweep hands it to an "
+                           "executor)", "cell", ["a cell dict"], "option")
+
+    def integer(v: Any) -> bool:
+        return isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2**64
+
+    if not isinstance(cell, dict):
+        raise bad(f"{type(cell).__name__} is not a dict")
+    for k in ("index", "key", "options"):
+        if k not in cell:
+            raise bad(f"no `{k}`")
+    if not integer(cell["index"]):
+        raise bad("`index` is not an integer >= 0")
+    key, options = cell["key"], cell["options"]
+    if not isinstance(key, dict) or not isinstance(options, dict):
+        raise bad("`key` and `options` are not dicts")
+    for k, ok in (("challenge", lambda v: isinstance(v, str)), ("robots", integer),
+                  ("grid", lambda v: isinstance(v, list) and all(isinstance(x, str) for x in v)),
+                  ("strategy", lambda v: isinstance(v, str)),
+                  ("topology", lambda v: isinstance(v, str)), ("rep", integer)):
+        if k not in key or not ok(key[k]):
+            raise bad(f"its key has no valid `{k}`")
+
+
 def run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
     """Runs one cell of a sweep (what `forage._run_cell` is): returns its index, its
     `episodes.csv` and `timings.csv` lines and, when asked, its time series."""
-    from . import _native
+    from . import _args, _native
 
+    _check_cell(cell)
+    # The options are checked as forage.run's keywords, then handed on as they are.
+    _args.unknown("a cell's options", list(cell["options"]), _args.RUN_KEYWORDS)
+    _args.run_options(**cell["options"])
     return _native.run_cell(cell)
 
 

@@ -30,8 +30,8 @@ TASKS = ("PS", "DC", "PC", "DN", "S", "H")
 
 #: The allowed values of each input, as `DecisionParams::validate` and MODEL.md §2.3-2.5 give
 #: them: (rule, test on a float array). Times are steps (finite, >= 0), probabilities in
-#: [0, 1]. `oracle_crossover_delay` may be infinite (the oracle then always partitions), as in
-#: a scenario file.
+#: [0, 1]. `oracle_crossover_delay` must be finite here (DecisionParams allows inf, but the
+#: parameters cross to Rust as JSON, which has no infinity).
 _TIME = ("a finite number >= 0 (steps)", lambda a: np.isfinite(a) & (a >= 0))
 _RULES: Dict[str, Tuple[str, Callable]] = {
     "alpha": ("a number in (0, 1]", lambda a: (a > 0) & (a <= 1)),
@@ -43,7 +43,8 @@ _RULES: Dict[str, Tuple[str, Callable]] = {
     "m_sgu": ("a finite number >= 0", lambda a: np.isfinite(a) & (a >= 0)),
     "threshold_factor": ("a finite number > 0", lambda a: np.isfinite(a) & (a > 0)),
     "greedy_eps": ("a number in [0, 1]", lambda a: (a >= 0) & (a <= 1)),
-    "oracle_crossover_delay": ("a number >= 0 (steps)", lambda a: a >= 0),
+    "oracle_crossover_delay": ("a finite number >= 0 (steps)",
+                               lambda a: np.isfinite(a) & (a >= 0)),
     "p_t": ("a probability in [0, 1]", lambda a: (a >= 0) & (a <= 1)),
     "p_0": ("a probability in [0, 1]", lambda a: (a >= 0) & (a <= 1)),
 }
