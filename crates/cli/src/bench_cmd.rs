@@ -104,11 +104,25 @@ fn peak_rss_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
+/// The most episodes of one bench figure.
+const MAX_BENCH_EPISODES: u64 = 10_000;
+
 /// Runs `bench`.
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     forage_lab::limits::check_jobs(a.jobs)?;
     if a.episodes == 0 || a.jobs == 0 || a.steps == 0 || a.scale_steps == 0 {
         anyhow::bail!("--episodes, --jobs, --steps and --scale-steps must be >= 1");
+    }
+    if a.episodes > MAX_BENCH_EPISODES {
+        anyhow::bail!(
+            "--episodes {}: above the bound of {MAX_BENCH_EPISODES} episodes per figure (each is built before the figure runs)",
+            a.episodes
+        );
+    }
+    for (flag, steps) in [("--steps", a.steps), ("--scale-steps", a.scale_steps)] {
+        if let Err(m) = forage_core::limits::check_steps(steps) {
+            anyhow::bail!("{flag} {m}");
+        }
     }
     if let Some(&n) = a.scale_robots.iter().find(|&&n| n == 0 || n > 100_000) {
         anyhow::bail!("--scale-robots: {n} is not a team size (allowed: 1 to 100000)");

@@ -73,6 +73,18 @@ fn row_text(r: &CalRow) -> String {
 pub fn run(a: CalibrateArgs) -> anyhow::Result<()> {
     forage_lab::limits::check_jobs(a.jobs)?;
     forage_lab::limits::check_reps(a.reps as u64)?;
+    if let Some(&n) = a
+        .scaling
+        .iter()
+        .find(|&&n| forage_core::limits::check_robots(n).is_err())
+    {
+        return Err(forage_lab::LabError::invalid(
+            "scaling",
+            format!("holds {n}"),
+            format!("team sizes 1 to {}", forage_core::limits::MAX_ROBOTS),
+        )
+        .into());
+    }
     let mut out = String::new();
     let mut all_pass = true;
     for name in &a.scenario {

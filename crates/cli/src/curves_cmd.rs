@@ -122,6 +122,7 @@ pub fn run(a: CurvesArgs) -> anyhow::Result<()> {
     forage_lab::limits::check_jobs(a.jobs)?;
     forage_lab::output::output_target(&a.csv).map_err(anyhow::Error::new)?;
     forage_lab::output::output_target(&a.markdown).map_err(anyhow::Error::new)?;
+    forage_lab::output::distinct_outputs(&[("--csv", &a.csv), ("--markdown", &a.markdown)])?;
     let plan = CurvesPlan {
         scenario: a.scenario.clone(),
         set: a.set.clone(),

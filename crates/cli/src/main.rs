@@ -45,6 +45,9 @@ enum Command {
 }
 
 fn main() {
+    if let Some(message) = non_utf8_argument(std::env::args_os().skip(1)) {
+        fail(&message);
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => usage_error(e),
@@ -61,12 +64,38 @@ fn main() {
         Command::Curves(a) => curves_cmd::run(a),
     };
     if let Err(e) = result {
+        if let Some(v) = e.downcast_ref::<sweep_cmd::VerifyFailed>() {
+            report_and_exit(&v.0, 1);
+        }
         fail(&one_line_error(&e));
     }
 }
 
 /// The error as one line; a refused value names where it came from in the CLI's words
 /// ([`refusal::render`]).
+/// The refusal of the first argument that is not UTF-8 text, naming its flag: every value
+/// forage takes (a path too) is recorded as text in its result files.
+fn non_utf8_argument(args: impl Iterator<Item = std::ffi::OsString>) -> Option<String> {
+    let mut flag: Option<String> = None;
+    for (i, a) in args.enumerate() {
+        match a.to_str() {
+            Some(t) => flag = t.starts_with("--").then(|| t.to_string()),
+            None => {
+                let lossy = a.to_string_lossy();
+                let shown = match (lossy.strip_prefix("--"), &flag) {
+                    (Some(rest), _) => format!("--{}", rest.split('=').next().unwrap_or(rest)),
+                    (None, Some(f)) => f.clone(),
+                    (None, None) => format!("argument {}", i + 1),
+                };
+                return Some(format!(
+                    "{shown}: the value {lossy:?} is not UTF-8 text; forage takes only UTF-8 arguments (paths too)"
+                ));
+            }
+        }
+    }
+    None
+}
+
 fn one_line_error(e: &anyhow::Error) -> String {
     if let Some(r) = refusal::find(e) {
         return refusal::render(r);
@@ -97,14 +126,33 @@ fn usage_error(e: clap::Error) -> ! {
 }
 
 fn fail(message: &str) -> ! {
+    report_and_exit(message, 2)
+}
+
+/// Prints `error: message` as one line, every control character escaped (a newline or an
+/// escape sequence in a value or a path reaches the terminal as `\n`, `\u{1b}`), and exits.
+fn report_and_exit(message: &str, code: i32) -> ! {
     #[expect(
         clippy::print_stderr,
         reason = "the binary reports its error on stderr"
     )]
     {
-        eprintln!("error: {message}");
+        eprintln!("error: {}", escape_controls(message));
     }
-    std::process::exit(2)
+    std::process::exit(code)
+}
+
+/// `text` with every control character written as an escape.
+fn escape_controls(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 #[cfg(test)]

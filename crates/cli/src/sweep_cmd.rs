@@ -15,7 +15,8 @@ use forage_lab::borda_files::borda_of_file;
 use forage_lab::journal::{Ranking, ResumeRequest};
 use forage_lab::sweep::{GridSpec, parse_dimension};
 use forage_lab::sweep_folder::{
-    Progress, Shard, SweepFolder, default_dir, merge, parse_shard as parse_shard_text, provenance,
+    Progress, Sample, Shard, SweepFolder, default_dir, merge, parse_shard as parse_shard_text,
+    provenance,
 };
 
 /// Arguments of `sweep`.
@@ -82,7 +83,26 @@ pub struct SweepArgs {
     /// [default: the built-in reference curves, docs/data/allocation-curves.csv].
     #[arg(long, value_name = "FILE")]
     curves: Option<PathBuf>,
+    /// Check the finished sweep folder DIR: every row against its digest, then re-run a
+    /// sample of its rows and compare them byte for byte (exit 1 naming each row that differs).
+    #[arg(long, value_name = "DIR")]
+    verify: Option<PathBuf>,
+    /// With --verify: how many rows to re-run, a number or `all` [default: 20, a seeded sample].
+    #[arg(long, value_name = "N|all")]
+    sample: Option<String>,
 }
+
+/// A `sweep --verify` that found rows that differ: the report is printed; the exit code is 1.
+#[derive(Debug)]
+pub struct VerifyFailed(pub String);
+
+impl std::fmt::Display for VerifyFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for VerifyFailed {}
 
 /// Arguments of `borda`.
 #[derive(Args, Debug)]
@@ -206,7 +226,8 @@ fn check_agrees(a: &SweepArgs, saved: &GridSpec) -> anyhow::Result<()> {
 pub(crate) fn print_progress(quiet: bool, start: Instant) -> impl Fn(Progress) + Sync {
     let terminal = std::io::stderr().is_terminal();
     move |p| {
-        if quiet {
+        // A dropped row is a warning, not progress: --quiet does not hide it.
+        if quiet && !matches!(p, Progress::Dropped { .. }) {
             return;
         }
         #[expect(clippy::print_stderr, reason = "progress")]
@@ -240,9 +261,79 @@ pub(crate) fn print_progress(quiet: bool, start: Instant) -> impl Fn(Progress) +
     }
 }
 
+/// The flags given beside `--verify` that it does not take.
+fn verify_conflicts(a: &SweepArgs) -> Option<&'static str> {
+    [
+        ("--challenge", a.challenge.is_some()),
+        ("--scenario", a.scenario.is_some()),
+        ("--strategies", a.strategies.is_some()),
+        ("--topologies", a.topologies.is_some()),
+        ("--robots", a.robots.is_some()),
+        ("--reps", a.reps.is_some()),
+        ("--steps", a.steps.is_some()),
+        ("--seed", a.seed.is_some()),
+        ("--grid", !a.grid.is_empty()),
+        ("--baselines", a.baselines),
+        ("--set", !a.set.is_empty()),
+        ("--out", a.out.is_some()),
+        ("--resume", a.resume.is_some()),
+        ("--shard", a.shard.is_some()),
+        ("--bootstrap", a.bootstrap.is_some()),
+        ("--points", a.points.is_some()),
+        ("--curves", a.curves.is_some()),
+    ]
+    .into_iter()
+    .find(|(_, on)| *on)
+    .map(|(f, _)| f)
+}
+
+/// `sweep --verify DIR [--sample N|all]`.
+fn verify(a: &SweepArgs, dir: &std::path::Path) -> anyhow::Result<()> {
+    if let Some(flag) = verify_conflicts(a) {
+        anyhow::bail!(
+            "{flag}: not taken with --verify; allowed beside it: --sample, --jobs, --quiet"
+        );
+    }
+    let sample = match a.sample.as_deref() {
+        None => Sample::Some(20),
+        Some("all") => Sample::All,
+        Some(n) => match n.parse::<usize>() {
+            Ok(n) if n <= forage_lab::limits::MAX_GRID_EPISODES => Sample::Some(n),
+            _ => anyhow::bail!(
+                "--sample {n}: not a number of rows; allowed: 0 to {} or `all`",
+                forage_lab::limits::MAX_GRID_EPISODES
+            ),
+        },
+    };
+    let v = if crate::allocation_sweep::holds_allocation(dir) {
+        forage_lab::allocation::AllocationFolder::open(dir, None)?.verify(sample, a.jobs)?
+    } else {
+        SweepFolder::open(dir, None)?.verify(sample, a.jobs)?
+    };
+    let report = v.render();
+    crate::output::emit(&report)?;
+    if v.ok() {
+        Ok(())
+    } else {
+        Err(VerifyFailed(format!(
+            "--verify {}: {} row(s) fail their digest, {} re-run row(s) differ",
+            dir.display(),
+            v.problems.len(),
+            v.differ.len()
+        ))
+        .into())
+    }
+}
+
 /// Runs `sweep`.
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     forage_lab::limits::check_jobs(a.jobs)?;
+    if let Some(dir) = a.verify.clone() {
+        return verify(&a, &dir);
+    }
+    if a.sample.is_some() {
+        anyhow::bail!("--sample: goes with --verify DIR only");
+    }
     let allocation = match (&a.resume, a.scenario.as_deref()) {
         (Some(dir), _) => crate::allocation_sweep::holds_allocation(dir),
         (None, Some(name)) => crate::allocation_sweep::is_allocation(name, &a.set),
@@ -277,6 +368,11 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
             curves: a.curves.clone(),
             quiet: a.quiet,
         });
+    }
+    if a.curves.is_some() {
+        anyhow::bail!(
+            "--curves: has no effect on a task-partitioning sweep; it is for allocation scenarios (--scenario allocation-small, allocation-large)"
+        );
     }
     if let Some(b) = a.bootstrap {
         forage_lab::limits::check_bootstrap(b)?;
@@ -315,15 +411,24 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         }
     };
     let start = Instant::now();
+    let was_finished = folder.is_finished();
     let ran = folder.run(a.jobs, print_progress(a.quiet, start))?;
     let wall = start.elapsed().as_secs_f64();
     let mut msg = folder.rank_recorded()?;
-    let _ = writeln!(
-        msg,
-        "{ran} episodes run in {wall:.1} s ({:.2} episodes/s); results in {}",
-        ran as f64 / wall.max(1e-9),
-        folder.dir().display()
-    );
+    if was_finished {
+        let _ = writeln!(
+            msg,
+            "the sweep was already finished: nothing to run; its rows were checked and ranked again; results in {}",
+            folder.dir().display()
+        );
+    } else {
+        let _ = writeln!(
+            msg,
+            "{ran} episodes run in {wall:.1} s ({:.2} episodes/s); results in {}",
+            ran as f64 / wall.max(1e-9),
+            folder.dir().display()
+        );
+    }
     let effects = folder.dir().join("grid_effects.md");
     if effects.exists() {
         let _ = writeln!(

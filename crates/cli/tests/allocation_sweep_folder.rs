@@ -98,6 +98,8 @@ fn results(d: &Path) -> Vec<String> {
 /// Puts a finished folder back to "interrupted" after `keep` episodes, the next one torn half
 /// way: the rows become the partial files and the report is gone.
 fn interrupt(d: &Path, keep: usize) {
+    // Each row's digest is on disk before its row: the digests of every kept row are there.
+    std::fs::rename(d.join("digests.csv"), d.join("digests.partial.csv")).unwrap();
     for (done, partial) in [
         ("episodes.csv", "episodes.partial.csv"),
         ("timings.csv", "timings.partial.csv"),
@@ -220,6 +222,8 @@ fn allocation_shards_merge_to_the_single_run() {
 
 /// A shard's folder put back to "one episode done, one torn".
 fn interrupt_shard(d: &Path) {
+    // Each row's digest is on disk before its row: the digests of every kept row are there.
+    std::fs::rename(d.join("digests.csv"), d.join("digests.partial.csv")).unwrap();
     for (done, partial) in [
         ("episodes.csv", "episodes.partial.csv"),
         ("timings.csv", "timings.partial.csv"),

@@ -195,6 +195,11 @@ impl Episode {
                     .map_err(|m| CoreError::option(key, m, limits::allowed_every(steps)))?;
             }
         }
+        if let Some(every) = cfg.record_every {
+            limits::check_frames(every, steps, n).map_err(|m| {
+                CoreError::option("record_every", m, limits::allowed_frames(steps, n))
+            })?;
+        }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
         let allocation_kind = check_model(sc, src, &cfg.strategy, n)?;
         let arena = Arena::build(sc, n)?;

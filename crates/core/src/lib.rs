@@ -7,6 +7,7 @@ pub mod arena;
 pub mod challenge;
 pub mod episode;
 pub mod error;
+pub mod files;
 pub mod frame;
 pub mod limits;
 pub mod measures;

@@ -67,6 +67,33 @@ pub fn check_steps(steps: u64) -> Result<(), String> {
     Ok(())
 }
 
+/// The most robot positions a recording (`--mcap`, frames every `record_every` steps) holds:
+/// frames x robots (about 2 GB of JSON at the bound).
+pub const MAX_ROBOT_FRAMES: u64 = 25_000_000;
+
+/// Checks that frames every `every` steps over `steps` steps of `robots` robots stay within
+/// [`MAX_ROBOT_FRAMES`].
+pub fn check_frames(every: u64, steps: u64, robots: u32) -> Result<(), String> {
+    let frames = steps / every.max(1) + 1;
+    let total = frames.saturating_mul(u64::from(robots));
+    if total > MAX_ROBOT_FRAMES {
+        return Err(format!(
+            "= {every} over {steps} steps records {frames} frames of {robots} robots \
+             ({total} positions); at most {MAX_ROBOT_FRAMES}"
+        ));
+    }
+    Ok(())
+}
+
+/// What a frame interval may be for `steps` steps of `robots` robots ([`check_frames`]).
+pub fn allowed_frames(steps: u64, robots: u32) -> Vec<String> {
+    let most_frames = (MAX_ROBOT_FRAMES / u64::from(robots.max(1))).max(2);
+    vec![format!(
+        "a number of steps >= {}",
+        steps.div_ceil(most_frames - 1).max(1)
+    )]
+}
+
 /// Checks a recording interval `every` over `steps` steps.
 pub fn check_every(every: u64, steps: u64) -> Result<(), String> {
     if every == 0 {

@@ -80,7 +80,8 @@ pub fn rank_and_write(
     crate::limits::check_bootstrap(bootstrap)?;
     crate::limits::check_points(points)?;
     let path = dir.join("episodes.csv");
-    let text = std::fs::read_to_string(&path).map_err(|e| LabError::io(&path, e))?;
+    let text = forage_core::files::read_text(&path, forage_core::files::TABLE_CAP)
+        .map_err(|e| LabError::read(&path, e))?;
     let rows = read_rank_rows(&path.display().to_string(), &text)?;
     let report = borda_report(&rows, bootstrap, spec.seed, points, &spec.candidate_order());
     let refs = references(&rows, spec);
@@ -101,15 +102,17 @@ pub fn borda_of_file(
     crate::limits::check_bootstrap(bootstrap)?;
     crate::limits::check_points(points)?;
     let path = episodes.display().to_string();
-    let text = std::fs::read_to_string(episodes).map_err(|e| LabError::io(episodes, e))?;
+    let text = forage_core::files::read_text(episodes, forage_core::files::TABLE_CAP)
+        .map_err(|e| LabError::read(episodes, e))?;
     let rows = read_rank_rows(&path, &text)?;
     let grid_file = episodes
         .parent()
         .unwrap_or(Path::new("."))
         .join("grid.json");
-    let spec: Option<GridSpec> = std::fs::read_to_string(&grid_file)
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok());
+    let spec: Option<GridSpec> =
+        forage_core::files::read_text(&grid_file, forage_core::files::TEXT_CAP)
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok());
     let seed = spec.as_ref().map(|s| s.seed).unwrap_or(2026);
     // Without the grid, the candidates in the order they first appear in the file.
     let order = match &spec {

@@ -88,6 +88,11 @@ impl LabError {
         }
     }
 
+    /// A file that could not be read ([`forage_core::files`]), named.
+    pub fn read(path: &Path, e: forage_core::files::ReadError) -> Self {
+        LabError::io(path, e)
+    }
+
     /// A folder-state error on `path`.
     pub fn folder(path: &Path, message: impl Into<String>) -> Self {
         LabError::Folder {

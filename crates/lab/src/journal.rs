@@ -42,11 +42,15 @@ impl Default for Ranking {
     }
 }
 
+/// The journal format this version writes: 2 adds `grid_hash` and the per-row digests
+/// (`digests.csv`); a version-1 folder is upgraded when it is resumed.
+pub const VERSION: u32 = 2;
+
 /// The journal of one sweep folder.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Journal {
-    /// Format version (1).
+    /// Format version ([`VERSION`]; 1 for a folder of an older forage, upgraded on resume).
     pub version: u32,
     /// The shard `[K, N]` this folder runs, or none.
     pub shard: Option<(usize, usize)>,
@@ -63,6 +67,29 @@ pub struct Journal {
     /// FNV-1a hash of the curves text.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub curves_hash: Option<String>,
+    /// FNV-1a hash of `grid.json`'s text as the folder was made (version 2): an edit of the
+    /// grid is named, never run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid_hash: Option<String>,
+}
+
+/// The digest of one result row (its fields, as written): what `digests.csv` records of
+/// each row of `episodes.csv`, and what `sweep --verify` checks.
+pub fn row_digest<S: AsRef<str>>(fields: impl IntoIterator<Item = S>) -> String {
+    let mut text = String::new();
+    for (i, f) in fields.into_iter().enumerate() {
+        if i > 0 {
+            text.push('\u{1f}');
+        }
+        text.push_str(f.as_ref());
+    }
+    text_hash(&text)
+}
+
+/// Whether `h` has the form of a [`text_hash`].
+fn is_hash(h: &str) -> bool {
+    h.strip_prefix("fnv1a64:")
+        .is_some_and(|x| x.len() == 16 && x.bytes().all(|b| b.is_ascii_hexdigit()))
 }
 
 /// The hash the journal records of a text.
@@ -104,7 +131,7 @@ fn edited(key: &'static str, source: &str, hash: &str, copy: &str) -> Result<(),
     let file = Path::new(source);
     if !source.starts_with("built-in:")
         && file.is_file()
-        && let Ok(text) = std::fs::read_to_string(file)
+        && let Ok(text) = forage_core::files::read_text(file, forage_core::files::TABLE_CAP)
         && text_hash(&text) != hash
     {
         return Err(LabError::invalid(
@@ -125,18 +152,87 @@ fn shard_text(s: Option<(usize, usize)>) -> String {
 }
 
 impl Journal {
-    /// Reads the journal of the folder `dir`.
+    /// Reads the journal of the folder `dir` and checks every value in it: the version (1 or
+    /// 2), the shard (1 <= K <= N), the ranking (as `--bootstrap` and `--points` are checked),
+    /// the hashes' form. A journal that fails is refused, naming its file and key.
     pub fn read(dir: &Path) -> Result<Journal, LabError> {
         let p = dir.join(JOURNAL);
-        let text = std::fs::read_to_string(&p).map_err(|_| {
+        let text = match forage_core::files::read_text(&p, forage_core::files::TEXT_CAP) {
+            Ok(t) => t,
+            Err(forage_core::files::ReadError::NotFound) => {
+                return Err(LabError::folder(
+                    &p,
+                    "missing: the folder was made by an older forage or is not a sweep folder; \
+                     start the sweep again in a new folder",
+                ));
+            }
+            Err(e) => return Err(LabError::read(&p, e)),
+        };
+        let j: Journal = serde_json::from_str(&text)
+            .map_err(|e| LabError::folder(&p, format!("not a forage journal: {e}")))?;
+        j.check(&p)?;
+        Ok(j)
+    }
+
+    /// The checks of [`Journal::read`] (`p` names the file in errors).
+    pub fn check(&self, p: &Path) -> Result<(), LabError> {
+        let bad = |key: &str, why: String| {
             LabError::folder(
-                &p,
-                "missing: the folder was made by an older forage or is not a sweep folder; \
-                 start the sweep again in a new folder",
+                p,
+                format!("`{key}` {why}; the folder was altered or is not this forage's"),
             )
-        })?;
-        serde_json::from_str(&text)
-            .map_err(|e| LabError::folder(&p, format!("not a forage journal: {e}")))
+        };
+        if self.version != 1 && self.version != VERSION {
+            return Err(bad(
+                "version",
+                format!(
+                    "= {} is not a version this forage reads (1 or {VERSION})",
+                    self.version
+                ),
+            ));
+        }
+        if let Some((k, n)) = self.shard
+            && (n == 0 || k == 0 || k > n || n > crate::limits::MAX_GRID_EPISODES)
+        {
+            return Err(bad(
+                "shard",
+                format!(
+                    "= [{k}, {n}] is not K/N with 1 <= K <= N <= {}",
+                    crate::limits::MAX_GRID_EPISODES
+                ),
+            ));
+        }
+        crate::limits::check_bootstrap(self.ranking.bootstrap)
+            .map_err(|e| bad("ranking.bootstrap", format!("is refused: {e}")))?;
+        crate::limits::check_points(self.ranking.points.as_deref())
+            .map_err(|e| bad("ranking.points", format!("is refused: {e}")))?;
+        for (key, h) in [
+            ("scenario_hash", Some(&self.scenario_hash)),
+            ("curves_hash", self.curves_hash.as_ref()),
+            ("grid_hash", self.grid_hash.as_ref()),
+        ] {
+            if let Some(h) = h
+                && !is_hash(h)
+            {
+                return Err(bad(
+                    key,
+                    format!("= {h:?} is not a hash this forage writes"),
+                ));
+            }
+        }
+        if self.curves_source.is_some() != self.curves_hash.is_some() {
+            return Err(bad(
+                "curves_hash",
+                "goes with `curves_source`, and only with it".into(),
+            ));
+        }
+        if self.version == VERSION && self.grid_hash.is_none() {
+            return Err(bad(
+                "grid_hash",
+                format!("is missing from a version-{VERSION} journal"),
+            ));
+        }
+        Ok(())
     }
 
     /// Checks a resume of the folder `dir` against the journal: every value given must agree,
@@ -186,8 +282,8 @@ impl Journal {
             return Err(differs("points", show(p), recorded));
         }
         if let Some(c) = req.curves {
-            let text = std::fs::read_to_string(c)
-                .map_err(|e| LabError::io(c, format!("cannot read: {e}")))?;
+            let text = forage_core::files::read_text(c, forage_core::files::TABLE_CAP)
+                .map_err(|e| LabError::read(c, e))?;
             let recorded = self.curves_source.as_deref().unwrap_or("no curves");
             if self.curves_hash.as_deref() != Some(text_hash(&text).as_str()) {
                 return Err(differs(

@@ -14,6 +14,7 @@ pub mod grid_effects;
 pub mod journal;
 pub mod limits;
 pub mod lock;
+pub mod measure;
 pub mod output;
 pub mod plugins;
 pub mod recording;

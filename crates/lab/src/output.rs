@@ -64,6 +64,16 @@ fn not_regular(meta: &std::fs::Metadata) -> Option<&'static str> {
 /// points to (which may be new). Refuses a path that is (or links to) a folder, a device, a
 /// pipe or a socket, and a path (or link target) whose folder does not exist.
 pub fn output_target(path: &Path) -> Result<PathBuf, LabError> {
+    // What the kernel finds at the path first: a link the kernel resolves but a path cannot
+    // (`/dev/stdout` -> `/proc/self/fd/1` -> `pipe:[...]`) is a pipe, not a missing file.
+    if let Ok(m) = std::fs::metadata(path)
+        && let Some(kind) = not_regular(&m)
+    {
+        return Err(refused(
+            path,
+            format!("is {kind}; result files are written only to regular files or new paths"),
+        ));
+    }
     let target = follow_links(path)?;
     match std::fs::metadata(&target) {
         Ok(m) => {
@@ -174,12 +184,23 @@ pub fn commit(
     })
 }
 
+/// Makes the temporary file `tmp` for `target`, with the mode of the file it replaces (a 0600
+/// result stays 0600), or the default mode for a new one.
+pub fn create_temporary(tmp: &Path, target: &Path) -> std::io::Result<std::fs::File> {
+    let mode = std::fs::metadata(target).ok().map(|m| m.permissions());
+    let f = std::fs::File::create(tmp)?;
+    if let Some(mode) = mode {
+        f.set_permissions(mode)?;
+    }
+    Ok(f)
+}
+
 /// Writes `bytes` to `path` atomically (see the module docs). On failure nothing at `path`
 /// has changed, the temporary file is removed and the error names the file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabError> {
     let target = output_target(path)?;
     let tmp = temporary_sibling(&target);
-    let file = std::fs::File::create(&tmp).and_then(|mut f| {
+    let file = create_temporary(&tmp, &target).and_then(|mut f| {
         f.write_all(bytes)?;
         f.flush()?;
         Ok(f)

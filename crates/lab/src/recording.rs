@@ -602,13 +602,23 @@ pub fn record(mut cfg: EpisodeConfig, path: &std::path::Path) -> Result<EpisodeR
         message: e.to_string(),
     };
     let every = cfg.record_every.take().unwrap_or(10);
+    let steps = cfg.steps.unwrap_or(cfg.scenario.steps);
+    forage_core::limits::check_every(every, steps)
+        .and_then(|()| forage_core::limits::check_frames(every, steps, cfg.robots))
+        .map_err(|m| {
+            forage_core::CoreError::option(
+                "record_every",
+                m,
+                forage_core::limits::allowed_frames(steps, cfg.robots),
+            )
+        })?;
     let mut rec_cfg = cfg.clone();
     rec_cfg.record_every = Some(every);
     // The episode checks its configuration before any file is made.
     let episode = Episode::new(cfg)?;
     let target = crate::output::output_target(path)?;
     let tmp = crate::output::temporary_sibling(&target);
-    let file = std::fs::File::create(&tmp).map_err(io)?;
+    let file = crate::output::create_temporary(&tmp, &target).map_err(io)?;
     let outcome = (|| {
         let mut rec = McapRecorder::new(std::io::BufWriter::new(file), &rec_cfg)?;
         let result = episode.run_with(&mut [&mut rec]);

@@ -3,7 +3,8 @@
 
 use forage_core::scenario::ModelKind;
 use forage_core::{
-    AllocationKind, CoreError, EpisodeConfig, Refusal, Scenario, StrategySpec, TopologySpec,
+    AllocationKind, CoreError, EpisodeConfig, Origin, OverrideKind, Refusal, Scenario,
+    StrategySpec, TopologySpec,
 };
 
 /// The options of one episode (`forage-cli run`'s flags, `forage.run`'s keywords).
@@ -67,6 +68,106 @@ pub fn name_refusal(key: &str, name: &str, parser_message: &str) -> Refusal {
     Refusal::option(key, message, allowed)
 }
 
+/// The scenario keys that a run's or a sweep's own options set: (scenario key, the option's
+/// keyword, the sweep's flag). An override of one of them would be overruled by the option
+/// (a row labelled with a value that did not run), so it is refused, naming the option.
+pub const OPTION_KEYS: [(&str, &str, &str); 5] = [
+    ("robots", "robots", "--robots"),
+    ("steps", "steps", "--steps"),
+    ("strategy", "strategy", "--strategies"),
+    ("topology", "topology", "--topologies"),
+    ("challenge", "challenge", "--challenge"),
+];
+
+/// The dotted key of a `key=value` override, as the scenario reads it (parts trimmed).
+pub fn override_key(o: &str) -> String {
+    let k = o.split_once('=').map_or(o, |(k, _)| k);
+    k.split('.').map(str::trim).collect::<Vec<_>>().join(".")
+}
+
+/// Whether two dotted keys name one value (equal, or one a table holding the other).
+fn overlap(a: &str, b: &str) -> bool {
+    let within = |x: &str, y: &str| x.strip_prefix(y).is_some_and(|r| r.starts_with('.'));
+    a == b || within(a, b) || within(b, a)
+}
+
+/// Refuses two sources of one scenario key: an override of a key that an option sets
+/// (`given`: the option keywords given; a sweep gives every axis but `steps` always), one key
+/// set twice by `--set`, a `--grid` key given twice or also set by `--set`. Refusals name the
+/// override and its scenario (`source`); the allowed value names the option to use instead.
+pub fn check_sources(
+    source: &str,
+    set: &[String],
+    grid: &[(String, Vec<String>)],
+    given: &dyn Fn(&str) -> bool,
+    sweep: bool,
+) -> Result<(), CoreError> {
+    let origin = |kind: OverrideKind, text: &str| Origin::Override {
+        kind,
+        text: text.to_string(),
+        source: source.to_string(),
+    };
+    let grid_texts: Vec<String> = grid
+        .iter()
+        .map(|(k, v)| format!("{k}={}", v.join(",")))
+        .collect();
+    let all: Vec<(OverrideKind, &str)> = set
+        .iter()
+        .map(|o| (OverrideKind::Set, o.as_str()))
+        .chain(grid_texts.iter().map(|t| (OverrideKind::Grid, t.as_str())))
+        .collect();
+    for (i, (kind, text)) in all.iter().enumerate() {
+        let key = override_key(text);
+        for (skey, option, flag) in OPTION_KEYS {
+            let takes = *kind == OverrideKind::Grid || given(option);
+            if takes && overlap(&key, skey) {
+                let what = if *kind == OverrideKind::Grid {
+                    format!(
+                        "is not a --grid dimension: the {option} of each episode is {}'s, so rows \
+                         would be labelled with values that did not run",
+                        if sweep { flag } else { option }
+                    )
+                } else {
+                    format!(
+                        "sets `{skey}`, which {} sets too (the option would overrule it)",
+                        if sweep {
+                            flag.to_string()
+                        } else {
+                            format!("`{option}`")
+                        }
+                    )
+                };
+                let use_instead = if sweep {
+                    format!("{flag} V1,V2,... in place of the override")
+                } else {
+                    format!("the `{option}` option alone")
+                };
+                return Err(Refusal::new(origin(*kind, text), key, what, vec![use_instead]).into());
+            }
+        }
+        for (kind2, text2) in &all[..i] {
+            let key2 = override_key(text2);
+            if overlap(&key, &key2) {
+                let f = |k: &OverrideKind| match k {
+                    OverrideKind::Set => "--set",
+                    OverrideKind::Grid => "--grid",
+                };
+                return Err(Refusal::new(
+                    origin(*kind, text),
+                    key,
+                    format!(
+                        "is given again: {} {text2} gives `{key2}` already",
+                        f(kind2)
+                    ),
+                    vec!["each scenario key once, by --set or by --grid".into()],
+                )
+                .into());
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The one rule of a step interval.
 const STEPS_RULE: &str = "a number of steps >= 1";
 
@@ -76,6 +177,15 @@ impl RunOptions {
     /// (`strategy`, `topology`, `robots`, `steps`, `timeseries_every`, `record_every`); a bad
     /// scenario or override, one with the scenario's or the override's origin.
     pub fn build(&self) -> Result<EpisodeConfig, CoreError> {
+        let given = |option: &str| match option {
+            "robots" => self.robots.is_some(),
+            "steps" => self.steps.is_some(),
+            "strategy" => self.strategy.is_some(),
+            "topology" => self.topology.is_some(),
+            "challenge" => self.challenge.is_some(),
+            _ => false,
+        };
+        check_sources(&self.scenario, &self.set, &[], &given, false)?;
         let mut sc = Scenario::load(&self.scenario, &self.set)?;
         // `estimator = "curve"` runs on the built-in reference curves unless the scenario
         // has its own.

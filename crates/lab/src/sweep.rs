@@ -136,6 +136,43 @@ pub const MEASURE_COLUMNS: [&str; 29] = [
     "readaptation_steps",
 ];
 
+/// The type and range of each of [`MEASURE_COLUMNS`], in order: what a row read back must
+/// hold (robot-step counts are counts; the shares are in [0, 1]).
+pub const MEASURE_KINDS: [crate::measure::Measure; 29] = {
+    use crate::measure::Measure::{Count, NonNegative, Share, StepList, Steps};
+    [
+        Steps,       // steps
+        Count,       // delivered
+        NonNegative, // delivered_per_robot
+        Count,       // give_ups
+        Count,       // abandons
+        Count,       // path_trips
+        Count,       // cache_transfers
+        Count,       // contacts
+        Count,       // blocked_sightings
+        Count,       // steps_searching
+        Count,       // steps_queueing
+        Count,       // steps_queueing_tam
+        Count,       // steps_queueing_landmark
+        Count,       // steps_in_tam
+        Count,       // steps_on_path
+        Count,       // cache_activities
+        Share,       // give_up_share
+        NonNegative, // median_give_up_steps
+        NonNegative, // mean_cache_activity_steps
+        Share,       // partitioning_share
+        Count,       // learning_events
+        Count,       // activity_ends
+        Count,       // messages_sent
+        Count,       // messages_received
+        NonNegative, // mean_degree
+        Count,       // detections
+        NonNegative, // estimate_spread
+        Count,       // substeps
+        StepList,    // readaptation_steps
+    ]
+};
+
 impl GridSpec {
     /// The structures in the order the grid lists them, by canonical name (`small-world`
     /// is `small-world:0.2`): the tie-break order of the Borda ranking after cost. A name that
@@ -256,6 +293,8 @@ impl GridSpec {
                 &format!("1 to {} steps", forage_core::limits::MAX_STEPS),
             );
         }
+        let given = |option: &str| option != "steps" || self.steps.is_some();
+        crate::run_options::check_sources(&self.scenario, &self.set, &self.grid, &given, true)?;
         for (k, values) in &self.grid {
             if k.is_empty() {
                 return bad(
@@ -585,33 +624,68 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
         ));
     }
     let mut out = Vec::new();
+    let mut seen = std::collections::BTreeSet::new();
     for f in &table.rows {
         let line = f.position().map_or(0, csv::Position::line);
-        let num = |i: usize| {
-            f[i].parse::<f64>().map_err(|_| {
-                LabError::from(Refusal::new(
-                    Origin::CsvRow {
-                        path: path.to_string(),
-                        line,
-                    },
-                    &table.header[i],
-                    format!("= {:?} is not a number", &f[i]),
-                    vec!["a number".into()],
-                ))
-            })
+        let refuse = |i: usize, message: String, allowed: &str| {
+            LabError::from(Refusal::new(
+                Origin::CsvRow {
+                    path: path.to_string(),
+                    line,
+                },
+                &table.header[i],
+                message,
+                vec![allowed.into()],
+            ))
         };
-        out.push(RankRow {
+        // Measures: finite numbers; team sizes and replicates: whole numbers.
+        let num = |i: usize| match f[i].parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(refuse(
+                i,
+                format!("= {:?} is not a finite number", &f[i]),
+                "a finite number",
+            )),
+            Err(_) => Err(refuse(
+                i,
+                format!("= {:?} is not a number", &f[i]),
+                "a number",
+            )),
+        };
+        let whole = |i: usize, most: u64| match f[i].parse::<u64>() {
+            Ok(n) if n <= most => Ok(n),
+            _ => Err(refuse(
+                i,
+                format!("= {:?} is not a whole number in [0, {most}]", &f[i]),
+                &format!("a whole number in [0, {most}]"),
+            )),
+        };
+        let robots = whole(ir, u64::from(forage_core::limits::MAX_ROBOTS))? as u32;
+        let rep = whole(irep, crate::limits::MAX_REPS)?;
+        let row = RankRow {
             key: SweepKey {
                 challenge: f[ic].to_string(),
-                robots: num(ir)? as u32,
+                robots,
                 grid: f.iter().take(is).skip(ir + 1).map(str::to_string).collect(),
                 strategy: f[is].to_string(),
                 topology: f[it].to_string(),
-                rep: num(irep)? as u64,
+                rep,
             },
             delivered: num(id)?,
             mean_degree: num(im)?,
-        });
+        };
+        if !seen.insert(row.key.clone()) {
+            return Err(refuse(
+                is,
+                "a second row of one cell (challenge, robots, grid, strategy, topology, rep)"
+                    .into(),
+                "one row per cell",
+            ));
+        }
+        out.push(row);
+    }
+    if out.is_empty() {
+        return Err(err("holds no rows (only a header): nothing to rank".into()));
     }
     Ok(out)
 }

@@ -61,8 +61,9 @@ pub trait SweepGrid: Clone + PartialEq + std::fmt::Debug + Serialize + Deseriali
     /// What turns a finished episode of this grid into its rows (made once per run).
     fn row_maker(&self) -> Result<RowMaker<'_>, LabError>;
 
-    /// Checks a row's measure fields (after the seed); `Err` says why it is dropped.
-    fn check_measures(&self, measures: &[&str]) -> Result<(), &'static str>;
+    /// Checks a row's measure fields (after the seed) of an episode of `steps` steps: each in
+    /// its type and range ([`check_kinds`]); `Err` says why the row is refused.
+    fn check_measures(&self, steps: u64, measures: &[&str]) -> Result<(), &'static str>;
 
     /// A file beside the scenario that defines the result (the allocation comparison's
     /// curves): (source name, text), recorded in the journal with a copy when the folder is

@@ -71,8 +71,8 @@ impl Table {
 
     /// Reads and parses the CSV file `path` ([`Table::parse`]).
     pub fn read(path: &Path) -> Result<Table, LabError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| LabError::io(path, format!("cannot read: {e}")))?;
+        let text = forage_core::files::read_text(path, forage_core::files::TABLE_CAP)
+            .map_err(|e| LabError::read(path, e))?;
         Table::parse(&path.display().to_string(), &text)
     }
 

@@ -121,3 +121,29 @@ def test_grid_dimensions_and_baselines_through_an_executor(cli, tmp_path):
     assert read(tmp_path / "py" / "episodes.csv") == read(tmp_path / "cli" / "episodes.csv")
     assert read(tmp_path / "py" / "borda.md") == read(tmp_path / "cli" / "borda.md")
     assert "robot.speed" in sw.episodes.columns and len(sw.episodes) == 2 * (8 + 2 * 2)
+
+
+def test_verify_checks_every_digest_and_names_an_edited_row(tmp_path):
+    out = tmp_path / "v"
+    sw = forage.sweep(**SMALL, out=str(out), bootstrap=50)
+    v = sw.verify(sample="all")
+    assert v["ok"] and v["problems"] == [] and v["differ"] == []
+    n = len(sw.episodes)
+    assert v["report"].strip() == f"{n} rows match their digests; {n} of {n} re-run rows identical"
+    assert forage.verify(str(out), sample=2)["rerun"] == 2
+    # One edited number: named by line, and the re-run differs in that column.
+    p = out / "episodes.csv"
+    lines = p.read_text().splitlines()
+    header = lines[0].split(",")
+    fields = lines[2].split(",")
+    i = header.index("delivered")
+    fields[i] = str(int(fields[i]) + 1)
+    lines[2] = ",".join(fields)
+    p.write_text("\n".join(lines) + "\n")
+    v = forage.verify(str(out), sample="all")
+    assert not v["ok"]
+    assert v["problems"] == [{"line": 3, "key": v["problems"][0]["key"], "reason": "differs from its digest"}]
+    assert [d["line"] for d in v["differ"]] == [3] and v["differ"][0]["columns"] == ["delivered"]
+    with pytest.raises(forage.ForageError) as e:
+        forage.verify(str(out), sample=-1)
+    assert e.value.key == "sample"

@@ -31,6 +31,7 @@ mod _native {
     #[pymodule_export]
     use crate::sweep::{
         borda_standings, check_jobs, folder_cells, grid_of, run_cell, schedule_of, sweep_run,
+        sweep_verify,
     };
     use pyo3::prelude::*;
 

@@ -115,7 +115,7 @@ pub fn check_jobs(py: Python<'_>, jobs: usize) -> PyResult<()> {
 /// The grid saved in a sweep folder, and whether the sweep is finished.
 #[pyfunction]
 pub fn grid_of<'py>(py: Python<'py>, out: PathBuf) -> PyResult<Bound<'py, PyAny>> {
-    let f = SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
+    let f = SweepFolder::inspect(&out).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
     let spec = serde_json::to_value(f.spec()).unwrap_or(Value::Null);
     from_json(py, &json!({ "grid": spec, "finished": f.is_finished() }))
 }
@@ -129,7 +129,7 @@ pub fn folder_cells<'py>(
     out: PathBuf,
     every: Option<u64>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let f = SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
+    let f = SweepFolder::inspect(&out).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
     let spec = f.spec();
     let keys = grid_keys(spec);
     let eps = spec
@@ -355,4 +355,52 @@ pub fn borda_standings(
         .into_iter()
         .map(|s| (s.candidate, s.rank_counts, s.points, s.cost))
         .collect()
+}
+
+/// Checks the finished sweep folder `out` (a partition or an allocation sweep) as
+/// `forage-cli sweep --verify` does: every row against its digest, then `sample` re-run rows
+/// (None: all) compared byte for byte. Returns the rows, the problems, the re-run count, the
+/// rows that differ and the report text.
+#[pyfunction]
+#[pyo3(signature = (out, sample, jobs))]
+pub fn sweep_verify<'py>(
+    py: Python<'py>,
+    out: PathBuf,
+    sample: Option<usize>,
+    jobs: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let sample = sample.map_or(
+        forage_lab::sweep_folder::Sample::All,
+        forage_lab::sweep_folder::Sample::Some,
+    );
+    let v = py
+        .detach(|| {
+            if forage_lab::sweep_folder::holds::<forage_lab::allocation::ComparePlan>(&out) {
+                forage_lab::allocation::AllocationFolder::open(&out, None)?.verify(sample, jobs)
+            } else {
+                SweepFolder::open(&out, None)?.verify(sample, jobs)
+            }
+        })
+        .map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
+    let problems: Vec<Value> = v
+        .problems
+        .iter()
+        .map(|(line, key, why)| json!({ "line": line, "key": key, "reason": why }))
+        .collect();
+    let differ: Vec<Value> = v
+        .differ
+        .iter()
+        .map(|(line, key, cols)| json!({ "line": line, "key": key, "columns": cols }))
+        .collect();
+    from_json(
+        py,
+        &json!({
+            "ok": v.ok(),
+            "rows": v.rows,
+            "rerun": v.rerun,
+            "problems": problems,
+            "differ": differ,
+            "report": v.render(),
+        }),
+    )
 }

@@ -45,15 +45,15 @@ pub fn resolve(name_or_path: &str) -> Result<(String, String), CoreError> {
         return Ok((format!("built-in:{name}"), (*text).to_string()));
     }
     let path = std::path::Path::new(name_or_path);
-    if path.is_file() {
-        let text = std::fs::read_to_string(path).map_err(|e| CoreError::Io {
+    match crate::files::read_text(path, crate::files::TEXT_CAP) {
+        Ok(text) => Ok((name_or_path.to_string(), text)),
+        Err(crate::files::ReadError::NotFound) => Err(CoreError::UnknownScenario {
+            name: name_or_path.to_string(),
+            allowed: builtin_names(),
+        }),
+        Err(e) => Err(CoreError::Io {
             path: name_or_path.to_string(),
             message: e.to_string(),
-        })?;
-        return Ok((name_or_path.to_string(), text));
+        }),
     }
-    Err(CoreError::UnknownScenario {
-        name: name_or_path.to_string(),
-        allowed: builtin_names(),
-    })
 }

@@ -543,6 +543,26 @@ impl Scenario {
             )?
         };
         scenario.source = source_name.to_string();
+        // An override that the scenario's model never reads is refused, not ignored.
+        if scenario.model == ModelKind::Partition
+            && let Some((kind, o)) = overrides.iter().find(|(_, o)| {
+                let k: &str = o.split_once('=').map_or(o, |(k, _)| k);
+                k.split('.').next().map(str::trim) == Some("allocation")
+            })
+        {
+            let key = o.split_once('=').map_or(*o, |(k, _)| k.trim());
+            return Err(Refusal::new(
+                Origin::Override {
+                    kind: *kind,
+                    text: (*o).to_string(),
+                    source: source_name.to_string(),
+                },
+                key,
+                "has no effect: the scenario is a task-partitioning one (model = \"partition\")",
+                vec!["an allocation scenario (allocation-small, allocation-large) for allocation.* keys".into()],
+            )
+            .into());
+        }
         scenario.validate(source_name).map_err(|e| match e {
             // A value out of range that an override set says which override set it.
             CoreError::Refused(mut r) => {

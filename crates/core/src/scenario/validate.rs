@@ -7,6 +7,16 @@ use crate::error::CoreError;
 /// The allowed values of a count that must be at least 1.
 const AT_LEAST_ONE: &str = "an integer >= 1";
 
+/// The most schedules a scenario holds, and the most pieces in one: a schedule is read whole
+/// before an episode starts (a million entries took 683 MB).
+pub const MAX_SCHEDULES: usize = 64;
+/// See [`MAX_SCHEDULES`].
+pub const MAX_SCHEDULE_PIECES: usize = 10_000;
+
+/// The longest path (m): with the slowest robot (1e-4 m/step at speed factor 0.01) its transit
+/// is 10^9 steps, well inside the step counter.
+pub const MAX_PATH_LENGTH: f64 = 1_000.0;
+
 struct Checker<'a> {
     source: &'a str,
 }
@@ -21,6 +31,33 @@ impl Checker<'_> {
                 key,
                 format!("= {v} is not > 0"),
                 vec!["a finite number > 0".into()],
+            ))
+        }
+    }
+    /// A step count or interval: at most `crate::limits::MAX_STEPS`, and at least `lo`.
+    fn steps(&self, key: &str, v: u64, lo: u64) -> Result<(), CoreError> {
+        let hi = crate::limits::MAX_STEPS;
+        if (lo..=hi).contains(&v) {
+            Ok(())
+        } else {
+            Err(CoreError::scenario(
+                self.source,
+                key,
+                format!("= {v} is outside the allowed range"),
+                vec![format!("an integer in [{lo}, {hi}] (steps)")],
+            ))
+        }
+    }
+    /// A count of things in `[lo, hi]`.
+    fn count(&self, key: &str, v: u64, lo: u64, hi: u64) -> Result<(), CoreError> {
+        if (lo..=hi).contains(&v) {
+            Ok(())
+        } else {
+            Err(CoreError::scenario(
+                self.source,
+                key,
+                format!("= {v} is outside the allowed range"),
+                vec![format!("an integer in [{lo}, {hi}]")],
             ))
         }
     }
@@ -53,7 +90,56 @@ impl Scenario {
         crate::limits::check_robots(self.robots).map_err(|m| {
             CoreError::scenario(source, "robots", m, crate::limits::allowed_robots())
         })?;
-        c.positive("seconds_per_step", self.seconds_per_step)?;
+        c.steps("steps", self.steps, 1)?;
+        c.range("seconds_per_step", self.seconds_per_step, 1e-6, 3600.0)?;
+        for (key, v) in [
+            ("delays.source", self.delays.source),
+            ("delays.nest", self.delays.nest),
+            ("delays.short", self.delays.short),
+            ("delays.long", self.delays.long),
+            ("delays.change_step", self.delays.change_step),
+            ("robot.queue_patience", self.robot.queue_patience),
+            ("robot.approach_memory", self.robot.approach_memory),
+            ("path.landmark_dwell", self.path.landmark_dwell),
+        ] {
+            c.steps(key, v, 0)?;
+        }
+        c.steps("robot.search_timeout", self.robot.search_timeout, 1)?;
+        for (key, v) in [
+            ("robot.look_interval", self.robot.look_interval),
+            ("robot.touch_interval", self.robot.touch_interval),
+        ] {
+            c.count(key, u64::from(v), 1, 1_000_000)?;
+        }
+        c.count(
+            "robot.look_pause",
+            u64::from(self.robot.look_pause),
+            0,
+            1_000_000,
+        )?;
+        // 0 means "derived from the team" for these three.
+        c.count("arena.sources", u64::from(self.arena.sources), 0, 10_000)?;
+        c.count("arena.caches", u64::from(self.arena.caches), 0, 10_000)?;
+        c.count(
+            "arena.robots_per_entrance",
+            u64::from(self.arena.robots_per_entrance),
+            0,
+            u64::from(crate::limits::MAX_ROBOTS),
+        )?;
+        c.count(
+            "arena.tile_robots",
+            u64::from(self.arena.tile_robots),
+            0,
+            u64::from(crate::limits::MAX_ROBOTS),
+        )?;
+        if self.schedules.len() > MAX_SCHEDULES {
+            return Err(CoreError::scenario(
+                source,
+                "schedules",
+                format!("holds {} schedules", self.schedules.len()),
+                vec![format!("at most {MAX_SCHEDULES} schedules")],
+            ));
+        }
         let a = &self.arena;
         c.range("arena.region_depth", a.region_depth, 0.3, 100.0)?;
         c.range("arena.height_per_source", a.height_per_source, 0.15, 100.0)?;
@@ -83,7 +169,7 @@ impl Scenario {
         let r = &self.robot;
         c.range("robot.radius", r.radius, 0.005, 0.2)?;
         c.range("robot.speed", r.speed, 1e-4, 0.2)?;
-        c.positive("robot.vision_range", r.vision_range)?;
+        c.range("robot.vision_range", r.vision_range, 1e-3, 100.0)?;
         c.range("robot.field_of_view_deg", r.field_of_view_deg, 1.0, 360.0)?;
         c.range("robot.proximity_range", r.proximity_range, 0.0, 1.0)?;
         if r.look_interval == 0 {
@@ -117,9 +203,23 @@ impl Scenario {
         c.range("robot.queue_offset", r.queue_offset, 0.0, 1.0)?;
         c.range("robot.reach_tolerance", r.reach_tolerance, 1e-4, 0.1)?;
         c.range("robot.slow_radius", r.slow_radius, 0.0, 10.0)?;
-        c.positive("path.length", self.path.length)?;
+        c.range("path.length", self.path.length, 1e-3, MAX_PATH_LENGTH)?;
         c.range("path.speed_factor", self.path.speed_factor, 0.01, 10.0)?;
         for (name, sched) in &self.schedules {
+            if sched.len() > MAX_SCHEDULE_PIECES {
+                return Err(CoreError::scenario(
+                    source,
+                    &format!("schedules.{name}"),
+                    format!("holds {} pieces", sched.len()),
+                    vec![format!(
+                        "at most {MAX_SCHEDULE_PIECES} [start step, delay] pieces"
+                    )],
+                ));
+            }
+            for (i, (start, delay)) in sched.iter().enumerate() {
+                c.steps(&format!("schedules.{name}[{i}][0]"), *start, 0)?;
+                c.steps(&format!("schedules.{name}[{i}][1]"), *delay, 0)?;
+            }
             if sched.is_empty() {
                 return Err(CoreError::scenario(
                     source,
@@ -213,9 +313,14 @@ impl Scenario {
                 vec!["\"grid\" with contacts = \"discs\" or \"none\"".into()],
             ));
         }
-        self.decision.validate().map_err(|e| CoreError::Parse {
-            source_name: source.to_string(),
-            message: e.to_string(),
+        // A refused decision value names its key, so that the override that set it is blamed.
+        self.decision.validate().map_err(|e| {
+            CoreError::scenario(
+                source,
+                e.key,
+                format!("= {}", e.value),
+                vec![e.allowed.to_string()],
+            )
         })?;
         // Gama's and the medium's keys are checked whatever the topology, so that a sweep
         // refuses them before it starts, not when its first gama episode is built.

@@ -23,7 +23,7 @@ use crate::error::LabError;
 use crate::output::write_atomic;
 use crate::sweep::{SweepKey, timing_record};
 use crate::sweep_folder::{Folder, join};
-use crate::sweep_grid::{FinishedRow, RowMaker, SweepGrid, finite};
+use crate::sweep_grid::{FinishedRow, RowMaker, SweepGrid};
 use crate::table::Table;
 
 /// What to compare (saved as a sweep folder's `grid.json`).
@@ -131,8 +131,8 @@ impl ComparePlan {
         }
         match &self.curves {
             Some(p) => {
-                let text = std::fs::read_to_string(p)
-                    .map_err(|e| LabError::io(p, format!("cannot read: {e}")))?;
+                let text = forage_core::files::read_text(p, forage_core::files::TABLE_CAP)
+                    .map_err(|e| LabError::read(p, e))?;
                 Ok((p.display().to_string(), text))
             }
             None => Ok((
@@ -430,19 +430,14 @@ impl SweepGrid for ComparePlan {
         }))
     }
 
-    fn check_measures(&self, measures: &[&str]) -> Result<(), &'static str> {
-        if measures.len() != ALLOCATION_COLUMNS.len() {
-            return Err("a field is missing or extra");
-        }
-        let ok = measures
-            .iter()
-            .zip(ALLOCATION_COLUMNS)
-            .all(|(f, c)| finite(f) || (*f == "-" && (c == "distance" || c == "settling")));
-        if ok {
-            Ok(())
-        } else {
-            Err("a measure that is not a finite number")
-        }
+    fn check_measures(&self, steps: u64, measures: &[&str]) -> Result<(), &'static str> {
+        use crate::measure::Measure::{Count, CountOrNone, NonNegativeOrNone, Steps};
+        // steps, delivered, travels, distance, settling, messages_sent.
+        crate::measure::check_kinds(
+            &[Steps, Count, Count, NonNegativeOrNone, CountOrNone, Count],
+            steps,
+            measures,
+        )
     }
 
     fn curves_input(&self) -> Result<Option<(String, String)>, LabError> {

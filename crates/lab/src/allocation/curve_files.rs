@@ -128,8 +128,8 @@ pub fn write_curves(
 
 /// Reads the curves CSV `path` ([`parse_curves`]).
 pub fn read_curves(path: &Path) -> Result<Curves, LabError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| LabError::io(path, format!("cannot read: {e}")))?;
+    let text = forage_core::files::read_text(path, forage_core::files::TABLE_CAP)
+        .map_err(|e| LabError::read(path, e))?;
     parse_curves(&path.display().to_string(), &text)
 }
 

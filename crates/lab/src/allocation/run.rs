@@ -73,6 +73,21 @@ fn configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeConfig)>, Lab
     };
     match base.model {
         ModelKind::Allocation => {
+            // Each room runs alone under `stay`, through its scenario's own challenge.
+            for (key, given) in [
+                ("strategy", plan.strategy.is_some()),
+                ("challenge", plan.challenge.is_some()),
+            ] {
+                if given {
+                    return Err(invalid(
+                        key,
+                        "has no effect on an allocation scenario's curves (each room runs \
+                         alone, without a strategy)"
+                            .into(),
+                        "leave it out, or give a partition scenario",
+                    ));
+                }
+            }
             if plan.rates.is_empty() {
                 return Err(invalid("rates", "are none".into(), "percentages 0 to 100"));
             }
@@ -81,6 +96,24 @@ fn configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeConfig)>, Lab
                     "rates",
                     format!("hold {r}"),
                     "percentages 0 to 100",
+                ));
+            }
+            let steps = plan.steps.unwrap_or(base.steps);
+            let periods = steps / base.allocation.period.max(1);
+            if periods < plan.first_period as u64 {
+                return Err(invalid(
+                    "steps",
+                    format!(
+                        "= {steps} gives {periods} whole period(s) of {} steps; the curves \
+                         average periods {} on",
+                        base.allocation.period, plan.first_period
+                    ),
+                    format!(
+                        "at least {} steps",
+                        base.allocation
+                            .period
+                            .saturating_mul(plan.first_period as u64)
+                    ),
                 ));
             }
             crate::limits::check_grid_size(

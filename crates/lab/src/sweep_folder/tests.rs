@@ -94,6 +94,9 @@ fn resume_repairs_a_torn_line_and_gives_the_same_bytes() {
     }
     partial.push_str(&rows[6][..rows[6].len() / 2]);
     std::fs::write(d.join(PARTIAL), partial).expect("write");
+    // Each row's digest was on disk before the row (the digests of every cell are).
+    std::fs::write(d.join(DIGESTS_PARTIAL), read(whole.join(DIGESTS))).expect("digests");
+    drop(f);
     let reopened = SweepFolder::open(&d, None).expect("open");
     let pending = reopened.pending().expect("pending");
     assert_eq!((pending.episodes.len(), pending.done), (7, 5));
@@ -117,7 +120,6 @@ fn resume_repairs_a_torn_line_and_gives_the_same_bytes() {
         Some(&Progress::Resuming { done: 5, total: 7 })
     );
     assert_eq!(seen.last(), Some(&Progress::Episode { n: 7, total: 7 }));
-    drop(f);
     for x in [&whole, &d] {
         std::fs::remove_dir_all(x).ok();
     }
@@ -131,12 +133,17 @@ fn shards_merge_to_the_whole_sweep() {
     let fa = finished(&a, Some((1, 2)));
     finished(&b, Some((2, 2)));
     assert_eq!(read(a.join(EPISODES)).lines().count(), 1 + 6);
+    assert_eq!(fa.shard_episodes().expect("episodes").len(), 6);
+    // A held shard is not merged.
+    let e = merge(&[a.clone(), b.clone()], &out, 10, None).expect_err("held");
+    assert!(e.to_string().contains("is in use by"), "{e}");
+    assert!(!out.exists(), "a refused merge makes nothing");
+    drop(fa);
     // The shard is recorded: reopening without --shard keeps it.
     assert_eq!(
         SweepFolder::open(&a, None).expect("open").shard(),
         Some((1, 2))
     );
-    assert_eq!(fa.shard_episodes().expect("episodes").len(), 6);
     // One shard alone is not the sweep.
     let e = merge(std::slice::from_ref(&a), &out, 10, None).expect_err("missing shard");
     assert!(e.to_string().contains("a shard is missing"), "{e}");
@@ -191,6 +198,7 @@ fn rows_that_fail_the_checks_are_dropped_by_line_and_run_again() {
         rows[0]
     );
     std::fs::write(d.join(PARTIAL), &text).expect("write");
+    std::fs::write(d.join(DIGESTS_PARTIAL), read(reference.join(DIGESTS))).expect("digests");
     let dropped = std::sync::Mutex::new(Vec::new());
     f.run(1, |p| {
         if let Progress::Dropped { line, reason } = p {
@@ -221,9 +229,10 @@ fn a_resume_uses_the_recorded_values_and_refuses_others() {
         bootstrap: 50,
         points: Some(vec![2.0, 1.0]),
     };
-    let f = SweepFolder::create_with(&d, spec(), Some((1, 2)), ranking, "t", "p").expect("create");
+    drop(SweepFolder::create_with(&d, spec(), Some((1, 2)), ranking, "t", "p").expect("create"));
     let again = SweepFolder::open(&d, None).expect("open");
     assert_eq!(again.shard(), Some((1, 2)), "the recorded shard");
+    drop(again);
     let e = SweepFolder::open(&d, Some((2, 2))).expect_err("another shard");
     assert!(
         matches!(&e, LabError::Invalid(r) if r.key == "shard"),
@@ -236,6 +245,7 @@ fn a_resume_uses_the_recorded_values_and_refuses_others() {
         points: p,
         curves: None,
     };
+    let f = SweepFolder::open(&d, None).expect("open");
     assert!(
         f.check_resume(&req(Some(50), Some(&[2.0, 1.0][..]), Some(&d)))
             .is_ok()
@@ -248,6 +258,7 @@ fn a_resume_uses_the_recorded_values_and_refuses_others() {
         let e = f.check_resume(&r).expect_err(key);
         assert!(matches!(&e, LabError::Invalid(r) if r.key == key), "{e}");
     }
+    drop(f);
     std::fs::remove_dir_all(&d).ok();
     // An edited scenario file is refused by name; the folder runs from its copy otherwise.
     let d = tmp("edited");
@@ -290,6 +301,7 @@ fn a_kill_during_finalisation_resumes_to_the_same_bytes() {
     let partial = read(reference.join(EPISODES));
     std::fs::write(d.join(PARTIAL), &partial).expect("partial back");
     std::fs::write(d.join(TIMINGS_PARTIAL), read(d.join(TIMINGS))).expect("timings back");
+    std::fs::write(d.join(DIGESTS_PARTIAL), read(d.join(DIGESTS))).expect("digests back");
     std::fs::remove_file(d.join(EPISODES)).expect("unfinish");
     assert!(!f.is_finished());
     assert_eq!(f.run(1, |_| {}).expect("resume"), 0);
@@ -308,11 +320,21 @@ fn a_kill_during_finalisation_resumes_to_the_same_bytes() {
 fn a_second_run_of_one_folder_is_refused_while_the_first_holds_it() {
     let d = tmp("locked");
     let f = SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
-    let held = crate::lock::FolderLock::acquire(&d).expect("hold");
-    let e = f.run(1, |_| {}).expect_err("locked");
+    let e = SweepFolder::open(&d, None).expect_err("held by its maker");
     assert!(e.to_string().contains("is in use by pid"), "{e}");
+    drop(f);
+    let held = crate::lock::FolderLock::acquire(&d).expect("hold");
+    let e = SweepFolder::open(&d, None).expect_err("locked");
+    assert!(e.to_string().contains("is in use by pid"), "{e}");
+    // A folder opened to be read cannot be run.
+    let seen = SweepFolder::inspect(&d).expect("inspect");
+    let e = seen.run(1, |_| {}).expect_err("read-only");
+    assert!(e.to_string().contains("opened to be read"), "{e}");
     drop(held);
-    f.run(1, |_| {}).expect("free again");
+    SweepFolder::open(&d, None)
+        .expect("free again")
+        .run(1, |_| {})
+        .expect("run");
     std::fs::remove_dir_all(&d).ok();
 }
 

@@ -44,6 +44,12 @@ class AllocationSweep:
         self.ran = r["ran"]
         self.dir: Optional[str] = None
 
+
+    def verify(self, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
+        """Checks the finished folder as `forage-cli sweep --verify` does (see `Sweep.verify`)."""
+        from ._sweep import verify
+
+        return verify(self.dir, sample=sample, jobs=jobs)
     def table(self):
         """Per configuration (in the order run): n, and the mean and sd of delivered, travels,
         distance and messages, the share of replicates at distance 0 (`at_optimum`), and the

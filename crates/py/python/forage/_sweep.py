@@ -56,8 +56,30 @@ class Sweep:
         structure's rank counts (`first`, `second`, ...), `points` and `links_held`."""
         return self._borda.copy()
 
+    def verify(self, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
+        """Checks the finished folder as `forage-cli sweep --verify` does: every row of
+        `episodes.csv` against its digest, then `sample` rows (a seeded sample; "all": every
+        row) run again and compared byte for byte. Returns {"ok", "rows", "rerun", "problems"
+        (line, key, reason), "differ" (line, key, columns), "report"}. A sweep in a temporary
+        folder has nothing left to verify."""
+        return verify(self.dir, sample=sample, jobs=jobs)
+
     def __repr__(self) -> str:
         return f"<Sweep {len(self.episodes)} episodes in {self.dir or 'a temporary folder'}>"
+
+
+def verify(out: Any, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
+    """`forage-cli sweep --verify OUT --sample N`: see `Sweep.verify`."""
+    if out is None:
+        raise ForageError("out: a sweep in a temporary folder is gone; sweep with out= to verify",
+                          "out", ["a sweep folder"])
+    folder = _args.path("out", out, none=False)
+    if isinstance(sample, str) and sample == "all":
+        n = None
+    else:
+        n = _args.integer("sample", sample, 0, 1_000_000)
+    jobs = _args.jobs(jobs)
+    return _native.sweep_verify(folder, n, jobs)
 
 
 def _grid(grid: Any) -> List[list]:

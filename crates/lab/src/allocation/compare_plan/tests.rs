@@ -38,24 +38,42 @@ fn replicate_k_has_one_seed_in_every_configuration_and_keys_are_sorted() {
 }
 
 #[test]
-fn only_distance_and_settling_may_be_missing() {
+fn every_measure_is_checked_in_its_type_and_range() {
     let p = plan();
     assert!(
-        p.check_measures(&["2000", "12", "1", "-", "-", "300"])
+        p.check_measures(2000, &["2000", "12", "1", "-", "-", "300"])
             .is_ok()
     );
     assert!(
-        p.check_measures(&["2000", "12", "1", "0.5", "3", "300"])
+        p.check_measures(2000, &["2000", "12", "1", "0.5", "3", "300"])
             .is_ok()
     );
-    for bad in [
-        ["2000", "-", "1", "0.5", "3", "300"],
-        ["2000", "12", "1", "NaN", "3", "300"],
-        ["2000", "12", "1", "0.5", "3", "inf"],
+    for (bad, why) in [
+        (["2000", "-", "1", "0.5", "3", "300"], "a count"),
+        (
+            ["2000", "12", "1", "NaN", "3", "300"],
+            "not a finite number",
+        ),
+        (["2000", "12", "1", "0.5", "3", "inf"], "a count"),
+        (["2000", "-5", "1", "0.5", "3", "300"], "a count"),
+        (["2000", "2.5", "1", "0.5", "3", "300"], "a count"),
+        (
+            ["2000", "12", "1", "-0.5", "3", "300"],
+            "a negative measure",
+        ),
+        (
+            ["9", "12", "1", "0.5", "3", "300"],
+            "other than the episode's length",
+        ),
+        (["2000", "12", "1", "0.5", "1.5", "300"], "a count"),
     ] {
-        assert!(p.check_measures(&bad).is_err(), "{bad:?}");
+        let e = p.check_measures(2000, &bad).expect_err("refused");
+        assert!(e.contains(why), "{bad:?}: {e}");
     }
-    assert!(p.check_measures(&["2000", "12", "1", "0.5", "3"]).is_err());
+    assert!(
+        p.check_measures(2000, &["2000", "12", "1", "0.5", "3"])
+            .is_err()
+    );
 }
 
 #[test]
