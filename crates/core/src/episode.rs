@@ -16,17 +16,14 @@ use crate::challenge::Schedule;
 use crate::error::CoreError;
 use crate::frame::Frame;
 use crate::limits;
-use crate::measures::{
-    Counters, DegreeSample, READAPT_LEVEL_WINDOW, READAPT_MIN_MOVE, READAPT_SMOOTH, RobotTraceRow,
-    Summary, TimeRow, median, readaptation_steps,
-};
+use crate::measures::{Counters, DegreeSample, RobotTraceRow, RunTotals, Summary, TimeRow};
 use crate::observer::{Observer, StepView};
 use crate::recorders::{
     DegreeSeries, FrameRecorder, Recorders, RobotTrace, TimeSeries, TraceDigest, traced_mask,
 };
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, Cycle, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
-use crate::scenario::{ContactsMode, ModelKind, PhysicsMode, QueriesMode, Scenario};
+use crate::scenario::{ContactsMode, PhysicsMode, QueriesMode, Scenario};
 use crate::tam::Tams;
 
 #[cfg(test)]
@@ -196,7 +193,7 @@ impl Episode {
             }
         }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
-        let allocation_kind = check_model(sc, src, &cfg.strategy, n)?;
+        let allocation_kind = crate::scenario::validate::check_model(sc, src, &cfg.strategy, n)?;
         let arena = Arena::build(sc, n)?;
         let speed = sc.robot.speed as f32;
         let substep_travel = sc.physics.max_substep_travel as f32;
@@ -746,79 +743,29 @@ impl Episode {
             let view = self.view(self.last_delay);
             rec.each(|o| o.on_finish(&view));
         }
-        let c = &self.counters;
-        let n = self.cfg.robots;
-        let robot_steps = f64::from(n) * self.t as f64;
+        let change_steps = self.schedule.change_steps();
+        let summary = Summary::from_counters(
+            &self.counters,
+            &RunTotals {
+                scenario: &self.cfg.scenario.name,
+                strategy: self.cfg.strategy.name(),
+                challenge: &self.cfg.challenge,
+                topology: self.topology.name(),
+                seed: self.cfg.seed,
+                robots: self.cfg.robots,
+                steps: self.t,
+                messages: (self.medium.counters().sent, self.medium.counters().received),
+                degree_sum: self.degree_sum,
+                spread: (self.spread_sum, self.spread_samples),
+                partitioning_sum: self.partitioning_sum,
+                partitioning_series: &self.partitioning_series,
+                change_steps: &change_steps,
+                contacts: self.world.contacts_started(),
+                substeps: self.world.substeps(),
+                wall_s,
+            },
+        );
         let trace_digest = rec.digest.as_ref().map(|d| d.value);
-        let summary = Summary {
-            delivered: c.delivered,
-            delivered_per_robot: c.delivered as f64 / f64::from(n),
-            robots: n,
-            steps: self.t,
-            scenario: self.cfg.scenario.name.clone(),
-            strategy: self.cfg.strategy.name().to_string(),
-            challenge: self.cfg.challenge.clone(),
-            topology: self.topology.name(),
-            messages_sent: self.medium.counters().sent,
-            messages_received: self.medium.counters().received,
-            mean_degree: if self.t > 0 {
-                self.degree_sum / self.t as f64
-            } else {
-                0.0
-            },
-            detections: c.detections,
-            estimate_spread: if self.spread_samples > 0 {
-                self.spread_sum / self.spread_samples as f64
-            } else {
-                0.0
-            },
-            seed: self.cfg.seed,
-            give_ups: c.give_ups,
-            abandons: c.abandons,
-            path_trips: c.path_trips,
-            cache_transfers: c.cache_transfers,
-            contacts: self.world.contacts_started(),
-            blocked_sightings: c.blocked_sightings,
-            steps_searching: c.steps_searching,
-            steps_queueing: c.steps_queueing(),
-            steps_queueing_tam: c.steps_queueing_tam,
-            steps_queueing_landmark: c.steps_queueing_landmark,
-            steps_in_tam: c.steps_in_tam,
-            steps_on_path: c.steps_on_path,
-            cache_activities: c.cache_activities,
-            give_up_share: if c.cache_activities > 0 {
-                c.give_ups as f64 / c.cache_activities as f64
-            } else {
-                0.0
-            },
-            median_give_up_steps: median(&c.give_up_times),
-            mean_cache_activity_steps: if c.cache_activities > 0 {
-                c.cache_activity_steps as f64 / c.cache_activities as f64
-            } else {
-                0.0
-            },
-            partitioning_share: if robot_steps > 0.0 {
-                self.partitioning_sum as f64 / robot_steps
-            } else {
-                0.0
-            },
-            readaptation_steps: readaptation_steps(
-                &self.partitioning_series,
-                &self.schedule.change_steps(),
-                READAPT_LEVEL_WINDOW,
-                READAPT_SMOOTH,
-                READAPT_MIN_MOVE,
-            ),
-            learning_events: c.learning_events,
-            activity_ends: c.activity_ends,
-            substeps: self.world.substeps(),
-            wall_s,
-            robot_steps_per_s: if wall_s > 0.0 {
-                robot_steps / wall_s
-            } else {
-                0.0
-            },
-        };
         // Each activity's team-mean estimate over the robots that learned it (a source-region
         // robot under `always` never learns PC or DN; its initial draw says nothing).
         let mut mean_estimates = [0.0; 6];
@@ -903,76 +850,5 @@ impl Episode {
     /// Objects carried by robots now.
     pub fn objects_carried(&self) -> u64 {
         self.robots.iter().filter(|r| r.carrying).count() as u64
-    }
-}
-
-/// The strategy must be one of the scenario's model (MODEL.md §2.5 or §3.4), and an
-/// allocation team must be the sum of `allocation.start`. Returns the allocation strategy of
-/// an allocation scenario.
-fn check_model(
-    sc: &Scenario,
-    src: &str,
-    strategy: &StrategySpec,
-    n: u32,
-) -> Result<Option<forage_decision::AllocationKind>, CoreError> {
-    let names = |all: &[&str]| all.iter().map(|n| n.to_string()).collect::<Vec<_>>();
-    match (sc.model, strategy.allocation()) {
-        (ModelKind::Partition, None) => Ok(None),
-        (ModelKind::Partition, Some(k)) => Err(CoreError::option(
-            "strategy",
-            format!("= {k} is a task-allocation strategy but the scenario's model is partition"),
-            names(&forage_decision::StrategyKind::ALL.map(|k| k.name())),
-        )),
-        (ModelKind::Allocation, None) => Err(CoreError::option(
-            "strategy",
-            format!(
-                "= {} is a task-partitioning strategy but the scenario's model is allocation",
-                strategy.name()
-            ),
-            names(&forage_decision::AllocationKind::ALL.map(|k| k.name())),
-        )),
-        (ModelKind::Allocation, Some(k)) => {
-            let total: u64 = sc.allocation.start.iter().map(|&s| u64::from(s)).sum();
-            if total != u64::from(n) {
-                return Err(CoreError::scenario(
-                    src,
-                    "allocation.start",
-                    format!(
-                        "= {:?} adds up to {total} robots but the team is {n}",
-                        sc.allocation.start
-                    ),
-                    vec![format!("a start that adds up to the team ({n} robots)")],
-                ));
-            }
-            let a = &sc.allocation;
-            if a.decision.estimator == forage_decision::allocation::Estimator::Curve
-                && (a.reference.len() != crate::scenario::ROOMS
-                    || a.reference.iter().any(|c| c.is_empty()))
-            {
-                return Err(CoreError::scenario(
-                    src,
-                    "allocation.reference",
-                    format!(
-                        "holds {} curves; estimator = \"curve\" needs one per room",
-                        a.reference.len()
-                    ),
-                    vec!["3 lists of f(1), f(2), ... (filled from a curves file by `run` and `sweep`)".into()],
-                ));
-            }
-            if let Some((i, j, x)) = a.reference.iter().enumerate().find_map(|(i, c)| {
-                c.iter()
-                    .enumerate()
-                    .find(|(_, x)| !x.is_finite())
-                    .map(|(j, &x)| (i, j, x))
-            }) {
-                return Err(CoreError::scenario(
-                    src,
-                    &format!("allocation.reference[{i}][{j}]"),
-                    format!("= {x}"),
-                    vec!["finite objects per period".into()],
-                ));
-            }
-            Ok(Some(k))
-        }
     }
 }

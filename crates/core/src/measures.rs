@@ -167,6 +167,122 @@ pub struct RoomsRow {
     pub full_sources: [u32; 3],
 }
 
+/// What an episode hands [`Summary::from_counters`] besides its counters: its names, its
+/// clock and the totals the engine, the medium and the world kept.
+pub struct RunTotals<'a> {
+    /// The scenario's name.
+    pub scenario: &'a str,
+    /// The strategy's name.
+    pub strategy: &'a str,
+    /// The challenge's name.
+    pub challenge: &'a str,
+    /// The communication structure's name.
+    pub topology: String,
+    /// The episode seed.
+    pub seed: u64,
+    /// Team size.
+    pub robots: u32,
+    /// Steps simulated.
+    pub steps: u64,
+    /// Messages sent and received by the medium.
+    pub messages: (u64, u64),
+    /// The team's degree summed over the steps.
+    pub degree_sum: f64,
+    /// The estimate spread summed over its samples, and the number of samples.
+    pub spread: (f64, u64),
+    /// Robot-steps partitioning.
+    pub partitioning_sum: u64,
+    /// Share of the team partitioning after each step.
+    pub partitioning_series: &'a [f32],
+    /// The steps at which the cache delay changes.
+    pub change_steps: &'a [u64],
+    /// Robot-robot contacts started.
+    pub contacts: u64,
+    /// Physics substeps per step.
+    pub substeps: u32,
+    /// Wall-clock seconds of the run.
+    pub wall_s: f64,
+}
+
+impl Summary {
+    /// The summary of an episode from its counters `c` and its totals `run`.
+    pub fn from_counters(c: &Counters, run: &RunTotals<'_>) -> Summary {
+        let n = run.robots;
+        let t = run.steps;
+        let robot_steps = f64::from(n) * t as f64;
+        let (spread_sum, spread_samples) = run.spread;
+        Summary {
+            delivered: c.delivered,
+            delivered_per_robot: c.delivered as f64 / f64::from(n),
+            robots: n,
+            steps: t,
+            scenario: run.scenario.to_string(),
+            strategy: run.strategy.to_string(),
+            challenge: run.challenge.to_string(),
+            topology: run.topology.clone(),
+            messages_sent: run.messages.0,
+            messages_received: run.messages.1,
+            mean_degree: if t > 0 {
+                run.degree_sum / t as f64
+            } else {
+                0.0
+            },
+            detections: c.detections,
+            estimate_spread: if spread_samples > 0 {
+                spread_sum / spread_samples as f64
+            } else {
+                0.0
+            },
+            seed: run.seed,
+            give_ups: c.give_ups,
+            abandons: c.abandons,
+            path_trips: c.path_trips,
+            cache_transfers: c.cache_transfers,
+            contacts: run.contacts,
+            blocked_sightings: c.blocked_sightings,
+            steps_searching: c.steps_searching,
+            steps_queueing: c.steps_queueing(),
+            steps_queueing_tam: c.steps_queueing_tam,
+            steps_queueing_landmark: c.steps_queueing_landmark,
+            steps_in_tam: c.steps_in_tam,
+            steps_on_path: c.steps_on_path,
+            cache_activities: c.cache_activities,
+            give_up_share: if c.cache_activities > 0 {
+                c.give_ups as f64 / c.cache_activities as f64
+            } else {
+                0.0
+            },
+            median_give_up_steps: median(&c.give_up_times),
+            mean_cache_activity_steps: if c.cache_activities > 0 {
+                c.cache_activity_steps as f64 / c.cache_activities as f64
+            } else {
+                0.0
+            },
+            partitioning_share: if robot_steps > 0.0 {
+                run.partitioning_sum as f64 / robot_steps
+            } else {
+                0.0
+            },
+            readaptation_steps: readaptation_steps(
+                run.partitioning_series,
+                run.change_steps,
+                READAPT_LEVEL_WINDOW,
+                READAPT_SMOOTH,
+                READAPT_MIN_MOVE,
+            ),
+            learning_events: c.learning_events,
+            activity_ends: c.activity_ends,
+            substeps: run.substeps,
+            wall_s: run.wall_s,
+            robot_steps_per_s: if run.wall_s > 0.0 {
+                robot_steps / run.wall_s
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
 /// The median of a list (0 for an empty one).
 pub fn median(values: &[u32]) -> f64 {
     if values.is_empty() {

@@ -7,7 +7,7 @@ mod allocation;
 mod builtin;
 mod calibration;
 mod overrides;
-mod validate;
+pub(crate) mod validate;
 
 use std::collections::BTreeMap;
 

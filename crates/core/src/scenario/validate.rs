@@ -1,6 +1,8 @@
 //! Range checks of a scenario: each failure names the file, the key and what is allowed.
 
-use super::{CalibrationTarget, ContactsMode, QueriesMode, Scenario};
+use forage_decision::StrategySpec;
+
+use super::{CalibrationTarget, ContactsMode, ModelKind, QueriesMode, Scenario};
 use crate::challenge::BUILTIN_CHALLENGES;
 use crate::error::CoreError;
 
@@ -294,5 +296,75 @@ impl Scenario {
             .collect();
         allowed.extend(self.schedules.keys().cloned());
         Err(allowed)
+    }
+}
+
+/// The strategy must be one of the scenario's model (MODEL.md §2.5 or §3.4), and an
+/// allocation team must be the sum of `allocation.start`. Returns the allocation strategy of
+/// an allocation scenario.
+pub(crate) fn check_model(
+    sc: &Scenario,
+    src: &str,
+    strategy: &StrategySpec,
+    n: u32,
+) -> Result<Option<forage_decision::AllocationKind>, CoreError> {
+    let names = |all: &[&str]| all.iter().map(|n| n.to_string()).collect::<Vec<_>>();
+    match (sc.model, strategy.allocation()) {
+        (ModelKind::Partition, None) => Ok(None),
+        (ModelKind::Partition, Some(k)) => Err(CoreError::option(
+            "strategy",
+            format!("= {k} is a task-allocation strategy but the scenario's model is partition"),
+            names(&forage_decision::StrategyKind::ALL.map(|k| k.name())),
+        )),
+        (ModelKind::Allocation, None) => Err(CoreError::option(
+            "strategy",
+            format!(
+                "= {} is a task-partitioning strategy but the scenario's model is allocation",
+                strategy.name()
+            ),
+            names(&forage_decision::AllocationKind::ALL.map(|k| k.name())),
+        )),
+        (ModelKind::Allocation, Some(k)) => {
+            let total: u64 = sc.allocation.start.iter().map(|&s| u64::from(s)).sum();
+            if total != u64::from(n) {
+                return Err(CoreError::scenario(
+                    src,
+                    "allocation.start",
+                    format!(
+                        "= {:?} adds up to {total} robots but the team is {n}",
+                        sc.allocation.start
+                    ),
+                    vec![format!("a start that adds up to the team ({n} robots)")],
+                ));
+            }
+            let a = &sc.allocation;
+            if a.decision.estimator == forage_decision::allocation::Estimator::Curve
+                && (a.reference.len() != super::ROOMS || a.reference.iter().any(|c| c.is_empty()))
+            {
+                return Err(CoreError::scenario(
+                    src,
+                    "allocation.reference",
+                    format!(
+                        "holds {} curves; estimator = \"curve\" needs one per room",
+                        a.reference.len()
+                    ),
+                    vec!["3 lists of f(1), f(2), ... (filled from a curves file by `run` and `sweep`)".into()],
+                ));
+            }
+            if let Some((i, j, x)) = a.reference.iter().enumerate().find_map(|(i, c)| {
+                c.iter()
+                    .enumerate()
+                    .find(|(_, x)| !x.is_finite())
+                    .map(|(j, &x)| (i, j, x))
+            }) {
+                return Err(CoreError::scenario(
+                    src,
+                    &format!("allocation.reference[{i}][{j}]"),
+                    format!("= {x}"),
+                    vec!["finite objects per period".into()],
+                ));
+            }
+            Ok(Some(k))
+        }
     }
 }

@@ -1,0 +1,211 @@
+//! The models over the one engine (MODEL.md §2 and §3). The engine (`crate::episode`) owns the
+//! world, the arena, the TAMs, the robots and their controller, the medium, the topology and
+//! the observers, and runs one step loop; a [`Model`] is what differs: it builds its arena,
+//! places its team, acts before and after the robots' controls, steps its robots'
+//! model-specific parts, hears its own messages, and contributes to the summary and to what
+//! observers see ([`ModelView`]).
+//!
+//! Order within a step (the engine's): the medium delivers what is due; the model's
+//! [`Model::before_controls`]; every robot reads its inbox (a heard "updating" is the engine's
+//! social learning, the rest the model's [`Model::robot_hears`]); every robot's control step
+//! in id order ([`Model::step_robot`]); the activity ends go to the observers (and, where the
+//! model shares them, to the robots' neighbours); the physics step; the model's
+//! [`Model::after_physics`] (clock not yet advanced) and [`Model::after_step`] (clock
+//! advanced); the observers.
+//!
+//! Which model a scenario runs is [`factory`]'s one match on `scenario.model`.
+
+pub mod allocation;
+pub mod partition;
+
+use std::any::Any;
+
+use forage_comms::{CommsError, Medium, Message, Topology};
+use forage_decision::{Strategy, StrategySpec, Task};
+
+use crate::arena::{Arena, Region};
+use crate::challenge::Schedule;
+use crate::episode::{Episode, EpisodeConfig, EpisodeResult};
+use crate::error::CoreError;
+use crate::frame::FrameRooms;
+use crate::measures::RoomsRow;
+use crate::observer::StepView;
+use crate::robot::{Cycle, Robot, StepCx};
+use crate::scenario::{ModelKind, Scenario};
+use crate::tam::Tams;
+
+/// What a model is handed when it is made: the scenario (`src`: its file or name, for
+/// errors), the strategy and the team size.
+pub struct Setup<'a> {
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// The scenario's file or name (errors name it).
+    pub src: &'a str,
+    /// The strategy the episode runs.
+    pub strategy: &'a StrategySpec,
+    /// Team size.
+    pub robots: u32,
+    /// Episode length.
+    pub steps: u64,
+    /// The episode seed.
+    pub seed: u64,
+}
+
+/// What a model is handed once the team is placed.
+pub struct Placed<'a> {
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// The arena.
+    pub arena: &'a Arena,
+    /// The robots at step 0.
+    pub robots: &'a [Robot],
+    /// The episode seed.
+    pub seed: u64,
+    /// The links a robot of the communication structure holds (its nominal degree).
+    pub nominal_degree: usize,
+}
+
+/// How the robots' controllers run in one step.
+#[derive(Clone, Copy, Debug)]
+pub struct Controls {
+    /// The foraging cycle.
+    pub cycle: Cycle,
+    /// The cache delay in force.
+    pub cache_delay: u64,
+    /// Whether G? is drawn per look.
+    pub per_look_give_up: bool,
+}
+
+/// What the model adds to the summary's partition measures (estimate spread, partitioning
+/// share, re-adaptation); zero for a model that keeps none.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Shares<'a> {
+    /// The estimate spread summed over its samples, and the number of samples.
+    pub spread: (f64, u64),
+    /// Robot-steps partitioning.
+    pub partitioning_sum: u64,
+    /// Share of the team partitioning after each step.
+    pub partitioning_series: &'a [f32],
+}
+
+/// What observers see of a model (read-only): the rooms' counts of a room-based model, and
+/// the model's state by its type.
+pub trait ModelView {
+    /// The model's name (`partition`, `allocation`).
+    fn name(&self) -> &'static str;
+    /// The rooms now, for a time-series row (`None`: the model has no rooms).
+    fn rooms_row(&self, _view: &StepView<'_>) -> Option<RoomsRow> {
+        None
+    }
+    /// The rooms now, for a frame (`None`: the model has no rooms).
+    fn frame_rooms(&self, _view: &StepView<'_>) -> Option<FrameRooms> {
+        None
+    }
+    /// The model's state, to read by its type.
+    fn as_any(&self) -> &dyn Any;
+    /// The model's state, to change by its type (tests).
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+}
+
+/// One model over the engine. The engine is generic over it: no call of the step loop goes
+/// through a trait object or a downcast.
+pub trait Model: ModelView + Sized + 'static {
+    /// Checks that the strategy and the team are of this model and makes the model (before
+    /// the arena and the team).
+    fn new(setup: &Setup<'_>) -> Result<Self, CoreError>;
+    /// The model's arena for a team of `n` robots.
+    fn arena(scenario: &Scenario, n: u32) -> Result<Arena, CoreError>;
+    /// The region robot `i` of a team of `n` starts in.
+    fn start_region(&self, scenario: &Scenario, n: u32, i: u32) -> Region;
+    /// The first activity of a robot starting in `region`.
+    fn first_task(&self, region: Region, strategy: &dyn Strategy) -> Task;
+    /// Whether the sources hold a finite stock (production refills them).
+    fn finite_sources(&self) -> bool {
+        false
+    }
+    /// The communication structure the model runs (the scenario's, or a variant of it).
+    fn topology(&self, base: Box<dyn Topology>) -> Result<Box<dyn Topology>, CommsError> {
+        Ok(base)
+    }
+    /// Medium nodes the model needs besides the robots.
+    fn extra_nodes(&self) -> usize {
+        0
+    }
+    /// The team is placed.
+    fn placed(&mut self, _placed: &Placed<'_>) {}
+    /// How the controllers run at step `t` (`per_look`: the strategy's per-look reading).
+    fn controls(&self, schedule: &Schedule, t: u64, per_look: bool) -> Controls;
+    /// Whether a robot's activity ends are learning events its neighbours hear (MODEL.md
+    /// §2.8).
+    fn shares_activity_ends(&self) -> bool {
+        false
+    }
+    /// Before the control steps (the messages due are delivered).
+    fn before_controls(&mut self, _t: u64, _medium: &mut Medium) {}
+    /// Robot `r` reads one message of its inbox that is not an "updating".
+    fn robot_hears(
+        &mut self,
+        _r: &Robot,
+        _m: &Message,
+        _t: u64,
+        _medium: &mut Medium,
+        _topology: &dyn Topology,
+    ) {
+    }
+    /// Robot `r`'s control step.
+    fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, _medium: &mut Medium) {
+        cx.step(r);
+    }
+    /// After the physics step, the clock still at the step just simulated (`t`).
+    fn after_physics(&mut self, _t: u64, _robots: &[Robot]) {}
+    /// After the step, the clock advanced to `t`.
+    fn after_step(&mut self, _cx: AfterStep<'_>) {}
+    /// What the model adds to the summary's partition measures.
+    fn shares(&self) -> Shares<'_> {
+        Shares::default()
+    }
+    /// What the model adds to the episode's result (after the engine has filled it).
+    fn complete(&self, _result: &mut EpisodeResult, _arena: &Arena, _robots: &[Robot]) {}
+}
+
+/// What a model's [`Model::after_step`] may read and change.
+pub struct AfterStep<'a> {
+    /// The clock (steps simulated).
+    pub t: u64,
+    /// The robots.
+    pub robots: &'a [Robot],
+    /// The TAMs.
+    pub tams: &'a mut Tams,
+    /// The arena.
+    pub arena: &'a Arena,
+    /// The medium.
+    pub medium: &'a mut Medium,
+    /// The communication structure.
+    pub topology: &'a dyn Topology,
+}
+
+/// A model's entry: how its arena is built and how an episode of it is made.
+pub struct Factory {
+    /// The model's arena for a team.
+    pub arena: fn(&Scenario, u32) -> Result<Arena, CoreError>,
+    /// An episode of the model.
+    pub episode: fn(EpisodeConfig) -> Result<Episode, CoreError>,
+}
+
+impl Factory {
+    /// The entry of model `M`.
+    pub fn of<M: Model>() -> Factory {
+        Factory {
+            arena: M::arena,
+            episode: Episode::of_model::<M>,
+        }
+    }
+}
+
+/// The entry of the model a scenario names.
+pub fn factory(kind: ModelKind) -> Factory {
+    match kind {
+        ModelKind::Partition => Factory::of::<partition::Partition>(),
+        ModelKind::Allocation => Factory::of::<allocation::AllocationModel>(),
+    }
+}
