@@ -12,10 +12,10 @@
 use forage_physics::{Vec2, WallRect};
 
 use crate::error::CoreError;
-use crate::scenario::{EntranceLayout, ModelKind, Scenario};
+use crate::scenario::{EntranceLayout, Scenario};
 
-mod rooms;
-pub use rooms::{Door, Hallway};
+mod doors;
+pub use doors::{Door, Hallway};
 
 /// Which region (room) an element or robot is in, by index into the arena's regions: the
 /// partition arena has two ([`Region::SOURCE`], [`Region::NEST`]), the allocation arena three
@@ -288,9 +288,12 @@ impl Arena {
     /// Builds the arena of `scenario` for a team of `n` robots; a scenario error when its
     /// path entrances do not fit (`arena.entrance_layout = "spread"`).
     pub fn build(scenario: &Scenario, n: u32) -> Result<Arena, CoreError> {
-        if scenario.model == ModelKind::Allocation {
-            return Ok(rooms::build(scenario));
-        }
+        (crate::model::factory(scenario.model).arena)(scenario, n)
+    }
+
+    /// Builds the task-partitioning arena of `scenario` for a team of `n` robots (one arena,
+    /// or `arena.tile_robots` tiles of it).
+    pub fn build_partition(scenario: &Scenario, n: u32) -> Result<Arena, CoreError> {
         let k = scenario.arena.tile_robots;
         if k == 0 {
             return Arena::build_one(scenario, n);

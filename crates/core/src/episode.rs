@@ -1,7 +1,11 @@
-//! One episode: the world, the TAMs, the team and its strategy stepped for `steps` steps.
+//! One episode: the engine that runs one model (`crate::model`) over the world, the TAMs, the
+//! team, its strategy, the medium and the topology, for `steps` steps.
 //!
-//! Order within a step: the cache delay of the schedule; every robot's control step in id order
-//! (each draws only from its own random stream); one physics step; the measures.
+//! Order within a step: the messages due are delivered; the model's work before the controls;
+//! every robot reads its inbox (a heard "updating" is a learning event); every robot's control
+//! step in id order (each draws only from its own random stream); the activity ends (shared
+//! with the neighbours where the model shares them); one physics step; the model's work after
+//! the step; the observers.
 
 use forage_comms::{
     FilterFeed, LearningEvent, Medium, Message, Outbox, Payload, PnpSource, Topology, TopologySpec,
@@ -10,19 +14,19 @@ use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, Str
 use forage_physics::{Contacts, PhysicsParams, Queries, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
 
-use crate::allocation::{Allocation, AllocationSummary};
-use crate::arena::{Arena, Region};
+use crate::arena::Arena;
 use crate::challenge::Schedule;
 use crate::error::CoreError;
 use crate::frame::Frame;
 use crate::limits;
 use crate::measures::{Counters, DegreeSample, RobotTraceRow, RunTotals, Summary, TimeRow};
+use crate::model::{AfterStep, Model, ModelView, Placed, Setup};
 use crate::observer::{Observer, StepView};
 use crate::recorders::{
     DegreeSeries, FrameRecorder, Recorders, RobotTrace, TimeSeries, TraceDigest, traced_mask,
 };
 use crate::rng::{SimRng, stream, stream_rng};
-use crate::robot::{ActivityEnd, Cycle, EndKind, Mode, Robot, StepCx, first_task, levy_run_steps};
+use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, levy_run_steps};
 use crate::scenario::{ContactsMode, PhysicsMode, QueriesMode, Scenario};
 use crate::tam::Tams;
 
@@ -116,11 +120,34 @@ pub struct EpisodeResult {
     /// The team's degrees after every step (empty unless `degree_series` was set).
     pub degree_series: Vec<DegreeSample>,
     /// Task allocation: rooms, travels and periods (`None` for task partitioning).
-    pub allocation: Option<AllocationSummary>,
+    pub allocation: Option<crate::model::allocation::AllocationSummary>,
 }
 
-/// A running episode.
+/// A running episode (of any model).
 pub struct Episode {
+    run: Box<dyn Run + Send>,
+}
+
+/// What the engine of one model does for [`Episode`] (the one dynamic call of a step).
+trait Run {
+    fn step_with(&mut self, extra: &mut [&mut dyn Observer]);
+    fn show_finish(&self, extra: &mut [&mut dyn Observer]);
+    fn finish(self: Box<Self>, wall_s: f64) -> EpisodeResult;
+    fn t(&self) -> u64;
+    fn steps(&self) -> u64;
+    fn robots(&self) -> &[Robot];
+    fn world(&self) -> &World;
+    fn arena(&self) -> &Arena;
+    fn tams(&self) -> &Tams;
+    fn counters(&self) -> &Counters;
+    fn last_events(&self) -> &[ActivityEnd];
+    fn topology(&self) -> &dyn Topology;
+    fn model(&self) -> &dyn ModelView;
+    fn model_mut(&mut self) -> &mut dyn ModelView;
+}
+
+/// The engine running model `M`.
+struct Engine<M: Model> {
     cfg: EpisodeConfig,
     steps: u64,
     arena: Arena,
@@ -135,31 +162,168 @@ pub struct Episode {
     cos_half_fov: f32,
     /// G? is drawn per look (the per-look reading and a strategy with an Eq. 18-19 P_g).
     per_look_give_up: bool,
-    partitioning_sum: u64,
-    /// Share of the team partitioning after each step (re-adaptation).
-    partitioning_series: Vec<f32>,
     topology: Box<dyn Topology>,
     medium: Medium,
     inbox: Vec<Message>,
     /// The topology's link messages of one learning event, handed to the medium at once.
     outbox: Outbox,
     degree_sum: f64,
-    spread_sum: f64,
-    spread_samples: u64,
     /// The built-in observers the configuration asked for.
     recorders: Recorders,
     /// The cache delay of the last step simulated (what observers see at the end).
     last_delay: u64,
-    /// The task-allocation model's state (`None`: task partitioning).
-    allocation: Option<Box<Allocation>>,
+    /// The model.
+    model: M,
 }
 
-/// Steps between two samples of the estimate spread.
-const SPREAD_EVERY: u64 = 10;
-
 impl Episode {
-    /// Builds the episode: arena for the team size, world, TAMs, robots at random places.
+    /// Builds the episode of the scenario's model: arena for the team size, world, TAMs,
+    /// robots at random places.
     pub fn new(cfg: EpisodeConfig) -> Result<Episode, CoreError> {
+        (crate::model::factory(cfg.scenario.model).episode)(cfg)
+    }
+
+    /// Builds an episode of model `M`.
+    pub fn of_model<M: Model>(cfg: EpisodeConfig) -> Result<Episode, CoreError> {
+        Ok(Episode {
+            run: Box::new(Engine::<M>::new(cfg)?),
+        })
+    }
+
+    /// Advances one step.
+    pub fn step(&mut self) {
+        self.run.step_with(&mut []);
+    }
+
+    /// Advances one step, showing it to `extra` observers as well as the built-in ones.
+    pub fn step_with(&mut self, extra: &mut [&mut dyn Observer]) {
+        self.run.step_with(extra);
+    }
+
+    /// Runs to the end and summarises.
+    pub fn run(self) -> EpisodeResult {
+        self.run_with(&mut [])
+    }
+
+    /// Runs to the end, showing every step to `extra` observers as well as the built-in ones,
+    /// and summarises.
+    pub fn run_with(mut self, extra: &mut [&mut dyn Observer]) -> EpisodeResult {
+        let start = std::time::Instant::now();
+        while self.run.t() < self.run.steps() {
+            self.run.step_with(extra);
+        }
+        let wall_s = start.elapsed().as_secs_f64();
+        self.run.show_finish(extra);
+        self.finish(wall_s)
+    }
+
+    /// Summarises the episode as it stands (the built-in observers see its end).
+    pub fn finish(self, wall_s: f64) -> EpisodeResult {
+        self.run.finish(wall_s)
+    }
+
+    /// The current step.
+    pub fn t(&self) -> u64 {
+        self.run.t()
+    }
+    /// Episode length.
+    pub fn steps(&self) -> u64 {
+        self.run.steps()
+    }
+    /// The robots.
+    pub fn robots(&self) -> &[Robot] {
+        self.run.robots()
+    }
+    /// The physics world.
+    pub fn world(&self) -> &World {
+        self.run.world()
+    }
+    /// The arena.
+    pub fn arena(&self) -> &Arena {
+        self.run.arena()
+    }
+    /// The TAMs.
+    pub fn tams(&self) -> &Tams {
+        self.run.tams()
+    }
+    /// The counters so far.
+    pub fn counters(&self) -> &Counters {
+        self.run.counters()
+    }
+    /// The activity ends of the last step.
+    pub fn last_events(&self) -> &[ActivityEnd] {
+        self.run.last_events()
+    }
+    /// The communication structure.
+    pub fn topology(&self) -> &dyn Topology {
+        self.run.topology()
+    }
+    /// The model, as observers see it (its state by its type: [`ModelView::as_any`]).
+    pub fn model(&self) -> &dyn ModelView {
+        self.run.model()
+    }
+    /// The model, to change by its type (tests).
+    pub fn model_mut(&mut self) -> &mut dyn ModelView {
+        self.run.model_mut()
+    }
+    /// Objects carried by robots now.
+    pub fn objects_carried(&self) -> u64 {
+        self.run.robots().iter().filter(|r| r.carrying).count() as u64
+    }
+}
+
+impl<M: Model> Run for Engine<M> {
+    fn step_with(&mut self, extra: &mut [&mut dyn Observer]) {
+        Engine::step_with(self, extra);
+    }
+    fn show_finish(&self, extra: &mut [&mut dyn Observer]) {
+        let view = self.view(self.last_delay);
+        for o in extra.iter_mut() {
+            o.on_finish(&view);
+        }
+    }
+    fn finish(self: Box<Self>, wall_s: f64) -> EpisodeResult {
+        Engine::finish(*self, wall_s)
+    }
+    fn t(&self) -> u64 {
+        self.t
+    }
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+    fn robots(&self) -> &[Robot] {
+        &self.robots
+    }
+    fn world(&self) -> &World {
+        &self.world
+    }
+    fn arena(&self) -> &Arena {
+        &self.arena
+    }
+    fn tams(&self) -> &Tams {
+        &self.tams
+    }
+    fn counters(&self) -> &Counters {
+        &self.counters
+    }
+    fn last_events(&self) -> &[ActivityEnd] {
+        &self.events
+    }
+    fn topology(&self) -> &dyn Topology {
+        self.topology.as_ref()
+    }
+    fn model(&self) -> &dyn ModelView {
+        &self.model
+    }
+    fn model_mut(&mut self) -> &mut dyn ModelView {
+        &mut self.model
+    }
+}
+
+impl<M: Model> Engine<M> {
+    /// Builds the engine: the model, its arena for the team size, world, TAMs, robots at
+    /// random places.
+    fn new(cfg: EpisodeConfig) -> Result<Engine<M>, CoreError> {
         let sc = &cfg.scenario;
         let src = if sc.source.is_empty() {
             sc.name.as_str()
@@ -193,8 +357,15 @@ impl Episode {
             }
         }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
-        let allocation_kind = crate::scenario::validate::check_model(sc, src, &cfg.strategy, n)?;
-        let arena = Arena::build(sc, n)?;
+        let mut model = M::new(&Setup {
+            scenario: sc,
+            src,
+            strategy: &cfg.strategy,
+            robots: n,
+            steps,
+            seed: cfg.seed,
+        })?;
+        let arena = M::arena(sc, n)?;
         let speed = sc.robot.speed as f32;
         let substep_travel = sc.physics.max_substep_travel as f32;
         let params = PhysicsParams {
@@ -237,16 +408,7 @@ impl Episode {
         let mut robots = Vec::with_capacity(n as usize);
         let r = sc.robot.radius as f32;
         for i in 0..n {
-            let region = if allocation_kind.is_some() {
-                Allocation::start_room(&sc.allocation.start, i)
-            } else {
-                // A tile's first ceil(k / 2) robots start in its source region (one arena:
-                // the team's first ceil(n / 2)).
-                let (tile, k) = Arena::tile_of(sc, n, i);
-                let first = tile * sc.arena.tile_robots;
-                let side = u16::from(i - first >= k.div_ceil(2));
-                Region(2 * tile as u16 + side)
-            };
+            let region = model.start_region(sc, n, i);
             let (x0, x1, y0, y1) = arena.bounds[region.index()];
             let margin = r + 0.03;
             let mut found = None;
@@ -286,11 +448,7 @@ impl Episode {
                 sc.robot.levy_max_run,
                 sc.robot.speed,
             );
-            let task = if allocation_kind.is_some() {
-                Task::PS
-            } else {
-                first_task(region, strategy.as_ref())
-            };
+            let task = model.first_task(region, strategy.as_ref());
             let give_up_u = rng.random::<f64>();
             robots.push(Robot {
                 id: i,
@@ -315,7 +473,7 @@ impl Episode {
             });
         }
         let mut tams = Tams::new(&arena);
-        tams.finite_sources = allocation_kind.is_some();
+        tams.finite_sources = model.finite_sources();
         // A bad parameter names its own key (`comms.loss`, `gama.beta`); the rest is about
         // the topology itself.
         let comms_err = |e: forage_comms::CommsError| match e {
@@ -331,18 +489,14 @@ impl Episode {
                 Vec::new(),
             ),
         };
-        let mut topology = forage_comms::build(
+        let topology = forage_comms::build(
             &cfg.topology,
             n as usize,
             &sc.gama,
             crate::rng::derive(cfg.seed, stream::TOPOLOGY),
         )
         .map_err(comms_err)?;
-        // Task allocation's `-s` strategies: the structure's links change on arrival.
-        if allocation_kind.is_some_and(|k| k.switching()) {
-            topology =
-                Box::new(forage_comms::Switching::from_base(topology.as_ref()).map_err(comms_err)?);
-        }
+        let topology = model.topology(topology).map_err(comms_err)?;
         let nominal_degree = match cfg.topology {
             TopologySpec::None => 0,
             TopologySpec::Ring => 2,
@@ -350,8 +504,7 @@ impl Episode {
             TopologySpec::Full => n.saturating_sub(1) as usize,
             _ => topology.degree(0),
         };
-        // Task allocation: one more medium node per room, its TAMs.
-        let nodes = n as usize + allocation_kind.map_or(0, |_| Allocation::TAM_NODES);
+        let nodes = n as usize + model.extra_nodes();
         let medium = Medium::new(
             nodes,
             &sc.comms,
@@ -383,25 +536,15 @@ impl Episode {
             degrees: cfg.degree_series.then(DegreeSeries::default),
             digest: cfg.trace_every.map(TraceDigest::new),
         };
-        let allocation = allocation_kind.map(|kind| {
-            let rooms: Vec<Region> = robots.iter().map(|r| r.region).collect();
-            let mut al = Box::new(Allocation::new(
-                kind,
-                &sc.allocation,
-                &rooms,
-                arena.doors.len(),
-                cfg.seed,
-                u64::from(sc.comms.latency),
-                forage_decision::allocation::initial_door_t_hat(
-                    sc.delays.source as f64,
-                    sc.delays.nest as f64,
-                ),
-            ));
-            al.set_nominal_degree(nominal_degree);
-            al
+        model.placed(&Placed {
+            scenario: sc,
+            arena: &arena,
+            robots: &robots,
+            seed: cfg.seed,
+            nominal_degree,
         });
-        Ok(Episode {
-            allocation,
+        Ok(Engine {
+            model,
             steps,
             arena,
             world,
@@ -414,33 +557,22 @@ impl Episode {
             t: 0,
             cos_half_fov,
             per_look_give_up,
-            partitioning_sum: 0,
-            partitioning_series: Vec::with_capacity(steps as usize),
             topology,
             medium,
             inbox: Vec::new(),
             outbox: Outbox::new(),
             degree_sum: 0.0,
-            spread_sum: 0.0,
-            spread_samples: 0,
             recorders,
             last_delay: schedule_first,
             cfg,
         })
     }
 
-    /// Advances one step.
-    pub fn step(&mut self) {
-        self.step_with(&mut []);
-    }
-
     /// Advances one step, showing it to `extra` observers as well as the built-in ones.
-    pub fn step_with(&mut self, extra: &mut [&mut dyn Observer]) {
-        if self.allocation.is_some() {
-            self.step_allocation(extra);
-            return;
-        }
-        let cache_delay = self.schedule.delay_at(self.t);
+    fn step_with(&mut self, extra: &mut [&mut dyn Observer]) {
+        let controls = self
+            .model
+            .controls(&self.schedule, self.t, self.per_look_give_up);
         self.hear(extra);
         self.events.clear();
         {
@@ -453,94 +585,29 @@ impl Episode {
                 counters: &mut self.counters,
                 events: &mut self.events,
                 t: self.t,
-                cache_delay,
+                cache_delay: controls.cache_delay,
                 cos_half_fov: self.cos_half_fov,
-                per_look_give_up: self.per_look_give_up,
-                cycle: Cycle::Partitioned,
+                per_look_give_up: controls.per_look_give_up,
+                cycle: controls.cycle,
             };
             for r in self.robots.iter_mut() {
-                cx.step(r);
+                self.model.step_robot(&mut cx, r, &mut self.medium);
             }
         }
         self.speak(extra);
         self.world.step();
         self.degree_sum += 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
-        if self.t.is_multiple_of(SPREAD_EVERY) {
-            self.spread_sum += self.estimate_spread();
-            self.spread_samples += 1;
-        }
+        self.model.after_physics(self.t, &self.robots);
         self.t += 1;
-        let partitioning = self
-            .robots
-            .iter()
-            .filter(|r| r.task.is_partitioning())
-            .count() as u64;
-        self.partitioning_sum += partitioning;
-        self.partitioning_series
-            .push(partitioning as f32 / self.robots.len() as f32);
-        self.show_step(cache_delay, extra);
-    }
-
-    /// One step of the task-allocation model (`allocation/mod.rs` gives the order).
-    fn step_allocation(&mut self, extra: &mut [&mut dyn Observer]) {
-        let Some(mut al) = self.allocation.take() else {
-            return;
-        };
-        self.medium.deliver(self.t, self.topology.as_mut());
-        al.before_controls(self.t, &mut self.medium);
-        for i in 0..self.robots.len() {
-            // Reports (relayed), D's orders; the TAM-Robot payday is applied at the period end.
-            self.medium.drain_inbox(i as u32, &mut self.inbox);
-            for m in &self.inbox {
-                al.robot_hears(
-                    &self.robots[i],
-                    m,
-                    self.t,
-                    &mut self.medium,
-                    self.topology.as_ref(),
-                );
-            }
-        }
-        self.events.clear();
-        {
-            let mut cx = StepCx {
-                world: &mut self.world,
-                arena: &self.arena,
-                tams: &mut self.tams,
-                strategy: self.strategy.as_ref(),
-                scenario: &self.cfg.scenario,
-                counters: &mut self.counters,
-                events: &mut self.events,
-                t: self.t,
-                cache_delay: 0,
-                cos_half_fov: self.cos_half_fov,
-                per_look_give_up: false,
-                cycle: Cycle::Direct,
-            };
-            for r in self.robots.iter_mut() {
-                al.step_robot(&mut cx, r, &mut self.medium);
-            }
-        }
-        for k in 0..self.events.len() {
-            let ev = self.events[k];
-            self.recorders.each(|o| o.on_activity_end(&ev));
-            for o in extra.iter_mut() {
-                o.on_activity_end(&ev);
-            }
-        }
-        self.world.step();
-        self.degree_sum += 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
-        self.t += 1;
-        al.after_step(
-            self.t,
-            &self.robots,
-            &mut self.tams,
-            &self.arena,
-            &mut self.medium,
-            self.topology.as_ref(),
-        );
-        self.allocation = Some(al);
-        self.show_step(0, extra);
+        self.model.after_step(AfterStep {
+            t: self.t,
+            robots: &self.robots,
+            tams: &mut self.tams,
+            arena: &self.arena,
+            medium: &mut self.medium,
+            topology: self.topology.as_ref(),
+        });
+        self.show_step(controls.cache_delay, extra);
     }
 
     /// The step just simulated (with `cache_delay` in force) shown to the built-in and
@@ -569,14 +636,16 @@ impl Episode {
             tams: &self.tams,
             topology: self.topology.as_ref(),
             counters: &self.counters,
-            allocation: self.allocation.as_deref(),
+            model: &self.model,
         }
     }
 
-    /// Delivers the messages due now; every robot reads its inbox (MODEL.md §2.8): each heard
-    /// "updating" is a learning event (Eq. 14 on that task code, as if it were its own).
+    /// Delivers the messages due now; the model's work before the controls; every robot reads
+    /// its inbox (MODEL.md §2.8): each heard "updating" is a learning event (Eq. 14 on that
+    /// task code, as if it were its own), any other message is the model's.
     fn hear(&mut self, extra: &mut [&mut dyn Observer]) {
         self.medium.deliver(self.t, self.topology.as_mut());
+        self.model.before_controls(self.t, &mut self.medium);
         let alpha = self.cfg.scenario.decision.alpha;
         for i in 0..self.robots.len() {
             self.medium.drain_inbox(i as u32, &mut self.inbox);
@@ -587,6 +656,14 @@ impl Episode {
                     completed,
                 } = self.inbox[k].payload
                 else {
+                    let m = self.inbox[k];
+                    self.model.robot_hears(
+                        &self.robots[i],
+                        &m,
+                        self.t,
+                        &mut self.medium,
+                        self.topology.as_ref(),
+                    );
                     continue;
                 };
                 let Some(task) = Task::from_index(task) else {
@@ -616,14 +693,19 @@ impl Episode {
         }
     }
 
-    /// Broadcasts this step's activity ends to the emitters' neighbours, after the emitter's
-    /// own learning event has reached the topology (Gama).
+    /// Shows this step's activity ends to the observers; where the model shares them,
+    /// broadcasts them to the emitters' neighbours, after the emitter's own learning event has
+    /// reached the topology (Gama).
     fn speak(&mut self, extra: &mut [&mut dyn Observer]) {
+        let shares = self.model.shares_activity_ends();
         for k in 0..self.events.len() {
             let ev = self.events[k];
             self.recorders.each(|o| o.on_activity_end(&ev));
             for o in extra.iter_mut() {
                 o.on_activity_end(&ev);
+            }
+            if !shares {
+                continue;
             }
             let began = ev.step.saturating_sub(ev.t_m as u64);
             let completed = ev.kind == EndKind::Completed;
@@ -701,49 +783,15 @@ impl Episode {
         }
     }
 
-    /// Standard deviation across robots of the cache-drop estimate t_DC.
-    fn estimate_spread(&self) -> f64 {
-        let n = self.robots.len() as f64;
-        let m = self.robots.iter().map(|r| r.est.get(Task::DC)).sum::<f64>() / n;
-        let v = self
-            .robots
-            .iter()
-            .map(|r| (r.est.get(Task::DC) - m).powi(2))
-            .sum::<f64>()
-            / n;
-        v.sqrt()
-    }
-
-    /// Runs to the end and summarises.
-    pub fn run(self) -> EpisodeResult {
-        self.run_with(&mut [])
-    }
-
-    /// Runs to the end, showing every step to `extra` observers as well as the built-in ones,
-    /// and summarises.
-    pub fn run_with(mut self, extra: &mut [&mut dyn Observer]) -> EpisodeResult {
-        let start = std::time::Instant::now();
-        while self.t < self.steps {
-            self.step_with(extra);
-        }
-        let wall_s = start.elapsed().as_secs_f64();
-        {
-            let view = self.view(self.last_delay);
-            for o in extra.iter_mut() {
-                o.on_finish(&view);
-            }
-        }
-        self.finish(wall_s)
-    }
-
     /// Summarises the episode as it stands (the built-in observers see its end).
-    pub fn finish(mut self, wall_s: f64) -> EpisodeResult {
+    fn finish(mut self, wall_s: f64) -> EpisodeResult {
         let mut rec = std::mem::take(&mut self.recorders);
         {
             let view = self.view(self.last_delay);
             rec.each(|o| o.on_finish(&view));
         }
         let change_steps = self.schedule.change_steps();
+        let shares = self.model.shares();
         let summary = Summary::from_counters(
             &self.counters,
             &RunTotals {
@@ -756,9 +804,9 @@ impl Episode {
                 steps: self.t,
                 messages: (self.medium.counters().sent, self.medium.counters().received),
                 degree_sum: self.degree_sum,
-                spread: (self.spread_sum, self.spread_samples),
-                partitioning_sum: self.partitioning_sum,
-                partitioning_series: &self.partitioning_series,
+                spread: shares.spread,
+                partitioning_sum: shares.partitioning_sum,
+                partitioning_series: shares.partitioning_series,
                 change_steps: &change_steps,
                 contacts: self.world.contacts_started(),
                 substeps: self.world.substeps(),
@@ -783,7 +831,7 @@ impl Episode {
             };
             *m = pool.iter().sum::<f64>() / pool.len().max(1) as f64;
         }
-        EpisodeResult {
+        let mut result = EpisodeResult {
             summary,
             timeseries: rec.timeseries.map(|t| t.rows).unwrap_or_default(),
             trace_digest,
@@ -792,63 +840,9 @@ impl Episode {
             robot_trace: rec.robot_trace.map(|t| t.rows).unwrap_or_default(),
             frames: rec.frames.map(|f| f.frames).unwrap_or_default(),
             degree_series: rec.degrees.map(|d| d.samples).unwrap_or_default(),
-            allocation: self
-                .allocation
-                .as_ref()
-                .map(|a| a.summary(&self.arena, &self.robots)),
-        }
-    }
-
-    /// The current step.
-    pub fn t(&self) -> u64 {
-        self.t
-    }
-    /// Episode length.
-    pub fn steps(&self) -> u64 {
-        self.steps
-    }
-    /// The robots.
-    pub fn robots(&self) -> &[Robot] {
-        &self.robots
-    }
-    /// The physics world.
-    pub fn world(&self) -> &World {
-        &self.world
-    }
-    /// The arena.
-    pub fn arena(&self) -> &Arena {
-        &self.arena
-    }
-    /// The TAMs.
-    pub fn tams(&self) -> &Tams {
-        &self.tams
-    }
-    /// The counters so far.
-    pub fn counters(&self) -> &Counters {
-        &self.counters
-    }
-    /// The activity ends of the last step.
-    pub fn last_events(&self) -> &[ActivityEnd] {
-        &self.events
-    }
-    /// The communication structure.
-    pub fn topology(&self) -> &dyn Topology {
-        self.topology.as_ref()
-    }
-
-    /// The task-allocation model's state (`None` for task partitioning).
-    pub fn allocation(&self) -> Option<&Allocation> {
-        self.allocation.as_deref()
-    }
-
-    /// The task-allocation model's state, to change (tests).
-    #[cfg(test)]
-    pub(crate) fn allocation_mut(&mut self) -> Option<&mut Allocation> {
-        self.allocation.as_deref_mut()
-    }
-
-    /// Objects carried by robots now.
-    pub fn objects_carried(&self) -> u64 {
-        self.robots.iter().filter(|r| r.carrying).count() as u64
+            allocation: None,
+        };
+        self.model.complete(&mut result, &self.arena, &self.robots);
+        result
     }
 }

@@ -2,7 +2,6 @@
 //! episodes and their measures; it composes `forage-physics`, `forage-decision` and
 //! `forage-comms`, which do not know each other.
 
-pub mod allocation;
 pub mod arena;
 pub mod challenge;
 pub mod episode;
@@ -10,6 +9,7 @@ pub mod error;
 pub mod frame;
 pub mod limits;
 pub mod measures;
+pub mod model;
 pub mod observer;
 pub mod recorders;
 pub mod rng;
@@ -23,5 +23,7 @@ pub use error::{CoreError, Origin, OverrideKind, Refusal};
 pub use forage_comms::{Detection, TopologySpec};
 pub use forage_decision::{AllocationKind, StrategyKind, StrategySpec};
 pub use measures::{Summary, TimeRow};
+/// The task-allocation model (its old path).
+pub use model::allocation;
 pub use observer::{Observer, StepView};
 pub use scenario::Scenario;

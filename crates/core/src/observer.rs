@@ -15,6 +15,7 @@ use forage_physics::{RobotId, World};
 use crate::arena::Arena;
 use crate::frame::{Frame, RobotPose};
 use crate::measures::{Counters, DegreeSample, RobotTraceRow, TimeRow};
+use crate::model::ModelView;
 use crate::robot::{ActivityEnd, Robot};
 use crate::tam::Tams;
 
@@ -36,8 +37,8 @@ pub struct StepView<'a> {
     pub topology: &'a dyn Topology,
     /// The event counters so far.
     pub counters: &'a Counters,
-    /// Task allocation: the model's state (`None` for task partitioning).
-    pub allocation: Option<&'a crate::allocation::Allocation>,
+    /// The model, as observers see it (its rooms, if any; its state by its type).
+    pub model: &'a dyn ModelView,
 }
 
 impl StepView<'_> {
@@ -62,22 +63,9 @@ impl StepView<'_> {
         }
     }
 
-    /// Task allocation: the rooms now.
+    /// The rooms now (`None`: the model has no rooms).
     pub fn rooms_row(&self) -> Option<crate::measures::RoomsRow> {
-        let al = self.allocation?;
-        let mut full_sources = [0u32; 3];
-        for (s, &e) in self.tams.sources.iter().zip(&self.arena.sources) {
-            if !s.empty {
-                full_sources[self.arena.elements[e].region.index()] += 1;
-            }
-        }
-        let robots = al.true_counts(self.robots);
-        Some(crate::measures::RoomsRow {
-            robots,
-            tam_robots: al.tam_counts(),
-            in_hallways: self.robots.len() as u32 - robots.iter().sum::<u32>(),
-            full_sources,
-        })
+        self.model.rooms_row(self)
     }
 
     /// The swarm now, for a recording.
@@ -104,16 +92,7 @@ impl StepView<'_> {
                 })
                 .collect(),
             caches: self.tams.caches.iter().map(|c| (&c.state).into()).collect(),
-            rooms: self.allocation.and_then(|al| {
-                Some(crate::frame::FrameRooms {
-                    counts: self.rooms_row()?,
-                    robot_room: self.robots.iter().map(|r| r.region.0 as u8).collect(),
-                    travel: (0..self.robots.len())
-                        .map(|i| al.travel_of(i).map_or("", |t| t.stage_name()).to_string())
-                        .collect(),
-                    door_holder: al.door_holders().to_vec(),
-                })
-            }),
+            rooms: self.model.frame_rooms(self),
         }
     }
 

@@ -3,6 +3,7 @@
 //! and identical traces under both readings for strategies without an Eq. 18-19 P_g.
 
 use super::*;
+use crate::model::partition::Partition;
 use crate::tam::CacheState;
 use forage_decision::{CacheSide, GiveUpCtx, StrategyKind};
 
@@ -20,11 +21,11 @@ fn scenario(draw: &str) -> Scenario {
 
 /// A one-robot episode whose every cache is busy for ever: the robot never sees a free
 /// receiver, so it never approaches one.
-fn lonely(strategy: StrategyKind, draw: &str) -> Episode {
+fn lonely(strategy: StrategyKind, draw: &str) -> Engine<Partition> {
     let mut cfg = EpisodeConfig::new(scenario(draw), strategy, "constant-short", 1);
     cfg.robots = 1;
     cfg.topology = TopologySpec::None;
-    let mut ep = Episode::new(cfg).expect("episode");
+    let mut ep = Engine::<Partition>::new(cfg).expect("episode");
     for c in &mut ep.tams.caches {
         c.state = CacheState::Receiving {
             robot: u32::MAX,
@@ -39,7 +40,7 @@ const FROZEN: [f64; 6] = [50.0, 50.0, 50.0, 50.0, 150.0, 150.0];
 
 /// The context of the robots' control steps at step `t` (cache delay 10), as the episode
 /// builds it.
-fn step_cx(ep: &mut Episode, t: u64) -> StepCx<'_> {
+fn step_cx(ep: &mut Engine<Partition>, t: u64) -> StepCx<'_> {
     StepCx {
         world: &mut ep.world,
         arena: &ep.arena,
@@ -61,7 +62,12 @@ fn step_cx(ep: &mut Episode, t: u64) -> StepCx<'_> {
 /// or `None` if it had not given up after `max_steps`, and the robot as it then is. The world
 /// is not stepped: the robot stands where it is, and nothing but its own step can end the
 /// activity.
-fn run_drop(ep: &mut Episode, est: [f64; 6], seed: u64, max_steps: u64) -> (Option<u64>, Robot) {
+fn run_drop(
+    ep: &mut Engine<Partition>,
+    est: [f64; 6],
+    seed: u64,
+    max_steps: u64,
+) -> (Option<u64>, Robot) {
     let look = u64::from(ep.cfg.scenario.robot.look_interval);
     let mut r = ep.robots[0].clone();
     r.task = Task::DC;
@@ -89,7 +95,12 @@ fn run_drop(ep: &mut Episode, est: [f64; 6], seed: u64, max_steps: u64) -> (Opti
     (None, r)
 }
 
-fn give_up_look(ep: &mut Episode, est: [f64; 6], seed: u64, max_steps: u64) -> Option<u64> {
+fn give_up_look(
+    ep: &mut Engine<Partition>,
+    est: [f64; 6],
+    seed: u64,
+    max_steps: u64,
+) -> Option<u64> {
     run_drop(ep, est, seed, max_steps).0
 }
 

@@ -109,7 +109,7 @@ pub trait ModelView {
 
 /// One model over the engine. The engine is generic over it: no call of the step loop goes
 /// through a trait object or a downcast.
-pub trait Model: ModelView + Sized + 'static {
+pub trait Model: ModelView + Send + Sized + 'static {
     /// Checks that the strategy and the team are of this model and makes the model (before
     /// the arena and the team).
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError>;

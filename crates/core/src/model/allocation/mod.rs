@@ -1,5 +1,5 @@
 //! The task-allocation model (MODEL.md §3) on the shared engine: the episode keeps the world,
-//! the arena (three rooms, built by `arena::rooms`), the TAMs, the robots and their foraging
+//! the arena (three rooms, built by `rooms.rs`), the TAMs, the robots and their foraging
 //! controller (`Cycle::Direct`: pick, then drop in a nest of the same room), the medium and
 //! the topology; this module adds what the second model has and the first has not:
 //! production (§3.2), the periods and the TAMs' bookkeeping from "Hi" / "Bye" (§3.3), the
@@ -14,21 +14,32 @@
 //! then the strategy decides.
 
 mod learn;
+pub(crate) mod rooms;
 mod travel;
 
 #[cfg(test)]
 mod tests;
 
-use forage_comms::{Medium, Message, Payload};
-use forage_decision::AllocationKind;
+use std::any::Any;
+
+use forage_comms::{CommsError, Medium, Message, Payload, Topology};
+use forage_decision::{AllocationKind, Strategy, Task};
 use forage_physics::RobotId;
 use rand::Rng;
 use serde::Serialize;
 
+use super::{AfterStep, Controls, Model, ModelView, Placed, Setup};
 use crate::arena::{Arena, Region};
+use crate::challenge::Schedule;
+use crate::episode::{Episode, EpisodeResult};
+use crate::error::CoreError;
+use crate::frame::FrameRooms;
+use crate::measures::RoomsRow;
+use crate::observer::StepView;
 use crate::rng::SimRng;
-use crate::robot::{Mode, Robot, StepCx};
-use crate::scenario::{AllocationParams, ROOMS};
+use crate::robot::{Cycle, Mode, Robot, StepCx};
+use crate::scenario::validate::check_model;
+use crate::scenario::{AllocationParams, ROOMS, Scenario};
 use crate::tam::Tams;
 
 pub use learn::{RobotLearning, TamLearning};
@@ -520,5 +531,185 @@ impl Allocation {
     /// Robot `id`'s physics handle.
     fn body(id: u32) -> RobotId {
         RobotId(id)
+    }
+}
+
+/// The task-allocation model over the engine: its strategy and its state.
+#[derive(Clone, Debug)]
+pub struct AllocationModel {
+    kind: AllocationKind,
+    /// The model's state (made again once the team is placed).
+    pub(crate) state: Box<Allocation>,
+}
+
+impl ModelView for AllocationModel {
+    fn name(&self) -> &'static str {
+        "allocation"
+    }
+
+    fn rooms_row(&self, view: &StepView<'_>) -> Option<RoomsRow> {
+        let al = &self.state;
+        let mut full_sources = [0u32; ROOMS];
+        for (s, &e) in view.tams.sources.iter().zip(&view.arena.sources) {
+            if !s.empty {
+                full_sources[view.arena.elements[e].region.index()] += 1;
+            }
+        }
+        let robots = al.true_counts(view.robots);
+        Some(RoomsRow {
+            robots,
+            tam_robots: al.tam_counts(),
+            in_hallways: view.robots.len() as u32 - robots.iter().sum::<u32>(),
+            full_sources,
+        })
+    }
+
+    fn frame_rooms(&self, view: &StepView<'_>) -> Option<FrameRooms> {
+        let al = &self.state;
+        Some(FrameRooms {
+            counts: self.rooms_row(view)?,
+            robot_room: view.robots.iter().map(|r| r.region.0 as u8).collect(),
+            travel: (0..view.robots.len())
+                .map(|i| al.travel_of(i).map_or("", |t| t.stage_name()).to_string())
+                .collect(),
+            door_holder: al.door_holders().to_vec(),
+        })
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl Model for AllocationModel {
+    fn new(setup: &Setup<'_>) -> Result<Self, CoreError> {
+        let sc = setup.scenario;
+        let kind = check_model(sc, setup.src, setup.strategy, setup.robots)?.ok_or_else(|| {
+            CoreError::option(
+                "strategy",
+                format!(
+                    "= {} is not a task-allocation strategy",
+                    setup.strategy.name()
+                ),
+                AllocationKind::ALL.map(|k| k.name().to_string()).into(),
+            )
+        })?;
+        let state = Box::new(Allocation::new(
+            kind,
+            &sc.allocation,
+            &[],
+            0,
+            setup.seed,
+            u64::from(sc.comms.latency),
+            0.0,
+        ));
+        Ok(AllocationModel { kind, state })
+    }
+
+    fn arena(scenario: &Scenario, _n: u32) -> Result<Arena, CoreError> {
+        Ok(rooms::build(scenario))
+    }
+
+    fn start_region(&self, sc: &Scenario, _n: u32, i: u32) -> Region {
+        Allocation::start_room(&sc.allocation.start, i)
+    }
+
+    fn first_task(&self, _region: Region, _strategy: &dyn Strategy) -> Task {
+        Task::PS
+    }
+
+    fn finite_sources(&self) -> bool {
+        true
+    }
+
+    fn topology(&self, base: Box<dyn Topology>) -> Result<Box<dyn Topology>, CommsError> {
+        // The `-s` strategies: the structure's links change on arrival.
+        if self.kind.switching() {
+            Ok(Box::new(forage_comms::Switching::from_base(base.as_ref())?))
+        } else {
+            Ok(base)
+        }
+    }
+
+    fn extra_nodes(&self) -> usize {
+        Allocation::TAM_NODES
+    }
+
+    fn placed(&mut self, p: &Placed<'_>) {
+        let sc = p.scenario;
+        let rooms: Vec<Region> = p.robots.iter().map(|r| r.region).collect();
+        let mut al = Box::new(Allocation::new(
+            self.kind,
+            &sc.allocation,
+            &rooms,
+            p.arena.doors.len(),
+            p.seed,
+            u64::from(sc.comms.latency),
+            forage_decision::allocation::initial_door_t_hat(
+                sc.delays.source as f64,
+                sc.delays.nest as f64,
+            ),
+        ));
+        al.set_nominal_degree(p.nominal_degree);
+        self.state = al;
+    }
+
+    fn controls(&self, _schedule: &Schedule, _t: u64, _per_look: bool) -> Controls {
+        Controls {
+            cycle: Cycle::Direct,
+            cache_delay: 0,
+            per_look_give_up: false,
+        }
+    }
+
+    fn before_controls(&mut self, t: u64, medium: &mut Medium) {
+        self.state.before_controls(t, medium);
+    }
+
+    fn robot_hears(
+        &mut self,
+        r: &Robot,
+        m: &Message,
+        t: u64,
+        medium: &mut Medium,
+        topology: &dyn Topology,
+    ) {
+        self.state.robot_hears(r, m, t, medium, topology);
+    }
+
+    fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium) {
+        self.state.step_robot(cx, r, medium);
+    }
+
+    fn after_step(&mut self, cx: AfterStep<'_>) {
+        self.state
+            .after_step(cx.t, cx.robots, cx.tams, cx.arena, cx.medium, cx.topology);
+    }
+
+    fn complete(&self, result: &mut EpisodeResult, arena: &Arena, robots: &[Robot]) {
+        result.allocation = Some(self.state.summary(arena, robots));
+    }
+}
+
+impl Episode {
+    /// The task-allocation model's state (`None` for another model).
+    pub fn allocation(&self) -> Option<&Allocation> {
+        self.model()
+            .as_any()
+            .downcast_ref::<AllocationModel>()
+            .map(|m| &*m.state)
+    }
+
+    /// The task-allocation model's state, to change (tests).
+    #[cfg(test)]
+    pub(crate) fn allocation_mut(&mut self) -> Option<&mut Allocation> {
+        self.model_mut()
+            .as_any_mut()
+            .downcast_mut::<AllocationModel>()
+            .map(|m| &mut *m.state)
     }
 }
