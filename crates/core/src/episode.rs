@@ -10,16 +10,15 @@
 use forage_comms::{
     FilterFeed, LearningEvent, Medium, Message, Outbox, Payload, PnpSource, Topology, TopologySpec,
 };
-use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, StrategySpec, Task};
+use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, Task};
 use forage_physics::{Contacts, PhysicsParams, Queries, RobotId, SubstepMode, Vec2, World};
 use rand::Rng;
 
 use crate::arena::Arena;
 use crate::challenge::Schedule;
 use crate::error::CoreError;
-use crate::frame::Frame;
 use crate::limits;
-use crate::measures::{Counters, DegreeSample, RobotTraceRow, RunTotals, Summary, TimeRow};
+use crate::measures::{Counters, RobotTraceRow, RunTotals, Summary};
 use crate::model::{AfterStep, Model, ModelView, Placed, Setup};
 use crate::observer::{Observer, StepView};
 use crate::recorders::{
@@ -27,11 +26,14 @@ use crate::recorders::{
 };
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, levy_run_steps};
-use crate::scenario::{ContactsMode, PhysicsMode, QueriesMode, Scenario};
+use crate::scenario::{ContactsMode, PhysicsMode, QueriesMode};
 use crate::tam::Tams;
 
+pub(crate) mod outcome;
 #[cfg(test)]
 mod tests;
+
+pub use outcome::{EpisodeConfig, EpisodeResult};
 
 /// What a learning event applied: the activity's task code and measured time, whose activity
 /// it was, when it began, and whether it was completed.
@@ -42,85 +44,6 @@ struct Learned {
     emitter: u32,
     began: u64,
     completed: bool,
-}
-
-/// What an episode is: scenario, team size, strategy, challenge, seed.
-#[derive(Clone, Debug, PartialEq)]
-pub struct EpisodeConfig {
-    /// The scenario (already loaded and validated).
-    pub scenario: Scenario,
-    /// Team size.
-    pub robots: u32,
-    /// Decision strategy (built in, or a user's through its factory).
-    pub strategy: StrategySpec,
-    /// Challenge name (built in or a schedule of the scenario).
-    pub challenge: String,
-    /// Episode seed.
-    pub seed: u64,
-    /// Episode length (the scenario's when `None`).
-    pub steps: Option<u64>,
-    /// Record a time-series row every this many steps.
-    pub timeseries_every: Option<u64>,
-    /// Hash a state trace every this many steps (golden digests).
-    pub trace_every: Option<u64>,
-    /// Communication structure.
-    pub topology: TopologySpec,
-    /// Record every learning event of these robots (empty = all robots).
-    pub robot_trace: Option<Vec<u32>>,
-    /// Record a frame (poses, sub-states, caches) every this many steps, for MCAP.
-    pub record_every: Option<u64>,
-    /// Record the team's realised and aimed degrees after every step (tracking measures).
-    pub degree_series: bool,
-}
-
-impl EpisodeConfig {
-    /// A configuration with the scenario's defaults.
-    pub fn new(
-        scenario: Scenario,
-        strategy: impl Into<StrategySpec>,
-        challenge: &str,
-        seed: u64,
-    ) -> Self {
-        let robots = scenario.robots;
-        let topology = scenario.topology.clone();
-        EpisodeConfig {
-            topology,
-            robot_trace: None,
-            record_every: None,
-            degree_series: false,
-            scenario,
-            robots,
-            strategy: strategy.into(),
-            challenge: challenge.to_string(),
-            seed,
-            steps: None,
-            timeseries_every: None,
-            trace_every: None,
-        }
-    }
-}
-
-/// The outcome of an episode.
-#[derive(Clone, Debug, PartialEq)]
-pub struct EpisodeResult {
-    /// The run summary.
-    pub summary: Summary,
-    /// Time-series rows (empty unless asked for).
-    pub timeseries: Vec<TimeRow>,
-    /// Digest of the state trace (when asked for).
-    pub trace_digest: Option<u64>,
-    /// The raw counters.
-    pub counters: Counters,
-    /// The team's mean estimate of each activity at the end, indexed by `Task::index`.
-    pub mean_estimates: [f64; 6],
-    /// Per-robot learning-event trace (when asked for).
-    pub robot_trace: Vec<RobotTraceRow>,
-    /// Recorded frames (empty unless `record_every` was set).
-    pub frames: Vec<Frame>,
-    /// The team's degrees after every step (empty unless `degree_series` was set).
-    pub degree_series: Vec<DegreeSample>,
-    /// Task allocation: rooms, travels and periods (`None` for task partitioning).
-    pub allocation: Option<crate::model::allocation::AllocationSummary>,
 }
 
 /// A running episode (of any model).

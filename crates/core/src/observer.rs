@@ -8,14 +8,15 @@
 //! so an episode's trace digest is the same whatever observers are attached
 //! (`recorders::tests::every_observer_leaves_the_digest_unchanged`).
 
+use std::any::Any;
+
 use forage_comms::Topology;
 use forage_decision::Task;
 use forage_physics::{RobotId, World};
 
 use crate::arena::Arena;
-use crate::frame::{Frame, RobotPose};
-use crate::measures::{Counters, DegreeSample, RobotTraceRow, TimeRow};
-use crate::model::ModelView;
+use crate::frame::{Frame, FrameRooms, RobotPose};
+use crate::measures::{Counters, DegreeSample, RobotTraceRow, RoomsRow, TimeRow};
 use crate::robot::{ActivityEnd, Robot};
 use crate::tam::Tams;
 
@@ -64,7 +65,7 @@ impl StepView<'_> {
     }
 
     /// The rooms now (`None`: the model has no rooms).
-    pub fn rooms_row(&self) -> Option<crate::measures::RoomsRow> {
+    pub fn rooms_row(&self) -> Option<RoomsRow> {
         self.model.rooms_row(self)
     }
 
@@ -119,6 +120,25 @@ impl StepView<'_> {
             aims_low: (low as f64 / n) as f32,
         }
     }
+}
+
+/// What observers see of a model (read-only): the rooms' counts of a room-based model, and
+/// the model's state by its type.
+pub trait ModelView {
+    /// The model's name (`partition`, `allocation`).
+    fn name(&self) -> &'static str;
+    /// The rooms now, for a time-series row (`None`: the model has no rooms).
+    fn rooms_row(&self, _view: &StepView<'_>) -> Option<RoomsRow> {
+        None
+    }
+    /// The rooms now, for a frame (`None`: the model has no rooms).
+    fn frame_rooms(&self, _view: &StepView<'_>) -> Option<FrameRooms> {
+        None
+    }
+    /// The model's state, to read by its type.
+    fn as_any(&self) -> &dyn Any;
+    /// The model's state, to change by its type (tests).
+    fn as_any_mut(&mut self) -> &mut dyn Any;
 }
 
 /// Watches an episode (every method does nothing by default).

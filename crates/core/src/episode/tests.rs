@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::model::partition::Partition;
+use crate::scenario::Scenario;
 use crate::tam::CacheState;
 use forage_decision::{CacheSide, GiveUpCtx, StrategyKind};
 

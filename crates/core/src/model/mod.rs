@@ -13,25 +13,24 @@
 //! [`Model::after_physics`] (clock not yet advanced) and [`Model::after_step`] (clock
 //! advanced); the observers.
 //!
-//! Which model a scenario runs is [`factory`]'s one match on `scenario.model`.
+//! Which model a scenario runs is [`factory`]'s one match on `scenario.model` (`registry.rs`).
 
 pub mod allocation;
 pub mod partition;
+mod registry;
 
-use std::any::Any;
+pub use crate::observer::ModelView;
+pub use registry::{Factory, factory};
 
 use forage_comms::{CommsError, Medium, Message, Topology};
 use forage_decision::{Strategy, StrategySpec, Task};
 
 use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
-use crate::episode::{Episode, EpisodeConfig, EpisodeResult};
+use crate::episode::outcome::EpisodeResult;
 use crate::error::CoreError;
-use crate::frame::FrameRooms;
-use crate::measures::RoomsRow;
-use crate::observer::StepView;
 use crate::robot::{Cycle, Robot, StepCx};
-use crate::scenario::{ModelKind, Scenario};
+use crate::scenario::Scenario;
 use crate::tam::Tams;
 
 /// What a model is handed when it is made: the scenario (`src`: its file or name, for
@@ -86,25 +85,6 @@ pub struct Shares<'a> {
     pub partitioning_sum: u64,
     /// Share of the team partitioning after each step.
     pub partitioning_series: &'a [f32],
-}
-
-/// What observers see of a model (read-only): the rooms' counts of a room-based model, and
-/// the model's state by its type.
-pub trait ModelView {
-    /// The model's name (`partition`, `allocation`).
-    fn name(&self) -> &'static str;
-    /// The rooms now, for a time-series row (`None`: the model has no rooms).
-    fn rooms_row(&self, _view: &StepView<'_>) -> Option<RoomsRow> {
-        None
-    }
-    /// The rooms now, for a frame (`None`: the model has no rooms).
-    fn frame_rooms(&self, _view: &StepView<'_>) -> Option<FrameRooms> {
-        None
-    }
-    /// The model's state, to read by its type.
-    fn as_any(&self) -> &dyn Any;
-    /// The model's state, to change by its type (tests).
-    fn as_any_mut(&mut self) -> &mut dyn Any;
 }
 
 /// One model over the engine. The engine is generic over it: no call of the step loop goes
@@ -182,30 +162,4 @@ pub struct AfterStep<'a> {
     pub medium: &'a mut Medium,
     /// The communication structure.
     pub topology: &'a dyn Topology,
-}
-
-/// A model's entry: how its arena is built and how an episode of it is made.
-pub struct Factory {
-    /// The model's arena for a team.
-    pub arena: fn(&Scenario, u32) -> Result<Arena, CoreError>,
-    /// An episode of the model.
-    pub episode: fn(EpisodeConfig) -> Result<Episode, CoreError>,
-}
-
-impl Factory {
-    /// The entry of model `M`.
-    pub fn of<M: Model>() -> Factory {
-        Factory {
-            arena: M::arena,
-            episode: Episode::of_model::<M>,
-        }
-    }
-}
-
-/// The entry of the model a scenario names.
-pub fn factory(kind: ModelKind) -> Factory {
-    match kind {
-        ModelKind::Partition => Factory::of::<partition::Partition>(),
-        ModelKind::Allocation => Factory::of::<allocation::AllocationModel>(),
-    }
 }

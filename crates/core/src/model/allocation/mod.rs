@@ -15,6 +15,7 @@
 
 mod learn;
 pub(crate) mod rooms;
+pub mod summary;
 mod travel;
 
 #[cfg(test)]
@@ -26,7 +27,6 @@ use forage_comms::{CommsError, Medium, Message, Payload, Topology};
 use forage_decision::{AllocationKind, Strategy, Task};
 use forage_physics::RobotId;
 use rand::Rng;
-use serde::Serialize;
 
 use super::{AfterStep, Controls, Model, ModelView, Placed, Setup};
 use crate::arena::{Arena, Region};
@@ -43,62 +43,12 @@ use crate::scenario::{AllocationParams, ROOMS, Scenario};
 use crate::tam::Tams;
 
 pub use learn::{RobotLearning, TamLearning};
+pub use summary::{AllocationSummary, PeriodRow};
 pub use travel::{Stage, Travel};
 
 /// Eq. 7's EMA on a defined estimate (t_hat starts defined).
 fn learn_ema(prev: f64, x: f64, rate: f64) -> f64 {
     forage_decision::allocation::ema(Some(prev), x, rate)
-}
-
-/// One closed period (MODEL.md §3.3, §3.5).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PeriodRow {
-    /// Period number, from 1.
-    pub period: u64,
-    /// Its last step (1000 k).
-    pub end_step: u64,
-    /// U_i: objects delivered in each room during the period.
-    pub delivered: [u64; ROOMS],
-    /// Robots in each room at the period end (their floor; robots in a hallway not counted).
-    pub robots: [u32; ROOMS],
-    /// Robots in each room as the TAMs count them from Hi / Bye.
-    pub tam_robots: [i64; ROOMS],
-    /// Robots in a hallway (or at a door) at the period end.
-    pub in_hallways: u32,
-    /// Objects produced in each room during the period.
-    pub produced: [u64; ROOMS],
-    /// Each room's marginal utility s_i as its TAMs learned it at the period end (`None`
-    /// under `stay` and `move`, which learn nothing).
-    pub marginal: Option<[f64; ROOMS]>,
-}
-
-/// What an allocation episode adds to the summary.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
-pub struct AllocationSummary {
-    /// The rooms' names.
-    pub rooms: Vec<String>,
-    /// The rooms' production rates, percent.
-    pub rates: Vec<u32>,
-    /// Objects delivered in each room.
-    pub delivered_per_room: Vec<u64>,
-    /// Completed travels (arrivals in another room).
-    pub travels: u64,
-    /// Travels that turned back in a hallway (`allocation.hallway_timeout`).
-    pub failed_travels: u64,
-    /// Door searches given up (Eq. 13; the learning strategies).
-    pub door_give_ups: u64,
-    /// D: orders to leave the TAMs sent.
-    pub orders: u64,
-    /// D: orders accepted ("Positive").
-    pub accepted: u64,
-    /// D: orders refused ("Negative": carrying, or the door given up).
-    pub refusals: u64,
-    /// Objects produced (sources start full: their first objects are not counted).
-    pub produced: u64,
-    /// Robots in each room at the end.
-    pub final_robots: Vec<u32>,
-    /// Every closed period.
-    pub periods: Vec<PeriodRow>,
 }
 
 /// The allocation model's state in one episode.
