@@ -28,7 +28,7 @@ pub use build::build;
 pub use error::CommsError;
 pub use links::Links;
 pub use medium::{Medium, MediumCounters, MediumParams};
-pub use message::{Message, Outbox, Payload, RobotIndex};
+pub use message::{Message, ModelPayload, NoModel, Outbox, Payload, RobotIndex};
 pub use spec::TopologySpec;
 pub use topology::{
     ChangeMeasure, Detection, EventNote, FilterFeed, FixedTopology, Full, Gama, GamaFilter,

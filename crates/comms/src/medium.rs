@@ -8,7 +8,7 @@ use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CommsError, check_n};
-use crate::message::{Message, Outbox, Payload, RobotIndex};
+use crate::message::{Message, ModelPayload, NoModel, Outbox, Payload, RobotIndex};
 use crate::topology::Topology;
 
 /// Parameters of the medium (`[comms]` section of a scenario).
@@ -63,17 +63,18 @@ pub struct MediumCounters {
     pub tam_sent: u64,
 }
 
-/// The medium: carries messages from their emission to their receivers' inboxes.
+/// The medium: carries messages from their emission to their receivers' inboxes; `X` is the
+/// model's own message type (none by default).
 ///
 /// Usage per step `t`: robots [`send`](Medium::send) / [`broadcast`](Medium::broadcast)
 /// at step `t`; the caller calls [`deliver`](Medium::deliver)`(t, ..)` once, which moves
 /// every message due at or before `t` into the inboxes (and applies `Hi` / `Bye` to the
 /// topology); each robot [`drain_inbox`](Medium::drain_inbox)es at its next control step.
 #[derive(Debug)]
-pub struct Medium {
-    inboxes: Vec<Vec<Message>>,
+pub struct Medium<X = NoModel> {
+    inboxes: Vec<Vec<Message<X>>>,
     /// In-flight messages by delivery step; FIFO within a step.
-    queue: BTreeMap<u64, Vec<Message>>,
+    queue: BTreeMap<u64, Vec<Message<X>>>,
     in_flight: usize,
     latency: u32,
     loss: f64,
@@ -81,10 +82,10 @@ pub struct Medium {
     counters: MediumCounters,
 }
 
-impl Medium {
+impl<X: ModelPayload> Medium<X> {
     /// A medium for `n` robots. Errors if `params.loss` is outside `[0, 1]` (naming
     /// `comms.loss`) or `n` exceeds the [`RobotIndex`] range.
-    pub fn new(n: usize, params: &MediumParams, seed: u64) -> Result<Medium, CommsError> {
+    pub fn new(n: usize, params: &MediumParams, seed: u64) -> Result<Medium<X>, CommsError> {
         params.validate()?;
         check_n(n)?;
         Ok(Medium {
@@ -110,7 +111,7 @@ impl Medium {
 
     /// Emits one message at `step`; it is due at `step + latency`. Counts one sent.
     /// A message to a robot that does not exist is counted lost when due.
-    pub fn send(&mut self, step: u64, msg: Message) {
+    pub fn send(&mut self, step: u64, msg: Message<X>) {
         count_sent(&mut self.counters, &msg.payload, 1);
         let due = step.saturating_add(u64::from(self.latency));
         self.queue.entry(due).or_default().push(msg);
@@ -120,7 +121,14 @@ impl Medium {
     /// Emits every message of `outbox` at `step`, in order, and empties it.
     pub fn send_all(&mut self, step: u64, outbox: &mut Outbox) {
         for msg in outbox.drain() {
-            self.send(step, msg);
+            self.send(
+                step,
+                Message {
+                    from: msg.from,
+                    to: msg.to,
+                    payload: msg.payload.widen(),
+                },
+            );
         }
     }
 
@@ -132,7 +140,7 @@ impl Medium {
         step: u64,
         from: RobotIndex,
         topology: &dyn Topology,
-        payload: Payload,
+        payload: Payload<X>,
     ) {
         if topology.degree(from) == 0 {
             return;
@@ -165,15 +173,24 @@ impl Medium {
                     None => true,
                     Some(_) => self.loss > 0.0 && self.rng.random_bool(self.loss),
                 };
+                let link = msg.payload.is_link().then_some(Message {
+                    from: msg.from,
+                    to: msg.to,
+                    payload: if matches!(msg.payload, Payload::Hi) {
+                        Payload::Hi
+                    } else {
+                        Payload::Bye
+                    },
+                });
                 if lost {
                     self.counters.lost += 1;
-                    if msg.payload.is_link() {
-                        topology.link_lost(&msg);
+                    if let Some(link) = &link {
+                        topology.link_lost(link);
                     }
                     continue;
                 }
-                if msg.payload.is_link() {
-                    topology.apply_link(&msg);
+                if let Some(link) = &link {
+                    topology.apply_link(link);
                 }
                 self.counters.received += 1;
                 if let Some(inbox) = self.inboxes.get_mut(msg.to as usize) {
@@ -185,7 +202,7 @@ impl Medium {
 
     /// Moves `robot`'s inbox into `out` (cleared first), oldest first. Out-of-range robots
     /// have an empty inbox.
-    pub fn drain_inbox(&mut self, robot: RobotIndex, out: &mut Vec<Message>) {
+    pub fn drain_inbox(&mut self, robot: RobotIndex, out: &mut Vec<Message<X>>) {
         out.clear();
         if let Some(inbox) = self.inboxes.get_mut(robot as usize) {
             out.append(inbox);
@@ -203,7 +220,7 @@ impl Medium {
     }
 }
 
-fn count_sent(c: &mut MediumCounters, payload: &Payload, k: u64) {
+fn count_sent<X: ModelPayload>(c: &mut MediumCounters, payload: &Payload<X>, k: u64) {
     c.sent += k;
     if payload.is_link() {
         c.link_sent += k;

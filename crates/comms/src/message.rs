@@ -1,12 +1,13 @@
-//! The messages robots exchange: social-learning "updating" messages and link "hi"/"bye",
-//! and the [`Outbox`] a topology writes its link messages into.
+//! The messages robots exchange: social-learning "updating" messages, link "hi"/"bye", a
+//! model's own messages (a type comms is generic over), and the [`Outbox`] a topology writes its link messages into.
 
 /// Index of a robot in the swarm, `0..n`.
 pub type RobotIndex = u32;
 
-/// What a message carries.
+/// What a message carries: the engine's own messages (social learning, links), or a model's
+/// (`X`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Payload {
+pub enum Payload<X = NoModel> {
     /// Social learning: the emitter's measured task time `t_m` for task `task`.
     Updating {
         /// Task code.
@@ -23,85 +24,90 @@ pub enum Payload {
     /// Link removal: when delivered, removes the undirected link `from`–`to`.
     /// A no-op if there is no such link.
     Bye,
-    /// Task allocation (MODEL.md §3.3): a robot tells a room's TAMs it has arrived ("Hi" to
-    /// the TAMs; no link). The receiver is the room's TAM node.
-    RoomHi {
-        /// The room.
-        room: u8,
-    },
-    /// Task allocation: a robot tells a room's TAMs it has left through the door ("Bye").
-    RoomBye {
-        /// The room.
-        room: u8,
-    },
-    /// Task allocation: "Robot-Robot updating" (MODEL.md §3.3): robot `origin`'s estimate of
-    /// room `room` at the end of period `period` (and, under SS-TAM, the TAMs' s of that room;
-    /// NaN otherwise), `hops` hops from its origin; relayed once per (origin, period).
-    Report {
-        /// The robot whose estimate it is.
-        origin: u32,
-        /// The period it closes.
-        period: u32,
-        /// The room it is about.
-        room: u8,
-        /// The origin's s^l of that room.
-        estimate: f64,
-        /// The TAMs' s of that room as the origin knew it (NaN when not relayed).
-        tam: f64,
-        /// Hops from the origin (1 for its own neighbours).
-        hops: u8,
-    },
-    /// Task allocation: D's "TAM-Robot order to leave" toward room `to`.
-    Order {
-        /// The room to go to.
-        to: u8,
-    },
-    /// Task allocation: a robot's answer to an order: "Positive" (it leaves) or "Negative"
-    /// (it carries an object, or gave the door up).
-    Answer {
-        /// Whether it accepted.
-        positive: bool,
-    },
-    /// Task allocation: "TAM-Robot updating" at a period end: the room's delivered objects in
-    /// the period (U_i) and its marginal utility as the TAMs know it (s_i).
-    TamRobot {
-        /// The room.
-        room: u8,
-        /// U_i, objects delivered in the room during the period.
-        utility: f64,
-        /// s_i, the room's marginal utility (NaN until the TAMs have learned one).
-        marginal: f64,
-    },
+    /// A model's own message (the engine's models: `forage_core::model`); comms carries it
+    /// and counts it, and knows nothing else of it.
+    Model(X),
 }
 
-impl Payload {
+/// The model payload of a medium that carries no model messages.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoModel {}
+
+/// What a model's own messages tell the medium about themselves (for its counters).
+pub trait ModelPayload: Copy + std::fmt::Debug + PartialEq {
+    /// Whether this is a message between robots and TAMs ([`MediumCounters::tam_sent`]);
+    /// otherwise it counts as an updating message.
+    ///
+    /// [`MediumCounters::tam_sent`]: crate::MediumCounters::tam_sent
+    fn is_tam(&self) -> bool {
+        false
+    }
+}
+
+impl ModelPayload for NoModel {}
+
+impl<X: ModelPayload> Payload<X> {
     /// Whether this is a link message (`Hi` or `Bye`).
     pub fn is_link(&self) -> bool {
         matches!(self, Payload::Hi | Payload::Bye)
     }
 
-    /// Whether this is a message between robots and TAMs (task allocation).
+    /// Whether this is a message between robots and TAMs (a model's, by its own word).
     pub fn is_tam(&self) -> bool {
-        matches!(
-            self,
-            Payload::RoomHi { .. }
-                | Payload::RoomBye { .. }
-                | Payload::TamRobot { .. }
-                | Payload::Order { .. }
-                | Payload::Answer { .. }
-        )
+        match self {
+            Payload::Model(x) => x.is_tam(),
+            _ => false,
+        }
+    }
+
+    /// The engine's part of this payload (`None` for a model's message).
+    pub fn engine(&self) -> Option<Payload> {
+        match *self {
+            Payload::Updating {
+                task,
+                t_m,
+                completed,
+            } => Some(Payload::Updating {
+                task,
+                t_m,
+                completed,
+            }),
+            Payload::Hi => Some(Payload::Hi),
+            Payload::Bye => Some(Payload::Bye),
+            Payload::Model(_) => None,
+        }
     }
 }
 
-/// One message from one robot to one other robot.
+impl Payload {
+    /// The same payload in a medium that carries model messages `X`.
+    pub fn widen<X>(self) -> Payload<X> {
+        match self {
+            Payload::Updating {
+                task,
+                t_m,
+                completed,
+            } => Payload::Updating {
+                task,
+                t_m,
+                completed,
+            },
+            Payload::Hi => Payload::Hi,
+            Payload::Bye => Payload::Bye,
+            Payload::Model(never) => match never {},
+        }
+    }
+}
+
+/// One message from one robot (or another node of the medium) to one other.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Message {
+pub struct Message<X = NoModel> {
     /// The emitter.
     pub from: RobotIndex,
     /// The receiver.
     pub to: RobotIndex,
     /// What it carries.
-    pub payload: Payload,
+    pub payload: Payload<X>,
 }
 
 /// The messages a topology wants sent, in order. A topology writes into it from its

@@ -86,8 +86,8 @@ struct Engine<M: Model> {
     /// G? is drawn per look (the per-look reading and a strategy with an Eq. 18-19 P_g).
     per_look_give_up: bool,
     topology: Box<dyn Topology>,
-    medium: Medium,
-    inbox: Vec<Message>,
+    medium: Medium<M::Msg>,
+    inbox: Vec<Message<M::Msg>>,
     /// The topology's link messages of one learning event, handed to the medium at once.
     outbox: Outbox,
     degree_sum: f64,

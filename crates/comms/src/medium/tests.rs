@@ -143,11 +143,12 @@ fn loss_zero_loses_none() {
 #[test]
 fn loss_outside_unit_interval_is_an_error_naming_comms_loss() {
     for loss in [-0.1, 1.5, f64::NAN] {
-        let e = Medium::new(3, &MediumParams { latency: 1, loss }, 0).expect_err("bad loss");
+        let e = Medium::<crate::NoModel>::new(3, &MediumParams { latency: 1, loss }, 0)
+            .expect_err("bad loss");
         assert!(e.to_string().contains("comms.loss"), "{e}");
     }
     assert!(
-        Medium::new(
+        Medium::<crate::NoModel>::new(
             3,
             &MediumParams {
                 latency: 1,

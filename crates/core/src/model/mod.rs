@@ -22,7 +22,7 @@ mod registry;
 pub use crate::observer::ModelView;
 pub use registry::{Factory, factory};
 
-use forage_comms::{CommsError, Medium, Message, Topology};
+use forage_comms::{CommsError, Medium, Message, ModelPayload, Topology};
 use forage_decision::{Strategy, StrategySpec, Task};
 
 use crate::arena::{Arena, Region};
@@ -90,6 +90,9 @@ pub struct Shares<'a> {
 /// One model over the engine. The engine is generic over it: no call of the step loop goes
 /// through a trait object or a downcast.
 pub trait Model: ModelView + Send + Sized + 'static {
+    /// The model's own messages (what the medium carries besides "updating" and the links).
+    type Msg: ModelPayload + Send;
+
     /// Checks that the strategy and the team are of this model and makes the model (before
     /// the arena and the team).
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError>;
@@ -121,25 +124,25 @@ pub trait Model: ModelView + Send + Sized + 'static {
         false
     }
     /// Before the control steps (the messages due are delivered).
-    fn before_controls(&mut self, _t: u64, _medium: &mut Medium) {}
+    fn before_controls(&mut self, _t: u64, _medium: &mut Medium<Self::Msg>) {}
     /// Robot `r` reads one message of its inbox that is not an "updating".
     fn robot_hears(
         &mut self,
         _r: &Robot,
-        _m: &Message,
+        _m: &Message<Self::Msg>,
         _t: u64,
-        _medium: &mut Medium,
+        _medium: &mut Medium<Self::Msg>,
         _topology: &dyn Topology,
     ) {
     }
     /// Robot `r`'s control step.
-    fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, _medium: &mut Medium) {
+    fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, _medium: &mut Medium<Self::Msg>) {
         cx.step(r);
     }
     /// After the physics step, the clock still at the step just simulated (`t`).
     fn after_physics(&mut self, _t: u64, _robots: &[Robot]) {}
     /// After the step, the clock advanced to `t`.
-    fn after_step(&mut self, _cx: AfterStep<'_>) {}
+    fn after_step(&mut self, _cx: AfterStep<'_, Self::Msg>) {}
     /// What the model adds to the summary's partition measures.
     fn shares(&self) -> Shares<'_> {
         Shares::default()
@@ -149,7 +152,7 @@ pub trait Model: ModelView + Send + Sized + 'static {
 }
 
 /// What a model's [`Model::after_step`] may read and change.
-pub struct AfterStep<'a> {
+pub struct AfterStep<'a, X> {
     /// The clock (steps simulated).
     pub t: u64,
     /// The robots.
@@ -159,7 +162,7 @@ pub struct AfterStep<'a> {
     /// The arena.
     pub arena: &'a Arena,
     /// The medium.
-    pub medium: &'a mut Medium,
+    pub medium: &'a mut Medium<X>,
     /// The communication structure.
     pub topology: &'a dyn Topology,
 }

@@ -6,6 +6,7 @@
 
 use std::any::Any;
 
+use forage_comms::NoModel;
 use forage_decision::{Strategy, Task};
 
 use super::{Controls, Model, ModelView, Setup, Shares};
@@ -54,6 +55,8 @@ impl ModelView for Partition {
 }
 
 impl Model for Partition {
+    type Msg = NoModel;
+
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError> {
         check_model(setup.scenario, setup.src, setup.strategy, setup.robots)?;
         Ok(Partition {

@@ -15,7 +15,7 @@ use forage_decision::allocation::{
 };
 use rand::Rng;
 
-use super::Allocation;
+use super::{Allocation, RoomMsg};
 use crate::arena::Region;
 use crate::robot::Robot;
 use crate::scenario::ROOMS;
@@ -176,15 +176,21 @@ impl Allocation {
     }
 
     /// A TAM-node message: D's answers.
-    pub(super) fn tam_hears(&mut self, room: usize, m: &Message, t: u64, medium: &mut Medium) {
+    pub(super) fn tam_hears(
+        &mut self,
+        room: usize,
+        m: &Message<RoomMsg>,
+        t: u64,
+        medium: &mut Medium<RoomMsg>,
+    ) {
         match m.payload {
-            Payload::Answer { positive: false } => {
+            Payload::Model(RoomMsg::Answer { positive: false }) => {
                 // "Negative": order another robot (each at most once per period).
                 self.refusals += 1;
                 self.tams_learning.flight_ended(m.from);
                 self.d_ask(room, 1, t, medium);
             }
-            Payload::Answer { positive: true } => {
+            Payload::Model(RoomMsg::Answer { positive: true }) => {
                 self.accepted += 1;
                 let tl = &mut self.tams_learning;
                 if let Some(&Some(to)) = tl.offered.get(m.from as usize) {
@@ -203,21 +209,21 @@ impl Allocation {
     pub fn robot_hears(
         &mut self,
         r: &Robot,
-        m: &Message,
+        m: &Message<RoomMsg>,
         t: u64,
-        medium: &mut Medium,
+        medium: &mut Medium<RoomMsg>,
         topology: &dyn Topology,
     ) {
         let i = r.id as usize;
         match m.payload {
-            Payload::Report {
+            Payload::Model(RoomMsg::Report {
                 origin,
                 period,
                 room,
                 estimate,
                 tam,
                 hops,
-            } => {
+            }) => {
                 let l = &mut self.learn[i];
                 if origin == r.id || !l.seen.insert((origin, period)) {
                     return;
@@ -232,18 +238,18 @@ impl Allocation {
                     }
                 }
                 if u32::from(hops) < self.params.decision.relay_hops {
-                    let payload = Payload::Report {
+                    let payload = Payload::Model(RoomMsg::Report {
                         origin,
                         period,
                         room,
                         estimate,
                         tam,
                         hops: hops.saturating_add(1),
-                    };
+                    });
                     medium.broadcast(t, r.id, topology, payload);
                 }
             }
-            Payload::Order { to } => {
+            Payload::Model(RoomMsg::Order { to }) => {
                 let positive = !r.carrying && self.travel[i].is_none();
                 if positive {
                     self.ordered[i] = Some(Region(u16::from(to)));
@@ -253,7 +259,7 @@ impl Allocation {
                     Message {
                         from: r.id,
                         to: m.from,
-                        payload: Payload::Answer { positive },
+                        payload: Payload::Model(RoomMsg::Answer { positive }),
                     },
                 );
             }
@@ -263,7 +269,7 @@ impl Allocation {
 
     /// D: the TAMs of `room` order `k` more robots of their roster (lowest ids first, each
     /// robot at most once per period) toward their order's room.
-    fn d_ask(&mut self, room: usize, k: u32, t: u64, medium: &mut Medium) {
+    fn d_ask(&mut self, room: usize, k: u32, t: u64, medium: &mut Medium<RoomMsg>) {
         let Some((to, _)) = self.tams_learning.orders[room] else {
             return;
         };
@@ -284,7 +290,7 @@ impl Allocation {
                     Message {
                         from: self.n + room as u32,
                         to: i as u32,
-                        payload: Payload::Order { to: to.0 as u8 },
+                        payload: Payload::Model(RoomMsg::Order { to: to.0 as u8 }),
                     },
                 );
                 left -= 1;
@@ -300,7 +306,7 @@ impl Allocation {
         period: u64,
         delivered: [u64; ROOMS],
         robots: &[Robot],
-        medium: &mut Medium,
+        medium: &mut Medium<RoomMsg>,
         topology: &dyn Topology,
     ) {
         let dp = self.params.decision.clone();
@@ -345,14 +351,14 @@ impl Allocation {
                         t,
                         r.id,
                         topology,
-                        Payload::Report {
+                        Payload::Model(RoomMsg::Report {
                             origin: r.id,
                             period: p32,
                             room: r.region.0 as u8,
                             estimate,
                             tam,
                             hops: 1,
-                        },
+                        }),
                     );
                 }
             }
@@ -470,7 +476,12 @@ impl Allocation {
     /// The `-s` variants: robots that arrived in a room this step say "bye" over all their
     /// links and "hi" to up to the structure's nominal degree robots of the new room, chosen at
     /// random (their own decision stream) from the TAMs' roster (MODEL.md §3.4).
-    pub(super) fn switch_links(&mut self, t: u64, medium: &mut Medium, topology: &dyn Topology) {
+    pub(super) fn switch_links(
+        &mut self,
+        t: u64,
+        medium: &mut Medium<RoomMsg>,
+        topology: &dyn Topology,
+    ) {
         for (robot, room) in std::mem::take(&mut self.arrived) {
             let mut old = Vec::new();
             topology.for_each_neighbour(robot, &mut |m| old.push(m));

@@ -14,6 +14,7 @@
 //! then the strategy decides.
 
 mod learn;
+pub mod messages;
 pub(crate) mod rooms;
 pub mod summary;
 mod travel;
@@ -43,6 +44,7 @@ use crate::scenario::{AllocationParams, ROOMS, Scenario};
 use crate::tam::Tams;
 
 pub use learn::{RobotLearning, TamLearning};
+pub use messages::RoomMsg;
 pub use summary::{AllocationSummary, PeriodRow};
 pub use travel::{Stage, Travel};
 
@@ -78,7 +80,7 @@ pub struct Allocation {
     pub(crate) travels: u64,
     pub(crate) failed_travels: u64,
     periods: Vec<PeriodRow>,
-    inbox: Vec<Message>,
+    inbox: Vec<Message<RoomMsg>>,
     /// What each robot has learned and heard.
     pub(crate) learn: Vec<learn::RobotLearning>,
     /// The TAMs' learning.
@@ -209,12 +211,12 @@ impl Allocation {
     }
 
     /// Before the control steps: the TAMs read their inboxes (Hi / Bye).
-    pub fn before_controls(&mut self, t: u64, medium: &mut Medium) {
+    pub fn before_controls(&mut self, t: u64, medium: &mut Medium<RoomMsg>) {
         for room in 0..ROOMS {
             medium.drain_inbox(self.n + room as u32, &mut self.inbox);
             for m in &self.inbox {
                 match m.payload {
-                    Payload::RoomHi { room } => {
+                    Payload::Model(RoomMsg::RoomHi { room }) => {
                         let k = usize::from(room);
                         self.tam_count[k] += 1;
                         self.tams_learning.flight_ended(m.from);
@@ -222,7 +224,7 @@ impl Allocation {
                             *x = true;
                         }
                     }
-                    Payload::RoomBye { room } => {
+                    Payload::Model(RoomMsg::RoomBye { room }) => {
                         let k = usize::from(room);
                         self.tam_count[k] -= 1;
                         self.tams_learning.heard_bye(m.from, k);
@@ -244,7 +246,7 @@ impl Allocation {
 
     /// Robot `r`'s control step: its travel if it is travelling (or may now set off), else
     /// its foraging step. Deliveries are counted for the room it is in.
-    pub fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium) {
+    pub fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium<RoomMsg>) {
         let i = r.id as usize;
         if self.travel[i].is_none()
             && let Some(to) = self.ordered[i]
@@ -287,7 +289,7 @@ impl Allocation {
         robots: &[Robot],
         tams: &mut Tams,
         arena: &Arena,
-        medium: &mut Medium,
+        medium: &mut Medium<RoomMsg>,
         topology: &dyn forage_comms::Topology,
     ) {
         self.produce(t, tams, arena);
@@ -324,11 +326,11 @@ impl Allocation {
         // TAM-Robot updating (the robots' payday): U_i and s_i (no s_i is learned yet in this
         // part of the model: NaN).
         for room in 0..ROOMS {
-            let payload = Payload::TamRobot {
+            let payload = Payload::Model(RoomMsg::TamRobot {
                 room: room as u8,
                 utility: self.period_delivered[room] as f64,
                 marginal: f64::NAN,
-            };
+            });
             for (i, &here) in self.roster[room].iter().enumerate() {
                 if here {
                     medium.send(
@@ -451,12 +453,12 @@ impl Allocation {
     }
 
     /// Sends a robot-TAM message from robot `from` to room `room`'s TAMs.
-    fn tell_tams(&self, medium: &mut Medium, t: u64, from: u32, room: Region, hi: bool) {
+    fn tell_tams(&self, medium: &mut Medium<RoomMsg>, t: u64, from: u32, room: Region, hi: bool) {
         let room8 = room.0 as u8;
         let payload = if hi {
-            Payload::RoomHi { room: room8 }
+            Payload::Model(RoomMsg::RoomHi { room: room8 })
         } else {
-            Payload::RoomBye { room: room8 }
+            Payload::Model(RoomMsg::RoomBye { room: room8 })
         };
         medium.send(
             t,
@@ -536,6 +538,8 @@ impl ModelView for AllocationModel {
 }
 
 impl Model for AllocationModel {
+    type Msg = RoomMsg;
+
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError> {
         let sc = setup.scenario;
         let kind = check_model(sc, setup.src, setup.strategy, setup.robots)?.ok_or_else(|| {
@@ -616,26 +620,26 @@ impl Model for AllocationModel {
         }
     }
 
-    fn before_controls(&mut self, t: u64, medium: &mut Medium) {
+    fn before_controls(&mut self, t: u64, medium: &mut Medium<RoomMsg>) {
         self.state.before_controls(t, medium);
     }
 
     fn robot_hears(
         &mut self,
         r: &Robot,
-        m: &Message,
+        m: &Message<RoomMsg>,
         t: u64,
-        medium: &mut Medium,
+        medium: &mut Medium<RoomMsg>,
         topology: &dyn Topology,
     ) {
         self.state.robot_hears(r, m, t, medium, topology);
     }
 
-    fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium) {
+    fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium<RoomMsg>) {
         self.state.step_robot(cx, r, medium);
     }
 
-    fn after_step(&mut self, cx: AfterStep<'_>) {
+    fn after_step(&mut self, cx: AfterStep<'_, RoomMsg>) {
         self.state
             .after_step(cx.t, cx.robots, cx.tams, cx.arena, cx.medium, cx.topology);
     }

@@ -8,12 +8,12 @@
 //! `allocation.hallway_timeout` steps of leaving the switch turns back (a failed travel) and
 //! returns to its room ("Hi" again if it had said "Bye").
 
-use forage_comms::Medium;
+use forage_comms::{Medium, Payload};
 use forage_decision::Task;
 use forage_physics::Vec2;
 use rand::Rng;
 
-use super::Allocation;
+use super::{Allocation, RoomMsg};
 use crate::arena::Region;
 use crate::robot::{Mode, Robot, StepCx};
 
@@ -105,7 +105,12 @@ impl Allocation {
     }
 
     /// One control step of a travelling robot.
-    pub(super) fn travel_step(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium) {
+    pub(super) fn travel_step(
+        &mut self,
+        cx: &mut StepCx<'_>,
+        r: &mut Robot,
+        medium: &mut Medium<RoomMsg>,
+    ) {
         let i = r.id as usize;
         let Some(mut tr) = self.travel[i] else {
             return;
@@ -163,7 +168,9 @@ impl Allocation {
                                     forage_comms::Message {
                                         from: r.id,
                                         to: self.n + u32::from(r.region.0),
-                                        payload: forage_comms::Payload::Answer { positive: false },
+                                        payload: Payload::Model(RoomMsg::Answer {
+                                            positive: false,
+                                        }),
                                     },
                                 );
                             }
@@ -233,7 +240,7 @@ impl Allocation {
         &mut self,
         cx: &mut StepCx<'_>,
         r: &mut Robot,
-        medium: &mut Medium,
+        medium: &mut Medium<RoomMsg>,
         tr: &mut Travel,
         pos: Vec2,
     ) {
@@ -325,7 +332,7 @@ impl Allocation {
                             forage_comms::Message {
                                 from: r.id,
                                 to: self.n + u32::from(room.0),
-                                payload: forage_comms::Payload::Answer { positive: false },
+                                payload: Payload::Model(RoomMsg::Answer { positive: false }),
                             },
                         );
                     }
