@@ -50,8 +50,8 @@ pub enum AllocationKind {
     SsS,
     /// `ss-tam-s`: `ss-tam` with switching links.
     SsTamS,
-    /// `p-s`: `p` with switching links.
-    PS,
+    /// `p-s`: `p` with switching links (`PSwitching`, not to be read as the task `Task::PS`).
+    PSwitching,
 }
 
 impl AllocationKind {
@@ -65,14 +65,14 @@ impl AllocationKind {
         AllocationKind::SsTam,
         AllocationKind::SsTamS,
         AllocationKind::P,
-        AllocationKind::PS,
+        AllocationKind::PSwitching,
     ];
 
     /// Whether robots re-draw their links on arrival in a room (the `-s` variants).
     pub fn switching(self) -> bool {
         matches!(
             self,
-            AllocationKind::SsS | AllocationKind::SsTamS | AllocationKind::PS
+            AllocationKind::SsS | AllocationKind::SsTamS | AllocationKind::PSwitching
         )
     }
 
@@ -81,7 +81,7 @@ impl AllocationKind {
         match self {
             AllocationKind::SsS => AllocationKind::Ss,
             AllocationKind::SsTamS => AllocationKind::SsTam,
-            AllocationKind::PS => AllocationKind::P,
+            AllocationKind::PSwitching => AllocationKind::P,
             k => k,
         }
     }
@@ -97,7 +97,7 @@ impl AllocationKind {
             AllocationKind::P => "p",
             AllocationKind::SsS => "ss-s",
             AllocationKind::SsTamS => "ss-tam-s",
-            AllocationKind::PS => "p-s",
+            AllocationKind::PSwitching => "p-s",
         }
     }
 

@@ -367,7 +367,7 @@ impl Allocation {
             | AllocationKind::P
             | AllocationKind::SsS
             | AllocationKind::SsTamS
-            | AllocationKind::PS => {}
+            | AllocationKind::PSwitching => {}
             AllocationKind::Move => {
                 if !period.is_multiple_of(u64::from(self.params.move_every)) {
                     return;

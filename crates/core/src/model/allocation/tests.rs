@@ -199,7 +199,7 @@ fn robots_and_objects_are_conserved_over_100000_crowded_steps() {
         (AllocationKind::SsTam, 100_000, 1),
         (AllocationKind::SsTamS, 100_000, 1),
         (AllocationKind::P, 100_000, 10),
-        (AllocationKind::PS, 100_000, 10),
+        (AllocationKind::PSwitching, 100_000, 10),
     ] {
         let steps_key = format!("steps={steps}");
         let mut ep = episode(
@@ -355,7 +355,7 @@ fn after_arrival_a_switching_robots_links_are_to_its_new_room_only() {
     for (topology, degree) in [("ring", 2usize), ("regular:3", 3), ("full", 15)] {
         let mut cfg = EpisodeConfig::new(
             scenario("allocation-small", &[]),
-            AllocationKind::PS,
+            AllocationKind::PSwitching,
             "constant-short",
             5,
         );
