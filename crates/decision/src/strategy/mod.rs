@@ -7,24 +7,22 @@ mod tests;
 mod always;
 mod greedy;
 mod kind;
-mod m_2011;
 mod m_2013;
 mod m_agu;
-mod m_sgu;
 mod never;
 mod oracle;
 mod spec;
+mod static_m;
 
 pub use always::Always;
 pub use greedy::Greedy;
 pub use kind::{StrategyKind, UnknownStrategy};
-pub use m_2011::M2011;
 pub use m_2013::M2013;
 pub use m_agu::MAgu;
-pub use m_sgu::MSgu;
 pub use never::Never;
 pub use oracle::Oracle;
 pub use spec::{StrategyFactory, StrategySpec};
+pub use static_m::StaticM;
 
 use crate::{CacheSide, DecisionParams, Estimates, Task};
 
@@ -84,9 +82,9 @@ pub fn build(kind: StrategyKind, params: &DecisionParams) -> Box<dyn Strategy> {
     match kind {
         StrategyKind::Always => Box::new(Always),
         StrategyKind::Never => Box::new(Never),
-        StrategyKind::M2011 => Box::new(M2011::new(params)),
+        StrategyKind::M2011 => Box::new(StaticM::m_2011(params)),
         StrategyKind::M2013 => Box::new(M2013::new(params)),
-        StrategyKind::MSgu => Box::new(MSgu::new(params)),
+        StrategyKind::MSgu => Box::new(StaticM::m_sgu(params)),
         StrategyKind::MAgu => Box::new(MAgu::new(params)),
         StrategyKind::Greedy => Box::new(Greedy::new(params)),
         StrategyKind::Oracle => Box::new(Oracle::new(params)),
