@@ -11,7 +11,7 @@ use forage_comms::{
     FilterFeed, LearningEvent, Medium, Message, Outbox, Payload, PnpSource, Topology, TopologySpec,
 };
 use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, Task};
-use forage_physics::{Contacts, PhysicsParams, Queries, RobotId, SubstepMode, Vec2, World};
+use forage_physics::{PhysicsParams, RobotId, Vec2, World};
 use rand::Rng;
 
 use crate::arena::Arena;
@@ -26,7 +26,6 @@ use crate::recorders::{
 };
 use crate::rng::{SimRng, stream, stream_rng};
 use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, levy_run_steps};
-use crate::scenario::{ContactsMode, PhysicsMode, QueriesMode};
 use crate::tam::Tams;
 
 pub(crate) mod outcome;
@@ -294,20 +293,10 @@ impl<M: Model> Engine<M> {
         let params = PhysicsParams {
             robot_radius: sc.robot.radius as f32,
             max_substep_travel: substep_travel,
-            mode: match sc.physics.mode {
-                PhysicsMode::Pipeline => SubstepMode::Pipeline,
-                PhysicsMode::Solver => SubstepMode::Solver,
-            },
+            mode: sc.physics.mode,
             substeps: PhysicsParams::substeps_for(speed, substep_travel),
-            contacts: match sc.physics.contacts {
-                ContactsMode::Rapier => Contacts::Rapier,
-                ContactsMode::Discs => Contacts::Discs,
-                ContactsMode::None => Contacts::None,
-            },
-            queries: match sc.physics.queries {
-                QueriesMode::Rapier => Queries::Rapier,
-                QueriesMode::Grid => Queries::Grid,
-            },
+            contacts: sc.physics.contacts,
+            queries: sc.physics.queries,
             robots_block_sight: sc.sensing.robots_block,
         };
         let mut world = World::new(&arena.walls, params, speed);

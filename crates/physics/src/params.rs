@@ -4,6 +4,11 @@ use rapier2d::prelude::IntegrationParameters;
 
 /// How a model step is split into physics substeps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum SubstepMode {
     /// One pipeline step per model step, with `substeps` rapier solver substeps
     /// (`num_solver_iterations`) and a prediction distance covering a whole step of approach.
@@ -16,6 +21,11 @@ pub enum SubstepMode {
 
 /// Who resolves robot-robot contacts (`physics.contacts`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Contacts {
     /// Rapier's pipeline steps every active robot and resolves all contacts (the reference).
     #[default]
@@ -31,6 +41,11 @@ pub enum Contacts {
 
 /// Which structures answer the sensing queries (`physics.queries`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Queries {
     /// Rapier's BVH query pipeline over the colliders (the reference; needs
     /// [`Contacts::Rapier`], since the BVH moves with rapier's step).

@@ -19,6 +19,8 @@ pub use builtin::{BUILTIN, builtin_names, resolve};
 pub use calibration::{CalibrationRow, CalibrationTarget};
 pub use forage_comms::{GamaParams, MediumParams, TopologySpec};
 pub use forage_decision::DecisionParams;
+/// The physics modes, as the physics crate defines them (its `serde` feature names them).
+pub use forage_physics::{Contacts, Queries, SubstepMode};
 
 /// One whole experiment set-up.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -314,7 +316,7 @@ pub struct PhysicsSettings {
     pub max_substep_travel: f64,
     /// `solver`: one collision pass per model step and rapier's solver substeps;
     /// `pipeline`: a whole rapier pipeline step per substep (the fidelity reference).
-    pub mode: PhysicsMode,
+    pub mode: SubstepMode,
     /// Robots inside a TAM: `parked` (out of the physics world: no per-step cost) or `bodies`
     /// (they stay as bodies standing at the entrance spot: the fidelity reference).
     pub tam_robots: BodyMode,
@@ -324,35 +326,10 @@ pub struct PhysicsSettings {
     /// Who resolves robot-robot contacts: `rapier` (the reference), `discs` (forage's own
     /// solver: only robots that can touch something this step do solver work) or `none`
     /// (robots pass through one another; walls still stop them: the NetLogo-like reference).
-    pub contacts: ContactsMode,
+    pub contacts: Contacts,
     /// Which structures answer the sensing queries: `rapier` (its BVH, the reference; needs
     /// `contacts = "rapier"`) or `grid` (a uniform robot grid and analytic walls).
-    pub queries: QueriesMode,
-}
-
-/// Who resolves robot-robot contacts (`physics.contacts`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ContactsMode {
-    /// Rapier's pipeline steps every active robot (the reference).
-    Rapier,
-    /// forage's own frictionless-disc solver, paid only where contacts can happen (the
-    /// default: tests/fidelity_shortcuts.rs).
-    #[default]
-    Discs,
-    /// No robot-robot contacts; walls still stop robots.
-    None,
-}
-
-/// Which structures answer the sensing queries (`physics.queries`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum QueriesMode {
-    /// Rapier's BVH (the reference).
-    Rapier,
-    /// A uniform grid of robots and analytic axis-aligned walls (the default).
-    #[default]
-    Grid,
+    pub queries: Queries,
 }
 
 /// What blocks a robot's view (`sensing`).
@@ -367,17 +344,6 @@ impl Default for SensingSettings {
     fn default() -> Self {
         SensingSettings { robots_block: true }
     }
-}
-
-/// How the substeps of one model step are run (`physics.mode`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PhysicsMode {
-    /// Rapier's solver substeps within one collision pass (the default).
-    #[default]
-    Solver,
-    /// A whole pipeline step per substep (the fidelity reference).
-    Pipeline,
 }
 
 /// Whether robots that cannot touch anyone (inside a TAM, on the path) stay in the physics
@@ -396,11 +362,11 @@ impl Default for PhysicsSettings {
     fn default() -> Self {
         PhysicsSettings {
             max_substep_travel: 0.005,
-            mode: PhysicsMode::Solver,
+            mode: SubstepMode::Solver,
             tam_robots: BodyMode::Parked,
             path_robots: BodyMode::Parked,
-            contacts: ContactsMode::Discs,
-            queries: QueriesMode::Grid,
+            contacts: Contacts::Discs,
+            queries: Queries::Grid,
         }
     }
 }

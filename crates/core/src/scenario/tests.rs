@@ -77,7 +77,7 @@ fn physics_modes_are_typed_and_a_bad_override_names_its_key() {
         ],
     )
     .expect("scenario");
-    assert_eq!(sc.physics.mode, PhysicsMode::Pipeline);
+    assert_eq!(sc.physics.mode, SubstepMode::Pipeline);
     assert_eq!(sc.physics.tam_robots, BodyMode::Bodies);
     assert_eq!(sc.physics.path_robots, BodyMode::Parked);
     for (set, key) in [

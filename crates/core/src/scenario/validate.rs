@@ -2,7 +2,7 @@
 
 use forage_decision::StrategySpec;
 
-use super::{CalibrationTarget, ContactsMode, ModelKind, QueriesMode, Scenario};
+use super::{CalibrationTarget, Contacts, ModelKind, Queries, Scenario};
 use crate::challenge::BUILTIN_CHALLENGES;
 use crate::error::CoreError;
 
@@ -204,9 +204,7 @@ impl Scenario {
             1e-4,
             0.05,
         )?;
-        if self.physics.queries == QueriesMode::Rapier
-            && self.physics.contacts != ContactsMode::Rapier
-        {
+        if self.physics.queries == Queries::Rapier && self.physics.contacts != Contacts::Rapier {
             return Err(CoreError::scenario(
                 source,
                 "physics.queries",
