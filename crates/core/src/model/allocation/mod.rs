@@ -1,5 +1,5 @@
 //! The task-allocation model (MODEL.md §3) on the shared engine: the episode keeps the world,
-//! the arena (three rooms, built by `arena::rooms`), the TAMs, the robots and their foraging
+//! the arena (three rooms, built by `rooms.rs`), the TAMs, the robots and their foraging
 //! controller (`Cycle::Direct`: pick, then drop in a nest of the same room), the medium and
 //! the topology; this module adds what the second model has and the first has not:
 //! production (§3.2), the periods and the TAMs' bookkeeping from "Hi" / "Bye" (§3.3), the
@@ -14,80 +14,43 @@
 //! then the strategy decides.
 
 mod learn;
+pub mod messages;
+pub(crate) mod rooms;
+pub mod summary;
 mod travel;
 
 #[cfg(test)]
 mod tests;
 
-use forage_comms::{Medium, Message, Payload};
-use forage_decision::AllocationKind;
+use std::any::Any;
+
+use forage_comms::{CommsError, Medium, Message, Payload, Topology};
+use forage_decision::{AllocationKind, Strategy, Task};
 use forage_physics::RobotId;
 use rand::Rng;
-use serde::Serialize;
 
+use super::{AfterStep, Controls, Model, ModelView, Placed, Setup};
 use crate::arena::{Arena, Region};
+use crate::challenge::Schedule;
+use crate::episode::{Episode, EpisodeResult};
+use crate::error::CoreError;
+use crate::frame::FrameRooms;
+use crate::measures::RoomsRow;
+use crate::observer::StepView;
 use crate::rng::SimRng;
-use crate::robot::{Mode, Robot, StepCx};
-use crate::scenario::{AllocationParams, ROOMS};
+use crate::robot::{Cycle, Mode, Robot, StepCx};
+use crate::scenario::validate::check_model;
+use crate::scenario::{AllocationParams, ROOMS, Scenario};
 use crate::tam::Tams;
 
 pub use learn::{RobotLearning, TamLearning};
+pub use messages::RoomMsg;
+pub use summary::{AllocationSummary, PeriodRow};
 pub use travel::{Stage, Travel};
 
 /// Eq. 7's EMA on a defined estimate (t_hat starts defined).
 fn learn_ema(prev: f64, x: f64, rate: f64) -> f64 {
     forage_decision::allocation::ema(Some(prev), x, rate)
-}
-
-/// One closed period (MODEL.md §3.3, §3.5).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PeriodRow {
-    /// Period number, from 1.
-    pub period: u64,
-    /// Its last step (1000 k).
-    pub end_step: u64,
-    /// U_i: objects delivered in each room during the period.
-    pub delivered: [u64; ROOMS],
-    /// Robots in each room at the period end (their floor; robots in a hallway not counted).
-    pub robots: [u32; ROOMS],
-    /// Robots in each room as the TAMs count them from Hi / Bye.
-    pub tam_robots: [i64; ROOMS],
-    /// Robots in a hallway (or at a door) at the period end.
-    pub in_hallways: u32,
-    /// Objects produced in each room during the period.
-    pub produced: [u64; ROOMS],
-    /// Each room's marginal utility s_i as its TAMs learned it at the period end (`None`
-    /// under `stay` and `move`, which learn nothing).
-    pub marginal: Option<[f64; ROOMS]>,
-}
-
-/// What an allocation episode adds to the summary.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
-pub struct AllocationSummary {
-    /// The rooms' names.
-    pub rooms: Vec<String>,
-    /// The rooms' production rates, percent.
-    pub rates: Vec<u32>,
-    /// Objects delivered in each room.
-    pub delivered_per_room: Vec<u64>,
-    /// Completed travels (arrivals in another room).
-    pub travels: u64,
-    /// Travels that turned back in a hallway (`allocation.hallway_timeout`).
-    pub failed_travels: u64,
-    /// Door searches given up (Eq. 13; the learning strategies).
-    pub door_give_ups: u64,
-    /// D: orders to leave the TAMs sent.
-    pub orders: u64,
-    /// D: orders accepted ("Positive").
-    pub accepted: u64,
-    /// D: orders refused ("Negative": carrying, or the door given up).
-    pub refusals: u64,
-    /// Objects produced (sources start full: their first objects are not counted).
-    pub produced: u64,
-    /// Robots in each room at the end.
-    pub final_robots: Vec<u32>,
-    /// Every closed period.
-    pub periods: Vec<PeriodRow>,
 }
 
 /// The allocation model's state in one episode.
@@ -117,7 +80,7 @@ pub struct Allocation {
     pub(crate) travels: u64,
     pub(crate) failed_travels: u64,
     periods: Vec<PeriodRow>,
-    inbox: Vec<Message>,
+    inbox: Vec<Message<RoomMsg>>,
     /// What each robot has learned and heard.
     pub(crate) learn: Vec<learn::RobotLearning>,
     /// The TAMs' learning.
@@ -248,12 +211,12 @@ impl Allocation {
     }
 
     /// Before the control steps: the TAMs read their inboxes (Hi / Bye).
-    pub fn before_controls(&mut self, t: u64, medium: &mut Medium) {
+    pub fn before_controls(&mut self, t: u64, medium: &mut Medium<RoomMsg>) {
         for room in 0..ROOMS {
             medium.drain_inbox(self.n + room as u32, &mut self.inbox);
             for m in &self.inbox {
                 match m.payload {
-                    Payload::RoomHi { room } => {
+                    Payload::Model(RoomMsg::RoomHi { room }) => {
                         let k = usize::from(room);
                         self.tam_count[k] += 1;
                         self.tams_learning.flight_ended(m.from);
@@ -261,7 +224,7 @@ impl Allocation {
                             *x = true;
                         }
                     }
-                    Payload::RoomBye { room } => {
+                    Payload::Model(RoomMsg::RoomBye { room }) => {
                         let k = usize::from(room);
                         self.tam_count[k] -= 1;
                         self.tams_learning.heard_bye(m.from, k);
@@ -283,7 +246,7 @@ impl Allocation {
 
     /// Robot `r`'s control step: its travel if it is travelling (or may now set off), else
     /// its foraging step. Deliveries are counted for the room it is in.
-    pub fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium) {
+    pub fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium<RoomMsg>) {
         let i = r.id as usize;
         if self.travel[i].is_none()
             && let Some(to) = self.ordered[i]
@@ -326,7 +289,7 @@ impl Allocation {
         robots: &[Robot],
         tams: &mut Tams,
         arena: &Arena,
-        medium: &mut Medium,
+        medium: &mut Medium<RoomMsg>,
         topology: &dyn forage_comms::Topology,
     ) {
         self.produce(t, tams, arena);
@@ -363,11 +326,11 @@ impl Allocation {
         // TAM-Robot updating (the robots' payday): U_i and s_i (no s_i is learned yet in this
         // part of the model: NaN).
         for room in 0..ROOMS {
-            let payload = Payload::TamRobot {
+            let payload = Payload::Model(RoomMsg::TamRobot {
                 room: room as u8,
                 utility: self.period_delivered[room] as f64,
                 marginal: f64::NAN,
-            };
+            });
             for (i, &here) in self.roster[room].iter().enumerate() {
                 if here {
                     medium.send(
@@ -404,7 +367,7 @@ impl Allocation {
             | AllocationKind::P
             | AllocationKind::SsS
             | AllocationKind::SsTamS
-            | AllocationKind::PS => {}
+            | AllocationKind::PSwitching => {}
             AllocationKind::Move => {
                 if !period.is_multiple_of(u64::from(self.params.move_every)) {
                     return;
@@ -490,12 +453,12 @@ impl Allocation {
     }
 
     /// Sends a robot-TAM message from robot `from` to room `room`'s TAMs.
-    fn tell_tams(&self, medium: &mut Medium, t: u64, from: u32, room: Region, hi: bool) {
+    fn tell_tams(&self, medium: &mut Medium<RoomMsg>, t: u64, from: u32, room: Region, hi: bool) {
         let room8 = room.0 as u8;
         let payload = if hi {
-            Payload::RoomHi { room: room8 }
+            Payload::Model(RoomMsg::RoomHi { room: room8 })
         } else {
-            Payload::RoomBye { room: room8 }
+            Payload::Model(RoomMsg::RoomBye { room: room8 })
         };
         medium.send(
             t,
@@ -520,5 +483,187 @@ impl Allocation {
     /// Robot `id`'s physics handle.
     fn body(id: u32) -> RobotId {
         RobotId(id)
+    }
+}
+
+/// The task-allocation model over the engine: its strategy and its state.
+#[derive(Clone, Debug)]
+pub struct AllocationModel {
+    kind: AllocationKind,
+    /// The model's state (made again once the team is placed).
+    pub(crate) state: Box<Allocation>,
+}
+
+impl ModelView for AllocationModel {
+    fn name(&self) -> &'static str {
+        "allocation"
+    }
+
+    fn rooms_row(&self, view: &StepView<'_>) -> Option<RoomsRow> {
+        let al = &self.state;
+        let mut full_sources = [0u32; ROOMS];
+        for (s, &e) in view.tams.sources.iter().zip(&view.arena.sources) {
+            if !s.empty {
+                full_sources[view.arena.elements[e].region.index()] += 1;
+            }
+        }
+        let robots = al.true_counts(view.robots);
+        Some(RoomsRow {
+            robots,
+            tam_robots: al.tam_counts(),
+            in_hallways: view.robots.len() as u32 - robots.iter().sum::<u32>(),
+            full_sources,
+        })
+    }
+
+    fn frame_rooms(&self, view: &StepView<'_>) -> Option<FrameRooms> {
+        let al = &self.state;
+        Some(FrameRooms {
+            counts: self.rooms_row(view)?,
+            robot_room: view.robots.iter().map(|r| r.region.0 as u8).collect(),
+            travel: (0..view.robots.len())
+                .map(|i| al.travel_of(i).map_or("", |t| t.stage_name()).to_string())
+                .collect(),
+            door_holder: al.door_holders().to_vec(),
+        })
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl Model for AllocationModel {
+    type Msg = RoomMsg;
+
+    fn new(setup: &Setup<'_>) -> Result<Self, CoreError> {
+        let sc = setup.scenario;
+        let kind = check_model(sc, setup.src, setup.strategy, setup.robots)?.ok_or_else(|| {
+            CoreError::option(
+                "strategy",
+                format!(
+                    "= {} is not a task-allocation strategy",
+                    setup.strategy.name()
+                ),
+                AllocationKind::ALL.map(|k| k.name().to_string()).into(),
+            )
+        })?;
+        let state = Box::new(Allocation::new(
+            kind,
+            &sc.allocation,
+            &[],
+            0,
+            setup.seed,
+            u64::from(sc.comms.latency),
+            0.0,
+        ));
+        Ok(AllocationModel { kind, state })
+    }
+
+    fn arena(scenario: &Scenario, _n: u32) -> Result<Arena, CoreError> {
+        Ok(rooms::build(scenario))
+    }
+
+    fn start_region(&self, sc: &Scenario, _n: u32, i: u32) -> Region {
+        Allocation::start_room(&sc.allocation.start, i)
+    }
+
+    fn first_task(&self, _region: Region, _strategy: &dyn Strategy) -> Task {
+        Task::PS
+    }
+
+    fn finite_sources(&self) -> bool {
+        true
+    }
+
+    fn topology(&self, base: Box<dyn Topology>) -> Result<Box<dyn Topology>, CommsError> {
+        // The `-s` strategies: the structure's links change on arrival.
+        if self.kind.switching() {
+            Ok(Box::new(forage_comms::Switching::from_base(base.as_ref())?))
+        } else {
+            Ok(base)
+        }
+    }
+
+    fn extra_nodes(&self) -> usize {
+        Allocation::TAM_NODES
+    }
+
+    fn placed(&mut self, p: &Placed<'_>) {
+        let sc = p.scenario;
+        let rooms: Vec<Region> = p.robots.iter().map(|r| r.region).collect();
+        let mut al = Box::new(Allocation::new(
+            self.kind,
+            &sc.allocation,
+            &rooms,
+            p.arena.doors.len(),
+            p.seed,
+            u64::from(sc.comms.latency),
+            forage_decision::allocation::initial_door_t_hat(
+                sc.delays.source as f64,
+                sc.delays.nest as f64,
+            ),
+        ));
+        al.set_nominal_degree(p.nominal_degree);
+        self.state = al;
+    }
+
+    fn controls(&self, _schedule: &Schedule, _t: u64, _per_look: bool) -> Controls {
+        Controls {
+            cycle: Cycle::Direct,
+            cache_delay: 0,
+            per_look_give_up: false,
+        }
+    }
+
+    fn before_controls(&mut self, t: u64, medium: &mut Medium<RoomMsg>) {
+        self.state.before_controls(t, medium);
+    }
+
+    fn robot_hears(
+        &mut self,
+        r: &Robot,
+        m: &Message<RoomMsg>,
+        t: u64,
+        medium: &mut Medium<RoomMsg>,
+        topology: &dyn Topology,
+    ) {
+        self.state.robot_hears(r, m, t, medium, topology);
+    }
+
+    fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium<RoomMsg>) {
+        self.state.step_robot(cx, r, medium);
+    }
+
+    fn after_step(&mut self, cx: AfterStep<'_, RoomMsg>) {
+        self.state
+            .after_step(cx.t, cx.robots, cx.tams, cx.arena, cx.medium, cx.topology);
+    }
+
+    fn complete(&self, result: &mut EpisodeResult, arena: &Arena, robots: &[Robot]) {
+        result.allocation = Some(self.state.summary(arena, robots));
+    }
+}
+
+impl Episode {
+    /// The task-allocation model's state (`None` for another model).
+    pub fn allocation(&self) -> Option<&Allocation> {
+        self.model()
+            .as_any()
+            .downcast_ref::<AllocationModel>()
+            .map(|m| &*m.state)
+    }
+
+    /// The task-allocation model's state, to change (tests).
+    #[cfg(test)]
+    pub(crate) fn allocation_mut(&mut self) -> Option<&mut Allocation> {
+        self.model_mut()
+            .as_any_mut()
+            .downcast_mut::<AllocationModel>()
+            .map(|m| &mut *m.state)
     }
 }
