@@ -37,27 +37,7 @@ fn refused(path: &Path, message: impl Into<String>) -> LabError {
 
 /// What kind of file `meta` is, in words, when it is not a regular file.
 fn not_regular(meta: &std::fs::Metadata) -> Option<&'static str> {
-    let t = meta.file_type();
-    if t.is_file() {
-        return None;
-    }
-    if t.is_dir() {
-        return Some("a folder");
-    }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt as _;
-        if t.is_char_device() || t.is_block_device() {
-            return Some("a device");
-        }
-        if t.is_fifo() {
-            return Some("a named pipe");
-        }
-        if t.is_socket() {
-            return Some("a socket");
-        }
-    }
-    Some("not a regular file")
+    forage_core::files::kind_of(meta)
 }
 
 /// Where a result file given as `path` is written: `path` itself, or the file a symlink

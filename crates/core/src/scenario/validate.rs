@@ -38,20 +38,14 @@ impl Checker<'_> {
     }
     /// A step count or interval: at most `crate::limits::MAX_STEPS`, and at least `lo`.
     fn steps(&self, key: &str, v: u64, lo: u64) -> Result<(), CoreError> {
-        let hi = crate::limits::MAX_STEPS;
-        if (lo..=hi).contains(&v) {
-            Ok(())
-        } else {
-            Err(CoreError::scenario(
-                self.source,
-                key,
-                format!("= {v} is outside the allowed range"),
-                vec![format!("an integer in [{lo}, {hi}] (steps)")],
-            ))
-        }
+        self.whole(key, v, lo, crate::limits::MAX_STEPS, " (steps)")
     }
     /// A count of things in `[lo, hi]`.
     fn count(&self, key: &str, v: u64, lo: u64, hi: u64) -> Result<(), CoreError> {
+        self.whole(key, v, lo, hi, "")
+    }
+    /// A whole number in `[lo, hi]`; `unit` follows the allowed range in the refusal.
+    fn whole(&self, key: &str, v: u64, lo: u64, hi: u64, unit: &str) -> Result<(), CoreError> {
         if (lo..=hi).contains(&v) {
             Ok(())
         } else {
@@ -59,7 +53,7 @@ impl Checker<'_> {
                 self.source,
                 key,
                 format!("= {v} is outside the allowed range"),
-                vec![format!("an integer in [{lo}, {hi}]")],
+                vec![format!("an integer in [{lo}, {hi}]{unit}")],
             ))
         }
     }
