@@ -47,17 +47,17 @@ pub struct RunArgs {
     /// Write a time series CSV here.
     #[arg(long)]
     timeseries: Option<PathBuf>,
-    /// Time-series row interval in steps.
-    #[arg(long, default_value_t = 100)]
-    every: u64,
+    /// Time-series row interval in steps (with --timeseries or --mcap) [default: 100].
+    #[arg(long)]
+    every: Option<u64>,
     /// Write an MCAP recording here: the arena, a frame every --record-every steps (poses,
     /// tasks, sub-states, loads, degrees, caches), the learning events (of --trace-robots)
     /// and the time series (every --every steps), with the scenario and the summary.
     #[arg(long)]
     mcap: Option<PathBuf>,
-    /// Frame interval of --mcap in steps.
-    #[arg(long, default_value_t = 10)]
-    record_every: u64,
+    /// Frame interval of --mcap in steps [default: 10].
+    #[arg(long)]
+    record_every: Option<u64>,
     /// Override a scenario value, e.g. --set robot.speed=0.02 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
@@ -65,6 +65,33 @@ pub struct RunArgs {
 
 /// Runs `run`.
 pub fn run(a: RunArgs) -> anyhow::Result<()> {
+    // A flag that shapes an output nobody asked for would be silently ignored: refused.
+    let (series, trace, mcap) = (
+        a.timeseries.is_some(),
+        a.robot_trace.is_some(),
+        a.mcap.is_some(),
+    );
+    for (flag, given, used, needs) in [
+        (
+            "--every",
+            a.every.is_some(),
+            series || mcap,
+            "--timeseries or --mcap",
+        ),
+        ("--record-every", a.record_every.is_some(), mcap, "--mcap"),
+        (
+            "--trace-robots",
+            !a.trace_robots.is_empty(),
+            trace || mcap,
+            "--robot-trace or --mcap",
+        ),
+    ] {
+        if given && !used {
+            anyhow::bail!("{flag}: has no effect without {needs}; give one, or leave {flag} out");
+        }
+    }
+    let every = a.every.unwrap_or(100);
+    let record_every = a.record_every.unwrap_or(10);
     let options = RunOptions {
         scenario: a.scenario.clone(),
         set: a.set.clone(),
@@ -76,14 +103,14 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         topology: a.topology.clone(),
         // Both are checked even when unused (a flag's value must be valid); what is recorded
         // is set below.
-        timeseries_every: Some(a.every),
+        timeseries_every: Some(every),
         robot_trace: (a.robot_trace.is_some() || a.mcap.is_some()).then(|| a.trace_robots.clone()),
-        record_every: Some(a.record_every),
+        record_every: Some(record_every),
     };
     // A refused option or scenario value is rendered in the CLI's words by `main`.
     let mut cfg = options.build()?;
-    cfg.timeseries_every = (a.timeseries.is_some() || a.mcap.is_some()).then_some(a.every);
-    cfg.record_every = a.mcap.is_some().then_some(a.record_every);
+    cfg.timeseries_every = (series || mcap).then_some(every);
+    cfg.record_every = mcap.then_some(record_every);
     let outputs: Vec<(&str, &std::path::Path)> = [
         ("--timeseries", &a.timeseries),
         ("--robot-trace", &a.robot_trace),

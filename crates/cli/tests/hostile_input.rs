@@ -1186,6 +1186,21 @@ fn class10_inputs_without_effect_are_refused() {
         &["run", "--set", "allocation.period=500"],
         &["--set allocation.period=500", "no effect"],
     );
+    refused(
+        &dir,
+        &["run", "--every", "50"],
+        &["--every", "no effect without --timeseries or --mcap"],
+    );
+    refused(
+        &dir,
+        &["run", "--record-every", "5", "--timeseries", "t.csv"],
+        &["--record-every", "no effect without --mcap"],
+    );
+    refused(
+        &dir,
+        &["run", "--trace-robots", "1"],
+        &["--trace-robots", "no effect"],
+    );
 }
 
 /// Class 2: several resumes of one folder at once, 20 times (a lock of a dead process, an

@@ -63,7 +63,9 @@ ALLOC = dict(scenario="allocation-small", strategies=["d", "p"], topologies=["ri
 
 
 def _interrupt(folder, keep):
-    """A finished allocation folder put back to `keep` episodes done, the next one torn."""
+    """A finished allocation folder put back to `keep` episodes done, the next one torn (each
+    kept row's digest is on disk before it, as after a kill)."""
+    (folder / "digests.csv").rename(folder / "digests.partial.csv")
     for done, partial in (("episodes.csv", "episodes.partial.csv"),
                           ("timings.csv", "timings.partial.csv")):
         lines = (folder / done).read_text().splitlines()

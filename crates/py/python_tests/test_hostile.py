@@ -427,3 +427,16 @@ def test_fuzz_plot_junk_gives_figures_or_forage_errors(room, small_sweep):
             except BaseException as e:  # noqa: BLE001
                 pytest.fail(f"{label}: {type(e).__module__}.{type(e).__name__}: {e}")
     assert refusals > 75, refusals
+
+
+def test_a_pipe_in_place_of_a_sweep_file_is_refused_not_read(tmp_path):
+    import forage.plot
+
+    out = tmp_path / "p"
+    forage.sweep(strategies=["greedy"], topologies=["none"], robots=[3], challenges=["step-down"],
+                 reps=1, steps=100, out=str(out), bootstrap=10)
+    (out / "episodes.csv").unlink()
+    os.mkfifo(out / "episodes.csv")
+    with pytest.raises(forage.ForageError) as e:
+        forage.plot.delivered(str(out))
+    assert "named pipe" in str(e.value) and "\n" not in str(e.value)

@@ -259,3 +259,29 @@ def sweep_folder(out: Optional[str], prefix: str) -> Iterator[str]:
         return
     with tempfile.TemporaryDirectory(prefix=prefix) as tmp:
         yield os.path.join(tmp, "sweep")
+
+
+#: The size cap of a table forage reads back (as forage_core::files::TABLE_CAP: 1 GiB).
+TABLE_CAP = 1 << 30
+
+
+def regular_file(key: str, path: str, cap: int = TABLE_CAP) -> str:
+    """`path`, if it is a regular file (links followed) of at most `cap` bytes: a named pipe
+    or a device in a sweep folder would block a read forever or feed it without end."""
+    import stat
+
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise ForageError(f"{key}: {path}: cannot read: {e.strerror}", key,
+                          ["a regular file"]) from None
+    if not stat.S_ISREG(st.st_mode):
+        kind = ("a folder" if stat.S_ISDIR(st.st_mode) else "a named pipe"
+                if stat.S_ISFIFO(st.st_mode) else "a device"
+                if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode) else "not a regular file")
+        raise ForageError(f"{key}: {path}: is {kind}; forage reads only regular files", key,
+                          ["a regular file"])
+    if st.st_size > cap:
+        raise ForageError(f"{key}: {path}: is {st.st_size} bytes long; at most {cap} are read",
+                          key, [f"a file of at most {cap} bytes"])
+    return path

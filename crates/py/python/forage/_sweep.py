@@ -125,9 +125,10 @@ def _spec(scenario, strategies, topologies, robots, challenges, reps, steps, see
     }
 
 
-def _read_csv(path: str):
+def _read_csv(path: str, key: str = "out"):
     import pandas as pd
 
+    _args.regular_file(key, path)
     # Keep every field as written (readaptation_steps is text; numbers stay numbers).
     return pd.read_csv(path, dtype={"readaptation_steps": str}, keep_default_na=False)
 
@@ -226,7 +227,7 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
         r = _native.sweep_run(spec, folder, bool(resume), jobs, executor, every,
                               bool(progress), command, bootstrap, points)
         episodes = _read_csv(os.path.join(folder, "episodes.csv"))
-        table = pd.read_csv(os.path.join(folder, "borda.csv"))
+        table = pd.read_csv(_args.regular_file("out", os.path.join(folder, "borda.csv")))
         grid_saved = _native.grid_of(folder)["grid"]
     timeseries = None
     if every is not None:

@@ -74,7 +74,7 @@ def _episodes(source: Source):
         if not os.path.exists(path):
             raise ForageError(f"source: {folder} holds no episodes.csv (a finished sweep folder)",
                               "source", ["a finished sweep folder", "a Sweep", "Episodes"])
-        return _read_csv(path)
+        return _read_csv(path, "source")
     eps = _episode_list(source)
     rows = []
     for e in eps:
@@ -306,7 +306,7 @@ def _borda_table(source: Source):
         if not os.path.exists(path):
             raise ForageError(f"source: {folder} holds no borda.csv (a finished, ranked sweep)",
                               "source", ["a finished sweep folder"])
-        return pd.read_csv(path)
+        return pd.read_csv(_args.regular_file("source", path))
     if isinstance(source, pd.DataFrame):
         return source
     # Episodes: rank their structures, cells by challenge and team size, per strategy.

@@ -17,7 +17,7 @@ import sys
 import time
 from typing import List, Optional, Sequence, Tuple
 
-from . import plot
+from . import _args, plot
 
 FIGURES: List[Tuple[str, str, str]] = [
     ("partitioning", "Share of robots partitioning over time per strategy, the long cache "
@@ -60,6 +60,7 @@ figure{{margin:1.5em 0}}pre{{background:#f6f6f6;padding:1em;overflow:auto}}</sty
 def _read(path: str) -> str:
     if not os.path.exists(path):
         return ""
+    _args.regular_file("sweep_dir", path)
     with open(path, encoding="utf-8") as fh:
         return fh.read()
 
