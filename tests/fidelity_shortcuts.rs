@@ -304,12 +304,10 @@ fn the_disc_solver_agrees_with_rapier_contacts_in_the_rooms() {
     let measures: [(&str, Measure); 3] = [
         ("delivered", |r| r.summary.delivered as f64),
         ("travels", |r| {
-            r.allocation.as_ref().map_or(0.0, |a| a.travels as f64)
+            r.allocation().map_or(0.0, |a| a.travels as f64)
         }),
         ("failed_travels", |r| {
-            r.allocation
-                .as_ref()
-                .map_or(0.0, |a| a.failed_travels as f64)
+            r.allocation().map_or(0.0, |a| a.failed_travels as f64)
         }),
     ];
     agree_on(&with, &without, "disc solver in the rooms", &measures);

@@ -281,10 +281,10 @@ fn the_allocation_golden_digest_with_1_and_2_threads() {
     for (x, y) in one.iter().zip(&two) {
         assert_eq!(x.trace_digest, y.trace_digest);
         assert_eq!(x.counters, y.counters);
-        assert_eq!(x.allocation, y.allocation);
+        assert_eq!(x.allocation(), y.allocation());
     }
     assert_ne!(one[0].trace_digest, one[1].trace_digest, "seeds differ");
-    let travels = one[0].allocation.as_ref().map_or(0, |a| a.travels);
+    let travels = one[0].allocation().map_or(0, |a| a.travels);
     assert!(travels > 0, "the move strategy moved robots");
     assert_eq!(
         one[0].trace_digest,
@@ -335,7 +335,7 @@ fn the_allocation_strategies_golden_digests() {
         let one = run_all(vec![cfg.clone(), cfg.clone()], 1).expect("one thread");
         let two = run_all(vec![cfg.clone(), cfg], 2).expect("two threads");
         assert_eq!(one[0].trace_digest, two[1].trace_digest, "{name}");
-        assert_eq!(one[0].allocation, two[0].allocation, "{name}");
+        assert_eq!(one[0].allocation(), two[0].allocation(), "{name}");
         assert_eq!(one[0].trace_digest, Some(golden), "{name} golden digest");
     }
 }
@@ -370,7 +370,7 @@ fn the_d_orders_in_flight_golden_digest() {
     let one = run_all(vec![cfg.clone(), d_config("ignored")], 1).expect("one thread");
     let two = run_all(vec![d_config("ignored"), cfg], 2).expect("two threads");
     assert_eq!(one[0].trace_digest, two[1].trace_digest);
-    assert_eq!(one[0].allocation, two[1].allocation);
+    assert_eq!(one[0].allocation(), two[1].allocation());
     assert_ne!(
         one[0].trace_digest, one[1].trace_digest,
         "the key is in effect"

@@ -33,7 +33,7 @@ pub struct AllocationSweep {
 /// left to the partition sweep, which reports it).
 pub fn is_allocation(name: &str, set: &[String]) -> bool {
     forage_core::Scenario::load(name, set)
-        .is_ok_and(|sc| sc.model == forage_core::scenario::ModelKind::Allocation)
+        .is_ok_and(|sc| sc.model == forage_core::scenario::ModelKind::ALLOCATION)
 }
 
 /// Whether the folder `dir` holds an allocation sweep.

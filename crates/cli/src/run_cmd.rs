@@ -138,7 +138,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         write_atomic(p, &csv).with_context(|| "--robot-trace")?;
     }
     let s = &result.summary;
-    let text = if let Some(al) = &result.allocation {
+    let text = if let Some(al) = result.allocation() {
         if a.json {
             let mut v = serde_json::to_value(s)?;
             v["allocation"] = serde_json::to_value(al)?;

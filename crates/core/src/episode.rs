@@ -32,7 +32,7 @@ pub(crate) mod outcome;
 #[cfg(test)]
 mod tests;
 
-pub use outcome::{EpisodeConfig, EpisodeResult};
+pub use outcome::{EpisodeConfig, EpisodeResult, ModelOutcome};
 
 /// What a learning event applied: the activity's task code and measured time, whose activity
 /// it was, when it began, and whether it was completed.
@@ -284,6 +284,7 @@ impl<M: Model> Engine<M> {
             })?;
         }
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
+        crate::scenario::validate::check_model(sc, &cfg.strategy)?;
         let mut model = M::new(&Setup {
             scenario: sc,
             src,
@@ -757,7 +758,7 @@ impl<M: Model> Engine<M> {
             robot_trace: rec.robot_trace.map(|t| t.rows).unwrap_or_default(),
             frames: rec.frames.map(|f| f.frames).unwrap_or_default(),
             degree_series: rec.degrees.map(|d| d.samples).unwrap_or_default(),
-            allocation: None,
+            model: None,
         };
         self.model.complete(&mut result, &self.arena, &self.robots);
         result

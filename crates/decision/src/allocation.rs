@@ -1,14 +1,18 @@
 //! The task-allocation model's strategies (MODEL.md §3.4): how robots move between rooms once
-//! per period. [`AllocationKind`] names the two reference strategies that take no decision from
+//! per period. A strategy is an [`AllocationStrategy`] (`strategy.rs`: what it decides, for the
+//! TAMs and for the robots); [`AllocationKind`] names forage's own and builds them
+//! (`builtin.rs`), among them the two reference strategies that take no decision from
 //! utilities: `stay` (nobody moves) and `move` (a fixed schedule sends robots round the rooms,
-//! for tests of the doors and the TAMs' bookkeeping). The pure mathematics of the learning
-//! strategies lives beside it: the learning of §3.3 (`learning.rs`: EMAs, the TAMs' f_i(r) and
-//! s_i, r_hat), the rules of §3.4 (`strategies.rs`: D, SS / SS-TAM, P, Eq. 13's door give-up)
-//! and their parameters (`params.rs`).
+//! for tests of the doors and the TAMs' bookkeeping); a user crate adds one through an
+//! [`AllocationFactory`]. The pure mathematics lives beside them: the learning of §3.3
+//! (`learning.rs`: EMAs, the TAMs' f_i(r) and s_i, r_hat), the rules of §3.4 (`strategies.rs`:
+//! D, SS / SS-TAM, P, Eq. 13's door give-up) and their parameters (`params.rs`).
 
+mod builtin;
 mod learning;
 mod params;
 mod strategies;
+mod strategy;
 
 pub use learning::{
     FULL_RATE_OBJECTS, ReferenceCurve, TamCurve, concave_envelope, ema, ema_of_mean, period_count,
@@ -21,6 +25,7 @@ pub use strategies::{
     Departure, Order, d_gain_order, d_thesis_order, door_give_up_probability, initial_door_t_hat,
     p_choice, p_ratio, p_stay_closes_below, p_theta_1, p_theta_2, ss_departure,
 };
+pub use strategy::{AllocationFactory, AllocationSetup, AllocationStrategy, RobotView, TamView};
 
 use std::fmt;
 use std::str::FromStr;

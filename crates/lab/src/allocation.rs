@@ -45,7 +45,7 @@ pub fn apply_reference(
     curves: &Curves,
 ) -> Result<(), crate::error::LabError> {
     let a = &mut sc.allocation;
-    if sc.model != forage_core::scenario::ModelKind::Allocation
+    if sc.model != forage_core::scenario::ModelKind::ALLOCATION
         || a.decision.estimator != forage_decision::allocation::Estimator::Curve
         || !a.reference.is_empty()
     {

@@ -1,5 +1,6 @@
-//! A user crate's strategies and topologies, by name: what a sweep grid's names resolve to
-//! besides forage's own.
+//! A user crate's strategies (task-partitioning and task-allocation ones) and topologies, by
+//! name: what a sweep grid's names resolve to besides forage's own. (A user crate's model is
+//! added to core's model table, `forage_core::model::register`.)
 //!
 //! ```
 //! # use forage_lab::plugins::Plugins;
@@ -12,13 +13,15 @@ use std::fmt;
 use std::sync::Arc;
 
 use forage_comms::{TopologyFactory, TopologySpec};
-use forage_decision::{StrategyFactory, StrategyKind, StrategySpec};
+use forage_decision::allocation::AllocationFactory;
+use forage_decision::{AllocationKind, StrategyFactory, StrategyKind, StrategySpec};
 
 /// Custom strategies and topologies, in the order they were added. Names are unique, never a
 /// built-in's, and free of commas (they are `episodes.csv` fields).
 #[derive(Clone, Default)]
 pub struct Plugins {
     strategies: Vec<Arc<dyn StrategyFactory>>,
+    allocation_strategies: Vec<Arc<dyn AllocationFactory>>,
     topologies: Vec<Arc<dyn TopologyFactory>>,
 }
 
@@ -40,15 +43,41 @@ impl Plugins {
         Plugins::default()
     }
 
-    /// Adds a strategy. Refused: an empty name, one with a comma, quote or line break, a
-    /// built-in's name, a name already added.
+    /// Adds a task-partitioning strategy. Refused: an empty name, one with a comma, quote or
+    /// line break, a built-in's name (of either model), a name already added.
     pub fn add_strategy(&mut self, f: impl StrategyFactory + 'static) -> Result<(), PluginError> {
         let name = f.name().to_string();
-        let builtin = name.parse::<StrategyKind>().is_ok();
-        let taken = self.strategies.iter().any(|s| s.name() == name);
-        check_name("strategy", &name, builtin, taken)?;
+        check_name(
+            "strategy",
+            &name,
+            builtin_strategy(&name),
+            self.taken(&name),
+        )?;
         self.strategies.push(Arc::new(f));
         Ok(())
+    }
+
+    /// Adds a task-allocation strategy, with the same rules as
+    /// [`add_strategy`](Plugins::add_strategy) (the two kinds share one set of names).
+    pub fn add_allocation_strategy(
+        &mut self,
+        f: impl AllocationFactory + 'static,
+    ) -> Result<(), PluginError> {
+        let name = f.name().to_string();
+        check_name(
+            "strategy",
+            &name,
+            builtin_strategy(&name),
+            self.taken(&name),
+        )?;
+        self.allocation_strategies.push(Arc::new(f));
+        Ok(())
+    }
+
+    /// Whether a plugin strategy of either kind has this name.
+    fn taken(&self, name: &str) -> bool {
+        self.strategies.iter().any(|s| s.name() == name)
+            || self.allocation_strategies.iter().any(|s| s.name() == name)
     }
 
     /// Adds a topology, with the same rules as [`add_strategy`](Plugins::add_strategy)
@@ -63,19 +92,31 @@ impl Plugins {
         Ok(())
     }
 
-    /// The strategy named `name`: a plugin's, else a built-in one. The error lists both.
+    /// The strategy named `name` (of either model): a plugin's, else a built-in one. The
+    /// error lists both.
     pub fn strategy(&self, name: &str) -> Result<StrategySpec, String> {
         if let Some(f) = self.strategies.iter().find(|s| s.name() == name) {
             return Ok(StrategySpec::Custom(f.clone()));
         }
+        if let Some(f) = self.allocation_strategies.iter().find(|s| s.name() == name) {
+            return Ok(StrategySpec::AllocationCustom(f.clone()));
+        }
         name.parse::<StrategySpec>().map_err(|e| {
             let mut msg = e.to_string();
-            for s in &self.strategies {
+            for s in self.strategy_names() {
                 msg.push_str(", ");
-                msg.push_str(s.name());
+                msg.push_str(s);
             }
             msg
         })
+    }
+
+    /// The plugin strategies' names, task-partitioning ones first.
+    fn strategy_names(&self) -> impl Iterator<Item = &str> {
+        self.strategies
+            .iter()
+            .map(|s| s.name())
+            .chain(self.allocation_strategies.iter().map(|s| s.name()))
     }
 
     /// The topology named `name`: a plugin's, else a built-in one (with its parameter).
@@ -95,8 +136,15 @@ impl Plugins {
 
     /// Whether no plugin was added.
     pub fn is_empty(&self) -> bool {
-        self.strategies.is_empty() && self.topologies.is_empty()
+        self.strategies.is_empty()
+            && self.allocation_strategies.is_empty()
+            && self.topologies.is_empty()
     }
+}
+
+/// Whether `name` is one of forage's strategies, of either model.
+fn builtin_strategy(name: &str) -> bool {
+    name.parse::<StrategyKind>().is_ok() || name.parse::<AllocationKind>().is_ok()
 }
 
 fn check_name(
@@ -128,7 +176,7 @@ fn check_name(
 
 impl fmt::Debug for Plugins {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let s: Vec<&str> = self.strategies.iter().map(|s| s.name()).collect();
+        let s: Vec<&str> = self.strategy_names().collect();
         let t: Vec<String> = self.topologies.iter().map(|t| t.name()).collect();
         f.debug_struct("Plugins")
             .field("strategies", &s)

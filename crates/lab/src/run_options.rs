@@ -189,7 +189,7 @@ impl RunOptions {
         let mut sc = Scenario::load(&self.scenario, &self.set)?;
         // `estimator = "curve"` runs on the built-in reference curves unless the scenario
         // has its own.
-        if sc.model == ModelKind::Allocation
+        if sc.model == ModelKind::ALLOCATION
             && sc.allocation.decision.estimator == forage_decision::allocation::Estimator::Curve
         {
             let curves = crate::allocation::reference_curves().map_err(|e| CoreError::Parse {
@@ -208,7 +208,7 @@ impl RunOptions {
                 .parse()
                 .map_err(|e: forage_decision::UnknownStrategy| {
                     let mut r = name_refusal("strategy", strategy_name, &e.to_string());
-                    if sc.model == ModelKind::Allocation {
+                    if sc.model == ModelKind::ALLOCATION {
                         r.allowed = AllocationKind::ALL.map(|k| k.name().to_string()).into();
                     }
                     r

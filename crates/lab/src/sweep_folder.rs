@@ -1105,7 +1105,18 @@ impl SweepFolder {
         self.spec.plugins = plugins;
         self
     }
+}
 
+impl crate::allocation::AllocationFolder {
+    /// The same folder with `plugins` to resolve its strategy and topology names, as
+    /// [`SweepFolder::with_plugins`].
+    pub fn with_plugins(mut self, plugins: Plugins) -> crate::allocation::AllocationFolder {
+        self.spec.plugins = plugins;
+        self
+    }
+}
+
+impl SweepFolder {
     /// Ranks the finished sweep and writes the Borda files; returns the Markdown.
     pub fn rank(&self, bootstrap: usize, points: Option<&[f64]>) -> Result<String, LabError> {
         rank_and_write(&self.dir, &self.spec, bootstrap, points)

@@ -36,7 +36,7 @@ fn rests(scenario: &str, set: &[&str]) -> (f64, f64) {
     let mut at = 0;
     let mut travels = 0.0;
     for r in &results {
-        let a = r.allocation.as_ref().expect("an allocation episode");
+        let a = r.allocation().expect("an allocation episode");
         if final_distance(&a.periods, &target.near) == 0.0 {
             at += 1;
         }

@@ -107,7 +107,7 @@ pub fn result_json(cfg: &EpisodeConfig, r: &EpisodeResult) -> Value {
         "parameters": parameters,
         "traced": cfg.robot_trace.is_some(),
         "timeseries_every": cfg.timeseries_every,
-        "allocation": serde_json::to_value(&r.allocation).unwrap_or(Value::Null),
+        "allocation": serde_json::to_value(r.allocation()).unwrap_or(Value::Null),
     })
 }
 

@@ -1,11 +1,14 @@
 //! What an episode is ([`EpisodeConfig`]) and what it gives ([`EpisodeResult`]).
 
+use std::any::Any;
+use std::fmt;
+use std::sync::Arc;
+
 use forage_comms::TopologySpec;
 use forage_decision::StrategySpec;
 
 use crate::frame::Frame;
 use crate::measures::{Counters, DegreeSample, RobotTraceRow, Summary, TimeRow};
-use crate::model::allocation::summary::AllocationSummary;
 use crate::scenario::Scenario;
 
 /// What an episode is: scenario, team size, strategy, challenge, seed.
@@ -83,6 +86,56 @@ pub struct EpisodeResult {
     pub frames: Vec<Frame>,
     /// The team's degrees after every step (empty unless `degree_series` was set).
     pub degree_series: Vec<DegreeSample>,
-    /// Task allocation: rooms, travels and periods (`None` for task partitioning).
-    pub allocation: Option<AllocationSummary>,
+    /// What the model adds beyond the shared measures, by its type (the allocation model's
+    /// rooms, travels and periods: `EpisodeResult::allocation`); `None` for a model that adds
+    /// nothing.
+    pub model: Option<ModelOutcome>,
+}
+
+/// A model's own part of an episode's result, read back by its type ([`ModelOutcome::get`]).
+/// Two are equal when they hold equal values of one type.
+#[derive(Clone)]
+pub struct ModelOutcome(Arc<dyn OutcomeValue>);
+
+/// A value a model can put in its [`ModelOutcome`].
+trait OutcomeValue: Send + Sync {
+    fn as_any(&self) -> &dyn Any;
+    fn same(&self, other: &dyn OutcomeValue) -> bool;
+    fn show(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result;
+}
+
+impl<T: Any + fmt::Debug + PartialEq + Send + Sync> OutcomeValue for T {
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn same(&self, other: &dyn OutcomeValue) -> bool {
+        other.as_any().downcast_ref::<T>() == Some(self)
+    }
+    fn show(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(self, f)
+    }
+}
+
+impl ModelOutcome {
+    /// Wraps a model's value.
+    pub fn new<T: Any + fmt::Debug + PartialEq + Send + Sync>(value: T) -> ModelOutcome {
+        ModelOutcome(Arc::new(value))
+    }
+
+    /// The value, if it is a `T`.
+    pub fn get<T: Any>(&self) -> Option<&T> {
+        self.0.as_any().downcast_ref::<T>()
+    }
+}
+
+impl PartialEq for ModelOutcome {
+    fn eq(&self, other: &ModelOutcome) -> bool {
+        self.0.same(other.0.as_ref())
+    }
+}
+
+impl fmt::Debug for ModelOutcome {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.show(f)
+    }
 }

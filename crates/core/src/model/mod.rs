@@ -13,14 +13,15 @@
 //! [`Model::after_physics`] (clock not yet advanced) and [`Model::after_step`] (clock
 //! advanced); the observers.
 //!
-//! Which model a scenario runs is [`factory`]'s one match on `scenario.model` (`registry.rs`).
+//! Which model a scenario runs is the model table's (`registry.rs`): forage's two, and any a
+//! user crate adds with [`register`].
 
 pub mod allocation;
 pub mod partition;
 mod registry;
 
 pub use crate::observer::ModelView;
-pub use registry::{Factory, factory};
+pub use registry::{Factory, StrategyFamily, factory, lookup, models, names, register};
 
 use forage_comms::{CommsError, Medium, Message, ModelPayload, Topology};
 use forage_decision::{Strategy, StrategySpec, Task};
@@ -92,6 +93,13 @@ pub struct Shares<'a> {
 pub trait Model: ModelView + Send + Sized + 'static {
     /// The model's own messages (what the medium carries besides "updating" and the links).
     type Msg: ModelPayload + Send;
+    /// The name a scenario's `model` gives (lower-case letters, digits and `-`).
+    const NAME: &'static str;
+    /// The strategies it runs.
+    const STRATEGIES: StrategyFamily;
+    /// The scenario sections only this model reads (an override of another model's section
+    /// is refused).
+    const SECTIONS: &'static [&'static str] = &[];
 
     /// Checks that the strategy and the team are of this model and makes the model (before
     /// the arena and the team).

@@ -9,13 +9,12 @@ use std::any::Any;
 use forage_comms::NoModel;
 use forage_decision::{Strategy, Task};
 
-use super::{Controls, Model, ModelView, Setup, Shares};
+use super::{Controls, Model, ModelView, Setup, Shares, StrategyFamily};
 use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
 use crate::robot::{Cycle, Robot, first_task};
 use crate::scenario::Scenario;
-use crate::scenario::validate::check_model;
 
 /// Steps between two samples of the estimate spread.
 const SPREAD_EVERY: u64 = 10;
@@ -44,7 +43,7 @@ fn estimate_spread(robots: &[Robot]) -> f64 {
 
 impl ModelView for Partition {
     fn name(&self) -> &'static str {
-        "partition"
+        Self::NAME
     }
     fn as_any(&self) -> &dyn Any {
         self
@@ -56,9 +55,10 @@ impl ModelView for Partition {
 
 impl Model for Partition {
     type Msg = NoModel;
+    const NAME: &'static str = "partition";
+    const STRATEGIES: StrategyFamily = StrategyFamily::Partition;
 
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError> {
-        check_model(setup.scenario, setup.src, setup.strategy, setup.robots)?;
         Ok(Partition {
             partitioning_series: Vec::with_capacity(setup.steps as usize),
             ..Partition::default()

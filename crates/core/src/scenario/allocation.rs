@@ -8,24 +8,71 @@ use serde::{Deserialize, Serialize};
 use super::Scenario;
 use crate::error::CoreError;
 
-/// Which of the two models a scenario is (MODEL.md §2 or §3); the engine is the same.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ModelKind {
-    /// Task partitioning: two regions, caches, the path (MODEL.md §2).
-    #[default]
-    Partition,
-    /// Task allocation: three rooms joined by hallways with doors (MODEL.md §3).
-    Allocation,
+/// Which model a scenario runs (MODEL.md §2, §3, or a user crate's), by its name in the
+/// model table ([`crate::model::register`]); the engine is the same. Only a name of the table
+/// makes one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ModelKind(&'static str);
+
+impl Serialize for ModelKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.0)
+    }
+}
+
+impl<'de> Deserialize<'de> for ModelKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<ModelKind, D::Error> {
+        ModelKind::try_from(String::deserialize(d)?).map_err(serde::de::Error::custom)
+    }
 }
 
 impl ModelKind {
-    /// The config name (`partition`, `allocation`).
+    /// Task partitioning: two regions, caches, the path (MODEL.md §2).
+    pub const PARTITION: ModelKind = ModelKind("partition");
+    /// Task allocation: three rooms joined by hallways with doors (MODEL.md §3).
+    pub const ALLOCATION: ModelKind = ModelKind("allocation");
+
+    /// The config name (`partition`, `allocation`, a user model's).
     pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::Partition => "partition",
-            ModelKind::Allocation => "allocation",
-        }
+        self.0
+    }
+
+    /// The model's entry in the table.
+    pub fn entry(self) -> crate::model::Factory {
+        crate::model::factory(self)
+    }
+
+    /// Whether the model reads the scenario section `section` (`allocation`).
+    pub fn reads(self, section: &str) -> bool {
+        self.entry().sections.contains(&section)
+    }
+}
+
+impl Default for ModelKind {
+    fn default() -> ModelKind {
+        ModelKind::PARTITION
+    }
+}
+
+impl std::fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.0)
+    }
+}
+
+impl TryFrom<String> for ModelKind {
+    type Error = String;
+    fn try_from(s: String) -> Result<ModelKind, String> {
+        crate::model::lookup(&s)
+            .map(|m| ModelKind(m.name))
+            .ok_or_else(|| {
+                let names: Vec<String> = crate::model::names()
+                    .iter()
+                    .map(|n| format!("`{n}`"))
+                    .collect();
+                // serde's wording, which the scenario's error splits into the names it lists.
+                format!("unknown model `{s}`, expected one of {}", names.join(", "))
+            })
     }
 }
 
@@ -132,7 +179,7 @@ pub const DOOR_WALLS: [&[RoomWall]; ROOMS] = [
 impl Scenario {
     /// The `[allocation]` checks of an allocation scenario (nothing for a partition one).
     pub(super) fn validate_allocation(&self, source: &str) -> Result<(), CoreError> {
-        if self.model != ModelKind::Allocation {
+        if !self.model.reads("allocation") {
             return Ok(());
         }
         let a = &self.allocation;

@@ -31,7 +31,8 @@ pub struct Scenario {
     /// A sentence saying what it stands for.
     #[serde(default)]
     pub description: String,
-    /// Which model: `partition` (MODEL.md §2, the default) or `allocation` (§3).
+    /// Which model: `partition` (MODEL.md §2, the default), `allocation` (§3), or one a user
+    /// crate registered (`crate::model::register`).
     #[serde(default)]
     pub model: ModelKind,
     /// Seconds one step stands for (display only).
@@ -509,13 +510,21 @@ impl Scenario {
             )?
         };
         scenario.source = source_name.to_string();
-        // An override that the scenario's model never reads is refused, not ignored.
-        if scenario.model == ModelKind::Partition
-            && let Some((kind, o)) = overrides.iter().find(|(_, o)| {
-                let k: &str = o.split_once('=').map_or(o, |(k, _)| k);
-                k.split('.').next().map(str::trim) == Some("allocation")
-            })
-        {
+        // An override of a section that only another model reads is refused, not ignored.
+        let others: Vec<(&str, &str)> = crate::model::models()
+            .iter()
+            .filter(|m| m.name != scenario.model.name())
+            .flat_map(|m| m.sections.iter().map(|&s| (s, m.name)))
+            .filter(|&(s, _)| !scenario.model.reads(s))
+            .collect();
+        if let Some((kind, o, (section, owner))) = overrides.iter().find_map(|(kind, o)| {
+            let k: &str = o.split_once('=').map_or(o, |(k, _)| k);
+            let first = k.split('.').next().map(str::trim)?;
+            others
+                .iter()
+                .find(|&&(s, _)| s == first)
+                .map(|&found| (kind, o, found))
+        }) {
             let key = o.split_once('=').map_or(*o, |(k, _)| k.trim());
             return Err(Refusal::new(
                 Origin::Override {
@@ -524,8 +533,11 @@ impl Scenario {
                     source: source_name.to_string(),
                 },
                 key,
-                "has no effect: the scenario is a task-partitioning one (model = \"partition\")",
-                vec!["an allocation scenario (allocation-small, allocation-large) for allocation.* keys".into()],
+                format!(
+                    "has no effect: the scenario's model is {} (model = \"{}\"), which does not read [{section}]",
+                    scenario.model, scenario.model
+                ),
+                vec![format!("a scenario of the {owner} model for {section}.* keys")],
             )
             .into());
         }

@@ -130,7 +130,7 @@ fn calibration_rows_load_from_the_files_and_round_trip() {
     for (name, _) in BUILTIN {
         let sc = Scenario::load(name, &[]).expect("built-in");
         // The allocation scenarios are calibration-free (MODEL.md §3.5).
-        let calibrated = sc.model == crate::scenario::ModelKind::Partition;
+        let calibrated = sc.model == crate::scenario::ModelKind::PARTITION;
         assert_eq!(!sc.calibration_rows.is_empty(), calibrated, "{name}");
         let back = Scenario::from_toml("again", &sc.to_toml(), &[]).expect("round trip");
         assert_eq!(back.calibration_rows, sc.calibration_rows, "{name}");

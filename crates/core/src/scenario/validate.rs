@@ -2,9 +2,10 @@
 
 use forage_decision::StrategySpec;
 
-use super::{CalibrationTarget, Contacts, ModelKind, Queries, Scenario};
+use super::{CalibrationTarget, Contacts, Queries, Scenario};
 use crate::challenge::BUILTIN_CHALLENGES;
 use crate::error::CoreError;
+use crate::model::StrategyFamily;
 
 /// The allowed values of a count that must be at least 1.
 const AT_LEAST_ONE: &str = "an integer >= 1";
@@ -256,25 +257,9 @@ impl Scenario {
                 last = Some(*start);
             }
         }
-        let strategy_known = match self.model {
-            super::ModelKind::Partition => self
-                .strategy
-                .parse::<forage_decision::StrategyKind>()
-                .is_ok(),
-            super::ModelKind::Allocation => self
-                .strategy
-                .parse::<forage_decision::AllocationKind>()
-                .is_ok(),
-        };
-        if !strategy_known {
-            let allowed: Vec<String> = match self.model {
-                super::ModelKind::Partition => forage_decision::StrategyKind::ALL
-                    .map(|k| k.name().to_string())
-                    .into(),
-                super::ModelKind::Allocation => forage_decision::AllocationKind::ALL
-                    .map(|k| k.name().to_string())
-                    .into(),
-            };
+        let family = self.model.entry().strategies;
+        if !family.knows(&self.strategy) {
+            let allowed = family.builtin_names();
             return Err(CoreError::scenario(
                 source,
                 "strategy",
@@ -396,72 +381,74 @@ impl Scenario {
     }
 }
 
-/// The strategy must be one of the scenario's model (MODEL.md §2.5 or §3.4), and an
-/// allocation team must be the sum of `allocation.start`. Returns the allocation strategy of
-/// an allocation scenario.
-pub(crate) fn check_model(
-    sc: &Scenario,
-    src: &str,
-    strategy: &StrategySpec,
-    n: u32,
-) -> Result<Option<forage_decision::AllocationKind>, CoreError> {
-    let names = |all: &[&str]| all.iter().map(|n| n.to_string()).collect::<Vec<_>>();
-    match (sc.model, strategy.allocation()) {
-        (ModelKind::Partition, None) => Ok(None),
-        (ModelKind::Partition, Some(k)) => Err(CoreError::option(
-            "strategy",
-            format!("= {k} is a task-allocation strategy but the scenario's model is partition"),
-            names(&forage_decision::StrategyKind::ALL.map(|k| k.name())),
-        )),
-        (ModelKind::Allocation, None) => Err(CoreError::option(
+/// The strategy must be of the family the scenario's model runs (MODEL.md §2.5 or §3.4): the
+/// engine's check, for every model.
+pub(crate) fn check_model(sc: &Scenario, strategy: &StrategySpec) -> Result<(), CoreError> {
+    let family = sc.model.entry().strategies;
+    let given = if strategy.is_allocation() {
+        StrategyFamily::Allocation
+    } else {
+        StrategyFamily::Partition
+    };
+    if given != family {
+        return Err(CoreError::option(
             "strategy",
             format!(
-                "= {} is a task-partitioning strategy but the scenario's model is allocation",
-                strategy.name()
+                "= {} is a {} strategy but the scenario's model is {}",
+                strategy.name(),
+                given.name(),
+                sc.model
             ),
-            names(&forage_decision::AllocationKind::ALL.map(|k| k.name())),
-        )),
-        (ModelKind::Allocation, Some(k)) => {
-            let total: u64 = sc.allocation.start.iter().map(|&s| u64::from(s)).sum();
-            if total != u64::from(n) {
-                return Err(CoreError::scenario(
-                    src,
-                    "allocation.start",
-                    format!(
-                        "= {:?} adds up to {total} robots but the team is {n}",
-                        sc.allocation.start
-                    ),
-                    vec![format!("a start that adds up to the team ({n} robots)")],
-                ));
-            }
-            let a = &sc.allocation;
-            if a.decision.estimator == forage_decision::allocation::Estimator::Curve
-                && (a.reference.len() != super::ROOMS || a.reference.iter().any(|c| c.is_empty()))
-            {
-                return Err(CoreError::scenario(
-                    src,
-                    "allocation.reference",
-                    format!(
-                        "holds {} curves; estimator = \"curve\" needs one per room",
-                        a.reference.len()
-                    ),
-                    vec!["3 lists of f(1), f(2), ... (filled from a curves file by `run` and `sweep`)".into()],
-                ));
-            }
-            if let Some((i, j, x)) = a.reference.iter().enumerate().find_map(|(i, c)| {
-                c.iter()
-                    .enumerate()
-                    .find(|(_, x)| !x.is_finite())
-                    .map(|(j, &x)| (i, j, x))
-            }) {
-                return Err(CoreError::scenario(
-                    src,
-                    &format!("allocation.reference[{i}][{j}]"),
-                    format!("= {x}"),
-                    vec!["finite objects per period".into()],
-                ));
-            }
-            Ok(Some(k))
-        }
+            family.builtin_names(),
+        ));
     }
+    Ok(())
+}
+
+/// An allocation team is the sum of `allocation.start`, and `estimator = "curve"` has a
+/// finite reference curve per room.
+pub(crate) fn check_allocation_team(sc: &Scenario, src: &str, n: u32) -> Result<(), CoreError> {
+    let total: u64 = sc.allocation.start.iter().map(|&s| u64::from(s)).sum();
+    if total != u64::from(n) {
+        return Err(CoreError::scenario(
+            src,
+            "allocation.start",
+            format!(
+                "= {:?} adds up to {total} robots but the team is {n}",
+                sc.allocation.start
+            ),
+            vec![format!("a start that adds up to the team ({n} robots)")],
+        ));
+    }
+    let a = &sc.allocation;
+    if a.decision.estimator == forage_decision::allocation::Estimator::Curve
+        && (a.reference.len() != super::ROOMS || a.reference.iter().any(|c| c.is_empty()))
+    {
+        return Err(CoreError::scenario(
+            src,
+            "allocation.reference",
+            format!(
+                "holds {} curves; estimator = \"curve\" needs one per room",
+                a.reference.len()
+            ),
+            vec![
+                "3 lists of f(1), f(2), ... (filled from a curves file by `run` and `sweep`)"
+                    .into(),
+            ],
+        ));
+    }
+    if let Some((i, j, x)) = a.reference.iter().enumerate().find_map(|(i, c)| {
+        c.iter()
+            .enumerate()
+            .find(|(_, x)| !x.is_finite())
+            .map(|(j, &x)| (i, j, x))
+    }) {
+        return Err(CoreError::scenario(
+            src,
+            &format!("allocation.reference[{i}][{j}]"),
+            format!("= {x}"),
+            vec!["finite objects per period".into()],
+        ));
+    }
+    Ok(())
 }

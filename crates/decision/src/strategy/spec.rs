@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use super::{Strategy, StrategyKind, UnknownStrategy, build};
 use crate::DecisionParams;
-use crate::allocation::AllocationKind;
+use crate::allocation::{AllocationFactory, AllocationKind, AllocationSetup, AllocationStrategy};
 
 /// Makes a user-defined strategy: the plugin point for a strategy that is not built into
 /// forage ([`StrategySpec::Custom`]). The strategy must be deterministic (no RNG of its
@@ -30,6 +30,8 @@ pub enum StrategySpec {
     /// A task-allocation strategy (MODEL.md §3.4): it moves robots between rooms; inside a
     /// room the robots forage without partitioning.
     Allocation(AllocationKind),
+    /// A task-allocation strategy from outside forage.
+    AllocationCustom(Arc<dyn AllocationFactory>),
 }
 
 impl StrategySpec {
@@ -39,13 +41,35 @@ impl StrategySpec {
             StrategySpec::Builtin(k) => k.name(),
             StrategySpec::Custom(f) => f.name(),
             StrategySpec::Allocation(k) => k.name(),
+            StrategySpec::AllocationCustom(f) => f.name(),
         }
     }
 
-    /// The allocation kind, or `None` for a task-partitioning strategy.
+    /// The built-in allocation kind, or `None` for a task-partitioning or a user's strategy.
     pub fn allocation(&self) -> Option<AllocationKind> {
         match self {
             StrategySpec::Allocation(k) => Some(*k),
+            _ => None,
+        }
+    }
+
+    /// Whether this is a task-allocation strategy (built in or a user's).
+    pub fn is_allocation(&self) -> bool {
+        matches!(
+            self,
+            StrategySpec::Allocation(_) | StrategySpec::AllocationCustom(_)
+        )
+    }
+
+    /// The task-allocation strategy, built with `setup`'s constants (`None` for a
+    /// task-partitioning strategy).
+    pub fn build_allocation(
+        &self,
+        setup: &AllocationSetup<'_>,
+    ) -> Option<Box<dyn AllocationStrategy>> {
+        match self {
+            StrategySpec::Allocation(k) => Some(k.build(setup)),
+            StrategySpec::AllocationCustom(f) => Some(f.build(setup)),
             _ => None,
         }
     }
@@ -54,7 +78,9 @@ impl StrategySpec {
     pub fn builtin(&self) -> Option<StrategyKind> {
         match self {
             StrategySpec::Builtin(k) => Some(*k),
-            StrategySpec::Custom(_) | StrategySpec::Allocation(_) => None,
+            StrategySpec::Custom(_)
+            | StrategySpec::Allocation(_)
+            | StrategySpec::AllocationCustom(_) => None,
         }
     }
 
@@ -65,7 +91,9 @@ impl StrategySpec {
         match self {
             StrategySpec::Builtin(k) => build(*k, params),
             StrategySpec::Custom(f) => f.build(params),
-            StrategySpec::Allocation(_) => build(StrategyKind::Never, params),
+            StrategySpec::Allocation(_) | StrategySpec::AllocationCustom(_) => {
+                build(StrategyKind::Never, params)
+            }
         }
     }
 }
@@ -76,6 +104,9 @@ impl PartialEq for StrategySpec {
             (StrategySpec::Builtin(a), StrategySpec::Builtin(b)) => a == b,
             (StrategySpec::Custom(a), StrategySpec::Custom(b)) => a.name() == b.name(),
             (StrategySpec::Allocation(a), StrategySpec::Allocation(b)) => a == b,
+            (StrategySpec::AllocationCustom(a), StrategySpec::AllocationCustom(b)) => {
+                a.name() == b.name()
+            }
             _ => false,
         }
     }

@@ -21,6 +21,7 @@ use super::optimum::{
 use super::{REFERENCE_CURVES, REFERENCE_CURVES_NAME, apply_reference};
 use crate::error::LabError;
 use crate::output::write_atomic;
+use crate::plugins::Plugins;
 use crate::sweep::{SweepKey, timing_record};
 use crate::sweep_folder::{Folder, join};
 use crate::sweep_grid::{FinishedRow, RowMaker, SweepGrid};
@@ -55,6 +56,10 @@ pub struct ComparePlan {
     /// uses the copy its folder recorded. Not saved in `grid.json`.
     #[serde(skip)]
     pub curves_text: Option<(String, String)>,
+    /// A user crate's strategies and structures the names may also be (not saved in
+    /// `grid.json`: a folder of a plugin sweep is opened with the same plugins).
+    #[serde(skip)]
+    pub plugins: Plugins,
 }
 
 /// The allocation comparison's sweep folder.
@@ -88,20 +93,20 @@ pub struct Target {
     pub curves_source: String,
 }
 
-fn strategy(s: &str) -> Result<StrategySpec, LabError> {
-    s.parse().map_err(|e: forage_decision::UnknownStrategy| {
-        LabError::invalid(
-            "strategies",
-            e.to_string(),
-            forage_core::AllocationKind::allowed(),
-        )
-    })
-}
+impl ComparePlan {
+    /// The strategy named `s`: a plugin's, else a built-in one.
+    fn strategy(&self, s: &str) -> Result<StrategySpec, LabError> {
+        self.plugins
+            .strategy(s)
+            .map_err(|e| LabError::invalid("strategies", e, forage_core::AllocationKind::allowed()))
+    }
 
-fn topology(t: &str) -> Result<TopologySpec, LabError> {
-    t.parse().map_err(|e: forage_comms::CommsError| {
-        LabError::invalid("topologies", e.to_string(), TopologySpec::NAMES.join(", "))
-    })
+    /// The structure named `t`: a plugin's, else a built-in one.
+    fn topology(&self, t: &str) -> Result<TopologySpec, LabError> {
+        self.plugins
+            .topology(t)
+            .map_err(|e| LabError::invalid("topologies", e, TopologySpec::NAMES.join(", ")))
+    }
 }
 
 impl ComparePlan {
@@ -121,6 +126,7 @@ impl ComparePlan {
             curves: None,
             scenario_text: None,
             curves_text: None,
+            plugins: Plugins::new(),
         }
     }
 
@@ -157,7 +163,7 @@ impl ComparePlan {
         };
         let mut sc = Scenario::from_toml(&source, &text, &self.set)?;
         apply_reference(&mut sc, curves)?;
-        if sc.model != forage_core::scenario::ModelKind::Allocation {
+        if sc.model != forage_core::scenario::ModelKind::ALLOCATION {
             return Err(LabError::invalid(
                 "scenario",
                 format!("{} is a task-partitioning scenario", self.scenario),
@@ -202,9 +208,9 @@ impl ComparePlan {
     pub fn labels(&self) -> Result<Vec<(String, String)>, LabError> {
         let mut out: Vec<(String, String)> = Vec::new();
         for s in &self.strategies {
-            let spec = strategy(s)?;
+            let spec = self.strategy(s)?;
             for t in &self.topologies {
-                let label = (spec.name().to_string(), topology(t)?.to_string());
+                let label = (spec.name().to_string(), self.topology(t)?.to_string());
                 if !out.contains(&label) {
                     out.push(label);
                 }
@@ -332,9 +338,9 @@ impl SweepGrid for ComparePlan {
         let sc = self.scenario_with(&self.read_curves()?)?;
         let mut pairs = Vec::new();
         for s in &self.strategies {
-            let spec = strategy(s)?;
+            let spec = self.strategy(s)?;
             for t in &self.topologies {
-                pairs.push((spec.clone(), topology(t)?));
+                pairs.push((spec.clone(), self.topology(t)?));
             }
         }
         crate::limits::check_grid_size(pairs.len() as u128, self.reps)?;
@@ -405,7 +411,7 @@ impl SweepGrid for ComparePlan {
         let near = self.target()?.near;
         Ok(Box::new(move |k: &SweepKey, r: &EpisodeResult| {
             let s = &r.summary;
-            let al = r.allocation.as_ref();
+            let al = r.allocation();
             let distance = al.map_or(f64::NAN, |a| final_distance(&a.periods, &near));
             let settling = al.and_then(|a| settling_period(&a.periods));
             let mut episode = vec![s.scenario.clone()];

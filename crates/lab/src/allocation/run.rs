@@ -72,7 +72,7 @@ fn configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeConfig)>, Lab
         forage_core::rng::paired_seed(plan.seed, &sc.name, "curves", r, rep)
     };
     match base.model {
-        ModelKind::Allocation => {
+        ModelKind::ALLOCATION => {
             // Each room runs alone under `stay`, through its scenario's own challenge.
             for (key, given) in [
                 ("strategy", plan.strategy.is_some()),
@@ -141,7 +141,8 @@ fn configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeConfig)>, Lab
                 }
             }
         }
-        ModelKind::Partition => {
+        // Task partitioning, and a user model: the scenario's strategy at each team size.
+        _ => {
             crate::limits::check_grid_size(u128::from(plan.max_robots), plan.reps)?;
             let strategy: StrategySpec = plan
                 .strategy
@@ -193,14 +194,14 @@ pub fn run_curves(
     let mut robot_steps = 0.0;
     for ((key, r), res) in keys.into_iter().zip(&results) {
         robot_steps += f64::from(res.summary.robots) * res.summary.steps as f64;
-        let periods = match &res.allocation {
+        let periods = match res.allocation() {
             // Room 0 is the room that runs alone.
             Some(al) => al.periods.iter().map(|p| p.delivered[0]).collect(),
             None => vec![res.summary.delivered],
         };
         counts.add(key, r, periods);
     }
-    let first = if model == Some(ModelKind::Allocation) {
+    let first = if model == Some(ModelKind::ALLOCATION) {
         plan.first_period
     } else {
         1

@@ -8,10 +8,8 @@
 use std::collections::BTreeSet;
 
 use forage_comms::{Medium, Message, Payload, Topology};
-use forage_decision::AllocationKind;
 use forage_decision::allocation::{
-    DPending, DRule, ReferenceCurve, TamCurve, d_gain_order, d_thesis_order, ema, ema_of_mean,
-    p_choice, period_count, r_hat_ss, r_hat_ss_tam, ss_departure,
+    DPending, ReferenceCurve, RobotView, TamCurve, TamView, ema, ema_of_mean, period_count,
 };
 use rand::Rng;
 
@@ -160,7 +158,7 @@ impl TamLearning {
 impl Allocation {
     /// Whether the strategy learns (and so reports, decides and may give a door up).
     pub(crate) fn learns(&self) -> bool {
-        !matches!(self.kind, AllocationKind::Stay | AllocationKind::Move)
+        self.strategy.learns()
     }
 
     /// Each step, after the TAMs read their inboxes: the count they hold now.
@@ -273,14 +271,14 @@ impl Allocation {
         let Some((to, _)) = self.tams_learning.orders[room] else {
             return;
         };
-        let pending = self.params.decision.d.pending;
+        let skip_in_flight = self.strategy.skips_robots_in_flight();
         let mut left = k;
         for i in 0..self.roster[room].len() {
             if left == 0 {
                 break;
             }
             let tl = &mut self.tams_learning;
-            let in_flight = pending == DPending::Counted && tl.committed[i].is_some();
+            let in_flight = skip_in_flight && tl.committed[i].is_some();
             if self.roster[room][i] && !tl.asked[i] && !in_flight {
                 tl.asked[i] = true;
                 tl.offered[i] = Some(to.index());
@@ -339,7 +337,7 @@ impl Allocation {
                     l.delivered_in_period as f64,
                     dp.alpha,
                 ));
-                let tam = if self.kind.rule() == AllocationKind::SsTam {
+                let tam = if self.strategy.reports_tam_values() {
                     tl.marginal[room]
                 } else {
                     f64::NAN
@@ -371,33 +369,32 @@ impl Allocation {
                 None
             };
         }
-        if self.kind.rule() == AllocationKind::D {
-            let counts = tl.d_counts(&self.tam_count, dp.d.pending);
+        if self.strategy.tams_order() {
+            let counts = tl.d_counts(&self.tam_count, DPending::Ignored);
+            let counts_in_flight = tl.d_counts(&self.tam_count, DPending::Counted);
             let curves = RoomCurves {
                 reference: &self.reference,
                 learned: &tl.curve,
                 rates: &self.params.rates,
             };
-            let marginal = |k: usize| curves.marginal(k, counts[k]);
-            let gain = |k: usize| curves.gain(k, counts[k]);
+            let marginal = |k: usize, r: u32| curves.marginal(k, r);
+            let gain = |k: usize, r: u32| curves.gain(k, r);
             let mut orders = [None; ROOMS];
             for (room, order) in orders.iter_mut().enumerate() {
-                let s_i = marginal(room);
-                let r_i = counts[room];
                 let others: Vec<usize> = (0..ROOMS).filter(|&k| k != room).collect();
-                let rule = match dp.d.rule {
-                    DRule::Thesis => {
-                        let nb: Vec<(usize, f64)> =
-                            others.iter().map(|&k| (k, marginal(k))).collect();
-                        d_thesis_order(s_i, r_i, &nb, dp.phi)
-                    }
-                    DRule::Gain => {
-                        let gains: Vec<(usize, f64)> =
-                            others.iter().map(|&k| (k, gain(k))).collect();
-                        d_gain_order(s_i, r_i, &gains, dp.dead_band(), dp.phi)
-                    }
+                let view = TamView {
+                    room,
+                    others: &others,
+                    counts: &counts,
+                    counts_in_flight: &counts_in_flight,
+                    marginal: &marginal,
+                    gain: &gain,
                 };
-                *order = rule.map(|o| (Region(o.to as u16), o.robots));
+                *order = self
+                    .strategy
+                    .tam_order(&view)
+                    .filter(|o| o.to < ROOMS && o.to != room && o.robots > 0)
+                    .map(|o| (Region(o.to as u16), o.robots));
             }
             tl.orders = orders;
             for room in 0..ROOMS {
@@ -429,42 +426,19 @@ impl Allocation {
                 continue;
             }
             let others: Vec<usize> = (0..ROOMS).filter(|&k| k != room).collect();
-            let go = match self.kind.rule() {
-                AllocationKind::Ss | AllocationKind::SsTam => {
-                    let (s_i, nb, r_hat) = if self.kind.rule() == AllocationKind::Ss {
-                        let nb: Vec<(usize, f64)> = others
-                            .iter()
-                            .filter_map(|&k| l.estimate[k].map(|s| (k, s)))
-                            .collect();
-                        (l.estimate[room], nb, r_hat_ss(l.heard_here.len()))
-                    } else {
-                        let nb: Vec<(usize, f64)> = others
-                            .iter()
-                            .filter_map(|&k| l.tam_heard[k].map(|s| (k, s)))
-                            .collect();
-                        let (u, s) = l.payday.unwrap_or((0.0, f64::NAN));
-                        let own = l.estimate[room].unwrap_or(0.0);
-                        (Some(s).filter(|s| s.is_finite()), nb, r_hat_ss_tam(u, own))
-                    };
-                    match s_i.and_then(|s| ss_departure(r_hat, s, &nb, dp.phi_l)) {
-                        Some(dep) => {
-                            let u = self.decision_rng[i].random::<f64>();
-                            dep.decide(u)
-                        }
-                        None => None,
-                    }
-                }
-                AllocationKind::P => match l.estimate[room] {
-                    Some(s_i) => {
-                        let j = l.estimate[others[0]].map(|s| (others[0], s));
-                        let k = l.estimate[others[1]].map(|s| (others[1], s));
-                        let u = self.decision_rng[i].random::<f64>();
-                        p_choice(s_i, j, k, dp.rho, u)
-                    }
-                    None => None,
-                },
-                _ => None,
+            let view = RobotView {
+                room,
+                others: &others,
+                estimate: &l.estimate,
+                tam_heard: &l.tam_heard,
+                payday: l.payday,
+                heard_here: l.heard_here.len(),
             };
+            let rng = &mut self.decision_rng[i];
+            let go = self
+                .strategy
+                .robot_choice(&view, &mut || rng.random::<f64>())
+                .filter(|&k| k < ROOMS && k != room);
             if let Some(k) = go {
                 self.ordered[i] = Some(Region(k as u16));
             }

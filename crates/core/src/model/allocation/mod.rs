@@ -23,23 +23,25 @@ mod travel;
 mod tests;
 
 use std::any::Any;
+use std::sync::Arc;
 
 use forage_comms::{CommsError, Medium, Message, Payload, Topology};
+use forage_decision::allocation::{AllocationSetup, AllocationStrategy};
 use forage_decision::{AllocationKind, Strategy, Task};
 use forage_physics::RobotId;
 use rand::Rng;
 
-use super::{AfterStep, Controls, Model, ModelView, Placed, Setup};
+use super::{AfterStep, Controls, Model, ModelView, Placed, Setup, StrategyFamily};
 use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
-use crate::episode::{Episode, EpisodeResult};
+use crate::episode::{Episode, EpisodeResult, ModelOutcome};
 use crate::error::CoreError;
 use crate::frame::FrameRooms;
 use crate::measures::RoomsRow;
 use crate::observer::StepView;
 use crate::rng::SimRng;
 use crate::robot::{Cycle, Mode, Robot, StepCx};
-use crate::scenario::validate::check_model;
+use crate::scenario::validate::check_allocation_team;
 use crate::scenario::{AllocationParams, ROOMS, Scenario};
 use crate::tam::Tams;
 
@@ -56,7 +58,7 @@ fn learn_ema(prev: f64, x: f64, rate: f64) -> f64 {
 /// The allocation model's state in one episode.
 #[derive(Clone, Debug)]
 pub struct Allocation {
-    kind: AllocationKind,
+    strategy: Arc<dyn AllocationStrategy>,
     params: AllocationParams,
     /// The TAM node of room i in the medium is `n + i`.
     n: u32,
@@ -110,7 +112,7 @@ impl Allocation {
     /// them from the start): `doors` doors, the episode's `seed` (production and decision
     /// streams), the medium's `latency` and the robots' first t_hat (Eq. 13).
     pub fn new(
-        kind: AllocationKind,
+        strategy: Arc<dyn AllocationStrategy>,
         params: &AllocationParams,
         rooms: &[Region],
         doors: usize,
@@ -126,7 +128,7 @@ impl Allocation {
             tam_count[r.index()] += 1;
         }
         Allocation {
-            kind,
+            strategy,
             params: params.clone(),
             n: n as u32,
             production_rng: crate::rng::stream_rng(seed, crate::rng::stream::PRODUCTION),
@@ -356,39 +358,27 @@ impl Allocation {
         self.decide(period, robots);
     }
 
-    /// The strategy's decision at the end of period `period`.
+    /// The strategy's schedule at the end of period `period` (the learning strategies decide
+    /// in `learn.rs`).
     fn decide(&mut self, period: u64, robots: &[Robot]) {
-        match self.kind {
-            // The learning strategies decide in `learn.rs`.
-            AllocationKind::Stay
-            | AllocationKind::D
-            | AllocationKind::Ss
-            | AllocationKind::SsTam
-            | AllocationKind::P
-            | AllocationKind::SsS
-            | AllocationKind::SsTamS
-            | AllocationKind::PSwitching => {}
-            AllocationKind::Move => {
-                if !period.is_multiple_of(u64::from(self.params.move_every)) {
-                    return;
-                }
-                for room in 0..ROOMS {
-                    let to = Region(((room + 1) % ROOMS) as u16);
-                    let movers = robots
-                        .iter()
-                        .filter(|r| {
-                            let i = r.id as usize;
-                            r.region.index() == room
-                                && self.travel[i].is_none()
-                                && self.ordered[i].is_none()
-                        })
-                        .take(self.params.move_count as usize)
-                        .map(|r| r.id as usize)
-                        .collect::<Vec<_>>();
-                    for i in movers {
-                        self.ordered[i] = Some(to);
-                    }
-                }
+        for room in 0..ROOMS {
+            let Some((to, count)) = self.strategy.scheduled_move(period, room, ROOMS) else {
+                continue;
+            };
+            let to = Region(to as u16);
+            let movers = robots
+                .iter()
+                .filter(|r| {
+                    let i = r.id as usize;
+                    r.region.index() == room
+                        && self.travel[i].is_none()
+                        && self.ordered[i].is_none()
+                })
+                .take(count as usize)
+                .map(|r| r.id as usize)
+                .collect::<Vec<_>>();
+            for i in movers {
+                self.ordered[i] = Some(to);
             }
         }
     }
@@ -489,14 +479,14 @@ impl Allocation {
 /// The task-allocation model over the engine: its strategy and its state.
 #[derive(Clone, Debug)]
 pub struct AllocationModel {
-    kind: AllocationKind,
+    strategy: Arc<dyn AllocationStrategy>,
     /// The model's state (made again once the team is placed).
     pub(crate) state: Box<Allocation>,
 }
 
 impl ModelView for AllocationModel {
     fn name(&self) -> &'static str {
-        "allocation"
+        Self::NAME
     }
 
     fn rooms_row(&self, view: &StepView<'_>) -> Option<RoomsRow> {
@@ -539,21 +529,32 @@ impl ModelView for AllocationModel {
 
 impl Model for AllocationModel {
     type Msg = RoomMsg;
+    const NAME: &'static str = "allocation";
+    const STRATEGIES: StrategyFamily = StrategyFamily::Allocation;
+    const SECTIONS: &'static [&'static str] = &["allocation"];
 
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError> {
         let sc = setup.scenario;
-        let kind = check_model(sc, setup.src, setup.strategy, setup.robots)?.ok_or_else(|| {
-            CoreError::option(
-                "strategy",
-                format!(
-                    "= {} is not a task-allocation strategy",
-                    setup.strategy.name()
-                ),
-                AllocationKind::ALL.map(|k| k.name().to_string()).into(),
-            )
-        })?;
+        check_allocation_team(sc, setup.src, setup.robots)?;
+        let built = setup.strategy.build_allocation(&AllocationSetup {
+            decision: &sc.allocation.decision,
+            move_every: sc.allocation.move_every,
+            move_count: sc.allocation.move_count,
+        });
+        let strategy: Arc<dyn AllocationStrategy> = built
+            .ok_or_else(|| {
+                CoreError::option(
+                    "strategy",
+                    format!(
+                        "= {} is not a task-allocation strategy",
+                        setup.strategy.name()
+                    ),
+                    AllocationKind::ALL.map(|k| k.name().to_string()).into(),
+                )
+            })?
+            .into();
         let state = Box::new(Allocation::new(
-            kind,
+            strategy.clone(),
             &sc.allocation,
             &[],
             0,
@@ -561,7 +562,7 @@ impl Model for AllocationModel {
             u64::from(sc.comms.latency),
             0.0,
         ));
-        Ok(AllocationModel { kind, state })
+        Ok(AllocationModel { strategy, state })
     }
 
     fn arena(scenario: &Scenario, _n: u32) -> Result<Arena, CoreError> {
@@ -582,7 +583,7 @@ impl Model for AllocationModel {
 
     fn topology(&self, base: Box<dyn Topology>) -> Result<Box<dyn Topology>, CommsError> {
         // The `-s` strategies: the structure's links change on arrival.
-        if self.kind.switching() {
+        if self.strategy.switching() {
             Ok(Box::new(forage_comms::Switching::from_base(base.as_ref())?))
         } else {
             Ok(base)
@@ -597,7 +598,7 @@ impl Model for AllocationModel {
         let sc = p.scenario;
         let rooms: Vec<Region> = p.robots.iter().map(|r| r.region).collect();
         let mut al = Box::new(Allocation::new(
-            self.kind,
+            self.strategy.clone(),
             &sc.allocation,
             &rooms,
             p.arena.doors.len(),
@@ -645,7 +646,14 @@ impl Model for AllocationModel {
     }
 
     fn complete(&self, result: &mut EpisodeResult, arena: &Arena, robots: &[Robot]) {
-        result.allocation = Some(self.state.summary(arena, robots));
+        result.model = Some(ModelOutcome::new(self.state.summary(arena, robots)));
+    }
+}
+
+impl EpisodeResult {
+    /// The task-allocation model's rooms, travels and periods (`None` for another model).
+    pub fn allocation(&self) -> Option<&AllocationSummary> {
+        self.model.as_ref()?.get()
     }
 }
 

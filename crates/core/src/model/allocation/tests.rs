@@ -40,8 +40,13 @@ fn production_matches_its_rate_when_sources_are_emptied_at_once() {
         let rooms: Vec<Region> = (0..sc.robots)
             .map(|i| Allocation::start_room(&sc.allocation.start, i))
             .collect();
+        let stay = AllocationKind::Stay.build(&forage_decision::allocation::AllocationSetup {
+            decision: &sc.allocation.decision,
+            move_every: 1,
+            move_count: 1,
+        });
         let mut al = Allocation::new(
-            AllocationKind::Stay,
+            stay.into(),
             &sc.allocation,
             &rooms,
             arena.doors.len(),
@@ -268,8 +273,8 @@ fn d_over_three_structures_gives_identical_trajectories() {
             let o = run(other);
             assert_eq!(o.summary.delivered, full.summary.delivered, "{other}");
             let (a, b) = (
-                o.allocation.as_ref().expect("allocation"),
-                full.allocation.as_ref().expect("allocation"),
+                o.allocation().expect("allocation"),
+                full.allocation().expect("allocation"),
             );
             assert_eq!(a.travels, b.travels, "{other}");
             assert_eq!(a.periods, b.periods, "{other}");

@@ -161,7 +161,7 @@ impl Allocation {
                             self.door_give_ups += 1;
                             self.travel[i] = None;
                             r.mode = Mode::Explore;
-                            if self.kind == forage_decision::AllocationKind::D {
+                            if self.strategy.tams_order() {
                                 // "Negative": the TAMs order another.
                                 medium.send(
                                     cx.t,
@@ -325,7 +325,7 @@ impl Allocation {
                     self.failed_travels += 1;
                     if passed {
                         self.tell_tams(medium, cx.t, r.id, room, true);
-                    } else if self.kind == forage_decision::AllocationKind::D {
+                    } else if self.strategy.tams_order() {
                         // It never left: "Negative", as for a door given up.
                         medium.send(
                             cx.t,
@@ -339,7 +339,7 @@ impl Allocation {
                 } else {
                     self.travels += 1;
                     self.tell_tams(medium, cx.t, r.id, room, true);
-                    if self.kind.switching() {
+                    if self.strategy.switching() {
                         self.arrived.push((r.id, room));
                     }
                 }
