@@ -19,14 +19,16 @@ use crate::challenge::Schedule;
 use crate::error::CoreError;
 use crate::limits;
 use crate::measures::{Counters, RobotTraceRow, RunTotals, Summary};
-use crate::model::{AfterStep, Model, ModelView, Placed, Setup};
+use crate::model::{AfterStep, Controls, Model, ModelView, Placed, Setup};
 use crate::observer::{Observer, StepView};
 use crate::recorders::{
     DegreeSeries, FrameRecorder, Recorders, RobotTrace, TimeSeries, TraceDigest, traced_mask,
 };
 use crate::rng::{SimRng, stream, stream_rng};
-use crate::robot::{ActivityEnd, EndKind, Mode, Robot, StepCx, levy_run_steps};
-use crate::tam::Tams;
+use crate::robot::{
+    ActivityEnd, Actuators, EndKind, Mode, Percepts, Robot, StepCx, levy_run_steps,
+};
+use crate::tam::{TamDelays, Tams};
 
 pub(crate) mod outcome;
 #[cfg(test)]
@@ -492,25 +494,7 @@ impl<M: Model> Engine<M> {
             .controls(&self.schedule, self.t, self.per_look_give_up);
         self.hear(extra);
         self.events.clear();
-        {
-            let mut cx = StepCx {
-                world: &mut self.world,
-                arena: &self.arena,
-                tams: &mut self.tams,
-                strategy: self.strategy.as_ref(),
-                scenario: &self.cfg.scenario,
-                counters: &mut self.counters,
-                events: &mut self.events,
-                t: self.t,
-                cache_delay: controls.cache_delay,
-                cos_half_fov: self.cos_half_fov,
-                per_look_give_up: controls.per_look_give_up,
-                cycle: controls.cycle,
-            };
-            for r in self.robots.iter_mut() {
-                self.model.step_robot(&mut cx, r, &mut self.medium);
-            }
-        }
+        self.control(controls);
         self.speak(extra);
         self.world.step();
         self.degree_sum += 2.0 * self.topology.links_held() as f64 / self.robots.len() as f64;
@@ -525,6 +509,45 @@ impl<M: Model> Engine<M> {
             topology: self.topology.as_ref(),
         });
         self.show_step(controls.cache_delay, extra);
+    }
+
+    /// Every robot's control step in id order: its percepts (the world and the TAMs as the
+    /// robots before it left them), the model's controller, and the engine applying the
+    /// action it returned.
+    fn control(&mut self, controls: Controls) {
+        let d = &self.cfg.scenario.delays;
+        let delays = TamDelays {
+            source: d.source,
+            nest: d.nest,
+            cache: controls.cache_delay,
+        };
+        let mut cx = StepCx {
+            arena: &self.arena,
+            strategy: self.strategy.as_ref(),
+            scenario: &self.cfg.scenario,
+            counters: &mut self.counters,
+            events: &mut self.events,
+            t: self.t,
+            oracle_cache_delay: controls.cache_delay,
+            cos_half_fov: self.cos_half_fov,
+            per_look_give_up: controls.per_look_give_up,
+            cycle: controls.cycle,
+        };
+        for r in self.robots.iter_mut() {
+            let percepts =
+                Percepts::new(&self.world, &self.arena, &self.tams, r.id, self.t, delays);
+            let action = self
+                .model
+                .step_robot(&mut cx, &percepts, r, &mut self.medium);
+            Actuators {
+                world: &mut self.world,
+                tams: &mut self.tams,
+                arena: &self.arena,
+                t: self.t,
+                delays,
+            }
+            .apply(r.id, &action);
+        }
     }
 
     /// The step just simulated (with `cache_delay` in force) shown to the built-in and

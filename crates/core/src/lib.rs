@@ -8,6 +8,7 @@ pub mod episode;
 pub mod error;
 pub mod files;
 pub mod frame;
+pub mod geom;
 pub mod limits;
 pub mod measures;
 pub mod model;

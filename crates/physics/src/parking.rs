@@ -31,7 +31,7 @@ impl World {
     /// otherwise returns `false` and the robot stays parked. Returns `true` for a robot that
     /// is already active only if it could be moved to `pos` the same way.
     pub fn unpark(&mut self, id: RobotId, pos: Vec2) -> bool {
-        if !pos.is_finite() || !self.is_free(pos, Some(id)) {
+        if !self.can_unpark(id, pos) {
             return false;
         }
         let entry = &mut self.robots[id.index()];
@@ -45,6 +45,12 @@ impl World {
         rb.set_linvel(Vec2::ZERO, true);
         self.refresh_query_aabb(id);
         true
+    }
+
+    /// Whether [`World::unpark`] would put the robot back at `pos` now: a finite point where
+    /// its disc overlaps no wall and no other active robot.
+    pub fn can_unpark(&self, id: RobotId, pos: Vec2) -> bool {
+        pos.is_finite() && self.is_free(pos, Some(id))
     }
 
     /// Moves a parked or active robot to `pos` without any check (non-finite positions are

@@ -204,7 +204,7 @@ pub fn strategy_partition_probability(
             let est = Estimates { t: *e };
             s.partition_probability(&PartitionCtx {
                 est: &est,
-                true_cache_delay: *d,
+                oracle_cache_delay: *d,
             })
         })
         .collect())

@@ -39,23 +39,59 @@ fn lonely(strategy: StrategyKind, draw: &str) -> Engine<Partition> {
 // PS, DC, PC, DN, S, H: t_phi1 + t_phi2 = 200, t_Phi = 300.
 const FROZEN: [f64; 6] = [50.0, 50.0, 50.0, 50.0, 150.0, 150.0];
 
+/// The cache delay of the tests' control steps.
+const CACHE_DELAY: u64 = 10;
+
 /// The context of the robots' control steps at step `t` (cache delay 10), as the episode
 /// builds it.
 fn step_cx(ep: &mut Engine<Partition>, t: u64) -> StepCx<'_> {
     StepCx {
-        world: &mut ep.world,
         arena: &ep.arena,
-        tams: &mut ep.tams,
         strategy: ep.strategy.as_ref(),
         scenario: &ep.cfg.scenario,
         counters: &mut ep.counters,
         events: &mut ep.events,
         t,
-        cache_delay: 10,
+        oracle_cache_delay: CACHE_DELAY,
         cos_half_fov: ep.cos_half_fov,
         per_look_give_up: ep.per_look_give_up,
         cycle: crate::robot::Cycle::Partitioned,
     }
+}
+
+/// Robot `r`'s control step at step `t` as the engine runs it: its percepts, the
+/// controller, the action applied.
+fn control(ep: &mut Engine<Partition>, r: &mut Robot, t: u64) {
+    let d = &ep.cfg.scenario.delays;
+    let delays = TamDelays {
+        source: d.source,
+        nest: d.nest,
+        cache: CACHE_DELAY,
+    };
+    let action = {
+        let percepts = Percepts::new(&ep.world, &ep.arena, &ep.tams, r.id, t, delays);
+        let mut cx = StepCx {
+            arena: &ep.arena,
+            strategy: ep.strategy.as_ref(),
+            scenario: &ep.cfg.scenario,
+            counters: &mut ep.counters,
+            events: &mut ep.events,
+            t,
+            oracle_cache_delay: CACHE_DELAY,
+            cos_half_fov: ep.cos_half_fov,
+            per_look_give_up: ep.per_look_give_up,
+            cycle: crate::robot::Cycle::Partitioned,
+        };
+        cx.step(r, &percepts)
+    };
+    Actuators {
+        world: &mut ep.world,
+        tams: &mut ep.tams,
+        arena: &ep.arena,
+        t,
+        delays,
+    }
+    .apply(r.id, &action);
 }
 
 /// Runs one dropping activity of robot 0 from step 0 with frozen estimates and give-up stream
@@ -78,14 +114,12 @@ fn run_drop(
     r.mode = Mode::Explore;
     r.est = Estimates { t: est };
     r.give_up_rng = stream_rng(seed, stream::GIVE_UP);
-    let mut cx = step_cx(ep, 0);
+    let per_look = ep.per_look_give_up;
     for t in 0..max_steps {
-        cx.t = t;
-        cx.step(&mut r);
+        control(ep, &mut r, t);
         assert_eq!(r.est.t[0], est[0], "estimates stay frozen");
         if r.task != Task::DC {
             assert_eq!(r.task, Task::S, "a dropping robot gives up for the path");
-            let per_look = cx.per_look_give_up;
             assert!(
                 !per_look || t.is_multiple_of(look),
                 "gave up at step {t}, not at a look"

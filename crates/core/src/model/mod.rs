@@ -29,7 +29,7 @@ use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::episode::outcome::EpisodeResult;
 use crate::error::CoreError;
-use crate::robot::{Cycle, Robot, StepCx};
+use crate::robot::{Action, Cycle, Percepts, Robot, StepCx};
 use crate::scenario::Scenario;
 use crate::tam::Tams;
 
@@ -135,9 +135,15 @@ pub trait Model: ModelView + Send + Sized + 'static {
         _topology: &dyn Topology,
     ) {
     }
-    /// Robot `r`'s control step.
-    fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, _medium: &mut Medium<Self::Msg>) {
-        cx.step(r);
+    /// Robot `r`'s control step from its percepts: the action the engine then applies.
+    fn step_robot(
+        &mut self,
+        cx: &mut StepCx<'_>,
+        percepts: &Percepts<'_>,
+        r: &mut Robot,
+        _medium: &mut Medium<Self::Msg>,
+    ) -> Action {
+        cx.step(r, percepts)
     }
     /// After the physics step, the clock still at the step just simulated (`t`).
     fn after_physics(&mut self, _t: u64, _robots: &[Robot]) {}

@@ -2,21 +2,41 @@
 //! DN, S, H over the sub-states search, approach, queue, enter/wait/leave, path), with the
 //! decisions P?, G? and the abandon transitions of §2.4-2.6.
 //!
+//! The contract is ARGoS's control step: [`Controller::step`] reads the robot's [`Percepts`]
+//! (queried on demand: a look only on look steps) and its own state, and returns an
+//! [`Action`], which the engine applies (`robot/actuate.rs`) before the next robot senses. The
+//! controller names neither the physics world nor the TAMs' state it may not change
+//! (`tests/controller_imports.rs`). Where it needs to know whether an action would succeed
+//! (unparking at a busy spot, entering a TAM), it asks its percepts the very test the action
+//! makes, and asks for the action only when the answer was yes (`robot/percepts.rs`).
+//!
+//! A robot's inbox is not an argument: the engine reads every robot's inbox before the first
+//! control step of a step (social learning, MODEL.md §2.8), as it always has, so that the
+//! messages, their learning events and the topology's answers keep their order.
+//!
 //! Every activity end (completed, given up or abandoned) passes through [`StepCx::end_activity`]:
 //! the single place where own learning happens and where the communication layer picks up the
 //! event to broadcast it.
 
 use forage_decision::{CacheSide, GiveUpCtx, PartitionCtx, Strategy, Task};
-use forage_physics::{RobotId, Vec2, World};
 use rand::Rng;
 
+use super::action::{Action, Body, TamAct};
 use super::navigation::{angle_of, levy_run_steps, uniform_angle};
-use super::sensing::{is_wrong_clue, look};
+use super::percepts::Percepts;
+use super::sensing::is_wrong_clue;
 use super::{Mode, Robot, wanted_kind};
 use crate::arena::{Arena, ElementKind, EntranceWall, Region};
+use crate::geom::Vec2;
 use crate::measures::Counters;
 use crate::scenario::{BodyMode, Scenario};
-use crate::tam::{TamDelays, Tams};
+
+/// The controller contract: one control step of a robot from its percepts and its own state
+/// (`robot`), returning what it asks of its actuators.
+pub trait Controller {
+    /// One control step of `robot`.
+    fn step(&mut self, robot: &mut Robot, percepts: &Percepts<'_>) -> Action;
+}
 
 /// How an activity ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -44,14 +64,12 @@ pub struct ActivityEnd {
     pub kind: EndKind,
 }
 
-/// Everything a robot's step may touch besides its own state.
+/// The team's controller in one step: what a robot's step reads besides its percepts and its
+/// own state (the arena's map, the strategy, the parameters, the clock), and where it reports
+/// (the counters, the activity ends). It holds neither the world nor the TAMs.
 pub struct StepCx<'a> {
-    /// The physics world.
-    pub world: &'a mut World,
-    /// The arena.
+    /// The arena (the map every robot knows).
     pub arena: &'a Arena,
-    /// The TAMs.
-    pub tams: &'a mut Tams,
     /// The decision strategy.
     pub strategy: &'a dyn Strategy,
     /// The scenario.
@@ -62,8 +80,10 @@ pub struct StepCx<'a> {
     pub events: &'a mut Vec<ActivityEnd>,
     /// The current step.
     pub t: u64,
-    /// The cache delay in force.
-    pub cache_delay: u64,
+    /// The cache delay in force, for the oracle strategy alone: it is passed to P? as
+    /// [`PartitionCtx::oracle_cache_delay`], which only `oracle` reads. Nothing else of the
+    /// controller reads it (the TAMs apply the delay; the percepts tell when a phase ends).
+    pub oracle_cache_delay: u64,
     /// Cosine of half the field of view.
     pub cos_half_fov: f32,
     /// G? is drawn at each look without a cache (MODEL.md §2.5): `decision.give_up.draw =
@@ -127,7 +147,7 @@ impl StepCx<'_> {
     fn partition(&self, r: &mut Robot, est: &forage_decision::Estimates) -> bool {
         let p = self.strategy.partition_probability(&PartitionCtx {
             est,
-            true_cache_delay: self.cache_delay as f64,
+            oracle_cache_delay: self.oracle_cache_delay as f64,
         });
         r.rng.random::<f64>() < p
     }
@@ -292,13 +312,12 @@ impl StepCx<'_> {
     }
 
     /// The robot's centre reached element `e`'s spot: enter it, or queue if it is taken.
-    fn arrive(&mut self, r: &mut Robot, e: usize) {
+    fn arrive(&mut self, r: &mut Robot, e: usize, percepts: &Percepts<'_>, act: &mut Action) {
         let el = self.arena.elements[e];
-        let id = RobotId(r.id);
         if el.kind == ElementKind::Landmark {
-            if self.tams.landmark_occupant[e].is_none() {
-                self.tams.landmark_occupant[e] = Some(r.id);
-                self.world.set_velocity(id, Vec2::ZERO);
+            if percepts.landmark_occupant(e).is_none() {
+                act.tam = Some(TamAct::TakeLandmark(e));
+                act.velocity = Some(Vec2::ZERO);
                 r.mode = Mode::AtLandmark {
                     element: e,
                     until: self.t + self.scenario.path.landmark_dwell,
@@ -311,18 +330,13 @@ impl StepCx<'_> {
             }
             return;
         }
-        let d = &self.scenario.delays;
-        let delays = TamDelays {
-            source: d.source,
-            nest: d.nest,
-            cache: self.cache_delay,
-        };
-        match self.tams.enter(self.arena, e, r.id, self.t, delays) {
+        match percepts.tam_admits(e) {
             Some(until) => {
+                act.tam = Some(TamAct::Enter(e));
                 if self.scenario.physics.tam_robots == BodyMode::Parked {
-                    self.world.park(id);
+                    act.body = Some(Body::Park);
                 } else {
-                    self.world.set_velocity(id, Vec2::ZERO);
+                    act.velocity = Some(Vec2::ZERO);
                 }
                 r.mode = Mode::InTam { element: e, until };
             }
@@ -335,94 +349,131 @@ impl StepCx<'_> {
         }
     }
 
-    /// One control step of robot `r`.
-    pub fn step(&mut self, r: &mut Robot) {
-        let id = RobotId(r.id);
-        match r.mode {
-            Mode::InTam { element, until } => {
-                self.counters.steps_in_tam += 1;
-                if self.t >= until {
-                    let el = self.arena.elements[element];
-                    let out = if self.world.is_parked(id) {
-                        self.world.unpark(id, el.spot)
-                    } else {
-                        true
-                    };
-                    if out {
-                        self.tams.leave(self.arena, element);
-                        r.heading = angle_of(el.outward) + uniform_angle(&mut r.rng, 0.6);
-                        r.mode = Mode::Explore;
-                        self.new_run(r);
-                        self.finish_visit(r, el.kind);
-                    }
-                }
-                return;
+    /// Inside a TAM: once its phase is over, out at the entrance spot as soon as it is free.
+    fn in_tam(
+        &mut self,
+        r: &mut Robot,
+        element: usize,
+        until: u64,
+        percepts: &Percepts<'_>,
+    ) -> Action {
+        let mut act = Action::default();
+        self.counters.steps_in_tam += 1;
+        if self.t < until {
+            return act;
+        }
+        let el = self.arena.elements[element];
+        if percepts.is_parked() {
+            if !percepts.can_unpark(el.spot) {
+                return act;
             }
+            act.body = Some(Body::Unpark(el.spot));
+        }
+        act.tam = Some(TamAct::Leave(element));
+        r.heading = angle_of(el.outward) + uniform_angle(&mut r.rng, 0.6);
+        r.mode = Mode::Explore;
+        self.new_run(r);
+        self.finish_visit(r, el.kind);
+        act
+    }
+
+    /// At a path landmark: once the dwell is over, onto the path (parked, or riding the
+    /// physical lane when its start is clear).
+    fn at_landmark(
+        &mut self,
+        r: &mut Robot,
+        element: usize,
+        until: u64,
+        percepts: &Percepts<'_>,
+    ) -> Action {
+        let mut act = Action::default();
+        self.counters.steps_on_path += 1;
+        if self.t < until {
+            return act;
+        }
+        let Some((j, region)) = self.arena.entrance_of_landmark(element) else {
+            return act;
+        };
+        if self.scenario.physics.path_robots == BodyMode::Bodies {
+            // The fidelity reference: the robot rides a physical lane (one per direction) and
+            // may enter it only when its start is clear.
+            let wall = self.arena.entrances[j].wall;
+            let start = lane_point(self.arena, wall, region, 0.0);
+            if !percepts.is_free(start) {
+                return act;
+            }
+            act.body = Some(Body::Teleport(start));
+            let v = (self.scenario.robot.speed * self.scenario.path.speed_factor) as f32;
+            act.velocity = Some(Vec2::new(v, 0.0));
+        } else {
+            act.body = Some(Body::Park);
+        }
+        act.tam = Some(TamAct::FreeLandmark(element));
+        r.mode = Mode::OnPath {
+            entrance: j,
+            to: region.other(),
+            until: self.t + self.arena.path_steps,
+        };
+        act
+    }
+
+    /// On the path: at its end, out at the exit spot as soon as it is free.
+    fn on_path(
+        &mut self,
+        r: &mut Robot,
+        (entrance, to, until): (usize, Region, u64),
+        percepts: &Percepts<'_>,
+    ) -> Action {
+        let mut act = Action::default();
+        self.counters.steps_on_path += 1;
+        if self.t < until {
+            return act;
+        }
+        let spot = self.arena.entrances[entrance].exit_spot[to.side()];
+        let out = if percepts.is_parked() {
+            let out = percepts.can_unpark(spot);
+            if out {
+                act.body = Some(Body::Unpark(spot));
+            }
+            out
+        } else {
+            act.velocity = Some(Vec2::ZERO);
+            let free = percepts.is_free(spot);
+            if free {
+                act.body = Some(Body::Teleport(spot));
+            }
+            free
+        };
+        if out {
+            r.region = to;
+            r.path_done = true;
+            r.search_start = self.t;
+            self.counters.path_trips += 1;
+            // Into the region from the wall the exit is on.
+            let inward = match self.arena.entrances[entrance].wall {
+                EntranceWall::Bottom => std::f32::consts::FRAC_PI_2,
+                EntranceWall::Top => -std::f32::consts::FRAC_PI_2,
+            };
+            r.heading = inward + uniform_angle(&mut r.rng, 0.5);
+            r.mode = Mode::Explore;
+            self.new_run(r);
+        }
+        act
+    }
+
+    /// One control step of robot `r` (the [`Controller`] contract's, callable without the
+    /// trait in scope).
+    pub fn step(&mut self, r: &mut Robot, percepts: &Percepts<'_>) -> Action {
+        match r.mode {
+            Mode::InTam { element, until } => return self.in_tam(r, element, until, percepts),
             Mode::AtLandmark { element, until } => {
-                self.counters.steps_on_path += 1;
-                if self.t >= until {
-                    let Some((j, region)) = self.arena.entrance_of_landmark(element) else {
-                        return;
-                    };
-                    if self.scenario.physics.path_robots == BodyMode::Bodies {
-                        // The fidelity reference: the robot rides a physical lane (one per
-                        // direction) and may enter it only when its start is clear.
-                        let wall = self.arena.entrances[j].wall;
-                        let start = lane_point(self.arena, wall, region, 0.0);
-                        if !self.world.is_free(start, Some(id)) {
-                            return;
-                        }
-                        self.world.teleport(id, start);
-                        let v =
-                            (self.scenario.robot.speed * self.scenario.path.speed_factor) as f32;
-                        self.world.set_velocity(id, Vec2::new(v, 0.0));
-                    } else {
-                        self.world.park(id);
-                    }
-                    self.tams.landmark_occupant[element] = None;
-                    r.mode = Mode::OnPath {
-                        entrance: j,
-                        to: region.other(),
-                        until: self.t + self.arena.path_steps,
-                    };
-                }
-                return;
+                return self.at_landmark(r, element, until, percepts);
             }
             Mode::OnPath {
                 entrance,
                 to,
                 until,
-            } => {
-                self.counters.steps_on_path += 1;
-                if self.t >= until {
-                    let spot = self.arena.entrances[entrance].exit_spot[to.side()];
-                    let out = if self.world.is_parked(id) {
-                        self.world.unpark(id, spot)
-                    } else {
-                        self.world.set_velocity(id, Vec2::ZERO);
-                        let free = self.world.is_free(spot, Some(id));
-                        if free {
-                            self.world.teleport(id, spot);
-                        }
-                        free
-                    };
-                    if out {
-                        r.region = to;
-                        r.path_done = true;
-                        r.search_start = self.t;
-                        self.counters.path_trips += 1;
-                        // Into the region from the wall the exit is on.
-                        let inward = match self.arena.entrances[entrance].wall {
-                            EntranceWall::Bottom => std::f32::consts::FRAC_PI_2,
-                            EntranceWall::Top => -std::f32::consts::FRAC_PI_2,
-                        };
-                        r.heading = inward + uniform_angle(&mut r.rng, 0.5);
-                        r.mode = Mode::Explore;
-                        self.new_run(r);
-                    }
-                }
-                return;
-            }
+            } => return self.on_path(r, (entrance, to, until), percepts),
             Mode::Explore | Mode::Approach { .. } | Mode::Queue { .. } => {}
         }
 
@@ -437,9 +488,9 @@ impl StepCx<'_> {
             self.failed_search(r);
         }
         let p = &self.scenario.robot;
-        let pos = self.world.position(id);
+        let pos = percepts.position();
         if (self.t + u64::from(r.id)).is_multiple_of(u64::from(p.look_interval)) {
-            self.look_and_choose(r, pos);
+            self.look_and_choose(r, pos, percepts);
             self.give_up_after_look(r);
             if p.look_pause > 0 && matches!(r.mode, Mode::Explore) {
                 r.pause_left = p.look_pause;
@@ -454,26 +505,24 @@ impl StepCx<'_> {
             Mode::Queue { .. } => self.counters.steps_queueing_tam += 1,
             _ => self.counters.steps_searching += 1,
         }
+        let mut act = Action::default();
         if r.pause_left > 0 {
             r.pause_left -= 1;
-            self.world.set_velocity(id, Vec2::ZERO);
-            return;
+            act.velocity = Some(Vec2::ZERO);
+            return act;
         }
-        self.move_robot(r, pos);
+        self.move_robot(r, pos, percepts, &mut act);
+        act
     }
 
-    fn look_and_choose(&mut self, r: &mut Robot, pos: Vec2) {
+    fn look_and_choose(&mut self, r: &mut Robot, pos: Vec2, percepts: &Percepts<'_>) {
         let p = &self.scenario.robot;
         let want = wanted_kind(r.task, r.path_done);
         let target = match r.mode {
             Mode::Approach { element, .. } | Mode::Queue { element, .. } => Some(element),
             _ => None,
         };
-        let s = look(
-            self.world,
-            self.arena,
-            self.tams,
-            r.id,
+        let s = percepts.look(
             pos,
             r.forward(),
             r.region.index(),
@@ -560,15 +609,14 @@ impl StepCx<'_> {
     }
 
     /// One step of the Lévy walk (MODEL.md §1.2): turn away from a touched obstacle, a new
-    /// run when this one is over, cruise speed along the heading.
-    pub(crate) fn explore(&mut self, r: &mut Robot) {
+    /// run when this one is over; returns the cruise velocity along the heading.
+    pub(crate) fn explore(&mut self, r: &mut Robot, percepts: &Percepts<'_>) -> Vec2 {
         let p = &self.scenario.robot;
-        let id = RobotId(r.id);
         if (self.t + u64::from(r.id)).is_multiple_of(u64::from(p.touch_interval))
-            && let Some(o) = self.world.nearest_obstacle(id, p.proximity_range as f32)
-            && o.direction.dot(r.forward()) > 0.2
+            && let Some(direction) = percepts.nearest_obstacle(p.proximity_range as f32)
+            && direction.dot(r.forward()) > 0.2
         {
-            r.heading = angle_of(-o.direction) + uniform_angle(&mut r.rng, 1.2);
+            r.heading = angle_of(-direction) + uniform_angle(&mut r.rng, 1.2);
             self.new_run(r);
         }
         if r.run_left == 0 {
@@ -576,25 +624,28 @@ impl StepCx<'_> {
             self.new_run(r);
         }
         r.run_left = r.run_left.saturating_sub(1);
-        self.world.set_velocity(id, r.forward() * p.speed as f32);
+        r.forward() * p.speed as f32
     }
 
-    /// Steers robot `r` at `pos` toward `spot`, faster when far and slower when near; returns
-    /// `true` (and stops it) once its centre is within the reach tolerance.
-    pub(crate) fn steer_to(&mut self, r: &mut Robot, pos: Vec2, spot: Vec2) -> bool {
+    /// Steers robot `r` at `pos` toward `spot`, faster when far and slower when near; once its
+    /// centre is within the reach tolerance it has arrived (and stops).
+    pub(crate) fn steer_to(&self, r: &mut Robot, pos: Vec2, spot: Vec2) -> Steer {
         let p = &self.scenario.robot;
-        let id = RobotId(r.id);
         let dv = spot - pos;
         let dist = dv.length();
         if dist <= p.reach_tolerance as f32 {
-            self.world.set_velocity(id, Vec2::ZERO);
-            return true;
+            return Steer {
+                velocity: Vec2::ZERO,
+                arrived: true,
+            };
         }
         r.heading = angle_of(dv);
         let slow = (p.slow_radius as f32).max(1e-6);
         let sp = (p.speed as f32 * (dist / slow).clamp(0.35, 1.0)).min(dist);
-        self.world.set_velocity(id, dv / dist * sp);
-        false
+        Steer {
+            velocity: dv / dist * sp,
+            arrived: false,
+        }
     }
 
     /// A new Lévy run for robot `r` (after a turn it made itself).
@@ -602,16 +653,17 @@ impl StepCx<'_> {
         self.new_run(r);
     }
 
-    fn move_robot(&mut self, r: &mut Robot, pos: Vec2) {
+    fn move_robot(&mut self, r: &mut Robot, pos: Vec2, percepts: &Percepts<'_>, act: &mut Action) {
         let p = &self.scenario.robot;
-        let id = RobotId(r.id);
         let speed = p.speed as f32;
         match r.mode {
-            Mode::Explore => self.explore(r),
+            Mode::Explore => act.velocity = Some(self.explore(r, percepts)),
             Mode::Approach { element, .. } => {
                 let spot = self.arena.elements[element].spot;
-                if self.steer_to(r, pos, spot) {
-                    self.arrive(r, element);
+                let s = self.steer_to(r, pos, spot);
+                act.velocity = Some(s.velocity);
+                if s.arrived {
+                    self.arrive(r, element, percepts, act);
                 }
             }
             Mode::Queue { element, .. } => {
@@ -619,16 +671,31 @@ impl StepCx<'_> {
                 let away = pos - el.spot;
                 let dist = away.length();
                 r.heading = angle_of(-away);
-                if dist < p.queue_offset as f32 + p.radius as f32 {
+                act.velocity = Some(if dist < p.queue_offset as f32 + p.radius as f32 {
                     let out = if dist > 1e-4 { away / dist } else { el.outward };
-                    self.world.set_velocity(id, out * (speed * 0.5));
+                    out * (speed * 0.5)
                 } else {
-                    self.world.set_velocity(id, Vec2::ZERO);
-                }
+                    Vec2::ZERO
+                });
             }
             _ => {}
         }
     }
+}
+
+impl Controller for StepCx<'_> {
+    fn step(&mut self, robot: &mut Robot, percepts: &Percepts<'_>) -> Action {
+        StepCx::step(self, robot, percepts)
+    }
+}
+
+/// Where steering toward a spot got: the velocity to command, and whether it has arrived.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Steer {
+    /// The velocity (zero once arrived).
+    pub velocity: Vec2,
+    /// Whether its centre is within the reach tolerance of the spot.
+    pub arrived: bool,
 }
 
 /// A point of the physical path lanes (used when `physics.path_robots = "bodies"`): one straight

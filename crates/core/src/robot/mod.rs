@@ -1,17 +1,26 @@
-//! A robot's own state: activity (task code), estimates, navigation sub-state and its random stream.
+//! A robot's own state: activity (task code), estimates, navigation sub-state and its random
+//! stream. Beside it, the controller contract: the engine senses (`percepts.rs`, over
+//! `sensing.rs`), the controller decides (`controller.rs`, with `navigation.rs`) and returns
+//! an `Action` (`action.rs`), the engine applies it (`actuate.rs`).
 
+mod action;
+mod actuate;
 mod controller;
 mod navigation;
+mod percepts;
 mod sensing;
 
-pub use controller::{ActivityEnd, Cycle, EndKind, StepCx, first_task};
+pub use action::{Action, Body, TamAct};
+pub use actuate::Actuators;
+pub use controller::{ActivityEnd, Controller, Cycle, EndKind, Steer, StepCx, first_task};
 pub use navigation::levy_run_steps;
+pub use percepts::Percepts;
 pub use sensing::Sighting;
-pub(crate) use sensing::sees;
 
 use forage_decision::{Estimates, Task};
 
 use crate::arena::Region;
+use crate::geom::Vec2;
 use crate::rng::SimRng;
 
 /// What a robot is doing inside its current activity (the lower level of its state machine).
@@ -117,14 +126,14 @@ pub struct Robot {
     pub give_up_rng: SimRng,
     /// The unit vector of the last heading asked for, with that heading's bits: a run keeps
     /// its heading for many steps, and cos / sin were a sixth of an allocation episode.
-    pub(crate) forward_memo: (u32, forage_physics::Vec2),
+    pub(crate) forward_memo: (u32, Vec2),
 }
 
 impl Robot {
     /// The unit vector of its heading, `navigation::dir(heading)`, computed once per heading.
-    pub(crate) fn forward(&mut self) -> forage_physics::Vec2 {
+    pub(crate) fn forward(&mut self) -> Vec2 {
         let bits = self.heading.to_bits();
-        if self.forward_memo.0 != bits || self.forward_memo.1 == forage_physics::Vec2::ZERO {
+        if self.forward_memo.0 != bits || self.forward_memo.1 == Vec2::ZERO {
             self.forward_memo = (bits, navigation::dir(self.heading));
         }
         self.forward_memo.1

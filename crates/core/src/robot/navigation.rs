@@ -2,6 +2,7 @@
 
 use rand::Rng;
 
+use crate::geom::Vec2;
 use crate::rng::SimRng;
 
 /// Steps of a Lévy run: length l = l_min * u^(-1/(mu-1)) capped at l_max, at `speed` m/step.
@@ -17,11 +18,11 @@ pub fn uniform_angle(rng: &mut SimRng, a: f32) -> f32 {
 }
 
 /// The unit vector of a heading.
-pub fn dir(heading: f32) -> forage_physics::Vec2 {
-    forage_physics::Vec2::new(libm::cosf(heading), libm::sinf(heading))
+pub fn dir(heading: f32) -> Vec2 {
+    Vec2::new(libm::cosf(heading), libm::sinf(heading))
 }
 
 /// The heading of a vector.
-pub fn angle_of(v: forage_physics::Vec2) -> f32 {
+pub fn angle_of(v: Vec2) -> f32 {
     libm::atan2f(v.y, v.x)
 }

@@ -53,6 +53,19 @@ impl Tams {
         }
     }
 
+    /// Whether TAM element `e` would admit a robot at step `now`, and then the step its phase
+    /// would end: the test [`Tams::enter`] makes, asked without entering (a robot's percepts).
+    pub fn admits(&self, arena: &Arena, e: usize, now: u64, delays: TamDelays) -> Option<u64> {
+        let el = &arena.elements[e];
+        let delay = match el.kind {
+            ElementKind::Source => delays.source,
+            ElementKind::Nest => delays.nest,
+            ElementKind::CacheReceiver | ElementKind::CacheDeliverer => delays.cache,
+            ElementKind::Landmark | ElementKind::DoorSwitch => return None,
+        };
+        self.is_available(arena, e).then_some(now + delay)
+    }
+
     /// Robot `robot` enters TAM element `e` at step `now`; returns the step its phase ends,
     /// or `None` if the TAM is not available (nothing changes then).
     pub fn enter(
@@ -63,6 +76,7 @@ impl Tams {
         now: u64,
         delays: TamDelays,
     ) -> Option<u64> {
+        self.admits(arena, e, now, delays)?;
         let el = &arena.elements[e];
         match el.kind {
             ElementKind::Source => self.sources[el.index].enter(robot, now, delays.source),

@@ -32,8 +32,10 @@ use crate::{CacheSide, DecisionParams, Estimates, Task};
 pub struct PartitionCtx<'a> {
     /// The robot's estimates (possibly with one overridden).
     pub est: &'a Estimates,
-    /// The true current cache delay (only the oracle looks at it).
-    pub true_cache_delay: f64,
+    /// The true cache delay in force: what no robot can perceive, handed to P? for the
+    /// `oracle` strategy alone (`oracle.rs`). Every other strategy must ignore it
+    /// (`strategy::tests::only_the_oracle_reads_the_true_cache_delay`).
+    pub oracle_cache_delay: f64,
 }
 
 /// What G? may look at: a robot in a cache activity that has not yet got a cache.

@@ -5,7 +5,7 @@ use crate::{
     DecisionParams, GiveUpParams, Task, adaptive_give_up_cdf, adaptive_give_up_probability,
 };
 
-/// `oracle`: P? = 1 if `true_cache_delay < crossover_delay` else 0; G as m-agu; abandons
+/// `oracle`: P? = 1 if `oracle_cache_delay < crossover_delay` else 0; G as m-agu; abandons
 /// DC, PC, S, H.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Oracle {
@@ -30,7 +30,7 @@ impl Strategy for Oracle {
         StrategyKind::Oracle.name()
     }
     fn partition_probability(&self, ctx: &PartitionCtx<'_>) -> f64 {
-        if ctx.true_cache_delay < self.crossover_delay {
+        if ctx.oracle_cache_delay < self.crossover_delay {
             1.0
         } else {
             0.0

@@ -100,7 +100,7 @@ fn partition_probabilities() {
     let e = est();
     let ctx = PartitionCtx {
         est: &e,
-        true_cache_delay: 100.0,
+        oracle_cache_delay: 100.0,
     };
     let p = DecisionParams::default();
     // Eq. 17 at A = 1000, B = 4000: x = 3, Theta = -7.5, P = 1/(1+e^-7.5) = 0.9994472213630764
@@ -125,7 +125,7 @@ fn partition_probabilities() {
     assert_eq!(
         greedy.partition_probability(&PartitionCtx {
             est: &dear,
-            true_cache_delay: 0.0
+            oracle_cache_delay: 0.0
         }),
         0.1
     );
@@ -133,7 +133,7 @@ fn partition_probabilities() {
     assert_eq!(
         greedy.partition_probability(&PartitionCtx {
             est: &tie,
-            true_cache_delay: 0.0
+            oracle_cache_delay: 0.0
         }),
         0.5
     );
@@ -142,7 +142,7 @@ fn partition_probabilities() {
     let at = |d| {
         oracle.partition_probability(&PartitionCtx {
             est: &e,
-            true_cache_delay: d,
+            oracle_cache_delay: d,
         })
     };
     assert_eq!(at(0.0), 1.0);
@@ -159,7 +159,7 @@ fn partition_probabilities() {
     assert_eq!(
         oracle.partition_probability(&PartitionCtx {
             est: &e,
-            true_cache_delay: 100.0
+            oracle_cache_delay: 100.0
         }),
         0.0
     );
@@ -174,11 +174,11 @@ fn abandon_reevaluation_uses_override() {
     let over = e.with_override(Task::S, 6000.0);
     let p_est = s.partition_probability(&PartitionCtx {
         est: &e,
-        true_cache_delay: 0.0,
+        oracle_cache_delay: 0.0,
     });
     let p_over = s.partition_probability(&PartitionCtx {
         est: &over,
-        true_cache_delay: 0.0,
+        oracle_cache_delay: 0.0,
     });
     assert_eq!(p_over, partition_probability(1000.0, 8500.0, -2.5));
     assert!(p_over > p_est);
@@ -314,7 +314,7 @@ proptest! {
     ) {
         let (lo, hi) = if t1 <= t2 { (t1, t2) } else { (t2, t1) };
         for s in all() {
-            let p = s.partition_probability(&PartitionCtx { est: &e, true_cache_delay: delay });
+            let p = s.partition_probability(&PartitionCtx { est: &e, oracle_cache_delay: delay });
             prop_assert!((0.0..=1.0).contains(&p), "{} P = {}", kind_of(s.as_ref()), p);
             let g_lo = s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m: lo });
             let g_hi = s.give_up_cdf(&GiveUpCtx { est: &e, side, t_m: hi });
@@ -401,11 +401,29 @@ fn a_custom_strategy_is_built_by_its_factory_and_named_by_it() {
     let s = spec.build(&DecisionParams::default());
     let ctx = PartitionCtx {
         est: &e,
-        true_cache_delay: 0.0,
+        oracle_cache_delay: 0.0,
     };
     assert_eq!((s.name(), s.partition_probability(&ctx)), ("quarter", 0.25));
     let b: StrategySpec = "m-agu".parse().expect("built in");
     assert_eq!(b, StrategyKind::MAgu);
     assert_eq!(b.build(&DecisionParams::default()).name(), "m-agu");
     assert!("quarter".parse::<StrategySpec>().is_err());
+}
+
+proptest! {
+    /// The true cache delay reaches every strategy's P? by one field named for the oracle:
+    /// no other built-in strategy's P? may depend on it.
+    #[test]
+    fn only_the_oracle_reads_the_true_cache_delay(
+        e in arb_est(), d1 in 0.0f64..1e6, d2 in 0.0f64..1e6,
+    ) {
+        for s in all() {
+            let kind = kind_of(s.as_ref());
+            let p1 = s.partition_probability(&PartitionCtx { est: &e, oracle_cache_delay: d1 });
+            let p2 = s.partition_probability(&PartitionCtx { est: &e, oracle_cache_delay: d2 });
+            if kind != StrategyKind::Oracle {
+                prop_assert_eq!(p1.to_bits(), p2.to_bits(), "{:?} read the oracle's delay", kind);
+            }
+        }
+    }
 }

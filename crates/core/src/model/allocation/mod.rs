@@ -26,7 +26,6 @@ use std::any::Any;
 
 use forage_comms::{CommsError, Medium, Message, Payload, Topology};
 use forage_decision::{AllocationKind, Strategy, Task};
-use forage_physics::RobotId;
 use rand::Rng;
 
 use super::{AfterStep, Controls, Model, ModelView, Placed, Setup};
@@ -38,7 +37,7 @@ use crate::frame::FrameRooms;
 use crate::measures::RoomsRow;
 use crate::observer::StepView;
 use crate::rng::SimRng;
-use crate::robot::{Cycle, Mode, Robot, StepCx};
+use crate::robot::{Action, Cycle, Mode, Percepts, Robot, StepCx};
 use crate::scenario::validate::check_model;
 use crate::scenario::{AllocationParams, ROOMS, Scenario};
 use crate::tam::Tams;
@@ -246,7 +245,13 @@ impl Allocation {
 
     /// Robot `r`'s control step: its travel if it is travelling (or may now set off), else
     /// its foraging step. Deliveries are counted for the room it is in.
-    pub fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium<RoomMsg>) {
+    pub fn step_robot(
+        &mut self,
+        cx: &mut StepCx<'_>,
+        percepts: &Percepts<'_>,
+        r: &mut Robot,
+        medium: &mut Medium<RoomMsg>,
+    ) -> Action {
         let i = r.id as usize;
         if self.travel[i].is_none()
             && let Some(to) = self.ordered[i]
@@ -262,11 +267,10 @@ impl Allocation {
             }
         }
         if self.travel[i].is_some() {
-            self.travel_step(cx, r, medium);
-            return;
+            return self.travel_step(cx, percepts, r, medium);
         }
         let before = cx.counters.delivered;
-        cx.step(r);
+        let action = cx.step(r, percepts);
         let got = cx.counters.delivered - before;
         if got > 0 {
             let room = r.region.index();
@@ -278,6 +282,7 @@ impl Allocation {
             l.t_hat = learn_ema(l.t_hat, took, self.params.decision.alpha);
             l.cycle_start = cx.t + 1;
         }
+        action
     }
 
     /// After the physics step, with the clock at `t` (the step just simulated is `t - 1`): a
@@ -479,11 +484,6 @@ impl Allocation {
     pub fn tams_learning(&self) -> &learn::TamLearning {
         &self.tams_learning
     }
-
-    /// Robot `id`'s physics handle.
-    fn body(id: u32) -> RobotId {
-        RobotId(id)
-    }
 }
 
 /// The task-allocation model over the engine: its strategy and its state.
@@ -635,8 +635,14 @@ impl Model for AllocationModel {
         self.state.robot_hears(r, m, t, medium, topology);
     }
 
-    fn step_robot(&mut self, cx: &mut StepCx<'_>, r: &mut Robot, medium: &mut Medium<RoomMsg>) {
-        self.state.step_robot(cx, r, medium);
+    fn step_robot(
+        &mut self,
+        cx: &mut StepCx<'_>,
+        percepts: &Percepts<'_>,
+        r: &mut Robot,
+        medium: &mut Medium<RoomMsg>,
+    ) -> Action {
+        self.state.step_robot(cx, percepts, r, medium)
     }
 
     fn after_step(&mut self, cx: AfterStep<'_, RoomMsg>) {

@@ -10,12 +10,12 @@
 
 use forage_comms::{Medium, Payload};
 use forage_decision::Task;
-use forage_physics::Vec2;
 use rand::Rng;
 
 use super::{Allocation, RoomMsg};
 use crate::arena::Region;
-use crate::robot::{Mode, Robot, StepCx};
+use crate::geom::Vec2;
+use crate::robot::{Action, Body, Mode, Percepts, Robot, StepCx, TamAct};
 
 /// Where a travelling robot is.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -104,19 +104,20 @@ impl Allocation {
         });
     }
 
-    /// One control step of a travelling robot.
+    /// One control step of a travelling robot: the action the engine applies.
     pub(super) fn travel_step(
         &mut self,
         cx: &mut StepCx<'_>,
+        percepts: &Percepts<'_>,
         r: &mut Robot,
         medium: &mut Medium<RoomMsg>,
-    ) {
+    ) -> Action {
+        let mut act = Action::default();
         let i = r.id as usize;
         let Some(mut tr) = self.travel[i] else {
-            return;
+            return act;
         };
-        let id = Allocation::body(r.id);
-        let pos = cx.world.position(id);
+        let pos = percepts.position();
         let door = cx.arena.doors[tr.door];
         let switch = door.switch;
         let spot = cx.arena.elements[switch].spot;
@@ -127,9 +128,7 @@ impl Allocation {
                 cx.counters.steps_searching += 1;
                 let sight = if looks {
                     let range = p.vision_range as f32;
-                    crate::robot::sees(
-                        cx.world,
-                        r.id,
+                    percepts.sees(
                         pos,
                         r.forward(),
                         cx.arena.elements[switch].view_point,
@@ -143,7 +142,7 @@ impl Allocation {
                     cx.counters.blocked_sightings += 1;
                 }
                 let seen = sight == Some(true);
-                let free = cx.tams.landmark_occupant[switch].is_none();
+                let free = percepts.landmark_occupant(switch).is_none();
                 // Eq. 13 (the learning strategies): t_i counts the steps without the switch in
                 // view; at each look a fresh draw below P_g gives the door up.
                 if self.learns() && matches!(tr.stage, Stage::Seek) {
@@ -174,7 +173,7 @@ impl Allocation {
                                     },
                                 );
                             }
-                            return;
+                            return act;
                         }
                     }
                 }
@@ -185,23 +184,27 @@ impl Allocation {
                     Stage::Approach { last_seen } => {
                         if cx.t - last_seen > p.approach_memory.max(u64::from(p.look_interval)) {
                             tr.stage = Stage::Seek;
-                            cx.explore(r);
-                        } else if cx.steer_to(r, pos, spot) {
-                            if cx.tams.landmark_occupant[switch].is_none() {
-                                cx.tams.landmark_occupant[switch] = Some(r.id);
-                                tr.stage = Stage::AtSwitch { opens: None };
-                            } else {
-                                tr.stage = Stage::Seek;
-                                r.heading += std::f32::consts::PI;
-                                cx.start_run(r);
+                            act.velocity = Some(cx.explore(r, percepts));
+                        } else {
+                            let steer = cx.steer_to(r, pos, spot);
+                            act.velocity = Some(steer.velocity);
+                            if steer.arrived {
+                                if percepts.landmark_occupant(switch).is_none() {
+                                    act.tam = Some(TamAct::TakeLandmark(switch));
+                                    tr.stage = Stage::AtSwitch { opens: None };
+                                } else {
+                                    tr.stage = Stage::Seek;
+                                    r.heading += std::f32::consts::PI;
+                                    cx.start_run(r);
+                                }
                             }
                         }
                     }
-                    _ => cx.explore(r),
+                    _ => act.velocity = Some(cx.explore(r, percepts)),
                 }
             }
             Stage::AtSwitch { opens } => {
-                cx.world.set_velocity(id, Vec2::ZERO);
+                act.velocity = Some(Vec2::ZERO);
                 match opens {
                     None => {
                         if self.door_holder[tr.door].is_none() {
@@ -212,8 +215,8 @@ impl Allocation {
                         }
                     }
                     Some(at) if cx.t >= at => {
-                        cx.tams.landmark_occupant[switch] = None;
-                        cx.world.set_crossing(id, true);
+                        act.tam = Some(TamAct::FreeLandmark(switch));
+                        act.body = Some(Body::Crossing(true));
                         tr.stage = Stage::Hall {
                             since: cx.t,
                             passed: false,
@@ -226,16 +229,17 @@ impl Allocation {
                 }
             }
             Stage::Hall { .. } => {
-                self.hall_step(cx, r, medium, &mut tr, pos);
+                act = self.hall_step(cx, r, medium, &mut tr, pos);
                 if self.travel[i].is_none() {
-                    return;
+                    return act;
                 }
             }
         }
         self.travel[i] = Some(tr);
+        act
     }
 
-    /// A step in the hallway.
+    /// A step in the hallway: the action the engine applies.
     fn hall_step(
         &mut self,
         cx: &mut StepCx<'_>,
@@ -243,7 +247,8 @@ impl Allocation {
         medium: &mut Medium<RoomMsg>,
         tr: &mut Travel,
         pos: Vec2,
-    ) {
+    ) -> Action {
+        let mut act = Action::default();
         let Stage::Hall {
             mut since,
             mut passed,
@@ -252,9 +257,8 @@ impl Allocation {
             mut leg,
         } = tr.stage
         else {
-            return;
+            return act;
         };
-        let id = Allocation::body(r.id);
         cx.counters.steps_on_path += 1;
         let near = cx.arena.doors[tr.door];
         let h = cx.arena.hallways[near.hallway];
@@ -309,9 +313,15 @@ impl Allocation {
             // It never left its room: it still holds its own door.
             holds_target = true;
         }
-        if wait {
-            cx.world.set_velocity(id, Vec2::ZERO);
-        } else if cx.steer_to(r, pos, goal) {
+        let arrived = if wait {
+            act.velocity = Some(Vec2::ZERO);
+            false
+        } else {
+            let steer = cx.steer_to(r, pos, goal);
+            act.velocity = Some(steer.velocity);
+            steer.arrived
+        };
+        if arrived {
             if leg == 0 {
                 leg = 1;
             } else {
@@ -319,7 +329,7 @@ impl Allocation {
                 if self.door_holder[target_index] == Some(r.id) {
                     self.door_holder[target_index] = None;
                 }
-                cx.world.set_crossing(id, false);
+                act.body = Some(Body::Crossing(false));
                 let room = if back { tr.from } else { tr.to };
                 if back {
                     self.failed_travels += 1;
@@ -352,7 +362,7 @@ impl Allocation {
                 cx.start_run(r);
                 cx.start_activity(r, Task::PS);
                 self.travel[r.id as usize] = None;
-                return;
+                return act;
             }
         }
         tr.stage = Stage::Hall {
@@ -362,5 +372,6 @@ impl Allocation {
             back,
             leg,
         };
+        act
     }
 }
