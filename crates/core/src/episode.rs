@@ -8,28 +8,22 @@
 //! the step; the observers.
 
 use forage_comms::{
-    FilterFeed, LearningEvent, Medium, Message, Outbox, Payload, PnpSource, Topology, TopologySpec,
+    FilterFeed, LearningEvent, Medium, Message, Outbox, Payload, PnpSource, Topology,
 };
-use forage_decision::{CacheSide, Estimates, GiveUpCtx, GiveUpDraw, Strategy, Task};
-use forage_physics::{PhysicsParams, RobotId, Vec2, World};
-use rand::Rng;
+use forage_decision::{Strategy, Task};
+use forage_physics::World;
 
 use crate::arena::Arena;
 use crate::challenge::Schedule;
 use crate::error::CoreError;
-use crate::limits;
 use crate::measures::{Counters, RobotTraceRow, RunTotals, Summary};
-use crate::model::{AfterStep, Controls, Model, ModelView, Placed, Setup};
+use crate::model::{AfterStep, Controls, Model, ModelView, Placed};
 use crate::observer::{Observer, StepView};
-use crate::recorders::{
-    DegreeSeries, FrameRecorder, Recorders, RobotTrace, TimeSeries, TraceDigest, traced_mask,
-};
-use crate::rng::{SimRng, stream, stream_rng};
-use crate::robot::{
-    ActivityEnd, Actuators, EndKind, Mode, Percepts, Robot, StepCx, levy_run_steps,
-};
+use crate::recorders::Recorders;
+use crate::robot::{ActivityEnd, Actuators, EndKind, Percepts, Robot, StepCx};
 use crate::tam::{TamDelays, Tams};
 
+mod build;
 pub(crate) mod outcome;
 #[cfg(test)]
 mod tests;
@@ -245,216 +239,27 @@ impl<M: Model> Run for Engine<M> {
 }
 
 impl<M: Model> Engine<M> {
-    /// Builds the engine: the model, its arena for the team size, world, TAMs, robots at
-    /// random places.
+    /// Builds the engine (`episode/build.rs`, step by step): the checks of the configuration,
+    /// the model, its arena for the team size, the world, the strategy, the team at random
+    /// places, the TAMs, the communication structure and the medium, the recorders, and the
+    /// model's look at the placed team.
     fn new(cfg: EpisodeConfig) -> Result<Engine<M>, CoreError> {
         let sc = &cfg.scenario;
-        let src = if sc.source.is_empty() {
-            sc.name.as_str()
-        } else {
-            sc.source.as_str()
-        };
-        let n = cfg.robots;
-        // A value the run's options set is refused as the option; one the scenario holds, as
-        // the scenario's key.
-        let refuse = |from_option: bool, key: &str, message: String, allowed: Vec<String>| {
-            if from_option {
-                CoreError::option(key, message, allowed)
-            } else {
-                CoreError::scenario(src, key, message, allowed)
-            }
-        };
-        let robots_given = n != sc.robots;
-        limits::check_robots(n)
-            .map_err(|m| refuse(robots_given, "robots", m, limits::allowed_robots()))?;
-        let steps = cfg.steps.unwrap_or(sc.steps);
-        limits::check_steps(steps)
-            .map_err(|m| refuse(cfg.steps.is_some(), "steps", m, limits::allowed_steps()))?;
-        for (key, every) in [
-            ("timeseries_every", cfg.timeseries_every),
-            ("record_every", cfg.record_every),
-            ("trace_every", cfg.trace_every),
-        ] {
-            if let Some(every) = every {
-                limits::check_every(every, steps)
-                    .map_err(|m| CoreError::option(key, m, limits::allowed_every(steps)))?;
-            }
-        }
-        if let Some(every) = cfg.record_every {
-            limits::check_frames(every, steps, n).map_err(|m| {
-                CoreError::option("record_every", m, limits::allowed_frames(steps, n))
-            })?;
-        }
+        let src = build::source_of(sc);
+        let steps = build::checked_steps(&cfg, src)?;
         let schedule = Schedule::from_name(&cfg.challenge, sc, steps)?;
-        let mut model = M::new(&Setup {
-            scenario: sc,
-            src,
-            strategy: &cfg.strategy,
-            robots: n,
-            steps,
-            seed: cfg.seed,
-        })?;
-        let arena = M::arena(sc, n)?;
-        let speed = sc.robot.speed as f32;
-        let substep_travel = sc.physics.max_substep_travel as f32;
-        let params = PhysicsParams {
-            robot_radius: sc.robot.radius as f32,
-            max_substep_travel: substep_travel,
-            mode: sc.physics.mode,
-            substeps: PhysicsParams::substeps_for(speed, substep_travel),
-            contacts: sc.physics.contacts,
-            queries: sc.physics.queries,
-            robots_block_sight: sc.sensing.robots_block,
-        };
-        let mut world = World::new(&arena.walls, params, speed);
-        if !arena.doors.is_empty() {
-            let doors: Vec<_> = arena.doors.iter().map(|d| d.rect).collect();
-            world.add_doors(&doors);
-        }
+        let mut model = build::model::<M>(&cfg, src, steps)?;
+        let arena = M::arena(sc, cfg.robots)?;
+        let mut world = build::world(sc, &arena);
         let strategy = cfg.strategy.build(&sc.decision);
-        // G? is drawn per look under the per-look reading for a strategy whose G? is Eq. 18-19
-        // (its `give_up_probability` is `Some` for every context or for none), decided once.
-        let probe = GiveUpCtx {
-            est: &Estimates { t: [1.0; 6] },
-            side: CacheSide::Dropping,
-            t_m: 0.0,
-        };
-        let per_look_give_up = sc.decision.give_up.draw == GiveUpDraw::PerLook
-            && strategy.give_up_probability(&probe).is_some();
-        let mut setup = stream_rng(cfg.seed, stream::SETUP);
-        // Robots already placed, by region (a new one is checked against its region's only).
-        let mut placed: Vec<Vec<Vec2>> = vec![Vec::new(); arena.bounds.len()];
-        let mut robots = Vec::with_capacity(n as usize);
-        let r = sc.robot.radius as f32;
-        for i in 0..n {
-            let region = model.start_region(sc, n, i);
-            let (x0, x1, y0, y1) = arena.bounds[region.index()];
-            let margin = r + 0.03;
-            let mut found = None;
-            for _ in 0..5000 {
-                let p = Vec2::new(
-                    x0 + margin + setup.random::<f32>() * (x1 - x0 - 2.0 * margin),
-                    y0 + margin + setup.random::<f32>() * (y1 - y0 - 2.0 * margin),
-                );
-                if placed[region.index()]
-                    .iter()
-                    .all(|q| (*q - p).length() >= 2.0 * r + 0.01)
-                {
-                    found = Some(p);
-                    break;
-                }
-            }
-            let Some(pos) = found else {
-                // The scenario's arena is what cannot hold the team.
-                return Err(CoreError::scenario(
-                    src,
-                    "robots",
-                    format!("= {n}: only {i} robots fit in the arena without overlapping"),
-                    vec![format!("at most {i} robots in this arena")],
-                ));
-            };
-            placed[region.index()].push(pos);
-            let id = world.add_robot(pos);
-            debug_assert_eq!(id, RobotId(i));
-            let heading = setup.random::<f32>() * std::f32::consts::TAU;
-            let draws: [f64; 6] = std::array::from_fn(|_| setup.random::<f64>());
-            let est = Estimates::from_unit_draws(draws, &sc.decision.initial);
-            let mut rng: SimRng = stream_rng(cfg.seed, stream::ROBOT + u64::from(i));
-            let run_left = levy_run_steps(
-                &mut rng,
-                sc.robot.levy_exponent,
-                sc.robot.levy_min_run,
-                sc.robot.levy_max_run,
-                sc.robot.speed,
-            );
-            let task = model.first_task(region, strategy.as_ref());
-            let give_up_u = rng.random::<f64>();
-            robots.push(Robot {
-                id: i,
-                region,
-                carrying: false,
-                task,
-                task_start: 0,
-                path_done: false,
-                est,
-                measured: est,
-                give_up_u,
-                mode: Mode::Explore,
-                heading,
-                run_left,
-                search_start: 0,
-                wrong_clue_until: 0,
-                pause_left: 0,
-                learned: 0,
-                rng,
-                give_up_rng: stream_rng(cfg.seed, stream::GIVE_UP + u64::from(i)),
-                forward_memo: (0, Vec2::ZERO),
-            });
-        }
+        let per_look_give_up = build::per_look_give_up(sc, strategy.as_ref());
+        let robots = build::place_team(&cfg, src, &model, &arena, &mut world, strategy.as_ref())?;
         let mut tams = Tams::new(&arena);
         tams.finite_sources = model.finite_sources();
-        // A bad parameter names its own key (`comms.loss`, `gama.beta`); the rest is about
-        // the topology itself.
-        let comms_err = |e: forage_comms::CommsError| match e {
-            forage_comms::CommsError::InvalidParam {
-                key,
-                value,
-                allowed,
-            } => CoreError::scenario(src, key, format!("= {value}"), vec![allowed.to_string()]),
-            other => refuse(
-                cfg.topology != sc.topology,
-                "topology",
-                other.to_string(),
-                Vec::new(),
-            ),
-        };
-        let topology = forage_comms::build(
-            &cfg.topology,
-            n as usize,
-            &sc.gama,
-            crate::rng::derive(cfg.seed, stream::TOPOLOGY),
-        )
-        .map_err(comms_err)?;
-        let topology = model.topology(topology).map_err(comms_err)?;
-        let nominal_degree = match cfg.topology {
-            TopologySpec::None => 0,
-            TopologySpec::Ring => 2,
-            TopologySpec::Regular(k) => k as usize,
-            TopologySpec::Full => n.saturating_sub(1) as usize,
-            _ => topology.degree(0),
-        };
-        let nodes = n as usize + model.extra_nodes();
-        let medium = Medium::new(
-            nodes,
-            &sc.comms,
-            crate::rng::derive(cfg.seed, stream::MEDIUM),
-        )
-        .map_err(comms_err)?;
-        let traced = traced_mask(cfg.robot_trace.as_deref(), n).map_err(|i| {
-            CoreError::option(
-                "robot_trace",
-                format!("= {i} is not a robot"),
-                vec![format!("0 to {}", n - 1)],
-            )
-        })?;
+        let (topology, nominal_degree) = build::topology(&cfg, src, &model)?;
+        let medium = build::medium(&cfg, src, &model)?;
+        let recorders = build::recorders(&cfg)?;
         let cos_half_fov = libm::cos((sc.robot.field_of_view_deg / 2.0).to_radians()) as f32;
-        let schedule_first = schedule.delay_at(0);
-        let recorders = Recorders {
-            timeseries: cfg.timeseries_every.map(|every| TimeSeries {
-                every,
-                rows: Vec::new(),
-            }),
-            frames: cfg.record_every.map(|every| FrameRecorder {
-                every,
-                frames: Vec::new(),
-            }),
-            robot_trace: cfg.robot_trace.as_ref().map(|_| RobotTrace {
-                traced: traced.clone(),
-                rows: Vec::new(),
-            }),
-            degrees: cfg.degree_series.then(DegreeSeries::default),
-            digest: cfg.trace_every.map(TraceDigest::new),
-        };
         model.placed(&Placed {
             scenario: sc,
             arena: &arena,
@@ -470,6 +275,7 @@ impl<M: Model> Engine<M> {
             tams,
             robots,
             strategy,
+            last_delay: schedule.delay_at(0),
             schedule,
             counters: Counters::default(),
             events: Vec::new(),
@@ -482,7 +288,6 @@ impl<M: Model> Engine<M> {
             outbox: Outbox::new(),
             degree_sum: 0.0,
             recorders,
-            last_delay: schedule_first,
             cfg,
         })
     }

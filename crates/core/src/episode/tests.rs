@@ -4,9 +4,12 @@
 
 use super::*;
 use crate::model::partition::Partition;
+use crate::rng::{stream, stream_rng};
+use crate::robot::Mode;
 use crate::scenario::Scenario;
 use crate::tam::CacheState;
-use forage_decision::{CacheSide, GiveUpCtx, StrategyKind};
+use forage_comms::TopologySpec;
+use forage_decision::{CacheSide, Estimates, GiveUpCtx, StrategyKind};
 
 fn scenario(draw: &str) -> Scenario {
     Scenario::load(
