@@ -3,9 +3,10 @@
 //!
 //! Order within a step: the messages due are delivered; the model's work before the controls;
 //! every robot reads its inbox (a heard "updating" is a learning event); every robot's control
-//! step in id order (each draws only from its own random stream); the activity ends (shared
-//! with the neighbours where the model shares them); one physics step; the model's work after
-//! the step; the observers.
+//! step in id order (each draws only from its own random stream): its percepts, its controller's
+//! `Action`, the action applied before the next robot senses; the activity ends (shared with
+//! the neighbours where the model shares them); one physics step; the model's work after the
+//! step; the observers. How the engine is built is `episode/build.rs`.
 
 use forage_comms::{
     FilterFeed, LearningEvent, Medium, Message, Outbox, Payload, PnpSource, Topology,
