@@ -51,7 +51,7 @@ pub enum CommsError {
         /// How many draws were tried.
         draws: u32,
     },
-    /// More robots than a [`crate::RobotIndex`] can address.
+    /// More robots than a [`crate::NodeId`] can address.
     #[error("invalid `n` = {n}; allowed: at most {max} robots")]
     TooManyRobots {
         /// The number of robots asked for.
@@ -61,9 +61,9 @@ pub enum CommsError {
     },
 }
 
-/// Checks that `n` robots can be addressed by a [`crate::RobotIndex`].
+/// Checks that `n` robots can be addressed by a [`crate::NodeId`].
 pub(crate) fn check_n(n: usize) -> Result<(), CommsError> {
-    let max = u64::from(crate::RobotIndex::MAX);
+    let max = u64::from(crate::NodeId::MAX);
     if n as u64 > max {
         return Err(CommsError::TooManyRobots { n, max });
     }

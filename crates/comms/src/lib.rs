@@ -3,6 +3,8 @@
 //!
 //! The model in brief:
 //!
+//! * The medium's endpoints are nodes ([`NodeId`]): robot i is node i; a model's own nodes
+//!   (the allocation model's TAMs) follow the team.
 //! * Robots talk only through explicit [`Message`]s sent through a [`Medium`]. A message
 //!   emitted at step `t` lands in its receiver's inbox at step `t + latency` (default 1) and
 //!   may be lost with a fixed probability (default 0).
@@ -28,7 +30,7 @@ pub use build::build;
 pub use error::CommsError;
 pub use links::Links;
 pub use medium::{Medium, MediumCounters, MediumParams};
-pub use message::{Message, ModelPayload, NoModel, Outbox, Payload, RobotIndex};
+pub use message::{Message, ModelPayload, NoModel, NodeId, Outbox, Payload};
 pub use spec::TopologySpec;
 pub use topology::{
     ChangeMeasure, Detection, EventNote, FilterFeed, FixedTopology, Full, Gama, GamaFilter,

@@ -1,6 +1,6 @@
 //! A shared undirected adjacency structure: per robot a sorted `Vec` of neighbours.
 
-use crate::message::RobotIndex;
+use crate::message::NodeId;
 
 /// Undirected links between `n` robots, stored as one sorted neighbour list per robot.
 ///
@@ -8,7 +8,7 @@ use crate::message::RobotIndex;
 /// panicking. Memory is `O(n + links)`.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Links {
-    adj: Vec<Vec<RobotIndex>>,
+    adj: Vec<Vec<NodeId>>,
     count: u64,
 }
 
@@ -33,7 +33,7 @@ impl Links {
 
     /// Adds the link `a`–`b`; returns whether it was new (`false` for an existing link,
     /// a self-link or an out-of-range robot).
-    pub fn add(&mut self, a: RobotIndex, b: RobotIndex) -> bool {
+    pub fn add(&mut self, a: NodeId, b: NodeId) -> bool {
         if a == b || !self.in_range(a) || !self.in_range(b) {
             return false;
         }
@@ -51,7 +51,7 @@ impl Links {
     }
 
     /// Removes the link `a`–`b`; returns whether it existed.
-    pub fn remove(&mut self, a: RobotIndex, b: RobotIndex) -> bool {
+    pub fn remove(&mut self, a: NodeId, b: NodeId) -> bool {
         if a == b || !self.in_range(a) || !self.in_range(b) {
             return false;
         }
@@ -69,27 +69,27 @@ impl Links {
     }
 
     /// Whether `a` and `b` are linked.
-    pub fn contains(&self, a: RobotIndex, b: RobotIndex) -> bool {
+    pub fn contains(&self, a: NodeId, b: NodeId) -> bool {
         self.adj
             .get(a as usize)
             .is_some_and(|list| list.binary_search(&b).is_ok())
     }
 
     /// The number of links of `robot` (0 when out of range).
-    pub fn degree(&self, robot: RobotIndex) -> usize {
+    pub fn degree(&self, robot: NodeId) -> usize {
         self.neighbours(robot).len()
     }
 
     /// The neighbours of `robot` in ascending order (empty when out of range).
-    pub fn neighbours(&self, robot: RobotIndex) -> &[RobotIndex] {
+    pub fn neighbours(&self, robot: NodeId) -> &[NodeId] {
         self.adj.get(robot as usize).map_or(&[], Vec::as_slice)
     }
 
     /// Every link once, as `(a, b)` with `a < b`, in ascending order.
-    pub fn edges(&self) -> Vec<(RobotIndex, RobotIndex)> {
+    pub fn edges(&self) -> Vec<(NodeId, NodeId)> {
         let mut out = Vec::with_capacity(usize::try_from(self.count).unwrap_or(0));
         for (a, list) in self.adj.iter().enumerate() {
-            let a = a as RobotIndex;
+            let a = a as NodeId;
             out.extend(list.iter().filter(|&&b| b > a).map(|&b| (a, b)));
         }
         out
@@ -118,7 +118,7 @@ impl Links {
         reached == n
     }
 
-    fn in_range(&self, r: RobotIndex) -> bool {
+    fn in_range(&self, r: NodeId) -> bool {
         (r as usize) < self.adj.len()
     }
 }

@@ -8,7 +8,7 @@ use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CommsError, check_n};
-use crate::message::{Message, ModelPayload, NoModel, Outbox, Payload, RobotIndex};
+use crate::message::{Message, ModelPayload, NoModel, NodeId, Outbox, Payload};
 use crate::topology::Topology;
 
 /// Parameters of the medium (`[comms]` section of a scenario).
@@ -84,7 +84,7 @@ pub struct Medium<X = NoModel> {
 
 impl<X: ModelPayload> Medium<X> {
     /// A medium for `n` robots. Errors if `params.loss` is outside `[0, 1]` (naming
-    /// `comms.loss`) or `n` exceeds the [`RobotIndex`] range.
+    /// `comms.loss`) or `n` exceeds the [`NodeId`] range.
     pub fn new(n: usize, params: &MediumParams, seed: u64) -> Result<Medium<X>, CommsError> {
         params.validate()?;
         check_n(n)?;
@@ -138,7 +138,7 @@ impl<X: ModelPayload> Medium<X> {
     pub fn broadcast(
         &mut self,
         step: u64,
-        from: RobotIndex,
+        from: NodeId,
         topology: &dyn Topology,
         payload: Payload<X>,
     ) {
@@ -202,7 +202,7 @@ impl<X: ModelPayload> Medium<X> {
 
     /// Moves `robot`'s inbox into `out` (cleared first), oldest first. Out-of-range robots
     /// have an empty inbox.
-    pub fn drain_inbox(&mut self, robot: RobotIndex, out: &mut Vec<Message<X>>) {
+    pub fn drain_inbox(&mut self, robot: NodeId, out: &mut Vec<Message<X>>) {
         out.clear();
         if let Some(inbox) = self.inboxes.get_mut(robot as usize) {
             out.append(inbox);

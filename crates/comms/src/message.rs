@@ -1,8 +1,12 @@
 //! The messages robots exchange: social-learning "updating" messages, link "hi"/"bye", a
 //! model's own messages (a type comms is generic over), and the [`Outbox`] a topology writes its link messages into.
 
-/// Index of a robot in the swarm, `0..n`.
-pub type RobotIndex = u32;
+/// A node of the medium: robot i is node i (`0..n`); a model's own nodes (the allocation
+/// model's TAMs) follow the team (`n..`). Comms knows nodes, not robots: the model converts a
+/// robot's id to its node where it hands a robot to comms, and back where a message's
+/// `from` / `to` is a robot. A plain index (`u32`): the topologies do arithmetic on it (ring
+/// offsets, `(i + d) % n`, ranges `0..n`).
+pub type NodeId = u32;
 
 /// What a message carries: the engine's own messages (social learning, links), or a model's
 /// (`X`).
@@ -103,9 +107,9 @@ impl Payload {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Message<X = NoModel> {
     /// The emitter.
-    pub from: RobotIndex,
+    pub from: NodeId,
     /// The receiver.
-    pub to: RobotIndex,
+    pub to: NodeId,
     /// What it carries.
     pub payload: Payload<X>,
 }

@@ -4,14 +4,40 @@ use rapier2d::prelude::{ColliderHandle, RigidBodyHandle};
 
 use crate::Vec2;
 
-/// Identifier of a robot: its index in insertion order (`0..n`).
+/// Identifier of a robot: its index in insertion order (`0..n`). This is the one id type of
+/// a robot across the simulator: the model (`forage-core`) names its robots by it too, and a
+/// table of per-robot values is a `Vec` indexed by [`RobotId::index`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct RobotId(pub u32);
 
 impl RobotId {
-    /// The index of this robot in the world's robot table.
-    pub(crate) fn index(self) -> usize {
+    /// The index of this robot in a per-robot table (the world's, or a team's `Vec`).
+    pub fn index(self) -> usize {
         self.0 as usize
+    }
+
+    /// The robot at index `i` of a team (`i < 2^32`: a team's size is a `u32`).
+    pub fn from_index(i: usize) -> RobotId {
+        debug_assert!(u32::try_from(i).is_ok(), "robot index {i} out of range");
+        RobotId(i as u32)
+    }
+
+    /// The robots `0..n` of a team of `n`, in order.
+    pub fn all(n: u32) -> impl Iterator<Item = RobotId> + Clone {
+        (0..n).map(RobotId)
+    }
+}
+
+impl From<RobotId> for u32 {
+    fn from(id: RobotId) -> u32 {
+        id.0
+    }
+}
+
+impl std::fmt::Display for RobotId {
+    /// The robot's number, as a user writes it (`3`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
     }
 }
 

@@ -13,7 +13,7 @@ fn medium(n: usize, latency: u32, loss: f64, seed: u64) -> Medium {
     Medium::new(n, &MediumParams { latency, loss }, seed).expect("valid medium")
 }
 
-fn updating(from: RobotIndex, to: RobotIndex) -> Message {
+fn updating(from: NodeId, to: NodeId) -> Message {
     Message {
         from,
         to,

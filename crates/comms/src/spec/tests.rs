@@ -87,7 +87,7 @@ impl TopologyFactory for StarFactory {
     fn build(&self, n: usize, _seed: u64) -> Result<Box<dyn crate::Topology>, CommsError> {
         let mut links = crate::Links::new(n);
         for i in 1..n {
-            links.add(0, i as crate::RobotIndex);
+            links.add(0, i as crate::NodeId);
         }
         Ok(Box::new(crate::FixedTopology::new("star".into(), links)))
     }

@@ -3,7 +3,7 @@
 
 use super::Topology;
 use crate::links::Links;
-use crate::message::{Message, Payload, RobotIndex};
+use crate::message::{Message, NodeId, Payload};
 
 /// A named set of undirected links. `Hi` / `Bye` deliveries are ignored unless it was built
 /// as a switching structure ([`crate::Switching`]).
@@ -49,15 +49,15 @@ impl Topology for FixedTopology {
         self.links.n()
     }
 
-    fn degree(&self, robot: RobotIndex) -> usize {
+    fn degree(&self, robot: NodeId) -> usize {
         self.links.degree(robot)
     }
 
-    fn for_each_neighbour(&self, robot: RobotIndex, f: &mut dyn FnMut(RobotIndex)) {
+    fn for_each_neighbour(&self, robot: NodeId, f: &mut dyn FnMut(NodeId)) {
         self.links.neighbours(robot).iter().for_each(|&m| f(m));
     }
 
-    fn is_linked(&self, a: RobotIndex, b: RobotIndex) -> bool {
+    fn is_linked(&self, a: NodeId, b: NodeId) -> bool {
         self.links.contains(a, b)
     }
 

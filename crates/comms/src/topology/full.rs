@@ -1,7 +1,7 @@
 //! The `full` topology: everyone linked to everyone, implicitly (no edge list is stored).
 
 use super::Topology;
-use crate::message::RobotIndex;
+use crate::message::NodeId;
 
 /// Every robot linked to every other. Stored implicitly: only `n` is held, so memory is
 /// `O(1)` whatever `n` (10,000 robots are fine).
@@ -16,7 +16,7 @@ impl Full {
         Full { n }
     }
 
-    fn in_range(&self, r: RobotIndex) -> bool {
+    fn in_range(&self, r: NodeId) -> bool {
         (r as usize) < self.n
     }
 }
@@ -30,20 +30,18 @@ impl Topology for Full {
         self.n
     }
 
-    fn degree(&self, robot: RobotIndex) -> usize {
+    fn degree(&self, robot: NodeId) -> usize {
         if self.in_range(robot) { self.n - 1 } else { 0 }
     }
 
-    fn for_each_neighbour(&self, robot: RobotIndex, f: &mut dyn FnMut(RobotIndex)) {
+    fn for_each_neighbour(&self, robot: NodeId, f: &mut dyn FnMut(NodeId)) {
         if !self.in_range(robot) {
             return;
         }
-        (0..self.n as RobotIndex)
-            .filter(|&m| m != robot)
-            .for_each(f);
+        (0..self.n as NodeId).filter(|&m| m != robot).for_each(f);
     }
 
-    fn is_linked(&self, a: RobotIndex, b: RobotIndex) -> bool {
+    fn is_linked(&self, a: NodeId, b: NodeId) -> bool {
         a != b && self.in_range(a) && self.in_range(b)
     }
 

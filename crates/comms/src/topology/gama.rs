@@ -28,7 +28,7 @@ use super::ring::ring_links;
 use super::{EventNote, LearningEvent, Topology};
 use crate::error::{CommsError, check_n};
 use crate::links::Links;
-use crate::message::{Message, Outbox, Payload, RobotIndex};
+use crate::message::{Message, NodeId, Outbox, Payload};
 
 /// Kind codes in the pending set (ordered so a robot's pending messages are one range).
 const HI: u8 = 0;
@@ -49,9 +49,9 @@ pub struct Gama {
     /// Filter updates of each robot since its aim last changed.
     since_flip: Vec<u32>,
     /// Link messages in flight from this topology's policy: `(from, to, HI | BYE)`.
-    pending: BTreeSet<(RobotIndex, RobotIndex, u8)>,
+    pending: BTreeSet<(NodeId, NodeId, u8)>,
     rng: Pcg64Mcg,
-    scratch: Vec<RobotIndex>,
+    scratch: Vec<NodeId>,
 }
 
 impl Gama {
@@ -87,7 +87,7 @@ impl Gama {
     }
 
     /// `robot`'s filter (`None` when out of range).
-    pub fn filter(&self, robot: RobotIndex) -> Option<&GamaFilter> {
+    pub fn filter(&self, robot: NodeId) -> Option<&GamaFilter> {
         self.filters.get(robot as usize)
     }
 
@@ -97,16 +97,13 @@ impl Gama {
     }
 
     /// Link messages from `robot`'s policy still in flight.
-    pub fn pending_from(&self, robot: RobotIndex) -> usize {
+    pub fn pending_from(&self, robot: NodeId) -> usize {
         self.pending_range(robot).count()
     }
 
-    fn pending_range(
-        &self,
-        robot: RobotIndex,
-    ) -> impl Iterator<Item = &(RobotIndex, RobotIndex, u8)> {
+    fn pending_range(&self, robot: NodeId) -> impl Iterator<Item = &(NodeId, NodeId, u8)> {
         self.pending
-            .range((robot, 0, HI)..=(robot, RobotIndex::MAX, BYE))
+            .range((robot, 0, HI)..=(robot, NodeId::MAX, BYE))
     }
 
     fn forget(&mut self, msg: &Message) {
@@ -119,7 +116,7 @@ impl Gama {
     }
 
     /// The link policy for `robot` at `step` (see the module docs).
-    fn run_policy(&mut self, robot: RobotIndex, outbox: &mut Outbox) {
+    fn run_policy(&mut self, robot: NodeId, outbox: &mut Outbox) {
         let n = self.links.n();
         let mut projected = self.links.degree(robot) as i64;
         for &(_, to, kind) in self.pending_range(robot) {
@@ -136,7 +133,7 @@ impl Gama {
         let (payload, kind, want) = if projected > aim {
             // Candidates: held links not already being byed.
             let ring = ring_neighbours(robot, n);
-            let free = |to: RobotIndex| !self.pending.contains(&(robot, to, BYE));
+            let free = |to: NodeId| !self.pending.contains(&(robot, to, BYE));
             let neighbours = self.links.neighbours(robot);
             match self.keep {
                 LinkChoice::Ring => {
@@ -160,14 +157,14 @@ impl Gama {
             (Payload::Bye, BYE, (projected - aim) as usize)
         } else if projected < aim {
             // Candidates: robots not linked and not already being greeted.
-            let free = |to: RobotIndex| {
+            let free = |to: NodeId| {
                 to != robot
                     && !self.links.contains(robot, to)
                     && !self.pending.contains(&(robot, to, HI))
             };
             chosen.extend(
                 (1..n)
-                    .map(|off| ((robot as usize + off) % n) as RobotIndex)
+                    .map(|off| ((robot as usize + off) % n) as NodeId)
                     .filter(|&to| free(to)),
             );
             (Payload::Hi, HI, (aim - projected) as usize)
@@ -196,12 +193,12 @@ impl Gama {
 }
 
 /// The ring neighbours `i ± 1 mod n` of `robot` (duplicates / self for tiny `n` are harmless).
-fn ring_neighbours(robot: RobotIndex, n: usize) -> [RobotIndex; 2] {
+fn ring_neighbours(robot: NodeId, n: usize) -> [NodeId; 2] {
     if n == 0 {
         return [robot, robot];
     }
     let i = robot as usize;
-    [((i + 1) % n) as RobotIndex, ((i + n - 1) % n) as RobotIndex]
+    [((i + 1) % n) as NodeId, ((i + n - 1) % n) as NodeId]
 }
 
 impl Topology for Gama {
@@ -213,15 +210,15 @@ impl Topology for Gama {
         self.links.n()
     }
 
-    fn degree(&self, robot: RobotIndex) -> usize {
+    fn degree(&self, robot: NodeId) -> usize {
         self.links.degree(robot)
     }
 
-    fn for_each_neighbour(&self, robot: RobotIndex, f: &mut dyn FnMut(RobotIndex)) {
+    fn for_each_neighbour(&self, robot: NodeId, f: &mut dyn FnMut(NodeId)) {
         self.links.neighbours(robot).iter().for_each(|&m| f(m));
     }
 
-    fn is_linked(&self, a: RobotIndex, b: RobotIndex) -> bool {
+    fn is_linked(&self, a: NodeId, b: NodeId) -> bool {
         self.links.contains(a, b)
     }
 
@@ -278,7 +275,7 @@ impl Topology for Gama {
     }
 
     /// The degree `robot` aims for now (`None` when out of range).
-    fn aimed_degree(&self, robot: RobotIndex) -> Option<u32> {
+    fn aimed_degree(&self, robot: NodeId) -> Option<u32> {
         self.aimed.get(robot as usize).copied()
     }
 }

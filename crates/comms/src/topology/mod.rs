@@ -30,7 +30,7 @@ pub(crate) use small_world::small_world;
 pub use switching::{MAX_SWITCHING_ROBOTS, Switching};
 
 use crate::error::CommsError;
-use crate::message::{Message, Outbox, RobotIndex};
+use crate::message::{Message, NodeId, Outbox};
 
 /// Who hears whom: a set of undirected links between `n` robots.
 ///
@@ -49,13 +49,13 @@ pub trait Topology: Send + std::fmt::Debug {
     fn n(&self) -> usize;
 
     /// The number of links `robot` holds now (0 for an out-of-range robot).
-    fn degree(&self, robot: RobotIndex) -> usize;
+    fn degree(&self, robot: NodeId) -> usize;
 
     /// Calls `f` on each current neighbour of `robot`, in ascending order.
-    fn for_each_neighbour(&self, robot: RobotIndex, f: &mut dyn FnMut(RobotIndex));
+    fn for_each_neighbour(&self, robot: NodeId, f: &mut dyn FnMut(NodeId));
 
     /// Whether `a` and `b` are linked now.
-    fn is_linked(&self, a: RobotIndex, b: RobotIndex) -> bool;
+    fn is_linked(&self, a: NodeId, b: NodeId) -> bool;
 
     /// The number of undirected links held now (for `full`: `n(n-1)/2`, computed).
     fn links_held(&self) -> u64;
@@ -75,7 +75,7 @@ pub trait Topology: Send + std::fmt::Debug {
     }
 
     /// The degree `robot` aims for now, for adaptive topologies; `None` for static ones.
-    fn aimed_degree(&self, _robot: RobotIndex) -> Option<u32> {
+    fn aimed_degree(&self, _robot: NodeId) -> Option<u32> {
         None
     }
 }
@@ -84,7 +84,7 @@ pub trait Topology: Send + std::fmt::Debug {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LearningEvent {
     /// The robot that learned.
-    pub robot: RobotIndex,
+    pub robot: NodeId,
     /// Its PnP now (from the source `gama.pnp_from` names).
     pub pnp: f64,
     /// Whether this event feeds its filter (see [`FilterFeed`], [`PnpSource`]).

@@ -11,7 +11,7 @@
 use super::FixedTopology;
 use crate::error::CommsError;
 use crate::links::Links;
-use crate::message::RobotIndex;
+use crate::message::NodeId;
 use crate::spec::TopologySpec;
 
 /// The `regular:K` links on `n` robots (see the module docs for odd `K` with odd `n`).
@@ -30,18 +30,18 @@ pub(crate) fn regular_links(n: usize, k: u32) -> Result<Links, CommsError> {
     let half = (k / 2) as usize;
     for i in 0..n {
         for d in 1..=half {
-            links.add(i as RobotIndex, ((i + d) % n) as RobotIndex);
+            links.add(i as NodeId, ((i + d) % n) as NodeId);
         }
     }
     if k % 2 == 1 {
         if n.is_multiple_of(2) {
             for i in 0..n / 2 {
-                links.add(i as RobotIndex, (i + n / 2) as RobotIndex);
+                links.add(i as NodeId, (i + n / 2) as NodeId);
             }
         } else {
             let m = (n - 1) / 2;
             for i in 0..m {
-                links.add(i as RobotIndex, (i + m) as RobotIndex);
+                links.add(i as NodeId, (i + m) as NodeId);
             }
         }
     }

@@ -17,7 +17,7 @@ use super::FixedTopology;
 use super::ring::ring_links;
 use crate::error::CommsError;
 use crate::links::Links;
-use crate::message::RobotIndex;
+use crate::message::NodeId;
 use crate::spec::TopologySpec;
 
 /// The most draws tried before giving up on finding a connected rewiring.
@@ -73,8 +73,8 @@ fn draw(n: usize, p: f64, rng: &mut Pcg64Mcg) -> Links {
         return links;
     }
     for i in 0..n {
-        let a = i as RobotIndex;
-        let b = ((i + 1) % n) as RobotIndex;
+        let a = i as NodeId;
+        let b = ((i + 1) % n) as NodeId;
         if !rng.random_bool(p) {
             continue;
         }
@@ -87,8 +87,8 @@ fn draw(n: usize, p: f64, rng: &mut Pcg64Mcg) -> Links {
 }
 
 /// A robot chosen uniformly among those not linked to `a` (and not `a`), if any.
-fn pick_non_neighbour(links: &Links, a: RobotIndex, rng: &mut Pcg64Mcg) -> Option<RobotIndex> {
-    let n = links.n() as RobotIndex;
+fn pick_non_neighbour(links: &Links, a: NodeId, rng: &mut Pcg64Mcg) -> Option<NodeId> {
+    let n = links.n() as NodeId;
     let free = (n as usize) - 1 - links.degree(a);
     if free == 0 {
         return None;
@@ -99,7 +99,7 @@ fn pick_non_neighbour(links: &Links, a: RobotIndex, rng: &mut Pcg64Mcg) -> Optio
             return Some(c);
         }
     }
-    let k = rng.random_range(0..free as RobotIndex);
+    let k = rng.random_range(0..free as NodeId);
     (0..n)
         .filter(|&c| c != a && !links.contains(a, c))
         .nth(k as usize)

@@ -7,7 +7,7 @@
 use super::{FixedTopology, Topology};
 use crate::error::CommsError;
 use crate::links::Links;
-use crate::message::RobotIndex;
+use crate::message::NodeId;
 
 /// The largest team a switching structure is built for (its links are explicit).
 pub const MAX_SWITCHING_ROBOTS: usize = 5_000;
@@ -28,7 +28,7 @@ impl Switching {
             });
         }
         let mut links = Links::new(n);
-        for a in 0..n as RobotIndex {
+        for a in 0..n as NodeId {
             base.for_each_neighbour(a, &mut |b| {
                 if a < b {
                     links.add(a, b);

@@ -10,19 +10,19 @@ fn topo(spec: TopologySpec, n: usize, seed: u64) -> Box<dyn Topology> {
     build(&spec, n, &GamaParams::default(), seed).expect("valid topology")
 }
 
-fn neighbours(t: &dyn Topology, robot: RobotIndex) -> Vec<RobotIndex> {
+fn neighbours(t: &dyn Topology, robot: NodeId) -> Vec<NodeId> {
     let mut v = Vec::new();
     t.for_each_neighbour(robot, &mut |m| v.push(m));
     v
 }
 
 fn degrees(t: &dyn Topology) -> Vec<usize> {
-    (0..t.n() as RobotIndex).map(|r| t.degree(r)).collect()
+    (0..t.n() as NodeId).map(|r| t.degree(r)).collect()
 }
 
-fn edges(t: &dyn Topology) -> Vec<(RobotIndex, RobotIndex)> {
+fn edges(t: &dyn Topology) -> Vec<(NodeId, NodeId)> {
     let mut e = Vec::new();
-    for a in 0..t.n() as RobotIndex {
+    for a in 0..t.n() as NodeId {
         e.extend(
             neighbours(t, a)
                 .into_iter()
@@ -234,8 +234,8 @@ fn static_topologies_ignore_links_and_learning_events() {
 
 #[test]
 fn too_many_robots_is_an_error() {
-    let n = usize::try_from(u64::from(RobotIndex::MAX) + 1).unwrap_or(usize::MAX);
-    if n as u64 > u64::from(RobotIndex::MAX) {
+    let n = usize::try_from(u64::from(NodeId::MAX) + 1).unwrap_or(usize::MAX);
+    if n as u64 > u64::from(NodeId::MAX) {
         let e = build(&TopologySpec::Full, n, &GamaParams::default(), 0).expect_err("too many");
         assert!(e.to_string().contains("`n`"), "{e}");
     }

@@ -25,7 +25,7 @@ fn medium(n: usize, loss: f64) -> Medium {
 }
 
 fn degrees(g: &Gama) -> Vec<usize> {
-    (0..g.n() as RobotIndex).map(|r| g.degree(r)).collect()
+    (0..g.n() as NodeId).map(|r| g.degree(r)).collect()
 }
 
 /// What one learning event did, as the trace records it.
@@ -42,7 +42,7 @@ struct Snap {
 fn learn(
     g: &mut Gama,
     m: &mut Medium,
-    robot: RobotIndex,
+    robot: NodeId,
     pnp: f64,
     feed: bool,
     step: u64,
@@ -65,7 +65,7 @@ fn learn(
 }
 
 /// Drains robot `r`'s inbox and returns (from, payload) pairs.
-fn inbox(m: &mut Medium, r: RobotIndex) -> Vec<(RobotIndex, Payload)> {
+fn inbox(m: &mut Medium, r: NodeId) -> Vec<(NodeId, Payload)> {
     let mut out = Vec::new();
     m.drain_inbox(r, &mut out);
     out.into_iter().map(|msg| (msg.from, msg.payload)).collect()
