@@ -6,7 +6,6 @@
 
 use forage::robot::Mode;
 use forage::{Episode, EpisodeConfig, Scenario, StrategyKind};
-use forage_physics::RobotId;
 
 #[test]
 fn crowded_episode_keeps_every_invariant_for_100000_steps_with_rapier_contacts() {
@@ -65,7 +64,7 @@ fn crowded(sets: &[&str], collide: bool) {
             .robots()
             .iter()
             .filter(|rb| !matches!(rb.mode, Mode::InTam { .. } | Mode::OnPath { .. }))
-            .map(|rb| ep.world().position(RobotId(rb.id)))
+            .map(|rb| ep.world().position(rb.id))
             .collect();
         for (i, p) in active.iter().enumerate() {
             assert!(
@@ -81,7 +80,7 @@ fn crowded(sets: &[&str], collide: bool) {
             }
         }
         for rb in ep.robots() {
-            max_pen = max_pen.max(ep.world().wall_penetration(RobotId(rb.id)));
+            max_pen = max_pen.max(ep.world().wall_penetration(rb.id));
         }
     }
     let c = ep.counters();

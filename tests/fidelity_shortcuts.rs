@@ -22,7 +22,6 @@ use forage::batch::{mean_sd, run_all};
 use forage::rng::paired_seed;
 use forage::robot::Mode;
 use forage::{Episode, EpisodeConfig, EpisodeResult, Scenario, StrategyKind};
-use forage_physics::RobotId;
 
 const REPS: u64 = 20;
 
@@ -247,7 +246,7 @@ fn riders_from_the_top_wall_ride_above_the_arena() {
         ep.step();
         for rb in ep.robots() {
             if let Mode::OnPath { entrance, .. } = rb.mode {
-                let y = ep.world().position(RobotId(rb.id)).y;
+                let y = ep.world().position(rb.id).y;
                 match ep.arena().entrances[entrance].wall {
                     EntranceWall::Top => {
                         assert!(y > h, "top rider at y = {y} (arena top {h})");

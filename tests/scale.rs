@@ -5,7 +5,6 @@ use forage::arena::ElementKind;
 use forage::batch::run_all;
 use forage::robot::Mode;
 use forage::{Episode, EpisodeConfig, Scenario, StrategyKind};
-use forage_physics::RobotId;
 
 fn config(robots: u32, seed: u64) -> EpisodeConfig {
     let sc = Scenario::load("partition-scale", &[]).expect("built-in scenario");
@@ -51,7 +50,7 @@ fn robots_stay_in_their_tiles_and_every_tile_delivers() {
                 rb.id
             );
             if !matches!(rb.mode, Mode::InTam { .. } | Mode::OnPath { .. }) {
-                let p = ep.world().position(RobotId(rb.id));
+                let p = ep.world().position(rb.id);
                 let region = ep.arena().region_of(p).map(|r| r.0 / 2);
                 assert_eq!(
                     region,

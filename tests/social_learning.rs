@@ -73,7 +73,7 @@ fn ring_holds_two_links_and_gama_traces_its_filter() {
     assert!(
         gama.robot_trace
             .iter()
-            .all(|r| r.robot == 0 || r.robot == 3)
+            .all(|r| [0, 3].contains(&u32::from(r.robot)))
     );
     assert!(
         gama.robot_trace
@@ -135,11 +135,11 @@ fn a_give_up_does_not_enter_the_filter_when_the_flag_says_so() {
             let g = r.gamma.expect("gama rows carry gamma");
             if !r.completed {
                 give_ups += 1;
-                if g != last[r.robot as usize] || r.detection.is_some() {
+                if g != last[r.robot.index()] || r.detection.is_some() {
                     moved += 1;
                 }
             }
-            last[r.robot as usize] = g;
+            last[r.robot.index()] = g;
         }
         assert!(give_ups > 20, "{pnp_from}: {give_ups} give-up events");
         moved

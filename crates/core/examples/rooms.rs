@@ -22,7 +22,7 @@ fn main() {
                 .robots()
                 .iter()
                 .map(|r| {
-                    let tr = al.travel_of(r.id as usize);
+                    let tr = al.travel_of(r.id);
                     format!(
                         "{}{}{}{}",
                         r.region.0,

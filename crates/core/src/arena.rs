@@ -11,6 +11,7 @@
 
 use forage_physics::{Vec2, WallRect};
 
+use crate::RobotId;
 use crate::error::CoreError;
 use crate::scenario::{EntranceLayout, Scenario};
 
@@ -302,9 +303,10 @@ impl Arena {
         Ok(tile.tiled(n.div_ceil(k) as usize, scenario.arena.tile_gap as f32))
     }
 
-    /// The tile robot `i` of a team of `n` belongs to (0 for a single arena), and the robots
-    /// of that tile.
-    pub fn tile_of(scenario: &Scenario, n: u32, i: u32) -> (u32, u32) {
+    /// The tile robot `robot` of a team of `n` belongs to (0 for a single arena), and the
+    /// robots of that tile.
+    pub fn tile_of(scenario: &Scenario, n: u32, robot: RobotId) -> (u32, u32) {
+        let i = u32::from(robot);
         match scenario.arena.tile_robots {
             0 => (0, n),
             k => (i / k, k.min(n - (i / k) * k)),

@@ -21,7 +21,9 @@ use crate::measures::{Counters, RobotTraceRow, RunTotals, Summary};
 use crate::model::{AfterStep, Controls, Model, ModelView, Placed};
 use crate::observer::{Observer, StepView};
 use crate::recorders::Recorders;
-use crate::robot::{ActivityEnd, Actuators, EndKind, Percepts, Robot, StepCx};
+use crate::robot::{
+    ActivityEnd, Actuators, EndKind, Percepts, Robot, RobotId, StepCx, node, robot_at,
+};
 use crate::tam::{TamDelays, Tams};
 
 mod build;
@@ -37,7 +39,7 @@ pub use outcome::{EpisodeConfig, EpisodeResult, ModelOutcome};
 struct Learned {
     task: Task,
     t_m: f64,
-    emitter: u32,
+    emitter: RobotId,
     began: u64,
     completed: bool,
 }
@@ -394,7 +396,8 @@ impl<M: Model> Engine<M> {
         self.model.before_controls(self.t, &mut self.medium);
         let alpha = self.cfg.scenario.decision.alpha;
         for i in 0..self.robots.len() {
-            self.medium.drain_inbox(i as u32, &mut self.inbox);
+            let id = RobotId::from_index(i);
+            self.medium.drain_inbox(node(id), &mut self.inbox);
             for k in 0..self.inbox.len() {
                 let Payload::Updating {
                     task,
@@ -415,7 +418,7 @@ impl<M: Model> Engine<M> {
                 let Some(task) = Task::from_index(task) else {
                     continue;
                 };
-                let from = self.inbox[k].from;
+                let from = robot_at(self.inbox[k].from);
                 let r = &mut self.robots[i];
                 r.est.learn(task, t_m, alpha);
                 if completed {
@@ -434,7 +437,7 @@ impl<M: Model> Engine<M> {
                     began,
                     completed,
                 };
-                self.after_learning(i, learned, extra);
+                self.after_learning(id, learned, extra);
             }
         }
     }
@@ -462,20 +465,25 @@ impl<M: Model> Engine<M> {
                 began,
                 completed,
             };
-            self.after_learning(ev.robot as usize, learned, extra);
+            self.after_learning(ev.robot, learned, extra);
             let payload = Payload::Updating {
                 task: ev.task.index() as u8,
                 t_m: ev.t_m,
                 completed,
             };
             self.medium
-                .broadcast(self.t, ev.robot, self.topology.as_ref(), payload);
+                .broadcast(self.t, node(ev.robot), self.topology.as_ref(), payload);
         }
     }
 
-    /// After any learning event of robot `i` (`learned`: what it applied): the topology's hook
-    /// (Gama's filter and link policy) and the observers that trace the robot.
-    fn after_learning(&mut self, i: usize, learned: Learned, extra: &mut [&mut dyn Observer]) {
+    /// After any learning event of robot `robot` (`learned`: what it applied): the topology's
+    /// hook (Gama's filter and link policy) and the observers that trace the robot.
+    fn after_learning(
+        &mut self,
+        robot: RobotId,
+        learned: Learned,
+        extra: &mut [&mut dyn Observer],
+    ) {
         let Learned {
             task,
             t_m,
@@ -484,14 +492,14 @@ impl<M: Model> Engine<M> {
             completed,
         } = learned;
         let g = &self.cfg.scenario.gama;
-        let r = &self.robots[i];
+        let r = &self.robots[robot.index()];
         let (pnp, fed) = match g.pnp_from {
             PnpSource::Estimates => (r.est.pnp(), true),
             PnpSource::Completed => (r.measured.pnp(), completed),
         };
-        let feed = fed && (g.feed == FilterFeed::All || emitter == i as u32);
+        let feed = fed && (g.feed == FilterFeed::All || emitter == robot);
         let event = LearningEvent {
-            robot: i as u32,
+            robot: node(robot),
             pnp,
             feed,
             step: self.t,
@@ -501,22 +509,21 @@ impl<M: Model> Engine<M> {
         if note.detection.is_some() {
             self.counters.detections += 1;
         }
-        let robot = i as u32;
         if self.recorders.traces(robot) || extra.iter().any(|o| o.traces(robot)) {
             let row = RobotTraceRow {
                 step: self.t,
-                robot: i as u32,
+                robot,
                 pnp,
                 gamma: note.gamma,
                 detection: note.detection,
-                aimed_degree: self.topology.aimed_degree(robot),
-                degree: self.topology.degree(i as u32),
+                aimed_degree: self.topology.aimed_degree(node(robot)),
+                degree: self.topology.degree(node(robot)),
                 task,
                 t_m,
                 emitter,
                 began,
                 completed,
-                estimates: self.robots[i].est.t,
+                estimates: self.robots[robot.index()].est.t,
             };
             if let Some(t) = self.recorders.robot_trace.as_mut()
                 && t.traces(robot)

@@ -28,4 +28,6 @@ pub use measures::{Summary, TimeRow};
 /// The task-allocation model (its old path).
 pub use model::allocation;
 pub use observer::{Observer, StepView};
+/// A robot's id, the one type of it across the simulator (the physics world's).
+pub use robot::RobotId;
 pub use scenario::Scenario;

@@ -2,6 +2,8 @@
 
 use serde::Serialize;
 
+use crate::RobotId;
+
 /// Counters accumulated during an episode.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Counters {
@@ -304,7 +306,7 @@ pub struct RobotTraceRow {
     /// Step.
     pub step: u64,
     /// Robot.
-    pub robot: u32,
+    pub robot: RobotId,
     /// PnP after the event (Eq. 15).
     pub pnp: f64,
     /// Gama's gamma after the event (gama only).
@@ -320,7 +322,7 @@ pub struct RobotTraceRow {
     /// The measured time `t_M` it applied (Eq. 14).
     pub t_m: f64,
     /// The robot whose activity it was (`robot` itself for an own activity end).
-    pub emitter: u32,
+    pub emitter: RobotId,
     /// The step that activity began (its end minus `t_M`; for a heard event, the delivery
     /// step minus the medium's latency minus `t_M`).
     pub began: u64,

@@ -12,12 +12,12 @@ use std::any::Any;
 
 use forage_comms::Topology;
 use forage_decision::Task;
-use forage_physics::{RobotId, World};
+use forage_physics::World;
 
 use crate::arena::Arena;
 use crate::frame::{Frame, FrameRooms, RobotPose};
 use crate::measures::{Counters, DegreeSample, RobotTraceRow, RoomsRow, TimeRow};
-use crate::robot::{ActivityEnd, Robot};
+use crate::robot::{ActivityEnd, Robot, RobotId, node};
 use crate::tam::Tams;
 
 /// The episode as an observer sees it after a step (read-only).
@@ -79,16 +79,16 @@ impl StepView<'_> {
                 .robots
                 .iter()
                 .map(|r| {
-                    let p = self.world.position(RobotId(r.id));
+                    let p = self.world.position(r.id);
                     RobotPose {
-                        id: r.id,
+                        id: r.id.into(),
                         x: p.x,
                         y: p.y,
                         heading: r.heading,
                         task: r.task,
                         mode: (&r.mode).into(),
                         carrying: r.carrying,
-                        degree: self.topology.degree(r.id) as u32,
+                        degree: self.topology.degree(node(r.id)) as u32,
                     }
                 })
                 .collect(),
@@ -103,7 +103,8 @@ impl StepView<'_> {
         let realised = 2.0 * self.topology.links_held() as f64 / n.max(1) as f64;
         let high_at = 0.7 * n.saturating_sub(1) as f64;
         let (mut sum, mut high, mut low) = (0.0, 0usize, 0usize);
-        for i in 0..n as u32 {
+        for r in self.robots {
+            let i = node(r.id);
             let aimed = self
                 .topology
                 .aimed_degree(i)
@@ -147,7 +148,7 @@ pub trait Observer {
     fn on_step(&mut self, _view: &StepView<'_>) {}
     /// Whether this observer wants robot `robot`'s learning events (the episode builds a
     /// [`RobotTraceRow`] only for robots someone traces).
-    fn traces(&self, _robot: u32) -> bool {
+    fn traces(&self, _robot: RobotId) -> bool {
         false
     }
     /// A learning event (own or heard) of a traced robot.

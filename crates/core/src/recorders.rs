@@ -1,11 +1,10 @@
 //! The built-in observers an `EpisodeConfig` asks for: the time series, the robot trace, the
 //! trace digest (golden tests), the recorded frames and the degree series.
 
-use forage_physics::RobotId;
-
 use crate::frame::Frame;
 use crate::measures::{DegreeSample, RobotTraceRow, TimeRow};
 use crate::observer::{Observer, StepView};
+use crate::robot::RobotId;
 
 /// Whether a sample taken every `every` steps is due after step `t` (1-based): at the first
 /// step and at every multiple.
@@ -74,8 +73,8 @@ pub struct RobotTrace {
 }
 
 impl Observer for RobotTrace {
-    fn traces(&self, robot: u32) -> bool {
-        self.traced.get(robot as usize).copied().unwrap_or(false)
+    fn traces(&self, robot: RobotId) -> bool {
+        self.traced.get(robot.index()).copied().unwrap_or(false)
     }
     fn on_learning_event(&mut self, row: &RobotTraceRow) {
         self.rows.push(row.clone());
@@ -133,7 +132,7 @@ impl Observer for TraceDigest {
         }
         let mut h = fnv(self.value, v.t);
         for r in v.robots {
-            let p = v.world.position(RobotId(r.id));
+            let p = v.world.position(r.id);
             h = fnv(h, u64::from(p.x.to_bits()) << 32 | u64::from(p.y.to_bits()));
             h = fnv(
                 h,
@@ -198,7 +197,7 @@ impl Recorders {
     }
 
     /// Whether the robot trace wants robot `robot`'s learning events.
-    pub fn traces(&self, robot: u32) -> bool {
+    pub fn traces(&self, robot: RobotId) -> bool {
         self.robot_trace.as_ref().is_some_and(|t| t.traces(robot))
     }
 }

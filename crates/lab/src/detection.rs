@@ -14,6 +14,7 @@ use forage_decision::Task;
 mod tracking;
 pub use tracking::{ChangeTrack, PieceTrack, SETTLE_STEPS, Tracking};
 
+use forage_core::RobotId;
 use forage_core::challenge::Schedule;
 use forage_core::measures::RobotTraceRow;
 
@@ -136,7 +137,7 @@ impl DetectionQuality {
                 )
             })
             .collect();
-        for robot in 0..robots {
+        for robot in RobotId::all(robots) {
             let events: Vec<&RobotTraceRow> = trace.iter().filter(|r| r.robot == robot).collect();
             let mut in_window = vec![false; events.len()];
             let mut window_steps = 0u64;

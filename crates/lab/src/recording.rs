@@ -22,7 +22,7 @@ use forage_core::arena::{Arena, ElementKind};
 use forage_core::frame::{Frame, task_code_schema};
 use forage_core::measures::{RobotTraceRow, Summary, TimeRow};
 use forage_core::recorders::{sample_due, traced_mask};
-use forage_core::{Episode, EpisodeConfig, EpisodeResult, Observer, StepView};
+use forage_core::{Episode, EpisodeConfig, EpisodeResult, Observer, RobotId, StepView};
 
 /// Topics of a recording, in the order they are declared.
 pub const TOPICS: [&str; 5] = ["/arena", "/frames", "/learning", "/timeseries", "/scene"];
@@ -279,10 +279,10 @@ impl From<&RobotTraceRow> for LearningEvent {
                 forage_comms::Detection::Up => DetectionKind::Up,
                 forage_comms::Detection::Down => DetectionKind::Down,
             }),
-            emitter: r.emitter,
+            emitter: r.emitter.into(),
             gamma: r.gamma,
             pnp: r.pnp,
-            robot: r.robot,
+            robot: r.robot.into(),
             step: r.step,
             t_m: r.t_m,
             task: r.task.code().to_string(),
@@ -580,8 +580,8 @@ impl<W: std::io::Write + std::io::Seek> Observer for McapRecorder<W> {
             self.keep(r);
         }
     }
-    fn traces(&self, robot: u32) -> bool {
-        self.traced.get(robot as usize).copied().unwrap_or(false)
+    fn traces(&self, robot: RobotId) -> bool {
+        self.traced.get(robot.index()).copied().unwrap_or(false)
     }
     fn on_learning_event(&mut self, row: &RobotTraceRow) {
         if self.error.is_none() {

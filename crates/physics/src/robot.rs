@@ -34,6 +34,12 @@ impl From<RobotId> for u32 {
     }
 }
 
+impl From<RobotId> for u64 {
+    fn from(id: RobotId) -> u64 {
+        u64::from(id.0)
+    }
+}
+
 impl std::fmt::Display for RobotId {
     /// The robot's number, as a user writes it (`3`).
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

@@ -70,7 +70,7 @@ pub fn result_json(cfg: &EpisodeConfig, r: &EpisodeResult) -> Value {
     let tr = &r.robot_trace;
     let mut trace = json!({
         "step": tr.iter().map(|t| t.step).collect::<Vec<_>>(),
-        "robot": tr.iter().map(|t| t.robot).collect::<Vec<_>>(),
+        "robot": tr.iter().map(|t| u32::from(t.robot)).collect::<Vec<_>>(),
         "pnp": tr.iter().map(|t| t.pnp).collect::<Vec<_>>(),
         "gamma": tr.iter().map(|t| t.gamma).collect::<Vec<_>>(),
         "detection": tr.iter().map(|t| t.detection.map(|d| match d {
@@ -81,7 +81,7 @@ pub fn result_json(cfg: &EpisodeConfig, r: &EpisodeResult) -> Value {
         "degree": tr.iter().map(|t| t.degree).collect::<Vec<_>>(),
         "task": tr.iter().map(|t| t.task.code()).collect::<Vec<_>>(),
         "t_m": tr.iter().map(|t| t.t_m).collect::<Vec<_>>(),
-        "emitter": tr.iter().map(|t| t.emitter).collect::<Vec<_>>(),
+        "emitter": tr.iter().map(|t| u32::from(t.emitter)).collect::<Vec<_>>(),
         "began": tr.iter().map(|t| t.began).collect::<Vec<_>>(),
         "completed": tr.iter().map(|t| t.completed).collect::<Vec<_>>(),
     });

@@ -15,12 +15,12 @@
 use std::any::Any;
 
 use forage_comms::NoModel;
-use forage_core::CoreError;
 use forage_core::arena::{Arena, Element, ElementKind, Region};
 use forage_core::challenge::Schedule;
 use forage_core::model::{Controls, Model, ModelView, Setup, StrategyFamily};
 use forage_core::robot::Cycle;
 use forage_core::scenario::Scenario;
+use forage_core::{CoreError, RobotId};
 use forage_decision::{Strategy, Task};
 use forage_physics::{Vec2, WallRect};
 
@@ -58,7 +58,7 @@ impl Model for OneRoom {
         Ok(room(scenario, n))
     }
 
-    fn start_region(&self, _scenario: &Scenario, _n: u32, _i: u32) -> Region {
+    fn start_region(&self, _scenario: &Scenario, _n: u32, _robot: RobotId) -> Region {
         Region(0)
     }
 

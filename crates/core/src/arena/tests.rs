@@ -316,8 +316,8 @@ fn tiles_copy_the_ten_robot_arena_side_by_side() {
         }
     }
     // A tile's robots: 10 each, the last tile the rest.
-    assert_eq!(Arena::tile_of(&sc, 95, 0), (0, 10));
-    assert_eq!(Arena::tile_of(&sc, 95, 94), (9, 5));
+    assert_eq!(Arena::tile_of(&sc, 95, crate::RobotId(0)), (0, 10));
+    assert_eq!(Arena::tile_of(&sc, 95, crate::RobotId(94)), (9, 5));
     // A team of 10 is one tile: the partition-sweep arena of 10 robots.
     assert_eq!(Arena::build(&sc, 10).expect("one").walls, one.walls);
 }

@@ -146,8 +146,8 @@ pub(super) fn place_team<M: Model>(
     // Robots already placed, by region (a new one is checked against its region's only).
     let mut placed: Vec<Vec<Vec2>> = vec![Vec::new(); arena.bounds.len()];
     let mut robots = Vec::with_capacity(n as usize);
-    for i in 0..n {
-        let region = model.start_region(sc, n, i);
+    for (i, want) in RobotId::all(n).enumerate() {
+        let region = model.start_region(sc, n, want);
         let mine = &mut placed[region.index()];
         let bounds = arena.bounds[region.index()];
         let Some(pos) = free_place(&mut setup, bounds, sc.robot.radius as f32, mine) else {
@@ -161,9 +161,9 @@ pub(super) fn place_team<M: Model>(
         };
         mine.push(pos);
         let id = world.add_robot(pos);
-        debug_assert_eq!(id, RobotId(i));
+        debug_assert_eq!(id, want);
         let task = model.first_task(region, strategy);
-        robots.push(new_robot(cfg, i, region, task, &mut setup));
+        robots.push(new_robot(cfg, id, region, task, &mut setup));
     }
     Ok(robots)
 }
@@ -189,14 +189,20 @@ fn free_place(
     None
 }
 
-/// Robot `i` at step 0: its heading and initial estimates from the set-up stream, its first
+/// Robot `id` at step 0: its heading and initial estimates from the set-up stream, its first
 /// Lévy run and give-up threshold from its own stream.
-fn new_robot(cfg: &EpisodeConfig, i: u32, region: Region, task: Task, setup: &mut SimRng) -> Robot {
+fn new_robot(
+    cfg: &EpisodeConfig,
+    id: RobotId,
+    region: Region,
+    task: Task,
+    setup: &mut SimRng,
+) -> Robot {
     let sc = &cfg.scenario;
     let heading = setup.random::<f32>() * std::f32::consts::TAU;
     let draws: [f64; 6] = std::array::from_fn(|_| setup.random::<f64>());
     let est = Estimates::from_unit_draws(draws, &sc.decision.initial);
-    let mut rng: SimRng = stream_rng(cfg.seed, stream::ROBOT + u64::from(i));
+    let mut rng: SimRng = stream_rng(cfg.seed, stream::ROBOT + u64::from(id));
     let run_left = levy_run_steps(
         &mut rng,
         sc.robot.levy_exponent,
@@ -206,7 +212,7 @@ fn new_robot(cfg: &EpisodeConfig, i: u32, region: Region, task: Task, setup: &mu
     );
     let give_up_u = rng.random::<f64>();
     Robot {
-        id: i,
+        id,
         region,
         carrying: false,
         task,
@@ -223,7 +229,7 @@ fn new_robot(cfg: &EpisodeConfig, i: u32, region: Region, task: Task, setup: &mu
         pause_left: 0,
         learned: 0,
         rng,
-        give_up_rng: stream_rng(cfg.seed, stream::GIVE_UP + u64::from(i)),
+        give_up_rng: stream_rng(cfg.seed, stream::GIVE_UP + u64::from(id)),
         forward_memo: (0, Vec2::ZERO),
     }
 }

@@ -32,7 +32,7 @@ fn lonely(strategy: StrategyKind, draw: &str) -> Engine<Partition> {
     let mut ep = Engine::<Partition>::new(cfg).expect("episode");
     for c in &mut ep.tams.caches {
         c.state = CacheState::Receiving {
-            robot: u32::MAX,
+            robot: crate::RobotId(u32::MAX),
             until: u64::MAX,
         };
     }

@@ -30,7 +30,7 @@ use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::episode::outcome::EpisodeResult;
 use crate::error::CoreError;
-use crate::robot::{Action, Cycle, Percepts, Robot, StepCx};
+use crate::robot::{Action, Cycle, Percepts, Robot, RobotId, StepCx};
 use crate::scenario::Scenario;
 use crate::tam::Tams;
 
@@ -106,8 +106,8 @@ pub trait Model: ModelView + Send + Sized + 'static {
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError>;
     /// The model's arena for a team of `n` robots.
     fn arena(scenario: &Scenario, n: u32) -> Result<Arena, CoreError>;
-    /// The region robot `i` of a team of `n` starts in.
-    fn start_region(&self, scenario: &Scenario, n: u32, i: u32) -> Region;
+    /// The region robot `robot` of a team of `n` starts in.
+    fn start_region(&self, scenario: &Scenario, n: u32, robot: RobotId) -> Region;
     /// The first activity of a robot starting in `region`.
     fn first_task(&self, region: Region, strategy: &dyn Strategy) -> Task;
     /// Whether the sources hold a finite stock (production refills them).

@@ -13,7 +13,7 @@ use super::{Controls, Model, ModelView, Setup, Shares, StrategyFamily};
 use crate::arena::{Arena, Region};
 use crate::challenge::Schedule;
 use crate::error::CoreError;
-use crate::robot::{Cycle, Robot, first_task};
+use crate::robot::{Cycle, Robot, RobotId, first_task};
 use crate::scenario::Scenario;
 
 /// Steps between two samples of the estimate spread.
@@ -69,11 +69,12 @@ impl Model for Partition {
         Arena::build_partition(scenario, n)
     }
 
-    fn start_region(&self, sc: &Scenario, n: u32, i: u32) -> Region {
+    fn start_region(&self, sc: &Scenario, n: u32, robot: RobotId) -> Region {
         // A tile's first ceil(k / 2) robots start in its source region (one arena: the
         // team's first ceil(n / 2)).
-        let (tile, k) = Arena::tile_of(sc, n, i);
+        let (tile, k) = Arena::tile_of(sc, n, robot);
         let first = tile * sc.arena.tile_robots;
+        let i = u32::from(robot);
         let side = u16::from(i - first >= k.div_ceil(2));
         Region(2 * tile as u16 + side)
     }

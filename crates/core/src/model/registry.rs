@@ -168,7 +168,7 @@ mod tests {
     use crate::arena::Region;
     use crate::challenge::Schedule;
     use crate::model::{Controls, ModelView, Setup};
-    use crate::robot::Cycle;
+    use crate::robot::{Cycle, RobotId};
 
     /// A model that claims the name `N`, built on the partition arena.
     #[derive(Debug)]
@@ -200,7 +200,7 @@ mod tests {
         fn arena(scenario: &Scenario, n: u32) -> Result<Arena, CoreError> {
             Arena::build_partition(scenario, n)
         }
-        fn start_region(&self, _scenario: &Scenario, _n: u32, _i: u32) -> Region {
+        fn start_region(&self, _scenario: &Scenario, _n: u32, _robot: RobotId) -> Region {
             Region(0)
         }
         fn first_task(&self, _region: Region, _strategy: &dyn Strategy) -> Task {

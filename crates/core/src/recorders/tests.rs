@@ -36,7 +36,7 @@ impl Observer for Counting {
         self.steps += 1;
         self.last_t = v.t;
     }
-    fn traces(&self, _robot: u32) -> bool {
+    fn traces(&self, _robot: crate::RobotId) -> bool {
         true
     }
     fn on_learning_event(&mut self, _row: &crate::measures::RobotTraceRow) {

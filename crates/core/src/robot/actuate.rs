@@ -24,22 +24,21 @@ pub struct Actuators<'a> {
 
 impl Actuators<'_> {
     /// Applies robot `id`'s action.
-    pub fn apply(&mut self, id: u32, action: &Action) {
-        let body = RobotId(id);
+    pub fn apply(&mut self, id: RobotId, action: &Action) {
         if let Some(v) = action.velocity {
-            self.world.set_velocity(body, v);
+            self.world.set_velocity(id, v);
         }
         match action.body {
-            Some(Body::Park) => self.world.park(body),
+            Some(Body::Park) => self.world.park(id),
             Some(Body::Unpark(at)) => {
-                let out = self.world.unpark(body, at);
+                let out = self.world.unpark(id, at);
                 debug_assert!(
                     out,
                     "robot {id} asked to unpark where its percepts saw no room"
                 );
             }
-            Some(Body::Teleport(to)) => self.world.teleport(body, to),
-            Some(Body::Crossing(on)) => self.world.set_crossing(body, on),
+            Some(Body::Teleport(to)) => self.world.teleport(id, to),
+            Some(Body::Crossing(on)) => self.world.set_crossing(id, on),
             None => {}
         }
         match action.tam {

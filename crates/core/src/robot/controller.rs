@@ -25,7 +25,7 @@ use super::action::{Action, Body, TamAct};
 use super::navigation::{angle_of, levy_run_steps, uniform_angle};
 use super::percepts::Percepts;
 use super::sensing::is_wrong_clue;
-use super::{Mode, Robot, wanted_kind};
+use super::{Mode, Robot, RobotId, wanted_kind};
 use crate::arena::{Arena, ElementKind, EntranceWall, Region};
 use crate::geom::Vec2;
 use crate::measures::Counters;
@@ -53,7 +53,7 @@ pub enum EndKind {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ActivityEnd {
     /// The robot.
-    pub robot: u32,
+    pub robot: RobotId,
     /// The activity's task code.
     pub task: Task,
     /// Steps it took (t_M).

@@ -6,6 +6,7 @@
 mod action;
 mod actuate;
 mod controller;
+mod id;
 mod navigation;
 mod percepts;
 mod sensing;
@@ -13,6 +14,7 @@ mod sensing;
 pub use action::{Action, Body, TamAct};
 pub use actuate::Actuators;
 pub use controller::{ActivityEnd, Controller, Cycle, EndKind, Steer, StepCx, first_task};
+pub use id::{RobotId, node, robot_at};
 pub use navigation::levy_run_steps;
 pub use percepts::Percepts;
 pub use sensing::Sighting;
@@ -86,8 +88,9 @@ impl Mode {
 /// One robot's state.
 #[derive(Clone, Debug)]
 pub struct Robot {
-    /// Its index (also its physics id and its comms index).
-    pub id: u32,
+    /// Its id: its index in the team, its body in the physics world (and, as [`node`], its
+    /// node of the medium).
+    pub id: RobotId,
     /// The region it is in (from the floor colour).
     pub region: Region,
     /// Whether it carries an object.

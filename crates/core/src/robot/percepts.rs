@@ -26,7 +26,7 @@ pub struct Percepts<'a> {
     world: &'a World,
     arena: &'a Arena,
     tams: &'a Tams,
-    id: u32,
+    id: RobotId,
     t: u64,
     delays: TamDelays,
 }
@@ -37,7 +37,7 @@ impl<'a> Percepts<'a> {
         world: &'a World,
         arena: &'a Arena,
         tams: &'a Tams,
-        id: u32,
+        id: RobotId,
         t: u64,
         delays: TamDelays,
     ) -> Percepts<'a> {
@@ -51,35 +51,31 @@ impl<'a> Percepts<'a> {
         }
     }
 
-    fn body(&self) -> RobotId {
-        RobotId(self.id)
-    }
-
     /// Where its centre is (odometry, in arena coordinates).
     pub fn position(&self) -> Vec2 {
-        self.world.position(self.body())
+        self.world.position(self.id)
     }
 
     /// Whether its body is out of the world (parked inside a TAM or on the path).
     pub fn is_parked(&self) -> bool {
-        self.world.is_parked(self.body())
+        self.world.is_parked(self.id)
     }
 
     /// Whether a disc of its size at `point` would overlap no wall and no other active robot.
     pub fn is_free(&self, point: Vec2) -> bool {
-        self.world.is_free(point, Some(self.body()))
+        self.world.is_free(point, Some(self.id))
     }
 
     /// Whether its parked body could come back at `point` now (the test unparking makes).
     pub fn can_unpark(&self, point: Vec2) -> bool {
-        self.world.can_unpark(self.body(), point)
+        self.world.can_unpark(self.id, point)
     }
 
     /// The proximity sensor: the direction (a unit vector) of the nearest wall or robot
     /// within `range` of its disc, if any.
     pub fn nearest_obstacle(&self, range: f32) -> Option<Vec2> {
         self.world
-            .nearest_obstacle(self.body(), range)
+            .nearest_obstacle(self.id, range)
             .map(|o| o.direction)
     }
 
@@ -133,7 +129,7 @@ impl<'a> Percepts<'a> {
     }
 
     /// Who stands at landmark (or door switch) `e`, if anyone.
-    pub fn landmark_occupant(&self, e: usize) -> Option<u32> {
+    pub fn landmark_occupant(&self, e: usize) -> Option<RobotId> {
         self.tams.landmark_occupant[e]
     }
 

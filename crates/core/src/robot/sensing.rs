@@ -27,7 +27,7 @@ pub struct Sighting {
 /// of one element, shared by [`look`] and the allocation model's switch search.
 pub fn sees(
     world: &World,
-    id: u32,
+    id: RobotId,
     pos: Vec2,
     fwd: Vec2,
     point: Vec2,
@@ -43,7 +43,7 @@ pub fn sees(
     if d > 1e-4 && fwd.dot(dv) < cos_half_fov * d {
         return None;
     }
-    match world.line_of_sight(RobotId(id), point) {
+    match world.line_of_sight(id, point) {
         Sight::Clear => Some(true),
         Sight::Robot(_) => Some(false),
         Sight::Wall => None,
@@ -57,7 +57,7 @@ pub fn look(
     world: &World,
     arena: &Arena,
     tams: &Tams,
-    id: u32,
+    id: RobotId,
     pos: Vec2,
     fwd: Vec2,
     region: usize,

@@ -2,6 +2,8 @@
 //! `receiver free` -> `receiving` (cache delay) -> `object ready` -> `delivering` (cache delay)
 //! -> `receiver free`. Each phase keeps the delay in force when it started.
 
+use crate::RobotId;
+
 /// The state of a cache.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum CacheState {
@@ -11,7 +13,7 @@ pub enum CacheState {
     /// A robot is inside the receiver side (it still carries the object until it leaves).
     Receiving {
         /// The robot inside.
-        robot: u32,
+        robot: RobotId,
         /// The step the phase ends.
         until: u64,
     },
@@ -20,7 +22,7 @@ pub enum CacheState {
     /// A robot is inside the deliverer side (the object is the cache's until it leaves).
     Delivering {
         /// The robot inside.
-        robot: u32,
+        robot: RobotId,
         /// The step the phase ends.
         until: u64,
     },
@@ -50,7 +52,7 @@ impl Cache {
         )
     }
     /// A carrying robot enters the receiver side.
-    pub fn enter_receiver(&mut self, robot: u32, now: u64, delay: u64) -> Option<u64> {
+    pub fn enter_receiver(&mut self, robot: RobotId, now: u64, delay: u64) -> Option<u64> {
         if !self.receiver_free() {
             return None;
         }
@@ -67,7 +69,7 @@ impl Cache {
         }
     }
     /// An empty robot enters the deliverer side.
-    pub fn enter_deliverer(&mut self, robot: u32, now: u64, delay: u64) -> Option<u64> {
+    pub fn enter_deliverer(&mut self, robot: RobotId, now: u64, delay: u64) -> Option<u64> {
         if !self.object_ready() {
             return None;
         }

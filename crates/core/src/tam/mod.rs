@@ -11,6 +11,7 @@ pub use cache::{Cache, CacheState};
 pub use nest::Nest;
 pub use source::Source;
 
+use crate::RobotId;
 use crate::arena::{Arena, ElementKind};
 
 /// All the TAMs of an arena, plus who stands at each landmark.
@@ -23,7 +24,7 @@ pub struct Tams {
     /// Caches.
     pub caches: Vec<Cache>,
     /// The robot occupying each landmark or door-switch element (indexed by element), if any.
-    pub landmark_occupant: Vec<Option<u32>>,
+    pub landmark_occupant: Vec<Option<RobotId>>,
     /// Whether a source is emptied by each pick and waits for production (task allocation,
     /// MODEL.md §3.2); task partitioning's sources are endless.
     pub finite_sources: bool,
@@ -72,7 +73,7 @@ impl Tams {
         &mut self,
         arena: &Arena,
         e: usize,
-        robot: u32,
+        robot: RobotId,
         now: u64,
         delays: TamDelays,
     ) -> Option<u64> {

@@ -1,11 +1,13 @@
 //! The nest TAM: `free` -> (robot enters) `busy` for the nest delay -> robot leaves empty ->
 //! `free`. Each completed visit is one delivered object.
 
+use crate::RobotId;
+
 /// A nest TAM.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Nest {
     /// The robot inside and the step its service ends.
-    pub busy: Option<(u32, u64)>,
+    pub busy: Option<(RobotId, u64)>,
 }
 
 impl Nest {
@@ -14,7 +16,7 @@ impl Nest {
         self.busy.is_none()
     }
     /// A robot enters; returns the end of its service.
-    pub fn enter(&mut self, robot: u32, now: u64, delay: u64) -> Option<u64> {
+    pub fn enter(&mut self, robot: RobotId, now: u64, delay: u64) -> Option<u64> {
         if self.busy.is_some() {
             return None;
         }

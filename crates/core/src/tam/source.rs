@@ -2,11 +2,13 @@
 //! carrying an object -> `available` (task partitioning: endless) or `empty` until it produces
 //! again (task allocation, MODEL.md §3.2).
 
+use crate::RobotId;
+
 /// A source TAM.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Source {
     /// The robot inside and the step its service ends.
-    pub busy: Option<(u32, u64)>,
+    pub busy: Option<(RobotId, u64)>,
     /// No object (task allocation: emptied by a pick, until it produces).
     pub empty: bool,
 }
@@ -17,7 +19,7 @@ impl Source {
         self.busy.is_none() && !self.empty
     }
     /// A robot enters; returns the end of its service.
-    pub fn enter(&mut self, robot: u32, now: u64, delay: u64) -> Option<u64> {
+    pub fn enter(&mut self, robot: RobotId, now: u64, delay: u64) -> Option<u64> {
         if !self.is_available() {
             return None;
         }

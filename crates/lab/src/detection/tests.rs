@@ -6,7 +6,7 @@ use super::*;
 fn row(step: u64, task: Task, began: u64, detection: Option<Detection>) -> RobotTraceRow {
     RobotTraceRow {
         step,
-        robot: 0,
+        robot: forage_core::RobotId(0),
         pnp: 1.0,
         gamma: Some(0.0),
         detection,
@@ -14,7 +14,7 @@ fn row(step: u64, task: Task, began: u64, detection: Option<Detection>) -> Robot
         degree: 2,
         task,
         t_m: (step - began) as f64,
-        emitter: 0,
+        emitter: forage_core::RobotId(0),
         began,
         completed: true,
         estimates: [0.0; 6],

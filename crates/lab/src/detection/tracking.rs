@@ -98,7 +98,7 @@ impl Tracking {
         }
         let mut last: Vec<Option<u32>> = vec![None; robots as usize];
         for row in trace {
-            let (Some(aim), Some(prev)) = (row.aimed_degree, last.get_mut(row.robot as usize))
+            let (Some(aim), Some(prev)) = (row.aimed_degree, last.get_mut(row.robot.index()))
             else {
                 continue;
             };

@@ -15,7 +15,7 @@ use rand::Rng;
 
 use super::{Allocation, RoomMsg};
 use crate::arena::Region;
-use crate::robot::Robot;
+use crate::robot::{Robot, RobotId, node, robot_at};
 use crate::scenario::ROOMS;
 
 /// What one robot has learned and heard.
@@ -38,9 +38,9 @@ pub struct RobotLearning {
     pub(crate) reports: [Vec<f64>; ROOMS],
     pub(crate) tam_reports: [Vec<f64>; ROOMS],
     /// (origin, period) of every report applied (and relayed) already.
-    pub(crate) seen: BTreeSet<(u32, u32)>,
+    pub(crate) seen: BTreeSet<(RobotId, u32)>,
     /// Origins of its own room it heard from in this window (SS's r_hat).
-    pub(crate) heard_here: BTreeSet<u32>,
+    pub(crate) heard_here: BTreeSet<RobotId>,
     /// t_hat (Eq. 13): its EMA of the time to pick and drop one object here.
     pub t_hat: f64,
     /// The step its current pick-and-drop cycle began.
@@ -123,15 +123,15 @@ impl TamLearning {
 
     /// D: a robot's "Hi" (it arrived, or came back) or "Negative" (it refused, or gave its
     /// door up): it is no longer in flight.
-    pub(super) fn flight_ended(&mut self, robot: u32) {
-        if let Some(c) = self.committed.get_mut(robot as usize) {
+    pub(super) fn flight_ended(&mut self, robot: RobotId) {
+        if let Some(c) = self.committed.get_mut(robot.index()) {
             *c = None;
         }
     }
 
     /// D: a robot's "Bye" to `room`: it has left the room that ordered it.
-    pub(super) fn heard_bye(&mut self, robot: u32, room: usize) {
-        if let Some(Some(c)) = self.committed.get_mut(robot as usize)
+    pub(super) fn heard_bye(&mut self, robot: RobotId, room: usize) {
+        if let Some(Some(c)) = self.committed.get_mut(robot.index())
             && c.from == room
         {
             c.left = true;
@@ -185,14 +185,15 @@ impl Allocation {
             Payload::Model(RoomMsg::Answer { positive: false }) => {
                 // "Negative": order another robot (each at most once per period).
                 self.refusals += 1;
-                self.tams_learning.flight_ended(m.from);
+                self.tams_learning.flight_ended(robot_at(m.from));
                 self.d_ask(room, 1, t, medium);
             }
             Payload::Model(RoomMsg::Answer { positive: true }) => {
                 self.accepted += 1;
                 let tl = &mut self.tams_learning;
-                if let Some(&Some(to)) = tl.offered.get(m.from as usize) {
-                    tl.committed[m.from as usize] = Some(Commitment {
+                let robot = robot_at(m.from);
+                if let Some(&Some(to)) = tl.offered.get(robot.index()) {
+                    tl.committed[robot.index()] = Some(Commitment {
                         from: room,
                         to,
                         left: false,
@@ -212,7 +213,7 @@ impl Allocation {
         medium: &mut Medium<RoomMsg>,
         topology: &dyn Topology,
     ) {
-        let i = r.id as usize;
+        let i = r.id.index();
         match m.payload {
             Payload::Model(RoomMsg::Report {
                 origin,
@@ -244,7 +245,7 @@ impl Allocation {
                         tam,
                         hops: hops.saturating_add(1),
                     });
-                    medium.broadcast(t, r.id, topology, payload);
+                    medium.broadcast(t, node(r.id), topology, payload);
                 }
             }
             Payload::Model(RoomMsg::Order { to }) => {
@@ -255,7 +256,7 @@ impl Allocation {
                 medium.send(
                     t,
                     Message {
-                        from: r.id,
+                        from: node(r.id),
                         to: m.from,
                         payload: Payload::Model(RoomMsg::Answer { positive }),
                     },
@@ -286,8 +287,8 @@ impl Allocation {
                 medium.send(
                     t,
                     Message {
-                        from: self.n + room as u32,
-                        to: i as u32,
+                        from: self.tam_node(room),
+                        to: node(RobotId::from_index(i)),
                         payload: Payload::Model(RoomMsg::Order { to: to.0 as u8 }),
                     },
                 );
@@ -347,7 +348,7 @@ impl Allocation {
                 if let Some(estimate) = l.estimate[room] {
                     medium.broadcast(
                         t,
-                        r.id,
+                        node(r.id),
                         topology,
                         Payload::Model(RoomMsg::Report {
                             origin: r.id,
@@ -457,25 +458,27 @@ impl Allocation {
         topology: &dyn Topology,
     ) {
         for (robot, room) in std::mem::take(&mut self.arrived) {
+            let from = node(robot);
             let mut old = Vec::new();
-            topology.for_each_neighbour(robot, &mut |m| old.push(m));
+            topology.for_each_neighbour(from, &mut |m| old.push(m));
             for m in old {
                 medium.send(
                     t,
                     Message {
-                        from: robot,
+                        from,
                         to: m,
                         payload: Payload::Bye,
                     },
                 );
             }
-            let mut pool: Vec<u32> = self.roster[room.index()]
+            let mut pool: Vec<RobotId> = self.roster[room.index()]
                 .iter()
                 .enumerate()
-                .filter(|&(i, &here)| here && i as u32 != robot)
-                .map(|(i, _)| i as u32)
+                .map(|(i, &here)| (RobotId::from_index(i), here))
+                .filter(|&(i, here)| here && i != robot)
+                .map(|(i, _)| i)
                 .collect();
-            let rng = &mut self.decision_rng[robot as usize];
+            let rng = &mut self.decision_rng[robot.index()];
             let want = self.nominal_degree.min(pool.len());
             for k in 0..want {
                 let j = k + rng.random_range(0..pool.len() - k);
@@ -483,8 +486,8 @@ impl Allocation {
                 medium.send(
                     t,
                     Message {
-                        from: robot,
-                        to: pool[k],
+                        from,
+                        to: node(pool[k]),
                         payload: Payload::Hi,
                     },
                 );
@@ -513,21 +516,21 @@ mod tests {
             to: 2,
             left: false,
         });
-        tl.heard_bye(1, 0);
+        tl.heard_bye(RobotId(1), 0);
         assert_eq!(
             tl.committed[1].map(|c| c.left),
             Some(false),
             "Bye to another room"
         );
-        tl.heard_bye(1, 1);
+        tl.heard_bye(RobotId(1), 1);
         let counts = [5, 4, 6];
         assert_eq!(tl.d_counts(&counts, DPending::Counted), [4, 4, 8]);
         assert_eq!(tl.d_counts(&counts, DPending::Ignored), [5, 4, 6]);
         // Robot 1 arrives ("Hi" in room 2: the TAMs' count of room 2 is now 7).
-        tl.flight_ended(1);
+        tl.flight_ended(RobotId(1));
         assert_eq!(tl.d_counts(&[5, 4, 7], DPending::Counted), [4, 4, 8]);
         // Robot 0 gives its door up ("Negative").
-        tl.flight_ended(0);
+        tl.flight_ended(RobotId(0));
         assert_eq!(tl.d_counts(&[5, 4, 7], DPending::Counted), [5, 4, 7]);
         // Counts never go below 0.
         tl.committed[2] = Some(Commitment {

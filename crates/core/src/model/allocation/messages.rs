@@ -4,6 +4,8 @@
 
 use forage_comms::ModelPayload;
 
+use crate::RobotId;
+
 /// A task-allocation message.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RoomMsg {
@@ -23,7 +25,7 @@ pub enum RoomMsg {
     /// NaN otherwise), `hops` hops from its origin; relayed once per (origin, period).
     Report {
         /// The robot whose estimate it is.
-        origin: u32,
+        origin: RobotId,
         /// The period it closes.
         period: u32,
         /// The room it is about.

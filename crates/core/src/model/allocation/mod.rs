@@ -25,7 +25,7 @@ mod tests;
 use std::any::Any;
 use std::sync::Arc;
 
-use forage_comms::{CommsError, Medium, Message, Payload, Topology};
+use forage_comms::{CommsError, Medium, Message, NodeId, Payload, Topology};
 use forage_decision::allocation::{AllocationSetup, AllocationStrategy};
 use forage_decision::{AllocationKind, Strategy, Task};
 use rand::Rng;
@@ -39,7 +39,7 @@ use crate::frame::FrameRooms;
 use crate::measures::RoomsRow;
 use crate::observer::StepView;
 use crate::rng::SimRng;
-use crate::robot::{Action, Cycle, Mode, Percepts, Robot, StepCx};
+use crate::robot::{Action, Cycle, Mode, Percepts, Robot, RobotId, StepCx, node, robot_at};
 use crate::scenario::validate::check_allocation_team;
 use crate::scenario::{AllocationParams, ROOMS, Scenario};
 use crate::tam::Tams;
@@ -59,7 +59,7 @@ fn learn_ema(prev: f64, x: f64, rate: f64) -> f64 {
 pub struct Allocation {
     strategy: Arc<dyn AllocationStrategy>,
     params: AllocationParams,
-    /// The TAM node of room i in the medium is `n + i`.
+    /// The team's size: the TAM node of room i in the medium is `n + i` ([`Self::tam_node`]).
     n: u32,
     production_rng: SimRng,
     /// Each robot's travel, if it is on its way to another room.
@@ -67,7 +67,7 @@ pub struct Allocation {
     /// A robot told to move that first delivers what it carries: the room it goes to.
     ordered: Vec<Option<Region>>,
     /// The robot passing through each door, if any (one robot per opening).
-    pub(crate) door_holder: Vec<Option<u32>>,
+    pub(crate) door_holder: Vec<Option<RobotId>>,
     /// Each room's robot count from Hi / Bye.
     tam_count: [i64; ROOMS],
     /// Each room's TAMs' roster (robot ids they count), for TAM-Robot updating.
@@ -97,7 +97,7 @@ pub struct Allocation {
     /// `estimator = "curve"`: the rooms' reference curves.
     pub(crate) reference: Option<[forage_decision::allocation::ReferenceCurve; ROOMS]>,
     /// The `-s` variants: robots that arrived this step, with their new room.
-    pub(crate) arrived: Vec<(u32, Region)>,
+    pub(crate) arrived: Vec<(RobotId, Region)>,
     /// The `-s` variants: links a robot makes in its new room (the structure's degree).
     pub(crate) nominal_degree: usize,
     /// D: orders to leave sent, and the answers.
@@ -177,8 +177,9 @@ impl Allocation {
         }
     }
 
-    /// The room of robot `i` at step 0 under `start` (robots 0.. fill room 0 first).
-    pub fn start_room(start: &[u32], i: u32) -> Region {
+    /// The room of robot `robot` at step 0 under `start` (robots 0.. fill room 0 first).
+    pub fn start_room(start: &[u32], robot: RobotId) -> Region {
+        let i = u32::from(robot);
         let mut acc = 0u32;
         for (k, &s) in start.iter().enumerate() {
             acc += s;
@@ -191,6 +192,11 @@ impl Allocation {
 
     /// Medium nodes the model needs besides the robots: one per room's TAMs.
     pub const TAM_NODES: usize = ROOMS;
+
+    /// The medium's node of room `room`'s TAMs (after the team's: `n + room`).
+    pub fn tam_node(&self, room: usize) -> NodeId {
+        self.n + room as NodeId
+    }
 
     /// A production tick when the clock reaches `t` (t = 200 j, j >= 1, after the step
     /// `t - 1`: a tick at 1000 k belongs to the period it ends, MODEL.md §3.3).
@@ -214,22 +220,23 @@ impl Allocation {
     /// Before the control steps: the TAMs read their inboxes (Hi / Bye).
     pub fn before_controls(&mut self, t: u64, medium: &mut Medium<RoomMsg>) {
         for room in 0..ROOMS {
-            medium.drain_inbox(self.n + room as u32, &mut self.inbox);
+            medium.drain_inbox(self.tam_node(room), &mut self.inbox);
             for m in &self.inbox {
+                let robot = robot_at(m.from);
                 match m.payload {
                     Payload::Model(RoomMsg::RoomHi { room }) => {
                         let k = usize::from(room);
                         self.tam_count[k] += 1;
-                        self.tams_learning.flight_ended(m.from);
-                        if let Some(x) = self.roster[k].get_mut(m.from as usize) {
+                        self.tams_learning.flight_ended(robot);
+                        if let Some(x) = self.roster[k].get_mut(robot.index()) {
                             *x = true;
                         }
                     }
                     Payload::Model(RoomMsg::RoomBye { room }) => {
                         let k = usize::from(room);
                         self.tam_count[k] -= 1;
-                        self.tams_learning.heard_bye(m.from, k);
-                        if let Some(x) = self.roster[k].get_mut(m.from as usize) {
+                        self.tams_learning.heard_bye(robot, k);
+                        if let Some(x) = self.roster[k].get_mut(robot.index()) {
                             *x = false;
                         }
                     }
@@ -254,7 +261,7 @@ impl Allocation {
         r: &mut Robot,
         medium: &mut Medium<RoomMsg>,
     ) -> Action {
-        let i = r.id as usize;
+        let i = r.id.index();
         if self.travel[i].is_none()
             && let Some(to) = self.ordered[i]
             && !r.carrying
@@ -343,8 +350,8 @@ impl Allocation {
                     medium.send(
                         t,
                         Message {
-                            from: self.n + room as u32,
-                            to: i as u32,
+                            from: self.tam_node(room),
+                            to: node(RobotId::from_index(i)),
                             payload,
                         },
                     );
@@ -374,13 +381,13 @@ impl Allocation {
             let movers = robots
                 .iter()
                 .filter(|r| {
-                    let i = r.id as usize;
+                    let i = r.id.index();
                     r.region.index() == room
                         && self.travel[i].is_none()
                         && self.ordered[i].is_none()
                 })
                 .take(count as usize)
-                .map(|r| r.id as usize)
+                .map(|r| r.id.index())
                 .collect::<Vec<_>>();
             for i in movers {
                 self.ordered[i] = Some(to);
@@ -409,18 +416,18 @@ impl Allocation {
         self.nominal_degree = k;
     }
 
-    /// Whether robot `i` is travelling.
-    pub fn is_travelling(&self, i: usize) -> bool {
-        self.travel[i].is_some()
+    /// Whether robot `robot` is travelling.
+    pub fn is_travelling(&self, robot: RobotId) -> bool {
+        self.travel[robot.index()].is_some()
     }
 
-    /// Robot `i`'s travel, if any.
-    pub fn travel_of(&self, i: usize) -> Option<&Travel> {
-        self.travel[i].as_ref()
+    /// Robot `robot`'s travel, if any.
+    pub fn travel_of(&self, robot: RobotId) -> Option<&Travel> {
+        self.travel[robot.index()].as_ref()
     }
 
     /// The robot passing each door, if any.
-    pub fn door_holders(&self) -> &[Option<u32>] {
+    pub fn door_holders(&self) -> &[Option<RobotId>] {
         &self.door_holder
     }
 
@@ -448,7 +455,14 @@ impl Allocation {
     }
 
     /// Sends a robot-TAM message from robot `from` to room `room`'s TAMs.
-    fn tell_tams(&self, medium: &mut Medium<RoomMsg>, t: u64, from: u32, room: Region, hi: bool) {
+    fn tell_tams(
+        &self,
+        medium: &mut Medium<RoomMsg>,
+        t: u64,
+        from: RobotId,
+        room: Region,
+        hi: bool,
+    ) {
         let room8 = room.0 as u8;
         let payload = if hi {
             Payload::Model(RoomMsg::RoomHi { room: room8 })
@@ -458,16 +472,16 @@ impl Allocation {
         medium.send(
             t,
             Message {
-                from,
-                to: self.n + u32::from(room8),
+                from: node(from),
+                to: self.tam_node(usize::from(room8)),
                 payload,
             },
         );
     }
 
-    /// What robot `i` has learned and heard.
-    pub fn learning_of(&self, i: usize) -> &learn::RobotLearning {
-        &self.learn[i]
+    /// What robot `robot` has learned and heard.
+    pub fn learning_of(&self, robot: RobotId) -> &learn::RobotLearning {
+        &self.learn[robot.index()]
     }
 
     /// The TAMs' learning.
@@ -511,10 +525,16 @@ impl ModelView for AllocationModel {
         Some(FrameRooms {
             counts: self.rooms_row(view)?,
             robot_room: view.robots.iter().map(|r| r.region.0 as u8).collect(),
-            travel: (0..view.robots.len())
-                .map(|i| al.travel_of(i).map_or("", |t| t.stage_name()).to_string())
+            travel: view
+                .robots
+                .iter()
+                .map(|r| {
+                    al.travel_of(r.id)
+                        .map_or("", |t| t.stage_name())
+                        .to_string()
+                })
                 .collect(),
-            door_holder: al.door_holders().to_vec(),
+            door_holder: al.door_holders().iter().map(|h| h.map(u32::from)).collect(),
         })
     }
 
@@ -569,8 +589,8 @@ impl Model for AllocationModel {
         Ok(rooms::build(scenario))
     }
 
-    fn start_region(&self, sc: &Scenario, _n: u32, i: u32) -> Region {
-        Allocation::start_room(&sc.allocation.start, i)
+    fn start_region(&self, sc: &Scenario, _n: u32, robot: RobotId) -> Region {
+        Allocation::start_room(&sc.allocation.start, robot)
     }
 
     fn first_task(&self, _region: Region, _strategy: &dyn Strategy) -> Task {

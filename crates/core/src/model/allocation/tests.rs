@@ -7,7 +7,7 @@ use forage_decision::AllocationKind;
 
 use super::{Allocation, Stage};
 use crate::arena::{Arena, Region};
-use crate::robot::Mode;
+use crate::robot::{Mode, RobotId, node, robot_at};
 use crate::scenario::Scenario;
 use crate::{Episode, EpisodeConfig};
 
@@ -38,7 +38,7 @@ fn production_matches_its_rate_when_sources_are_emptied_at_once() {
         tams.finite_sources = true;
         let mut medium = Medium::new(sc.robots as usize + 3, &sc.comms, 1).expect("medium");
         let rooms: Vec<Region> = (0..sc.robots)
-            .map(|i| Allocation::start_room(&sc.allocation.start, i))
+            .map(|i| Allocation::start_room(&sc.allocation.start, RobotId(i)))
             .collect();
         let stay = AllocationKind::Stay.build(&forage_decision::allocation::AllocationSetup {
             decision: &sc.allocation.decision,
@@ -105,17 +105,17 @@ fn tams_count_what_the_floor_counted_latency_steps_earlier_and_doors_pass_one_ro
             }
             let mut through = vec![0u32; ep.arena().doors.len()];
             for r in ep.robots() {
-                let pos = ep.world().position(forage_physics::RobotId(r.id));
+                let pos = ep.world().position(r.id);
                 let in_room = ep.arena().region_of(pos);
                 let in_hall = ep.arena().hallway_of(pos);
-                let parked = ep.world().is_parked(forage_physics::RobotId(r.id));
+                let parked = ep.world().is_parked(r.id);
                 assert!(
                     parked || in_room.is_some() != in_hall.is_some(),
                     "seed {seed} step {}: robot {} at {pos:?} is in room {in_room:?} and hallway {in_hall:?}",
                     ep.t(),
                     r.id
                 );
-                if let Some(tr) = al.travel_of(r.id as usize) {
+                if let Some(tr) = al.travel_of(r.id) {
                     match tr.stage {
                         Stage::AtSwitch { opens: Some(_) }
                         | Stage::Hall {
@@ -158,12 +158,15 @@ fn a_blocked_hallway_ends_in_a_turn_back_not_a_stuck_robot() {
     let mut hall_since: Vec<Option<u64>> = vec![None; ep.robots().len()];
     while ep.t() < 6000 {
         for &d in &far {
-            ep.allocation_mut().expect("allocation").door_holder[d] = Some(u32::MAX);
+            ep.allocation_mut().expect("allocation").door_holder[d] = Some(RobotId(u32::MAX));
         }
         ep.step();
         let al = ep.allocation().expect("allocation");
         for (i, since) in hall_since.iter_mut().enumerate() {
-            let in_hall = matches!(al.travel_of(i).map(|t| t.stage), Some(Stage::Hall { .. }));
+            let in_hall = matches!(
+                al.travel_of(RobotId::from_index(i)).map(|t| t.stage),
+                Some(Stage::Hall { .. })
+            );
             match (in_hall, *since) {
                 (true, None) => *since = Some(ep.t()),
                 (false, _) => *since = None,
@@ -228,7 +231,7 @@ fn robots_and_objects_are_conserved_over_100000_crowded_steps() {
                     ep.t()
                 );
                 for r in ep.robots() {
-                    let id = forage_physics::RobotId(r.id);
+                    let id = r.id;
                     worst = worst.max(ep.world().wall_penetration(id));
                     if !ep.world().is_parked(id) {
                         let pos = ep.world().position(id);
@@ -329,8 +332,8 @@ fn robots_and_tams_learn_their_estimates() {
         let al = ep.allocation().expect("allocation");
         let mut heard_other = 0;
         for r in ep.robots() {
-            let l = al.learning_of(r.id as usize);
-            if !al.is_travelling(r.id as usize) && l.estimate[r.region.index()].is_some() {
+            let l = al.learning_of(r.id);
+            if !al.is_travelling(r.id) && l.estimate[r.region.index()].is_some() {
                 heard_other += (0..3)
                     .filter(|&k| k != r.region.index() && l.estimate[k].is_some())
                     .count();
@@ -367,13 +370,13 @@ fn after_arrival_a_switching_robots_links_are_to_its_new_room_only() {
         cfg.topology = topology.parse().expect("topology");
         let mut ep = Episode::new(cfg).expect("episode");
         let mut rooms: Vec<Region> = ep.robots().iter().map(|r| r.region).collect();
-        let mut due: Vec<(usize, u64, Region)> = Vec::new();
+        let mut due: Vec<(RobotId, u64, Region)> = Vec::new();
         let mut checked = 0;
         while ep.t() < ep.steps() {
             ep.step();
             for (i, r) in ep.robots().iter().enumerate() {
                 if r.region != rooms[i] {
-                    due.push((i, ep.t() + 2, r.region));
+                    due.push((r.id, ep.t() + 2, r.region));
                     rooms[i] = r.region;
                 }
             }
@@ -385,16 +388,16 @@ fn after_arrival_a_switching_robots_links_are_to_its_new_room_only() {
                 }
                 let mut nb = Vec::new();
                 ep.topology()
-                    .for_each_neighbour(i as u32, &mut |m| nb.push(m));
+                    .for_each_neighbour(node(i), &mut |m| nb.push(robot_at(m)));
                 assert!(
                     nb.len() <= degree.max(1),
                     "{topology}: robot {i} has {} links",
                     nb.len()
                 );
                 for m in nb {
-                    let other = &ep.robots()[m as usize];
+                    let other = &ep.robots()[m.index()];
                     assert!(
-                        other.region == room || al.is_travelling(m as usize),
+                        other.region == room || al.is_travelling(m),
                         "{topology} step {at}: robot {i} (room {room:?}) linked to robot {m} in room {:?}",
                         other.region
                     );

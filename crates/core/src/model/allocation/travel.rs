@@ -15,7 +15,7 @@ use rand::Rng;
 use super::{Allocation, RoomMsg};
 use crate::arena::Region;
 use crate::geom::Vec2;
-use crate::robot::{Action, Body, Mode, Percepts, Robot, StepCx, TamAct};
+use crate::robot::{Action, Body, Mode, Percepts, Robot, StepCx, TamAct, node};
 
 /// Where a travelling robot is.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,10 +93,10 @@ impl Allocation {
         };
         r.mode = Mode::Explore;
         cx.start_run(r);
-        let l = &mut self.learn[r.id as usize];
+        let l = &mut self.learn[r.id.index()];
         l.whole_period_in = None;
         l.door_search = 0;
-        self.travel[r.id as usize] = Some(Travel {
+        self.travel[r.id.index()] = Some(Travel {
             from: r.region,
             to,
             door,
@@ -113,7 +113,7 @@ impl Allocation {
         medium: &mut Medium<RoomMsg>,
     ) -> Action {
         let mut act = Action::default();
-        let i = r.id as usize;
+        let i = r.id.index();
         let Some(mut tr) = self.travel[i] else {
             return act;
         };
@@ -165,8 +165,8 @@ impl Allocation {
                                 medium.send(
                                     cx.t,
                                     forage_comms::Message {
-                                        from: r.id,
-                                        to: self.n + u32::from(r.region.0),
+                                        from: node(r.id),
+                                        to: self.tam_node(r.region.index()),
                                         payload: Payload::Model(RoomMsg::Answer {
                                             positive: false,
                                         }),
@@ -340,8 +340,8 @@ impl Allocation {
                         medium.send(
                             cx.t,
                             forage_comms::Message {
-                                from: r.id,
-                                to: self.n + u32::from(room.0),
+                                from: node(r.id),
+                                to: self.tam_node(room.index()),
                                 payload: Payload::Model(RoomMsg::Answer { positive: false }),
                             },
                         );
@@ -354,14 +354,14 @@ impl Allocation {
                     }
                 }
                 r.region = room;
-                let l = &mut self.learn[r.id as usize];
+                let l = &mut self.learn[r.id.index()];
                 l.cycle_start = cx.t;
                 l.whole_period_in = None;
                 r.mode = Mode::Explore;
                 r.heading = libm::atan2f(target.inward.y, target.inward.x);
                 cx.start_run(r);
                 cx.start_activity(r, Task::PS);
-                self.travel[r.id as usize] = None;
+                self.travel[r.id.index()] = None;
                 return act;
             }
         }

@@ -13,6 +13,7 @@ fn sample(aimed: f32, high: f32, low: f32) -> DegreeSample {
 }
 
 fn row(step: u64, robot: u32, aimed: u32) -> RobotTraceRow {
+    let robot = forage_core::RobotId(robot);
     RobotTraceRow {
         step,
         robot,
