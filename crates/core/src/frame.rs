@@ -47,12 +47,13 @@ pub struct Frame {
     pub robots: Vec<RobotPose>,
     /// Every cache (serialised as receiver-free, receiving, object-ready or delivering).
     pub caches: Vec<CacheKind>,
-    /// Task allocation: rooms, doors and each robot's room (absent for task partitioning).
+    /// A model with rooms (task allocation): rooms, doors and each robot's room (absent for a
+    /// model without rooms, as task partitioning).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rooms: Option<FrameRooms>,
 }
 
-/// The task-allocation part of a frame.
+/// The rooms' part of a frame (a room-based model's).
 #[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct FrameRooms {
     /// The counts of the rooms.

@@ -149,22 +149,24 @@ pub struct TimeRow {
     pub partitioning: u32,
     /// Robots per activity, in the order PS, DC, PC, DN, S, H.
     pub by_task: [u32; 6],
-    /// Task allocation: the rooms now (absent for task partitioning).
+    /// A model with rooms (task allocation): the rooms now (absent for a model without
+    /// rooms, as task partitioning).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rooms: Option<RoomsRow>,
 }
 
-/// The rooms of a task-allocation episode at one step (a time-series row's and a frame's).
+/// The rooms of a room-based model at one step (a time-series row's and a frame's), one entry
+/// per room in the arena's order of regions.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct RoomsRow {
     /// Robots in each room (their floor; robots past their door in a hallway not counted).
-    pub robots: [u32; 3],
+    pub robots: Vec<u32>,
     /// Robots in each room as its TAMs count them (Hi / Bye).
-    pub tam_robots: [i64; 3],
+    pub tam_robots: Vec<i64>,
     /// Robots in a hallway.
     pub in_hallways: u32,
     /// Full sources in each room.
-    pub full_sources: [u32; 3],
+    pub full_sources: Vec<u32>,
 }
 
 /// What an episode hands [`Summary::from_counters`] besides its counters: its names, its

@@ -39,10 +39,9 @@ pub const ROBOT_TRACE_COLUMNS: [&str; 12] = [
 /// The time series as CSV: one row every `--every` steps, robots per task by task code.
 pub fn timeseries_csv(rows: &[TimeRow]) -> Result<Vec<u8>, csv::Error> {
     let mut header = TIMESERIES_COLUMNS.map(String::from).to_vec();
-    // Task allocation: the rooms' counts after the common columns.
-    let rooms = rows.iter().any(|r| r.rooms.is_some());
-    if rooms {
-        header.extend(ROOM_COLUMNS.map(String::from));
+    // A model with rooms: the rooms' counts after the common columns.
+    if let Some(x) = rows.iter().find_map(|r| r.rooms.as_ref()) {
+        header.extend(room_columns(x.robots.len()));
     }
     to_csv(std::iter::once(header).chain(rows.iter().map(|r| {
         let mut f = vec![
@@ -62,20 +61,17 @@ pub fn timeseries_csv(rows: &[TimeRow]) -> Result<Vec<u8>, csv::Error> {
     })))
 }
 
-/// The task-allocation columns of a time series, after [`TIMESERIES_COLUMNS`]: robots in each
-/// room (floor), the TAMs' counts, robots in hallways, full sources per room.
-pub const ROOM_COLUMNS: [&str; 10] = [
-    "robots_0",
-    "robots_1",
-    "robots_2",
-    "tam_robots_0",
-    "tam_robots_1",
-    "tam_robots_2",
-    "in_hallways",
-    "full_sources_0",
-    "full_sources_1",
-    "full_sources_2",
-];
+/// The rooms' columns of a time series of a model with `rooms` rooms, after
+/// [`TIMESERIES_COLUMNS`]: robots in each room (floor), the TAMs' counts, robots in hallways,
+/// full sources per room (task allocation: `robots_0` to `full_sources_2`).
+pub fn room_columns(rooms: usize) -> Vec<String> {
+    let each = |name: &'static str| (0..rooms).map(move |k| format!("{name}_{k}"));
+    each("robots")
+        .chain(each("tam_robots"))
+        .chain(std::iter::once("in_hallways".to_string()))
+        .chain(each("full_sources"))
+        .collect()
+}
 
 /// The robot trace as CSV: one row per learning event; empty fields where a value does not
 /// apply (no Gama filter, no detection, no aimed degree).
@@ -102,4 +98,30 @@ pub fn robot_trace_csv(rows: &[RobotTraceRow]) -> Result<Vec<u8>, csv::Error> {
             u8::from(r.completed).to_string(),
         ]
     })))
+}
+
+#[cfg(test)]
+mod room_column_tests {
+    #[test]
+    fn three_rooms_keep_the_allocation_columns_and_one_room_has_its_own() {
+        assert_eq!(
+            super::room_columns(3),
+            [
+                "robots_0",
+                "robots_1",
+                "robots_2",
+                "tam_robots_0",
+                "tam_robots_1",
+                "tam_robots_2",
+                "in_hallways",
+                "full_sources_0",
+                "full_sources_1",
+                "full_sources_2",
+            ]
+        );
+        assert_eq!(
+            super::room_columns(1),
+            ["robots_0", "tam_robots_0", "in_hallways", "full_sources_0"]
+        );
+    }
 }

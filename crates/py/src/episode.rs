@@ -53,17 +53,25 @@ pub fn result_json(cfg: &EpisodeConfig, r: &EpisodeResult) -> Value {
     for task in forage_decision::Task::ALL {
         timeseries[task.code()] = ts.iter().map(|t| t.by_task[task.index()]).collect();
     }
-    // Task allocation: the rooms' columns (the CSV's names).
-    if ts.iter().any(|t| t.rooms.is_some()) {
+    // A model with rooms: the rooms' columns (the CSV's names).
+    if let Some(n) = ts
+        .iter()
+        .find_map(|t| t.rooms.as_ref().map(|x| x.robots.len()))
+    {
         let rooms: Vec<_> = ts
             .iter()
             .map(|t| t.rooms.clone().unwrap_or_default())
             .collect();
-        for k in 0..3 {
-            timeseries[format!("robots_{k}")] = rooms.iter().map(|x| x.robots[k]).collect();
-            timeseries[format!("tam_robots_{k}")] = rooms.iter().map(|x| x.tam_robots[k]).collect();
+        for k in 0..n {
+            // A row without rooms (none in a model with rooms) reads as zeros.
+            let at = |v: &[u32]| v.get(k).copied().unwrap_or_default();
+            timeseries[format!("robots_{k}")] = rooms.iter().map(|x| at(&x.robots)).collect();
+            timeseries[format!("tam_robots_{k}")] = rooms
+                .iter()
+                .map(|x| x.tam_robots.get(k).copied().unwrap_or_default())
+                .collect();
             timeseries[format!("full_sources_{k}")] =
-                rooms.iter().map(|x| x.full_sources[k]).collect();
+                rooms.iter().map(|x| at(&x.full_sources)).collect();
         }
         timeseries["in_hallways"] = rooms.iter().map(|x| x.in_hallways).collect();
     }

@@ -499,10 +499,10 @@ impl ModelView for AllocationModel {
         }
         let robots = al.true_counts(view.robots);
         Some(RoomsRow {
-            robots,
-            tam_robots: al.tam_counts(),
+            robots: robots.to_vec(),
+            tam_robots: al.tam_counts().to_vec(),
             in_hallways: view.robots.len() as u32 - robots.iter().sum::<u32>(),
-            full_sources,
+            full_sources: full_sources.to_vec(),
         })
     }
 
