@@ -118,9 +118,10 @@ fn interrupt(d: &Path, keep: usize) {
     }
 }
 
-/// Truncated after 0, 3 and 7 of 8 episodes (a torn row after them), and (with longer
-/// episodes) killed at eight moments of its run, each resumed: the same bytes as the
-/// uninterrupted run, and never a half-written report.
+/// Truncated after 0, 3 and 7 of 8 episodes (a torn row after them), crashed at every row
+/// (before and after the row, `FORAGE_FAULT`), and (with longer episodes) killed at eight
+/// moments of its run, each resumed: the same bytes as the uninterrupted run, and never a
+/// half-written report.
 #[test]
 fn an_interrupted_allocation_sweep_resumes_to_the_same_bytes() {
     let dir = case_dir("resume");
@@ -145,7 +146,35 @@ fn an_interrupted_allocation_sweep_resumes_to_the_same_bytes() {
         assert_eq!(results(&d), want, "truncated after {keep}");
         assert!(!d.join("episodes.partial.csv").exists());
     }
-    // SMALL with longer episodes, so that most kills land while episodes run.
+    // A crash at every row, by rows and not by time (FORAGE_FAULT): after a row's digest and
+    // before the row, and after a whole row.
+    for k in 1..=7usize {
+        for point in ["after-digest", "after-row"] {
+            let out = format!("{point}-{k}");
+            let mut args: Vec<&str> = SMALL.to_vec();
+            args.extend(["--out", &out]);
+            let code = common::run_with_fault(&dir, &args, &format!("{point}:{k}"));
+            assert_eq!(
+                code,
+                Some(forage_lab::fault::EXIT),
+                "{out}: the fault struck"
+            );
+            let d = dir.join(&out);
+            let rows = |f: &str| read(&d.join(f)).lines().count() - 1;
+            let kept = if point == "after-row" { k } else { k - 1 };
+            assert_eq!(
+                (rows("episodes.partial.csv"), rows("digests.partial.csv")),
+                (kept, k),
+                "{out}"
+            );
+            assert!(!d.join("allocation.md").exists(), "{out}: no report yet");
+            forage_ok(&dir, &["sweep", "--resume", &out, "--quiet"]);
+            assert_eq!(results(&d), want, "{out}");
+        }
+    }
+    // SMALL with longer episodes, killed at eight moments of its run (a kill may land
+    // anywhere, even inside a write): a report is whole or absent, and the resumed folder
+    // holds the same bytes.
     let long: Vec<&str> = SMALL
         .iter()
         .map(|a| if *a == "2000" { "6000" } else { a })
@@ -156,14 +185,11 @@ fn an_interrupted_allocation_sweep_resumes_to_the_same_bytes() {
     forage_ok(&dir, &full);
     let whole = start.elapsed();
     let want_long = results(&dir.join("long"));
-    let (mut killed, mut kept_rows) = (0, 0);
     for i in 1..=8u32 {
         let out = format!("k{i}");
         let mut args: Vec<&str> = long.clone();
         args.extend(["--out", &out]);
-        if common::run_and_kill(&dir, &args, whole * i / 9) {
-            killed += 1;
-        }
+        common::run_and_kill(&dir, &args, whole * i / 9);
         let d = dir.join(&out);
         for (f, w) in RESULTS.iter().zip(&want_long).skip(1) {
             if let Ok(text) = std::fs::read_to_string(d.join(f)) {
@@ -173,19 +199,10 @@ fn an_interrupted_allocation_sweep_resumes_to_the_same_bytes() {
         if !d.join("grid.json").exists() {
             forage_ok(&dir, &args);
         } else {
-            let partial =
-                std::fs::read_to_string(d.join("episodes.partial.csv")).unwrap_or_default();
-            if partial.lines().count() > 1 {
-                kept_rows += 1;
-            }
             forage_ok(&dir, &["sweep", "--resume", &out, "--quiet"]);
         }
         assert_eq!(results(&d), want_long, "kill {i}");
     }
-    assert!(
-        killed >= 5 && kept_rows >= 2,
-        "kills hit a running sweep ({killed}) and left rows to keep ({kept_rows})"
-    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

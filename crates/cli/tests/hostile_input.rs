@@ -483,55 +483,72 @@ fn merge_refuses_misuse_and_leaves_no_output() {
 /// Kills an uninterrupted sweep at 20 moments spread over its run (finalisation and
 /// ranking included) and resumes each: the same `episodes.csv` and Borda files every time.
 #[test]
-fn kill_and_resume_at_twenty_moments_gives_the_same_bytes() {
+fn kill_and_resume_at_every_row_gives_the_same_bytes() {
     let dir = case_dir("kill");
-    // SMALL with longer episodes, so that most kills land while episodes run.
-    let long: Vec<&str> = SMALL
-        .iter()
-        .map(|a| if *a == "800" { "4000" } else { a })
-        .collect();
-    let start = std::time::Instant::now();
-    let mut full = long.clone();
-    full.extend(["--out", "full"]);
-    forage_ok(&dir, &full);
-    let whole = start.elapsed();
     let files = ["episodes.csv", "borda.md", "borda.csv", "borda_cells.csv"];
-    let want: Vec<String> = files
-        .iter()
-        .map(|f| read(&dir.join("full").join(f)))
-        .collect();
-    let (mut killed_before_end, mut resumed_with_rows) = (0, 0);
-    for i in 1..=20u32 {
-        let out = format!("k{i}");
-        let mut args: Vec<&str> = long.clone();
-        args.extend(["--out", &out]);
-        if common::run_and_kill(&dir, &args, whole * i / 21) {
-            killed_before_end += 1;
-        }
-        let d = dir.join(&out);
-        if !d.join("grid.json").exists() {
-            // Killed before the folder was made: there is nothing to resume; start again.
-            forage_ok(&dir, &args);
-        } else {
-            let partial =
-                std::fs::read_to_string(d.join("episodes.partial.csv")).unwrap_or_default();
-            if partial.lines().count() > 1 {
-                resumed_with_rows += 1;
-            }
+    let run = |out: &str, long: bool| -> Vec<String> {
+        let mut args: Vec<&str> = SMALL
+            .iter()
+            .map(|a| if long && *a == "800" { "4000" } else { a })
+            .collect();
+        args.extend(["--out", out]);
+        args.into_iter().map(String::from).collect()
+    };
+    let bytes =
+        |out: &str| -> Vec<String> { files.iter().map(|f| read(&dir.join(out).join(f))).collect() };
+    let lines = |p: std::path::PathBuf| read(&p).lines().count().saturating_sub(1);
+    let mut whole = std::time::Duration::ZERO;
+    for (out, long) in [("full", false), ("full-long", true)] {
+        let args = run(out, long);
+        let start = std::time::Instant::now();
+        forage_ok(&dir, &args.iter().map(String::as_str).collect::<Vec<_>>());
+        whole = start.elapsed();
+    }
+    let want = bytes("full");
+    // A crash at every row of the 8-episode sweep, by rows and not by time (FORAGE_FAULT):
+    // after a row's digest and before the row (a digest without its row: the episode runs
+    // again), and after a whole row.
+    for k in 1..=7usize {
+        for point in ["after-digest", "after-row"] {
+            let out = format!("{point}-{k}");
+            let args = run(&out, false);
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            let code = common::run_with_fault(&dir, &args, &format!("{point}:{k}"));
+            assert_eq!(
+                code,
+                Some(forage_lab::fault::EXIT),
+                "{out}: the fault struck"
+            );
+            let d = dir.join(&out);
+            assert!(!d.join("episodes.csv").exists(), "{out}: not finished");
+            let rows = lines(d.join("episodes.partial.csv"));
+            let digests = lines(d.join("digests.partial.csv"));
+            let kept = if point == "after-row" { k } else { k - 1 };
+            assert_eq!(
+                (rows, digests),
+                (kept, k),
+                "{out}: rows and digests on disk"
+            );
             forage_ok(&dir, &["sweep", "--resume", &out, "--quiet"]);
-        }
-        for (f, w) in files.iter().zip(&want) {
-            assert_eq!(&read(&d.join(f)), w, "kill {i}: {f}");
+            assert_eq!(bytes(&out), want, "{out}");
         }
     }
-    assert!(
-        killed_before_end >= 10,
-        "most kills hit a running sweep ({killed_before_end})"
-    );
-    assert!(
-        resumed_with_rows >= 5,
-        "kills left finished rows to keep ({resumed_with_rows})"
-    );
+    // Real kills at ten moments of a longer sweep (a kill may land anywhere, even inside a
+    // write): whatever it left, the resumed folder holds the same bytes.
+    let want = bytes("full-long");
+    for i in 1..=10u32 {
+        let out = format!("k{i}");
+        let args = run(&out, true);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        common::run_and_kill(&dir, &args, whole * i / 11);
+        if dir.join(&out).join("grid.json").exists() {
+            forage_ok(&dir, &["sweep", "--resume", &out, "--quiet"]);
+        } else {
+            // Killed before the folder was made: there is nothing to resume; start again.
+            forage_ok(&dir, &args);
+        }
+        assert_eq!(bytes(&out), want, "kill {i}");
+    }
 }
 
 #[test]

@@ -10,6 +10,7 @@ pub mod borda_files;
 pub mod calibrate;
 pub mod detection;
 pub mod error;
+pub mod fault;
 pub mod grid_effects;
 pub mod journal;
 pub mod limits;

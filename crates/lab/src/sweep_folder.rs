@@ -29,6 +29,7 @@ use forage_core::{EpisodeConfig, EpisodeResult};
 
 use crate::borda_files::rank_and_write;
 use crate::error::LabError;
+use crate::fault;
 use crate::journal::{
     CURVES_COPY, JOURNAL, Journal, Ranking, ResumeRequest, SCENARIO_COPY, VERSION, row_digest,
     text_hash,
@@ -991,6 +992,7 @@ impl<G: SweepGrid> Folder<G> {
                 *w = Some(m);
             }
         };
+        let written = std::sync::atomic::AtomicUsize::new(0);
         exec(episodes, &|k: &SweepKey, row: FinishedRow| {
             let Ok(mut g) = files.lock() else { return };
             let (ep, ti, waiting, dg) = &mut *g;
@@ -1007,9 +1009,11 @@ impl<G: SweepGrid> Folder<G> {
             // leaves a digest without its row, and the episode runs again).
             let mut drow = key.clone();
             drow.push(row_digest(&row.episode));
+            let nth = written.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             let mut append = || -> csv::Result<()> {
                 dg.write_record(&drow)?;
                 dg.flush()?;
+                fault::strike(fault::Point::AfterDigest, nth);
                 ep.write_record(&row.episode)?;
                 ep.flush()?;
                 ti.write_record(&row.timing)?;
@@ -1018,6 +1022,7 @@ impl<G: SweepGrid> Folder<G> {
             if let Err(e) = append() {
                 fail(format!("writing failed: {e}"));
             }
+            fault::strike(fault::Point::AfterRow, nth);
             progress(Progress::Episode {
                 n: total - waiting.len(),
                 total,

@@ -20,3 +20,17 @@ pub fn run_and_kill(dir: &Path, args: &[&str], after: Duration) -> bool {
     child.wait().expect("reap forage-cli");
     running
 }
+
+/// Runs `forage-cli args` in `dir` with the crash `fault` (`FORAGE_FAULT`, e.g.
+/// `after-row:3`) and returns its exit code ([`forage_lab::fault::EXIT`] when the fault struck).
+pub fn run_with_fault(dir: &Path, args: &[&str], fault: &str) -> Option<i32> {
+    Command::new(env!("CARGO_BIN_EXE_forage-cli"))
+        .current_dir(dir)
+        .args(args)
+        .env("FORAGE_FAULT", fault)
+        .stderr(Stdio::null())
+        .stdout(Stdio::null())
+        .status()
+        .expect("start forage-cli")
+        .code()
+}
