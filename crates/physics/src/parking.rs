@@ -23,6 +23,7 @@ impl World {
     }
 
     /// Whether the robot is parked.
+    #[inline]
     pub fn is_parked(&self, id: RobotId) -> bool {
         self.robots[id.index()].parked
     }

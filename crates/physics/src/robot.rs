@@ -12,11 +12,13 @@ pub struct RobotId(pub u32);
 
 impl RobotId {
     /// The index of this robot in a per-robot table (the world's, or a team's `Vec`).
+    #[inline]
     pub fn index(self) -> usize {
         self.0 as usize
     }
 
     /// The robot at index `i` of a team (`i < 2^32`: a team's size is a `u32`).
+    #[inline]
     pub fn from_index(i: usize) -> RobotId {
         debug_assert!(u32::try_from(i).is_ok(), "robot index {i} out of range");
         RobotId(i as u32)
@@ -29,12 +31,14 @@ impl RobotId {
 }
 
 impl From<RobotId> for u32 {
+    #[inline]
     fn from(id: RobotId) -> u32 {
         id.0
     }
 }
 
 impl From<RobotId> for u64 {
+    #[inline]
     fn from(id: RobotId) -> u64 {
         u64::from(id.0)
     }

@@ -116,12 +116,14 @@ impl World {
     }
 
     /// Current centre of the robot (parked robots keep their last position).
+    #[inline]
     pub fn position(&self, id: RobotId) -> Vec2 {
         self.robots[id.index()].pos
     }
 
     /// Sets the commanded velocity (m per model step); it is held until changed.
     /// Ignored (kept zero) while the robot is parked; non-finite values are treated as zero.
+    #[inline]
     pub fn set_velocity(&mut self, id: RobotId, v: Vec2) {
         let entry = &mut self.robots[id.index()];
         if !entry.parked {

@@ -24,6 +24,7 @@ pub struct Actuators<'a> {
 
 impl Actuators<'_> {
     /// Applies robot `id`'s action.
+    #[inline]
     pub fn apply(&mut self, id: RobotId, action: &Action) {
         if let Some(v) = action.velocity {
             self.world.set_velocity(id, v);

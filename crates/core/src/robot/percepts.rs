@@ -33,6 +33,7 @@ pub struct Percepts<'a> {
 
 impl<'a> Percepts<'a> {
     /// The percepts of robot `id` at step `t`, with the TAM delays in force.
+    #[inline]
     pub fn new(
         world: &'a World,
         arena: &'a Arena,
@@ -52,27 +53,32 @@ impl<'a> Percepts<'a> {
     }
 
     /// Where its centre is (odometry, in arena coordinates).
+    #[inline]
     pub fn position(&self) -> Vec2 {
         self.world.position(self.id)
     }
 
     /// Whether its body is out of the world (parked inside a TAM or on the path).
+    #[inline]
     pub fn is_parked(&self) -> bool {
         self.world.is_parked(self.id)
     }
 
     /// Whether a disc of its size at `point` would overlap no wall and no other active robot.
+    #[inline]
     pub fn is_free(&self, point: Vec2) -> bool {
         self.world.is_free(point, Some(self.id))
     }
 
     /// Whether its parked body could come back at `point` now (the test unparking makes).
+    #[inline]
     pub fn can_unpark(&self, point: Vec2) -> bool {
         self.world.can_unpark(self.id, point)
     }
 
     /// The proximity sensor: the direction (a unit vector) of the nearest wall or robot
     /// within `range` of its disc, if any.
+    #[inline]
     pub fn nearest_obstacle(&self, range: f32) -> Option<Vec2> {
         self.world
             .nearest_obstacle(self.id, range)
@@ -87,6 +93,7 @@ impl<'a> Percepts<'a> {
         clippy::too_many_arguments,
         reason = "one look's geometry, as sensing::look"
     )]
+    #[inline]
     pub fn look(
         &self,
         pos: Vec2,
@@ -117,6 +124,7 @@ impl<'a> Percepts<'a> {
     /// What it sees of one point from `pos` facing `fwd` (MODEL.md §1.1, as
     /// `sensing::sees`): `None` out of range (`range2`, squared) or view or behind a wall,
     /// `Some(false)` hidden by a robot, `Some(true)` in sight.
+    #[inline]
     pub fn sees(
         &self,
         pos: Vec2,
@@ -129,12 +137,14 @@ impl<'a> Percepts<'a> {
     }
 
     /// Who stands at landmark (or door switch) `e`, if anyone.
+    #[inline]
     pub fn landmark_occupant(&self, e: usize) -> Option<RobotId> {
         self.tams.landmark_occupant[e]
     }
 
     /// Whether TAM `e` would admit it now, and then the step its phase would end (what the
     /// TAM's display tells a robot at its entrance).
+    #[inline]
     pub fn tam_admits(&self, e: usize) -> Option<u64> {
         self.tams.admits(self.arena, e, self.t, self.delays)
     }
