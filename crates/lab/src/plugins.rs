@@ -46,13 +46,7 @@ impl Plugins {
     /// Adds a task-partitioning strategy. Refused: an empty name, one with a comma, quote or
     /// line break, a built-in's name (of either model), a name already added.
     pub fn add_strategy(&mut self, f: impl StrategyFactory + 'static) -> Result<(), PluginError> {
-        let name = f.name().to_string();
-        check_name(
-            "strategy",
-            &name,
-            builtin_strategy(&name),
-            self.taken(&name),
-        )?;
+        self.check_strategy_name(f.name())?;
         self.strategies.push(Arc::new(f));
         Ok(())
     }
@@ -63,15 +57,14 @@ impl Plugins {
         &mut self,
         f: impl AllocationFactory + 'static,
     ) -> Result<(), PluginError> {
-        let name = f.name().to_string();
-        check_name(
-            "strategy",
-            &name,
-            builtin_strategy(&name),
-            self.taken(&name),
-        )?;
+        self.check_strategy_name(f.name())?;
         self.allocation_strategies.push(Arc::new(f));
         Ok(())
+    }
+
+    /// The rules of a new strategy's name, of either kind (one set of names for both).
+    fn check_strategy_name(&self, name: &str) -> Result<(), PluginError> {
+        check_name("strategy", name, builtin_strategy(name), self.taken(name))
     }
 
     /// Whether a plugin strategy of either kind has this name.

@@ -126,9 +126,14 @@ pub fn grid(reps: u64, steps: u64) -> GridSpec {
 /// Runs the example grid into the sweep folder `dir` on `jobs` threads (0: all cores) and
 /// ranks it; returns the Borda Markdown.
 pub fn sweep(dir: &Path, reps: u64, steps: u64, jobs: usize) -> Result<String, LabError> {
+    run_and_rank(dir, grid(reps, steps), jobs)
+}
+
+/// Runs `grid` into a new sweep folder `dir` on `jobs` threads and ranks it.
+fn run_and_rank(dir: &Path, grid: GridSpec, jobs: usize) -> Result<String, LabError> {
     let folder = SweepFolder::create(
         dir,
-        grid(reps, steps),
+        grid,
         None,
         "forage-example-plugins",
         &forage_lab::sweep_folder::provenance(),
@@ -198,13 +203,5 @@ pub fn one_room_grid(reps: u64, steps: u64) -> Result<GridSpec, LabError> {
 /// returns the Borda Markdown.
 pub fn one_room_sweep(dir: &Path, reps: u64, steps: u64, jobs: usize) -> Result<String, LabError> {
     one_room::register()?;
-    let folder = SweepFolder::create(
-        dir,
-        one_room_grid(reps, steps)?,
-        None,
-        "forage-example-plugins",
-        &forage_lab::sweep_folder::provenance(),
-    )?;
-    folder.run(jobs, |_| {})?;
-    folder.rank(200, None)
+    run_and_rank(dir, one_room_grid(reps, steps)?, jobs)
 }
