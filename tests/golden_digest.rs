@@ -246,7 +246,8 @@ fn thread_count_does_not_change_results() {
 }
 
 /// The behaviour keys of the task-allocation world (MODEL.md §3): physics modes, the doors
-/// and hallways, production and periods.
+/// and hallways, production and periods, and the world's geometry, robot and delays as they
+/// stood before the world's calibration.
 const PINNED_ALLOCATION: &[&str] = &[
     "physics.mode=solver",
     "physics.tam_robots=parked",
@@ -259,6 +260,18 @@ const PINNED_ALLOCATION: &[&str] = &[
     "allocation.period=1000",
     "allocation.move_every=1",
     "allocation.move_count=1",
+    // The world before its calibration (1.5 m rooms, partition-small's robot).
+    "allocation.room_side=1.5",
+    "allocation.tam_margin=0",
+    "allocation.hallway_length=0.5",
+    "allocation.hallway_width=0.3",
+    "allocation.switch_offset=0.25",
+    "allocation.door_search.wrong_clue=false",
+    "robot.speed=0.0075",
+    "robot.look_interval=5",
+    "robot.vision_range=0.4",
+    "delays.source=25",
+    "delays.nest=25",
 ];
 
 /// `allocation-small` under the `move` test strategy, seed 7, 4,000 steps.

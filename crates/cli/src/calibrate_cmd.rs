@@ -2,6 +2,7 @@
 
 use clap::Args;
 use forage_core::Scenario;
+use forage_lab::calibrate::optima::{OptimaReport, calibrate_allocation};
 use forage_lab::calibrate::{CalOptions, CalRow, Target, calibrate};
 
 /// Arguments of `calibrate`.
@@ -45,6 +46,14 @@ fn target_text(t: Target) -> String {
         }
         Target::PerRobotRange { lo, hi } => format!("{lo}-{hi} per robot"),
         Target::Record => "(record)".into(),
+        Target::Optimum {
+            thesis,
+            distance,
+            max_near,
+        } => match (distance, max_near) {
+            (Some(d), Some(m)) => format!("{} within {d}, <= {m} within one SE", dash(&thesis)),
+            _ => format!("{} (reported only)", dash(&thesis)),
+        },
     }
 }
 
@@ -89,6 +98,17 @@ pub fn run(a: CalibrateArgs) -> anyhow::Result<()> {
     let mut all_pass = true;
     for name in &a.scenario {
         let sc = Scenario::load(name, &a.set)?;
+        if sc.model.reads("allocation") {
+            let opts = CalOptions {
+                reps: a.reps,
+                jobs: a.jobs,
+                seed: a.seed,
+                scaling_sizes: Vec::new(),
+            };
+            let rep = calibrate_allocation(name, &a.set, &opts)?;
+            all_pass &= optima_text(&sc, &rep, &mut out);
+            continue;
+        }
         let scaling = if sc.name == "partition-sweep" && !a.no_scaling {
             a.scaling.clone()
         } else {
@@ -145,10 +165,99 @@ pub fn run(a: CalibrateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// A distribution as the thesis writes it: 2-5-9.
+fn dash(d: &[u32]) -> String {
+    d.iter().map(u32::to_string).collect::<Vec<_>>().join("-")
+}
+
+/// Appends the allocation calibration of `sc` to `out`; whether every target row passed.
+fn optima_text(sc: &Scenario, rep: &OptimaReport, out: &mut String) -> bool {
+    out.push_str(&format!(
+        "== {} (curves: each room alone, doors shut, no strategy; {} episodes of {} steps, {} replicates per rate and team size, f over periods {} to the last)\n",
+        rep.scenario, rep.episodes, sc.steps, rep.reps, rep.curves.first_period
+    ));
+    for (k, v) in &rep.notes {
+        out.push_str(&format!("  {k} = {}: {v}\n", value_of(sc, k)));
+    }
+    let fm = rep.forward_move;
+    out.push_str(&format!(
+        "  forward move between looks: speed {} x look_interval {} = {fm:.3} m (MODEL.md §3.1: 0.10-0.30) {}\n",
+        sc.robot.speed,
+        sc.robot.look_interval,
+        if (0.1 - 1e-9..=0.3 + 1e-9).contains(&fm) { "ok" } else { "OUTSIDE" }
+    ));
+    out.push_str(&format!(
+        "  rooms {} m, vision {} m\n",
+        sc.allocation.room_side, sc.robot.vision_range
+    ));
+    out.push_str("  f(1), one robot alone, against the cap 25 Op_i (objects per period):\n");
+    for r in &rep.rates {
+        out.push_str(&format!(
+            "    rate {:>3}%: f(1) {:.2} (SE {:.2}) of {:.0} ({:.0}%), curve to {} robots\n",
+            r.rate,
+            r.f1.0,
+            r.f1.1,
+            r.cap,
+            100.0 * r.f1.0 / r.cap,
+            r.robots
+        ));
+    }
+    let mut all_pass = true;
+    for row in &rep.rows {
+        all_pass &= row.pass != Some(false);
+        let verdict = match row.pass {
+            Some(true) => "ok",
+            Some(false) => "OFF",
+            None => "(reported)",
+        };
+        let o = &row.optimum;
+        out.push_str(&format!(
+            "  {} robots at {} | target {} | best {} {:.2} per period (SE {:.2}), distance {:.2}, {} within one SE | {}\n",
+            row.robots,
+            dash(&row.rates),
+            target_text(row.target),
+            dash(&o.best.distribution),
+            o.best.total,
+            o.se,
+            row.distance,
+            o.near.len(),
+            verdict
+        ));
+        let near: Vec<String> = o
+            .near
+            .iter()
+            .take(12)
+            .map(|s| format!("{} {:.2}", dash(&s.distribution), s.total))
+            .collect();
+        out.push_str(&format!(
+            "    within one SE: {}{}\n",
+            near.join(", "),
+            if o.near.len() > 12 { ", ..." } else { "" }
+        ));
+        out.push_str(&format!(
+            "    at the optimum {:.1} of the cap {:.0} per period ({:.0}%); the thesis's {} {:.2}",
+            o.best.total,
+            row.cap,
+            100.0 * row.share_of_cap(),
+            dash(&row.thesis),
+            row.thesis_total
+        ));
+        if let Some((start, t)) = &row.start {
+            out.push_str(&format!("; the start {} {t:.2}", dash(start)));
+        }
+        out.push('\n');
+    }
+    all_pass
+}
+
 fn value_of(sc: &Scenario, key: &str) -> String {
     match key {
         "robot.speed" => format!("{}", sc.robot.speed),
         "path.speed_factor" => format!("{}", sc.path.speed_factor),
+        "delays.source" => format!("{}", sc.delays.source),
+        "delays.nest" => format!("{}", sc.delays.nest),
+        "allocation.room_side" => format!("{}", sc.allocation.room_side),
+        "allocation.tam_margin" => format!("{}", sc.allocation.tam_margin),
         _ => String::from("?"),
     }
 }

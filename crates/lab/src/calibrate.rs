@@ -161,17 +161,19 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, LabError> {
         .into());
     }
     let mut references = Vec::new();
+    // A row without a strategy is an allocation row (`optima::calibrate_allocation`); the
+    // scenario's checks refuse one in a partition scenario.
     let spec: Vec<RowSpec<'_>> = sc
         .calibration_rows
         .iter()
-        .map(|r| {
-            (
-                r.strategy,
-                r.challenge.as_str(),
+        .filter_map(|r| {
+            Some((
+                r.strategy?,
+                r.challenge_name(),
                 r.robots.unwrap_or(sc.robots),
                 r.target,
                 r.topology.clone(),
-            )
+            ))
         })
         .collect();
     let rows = measure(sc, &spec, o)?;
@@ -232,6 +234,8 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, LabError> {
         references,
     })
 }
+
+pub mod optima;
 
 #[cfg(test)]
 mod tests;

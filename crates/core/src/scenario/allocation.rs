@@ -102,8 +102,12 @@ pub struct AllocationParams {
     pub rates: Vec<u32>,
     /// Robots in each room at step 0 (they must add up to the team size).
     pub start: Vec<u32>,
-    /// Side of each square room.
+    /// Side of each square room (MODEL.md §3.1: "regions have around 100 cm in length").
     pub room_side: f64,
+    /// The length kept free of TAMs at each end of a TAM wall: a room's sources (and its
+    /// nests) are spread evenly over the rest of their wall, so that the booths of two walls
+    /// meeting at a corner do not face each other across it (0: over the whole wall).
+    pub tam_margin: f64,
     /// Source TAMs per room.
     pub sources: u32,
     /// Nest TAMs per room.
@@ -126,6 +130,8 @@ pub struct AllocationParams {
     pub production_interval: u64,
     /// Steps of one period (the TAMs' utilities and the decisions).
     pub period: u64,
+    /// The search for a door's switch (MODEL.md §3.1).
+    pub door_search: DoorSearchParams,
     /// `move` test strategy: robots set off at the end of every this-many-th period.
     pub move_every: u32,
     /// `move` test strategy: robots sent from each room each time.
@@ -139,24 +145,43 @@ pub struct AllocationParams {
     pub reference: Vec<Vec<f64>>,
 }
 
+/// How a robot searches for the switch of the door toward the room it chose (MODEL.md §3.1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DoorSearchParams {
+    /// Choice (the wrong-clue rule of MODEL.md §1.2 carried into the door search): a robot
+    /// looking for the switch toward room k that sees the switch of another door turns about
+    /// 180 degrees and goes on exploring. `false`: it ignores the other switch (the world
+    /// before).
+    pub wrong_clue: bool,
+}
+
+impl Default for DoorSearchParams {
+    fn default() -> Self {
+        DoorSearchParams { wrong_clue: true }
+    }
+}
+
 impl Default for AllocationParams {
     fn default() -> Self {
         AllocationParams {
             rooms: vec!["red".into(), "gray".into(), "blue".into()],
             rates: vec![20, 40, 80],
             start: vec![5, 5, 6],
-            room_side: 1.5,
+            room_side: 1.0,
+            tam_margin: 0.1,
             sources: 5,
             nests: 5,
             source_walls: vec![RoomWall::Left, RoomWall::Right, RoomWall::Top],
             nest_walls: vec![RoomWall::Bottom, RoomWall::Bottom, RoomWall::Left],
-            hallway_length: 0.5,
-            hallway_width: 0.3,
+            hallway_length: 0.35,
+            hallway_width: 0.2,
             switch_offset: 0.25,
             door_open_steps: 30,
             hallway_timeout: 600,
             production_interval: 200,
             period: 1000,
+            door_search: DoorSearchParams::default(),
             move_every: 1,
             move_count: 1,
             decision: AllocationDecisionParams::default(),
@@ -275,6 +300,14 @@ impl Scenario {
             a.hallway_length,
             0.1,
             a.room_side - 2.0 * a.hallway_width - 0.2,
+        )?;
+        // Robots in front of two neighbouring booths of a wall stand side by side.
+        let most = f64::from(a.sources.max(a.nests).max(1));
+        c(
+            "tam_margin",
+            a.tam_margin,
+            0.0,
+            ((a.room_side - most * (d + 0.01)) / 2.0).max(0.0),
         )?;
         c(
             "switch_offset",

@@ -114,8 +114,8 @@ fn calibration_rows_load_from_the_files_and_round_trip() {
     let sc = Scenario::load("partition-sweep", &[]).expect("scenario");
     assert_eq!(sc.calibration_rows.len(), 5);
     let first = &sc.calibration_rows[0];
-    assert_eq!(first.strategy, StrategyKind::Greedy);
-    assert_eq!(first.challenge, "constant-short");
+    assert_eq!(first.strategy, Some(StrategyKind::Greedy));
+    assert_eq!(first.challenge.as_deref(), Some("constant-short"));
     assert_eq!(first.robots, None);
     assert_eq!(first.topology, TopologySpec::None);
     assert_eq!(
@@ -129,9 +129,12 @@ fn calibration_rows_load_from_the_files_and_round_trip() {
     assert_eq!(sc.calibration_rows[4].topology, TopologySpec::Full);
     for (name, _) in BUILTIN {
         let sc = Scenario::load(name, &[]).expect("built-in");
-        // The allocation scenarios are calibration-free (MODEL.md §3.5).
-        let calibrated = sc.model == crate::scenario::ModelKind::PARTITION;
-        assert_eq!(!sc.calibration_rows.is_empty(), calibrated, "{name}");
+        // Every built-in is calibrated: the allocation ones on their optima (MODEL.md §3.5).
+        assert!(!sc.calibration_rows.is_empty(), "{name}");
+        let allocation = sc.model == crate::scenario::ModelKind::ALLOCATION;
+        for row in &sc.calibration_rows {
+            assert_eq!(row.strategy.is_none(), allocation, "{name}");
+        }
         let back = Scenario::from_toml("again", &sc.to_toml(), &[]).expect("round trip");
         assert_eq!(back.calibration_rows, sc.calibration_rows, "{name}");
     }

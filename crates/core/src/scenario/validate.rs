@@ -321,22 +321,68 @@ impl Scenario {
         Ok(())
     }
 
-    /// `[[calibration_rows]]`: a known challenge, a team of at least one robot, a target whose
+    /// `[[calibration_rows]]`: a partition row names a strategy and a known challenge and no
+    /// rates; an allocation row has rates (one per room, percentages) and an optimum target,
+    /// and no strategy or challenge; every row a team of at least one robot, a target whose
     /// values are finite and in range.
     fn validate_calibration_rows(&self, c: &Checker<'_>) -> Result<(), CoreError> {
+        let allocation = self.model.reads("allocation");
         for (i, row) in self.calibration_rows.iter().enumerate() {
             let key = |k: &str| format!("calibration_rows[{i}].{k}");
-            if !BUILTIN_CHALLENGES.contains(&row.challenge.as_str())
-                && !self.schedules.contains_key(&row.challenge)
-            {
-                let mut allowed: Vec<&str> = BUILTIN_CHALLENGES.to_vec();
-                allowed.extend(self.schedules.keys().map(String::as_str));
-                return Err(CoreError::scenario(
+            let refuse = |k: &str, m: &str, allowed: &str| {
+                Err(CoreError::scenario(
                     c.source,
-                    &key("challenge"),
-                    format!("= {:?} is not a known challenge", row.challenge),
-                    allowed.iter().map(|s| (*s).to_string()).collect(),
-                ));
+                    &key(k),
+                    m,
+                    vec![allowed.to_string()],
+                ))
+            };
+            if allocation {
+                self.validate_optimum_row(c, row, &key)?;
+            } else {
+                if row.strategy.is_none() {
+                    return refuse(
+                        "strategy",
+                        "is missing",
+                        "a task-partitioning strategy, e.g. \"greedy\"",
+                    );
+                }
+                if row.rates.is_some() || row.start.is_some() {
+                    let k = if row.rates.is_some() {
+                        "rates"
+                    } else {
+                        "start"
+                    };
+                    return refuse(
+                        k,
+                        "is for task-allocation rows only",
+                        "leave it out of a partition scenario's row",
+                    );
+                }
+                if matches!(row.target, CalibrationTarget::Optimum { .. }) {
+                    return refuse(
+                        "target.kind",
+                        "= \"optimum\" is for task-allocation rows only",
+                        "per-robot, total, per-robot-range or record",
+                    );
+                }
+                let challenge = row.challenge.as_deref().unwrap_or_default();
+                if !BUILTIN_CHALLENGES.contains(&challenge)
+                    && !self.schedules.contains_key(challenge)
+                {
+                    let mut allowed: Vec<&str> = BUILTIN_CHALLENGES.to_vec();
+                    allowed.extend(self.schedules.keys().map(String::as_str));
+                    let what = match &row.challenge {
+                        Some(ch) => format!("= {ch:?} is not a known challenge"),
+                        None => "is missing".into(),
+                    };
+                    return Err(CoreError::scenario(
+                        c.source,
+                        &key("challenge"),
+                        what,
+                        allowed.iter().map(|s| (*s).to_string()).collect(),
+                    ));
+                }
             }
             if row.robots == Some(0) {
                 return Err(CoreError::scenario(
@@ -356,8 +402,89 @@ impl Scenario {
                     c.range(&key("target.lo"), lo, 0.0, f64::MAX)?;
                     c.range(&key("target.hi"), hi, lo, f64::MAX)?;
                 }
+                CalibrationTarget::Optimum {
+                    distance, max_near, ..
+                } => {
+                    if let Some(d) = distance {
+                        c.range(&key("target.distance"), d, 0.0, 1000.0)?;
+                    }
+                    if distance.is_some() != max_near.is_some() {
+                        let k = if distance.is_some() {
+                            "max_near"
+                        } else {
+                            "distance"
+                        };
+                        return Err(CoreError::scenario(
+                            c.source,
+                            &key(&format!("target.{k}")),
+                            "is missing",
+                            vec![
+                                "both `distance` and `max_near` (a target), or neither (reported only)"
+                                    .into(),
+                            ],
+                        ));
+                    }
+                }
                 CalibrationTarget::Record => {}
             }
+        }
+        Ok(())
+    }
+
+    /// An allocation scenario's calibration row (see [`Self::validate_calibration_rows`]).
+    fn validate_optimum_row(
+        &self,
+        c: &Checker<'_>,
+        row: &super::CalibrationRow,
+        key: &dyn Fn(&str) -> String,
+    ) -> Result<(), CoreError> {
+        let refuse = |k: &str, m: String, allowed: &str| {
+            Err(CoreError::scenario(
+                c.source,
+                &key(k),
+                m,
+                vec![allowed.to_string()],
+            ))
+        };
+        if row.strategy.is_some() || row.challenge.is_some() {
+            let k = if row.strategy.is_some() {
+                "strategy"
+            } else {
+                "challenge"
+            };
+            return refuse(
+                k,
+                "has no place in a task-allocation row (the curves run with no strategy, doors shut)"
+                    .into(),
+                "robots, rates, start and an optimum target",
+            );
+        }
+        let rooms = super::ROOMS;
+        let rates = row.rates.as_deref().unwrap_or(&self.allocation.rates);
+        if rates.len() != rooms || rates.iter().any(|&r| r > 100) {
+            return refuse(
+                "rates",
+                format!("= {rates:?}"),
+                "3 percentages 0 to 100, one per room",
+            );
+        }
+        if let Some(start) = &row.start {
+            let team = row.robots.unwrap_or(self.robots);
+            let sum: u64 = start.iter().map(|&s| u64::from(s)).sum();
+            if start.len() != rooms || sum != u64::from(team) {
+                return refuse(
+                    "start",
+                    format!("= {start:?} for a team of {team}"),
+                    "3 counts, one per room, adding up to the row's team",
+                );
+            }
+        }
+        if !matches!(row.target, CalibrationTarget::Optimum { .. }) {
+            return refuse(
+                "target.kind",
+                "is not \"optimum\"".into(),
+                "{ kind = \"optimum\", thesis = [..], distance = .., max_near = .. }",
+            );
         }
         Ok(())
     }

@@ -23,7 +23,14 @@ fn the_rows_are_the_scenario_files_in_order_with_their_targets() {
     let want: Vec<(StrategyKind, &str, u32, Target)> = sc
         .calibration_rows
         .iter()
-        .map(|r| (r.strategy, r.challenge.as_str(), sc.robots, r.target))
+        .map(|r| {
+            (
+                r.strategy.expect("a partition row"),
+                r.challenge_name(),
+                sc.robots,
+                r.target,
+            )
+        })
         .collect();
     assert_eq!(got, want);
     assert_eq!(

@@ -94,6 +94,10 @@ pub struct Allocation {
     pub(crate) latency: u64,
     /// Door searches given up (Eq. 13).
     pub(crate) door_give_ups: u64,
+    /// Turns from another door's switch in the door search (`door_search.wrong_clue`).
+    pub(crate) wrong_clue_turns: u64,
+    /// The steps of each door search that reached its switch, in the order they did.
+    pub(crate) door_searches: Vec<u64>,
     /// `estimator = "curve"`: the rooms' reference curves.
     pub(crate) reference: Option<[forage_decision::allocation::ReferenceCurve; ROOMS]>,
     /// The `-s` variants: robots that arrived this step, with their new room.
@@ -159,6 +163,8 @@ impl Allocation {
             decide_at: None,
             latency,
             door_give_ups: 0,
+            wrong_clue_turns: 0,
+            door_searches: Vec::new(),
             arrived: Vec::new(),
             reference: (params.decision.estimator == forage_decision::allocation::Estimator::Curve
                 && params.reference.len() == ROOMS)
@@ -440,6 +446,8 @@ impl Allocation {
     pub fn summary(&self, arena: &Arena, robots: &[Robot]) -> AllocationSummary {
         AllocationSummary {
             door_give_ups: self.door_give_ups,
+            wrong_clue_turns: self.wrong_clue_turns,
+            door_searches: self.door_searches.clone(),
             orders: self.orders,
             accepted: self.accepted,
             refusals: self.refusals,

@@ -128,7 +128,7 @@ pub(crate) fn build(scenario: &Scenario) -> Arena {
     let mut elements = Vec::new();
     let mut sources = Vec::new();
     let mut nests = Vec::new();
-    // TAMs: evenly along their wall, flush with it.
+    // TAMs: evenly along their wall between its two `tam_margin` ends, flush with it.
     for (i, &(x0, x1, y0, y1)) in rooms.iter().enumerate() {
         let room = Region(i as u16);
         for (kind, wall, count, list) in [
@@ -140,23 +140,24 @@ pub(crate) fn build(scenario: &Scenario) -> Arena {
             ),
             (ElementKind::Nest, al.nest_walls[i], al.nests, &mut nests),
         ] {
+            let m = al.tam_margin;
             for k in 0..count {
                 let f = (f64::from(k) + 0.5) / f64::from(count);
                 let (spot, view_point, outward) = match wall {
                     RoomWall::Left => {
-                        let y = y0 + f * (y1 - y0);
+                        let y = y0 + m + f * (y1 - y0 - 2.0 * m);
                         (v(x0 + r + LANDMARK_GAP, y), v(x0 + 0.002, y), v(1.0, 0.0))
                     }
                     RoomWall::Right => {
-                        let y = y0 + f * (y1 - y0);
+                        let y = y0 + m + f * (y1 - y0 - 2.0 * m);
                         (v(x1 - r - LANDMARK_GAP, y), v(x1 - 0.002, y), v(-1.0, 0.0))
                     }
                     RoomWall::Bottom => {
-                        let x = x0 + f * (x1 - x0);
+                        let x = x0 + m + f * (x1 - x0 - 2.0 * m);
                         (v(x, y0 + r + LANDMARK_GAP), v(x, y0 + 0.002), v(0.0, 1.0))
                     }
                     RoomWall::Top => {
-                        let x = x0 + f * (x1 - x0);
+                        let x = x0 + m + f * (x1 - x0 - 2.0 * m);
                         (v(x, y1 - r - LANDMARK_GAP), v(x, y1 - 0.002), v(0.0, -1.0))
                     }
                 };

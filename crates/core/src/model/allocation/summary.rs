@@ -42,6 +42,11 @@ pub struct AllocationSummary {
     pub failed_travels: u64,
     /// Door searches given up (Eq. 13; the learning strategies).
     pub door_give_ups: u64,
+    /// Turns from another door's switch in the door search (`door_search.wrong_clue`).
+    pub wrong_clue_turns: u64,
+    /// The steps of each door search that reached its switch (from setting off to standing at
+    /// the switch), in the order they did; searches given up are in `door_give_ups` only.
+    pub door_searches: Vec<u64>,
     /// D: orders to leave the TAMs sent.
     pub orders: u64,
     /// D: orders accepted ("Positive").

@@ -409,3 +409,77 @@ fn after_arrival_a_switching_robots_links_are_to_its_new_room_only() {
         assert!(checked >= 3, "{topology}: only {checked} arrivals checked");
     }
 }
+
+/// The wrong-clue rule in the door search (MODEL.md §1.2, §3.1; `door_search.wrong_clue`):
+/// every turn is made by a robot seeking its switch, with the other door's switch of its room
+/// within the vision range, and turns it about (180 degrees, give or take the 0.6 rad spread;
+/// at least 4 turns in 5: the same step's obstacle avoidance may turn it again); with the rule
+/// off no robot turns; and the rule changes the searches.
+#[test]
+fn a_robot_seeking_its_switch_turns_about_at_the_other_doors_switch() {
+    let mut searches = Vec::new();
+    for wrong_clue in [true, false] {
+        let set = format!("allocation.door_search.wrong_clue={wrong_clue}");
+        let mut ep = episode("allocation-small", AllocationKind::Move, 3, &[&set]);
+        let range = scenario("allocation-small", &[]).robot.vision_range as f32;
+        let (mut turns, mut about) = (0, 0);
+        while ep.t() < 8000 {
+            let before: Vec<(f32, bool)> = {
+                let al = ep.allocation().expect("allocation");
+                ep.robots()
+                    .iter()
+                    .map(|r| {
+                        let seeking =
+                            matches!(al.travel_of(r.id).map(|t| t.stage), Some(Stage::Seek));
+                        (r.heading, seeking)
+                    })
+                    .collect()
+            };
+            let counted = ep.allocation().expect("allocation").wrong_clue_turns;
+            ep.step();
+            let al = ep.allocation().expect("allocation");
+            let new = al.wrong_clue_turns - counted;
+            let mut found = 0;
+            for (r, &(heading, seeking)) in ep.robots().iter().zip(&before) {
+                if !seeking || r.wrong_clue_until != ep.t() + 49 {
+                    continue;
+                }
+                found += 1;
+                let tr = al.travel_of(r.id).expect("still travelling");
+                let pos = ep.world().position(r.id);
+                let other = ep
+                    .arena()
+                    .doors
+                    .iter()
+                    .enumerate()
+                    .filter(|&(d, door)| d != tr.door && door.room == r.region)
+                    .map(|(_, door)| ep.arena().elements[door.switch].view_point)
+                    .map(|p| (p - pos).length())
+                    .fold(f32::INFINITY, f32::min);
+                assert!(
+                    other <= range + 0.05,
+                    "robot {} turned {other} m from the other switch",
+                    r.id
+                );
+                let turn = (r.heading - heading).rem_euclid(std::f32::consts::TAU);
+                about += u64::from((turn - std::f32::consts::PI).abs() <= 0.6 + 1e-3);
+            }
+            assert_eq!(found, new, "step {}: every counted turn found", ep.t());
+            turns += new;
+        }
+        let al = ep.allocation().expect("allocation");
+        if wrong_clue {
+            assert!(turns >= 5, "{turns} wrong-clue turns in 8,000 steps");
+            // The same step's explore may turn a robot from an obstacle it touches.
+            assert!(5 * about >= 4 * turns, "{about} of {turns} turns about");
+        } else {
+            assert_eq!(turns, 0);
+        }
+        assert!(
+            !al.door_searches.is_empty(),
+            "searches reached their switch"
+        );
+        searches.push(al.door_searches.clone());
+    }
+    assert_ne!(searches[0], searches[1], "the rule changes the searches");
+}

@@ -15,7 +15,7 @@ use rand::Rng;
 use super::{Allocation, RoomMsg};
 use crate::arena::Region;
 use crate::geom::Vec2;
-use crate::robot::{Action, Body, Mode, Percepts, Robot, StepCx, TamAct, node};
+use crate::robot::{Action, Body, Mode, Percepts, Robot, StepCx, TamAct, node, uniform_angle};
 
 /// Where a travelling robot is.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,6 +60,8 @@ pub struct Travel {
     pub door: usize,
     /// Where it is.
     pub stage: Stage,
+    /// The step it set off (its door search began).
+    pub since: u64,
 }
 
 impl Travel {
@@ -79,6 +81,13 @@ impl Travel {
         }
     }
 }
+
+/// The spread (radians, either side) of the about-turn at a wrong clue, as in the foraging
+/// controller's.
+const WRONG_CLUE_JITTER: f32 = 0.6;
+/// Steps a robot ignores wrong clues after turning from one (one turn per clue), as in the
+/// foraging controller's.
+const WRONG_CLUE_DEAF: u64 = 50;
 
 /// How far into a room the travel's end points are, beyond the robot's radius.
 const INTO_ROOM: f32 = 0.08;
@@ -101,6 +110,7 @@ impl Allocation {
             to,
             door,
             stage: Stage::Seek,
+            since: cx.t,
         });
     }
 
@@ -179,6 +189,19 @@ impl Allocation {
                 }
                 if seen && free {
                     tr.stage = Stage::Approach { last_seen: cx.t };
+                } else if looks
+                    && !seen
+                    && matches!(tr.stage, Stage::Seek)
+                    && cx.scenario.allocation.door_search.wrong_clue
+                    && cx.t >= r.wrong_clue_until
+                    && self.sees_other_switch(cx, percepts, r, tr.door)
+                {
+                    // The wrong-clue rule (MODEL.md §1.2, §3.1): turn about and explore on.
+                    r.heading +=
+                        std::f32::consts::PI + uniform_angle(&mut r.rng, WRONG_CLUE_JITTER);
+                    r.wrong_clue_until = cx.t + WRONG_CLUE_DEAF;
+                    self.wrong_clue_turns += 1;
+                    cx.start_run(r);
                 }
                 match tr.stage {
                     Stage::Approach { last_seen } => {
@@ -192,6 +215,7 @@ impl Allocation {
                                 if percepts.landmark_occupant(switch).is_none() {
                                     act.tam = Some(TamAct::TakeLandmark(switch));
                                     tr.stage = Stage::AtSwitch { opens: None };
+                                    self.door_searches.push(cx.t - tr.since);
                                 } else {
                                     tr.stage = Stage::Seek;
                                     r.heading += std::f32::consts::PI;
@@ -237,6 +261,33 @@ impl Allocation {
         }
         self.travel[i] = Some(tr);
         act
+    }
+
+    /// Whether robot `r`, looking for the switch of door `door`, sees the switch of another
+    /// door of its room (a wrong clue).
+    fn sees_other_switch(
+        &self,
+        cx: &StepCx<'_>,
+        percepts: &Percepts<'_>,
+        r: &mut Robot,
+        door: usize,
+    ) -> bool {
+        let range = cx.scenario.robot.vision_range as f32;
+        let (room, forward) = (r.region, r.forward());
+        cx.arena
+            .doors
+            .iter()
+            .enumerate()
+            .filter(|&(d, other)| d != door && other.room == room)
+            .any(|(_, other)| {
+                percepts.sees(
+                    percepts.position(),
+                    forward,
+                    cx.arena.elements[other.switch].view_point,
+                    range * range,
+                    cx.cos_half_fov,
+                ) == Some(true)
+            })
     }
 
     /// A step in the hallway: the action the engine applies.
