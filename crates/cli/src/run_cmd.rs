@@ -204,6 +204,22 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The door searches of an allocation episode: how many reached their switch and in how many
+/// steps (median, mean, p90), how many were given up, the wrong-clue turns.
+fn door_search_text(al: &forage_core::allocation::AllocationSummary) -> String {
+    let reached = match forage_lab::stats::median_mean_p90(&al.door_searches) {
+        Some((median, mean, p90)) => format!(
+            "{} reached their switch in median {median}, mean {mean:.0}, p90 {p90} steps",
+            al.door_searches.len()
+        ),
+        None => "none reached a switch".into(),
+    };
+    format!(
+        "{reached}; {} given up; {} wrong-clue turns",
+        al.door_give_ups, al.wrong_clue_turns
+    )
+}
+
 /// The terminal summary of a task-allocation episode: totals, then one line per period.
 fn allocation_text(
     s: &forage_core::Summary,
@@ -217,6 +233,7 @@ fn allocation_text(
          delivered           {} ({:.2} per robot; per room {})\n\
          produced            {}\n\
          travels             {} ({} turned back)\n\
+         door searches       {}\n\
          robots at the end   {}\n\
          messages            {} sent, {} received, mean degree {:.2}\n\
          speed               {:.0} robot-steps/s ({:.2} s)\n\
@@ -239,6 +256,7 @@ fn allocation_text(
         al.produced,
         al.travels,
         al.failed_travels,
+        door_search_text(al),
         al.final_robots
             .iter()
             .map(u32::to_string)

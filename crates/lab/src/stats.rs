@@ -10,6 +10,19 @@ use forage_core::rng::stream_rng;
 /// Stream label of the bootstrap's random generator (see [`bootstrap_share`]).
 pub const BOOTSTRAP_STREAM: u64 = 0xB007;
 
+/// The median, mean and 90th percentile of `xs` (nearest rank: the smallest value with at
+/// least that share of `xs` at or below it); `None` for no values.
+pub fn median_mean_p90(xs: &[u64]) -> Option<(u64, f64, u64)> {
+    if xs.is_empty() {
+        return None;
+    }
+    let mut v = xs.to_vec();
+    v.sort_unstable();
+    let rank = |q: f64| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
+    let mean = v.iter().map(|&x| x as f64).sum::<f64>() / v.len() as f64;
+    Some((rank(0.5), mean, rank(0.9)))
+}
+
 /// The regularized incomplete beta function `I_x(a, b)` (`statrs`).
 ///
 /// `x` is clamped to [0, 1]. Returns NaN only when an argument is NaN or `a` or `b` is not

@@ -282,3 +282,90 @@ fn a_negative_delay_is_refused_by_serde_naming_the_key_in_a_file_and_after_set()
         "{msg}"
     );
 }
+
+/// An allocation scenario's calibration rows: rates, a start and an optimum target, no
+/// strategy; each fault named by its key. A partition row refuses the allocation keys.
+#[test]
+fn a_bad_allocation_calibration_row_names_the_key() {
+    let good = "robots = 16\nrates = [20, 40, 80]\nstart = [5, 5, 6]\ntarget = { kind = \"optimum\", thesis = [2, 5, 9], distance = 1.5, max_near = 5 }";
+    let sets = |row: &str| -> Result<Scenario, crate::CoreError> {
+        let text = include_str!("../../../../scenarios/allocation-small.toml");
+        let cut = text.find("[[calibration_rows]]").expect("rows");
+        Scenario::from_toml(
+            "a.toml",
+            &format!("{}[[calibration_rows]]\n{row}\n", &text[..cut]),
+            &[],
+        )
+    };
+    let sc = sets(good).expect("a good row");
+    assert_eq!(sc.calibration_rows.len(), 1);
+    for (row, key, what) in [
+        (
+            format!("strategy = \"always\"\n{good}"),
+            "`calibration_rows[0].strategy`",
+            "has no place in a task-allocation row",
+        ),
+        (
+            good.replace("rates = [20, 40, 80]", "rates = [20, 40]"),
+            "`calibration_rows[0].rates`",
+            "3 percentages 0 to 100",
+        ),
+        (
+            good.replace("rates = [20, 40, 80]", "rates = [20, 40, 180]"),
+            "`calibration_rows[0].rates`",
+            "3 percentages 0 to 100",
+        ),
+        (
+            good.replace("start = [5, 5, 6]", "start = [5, 5, 5]"),
+            "`calibration_rows[0].start`",
+            "adding up to the row's team",
+        ),
+        (
+            "robots = 16\ntarget = { kind = \"record\" }".to_string(),
+            "`calibration_rows[0].target.kind`",
+            "is not \"optimum\"",
+        ),
+        (
+            good.replace(", max_near = 5", ""),
+            "`calibration_rows[0].target.max_near`",
+            "is missing",
+        ),
+        (
+            good.replace("distance = 1.5", "distance = -1"),
+            "`calibration_rows[0].target.distance`",
+            "outside the allowed range",
+        ),
+    ] {
+        let e = sets(&row).expect_err(&row);
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with(&format!("a.toml: {key} ")) && msg.contains(what),
+            "{row}: {msg}"
+        );
+    }
+    // A partition row: no rates, no optimum target, a strategy.
+    for (row, key) in [
+        (
+            "challenge = \"step-up\"\nrates = [20, 40, 80]",
+            "`calibration_rows[0].rates`",
+        ),
+        (
+            "challenge = \"step-up\"\ntarget = { kind = \"optimum\", thesis = [1, 2, 3] }",
+            "`calibration_rows[0].target.kind`",
+        ),
+    ] {
+        let e = Scenario::from_toml("x.toml", &with_row(row), &[]).expect_err(row);
+        assert!(e.to_string().starts_with(&format!("x.toml: {key} ")), "{e}");
+    }
+    let e = Scenario::from_toml(
+        "x.toml",
+        "name = \"x\"\nsteps = 10\nrobots = 2\n\n[[calibration_rows]]\nchallenge = \"step-up\"\n",
+        &[],
+    )
+    .expect_err("no strategy");
+    assert!(
+        e.to_string()
+            .starts_with("x.toml: `calibration_rows[0].strategy` is missing"),
+        "{e}"
+    );
+}

@@ -79,3 +79,92 @@ fn targets_pass_inside_their_bounds_only() {
     assert_eq!(range.pass(0.0, 10.7), Some(false));
     assert_eq!(Target::Record.pass(1.0, 1.0), None);
 }
+
+/// Hand-made replicate curves for three rooms at 20, 40 and 80 % up to 3 robots: two
+/// replicates per team size whose second periods (the first is dropped) are `a` and `b`, so
+/// f = (a + b) / 2 and SE = |a - b| / 2.
+fn hand_curves() -> crate::allocation::Curves {
+    use crate::allocation::{CurveKey, PeriodCounts, curves};
+    let mut counts = PeriodCounts::new();
+    for (rate, pairs) in [
+        (20, [(2, 4), (3, 5), (4, 4)]),    // f 3, 4, 4; SE 1, 1, 0
+        (40, [(4, 6), (8, 8), (9, 11)]),   // f 5, 8, 10; SE 1, 0, 1
+        (80, [(5, 5), (9, 11), (14, 14)]), // f 5, 10, 14; SE 0, 1, 0
+    ] {
+        for (r, (a, b)) in (1..).zip(pairs) {
+            counts.add(CurveKey::Rate(rate), r, vec![9, a]);
+            counts.add(CurveKey::Rate(rate), r, vec![9, b]);
+        }
+    }
+    curves(&counts, 2).expect("curves")
+}
+
+fn optimum_row(thesis: [u32; 3], max_near: u32) -> forage_core::scenario::CalibrationRow {
+    forage_core::scenario::CalibrationRow {
+        strategy: None,
+        challenge: None,
+        robots: Some(3),
+        topology: TopologySpec::None,
+        rates: Some(vec![20, 40, 80]),
+        start: Some(vec![1, 1, 1]),
+        target: Target::Optimum {
+            thesis,
+            distance: Some(1.5),
+            max_near: Some(max_near),
+        },
+    }
+}
+
+/// The optimum's SE and its within-one-SE set from hand-made replicate curves: the best of 3
+/// robots is 0-1-2 (5 + 10 = 15), its SE sqrt(SE_40(1)² + SE_80(2)²) = sqrt(2); within one SE
+/// (total >= 15 - 1.414) only 0-0-3 (14) joins it; the distance to a thesis of 0-0-3 is
+/// sqrt(2), the cap 25 (0.2 + 0.4 + 0.8) = 35, the start 1-1-1 totals 3 + 5 + 5 = 13.
+#[test]
+fn an_allocation_row_is_scored_on_its_curves_with_the_se_of_the_best_total() {
+    let mut sc = Scenario::load("allocation-small", &[]).expect("scenario");
+    sc.calibration_rows = vec![optimum_row([0, 0, 3], 2), optimum_row([0, 0, 3], 1)];
+    let rows = optima::score_rows(&sc, &hand_curves()).expect("rows");
+    let row = &rows[0];
+    assert_eq!(row.optimum.best.distribution, vec![0, 1, 2]);
+    assert!((row.optimum.best.total - 15.0).abs() < 1e-12);
+    assert!(
+        (row.optimum.se - 2f64.sqrt()).abs() < 1e-12,
+        "{}",
+        row.optimum.se
+    );
+    let near: Vec<(Vec<u32>, f64)> = row
+        .optimum
+        .near
+        .iter()
+        .map(|s| (s.distribution.clone(), s.total))
+        .collect();
+    assert_eq!(near, vec![(vec![0, 1, 2], 15.0), (vec![0, 0, 3], 14.0)]);
+    assert!((row.distance - 2f64.sqrt()).abs() < 1e-12);
+    assert!((row.cap - 35.0).abs() < 1e-12);
+    assert_eq!(row.start, Some((vec![1, 1, 1], 13.0)));
+    assert!((row.thesis_total - 14.0).abs() < 1e-12);
+    assert_eq!(row.pass, Some(true));
+    // The same optimum against at most one distribution within one SE: off target.
+    assert_eq!(rows[1].pass, Some(false));
+    // Reported only: no verdict.
+    sc.calibration_rows[0].target = Target::Optimum {
+        thesis: [0, 0, 3],
+        distance: None,
+        max_near: None,
+    };
+    let rows = optima::score_rows(&sc, &hand_curves()).expect("rows");
+    assert_eq!(rows[0].pass, None);
+}
+
+#[test]
+fn within_one_se_sets_overlap_when_they_share_a_distribution() {
+    let mut sc = Scenario::load("allocation-small", &[]).expect("scenario");
+    sc.calibration_rows = vec![optimum_row([0, 0, 3], 2)];
+    let a = optima::score_rows(&sc, &hand_curves()).expect("rows");
+    let mut b = a[0].optimum.clone();
+    assert!(optima::near_sets_overlap(&a[0].optimum, &b));
+    b.near.retain(|s| s.distribution == vec![0, 0, 3]);
+    assert!(optima::near_sets_overlap(&a[0].optimum, &b));
+    b.near[0].distribution = vec![3, 0, 0];
+    assert!(!optima::near_sets_overlap(&a[0].optimum, &b));
+}

@@ -261,3 +261,15 @@ fn bootstrap_share_estimates_a_known_probability() {
     let share = bootstrap_share(reps, 2000, 8, |idx| idx.contains(&0));
     assert!(libm::fabs(share - 0.651_321_559_9) < 0.05, "share {share}");
 }
+
+#[test]
+fn median_mean_and_p90_by_nearest_rank() {
+    assert_eq!(median_mean_p90(&[]), None);
+    assert_eq!(median_mean_p90(&[7]), Some((7, 7.0, 7)));
+    // 1..=10: the median is the 5th value, p90 the 9th; the mean 5.5.
+    let xs: Vec<u64> = (1..=10).rev().collect();
+    assert_eq!(median_mean_p90(&xs), Some((5, 5.5, 9)));
+    // 1..=11: the 6th and the 10th (ceil(9.9) = 10).
+    let xs: Vec<u64> = (1..=11).collect();
+    assert_eq!(median_mean_p90(&xs), Some((6, 6.0, 10)));
+}
