@@ -394,3 +394,72 @@ fn the_d_orders_in_flight_golden_digest() {
         "D orders-in-flight golden digest"
     );
 }
+
+/// The calibrated task-allocation world (issue 24, docs/notes/allocation-calibration.md):
+/// 1.0 m rooms, the TAMs clear of the wall ends, the calibrated speed and delays, the door
+/// search's wrong-clue rule; the physics defaults (disc solver, grid queries).
+const PINNED_CALIBRATED: &[&str] = &[
+    "physics.mode=solver",
+    "physics.tam_robots=parked",
+    "physics.contacts=discs",
+    "physics.queries=grid",
+    "sensing.robots_block=true",
+    "allocation.door_open_steps=30",
+    "allocation.hallway_timeout=600",
+    "allocation.production_interval=200",
+    "allocation.period=1000",
+    "allocation.move_every=1",
+    "allocation.move_count=1",
+    "allocation.room_side=1.0",
+    "allocation.tam_margin=0.1",
+    "allocation.hallway_length=0.35",
+    "allocation.hallway_width=0.2",
+    "allocation.switch_offset=0.25",
+    "allocation.door_search.wrong_clue=true",
+    CALIBRATED_SPEED,
+    "robot.look_interval=5",
+    "robot.vision_range=0.4",
+    CALIBRATED_SOURCE_DELAY,
+    CALIBRATED_NEST_DELAY,
+    "allocation.decision.lambda=0.6",
+    "allocation.decision.alpha=0.6",
+    "allocation.decision.phi=1.0",
+    "allocation.decision.phi_l=1.0",
+    "allocation.decision.relay_hops=3",
+    "allocation.decision.d.rule=thesis",
+    "allocation.decision.d.pending=counted",
+    "allocation.decision.estimator=learned",
+    "allocation.decision.curve_shape=measured",
+    "allocation.decision.give_up.k=-0.6",
+    "allocation.decision.give_up.m=5.0",
+    "allocation.decision.give_up.o=-5.0",
+];
+const CALIBRATED_SPEED: &str = "robot.speed=0.02";
+const CALIBRATED_SOURCE_DELAY: &str = "delays.source=300";
+const CALIBRATED_NEST_DELAY: &str = "delays.nest=300";
+
+/// `allocation-small` on the calibrated world, `regular:3`, seed 7, 4,000 steps: `move` and D.
+const GOLDEN_CALIBRATED: [(&str, u64); 2] = [("move", 0), ("d", 0)];
+
+#[test]
+fn the_calibrated_allocation_world_golden_digests() {
+    for (name, golden) in GOLDEN_CALIBRATED {
+        let sets: Vec<String> = PINNED_CALIBRATED.iter().map(|s| s.to_string()).collect();
+        let sc = Scenario::load("allocation-small", &sets).expect("built-in scenario");
+        let spec: forage::StrategySpec = name.parse().expect("strategy");
+        let mut cfg = EpisodeConfig::new(sc, spec, "constant-short", 7);
+        cfg.steps = Some(4_000);
+        cfg.trace_every = Some(100);
+        cfg.topology = "regular:3".parse().expect("topology");
+        let one = run_all(vec![cfg.clone(), cfg.clone()], 1).expect("one thread");
+        let two = run_all(vec![cfg.clone(), cfg], 2).expect("two threads");
+        assert_eq!(one[0].trace_digest, two[1].trace_digest, "{name}");
+        assert_eq!(one[0].allocation(), two[0].allocation(), "{name}");
+        eprintln!("GOLDEN {name} {:?}", one[0].trace_digest);
+        assert_eq!(
+            one[0].trace_digest,
+            Some(golden),
+            "{name} calibrated golden digest"
+        );
+    }
+}

@@ -25,7 +25,7 @@ pub use optimum::{
 };
 pub use run::{CurvesPlan, CurvesRun, run_curves};
 
-/// The built-in reference curves (`docs/data/allocation-curves.csv`: 5 rates x 32 team sizes
+/// The built-in reference curves of the calibrated world (`docs/data/allocation-curves.csv`: 5 rates x 32 team sizes
 /// x 30 replicates of allocation-small's room 0, `forage-cli curves`).
 pub const REFERENCE_CURVES: &str = include_str!("../../../docs/data/allocation-curves.csv");
 
