@@ -439,7 +439,10 @@ const CALIBRATED_SOURCE_DELAY: &str = "delays.source=300";
 const CALIBRATED_NEST_DELAY: &str = "delays.nest=300";
 
 /// `allocation-small` on the calibrated world, `regular:3`, seed 7, 4,000 steps: `move` and D.
-const GOLDEN_CALIBRATED: [(&str, u64); 2] = [("move", 0), ("d", 0)];
+const GOLDEN_CALIBRATED: [(&str, u64); 2] = [
+    ("move", 16_385_863_319_562_843_995),
+    ("d", 7_200_014_364_731_116_050),
+];
 
 #[test]
 fn the_calibrated_allocation_world_golden_digests() {
@@ -455,7 +458,6 @@ fn the_calibrated_allocation_world_golden_digests() {
         let two = run_all(vec![cfg.clone(), cfg], 2).expect("two threads");
         assert_eq!(one[0].trace_digest, two[1].trace_digest, "{name}");
         assert_eq!(one[0].allocation(), two[0].allocation(), "{name}");
-        eprintln!("GOLDEN {name} {:?}", one[0].trace_digest);
         assert_eq!(
             one[0].trace_digest,
             Some(golden),
