@@ -317,7 +317,8 @@ fn the_allocation_sweep_writes_its_comparison() {
         md.contains("Optimum (from built-in:allocation-curves"),
         "{md}"
     );
-    assert!(md.contains("**3-4-9**"), "{md}");
+    // The optimum of the built-in curves (docs/data/allocation-curves.csv, the calibrated world).
+    assert!(md.contains("**3-5-8**"), "{md}");
     let csv = std::fs::read_to_string(dir.join("allocation.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
         .lines()

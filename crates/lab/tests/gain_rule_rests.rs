@@ -5,6 +5,9 @@
 //! make it so are pinned: the curves read as their concave envelopes, and D's orders in flight
 //! counted. Episodes are 20,000 steps (20 periods): in the scenarios' 10 periods the doors,
 //! not the rule, decide how far the team gets (the docs give both).
+//!
+//! These findings are of the world before its calibration (issue 24): its geometry, robot and
+//! delays are pinned here with its curves (`docs/data/world-before/allocation-curves.csv`).
 
 use forage_lab::allocation::{ComparePlan, final_distance};
 use forage_lab::sweep_grid::SweepGrid;
@@ -15,7 +18,28 @@ fn rests(scenario: &str, set: &[&str]) -> (f64, f64) {
     plan.strategies = vec!["d".into()];
     plan.topologies = vec!["full".into()];
     plan.steps = Some(20_000);
+    plan.curves = Some(
+        [
+            env!("CARGO_MANIFEST_DIR"),
+            "..",
+            "..",
+            "docs",
+            "data",
+            "world-before",
+            "allocation-curves.csv",
+        ]
+        .iter()
+        .collect(),
+    );
     plan.set = [
+        "allocation.room_side=1.5",
+        "allocation.tam_margin=0",
+        "allocation.hallway_length=0.5",
+        "allocation.hallway_width=0.3",
+        "allocation.door_search.wrong_clue=false",
+        "robot.speed=0.0075",
+        "delays.source=25",
+        "delays.nest=25",
         "allocation.decision.estimator=curve",
         "allocation.decision.d.rule=gain",
         "allocation.decision.d.dead_band_curve=0",

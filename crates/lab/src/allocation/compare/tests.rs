@@ -133,7 +133,8 @@ fn the_share_at_the_optimum_counts_replicates_at_distance_zero() {
     // distance mean (1.414 + 0.471) / 4 = 0.47, median (0 + 0.471) / 2 = 0.24
     assert!(md.contains("| 0.47 / 0.24 | 50 % |"), "{md}");
     assert!(
-        md.contains(": 3-4-9, 9.43 on the measured curves (within one SE of the best)"),
+        // The built-in curves' (the calibrated world's) envelope best.
+        md.contains(": 3-5-8, 15.59 on the measured curves (within one SE of the best)"),
         "{md}"
     );
 }
