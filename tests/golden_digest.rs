@@ -339,18 +339,24 @@ fn the_allocation_strategies_golden_digests() {
             .chain(PINNED_ALLOCATION_LEARNING)
             .map(|s| s.to_string())
             .collect();
-        let sc = Scenario::load("allocation-small", &sets).expect("built-in scenario");
-        let spec: forage::StrategySpec = name.parse().expect("strategy");
-        let mut cfg = EpisodeConfig::new(sc, spec, "constant-short", 7);
-        cfg.steps = Some(4_000);
-        cfg.trace_every = Some(100);
-        cfg.topology = "regular:3".parse().expect("topology");
-        let one = run_all(vec![cfg.clone(), cfg.clone()], 1).expect("one thread");
-        let two = run_all(vec![cfg.clone(), cfg], 2).expect("two threads");
-        assert_eq!(one[0].trace_digest, two[1].trace_digest, "{name}");
-        assert_eq!(one[0].allocation(), two[0].allocation(), "{name}");
-        assert_eq!(one[0].trace_digest, Some(golden), "{name} golden digest");
+        assert_strategy_golden(&sets, name, golden);
     }
+}
+
+/// `allocation-small` with `sets` under strategy `name`, `regular:3`, seed 7, 4,000 steps:
+/// the same digest and outcome with 1 and 2 threads, and the digest `golden`.
+fn assert_strategy_golden(sets: &[String], name: &str, golden: u64) {
+    let sc = Scenario::load("allocation-small", sets).expect("built-in scenario");
+    let spec: forage::StrategySpec = name.parse().expect("strategy");
+    let mut cfg = EpisodeConfig::new(sc, spec, "constant-short", 7);
+    cfg.steps = Some(4_000);
+    cfg.trace_every = Some(100);
+    cfg.topology = "regular:3".parse().expect("topology");
+    let one = run_all(vec![cfg.clone(), cfg.clone()], 1).expect("one thread");
+    let two = run_all(vec![cfg.clone(), cfg], 2).expect("two threads");
+    assert_eq!(one[0].trace_digest, two[1].trace_digest, "{name}");
+    assert_eq!(one[0].allocation(), two[0].allocation(), "{name}");
+    assert_eq!(one[0].trace_digest, Some(golden), "{name} golden digest");
 }
 
 /// D under the defaults since the gain-rule work: orders in flight counted
@@ -446,22 +452,8 @@ const GOLDEN_CALIBRATED: [(&str, u64); 2] = [
 
 #[test]
 fn the_calibrated_allocation_world_golden_digests() {
+    let sets: Vec<String> = PINNED_CALIBRATED.iter().map(|s| s.to_string()).collect();
     for (name, golden) in GOLDEN_CALIBRATED {
-        let sets: Vec<String> = PINNED_CALIBRATED.iter().map(|s| s.to_string()).collect();
-        let sc = Scenario::load("allocation-small", &sets).expect("built-in scenario");
-        let spec: forage::StrategySpec = name.parse().expect("strategy");
-        let mut cfg = EpisodeConfig::new(sc, spec, "constant-short", 7);
-        cfg.steps = Some(4_000);
-        cfg.trace_every = Some(100);
-        cfg.topology = "regular:3".parse().expect("topology");
-        let one = run_all(vec![cfg.clone(), cfg.clone()], 1).expect("one thread");
-        let two = run_all(vec![cfg.clone(), cfg], 2).expect("two threads");
-        assert_eq!(one[0].trace_digest, two[1].trace_digest, "{name}");
-        assert_eq!(one[0].allocation(), two[0].allocation(), "{name}");
-        assert_eq!(
-            one[0].trace_digest,
-            Some(golden),
-            "{name} calibrated golden digest"
-        );
+        assert_strategy_golden(&sets, name, golden);
     }
 }

@@ -134,6 +134,14 @@ fn measure(sc: &Scenario, spec: &[RowSpec<'_>], o: &CalOptions) -> Result<Vec<Ca
     Ok(rows)
 }
 
+/// The calibrated values and their reasons, from the scenario file's `[calibration]` table.
+pub(crate) fn notes(sc: &Scenario) -> Vec<(String, String)> {
+    sc.calibration
+        .iter()
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect()
+}
+
 /// M of Eq. 20 from `always` estimates (t_phi1 + t_phi2, t_DC) and `never` estimates (t_Phi).
 pub fn eq20_from(always: &[f64; 6], never: &[f64; 6], o: f64) -> f64 {
     let phi = always[Task::PS.index()]
@@ -223,11 +231,7 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, LabError> {
     }
     Ok(CalReport {
         scenario: sc.name.clone(),
-        notes: sc
-            .calibration
-            .iter()
-            .map(|(k, v)| (k.clone(), v.clone()))
-            .collect(),
+        notes: notes(sc),
         rows,
         scaling,
         eq20,

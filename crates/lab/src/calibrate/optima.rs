@@ -223,11 +223,7 @@ pub fn calibrate_allocation(
         .collect();
     Ok(OptimaReport {
         scenario: sc.name.clone(),
-        notes: sc
-            .calibration
-            .iter()
-            .map(|(k, v)| (k.clone(), v.clone()))
-            .collect(),
+        notes: super::notes(&sc),
         forward_move: sc.robot.speed * f64::from(sc.robot.look_interval),
         rates,
         rows,
