@@ -13,10 +13,10 @@ pub struct CalibrateArgs {
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "partition-sweep,partition-small"
+        default_value = "partition-sweep,partition-small,allocation-small,allocation-large"
     )]
     scenario: Vec<String>,
-    /// Replicates per row.
+    /// Replicates per row (an allocation scenario: per rate and team size of its curves).
     #[arg(long, default_value_t = 20)]
     reps: usize,
     /// Worker threads (0 = all cores).

@@ -297,6 +297,37 @@ fn calibrate_prints_rows_for_always_and_never() {
 }
 
 #[test]
+fn calibrate_scores_an_allocation_scenarios_optimum_rows() {
+    let out = forage(&[
+        "calibrate",
+        "--scenario",
+        "allocation-small",
+        "--reps",
+        "2",
+        "--set",
+        "steps=3000",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    for want in [
+        "== allocation-small (curves: each room alone, doors shut, no strategy; 152 episodes",
+        "forward move between looks: speed 0.02 x look_interval 5 = 0.100 m",
+        "rate  80%: f(1)",
+        "16 robots at 20-40-80 | target 2-5-9 within 1.5, <= 5 within one SE | best ",
+        "20 robots at 20-40-100 | target 4-4-12 (reported only)",
+        "within one SE: ",
+        "of the cap 35 per period",
+        "the start 5-5-6 ",
+    ] {
+        assert!(stdout.contains(want), "{want}:\n{stdout}");
+    }
+}
+
+#[test]
 fn gama_run_reports_communication_and_writes_the_robot_trace() {
     let dir = case_dir("robot-trace");
     let trace = dir.join("trace.csv");
