@@ -320,6 +320,8 @@ const PINNED_ALLOCATION_LEARNING: &[&str] = &[
     "allocation.decision.give_up.k=-0.6",
     "allocation.decision.give_up.m=5.0",
     "allocation.decision.give_up.o=-5.0",
+    "allocation.decision.give_up.draw=per-look",
+    "allocation.decision.p.thresholds=properties",
 ];
 
 /// One golden digest per learning strategy family: `allocation-small`, `regular:3`, seed 7,
@@ -439,6 +441,8 @@ const PINNED_CALIBRATED: &[&str] = &[
     "allocation.decision.give_up.k=-0.6",
     "allocation.decision.give_up.m=5.0",
     "allocation.decision.give_up.o=-5.0",
+    "allocation.decision.give_up.draw=per-look",
+    "allocation.decision.p.thresholds=properties",
 ];
 const CALIBRATED_SPEED: &str = "robot.speed=0.02";
 const CALIBRATED_SOURCE_DELAY: &str = "delays.source=300";

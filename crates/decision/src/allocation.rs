@@ -20,10 +20,12 @@ pub use learning::{
 };
 pub use params::{
     AllocationDecisionParams, CurveShape, DParams, DPending, DRule, DoorGiveUpParams, Estimator,
+    GiveUpDraw, PParams, PThresholds,
 };
 pub use strategies::{
-    Departure, Order, d_gain_order, d_thesis_order, door_give_up_probability, initial_door_t_hat,
-    p_choice, p_ratio, p_stay_closes_below, p_theta_1, p_theta_2, ss_departure,
+    Departure, Order, d_gain_order, d_thesis_order, door_give_up, door_give_up_probability,
+    initial_door_t_hat, p_choice, p_printed_thresholds, p_ratio, p_stay_closes_below, p_theta_1,
+    p_theta_2, ss_departure,
 };
 pub use strategy::{AllocationFactory, AllocationSetup, AllocationStrategy, RobotView, TamView};
 

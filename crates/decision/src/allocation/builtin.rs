@@ -136,6 +136,7 @@ struct P {
     kind: AllocationKind,
     switching: bool,
     rho: f64,
+    thresholds: super::PThresholds,
 }
 
 impl AllocationStrategy for P {
@@ -149,7 +150,7 @@ impl AllocationStrategy for P {
         let s_i = v.estimate[v.room]?;
         let candidate = |n: usize| v.others.get(n).and_then(|&k| v.estimate[k].map(|s| (k, s)));
         let (j, k) = (candidate(0), candidate(1));
-        p_choice(s_i, j, k, self.rho, draw())
+        p_choice(s_i, j, k, self.rho, self.thresholds, draw())
     }
 }
 
@@ -178,6 +179,7 @@ impl AllocationKind {
                 kind: self,
                 switching,
                 rho: dp.rho,
+                thresholds: dp.p.thresholds,
             }),
         }
     }

@@ -139,6 +139,42 @@ pub struct DoorGiveUpParams {
     pub m: f64,
     /// O, the offset (default -5), finite.
     pub o: f64,
+    /// How the give-up is drawn (default `per-look`).
+    pub draw: GiveUpDraw,
+}
+
+/// How Eq. 13's P_g is compared with chance, config key `allocation.decision.give_up.draw`
+/// (MODEL.md §3.4; both are Choices: the thesis gives the probability, not the draw).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GiveUpDraw {
+    /// `per-look` (default): a fresh uniform draw below P_g(t_i) at every look of the door
+    /// search gives it up.
+    #[default]
+    PerLook,
+    /// `once`: one uniform draw u per search; the search is given up when P_g(t_i) >= u (P_g
+    /// read as the probability of having given up by t_i).
+    Once,
+}
+
+/// P's thresholds, config key `allocation.decision.p.thresholds` (MODEL.md §3.4).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PThresholds {
+    /// `properties` (default, a Choice): theta_1 and theta_2 built to keep the thresholds'
+    /// stated properties (equal utilities give 1/3 each).
+    #[default]
+    Properties,
+    /// `printed`: Eq. 11-12 exactly as printed (every robot leaves every period).
+    Printed,
+}
+
+/// P's constants beside rho.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PParams {
+    /// Which thresholds (default `properties`).
+    pub thresholds: PThresholds,
 }
 
 impl Default for DoorGiveUpParams {
@@ -147,6 +183,7 @@ impl Default for DoorGiveUpParams {
             k: -0.6,
             m: 5.0,
             o: -5.0,
+            draw: GiveUpDraw::PerLook,
         }
     }
 }
@@ -166,6 +203,8 @@ pub struct AllocationDecisionParams {
     pub phi_l: f64,
     /// rho, the steepness of P's thresholds (default 4/3), finite > 0.
     pub rho: f64,
+    /// P's thresholds.
+    pub p: PParams,
     /// How many hops a "Robot-Robot updating" report is relayed at most (default 3), in
     /// [0, 64] (0: only the origin's own neighbours hear it).
     pub relay_hops: u32,
@@ -187,6 +226,7 @@ impl Default for AllocationDecisionParams {
             phi: 1.0,
             phi_l: 1.0,
             rho: 4.0 / 3.0,
+            p: PParams::default(),
             relay_hops: 3,
             d: DParams::default(),
             estimator: Estimator::Learned,

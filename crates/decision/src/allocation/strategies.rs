@@ -9,7 +9,7 @@
 #[cfg(test)]
 mod tests;
 
-use crate::allocation::params::DoorGiveUpParams;
+use crate::allocation::params::{DoorGiveUpParams, GiveUpDraw, PThresholds};
 use crate::sigmoid::logistic;
 
 /// The neighbour with the highest value (ties: the lowest index), NaN values skipped.
@@ -173,20 +173,77 @@ pub fn p_stay_closes_below(rho: f64) -> f64 {
 ///   `draw > theta_2`), so its chance of being chosen is what it would be beside the other;
 /// - no candidate: stay;
 /// - "the better of j and k" is the higher estimate; on a tie, `j`.
+///
+/// `thresholds = printed` reads Eq. 11-12 exactly as printed ([`p_printed_thresholds`]); a
+/// region without an estimate is not a candidate there either, and a printed threshold that
+/// reads its ratio takes x = 1 (no information: as good as the robot's own).
 pub fn p_choice(
     s_i: f64,
     j: Option<(usize, f64)>,
     k: Option<(usize, f64)>,
     rho: f64,
+    thresholds: PThresholds,
     draw: f64,
 ) -> Option<usize> {
-    let to_j = j.filter(|&(_, s_j)| draw < p_theta_1(p_ratio(s_i, s_j), rho));
-    let to_k = k.filter(|&(_, s_k)| draw > p_theta_2(p_ratio(s_i, s_k), rho));
+    let (theta_1, theta_2) = match thresholds {
+        PThresholds::Properties => (
+            j.map_or(0.0, |(_, s_j)| p_theta_1(p_ratio(s_i, s_j), rho)),
+            k.map_or(1.0, |(_, s_k)| p_theta_2(p_ratio(s_i, s_k), rho)),
+        ),
+        PThresholds::Printed => {
+            let x = |c: Option<(usize, f64)>| {
+                c.map_or((1.0, false), |(_, s)| (p_ratio(s_i, s), s_i > s))
+            };
+            p_printed_thresholds(x(j), x(k))
+        }
+    };
+    let to_j = j.filter(|_| draw < theta_1);
+    let to_k = k.filter(|_| draw > theta_2);
     match (to_j, to_k) {
         (Some((rj, s_j)), Some((rk, s_k))) => Some(if s_k > s_j { rk } else { rj }),
         (Some((rj, _)), None) => Some(rj),
         (None, Some((rk, _))) => Some(rk),
         (None, None) => None,
+    }
+}
+
+/// P's thresholds as Eq. 11-12 print them (MODEL.md §3.4, `p.thresholds = "printed"`), with
+/// R1 = 2/3 and R2 = 4/3: theta_1 = R2 / (1 + exp(R1 (1 - x_k))) if s_i^l > s_k^l, else
+/// R2 / (1 + exp(R1 (x_k - 1))); theta_2 = R1 / (1 + exp(R2 (x_j - 1))) if s_i^l > s_j^l, else
+/// R1 / (1 + exp(R2 (1 - x_j))). Each argument is (x, whether s_i^l is the larger). theta_1 lies
+/// in (2/3, 4/3] and theta_2 in (0, 1/3]: every draw goes somewhere (P-R2: below theta_1, to j;
+/// P-R3: above theta_2, to k).
+pub fn p_printed_thresholds(j: (f64, bool), k: (f64, bool)) -> (f64, f64) {
+    const R1: f64 = 2.0 / 3.0;
+    const R2: f64 = 4.0 / 3.0;
+    let (x_j, i_above_j) = j;
+    let (x_k, i_above_k) = k;
+    let e1 = if i_above_k {
+        R1 * (1.0 - x_k)
+    } else {
+        R1 * (x_k - 1.0)
+    };
+    let e2 = if i_above_j {
+        R2 * (x_j - 1.0)
+    } else {
+        R2 * (1.0 - x_j)
+    };
+    (R2 / (1.0 + libm::exp(e1)), R1 / (1.0 + libm::exp(e2)))
+}
+
+/// Eq. 13's draw (`give_up.draw`): whether a search at give-up probability `pg` is given up at
+/// this look. `per-look` compares a fresh `draw()` with `pg`; `once` draws u once per search
+/// (kept in `once`, which the caller empties when a search starts) and gives up when
+/// `pg >= u`.
+pub fn door_give_up(
+    mode: GiveUpDraw,
+    pg: f64,
+    once: &mut Option<f64>,
+    draw: &mut dyn FnMut() -> f64,
+) -> bool {
+    match mode {
+        GiveUpDraw::PerLook => draw() < pg,
+        GiveUpDraw::Once => pg >= *once.get_or_insert_with(draw),
     }
 }
 

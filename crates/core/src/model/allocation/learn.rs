@@ -47,6 +47,8 @@ pub struct RobotLearning {
     pub(crate) cycle_start: u64,
     /// Steps of door search without the switch in view (Eq. 13's t_i).
     pub(crate) door_search: u64,
+    /// `give_up.draw = "once"`: this search's one uniform draw, once drawn.
+    pub(crate) give_up_draw: Option<f64>,
 }
 
 /// The TAMs' learning of each room.

@@ -483,3 +483,35 @@ fn a_robot_seeking_its_switch_turns_about_at_the_other_doors_switch() {
     }
     assert_ne!(searches[0], searches[1], "the rule changes the searches");
 }
+
+/// The named readings reach the episode: under P, `p.thresholds = "printed"` sends more robots
+/// off than the default thresholds (every robot that takes T? leaves; robots that arrived or set
+/// off during the period skip it), and
+/// `give_up.draw = "once"` gives fewer searches up than the per-look draw, which compounds P_g
+/// over the looks.
+#[test]
+fn ps_printed_thresholds_and_the_once_draw_reach_the_episode() {
+    let run = |sets: &[&str]| {
+        let ep = episode("allocation-small", AllocationKind::P, 5, sets);
+        let res = ep.run();
+        let a = res.allocation().expect("allocation").clone();
+        (
+            a.travels + a.door_give_ups + a.failed_travels,
+            a.door_give_ups,
+            a.door_searches,
+        )
+    };
+    let (default_offs, default_give_ups, default_searches) = run(&[]);
+    let (printed_offs, _, _) = run(&["allocation.decision.p.thresholds=printed"]);
+    assert!(
+        5 * printed_offs > 6 * default_offs,
+        "printed {printed_offs} set-offs, properties {default_offs}"
+    );
+    let (_, once_give_ups, once_searches) = run(&["allocation.decision.give_up.draw=once"]);
+    // per-look compounds P_g over the looks; once reads it as the share given up by t_i.
+    assert!(
+        once_give_ups < default_give_ups,
+        "once {once_give_ups} give-ups, per-look {default_give_ups}"
+    );
+    assert_ne!(once_searches, default_searches);
+}

@@ -105,6 +105,7 @@ impl Allocation {
         let l = &mut self.learn[r.id.index()];
         l.whole_period_in = None;
         l.door_search = 0;
+        l.give_up_draw = None;
         self.travel[r.id.index()] = Some(Travel {
             from: r.region,
             to,
@@ -166,7 +167,13 @@ impl Allocation {
                             l.t_hat,
                             &self.params.decision.give_up,
                         );
-                        if self.decision_rng[i].random::<f64>() < pg {
+                        let rng = &mut self.decision_rng[i];
+                        if forage_decision::allocation::door_give_up(
+                            self.params.decision.give_up.draw,
+                            pg,
+                            &mut l.give_up_draw,
+                            &mut || rng.random::<f64>(),
+                        ) {
                             self.door_give_ups += 1;
                             self.travel[i] = None;
                             r.mode = Mode::Explore;

@@ -22,9 +22,11 @@ fn defaults_are_the_spec_values_and_valid() {
         DoorGiveUpParams {
             k: -0.6,
             m: 5.0,
-            o: -5.0
+            o: -5.0,
+            draw: GiveUpDraw::PerLook,
         }
     );
+    assert_eq!(p.p.thresholds, PThresholds::Properties);
     assert_eq!(p.validate(), Ok(()));
 }
 
@@ -95,12 +97,21 @@ fn unknown_fields_and_names_rejected() {
     for bad in [
         r#"{"lamda": 0.5}"#,
         r#"{"d": {"dead_band": 1}}"#,
-        r#"{"give_up": {"draw": "per-look"}}"#,
+        r#"{"give_up": {"draws": "per-look"}}"#,
+        r#"{"p": {"threshold": "printed"}}"#,
     ] {
         let err = serde_json::from_str::<AllocationDecisionParams>(bad).expect_err(bad);
         assert!(err.to_string().contains("unknown field"), "{bad}: {err}");
     }
+    for good in [
+        r#"{"give_up": {"draw": "once"}, "p": {"thresholds": "printed"}}"#,
+        r#"{"give_up": {"draw": "per-look"}, "p": {"thresholds": "properties"}}"#,
+    ] {
+        serde_json::from_str::<AllocationDecisionParams>(good).expect(good);
+    }
     for bad in [
+        r#"{"give_up": {"draw": "PerLook"}}"#,
+        r#"{"p": {"thresholds": "print"}}"#,
         r#"{"d": {"rule": "Thesis"}}"#,
         r#"{"estimator": "tam"}"#,
         r#"{"curve_shape": "smooth"}"#,

@@ -107,9 +107,15 @@ fn p_thresholds_give_a_third_each_at_equal_estimates() {
     assert!(close(p_theta_2(x, RHO), 2.0 / 3.0, 1e-15));
     let j = Some((1, 4.0));
     let k = Some((2, 4.0));
-    assert_eq!(p_choice(4.0, j, k, RHO, 0.2), Some(1));
-    assert_eq!(p_choice(4.0, j, k, RHO, 0.5), None);
-    assert_eq!(p_choice(4.0, j, k, RHO, 0.9), Some(2));
+    assert_eq!(
+        p_choice(4.0, j, k, RHO, PThresholds::Properties, 0.2),
+        Some(1)
+    );
+    assert_eq!(p_choice(4.0, j, k, RHO, PThresholds::Properties, 0.5), None);
+    assert_eq!(
+        p_choice(4.0, j, k, RHO, PThresholds::Properties, 0.9),
+        Some(2)
+    );
     // both estimates floored at 0.5: 0.1 / 0.2 reads as 0.5 / 0.5 = 1
     assert_eq!(p_ratio(0.1, 0.2), 1.0);
 }
@@ -142,27 +148,49 @@ fn p_a_draw_satisfying_both_rules_goes_to_the_better_region() {
     // x_j = 0.5 / 25 = 0.02, x_k = 0.5 / 20 = 0.025: theta_1 ~ 0.527 > theta_2 ~ 0.474
     let (j, k) = (Some((1, 25.0)), Some((2, 20.0)));
     assert!(p_theta_2(0.025, RHO) < p_theta_1(0.02, RHO));
-    assert_eq!(p_choice(0.5, j, k, RHO, 0.5), Some(1));
+    assert_eq!(
+        p_choice(0.5, j, k, RHO, PThresholds::Properties, 0.5),
+        Some(1)
+    );
     let (j, k) = (Some((1, 20.0)), Some((2, 25.0)));
-    assert_eq!(p_choice(0.5, j, k, RHO, 0.5), Some(2));
+    assert_eq!(
+        p_choice(0.5, j, k, RHO, PThresholds::Properties, 0.5),
+        Some(2)
+    );
     // a tie goes to j
     let (j, k) = (Some((1, 25.0)), Some((2, 25.0)));
-    assert_eq!(p_choice(0.5, j, k, RHO, 0.5), Some(1));
+    assert_eq!(
+        p_choice(0.5, j, k, RHO, PThresholds::Properties, 0.5),
+        Some(1)
+    );
 }
 
 #[test]
 fn p_with_one_or_no_candidate_uses_only_the_candidates_thresholds() {
     let s = Some((2, 4.0));
-    assert_eq!(p_choice(4.0, None, s, RHO, 0.2), None, "no j: stay");
-    assert_eq!(p_choice(4.0, None, s, RHO, 0.9), Some(2));
-    assert_eq!(p_choice(4.0, Some((1, 4.0)), None, RHO, 0.2), Some(1));
     assert_eq!(
-        p_choice(4.0, Some((1, 4.0)), None, RHO, 0.9),
+        p_choice(4.0, None, s, RHO, PThresholds::Properties, 0.2),
+        None,
+        "no j: stay"
+    );
+    assert_eq!(
+        p_choice(4.0, None, s, RHO, PThresholds::Properties, 0.9),
+        Some(2)
+    );
+    assert_eq!(
+        p_choice(4.0, Some((1, 4.0)), None, RHO, PThresholds::Properties, 0.2),
+        Some(1)
+    );
+    assert_eq!(
+        p_choice(4.0, Some((1, 4.0)), None, RHO, PThresholds::Properties, 0.9),
         None,
         "no k: stay"
     );
     for draw in [0.0, 0.3, 0.5, 0.99] {
-        assert_eq!(p_choice(4.0, None, None, RHO, draw), None);
+        assert_eq!(
+            p_choice(4.0, None, None, RHO, PThresholds::Properties, draw),
+            None
+        );
     }
 }
 
@@ -292,7 +320,7 @@ proptest! {
     ) {
         let t1 = p_theta_1(p_ratio(s_i, s_j), RHO);
         let t2 = p_theta_2(p_ratio(s_i, s_k), RHO);
-        let got = p_choice(s_i, Some((1, s_j)), Some((2, s_k)), RHO, draw);
+        let got = p_choice(s_i, Some((1, s_j)), Some((2, s_k)), RHO, PThresholds::Properties, draw);
         let want = match (draw < t1, draw > t2) {
             (true, true) => Some(if s_k > s_j { 2 } else { 1 }),
             (true, false) => Some(1),
@@ -314,4 +342,76 @@ proptest! {
         prop_assert!((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b));
         prop_assert!(b >= a);
     }
+}
+
+/// Eq. 11-12 as printed (`p.thresholds = "printed"`), by hand: s_i = 2, j at 1 (x_j = 2, the
+/// robot's room above it), k at 4 (x_k = 0.5, below): theta_1 = (4/3) / (1 + exp((2/3)(0.5 - 1)))
+/// = 0.776760, theta_2 = (2/3) / (1 + exp((4/3)(2 - 1))) = 0.139072. A draw of 0.5 satisfies
+/// both P-R2 (< theta_1: j) and P-R3 (> theta_2: k) and goes to the better, k; 0.1 only j; 0.9
+/// only k: nobody stays. Equal estimates give theta_1 = 2/3 and theta_2 = 1/3.
+#[test]
+fn p_printed_thresholds_against_hand_computed_values() {
+    let (t1, t2) = p_printed_thresholds((2.0, true), (0.5, false));
+    assert!((t1 - 0.776_760_3).abs() < 1e-6, "{t1}");
+    assert!((t2 - 0.139_072_4).abs() < 1e-6, "{t2}");
+    let (j, k) = (Some((1, 1.0)), Some((2, 4.0)));
+    let printed = PThresholds::Printed;
+    assert_eq!(
+        p_choice(2.0, j, k, RHO, printed, 0.5),
+        Some(2),
+        "both: the better"
+    );
+    assert_eq!(p_choice(2.0, j, k, RHO, printed, 0.1), Some(1));
+    assert_eq!(p_choice(2.0, j, k, RHO, printed, 0.9), Some(2));
+    let (t1, t2) = p_printed_thresholds((1.0, false), (1.0, false));
+    assert!((t1 - 2.0 / 3.0).abs() < 1e-12 && (t2 - 1.0 / 3.0).abs() < 1e-12);
+    // Every draw leaves, whatever the estimates (theta_1 > 2/3 > 1/3 > theta_2).
+    for s_i in [0.2, 1.0, 3.0, 9.0] {
+        for d in 0..=100 {
+            let draw = f64::from(d) / 100.0;
+            assert!(
+                p_choice(s_i, j, k, RHO, printed, draw).is_some(),
+                "{s_i} {draw}"
+            );
+        }
+    }
+    // The properties' thresholds keep a "stay" band at equal estimates.
+    let same = (Some((1, 2.0)), Some((2, 2.0)));
+    assert_eq!(
+        p_choice(2.0, same.0, same.1, RHO, PThresholds::Properties, 0.5),
+        None
+    );
+}
+
+/// Eq. 13's draw: `per-look` takes a fresh number at every look; `once` one per search (the
+/// caller empties the state when a search starts) and gives up as soon as P_g reaches it.
+#[test]
+fn the_once_give_up_draws_one_number_per_search() {
+    let drawn = std::cell::Cell::new(0);
+    let mut next = || {
+        drawn.set(drawn.get() + 1);
+        0.4
+    };
+    let mut state = None;
+    let looks = [0.1, 0.2, 0.3, 0.39, 0.4, 0.9];
+    let mut gave_up = None;
+    for (i, pg) in looks.iter().enumerate() {
+        if door_give_up(GiveUpDraw::Once, *pg, &mut state, &mut next) {
+            gave_up = Some(i);
+            break;
+        }
+    }
+    assert_eq!(gave_up, Some(4), "P_g reaches u = 0.4 at the fifth look");
+    assert_eq!(drawn.get(), 1, "one draw for the whole search");
+    // A new search draws again.
+    state = None;
+    assert!(!door_give_up(GiveUpDraw::Once, 0.1, &mut state, &mut next));
+    assert_eq!(drawn.get(), 2);
+    // per-look: one draw per look, the state untouched.
+    let mut per_look = None;
+    for pg in looks {
+        let _ = door_give_up(GiveUpDraw::PerLook, pg, &mut per_look, &mut next);
+    }
+    assert_eq!(drawn.get(), 2 + looks.len());
+    assert_eq!(per_look, None);
 }
