@@ -321,6 +321,7 @@ const PINNED_ALLOCATION_LEARNING: &[&str] = &[
     "allocation.decision.give_up.m=5.0",
     "allocation.decision.give_up.o=-5.0",
     "allocation.decision.give_up.draw=per-look",
+    "allocation.decision.d.min_one=true",
     "allocation.decision.p.thresholds=properties",
 ];
 
@@ -442,6 +443,7 @@ const PINNED_CALIBRATED: &[&str] = &[
     "allocation.decision.give_up.m=5.0",
     "allocation.decision.give_up.o=-5.0",
     "allocation.decision.give_up.draw=per-look",
+    "allocation.decision.d.min_one=true",
     "allocation.decision.p.thresholds=properties",
 ];
 const CALIBRATED_SPEED: &str = "robot.speed=0.02";
@@ -454,10 +456,20 @@ const GOLDEN_CALIBRATED: [(&str, u64); 2] = [
     ("d", 7_200_014_364_731_116_050),
 ];
 
+/// D on the calibrated world with Eq. 9 as read (`d.min_one = false`, issue 25).
+const GOLDEN_CALIBRATED_D_EQ9: u64 = 11_369_486_708_083_728_292;
+
 #[test]
 fn the_calibrated_allocation_world_golden_digests() {
     let sets: Vec<String> = PINNED_CALIBRATED.iter().map(|s| s.to_string()).collect();
     for (name, golden) in GOLDEN_CALIBRATED {
         assert_strategy_golden(&sets, name, golden);
     }
+    let eq9: Vec<String> = sets
+        .iter()
+        .filter(|s| !s.starts_with("allocation.decision.d.min_one="))
+        .cloned()
+        .chain(["allocation.decision.d.min_one=false".to_string()])
+        .collect();
+    assert_strategy_golden(&eq9, "d", GOLDEN_CALIBRATED_D_EQ9);
 }

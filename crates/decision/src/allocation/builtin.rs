@@ -73,7 +73,7 @@ impl AllocationStrategy for D {
                     .iter()
                     .map(|&k| (k, (v.marginal)(k, counts[k])))
                     .collect();
-                d_thesis_order(s_i, r_i, &nb, self.params.phi)
+                d_thesis_order(s_i, r_i, &nb, self.params.phi, self.params.d.min_one)
             }
             DRule::Gain => {
                 let gains: Vec<(usize, f64)> = v

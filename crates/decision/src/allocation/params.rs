@@ -115,6 +115,9 @@ pub struct DParams {
     pub dead_band_learned: f64,
     /// What the rules count of the room's orders in flight (default `counted`).
     pub pending: DPending,
+    /// The thesis rule: whether a gap too small for a whole robot still orders one (`true`,
+    /// the earlier reading) or nobody (`false`, the default: Eq. 9's 0 < u_i).
+    pub min_one: bool,
 }
 
 impl Default for DParams {
@@ -124,6 +127,7 @@ impl Default for DParams {
             dead_band_curve: 0.0,
             dead_band_learned: 0.5,
             pending: DPending::Counted,
+            min_one: false,
         }
     }
 }

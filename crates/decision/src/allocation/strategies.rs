@@ -48,20 +48,32 @@ fn order_size(x: f64, r_i: u32) -> u32 {
 }
 
 /// D's thesis rule (D-R1/D-R2), `d.rule = "thesis"`. MODEL.md §3.4: "if s_i >= s_j for every
-/// neighbour j, nobody leaves; otherwise u_i = floor((1/2) * phi * (s_k - s_i)) robots, at
-/// least 1 and at most r_i - 1, are ordered to the best neighbour k (phi = 1 robot per object
-/// per period)."
+/// neighbour j, nobody leaves; otherwise u_i = floor((1/2) * phi * (s_k - s_i)) robots, at most
+/// r_i - 1, are ordered to the best neighbour k". Eq. 9 asks 0 < u_i <= (1/2) phi (s_k - s_i):
+/// with `min_one = false` (`d.min_one`, the default) a gap that makes no whole robot orders
+/// nobody; `min_one = true` (the earlier reading) orders at least 1.
 ///
-/// `neighbours` are (region, s_j). `None`: nobody leaves (no neighbour is better, or
-/// `r_i <= 1`: a room never loses its last robot).
-pub fn d_thesis_order(s_i: f64, r_i: u32, neighbours: &[(usize, f64)], phi: f64) -> Option<Order> {
+/// `neighbours` are (region, s_j). `None`: nobody leaves (no neighbour is better, no whole
+/// robot satisfies Eq. 9 under `min_one = false`, or `r_i <= 1`: a room never loses its last
+/// robot).
+pub fn d_thesis_order(
+    s_i: f64,
+    r_i: u32,
+    neighbours: &[(usize, f64)],
+    phi: f64,
+    min_one: bool,
+) -> Option<Order> {
     let (k, s_k) = best(neighbours)?;
     if r_i <= 1 || s_k <= s_i || s_i.is_nan() {
         return None;
     }
+    let u = 0.5 * phi * (s_k - s_i);
+    if !min_one && !(u >= 1.0) {
+        return None;
+    }
     Some(Order {
         to: k,
-        robots: order_size(0.5 * phi * (s_k - s_i), r_i),
+        robots: order_size(u, r_i),
     })
 }
 

@@ -214,7 +214,12 @@ fn robots_and_objects_are_conserved_over_100000_crowded_steps() {
             "allocation-large",
             kind,
             11,
-            &[steps_key.as_str(), "allocation.move_count=3"],
+            // D's earlier reading (at least one robot per order) keeps its doors busy.
+            &[
+                steps_key.as_str(),
+                "allocation.move_count=3",
+                "allocation.decision.d.min_one=true",
+            ],
         );
         let initial = ep.tams().sources.len() as u64;
         let mut worst = 0.0f32;
@@ -294,7 +299,13 @@ fn d_orders_are_answered_and_a_refusing_robot_is_replaced() {
     let mut refusals = 0;
     let mut orders = 0;
     for seed in 1..=4 {
-        let mut ep = episode("allocation-small", AllocationKind::D, seed, &[]);
+        // The earlier reading (`d.min_one = true`) orders often: the answers are what is tested.
+        let mut ep = episode(
+            "allocation-small",
+            AllocationKind::D,
+            seed,
+            &["allocation.decision.d.min_one=true"],
+        );
         while ep.t() < ep.steps() {
             ep.step();
         }

@@ -15,36 +15,80 @@ fn d_thesis_orders_half_the_gap_to_the_best_neighbour() {
     // gap 9 - 2 = 7: floor(3.5) = 3 robots to region 2 (the better of 5 and 9)
     let n = [(1, 5.0), (2, 9.0)];
     assert_eq!(
-        d_thesis_order(2.0, 6, &n, 1.0),
+        d_thesis_order(2.0, 6, &n, 1.0, true),
         Some(Order { to: 2, robots: 3 })
     );
     // phi = 2: floor(7) = 7, capped at r_i - 1 = 5
     assert_eq!(
-        d_thesis_order(2.0, 6, &n, 2.0),
+        d_thesis_order(2.0, 6, &n, 2.0, true),
         Some(Order { to: 2, robots: 5 })
     );
     // capped at r_i - 1 = 2
     assert_eq!(
-        d_thesis_order(2.0, 3, &n, 1.0),
+        d_thesis_order(2.0, 3, &n, 1.0, true),
         Some(Order { to: 2, robots: 2 })
     );
     // a small gap still moves one robot: floor(0.2) = 0 -> 1
     assert_eq!(
-        d_thesis_order(2.0, 3, &[(0, 2.4)], 1.0),
+        d_thesis_order(2.0, 3, &[(0, 2.4)], 1.0, true),
         Some(Order { to: 0, robots: 1 })
     );
 }
 
+/// Eq. 9 as read (`d.min_one = false`): 0 robots for a gap below 2 / phi, floor(phi gap / 2)
+/// above it, never the room's last robot.
+#[test]
+fn d_thesis_orders_no_robot_for_a_gap_below_two_over_phi() {
+    for phi in [0.5, 1.0, 2.0, 3.0] {
+        for gap10 in 0..=120u32 {
+            let gap = f64::from(gap10) / 10.0;
+            let got = d_thesis_order(2.0, 6, &[(1, 2.0 + gap)], phi, false);
+            let u = (0.5 * phi * gap).floor();
+            if gap == 0.0 || phi * gap < 2.0 - 1e-12 {
+                assert_eq!(got, None, "phi {phi} gap {gap}");
+            } else {
+                let want = (u as u32).min(5);
+                assert_eq!(
+                    got,
+                    Some(Order {
+                        to: 1,
+                        robots: want
+                    }),
+                    "phi {phi} gap {gap}"
+                );
+            }
+        }
+    }
+    // Two robots: at most one leaves, whatever the gap.
+    assert_eq!(
+        d_thesis_order(0.0, 2, &[(1, 50.0)], 1.0, false),
+        Some(Order { to: 1, robots: 1 })
+    );
+    // The earlier reading orders one for the same small gap.
+    assert_eq!(
+        d_thesis_order(2.0, 6, &[(1, 3.9)], 1.0, true),
+        Some(Order { to: 1, robots: 1 })
+    );
+    assert_eq!(d_thesis_order(2.0, 6, &[(1, 3.9)], 1.0, false), None);
+}
+
 #[test]
 fn d_thesis_keeps_everyone_when_no_neighbour_is_better_or_one_robot_is_left() {
-    assert_eq!(d_thesis_order(5.0, 6, &[(1, 5.0), (2, 3.0)], 1.0), None);
-    assert_eq!(d_thesis_order(2.0, 1, &[(1, 9.0)], 1.0), None, "last robot");
-    assert_eq!(d_thesis_order(2.0, 0, &[(1, 9.0)], 1.0), None);
-    assert_eq!(d_thesis_order(2.0, 6, &[], 1.0), None);
-    assert_eq!(d_thesis_order(f64::NAN, 6, &[(1, 9.0)], 1.0), None);
+    assert_eq!(
+        d_thesis_order(5.0, 6, &[(1, 5.0), (2, 3.0)], 1.0, true),
+        None
+    );
+    assert_eq!(
+        d_thesis_order(2.0, 1, &[(1, 9.0)], 1.0, true),
+        None,
+        "last robot"
+    );
+    assert_eq!(d_thesis_order(2.0, 0, &[(1, 9.0)], 1.0, true), None);
+    assert_eq!(d_thesis_order(2.0, 6, &[], 1.0, true), None);
+    assert_eq!(d_thesis_order(f64::NAN, 6, &[(1, 9.0)], 1.0, true), None);
     // a NaN neighbour is no candidate; a tie picks the lower index
     assert_eq!(
-        d_thesis_order(2.0, 6, &[(2, 6.0), (1, f64::NAN), (0, 6.0)], 1.0),
+        d_thesis_order(2.0, 6, &[(2, 6.0), (1, f64::NAN), (0, 6.0)], 1.0, true),
         Some(Order { to: 0, robots: 2 })
     );
 }
@@ -256,7 +300,7 @@ proptest! {
         s_i in 0.0f64..30.0, r_i in 0u32..20, n in neighbours(), phi in 0.1f64..3.0,
     ) {
         let best = n.iter().map(|x| x.1).fold(f64::NEG_INFINITY, f64::max);
-        match d_thesis_order(s_i, r_i, &n, phi) {
+        match d_thesis_order(s_i, r_i, &n, phi, true) {
             None => prop_assert!(r_i <= 1 || best <= s_i),
             Some(o) => {
                 prop_assert!(r_i >= 2 && best > s_i);
@@ -265,6 +309,12 @@ proptest! {
                 prop_assert_eq!(f64::from(o.robots), want);
                 prop_assert!(n.contains(&(o.to, best)));
             }
+        }
+        // Eq. 9 as read: the same order where it makes a whole robot, none where it does not.
+        let strict = d_thesis_order(s_i, r_i, &n, phi, false);
+        match d_thesis_order(s_i, r_i, &n, phi, true) {
+            Some(o) if 0.5 * phi * (best - s_i) >= 1.0 => prop_assert_eq!(strict, Some(o)),
+            _ => prop_assert_eq!(strict, None),
         }
     }
 
