@@ -68,7 +68,8 @@ pub fn d_thesis_order(
         return None;
     }
     let u = 0.5 * phi * (s_k - s_i);
-    if !min_one && !(u >= 1.0) {
+    // A NaN gap (from NaN estimates) is no whole robot either.
+    if !min_one && u.partial_cmp(&1.0).is_none_or(|o| o.is_lt()) {
         return None;
     }
     Some(Order {
