@@ -48,7 +48,8 @@ def test_an_allocation_sweep_compares_strategies_and_structures():
     s = forage.sweep(scenario="allocation-small", strategies=["d", "ss", "p-s"],
                      topologies=["full", "ring"], reps=2, steps=3000)
     assert isinstance(s, forage.AllocationSweep)
-    assert s.optimum == [3, 4, 9]
+    # The built-in curves' (the calibrated world's, docs/data/allocation-curves.csv) optimum.
+    assert s.optimum == [3, 5, 8]
     assert len(s.episodes) == 3 * 2 * 2
     t = s.table()
     assert list(t["n"]) == [2] * 6
@@ -124,11 +125,12 @@ def test_the_reference_curves_come_with_their_concave_envelopes():
                                "f_envelope"]
     assert len(c) == 5 * 32 and c.attrs["first_period"] == 2
     assert (c["f_envelope"] >= c["f_mean"] - 1e-12).all()
-    at80 = c[c["curve"] == "80"].set_index("robots")
-    # The measured 80 % curve rises at 9 robots (docs/allocation.md): 8 lies below the chord.
-    assert at80.loc[8, "f_envelope"] > at80.loc[8, "f_mean"] + 0.1
-    assert at80.loc[9, "f_envelope"] == at80.loc[9, "f_mean"]
-    s = at80["f_envelope"].diff().dropna()
+    at40 = c[c["curve"] == "40"].set_index("robots")
+    # The measured 40 % curve rises at 28 robots (its concavity exception at 27): 27 lies
+    # below the chord; the first point is on the envelope.
+    assert at40.loc[27, "f_envelope"] > at40.loc[27, "f_mean"] + 0.1
+    assert at40.loc[1, "f_envelope"] == at40.loc[1, "f_mean"]
+    s = at40["f_envelope"].diff().dropna()
     assert (s.diff().dropna() <= 1e-9).all(), "concave"
 
 
@@ -147,7 +149,7 @@ def test_the_curves_and_rooms_figures_and_an_episode_run_again(tmp_path):
 
     s = forage.sweep(scenario="allocation-small", strategies=["d", "p"], topologies=["ring"],
                      reps=2, steps=3000, out=tmp_path / "sw")
-    assert s.envelope_optimum == [3, 4, 9]
+    assert s.envelope_optimum == [3, 5, 8]
     t = s.table()
     assert {"at_optimum", "distance_median"} <= set(t.columns)
     assert ((t["at_optimum"] >= 0) & (t["at_optimum"] <= 1)).all()
