@@ -547,9 +547,7 @@ impl StepCx<'_> {
                         since: self.t,
                     };
                 } else if s.wrong_clue && self.t >= r.wrong_clue_until {
-                    r.heading += std::f32::consts::PI + uniform_angle(&mut r.rng, 0.6);
-                    r.wrong_clue_until = self.t + 50;
-                    self.new_run(r);
+                    self.turn_from_wrong_clue(r);
                 }
             }
             Mode::Approach { element, last_seen } => match s.target {
@@ -646,6 +644,14 @@ impl StepCx<'_> {
             velocity: dv / dist * sp,
             arrived: false,
         }
+    }
+
+    /// The wrong-clue rule (MODEL.md §1.2): robot `r` turns about (180 degrees, ±0.6 rad),
+    /// ignores wrong clues for the next 50 steps (one turn per clue) and starts a new run.
+    pub(crate) fn turn_from_wrong_clue(&self, r: &mut Robot) {
+        r.heading += std::f32::consts::PI + uniform_angle(&mut r.rng, 0.6);
+        r.wrong_clue_until = self.t + 50;
+        self.new_run(r);
     }
 
     /// A new Lévy run for robot `r` (after a turn it made itself).

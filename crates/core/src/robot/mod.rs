@@ -15,7 +15,7 @@ pub use action::{Action, Body, TamAct};
 pub use actuate::Actuators;
 pub use controller::{ActivityEnd, Controller, Cycle, EndKind, Steer, StepCx, first_task};
 pub use id::{RobotId, node, robot_at};
-pub use navigation::{levy_run_steps, uniform_angle};
+pub use navigation::levy_run_steps;
 pub use percepts::Percepts;
 pub use sensing::Sighting;
 

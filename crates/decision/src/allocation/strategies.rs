@@ -241,7 +241,7 @@ pub fn p_printed_thresholds(j: (f64, bool), k: (f64, bool)) -> (f64, f64) {
     } else {
         R2 * (1.0 - x_j)
     };
-    (R2 / (1.0 + libm::exp(e1)), R1 / (1.0 + libm::exp(e2)))
+    (R2 * logistic(e1), R1 * logistic(e2))
 }
 
 /// Eq. 13's draw (`give_up.draw`): whether a search at give-up probability `pg` is given up at

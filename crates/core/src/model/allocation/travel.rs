@@ -15,7 +15,7 @@ use rand::Rng;
 use super::{Allocation, RoomMsg};
 use crate::arena::Region;
 use crate::geom::Vec2;
-use crate::robot::{Action, Body, Mode, Percepts, Robot, StepCx, TamAct, node, uniform_angle};
+use crate::robot::{Action, Body, Mode, Percepts, Robot, StepCx, TamAct, node};
 
 /// Where a travelling robot is.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,13 +81,6 @@ impl Travel {
         }
     }
 }
-
-/// The spread (radians, either side) of the about-turn at a wrong clue, as in the foraging
-/// controller's.
-const WRONG_CLUE_JITTER: f32 = 0.6;
-/// Steps a robot ignores wrong clues after turning from one (one turn per clue), as in the
-/// foraging controller's.
-const WRONG_CLUE_DEAF: u64 = 50;
 
 /// How far into a room the travel's end points are, beyond the robot's radius.
 const INTO_ROOM: f32 = 0.08;
@@ -204,11 +197,8 @@ impl Allocation {
                     && self.sees_other_switch(cx, percepts, r, tr.door)
                 {
                     // The wrong-clue rule (MODEL.md §1.2, §3.1): turn about and explore on.
-                    r.heading +=
-                        std::f32::consts::PI + uniform_angle(&mut r.rng, WRONG_CLUE_JITTER);
-                    r.wrong_clue_until = cx.t + WRONG_CLUE_DEAF;
+                    cx.turn_from_wrong_clue(r);
                     self.wrong_clue_turns += 1;
-                    cx.start_run(r);
                 }
                 match tr.stage {
                     Stage::Approach { last_seen } => {
