@@ -425,30 +425,27 @@ const PINNED_CALIBRATED: &[&str] = &[
     "allocation.hallway_width=0.2",
     "allocation.switch_offset=0.25",
     "allocation.door_search.wrong_clue=true",
-    CALIBRATED_SPEED,
+    "robot.speed=0.02",
     "robot.look_interval=5",
     "robot.vision_range=0.4",
-    CALIBRATED_SOURCE_DELAY,
-    CALIBRATED_NEST_DELAY,
-    "allocation.decision.lambda=0.6",
-    "allocation.decision.alpha=0.6",
-    "allocation.decision.phi=1.0",
-    "allocation.decision.phi_l=1.0",
-    "allocation.decision.relay_hops=3",
-    "allocation.decision.d.rule=thesis",
+    "delays.source=300",
+    "delays.nest=300",
+    // The learning keys are PINNED_ALLOCATION_LEARNING's but for D's orders in flight.
     "allocation.decision.d.pending=counted",
-    "allocation.decision.estimator=learned",
-    "allocation.decision.curve_shape=measured",
-    "allocation.decision.give_up.k=-0.6",
-    "allocation.decision.give_up.m=5.0",
-    "allocation.decision.give_up.o=-5.0",
-    "allocation.decision.give_up.draw=per-look",
-    "allocation.decision.d.min_one=true",
-    "allocation.decision.p.thresholds=properties",
 ];
-const CALIBRATED_SPEED: &str = "robot.speed=0.02";
-const CALIBRATED_SOURCE_DELAY: &str = "delays.source=300";
-const CALIBRATED_NEST_DELAY: &str = "delays.nest=300";
+
+/// The calibrated world's keys: PINNED_ALLOCATION_LEARNING, then PINNED_CALIBRATED in place of
+/// any key it sets.
+fn calibrated_keys() -> Vec<String> {
+    let key = |s: &str| s.split('=').next().unwrap_or_default().to_string();
+    let own: Vec<String> = PINNED_CALIBRATED.iter().map(|s| key(s)).collect();
+    PINNED_ALLOCATION_LEARNING
+        .iter()
+        .filter(|s| !own.contains(&key(s)))
+        .chain(PINNED_CALIBRATED)
+        .map(|s| s.to_string())
+        .collect()
+}
 
 /// `allocation-small` on the calibrated world, `regular:3`, seed 7, 4,000 steps: `move` and D.
 const GOLDEN_CALIBRATED: [(&str, u64); 2] = [
@@ -461,7 +458,7 @@ const GOLDEN_CALIBRATED_D_EQ9: u64 = 11_369_486_708_083_728_292;
 
 #[test]
 fn the_calibrated_allocation_world_golden_digests() {
-    let sets: Vec<String> = PINNED_CALIBRATED.iter().map(|s| s.to_string()).collect();
+    let sets = calibrated_keys();
     for (name, golden) in GOLDEN_CALIBRATED {
         assert_strategy_golden(&sets, name, golden);
     }
