@@ -112,6 +112,19 @@ pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
             "not within one SE of the best"
         }
     ));
+    match forage_lab::allocation::range_max(&curves, &keys, a.robots) {
+        Ok(m) => out.push_str(&format!(
+            "phi = 1/a (range-max: D's phi, SS's phi_l): {:.3} (SE {:.3}); a = {:.3} (SE {:.3}) objects per period per robot, the fastest decrease of s on the envelopes, at {} from {} to {} robots\n",
+            m.phi,
+            m.phi_se,
+            m.a,
+            m.a_se,
+            m.key,
+            m.r,
+            m.r + 1
+        )),
+        Err(e) => out.push_str(&format!("phi = 1/a (range-max): none, {e}\n")),
+    }
     out.push_str(
         "marginal utilities at the best: s = f(r) - f(r - 1) (SE); next robot = f(r + 1) - f(r)\n",
     );

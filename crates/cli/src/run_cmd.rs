@@ -220,6 +220,12 @@ fn door_search_text(al: &forage_core::allocation::AllocationSummary) -> String {
     )
 }
 
+/// phi and phi_l as the strategies read them.
+fn cooperation_text(al: &forage_core::allocation::AllocationSummary) -> String {
+    let num = |x: Option<f64>| x.map_or("- (range-max, no curves)".into(), |x| format!("{x:.3}"));
+    format!("phi {}, phi_l {}", num(al.phi), num(al.phi_l))
+}
+
 /// The terminal summary of a task-allocation episode: totals, then one line per period.
 fn allocation_text(
     s: &forage_core::Summary,
@@ -232,8 +238,9 @@ fn allocation_text(
          rooms               {} at {} % \n\
          delivered           {} ({:.2} per robot; per room {})\n\
          produced            {}\n\
-         travels             {} ({} turned back)\n\
+         travels             {} of {} set-offs ({} turned back)\n\
          door searches       {}\n\
+         cooperation         {}\n\
          robots at the end   {}\n\
          messages            {} sent, {} received, mean degree {:.2}\n\
          speed               {:.0} robot-steps/s ({:.2} s)\n\
@@ -255,8 +262,10 @@ fn allocation_text(
         nums(&al.delivered_per_room),
         al.produced,
         al.travels,
+        al.set_offs,
         al.failed_travels,
         door_search_text(al),
+        cooperation_text(al),
         al.final_robots
             .iter()
             .map(u32::to_string)

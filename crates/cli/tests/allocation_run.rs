@@ -148,6 +148,20 @@ fn bad_allocation_input_is_one_line_naming_the_key_and_writes_nothing() {
             ],
             "allowed: learned, curve",
         ),
+        (
+            vec!["--strategy", "d", "--set", "allocation.decision.phi=0"],
+            "a finite number > 0 or \"range-max\"",
+        ),
+        // The built-in curves have no 30 %: phi = 1/a cannot be read, and D and SS say which
+        // key to give.
+        (
+            vec!["--strategy", "d", "--set", "allocation.rates=[30,40,80]"],
+            "`allocation.decision.phi` = \"range-max\"",
+        ),
+        (
+            vec!["--strategy", "ss", "--set", "allocation.rates=[30,40,80]"],
+            "`allocation.decision.phi_l` = \"range-max\"",
+        ),
     ] {
         let mut all = vec!["run", "--scenario", "allocation-small", "--timeseries", ts];
         all.extend(args.iter().copied());
@@ -157,6 +171,28 @@ fn bad_allocation_input_is_one_line_naming_the_key_and_writes_nothing() {
         assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
         assert!(err.contains(names), "{args:?}: {err}");
         assert!(!std::path::Path::new(ts).exists(), "{args:?} wrote {ts}");
+    }
+    // A strategy that reads neither phi nor phi_l runs at rates the built-in curves lack; so do
+    // D and SS given a number.
+    for args in [
+        &["--strategy", "stay"][..],
+        &["--strategy", "p"][..],
+        &["--strategy", "d", "--set", "allocation.decision.phi=2"][..],
+        &["--strategy", "ss", "--set", "allocation.decision.phi_l=2"][..],
+    ] {
+        let mut all = vec![
+            "run",
+            "--scenario",
+            "allocation-small",
+            "--steps",
+            "1000",
+            "--set",
+            "allocation.rates=[30,40,80]",
+        ];
+        all.extend(args);
+        let out = forage(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
     }
     let out = forage(&["run", "--scenario", "partition-small", "--strategy", "move"]);
     let err = String::from_utf8_lossy(&out.stderr);

@@ -101,7 +101,12 @@ fn the_optimum_of_four_robots_over_three_rates() {
         "within one SE (total >= 31.879): 2 distributions",
         "  0-1-3  34.000\n  0-2-2  32.000\nbest of the concave envelopes",
         // The curves are concave: their envelopes are themselves.
-        "estimator = curve): 0-1-3, measured total 34.000 (within one SE of the best)\nmarginal",
+        "estimator = curve): 0-1-3, measured total 34.000 (within one SE of the best)\nphi",
+        // Decreases of s: 2 1 0.5 | 3 2 2 | 1 2 3; the largest, 3, first at 40 % from 1 to 2
+        // robots: a = 2 f(1) - f(2), SE sqrt(4 + 1) 1.5 = 3.354, phi = 1/3, SE 3.354 / 9.
+        "phi = 1/a (range-max: D's phi, SS's phi_l): 0.333 (SE 0.373); a = 3.000 (SE 3.354) \
+         objects per period per robot, the fastest decrease of s on the envelopes, at rate 40% \
+         from 1 to 2 robots\nmarginal",
         "  rate 20%: 0 robots, s - (SE -), next robot 4.000",
         "  rate 40%: 1 robots, s 8.000 (SE 1.500), next robot 5.000",
         "  rate 80%: 3 robots, s 7.000 (SE 2.121), next robot 4.000",

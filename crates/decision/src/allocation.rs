@@ -9,18 +9,20 @@
 //! D, SS / SS-TAM, P, Eq. 13's door give-up) and their parameters (`params.rs`).
 
 mod builtin;
+mod cooperation;
 mod learning;
 mod params;
 mod strategies;
 mod strategy;
 
+pub use cooperation::{Decrease, decrease_weights, fastest_decrease};
 pub use learning::{
-    FULL_RATE_OBJECTS, ReferenceCurve, TamCurve, concave_envelope, ema, ema_of_mean, period_count,
-    production_ceiling, r_hat_ss, r_hat_ss_tam,
+    FULL_RATE_OBJECTS, ReferenceCurve, TamCurve, concave_envelope, ema, ema_of_mean,
+    envelope_vertices, envelope_weights, period_count, production_ceiling, r_hat_ss, r_hat_ss_tam,
 };
 pub use params::{
-    AllocationDecisionParams, CurveShape, DParams, DPending, DRule, DoorGiveUpParams, Estimator,
-    GiveUpDraw, PParams, PThresholds,
+    AllocationDecisionParams, Cooperation, CurveShape, DParams, DPending, DRule, DoorGiveUpParams,
+    Estimator, GiveUpDraw, PParams, PThresholds,
 };
 pub use strategies::{
     Departure, Order, d_gain_order, d_thesis_order, door_give_up, door_give_up_probability,

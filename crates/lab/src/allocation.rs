@@ -5,6 +5,7 @@
 
 pub mod compare;
 pub mod compare_plan;
+pub mod cooperation;
 pub mod curve_files;
 pub mod curves;
 pub mod optimum;
@@ -14,6 +15,7 @@ pub use compare::{Comparison, ConfigRow, final_distance, settling_period};
 pub use compare_plan::{
     ALLOCATION_COLUMNS, AllocationFolder, ComparePlan, Target, merge_allocation,
 };
+pub use cooperation::{RangeMax, range_max};
 pub use curve_files::{
     CURVE_COLUMNS, curves_csv, curves_markdown, parse_curves, read_curves, write_curves,
 };
@@ -37,17 +39,28 @@ pub fn reference_curves() -> Result<Curves, crate::error::LabError> {
     parse_curves(REFERENCE_CURVES_NAME, REFERENCE_CURVES)
 }
 
-/// `allocation.decision.estimator = "curve"` with no `allocation.reference` of its own: fill
-/// each room's f(1), f(2), ... from `curves` at the room's rate (MODEL.md §3.3's reference
-/// mode). Nothing changes for another estimator or a scenario that has its curves.
+/// An allocation scenario that reads the reference curves and has none of its own
+/// (`allocation.reference` empty): fill each room's f(1), f(2), ... from `curves` at the room's
+/// rate. They are read by `estimator = "curve"` (MODEL.md §3.3's reference mode) and by
+/// `phi = "range-max"` or `phi_l = "range-max"` (§3.4: phi = 1/a off the curves). Nothing
+/// changes for a scenario that reads none of them or has its curves.
 pub fn apply_reference(
     sc: &mut forage_core::Scenario,
     curves: &Curves,
 ) -> Result<(), crate::error::LabError> {
     let a = &mut sc.allocation;
     if sc.model != forage_core::scenario::ModelKind::ALLOCATION
-        || a.decision.estimator != forage_decision::allocation::Estimator::Curve
+        || !reads_reference(&a.decision)
         || !a.reference.is_empty()
+    {
+        return Ok(());
+    }
+    // Only phi or phi_l read them: without a curve at every rate the scenario is left as it is,
+    // and the engine refuses the strategies that read them, naming the key; the others run.
+    if a.decision.estimator != forage_decision::allocation::Estimator::Curve
+        && a.rates
+            .iter()
+            .any(|&r| curves.get(&CurveKey::Rate(r)).is_none())
     {
         return Ok(());
     }
@@ -64,4 +77,13 @@ pub fn apply_reference(
     }
     a.reference = refs;
     Ok(())
+}
+
+/// Whether the decision constants read the reference curves: `estimator = "curve"`, or phi or
+/// phi_l at `"range-max"`.
+pub fn reads_reference(d: &forage_decision::allocation::AllocationDecisionParams) -> bool {
+    use forage_decision::allocation::{Cooperation, Estimator};
+    d.estimator == Estimator::Curve
+        || d.phi == Cooperation::RangeMax
+        || d.phi_l == Cooperation::RangeMax
 }

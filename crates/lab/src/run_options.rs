@@ -187,10 +187,10 @@ impl RunOptions {
         };
         check_sources(&self.scenario, &self.set, &[], &given, false)?;
         let mut sc = Scenario::load(&self.scenario, &self.set)?;
-        // `estimator = "curve"` runs on the built-in reference curves unless the scenario
-        // has its own.
+        // `estimator = "curve"` and `phi = "range-max"` read the built-in reference curves
+        // unless the scenario has its own.
         if sc.model == ModelKind::ALLOCATION
-            && sc.allocation.decision.estimator == forage_decision::allocation::Estimator::Curve
+            && crate::allocation::reads_reference(&sc.allocation.decision)
         {
             let curves = crate::allocation::reference_curves().map_err(|e| CoreError::Parse {
                 source_name: "built-in:allocation-curves".into(),

@@ -56,7 +56,11 @@ def test_an_allocation_sweep_compares_strategies_and_structures():
     d = t[t["strategy"] == "d"]
     assert d["delivered"].nunique() == 1 and d["travels"].nunique() == 1
     assert (s.episodes["distance"] >= 0).all()
-    assert "Optimum" in s.markdown
+    # A set-off ends in a travel, a turn-back or a give-up, or is under way at the end.
+    e = s.episodes
+    assert (e["set_offs"] >= e["travels"] + e["door_give_ups"]).all()
+    assert (t["set_offs"] >= t["travels"]).all() and "door_give_ups" in t
+    assert "Optimum" in s.markdown and "Cooperation: phi 2.609" in s.markdown
 
 
 ALLOC = dict(scenario="allocation-small", strategies=["d", "p"], topologies=["ring", "full"],

@@ -120,6 +120,8 @@ pub fn allocation_sweep<'py>(
                 "seed": seed,
                 "delivered": r.delivered[k],
                 "travels": r.travels.get(k),
+                "set_offs": r.set_offs.get(k),
+                "door_give_ups": r.door_give_ups.get(k),
                 "distance": r.distance.get(k).filter(|d| d.is_finite()),
                 "settling": r.settling.get(k).copied().flatten(),
                 "messages": r.messages[k],

@@ -47,6 +47,8 @@ impl AllocationStrategy for Move {
 #[derive(Clone, Debug)]
 struct D {
     params: AllocationDecisionParams,
+    /// The thesis rule's phi, resolved.
+    phi: f64,
 }
 
 impl AllocationStrategy for D {
@@ -73,7 +75,7 @@ impl AllocationStrategy for D {
                     .iter()
                     .map(|&k| (k, (v.marginal)(k, counts[k])))
                     .collect();
-                d_thesis_order(s_i, r_i, &nb, self.params.phi, self.params.d.min_one)
+                d_thesis_order(s_i, r_i, &nb, self.phi, self.params.d.min_one)
             }
             DRule::Gain => {
                 let gains: Vec<(usize, f64)> = v
@@ -81,7 +83,13 @@ impl AllocationStrategy for D {
                     .iter()
                     .map(|&k| (k, (v.gain)(k, counts[k])))
                     .collect();
-                d_gain_order(s_i, r_i, &gains, self.params.dead_band(), self.params.phi)
+                d_gain_order(
+                    s_i,
+                    r_i,
+                    &gains,
+                    self.params.dead_band(),
+                    self.params.d.gain_phi,
+                )
             }
         }
     }
@@ -155,17 +163,40 @@ impl AllocationStrategy for P {
 }
 
 impl AllocationKind {
-    /// The strategy of this name, with the scenario's constants.
+    /// The key of `phi` or `phi_l` that this strategy reads and that is `"range-max"` with no
+    /// curves to resolve it (`setup.range_max` is `None`), if any: the engine refuses such a
+    /// scenario before [`build`](Self::build).
+    pub fn unresolved(self, setup: &AllocationSetup<'_>) -> Option<&'static str> {
+        let dp = setup.decision;
+        let missing = |c: super::Cooperation| c.resolve(setup.range_max).is_none();
+        match self.rule() {
+            AllocationKind::D if dp.d.rule == DRule::Thesis && missing(dp.phi) => {
+                Some("allocation.decision.phi")
+            }
+            AllocationKind::Ss | AllocationKind::SsTam if missing(dp.phi_l) => {
+                Some("allocation.decision.phi_l")
+            }
+            _ => None,
+        }
+    }
+
+    /// The strategy of this name, with the scenario's constants. A `"range-max"` phi or phi_l
+    /// that [`unresolved`](Self::unresolved) names reads as 1 (the earlier reading): the
+    /// engine never builds one.
     pub fn build(self, setup: &AllocationSetup<'_>) -> Box<dyn AllocationStrategy> {
         let switching = self.switching();
         let dp = setup.decision;
+        let resolved = |c: super::Cooperation| c.resolve(setup.range_max).unwrap_or(1.0);
         match self {
             AllocationKind::Stay => Box::new(Stay),
             AllocationKind::Move => Box::new(Move {
                 every: setup.move_every,
                 count: setup.move_count,
             }),
-            AllocationKind::D => Box::new(D { params: dp.clone() }),
+            AllocationKind::D => Box::new(D {
+                params: dp.clone(),
+                phi: resolved(dp.phi),
+            }),
             AllocationKind::Ss
             | AllocationKind::SsS
             | AllocationKind::SsTam
@@ -173,7 +204,7 @@ impl AllocationKind {
                 kind: self,
                 tam: self.rule() == AllocationKind::SsTam,
                 switching,
-                phi_l: dp.phi_l,
+                phi_l: resolved(dp.phi_l),
             }),
             AllocationKind::P | AllocationKind::PSwitching => Box::new(P {
                 kind: self,
@@ -194,7 +225,40 @@ mod tests {
             decision: &AllocationDecisionParams::default(),
             move_every: 2,
             move_count: 3,
+            // phi = phi_l = 1, the values the tests' hand computations use.
+            range_max: Some(1.0),
         })
+    }
+
+    #[test]
+    fn range_max_without_curves_is_named_for_the_strategies_that_read_it() {
+        let mut dp = AllocationDecisionParams::default();
+        let setup = |dp: &AllocationDecisionParams, range_max| {
+            AllocationKind::ALL.map(|k| {
+                k.unresolved(&AllocationSetup {
+                    decision: dp,
+                    move_every: 1,
+                    move_count: 1,
+                    range_max,
+                })
+            })
+        };
+        let phi = Some("allocation.decision.phi");
+        let phi_l = Some("allocation.decision.phi_l");
+        let want = AllocationKind::ALL.map(|k| match k.rule() {
+            AllocationKind::D => phi,
+            AllocationKind::Ss | AllocationKind::SsTam => phi_l,
+            _ => None,
+        });
+        assert_eq!(setup(&dp, None), want);
+        assert_eq!(setup(&dp, Some(0.25)), [None; 9]);
+        // A number needs no curves; the gain rule reads d.gain_phi, not phi.
+        dp.phi = super::super::Cooperation::Value(2.0);
+        dp.phi_l = super::super::Cooperation::Value(2.0);
+        assert_eq!(setup(&dp, None), [None; 9]);
+        dp.phi = super::super::Cooperation::RangeMax;
+        dp.d.rule = DRule::Gain;
+        assert_eq!(setup(&dp, None), [None; 9]);
     }
 
     #[test]
@@ -292,6 +356,7 @@ mod tests {
                 decision: &params,
                 move_every: 1,
                 move_count: 1,
+                range_max: Some(1.0),
             });
             assert_eq!(
                 d.tam_order(&v),

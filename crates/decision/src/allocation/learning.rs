@@ -237,6 +237,23 @@ impl ReferenceCurve {
 /// but the function does not panic.
 pub fn concave_envelope(f_from_one: &[f64]) -> Vec<f64> {
     let y = |r: usize| if r == 0 { 0.0 } else { f_from_one[r - 1] };
+    let x = |r: usize| r as f64;
+    let hull = envelope_vertices(f_from_one);
+    let mut out = Vec::with_capacity(f_from_one.len());
+    for w in hull.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let slope = (y(b) - y(a)) / (x(b) - x(a));
+        out.extend((a + 1..b).map(|r| y(a) + slope * (x(r) - x(a))));
+        out.push(y(b));
+    }
+    out
+}
+
+/// The envelope's vertices: the r (0 = the implied (0, 0), then 1..=R) of the measured points
+/// the least concave majorant passes through, in increasing order; 0 and R are always among
+/// them.
+pub fn envelope_vertices(f_from_one: &[f64]) -> Vec<usize> {
+    let y = |r: usize| if r == 0 { 0.0 } else { f_from_one[r - 1] };
     // Precision: r <= R, far below 2^53, so the abscissae are exact in an f64.
     let x = |r: usize| r as f64;
     let mut hull: Vec<usize> = vec![0];
@@ -251,12 +268,29 @@ pub fn concave_envelope(f_from_one: &[f64]) -> Vec<f64> {
         }
         hull.push(r);
     }
-    let mut out = Vec::with_capacity(f_from_one.len());
-    for w in hull.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let slope = (y(b) - y(a)) / (x(b) - x(a));
-        out.extend((a + 1..b).map(|r| y(a) + slope * (x(r) - x(a))));
-        out.push(y(b));
+    hull
+}
+
+/// The envelope at r (1 <= r <= R) as a combination of measured points: the pairs (j, w) with
+/// E(r) = sum of w f(j), j >= 1 (the implied f(0) = 0 carries no weight). A vertex is itself
+/// (weight 1); a point between vertices a < r < b is the chord's (b - r)/(b - a) f(a) +
+/// (r - a)/(b - a) f(b). What an SE of a quantity read off the envelope propagates through,
+/// with the vertices held fixed.
+pub fn envelope_weights(f_from_one: &[f64], r: usize) -> Vec<(usize, f64)> {
+    let hull = envelope_vertices(f_from_one);
+    let Some(i) = hull.iter().position(|&v| v >= r) else {
+        return Vec::new();
+    };
+    let b = hull[i];
+    if b == r || i == 0 {
+        return if r == 0 { Vec::new() } else { vec![(r, 1.0)] };
     }
-    out
+    let a = hull[i - 1];
+    let span = (b - a) as f64;
+    let wa = (b - r) as f64 / span;
+    let wb = (r - a) as f64 / span;
+    [(a, wa), (b, wb)]
+        .into_iter()
+        .filter(|&(j, _)| j >= 1)
+        .collect()
 }

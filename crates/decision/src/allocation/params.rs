@@ -103,6 +103,81 @@ impl DPending {
     }
 }
 
+/// phi or phi_l, config keys `allocation.decision.phi` and `allocation.decision.phi_l`
+/// (MODEL.md §3.4): the level of cooperation between regions, in (0, 1/a] by the thesis.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Cooperation {
+    /// `"range-max"` (default, a Choice): 1/a, the top of the range, with a the fastest
+    /// decrease of the marginal utility on the scenario's reference curves
+    /// ([`fastest_decrease`](super::fastest_decrease)); the engine resolves it from the
+    /// curves before a strategy is built.
+    #[default]
+    RangeMax,
+    /// A number: that value.
+    Value(f64),
+}
+
+impl Cooperation {
+    /// The config name of `RangeMax`.
+    pub const RANGE_MAX: &'static str = "range-max";
+
+    /// The value: the number, or `range_max` (1/a from the curves) for `RangeMax`; `None` when
+    /// `RangeMax` has no curves to read.
+    pub fn resolve(self, range_max: Option<f64>) -> Option<f64> {
+        match self {
+            Cooperation::Value(x) => Some(x),
+            Cooperation::RangeMax => range_max,
+        }
+    }
+}
+
+impl std::fmt::Display for Cooperation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Cooperation::RangeMax => f.write_str(Self::RANGE_MAX),
+            Cooperation::Value(x) => write!(f, "{x}"),
+        }
+    }
+}
+
+impl serde::Serialize for Cooperation {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Cooperation::RangeMax => s.serialize_str(Self::RANGE_MAX),
+            Cooperation::Value(x) => s.serialize_f64(*x),
+        }
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Cooperation {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Cooperation;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a finite number > 0 or \"range-max\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, x: f64) -> Result<Cooperation, E> {
+                Ok(Cooperation::Value(x))
+            }
+            fn visit_i64<E: serde::de::Error>(self, x: i64) -> Result<Cooperation, E> {
+                Ok(Cooperation::Value(x as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, x: u64) -> Result<Cooperation, E> {
+                Ok(Cooperation::Value(x as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Cooperation, E> {
+                if v == Cooperation::RANGE_MAX {
+                    Ok(Cooperation::RangeMax)
+                } else {
+                    Err(E::invalid_value(serde::de::Unexpected::Str(v), &self))
+                }
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
+}
+
 /// D's parameters, config section `allocation.decision.d`.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
@@ -118,6 +193,9 @@ pub struct DParams {
     /// The thesis rule: whether a gap too small for a whole robot still orders one (`true`,
     /// the earlier reading) or nobody (`false`, the default: Eq. 9's 0 < u_i).
     pub min_one: bool,
+    /// The gain rule's phi (default 1), finite > 0: the gain rule is forage's, so it keeps the
+    /// earlier reading rather than Eq. 9's range.
+    pub gain_phi: f64,
 }
 
 impl Default for DParams {
@@ -128,6 +206,7 @@ impl Default for DParams {
             dead_band_learned: 0.5,
             pending: DPending::Counted,
             min_one: false,
+            gain_phi: 1.0,
         }
     }
 }
@@ -201,10 +280,10 @@ pub struct AllocationDecisionParams {
     pub lambda: f64,
     /// alpha, the robots' learning rate of Eq. 7 and of Eq. 13's t_hat (default 0.6), in (0, 1].
     pub alpha: f64,
-    /// phi, D's robots per object per period (default 1), finite > 0.
-    pub phi: f64,
-    /// phi_l, SS / SS-TAM's scale of the leaving probability (default 1), finite > 0.
-    pub phi_l: f64,
+    /// phi, D's robots per object per period under the thesis rule (default `range-max`).
+    pub phi: Cooperation,
+    /// phi_l, SS / SS-TAM's scale of the leaving probability (default `range-max`).
+    pub phi_l: Cooperation,
     /// rho, the steepness of P's thresholds (default 4/3), finite > 0.
     pub rho: f64,
     /// P's thresholds.
@@ -227,8 +306,8 @@ impl Default for AllocationDecisionParams {
         AllocationDecisionParams {
             lambda: 0.6,
             alpha: 0.6,
-            phi: 1.0,
-            phi_l: 1.0,
+            phi: Cooperation::RangeMax,
+            phi_l: Cooperation::RangeMax,
             rho: 4.0 / 3.0,
             p: PParams::default(),
             relay_hops: 3,
@@ -252,6 +331,18 @@ fn check_positive(x: f64, key: &'static str) -> Result<(), ParamError> {
     check(x.is_finite() && x > 0.0, key, x, "a finite number > 0")
 }
 
+fn check_cooperation(c: Cooperation, key: &'static str) -> Result<(), ParamError> {
+    match c {
+        Cooperation::RangeMax => Ok(()),
+        Cooperation::Value(x) => check(
+            x.is_finite() && x > 0.0,
+            key,
+            x,
+            "a finite number > 0 or \"range-max\"",
+        ),
+    }
+}
+
 fn check_non_negative(x: f64, key: &'static str) -> Result<(), ParamError> {
     check(x.is_finite() && x >= 0.0, key, x, "a finite number >= 0")
 }
@@ -270,8 +361,9 @@ impl AllocationDecisionParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         check_rate(self.lambda, "allocation.decision.lambda")?;
         check_rate(self.alpha, "allocation.decision.alpha")?;
-        check_positive(self.phi, "allocation.decision.phi")?;
-        check_positive(self.phi_l, "allocation.decision.phi_l")?;
+        check_cooperation(self.phi, "allocation.decision.phi")?;
+        check_cooperation(self.phi_l, "allocation.decision.phi_l")?;
+        check_positive(self.d.gain_phi, "allocation.decision.d.gain_phi")?;
         check_positive(self.rho, "allocation.decision.rho")?;
         check(
             self.relay_hops <= MAX_RELAY_HOPS,

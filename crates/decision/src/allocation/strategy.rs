@@ -107,6 +107,10 @@ pub struct AllocationSetup<'a> {
     pub move_every: u32,
     /// `allocation.move_count`: how many robots of each room `move` sends.
     pub move_count: u32,
+    /// phi = 1/a off the scenario's reference curves, what `phi = "range-max"` and
+    /// `phi_l = "range-max"` read ([`fastest_decrease`](super::fastest_decrease) over the
+    /// rooms' curves up to the team size); `None` when the scenario has no curves.
+    pub range_max: Option<f64>,
 }
 
 /// Makes a user's allocation strategy: the plugin point of a strategy that is not built into

@@ -24,6 +24,10 @@ pub struct ConfigRow {
     pub delivered: Vec<f64>,
     /// Travels per replicate.
     pub travels: Vec<f64>,
+    /// Travels begun per replicate (arrived, turned back, given up or unfinished).
+    pub set_offs: Vec<f64>,
+    /// Door searches given up per replicate (Eq. 13).
+    pub door_give_ups: Vec<f64>,
     /// Final distance to the optimum per replicate.
     pub distance: Vec<f64>,
     /// Settling period per replicate (`None`: the spread never settled).
@@ -48,6 +52,9 @@ pub struct Comparison {
     pub envelope: EnvelopeBest,
     /// Where its curves came from.
     pub curves_source: String,
+    /// phi and phi_l as the strategies read them (`range-max` resolved off the reference
+    /// curves; `None` where it cannot be).
+    pub cooperation: (Option<f64>, Option<f64>),
     /// One row per configuration, in plan order (strategy-major).
     pub rows: Vec<ConfigRow>,
 }
@@ -142,6 +149,8 @@ impl Comparison {
             "delivered_sd",
             "travels_mean",
             "travels_sd",
+            "set_offs_mean",
+            "door_give_ups_mean",
             "distance_mean",
             "distance_median",
             "at_optimum_share",
@@ -163,6 +172,8 @@ impl Comparison {
                 ds.to_string(),
                 tm.to_string(),
                 ts.to_string(),
+                mean_sd(&r.set_offs).0.to_string(),
+                mean_sd(&r.door_give_ups).0.to_string(),
                 mean_sd(&r.distance).0.to_string(),
                 median(&r.distance).to_string(),
                 at_optimum_share(&r.distance).to_string(),
@@ -187,9 +198,10 @@ impl Comparison {
              Final distance: the mean over the last three periods of the distance to the nearest of these; \
              at optimum: the share of replicates at distance 0.\n\
              Optimum of the curves' concave envelopes (where D's gain rule rests with `estimator = \"curve\"`): \
-             {}, {:.2} on the measured curves ({}).\n\n\
-             | strategy | structure | n | delivered (sd) | travels (sd) | distance mean / median | at optimum | settled (mean period) | messages |\n\
-             |---|---|---:|---:|---:|---:|---:|---:|---:|\n",
+             {}, {:.2} on the measured curves ({}).\n\
+             Cooperation: phi {} (D's thesis rule), phi_l {} (SS, SS-TAM).\n\n\
+             | strategy | structure | n | delivered (sd) | travels (sd) | set-offs | door give-ups | distance mean / median | at optimum | settled (mean period) | messages |\n\
+             |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
             self.scenario,
             self.robots,
             self.rates
@@ -213,16 +225,20 @@ impl Comparison {
             } else {
                 "not within one SE of the best"
             },
+            cooperation_text(self.cooperation.0),
+            cooperation_text(self.cooperation.1),
         );
         for r in &self.rows {
             let (dm, ds) = mean_sd(&r.delivered);
             let (tm, ts) = mean_sd(&r.travels);
             let settled: Vec<f64> = r.settling.iter().flatten().map(|&p| p as f64).collect();
             m.push_str(&format!(
-                "| {} | {} | {} | {dm:.1} ({ds:.1}) | {tm:.1} ({ts:.1}) | {:.2} / {:.2} | {:.0} % | {}/{} ({}) | {:.0} |\n",
+                "| {} | {} | {} | {dm:.1} ({ds:.1}) | {tm:.1} ({ts:.1}) | {:.1} | {:.1} | {:.2} / {:.2} | {:.0} % | {}/{} ({}) | {:.0} |\n",
                 r.strategy,
                 r.topology,
                 r.delivered.len(),
+                mean_sd(&r.set_offs).0,
+                mean_sd(&r.door_give_ups).0,
                 mean_sd(&r.distance).0,
                 median(&r.distance),
                 100.0 * at_optimum_share(&r.distance),
@@ -273,3 +289,11 @@ impl Comparison {
 
 #[cfg(test)]
 mod tests;
+
+/// phi or phi_l for the report.
+fn cooperation_text(x: Option<f64>) -> String {
+    x.map_or_else(
+        || "- (range-max without curves)".into(),
+        |x| format!("{x:.3}"),
+    )
+}

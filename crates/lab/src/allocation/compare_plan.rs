@@ -68,10 +68,12 @@ pub type AllocationFolder = Folder<ComparePlan>;
 /// The measure columns of an allocation sweep's `episodes.csv` (after the key and the seed).
 /// `distance` is `-` for an episode shorter than one period, `settling` `-` when the
 /// marginal utilities never settled.
-pub const ALLOCATION_COLUMNS: [&str; 6] = [
+pub const ALLOCATION_COLUMNS: [&str; 8] = [
     "steps",
     "delivered",
     "travels",
+    "set_offs",
+    "door_give_ups",
     "distance",
     "settling",
     "messages_sent",
@@ -249,8 +251,9 @@ impl ComparePlan {
             })
         };
         let (is, it, ir) = (col("strategy")?, col("topology")?, col("rep")?);
-        let [_, id, itr, idist, iset, imsg] = ALLOCATION_COLUMNS.map(col);
-        let (id, itr, idist, iset, imsg) = (id?, itr?, idist?, iset?, imsg?);
+        let [_, id, itr, ioff, igu, idist, iset, imsg] = ALLOCATION_COLUMNS.map(col);
+        let (id, itr, ioff, igu, idist, iset, imsg) =
+            (id?, itr?, ioff?, igu?, idist?, iset?, imsg?);
         let mut by: BTreeMap<(&str, &str, u64), &csv::StringRecord> = BTreeMap::new();
         for r in &table.rows {
             let rep = r[ir].parse::<u64>().map_err(|_| {
@@ -271,6 +274,8 @@ impl ComparePlan {
                 topology: topology.clone(),
                 delivered: Vec::new(),
                 travels: Vec::new(),
+                set_offs: Vec::new(),
+                door_give_ups: Vec::new(),
                 distance: Vec::new(),
                 settling: Vec::new(),
                 messages: Vec::new(),
@@ -286,6 +291,8 @@ impl ComparePlan {
                     })?;
                 row.delivered.push(num(r, id));
                 row.travels.push(num(r, itr));
+                row.set_offs.push(num(r, ioff));
+                row.door_give_ups.push(num(r, igu));
                 row.distance.push(num(r, idist));
                 row.settling.push(r[iset].parse::<u64>().ok());
                 row.messages.push(num(r, imsg));
@@ -293,7 +300,10 @@ impl ComparePlan {
             rows.push(row);
         }
         let sc = &target.scenario;
+        let range_max = forage_core::allocation::range_max(sc, sc.robots);
+        let d = &sc.allocation.decision;
         Ok(Comparison {
+            cooperation: (d.phi.resolve(range_max), d.phi_l.resolve(range_max)),
             scenario: sc.name.clone(),
             robots: sc.robots,
             rates: sc.allocation.rates.clone(),
@@ -421,6 +431,8 @@ impl SweepGrid for ComparePlan {
                 s.steps.to_string(),
                 s.delivered.to_string(),
                 al.map_or(0, |a| a.travels).to_string(),
+                al.map_or(0, |a| a.set_offs).to_string(),
+                al.map_or(0, |a| a.door_give_ups).to_string(),
                 if distance.is_finite() {
                     distance.to_string()
                 } else {
@@ -438,9 +450,18 @@ impl SweepGrid for ComparePlan {
 
     fn check_measures(&self, steps: u64, measures: &[&str]) -> Result<(), &'static str> {
         use crate::measure::Measure::{Count, CountOrNone, NonNegativeOrNone, Steps};
-        // steps, delivered, travels, distance, settling, messages_sent.
+        // steps, delivered, travels, set_offs, door_give_ups, distance, settling, messages_sent.
         crate::measure::check_kinds(
-            &[Steps, Count, Count, NonNegativeOrNone, CountOrNone, Count],
+            &[
+                Steps,
+                Count,
+                Count,
+                Count,
+                Count,
+                NonNegativeOrNone,
+                CountOrNone,
+                Count,
+            ],
             steps,
             measures,
         )

@@ -16,7 +16,8 @@ TOPOLOGIES = ("full", "regular:3", "ring")
 
 class AllocationSweep:
     """A finished task-allocation comparison: `.episodes` (one row per episode: `strategy`,
-    `topology`, `rep`, `seed`, `delivered`, `travels`, `distance` to the nearest distribution
+    `topology`, `rep`, `seed`, `delivered`, `travels`, `set_offs` (travels begun),
+    `door_give_ups` (Eq. 13), `distance` to the nearest distribution
     within one SE of the optimum, mean over the last three periods; `settling` period or NaN;
     `messages`), `.table()` (per configuration: means and sds), `.optimum` (the best
     distribution), `.near` (every one within one SE), `.envelope_optimum` (the best of the
@@ -51,14 +52,15 @@ class AllocationSweep:
 
         return verify(self.dir, sample=sample, jobs=jobs)
     def table(self):
-        """Per configuration (in the order run): n, and the mean and sd of delivered, travels,
-        distance and messages, the share of replicates at distance 0 (`at_optimum`), and the
+        """Per configuration (in the order run): n, the mean and sd of delivered and travels, the
+        mean set-offs and door give-ups, the mean and median distance, the mean messages, the share of replicates at distance 0 (`at_optimum`), and the
         share whose marginal utilities settled."""
         df = self.episodes
         g = df.groupby(["strategy", "topology"], sort=False)
         out = g.agg(n=("delivered", "size"), delivered=("delivered", "mean"),
                     delivered_sd=("delivered", "std"), travels=("travels", "mean"),
-                    travels_sd=("travels", "std"), distance=("distance", "mean"),
+                    travels_sd=("travels", "std"), set_offs=("set_offs", "mean"),
+                    door_give_ups=("door_give_ups", "mean"), distance=("distance", "mean"),
                     distance_median=("distance", "median"),
                     at_optimum=("distance", lambda d: float((d == 0).mean())),
                     messages=("messages", "mean"),
@@ -68,8 +70,9 @@ class AllocationSweep:
     def episode(self, strategy: str, topology: str, rep: int = 0):
         """Runs replicate `rep` of (`strategy`, `topology`) again (the same scenario, overrides,
         length and paired seed) and returns it as an `Episode`, whose `.periods()` give the
-        robots per room period by period (`forage.plot.rooms`). With `estimator = "curve"` it
-        reads the built-in reference curves, as `forage.run` does."""
+        robots per room period by period (`forage.plot.rooms`). With `estimator = "curve"` or
+        phi / phi_l at `"range-max"` it reads the built-in reference curves, as `forage.run`
+        does."""
         from ._episode import run
 
         strategy = _args.text("strategy", strategy)

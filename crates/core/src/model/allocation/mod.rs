@@ -80,6 +80,8 @@ pub struct Allocation {
     produced: u64,
     pub(crate) travels: u64,
     pub(crate) failed_travels: u64,
+    /// Travels begun (door searches started), whatever their end.
+    pub(crate) set_offs: u64,
     periods: Vec<PeriodRow>,
     inbox: Vec<Message<RoomMsg>>,
     /// What each robot has learned and heard.
@@ -104,6 +106,8 @@ pub struct Allocation {
     pub(crate) arrived: Vec<(RobotId, Region)>,
     /// The `-s` variants: links a robot makes in its new room (the structure's degree).
     pub(crate) nominal_degree: usize,
+    /// phi and phi_l as the strategies read them (`range-max` resolved; `None` without curves).
+    pub(crate) cooperation: (Option<f64>, Option<f64>),
     /// D: orders to leave sent, and the answers.
     pub(crate) orders: u64,
     pub(crate) accepted: u64,
@@ -146,6 +150,7 @@ impl Allocation {
             produced: 0,
             travels: 0,
             failed_travels: 0,
+            set_offs: 0,
             periods: Vec::new(),
             inbox: Vec::new(),
             learn: rooms
@@ -177,6 +182,11 @@ impl Allocation {
                     })
                 }),
             nominal_degree: 0,
+            cooperation: {
+                let range_max = fastest_range_max(&params.reference, n as u32);
+                let d = &params.decision;
+                (d.phi.resolve(range_max), d.phi_l.resolve(range_max))
+            },
             orders: 0,
             accepted: 0,
             refusals: 0,
@@ -446,6 +456,8 @@ impl Allocation {
     pub fn summary(&self, arena: &Arena, robots: &[Robot]) -> AllocationSummary {
         AllocationSummary {
             door_give_ups: self.door_give_ups,
+            phi: self.cooperation.0,
+            phi_l: self.cooperation.1,
             wrong_clue_turns: self.wrong_clue_turns,
             door_searches: self.door_searches.clone(),
             orders: self.orders,
@@ -456,6 +468,7 @@ impl Allocation {
             delivered_per_room: self.delivered.to_vec(),
             travels: self.travels,
             failed_travels: self.failed_travels,
+            set_offs: self.set_offs,
             produced: self.produced,
             final_robots: self.true_counts(robots).to_vec(),
             periods: self.periods.clone(),
@@ -555,6 +568,38 @@ impl ModelView for AllocationModel {
     }
 }
 
+/// phi = 1/a off the rooms' reference curves up to the team size (MODEL.md §3.4's
+/// `range-max`), `None` without curves or when they never bend.
+pub fn range_max(sc: &Scenario, robots: u32) -> Option<f64> {
+    fastest_range_max(&sc.allocation.reference, robots)
+}
+
+fn fastest_range_max(reference: &[Vec<f64>], robots: u32) -> Option<f64> {
+    forage_decision::allocation::fastest_decrease(reference, robots).and_then(|d| d.range_max())
+}
+
+/// The refusal of a `"range-max"` phi or phi_l (`key`) that the scenario's curves cannot
+/// resolve.
+fn unresolved_range_max(sc: &Scenario, src: &str, key: &str) -> CoreError {
+    let why = if sc.allocation.reference.is_empty() {
+        "reads phi = 1/a off the reference curves (allocation.reference), which this scenario \
+         does not hold: forage-cli and forage fill them from the built-in curves when those \
+         hold every room's rate"
+    } else {
+        "reads phi = 1/a off the reference curves (allocation.reference), which never bend \
+         here (a = 0), so the range has no top"
+    };
+    CoreError::scenario(
+        src,
+        key,
+        format!("= \"range-max\" {why}"),
+        vec![
+            "a finite number > 0".into(),
+            "\"range-max\" with allocation.reference (one curve per room)".into(),
+        ],
+    )
+}
+
 impl Model for AllocationModel {
     type Msg = RoomMsg;
     const NAME: &'static str = "allocation";
@@ -564,11 +609,20 @@ impl Model for AllocationModel {
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError> {
         let sc = setup.scenario;
         check_allocation_team(sc, setup.src, setup.robots)?;
-        let built = setup.strategy.build_allocation(&AllocationSetup {
+        let allocation_setup = AllocationSetup {
             decision: &sc.allocation.decision,
             move_every: sc.allocation.move_every,
             move_count: sc.allocation.move_count,
-        });
+            range_max: range_max(sc, setup.robots),
+        };
+        if let Some(key) = setup
+            .strategy
+            .allocation()
+            .and_then(|k| k.unresolved(&allocation_setup))
+        {
+            return Err(unresolved_range_max(sc, setup.src, key));
+        }
+        let built = setup.strategy.build_allocation(&allocation_setup);
         let strategy: Arc<dyn AllocationStrategy> = built
             .ok_or_else(|| {
                 CoreError::option(

@@ -40,6 +40,9 @@ pub struct AllocationSummary {
     pub travels: u64,
     /// Travels that turned back in a hallway (`allocation.hallway_timeout`).
     pub failed_travels: u64,
+    /// Travels begun (a robot set off on its door search), whatever their end: arrived
+    /// (`travels`), turned back (`failed_travels`), given up (`door_give_ups`) or unfinished.
+    pub set_offs: u64,
     /// Door searches given up (Eq. 13; the learning strategies).
     pub door_give_ups: u64,
     /// Turns from another door's switch in the door search (`door_search.wrong_clue`).
@@ -47,6 +50,11 @@ pub struct AllocationSummary {
     /// The steps of each door search that reached its switch (from setting off to standing at
     /// the switch), in the order they did; searches given up are in `door_give_ups` only.
     pub door_searches: Vec<u64>,
+    /// phi as D's thesis rule read it (`range-max` resolved off the reference curves; `None`
+    /// for `range-max` without curves).
+    pub phi: Option<f64>,
+    /// phi_l as SS and SS-TAM read it (the same).
+    pub phi_l: Option<f64>,
     /// D: orders to leave the TAMs sent.
     pub orders: u64,
     /// D: orders accepted ("Positive").

@@ -11,9 +11,76 @@ use crate::robot::{Mode, RobotId, node, robot_at};
 use crate::scenario::Scenario;
 use crate::{Episode, EpisodeConfig};
 
+/// `name` with `sets`, after phi = phi_l = 1: `"range-max"` (the default) reads the reference
+/// curves, which forage-lab fills from the built-in curves and core does not know
+/// (`range_max_reads_phi_off_the_reference_curves` tests it).
 fn scenario(name: &str, sets: &[&str]) -> Scenario {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let sets: Vec<String> = [
+        "allocation.decision.phi=1.0",
+        "allocation.decision.phi_l=1.0",
+    ]
+    .iter()
+    .chain(sets)
+    .map(|s| s.to_string())
+    .collect();
     Scenario::load(name, &sets).expect("scenario")
+}
+
+/// `"range-max"` resolves phi and phi_l to 1/a off `allocation.reference` (a the largest
+/// decrease of s on the envelopes up to the team), and is refused, naming the key, without it.
+#[test]
+fn range_max_reads_phi_off_the_reference_curves() {
+    let load = |sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        Scenario::load("allocation-small", &sets).expect("scenario")
+    };
+    // Room 2's s: 4 2 1 1 ...: its decrease of 2 from 1 to 2 robots is the largest (room 0's
+    // s 3 2 1 decreases by 1), so phi = phi_l = 1/2.
+    let f = |s: &[f64]| {
+        let mut acc = 0.0;
+        let f: Vec<String> = (0..16)
+            .map(|i| {
+                acc += s.get(i).copied().unwrap_or(0.5);
+                format!("{acc}")
+            })
+            .collect();
+        format!("[{}]", f.join(", "))
+    };
+    let reference = format!(
+        "allocation.reference=[{}, {}, {}]",
+        f(&[3.0, 2.0, 1.0]),
+        f(&[1.0, 1.0, 0.5]),
+        f(&[4.0, 2.0, 1.0, 1.0])
+    );
+    for kind in [AllocationKind::D, AllocationKind::Ss, AllocationKind::SsTam] {
+        let cfg = EpisodeConfig::new(load(&[&reference]), kind, "constant-short", 1);
+        let mut cfg = cfg;
+        cfg.steps = Some(1000);
+        let out = Episode::new(cfg).expect("episode").run();
+        let al = out.allocation().expect("allocation");
+        assert_eq!((al.phi, al.phi_l), (Some(0.5), Some(0.5)), "{kind}");
+        let cfg = EpisodeConfig::new(load(&[]), kind, "constant-short", 1);
+        let err = Episode::new(cfg).err().expect("refused").to_string();
+        let key = if kind == AllocationKind::D {
+            "allocation.decision.phi"
+        } else {
+            "allocation.decision.phi_l"
+        };
+        assert!(
+            err.contains(key) && err.contains("range-max"),
+            "{kind}: {err}"
+        );
+    }
+    // A number needs no curves; `stay` and `move` read neither.
+    for (kind, sets) in [
+        (AllocationKind::D, &["allocation.decision.phi=0.7"][..]),
+        (AllocationKind::Ss, &["allocation.decision.phi_l=0.7"][..]),
+        (AllocationKind::Stay, &[][..]),
+        (AllocationKind::Move, &[][..]),
+    ] {
+        let cfg = EpisodeConfig::new(load(sets), kind, "constant-short", 1);
+        assert!(Episode::new(cfg).is_ok(), "{kind}");
+    }
 }
 
 fn episode(name: &str, kind: AllocationKind, seed: u64, sets: &[&str]) -> Episode {
@@ -44,6 +111,7 @@ fn production_matches_its_rate_when_sources_are_emptied_at_once() {
             decision: &sc.allocation.decision,
             move_every: 1,
             move_count: 1,
+            range_max: None,
         });
         let mut al = Allocation::new(
             stay.into(),
@@ -506,11 +574,10 @@ fn ps_printed_thresholds_and_the_once_draw_reach_the_episode() {
         let ep = episode("allocation-small", AllocationKind::P, 5, sets);
         let res = ep.run();
         let a = res.allocation().expect("allocation").clone();
-        (
-            a.travels + a.door_give_ups + a.failed_travels,
-            a.door_give_ups,
-            a.door_searches,
-        )
+        // Every set-off ends in one of three ways or is still under way (one per robot).
+        let ended = a.travels + a.door_give_ups + a.failed_travels;
+        assert!(ended <= a.set_offs && a.set_offs <= ended + 16, "{a:?}");
+        (a.set_offs, a.door_give_ups, a.door_searches)
     };
     let (default_offs, default_give_ups, default_searches) = run(&[]);
     let (printed_offs, _, _) = run(&["allocation.decision.p.thresholds=printed"]);

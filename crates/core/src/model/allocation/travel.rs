@@ -95,6 +95,7 @@ impl Allocation {
         };
         r.mode = Mode::Explore;
         cx.start_run(r);
+        self.set_offs += 1;
         let l = &mut self.learn[r.id.index()];
         l.whole_period_in = None;
         l.door_search = 0;

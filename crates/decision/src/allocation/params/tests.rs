@@ -7,8 +7,10 @@ fn defaults_are_the_spec_values_and_valid() {
     let p = AllocationDecisionParams::default();
     assert_eq!(p.lambda, 0.6);
     assert_eq!(p.alpha, 0.6);
-    assert_eq!(p.phi, 1.0);
-    assert_eq!(p.phi_l, 1.0);
+    assert_eq!(p.phi, Cooperation::RangeMax);
+    assert_eq!(p.phi_l, Cooperation::RangeMax);
+    assert_eq!(p.d.gain_phi, 1.0);
+    assert!(!p.d.min_one);
     assert_eq!(p.rho, 4.0 / 3.0);
     assert_eq!(p.relay_hops, 3);
     assert_eq!(p.d.rule, DRule::Thesis);
@@ -93,6 +95,38 @@ fn serde_defaults_partial_names_and_round_trip() {
 }
 
 #[test]
+fn phi_and_phi_l_read_a_number_or_range_max() {
+    let p: AllocationDecisionParams =
+        serde_json::from_str(r#"{"phi": "range-max", "phi_l": 2}"#).expect("both forms");
+    assert_eq!(p.phi, Cooperation::RangeMax);
+    assert_eq!(p.phi_l, Cooperation::Value(2.0));
+    let p: AllocationDecisionParams =
+        serde_json::from_str(r#"{"phi": 0.25, "d": {"gain_phi": 0.5}}"#).expect("a float");
+    assert_eq!(p.phi, Cooperation::Value(0.25));
+    assert_eq!(p.d.gain_phi, 0.5);
+    assert_eq!(
+        serde_json::to_string(&Cooperation::RangeMax).expect("ser"),
+        "\"range-max\""
+    );
+    assert_eq!(
+        serde_json::to_string(&Cooperation::Value(0.5)).expect("ser"),
+        "0.5"
+    );
+    assert_eq!(Cooperation::RangeMax.to_string(), "range-max");
+    assert_eq!(Cooperation::RangeMax.resolve(Some(0.3)), Some(0.3));
+    assert_eq!(Cooperation::RangeMax.resolve(None), None);
+    assert_eq!(Cooperation::Value(2.0).resolve(Some(0.3)), Some(2.0));
+    for bad in [r#"{"phi": "max"}"#, r#"{"phi_l": true}"#] {
+        let err = serde_json::from_str::<AllocationDecisionParams>(bad).expect_err(bad);
+        assert!(
+            err.to_string()
+                .contains("a finite number > 0 or \"range-max\""),
+            "{bad}: {err}"
+        );
+    }
+}
+
+#[test]
 fn unknown_fields_and_names_rejected() {
     for bad in [
         r#"{"lamda": 0.5}"#,
@@ -124,7 +158,7 @@ fn unknown_fields_and_names_rejected() {
 #[test]
 fn validation_names_the_key_and_the_allowed_range() {
     type Edit = fn(&mut AllocationDecisionParams);
-    let cases: [(Edit, &str, &str); 14] = [
+    let cases: [(Edit, &str, &str); 16] = [
         (|p| p.lambda = 0.0, "allocation.decision.lambda", "(0, 1]"),
         (|p| p.lambda = 1.5, "allocation.decision.lambda", "(0, 1]"),
         (
@@ -132,10 +166,24 @@ fn validation_names_the_key_and_the_allowed_range() {
             "allocation.decision.alpha",
             "(0, 1]",
         ),
-        (|p| p.phi = 0.0, "allocation.decision.phi", "> 0"),
         (
-            |p| p.phi_l = f64::INFINITY,
+            |p| p.phi = Cooperation::Value(0.0),
+            "allocation.decision.phi",
+            "> 0 or \"range-max\"",
+        ),
+        (
+            |p| p.phi_l = Cooperation::Value(f64::INFINITY),
             "allocation.decision.phi_l",
+            "> 0 or \"range-max\"",
+        ),
+        (
+            |p| p.phi_l = Cooperation::Value(f64::NAN),
+            "allocation.decision.phi_l",
+            "> 0 or \"range-max\"",
+        ),
+        (
+            |p| p.d.gain_phi = -1.0,
+            "allocation.decision.d.gain_phi",
             "> 0",
         ),
         (|p| p.rho = -1.0, "allocation.decision.rho", "> 0"),

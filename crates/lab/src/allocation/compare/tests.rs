@@ -104,11 +104,14 @@ fn the_share_at_the_optimum_counts_replicates_at_distance_zero() {
         optimum: target.optimum,
         envelope: target.envelope,
         curves_source: "built-in".into(),
+        cooperation: (Some(2.609_4), None),
         rows: vec![ConfigRow {
             strategy: "d".into(),
             topology: "full".into(),
             delivered: vec![80.0, 81.0, 79.0, 82.0],
             travels: vec![3.0; 4],
+            set_offs: vec![5.0, 4.0, 6.0, 5.0],
+            door_give_ups: vec![2.0, 1.0, 2.0, 2.0],
             // 1 of the last three periods one robot off: 0.47, not 0.
             distance: vec![
                 0.0,
@@ -131,7 +134,14 @@ fn the_share_at_the_optimum_counts_replicates_at_distance_zero() {
     assert_eq!(row[i], "0.5");
     let md = cmp.markdown();
     // distance mean (1.414 + 0.471) / 4 = 0.47, median (0 + 0.471) / 2 = 0.24
-    assert!(md.contains("| 0.47 / 0.24 | 50 % |"), "{md}");
+    assert!(
+        md.contains("| 3.0 (0.0) | 5.0 | 1.8 | 0.47 / 0.24 | 50 % |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("Cooperation: phi 2.609 (D's thesis rule), phi_l - (range-max without curves)"),
+        "{md}"
+    );
     assert!(
         // The built-in curves' (the calibrated world's) envelope best.
         md.contains(": 3-5-8, 15.59 on the measured curves (within one SE of the best)"),
