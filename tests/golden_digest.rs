@@ -323,6 +323,7 @@ const PINNED_ALLOCATION_LEARNING: &[&str] = &[
     "allocation.decision.give_up.draw=per-look",
     "allocation.decision.d.min_one=true",
     "allocation.decision.p.thresholds=properties",
+    "allocation.decision.d.gain_phi=1.0",
 ];
 
 /// One golden digest per learning strategy family: `allocation-small`, `regular:3`, seed 7,
@@ -348,8 +349,12 @@ fn the_allocation_strategies_golden_digests() {
 
 /// `allocation-small` with `sets` under strategy `name`, `regular:3`, seed 7, 4,000 steps:
 /// the same digest and outcome with 1 and 2 threads, and the digest `golden`.
-fn assert_strategy_golden(sets: &[String], name: &str, golden: u64) {
-    let sc = Scenario::load("allocation-small", sets).expect("built-in scenario");
+/// The reference curves are filled from the built-in ones where the keys read them
+/// (`estimator = "curve"`, phi or phi_l at `"range-max"`), as `forage-cli` does.
+fn assert_strategy_golden(sets: &[String], name: &str, golden: u64) -> forage::EpisodeResult {
+    let mut sc = Scenario::load("allocation-small", sets).expect("built-in scenario");
+    let curves = forage::lab_allocation::reference_curves().expect("built-in curves");
+    forage::lab_allocation::apply_reference(&mut sc, &curves).expect("reference curves");
     let spec: forage::StrategySpec = name.parse().expect("strategy");
     let mut cfg = EpisodeConfig::new(sc, spec, "constant-short", 7);
     cfg.steps = Some(4_000);
@@ -360,6 +365,7 @@ fn assert_strategy_golden(sets: &[String], name: &str, golden: u64) {
     assert_eq!(one[0].trace_digest, two[1].trace_digest, "{name}");
     assert_eq!(one[0].allocation(), two[0].allocation(), "{name}");
     assert_eq!(one[0].trace_digest, Some(golden), "{name} golden digest");
+    one.into_iter().next().expect("an episode")
 }
 
 /// D under the defaults since the gain-rule work: orders in flight counted
@@ -469,4 +475,52 @@ fn the_calibrated_allocation_world_golden_digests() {
         .chain(["allocation.decision.d.min_one=false".to_string()])
         .collect();
     assert_strategy_golden(&eq9, "d", GOLDEN_CALIBRATED_D_EQ9);
+}
+
+/// The defaults of issue 25 (MODEL.md §3.4 revised) on the calibrated world: Eq. 9 as read
+/// (`d.min_one = false`), phi and phi_l at the top of their range, 1/a off the built-in
+/// reference curves (2.609; a recalibration of those curves changes these digests, as it
+/// changes the defaults), the gain rule's phi 1, the per-look draw of Eq. 13, P's thresholds
+/// by their properties.
+const PINNED_ISSUE_25: &[&str] = &[
+    "allocation.decision.d.min_one=false",
+    "allocation.decision.phi=range-max",
+    "allocation.decision.phi_l=range-max",
+    "allocation.decision.d.gain_phi=1.0",
+    "allocation.decision.give_up.draw=per-look",
+    "allocation.decision.p.thresholds=properties",
+];
+
+/// One golden digest per learning strategy family under [`PINNED_ISSUE_25`]:
+/// `allocation-small`, `regular:3`, seed 7, 4,000 steps. D's is GOLDEN_CALIBRATED_D_EQ9's
+/// (phi 1): in these four periods the two phis give the same orders (the test checks that D
+/// read 2.609); SS and SS-TAM read phi_l 2.609 in place of 1.
+const GOLDEN_ISSUE_25: [(&str, u64); 4] = [
+    ("d", 11_369_486_708_083_728_292),
+    ("ss", 8_132_075_695_126_067_473),
+    ("ss-tam", 6_134_111_325_954_449_626),
+    ("p", 2_534_830_365_729_781_228),
+];
+
+#[test]
+fn the_allocation_strategies_golden_digests_under_eq_9_as_read() {
+    let key = |s: &str| s.split('=').next().unwrap_or_default().to_string();
+    let own: Vec<String> = PINNED_ISSUE_25.iter().map(|s| key(s)).collect();
+    let sets: Vec<String> = calibrated_keys()
+        .into_iter()
+        .filter(|s| !own.contains(&key(s)))
+        .chain(PINNED_ISSUE_25.iter().map(|s| s.to_string()))
+        .collect();
+    // phi = phi_l = 1/a off the built-in curves, as `optimum` prints it.
+    let curves = forage::lab_allocation::reference_curves().expect("built-in curves");
+    let keys = [20, 40, 80].map(forage::lab_allocation::CurveKey::Rate);
+    let phi = forage::lab_allocation::range_max(&curves, &keys, 16)
+        .expect("range-max")
+        .phi;
+    assert!((phi - 2.609).abs() < 5e-4, "phi {phi}");
+    for (name, golden) in GOLDEN_ISSUE_25 {
+        let res = assert_strategy_golden(&sets, name, golden);
+        let al = res.allocation().expect("allocation");
+        assert_eq!((al.phi, al.phi_l), (Some(phi), Some(phi)), "{name}");
+    }
 }
