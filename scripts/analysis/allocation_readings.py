@@ -3,7 +3,7 @@
 alone, and the two bounds (issue 25; docs/allocation.md, "Readings of Eq. 9-13").
 
 Runs `forage-cli sweep` on allocation-small and allocation-large (30 replicates, the learned
-estimator, the sweep seed 2026):
+estimator, the comparison's default seed 1):
 
 - `defaults`: the 21 configurations (7 strategies x full, regular:3, ring);
 - each reading alone, on the strategies that read it: `d.min_one = true` and `phi = 1` (D),
