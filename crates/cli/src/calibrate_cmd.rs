@@ -23,10 +23,10 @@ pub struct CalibrateArgs {
     #[arg(long, default_value_t = 0)]
     jobs: usize,
     /// Base seed.
-    #[arg(long, default_value_t = 2026)]
+    #[arg(long, default_value_t = forage_lab::sweep::DEFAULT_SEED)]
     seed: u64,
     /// Team sizes of the per-robot scaling table (partition-sweep only).
-    #[arg(long, value_delimiter = ',', default_value = "14,20,24,30")]
+    #[arg(long, value_delimiter = ',', default_values_t = forage_lab::calibrate::SCALING_ROBOTS)]
     scaling: Vec<u32>,
     /// Skip the scaling table.
     #[arg(long)]

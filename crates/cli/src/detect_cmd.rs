@@ -39,7 +39,7 @@ pub struct DetectArgs {
     #[arg(long, default_value_t = 0)]
     jobs: usize,
     /// Base seed.
-    #[arg(long, default_value_t = 2026)]
+    #[arg(long, default_value_t = forage_lab::sweep::DEFAULT_SEED)]
     seed: u64,
     /// Override a scenario value, e.g. --set gama.beta=0.3 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]

@@ -1,7 +1,6 @@
 //! forage-cli: the command-line front end over forage-core and forage-lab (run, calibrate,
 //! detect, sweep, borda, merge, bench, curves, optimum).
 
-mod allocation_sweep;
 mod bench_cmd;
 mod calibrate_cmd;
 mod curves_cmd;

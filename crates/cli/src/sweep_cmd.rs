@@ -1,8 +1,8 @@
 //! `forage-cli sweep` (the thesis's topology sweep with the Borda ranking, MODEL.md §4),
 //! `forage-cli borda` (the ranking recomputed from an `episodes.csv`) and `forage-cli merge`
 //! (shard outputs joined into one sweep): flags to a `GridSpec`, progress lines and the
-//! printed report. The sweep folder itself is `forage_lab::sweep_folder`; an allocation
-//! scenario or folder goes to `allocation_sweep`.
+//! printed report. Which sweep runs, its defaults and its checks are forage-lab's
+//! (`forage_lab::sweep::sweep`, one call); this file parses and prints.
 
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -10,42 +10,37 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use forage_core::BUILTIN_CHALLENGES;
 use forage_lab::borda_files::borda_of_file;
-use forage_lab::journal::{Ranking, ResumeRequest};
-use forage_lab::sweep::{GridSpec, parse_dimension};
-use forage_lab::sweep_folder::{
-    Progress, Sample, Shard, SweepFolder, default_dir, merge, parse_shard as parse_shard_text,
-    provenance,
+use forage_lab::sweep::{
+    OpenSweep, SweepDone, SweepRequest, SweepTarget, default_help, merge_any, parse_dimension,
 };
+use forage_lab::sweep_folder::{Progress, Sample, Shard, parse_shard as parse_shard_text};
+
+/// `TEXT [default: ...]`, the defaults from forage-lab (the CLI holds none of its own).
+fn with_default(text: &str, field: &str) -> String {
+    format!("{text} [default: {}]", default_help(field))
+}
 
 /// Arguments of `sweep`.
 #[derive(Args, Debug)]
 #[command(allow_negative_numbers = true)]
 pub struct SweepArgs {
-    /// Challenge(s): a name, a comma list, or `all` [default: reoccurring].
-    #[arg(long)]
+    #[arg(long, help = with_default("Challenge(s): a name, a comma list, or `all`", "challenges"))]
     challenge: Option<String>,
-    /// Scenario [default: partition-sweep].
-    #[arg(long)]
+    #[arg(long, help = with_default("Scenario", "scenario"))]
     scenario: Option<String>,
-    /// Strategies [default: greedy,m-agu,m-2011].
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', help = with_default("Strategies", "strategies"))]
     strategies: Option<Vec<String>>,
-    /// Communication structures [default: none,ring,small-world,full,gama].
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', help = with_default("Communication structures", "topologies"))]
     topologies: Option<Vec<String>>,
-    /// Team sizes [default: 10,14,20,24,30].
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', help = with_default("Team sizes", "robots"))]
     robots: Option<Vec<u32>>,
-    /// Replicates per cell [default: 20].
-    #[arg(long)]
+    #[arg(long, help = with_default("Replicates per cell", "reps"))]
     reps: Option<u64>,
     /// Episode length [default: the scenario's].
     #[arg(long)]
     steps: Option<u64>,
-    /// Sweep seed [default: 2026].
-    #[arg(long)]
+    #[arg(long, help = with_default("Sweep seed", "seed"))]
     seed: Option<u64>,
     /// An extra dimension KEY=V1,V2,... over any scenario key (repeatable).
     #[arg(long = "grid", value_name = "KEY=V1,V2")]
@@ -70,8 +65,7 @@ pub struct SweepArgs {
     /// the shard folders.
     #[arg(long)]
     shard: Option<String>,
-    /// Bootstrap resamples for the winners' stability [default: 1000; a resume uses the recorded value].
-    #[arg(long)]
+    #[arg(long, help = with_default("Bootstrap resamples for the winners' stability (a resume uses the recorded value)", "bootstrap"))]
     bootstrap: Option<usize>,
     /// Borda points by rank, e.g. 4,3,2,0,0 [default: 4/3/2/0/0 for five structures, 3/2/1/0 for four; a resume uses the recorded ones].
     #[arg(long, value_delimiter = ',')]
@@ -147,83 +141,37 @@ fn parse_shard(s: &str) -> anyhow::Result<Shard> {
     parse_shard_text(s).map_err(|m| anyhow::anyhow!("--shard {m}"))
 }
 
-fn spec_from_flags(a: &SweepArgs) -> anyhow::Result<GridSpec> {
-    let challenge = a.challenge.clone().unwrap_or_else(|| "reoccurring".into());
-    let challenges = if challenge == "all" {
-        BUILTIN_CHALLENGES
-            .iter()
-            .map(|s| (*s).to_string())
-            .collect()
-    } else {
-        challenge.split(',').map(|s| s.trim().to_string()).collect()
-    };
-    let strings = |v: &[&str]| v.iter().map(|s| (*s).to_string()).collect::<Vec<_>>();
-    Ok(GridSpec {
-        scenario: a
-            .scenario
-            .clone()
-            .unwrap_or_else(|| "partition-sweep".into()),
-        set: a.set.clone(),
-        strategies: a
-            .strategies
-            .clone()
-            .unwrap_or_else(|| strings(&["greedy", "m-agu", "m-2011"])),
-        topologies: a
-            .topologies
-            .clone()
-            .unwrap_or_else(|| strings(&["none", "ring", "small-world", "full", "gama"])),
-        robots: a.robots.clone().unwrap_or_else(|| vec![10, 14, 20, 24, 30]),
-        challenges,
-        reps: a.reps.unwrap_or(20),
+/// The sweep the flags ask for, in forage-lab's words: a flag not given is `None` (the
+/// sweep's default, or on a resume the folder's value).
+fn request_of(a: &SweepArgs) -> anyhow::Result<SweepRequest> {
+    Ok(SweepRequest {
+        scenario: a.scenario.clone(),
+        set: (!a.set.is_empty()).then(|| a.set.clone()),
+        challenges: a
+            .challenge
+            .as_ref()
+            .map(|c| c.split(',').map(|s| s.trim().to_string()).collect()),
+        strategies: a.strategies.clone(),
+        topologies: a.topologies.clone(),
+        robots: a.robots.clone(),
+        reps: a.reps,
         steps: a.steps,
-        seed: a.seed.unwrap_or(2026),
-        grid: parse_grid(&a.grid)?,
-        baselines: a.baselines,
+        seed: a.seed,
+        grid: if a.grid.is_empty() {
+            None
+        } else {
+            Some(parse_grid(&a.grid)?)
+        },
+        baselines: a.baselines.then_some(true),
+        bootstrap: a.bootstrap,
+        points: a.points.clone(),
+        curves: a.curves.clone(),
         plugins: forage_lab::Plugins::new(),
-        scenario_text: None,
     })
 }
 
-/// With `--resume`, every grid flag given must agree with the saved grid: `given` lists
-/// (grid field, flag, whether it was given), `differ` the fields that differ.
-pub(crate) fn refuse_disagreeing(
-    given: &[(&str, &str, bool)],
-    differ: &[&str],
-) -> anyhow::Result<()> {
-    let bad: Vec<&str> = given
-        .iter()
-        .filter(|(field, _, given)| *given && differ.contains(field))
-        .map(|(_, flag, _)| *flag)
-        .collect();
-    if !bad.is_empty() {
-        anyhow::bail!(
-            "--resume: {} differ(s) from the grid saved in grid.json; give none of them, or the same values",
-            bad.join(", ")
-        );
-    }
-    Ok(())
-}
-
-/// With `--resume`, every grid flag given must agree with the saved grid.
-fn check_agrees(a: &SweepArgs, saved: &GridSpec) -> anyhow::Result<()> {
-    let given = [
-        ("challenges", "--challenge", a.challenge.is_some()),
-        ("scenario", "--scenario", a.scenario.is_some()),
-        ("strategies", "--strategies", a.strategies.is_some()),
-        ("topologies", "--topologies", a.topologies.is_some()),
-        ("robots", "--robots", a.robots.is_some()),
-        ("reps", "--reps", a.reps.is_some()),
-        ("steps", "--steps", a.steps.is_some()),
-        ("seed", "--seed", a.seed.is_some()),
-        ("grid", "--grid", !a.grid.is_empty()),
-        ("set", "--set", !a.set.is_empty()),
-        ("baselines", "--baselines", a.baselines),
-    ];
-    refuse_disagreeing(&given, &spec_from_flags(a)?.differing_fields(saved))
-}
-
 /// The progress lines of a sweep's run (none when `quiet`), timed from `start`.
-pub(crate) fn print_progress(quiet: bool, start: Instant) -> impl Fn(Progress) + Sync {
+fn print_progress(quiet: bool, start: Instant) -> impl Fn(Progress) + Sync {
     let terminal = std::io::stderr().is_terminal();
     move |p| {
         // A dropped row is a warning, not progress: --quiet does not hide it.
@@ -305,11 +253,7 @@ fn verify(a: &SweepArgs, dir: &std::path::Path) -> anyhow::Result<()> {
             ),
         },
     };
-    let v = if crate::allocation_sweep::holds_allocation(dir) {
-        forage_lab::allocation::AllocationFolder::open(dir, None)?.verify(sample, a.jobs)?
-    } else {
-        SweepFolder::open(dir, None)?.verify(sample, a.jobs)?
-    };
+    let v = OpenSweep::open(dir, None)?.verify(sample, a.jobs)?;
     let report = v.render();
     crate::output::emit(&report)?;
     if v.ok() {
@@ -325,120 +269,76 @@ fn verify(a: &SweepArgs, dir: &std::path::Path) -> anyhow::Result<()> {
     }
 }
 
-/// Runs `sweep`.
+/// Runs `sweep`: the flags to a request, forage-lab's sweep, the report printed.
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
-    forage_lab::limits::check_jobs(a.jobs)?;
     if let Some(dir) = a.verify.clone() {
+        forage_lab::limits::check_jobs(a.jobs)?;
         return verify(&a, &dir);
     }
     if a.sample.is_some() {
         anyhow::bail!("--sample: goes with --verify DIR only");
     }
-    let allocation = match (&a.resume, a.scenario.as_deref()) {
-        (Some(dir), _) => crate::allocation_sweep::holds_allocation(dir),
-        (None, Some(name)) => crate::allocation_sweep::is_allocation(name, &a.set),
-        (None, None) => false,
+    let req = request_of(&a)?;
+    let target = SweepTarget {
+        out: a.out.clone(),
+        resume: a.resume.clone(),
+        shard: a.shard.as_deref().map(parse_shard).transpose()?,
+        command: std::env::args().collect::<Vec<_>>().join(" "),
     };
-    if allocation {
-        let unsupported = [
-            ("--grid", !a.grid.is_empty()),
-            ("--baselines", a.baselines),
-            ("--robots", a.robots.is_some()),
-            ("--challenge", a.challenge.is_some()),
-            ("--bootstrap", a.bootstrap.is_some()),
-            ("--points", a.points.is_some()),
-        ];
-        if let Some((flag, _)) = unsupported.iter().find(|(_, on)| *on) {
-            anyhow::bail!(
-                "{flag}: not available for an allocation sweep; allowed: --strategies, --topologies, --reps, --steps, --seed, --set, --jobs, --out, --resume, --shard, --curves, --quiet"
-            );
-        }
-        return crate::allocation_sweep::run(crate::allocation_sweep::AllocationSweep {
-            scenario: a.scenario.clone(),
-            set: a.set.clone(),
-            strategies: a.strategies.clone(),
-            topologies: a.topologies.clone(),
-            reps: a.reps,
-            seed: a.seed,
-            steps: a.steps,
-            jobs: a.jobs,
-            out: a.out.clone(),
-            resume: a.resume.clone(),
-            shard: a.shard.as_deref().map(parse_shard).transpose()?,
-            curves: a.curves.clone(),
-            quiet: a.quiet,
-        });
-    }
-    if a.curves.is_some() {
-        anyhow::bail!(
-            "--curves: has no effect on a task-partitioning sweep; it is for allocation scenarios (--scenario allocation-small, allocation-large)"
-        );
-    }
-    if let Some(b) = a.bootstrap {
-        forage_lab::limits::check_bootstrap(b)?;
-    }
-    forage_lab::limits::check_points(a.points.as_deref())?;
-    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
-    let folder = match &a.resume {
-        Some(dir) => {
-            let folder = SweepFolder::open(dir, shard)?;
-            folder.check_resume(&ResumeRequest {
-                shard,
-                out: a.out.as_deref(),
-                bootstrap: a.bootstrap,
-                points: a.points.as_deref(),
-                curves: None,
-            })?;
-            check_agrees(&a, folder.spec())?;
-            folder
-        }
-        None => {
-            let spec = spec_from_flags(&a)?;
-            let dir = a.out.clone().unwrap_or_else(default_dir);
-            let command: Vec<String> = std::env::args().collect();
-            let ranking = Ranking {
-                bootstrap: a.bootstrap.unwrap_or(Ranking::default().bootstrap),
-                points: a.points.clone(),
-            };
-            SweepFolder::create_with(
-                &dir,
-                spec,
-                shard,
-                ranking,
-                &command.join(" "),
-                &provenance(),
-            )?
-        }
-    };
-    let start = Instant::now();
-    let was_finished = folder.is_finished();
-    let ran = folder.run(a.jobs, print_progress(a.quiet, start))?;
-    let wall = start.elapsed().as_secs_f64();
-    let mut msg = folder.rank_recorded()?;
-    if was_finished {
-        let _ = writeln!(
-            msg,
-            "the sweep was already finished: nothing to run; its rows were checked and ranked again; results in {}",
-            folder.dir().display()
-        );
-    } else {
-        let _ = writeln!(
-            msg,
-            "{ran} episodes run in {wall:.1} s ({:.2} episodes/s); results in {}",
-            ran as f64 / wall.max(1e-9),
-            folder.dir().display()
-        );
-    }
-    let effects = folder.dir().join("grid_effects.md");
-    if effects.exists() {
-        let _ = writeln!(
-            msg,
-            "what the --grid dimensions change (paired t-tests): {}",
-            effects.display()
-        );
-    }
-    crate::output::emit(&msg)?;
+    let done = forage_lab::sweep::sweep(
+        &req,
+        &target,
+        a.jobs,
+        print_progress(a.quiet, Instant::now()),
+    )?;
+    crate::output::emit(&closing_text(&done))?;
     Ok(())
+}
+
+/// What a finished `sweep` prints: the report, then what ran and where the results are.
+fn closing_text(done: &SweepDone) -> String {
+    let dir = done.folder.dir().display();
+    let (ran, wall) = (done.ran, done.wall_s);
+    let mut msg = done.report.clone().unwrap_or_default();
+    match &done.folder {
+        OpenSweep::Allocation(f) => match f.shard() {
+            Some((k, n)) => {
+                let _ = writeln!(
+                    msg,
+                    "{ran} episodes run in {wall:.1} s; shard {k}/{n} of the sweep in {dir} (merge the shards to report)"
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    msg,
+                    "\n{ran} episodes run in {wall:.1} s; results in {dir} (allocation.md, allocation.csv)"
+                );
+            }
+        },
+        OpenSweep::Partition(_) => {
+            if done.was_finished {
+                let _ = writeln!(
+                    msg,
+                    "the sweep was already finished: nothing to run; its rows were checked and ranked again; results in {dir}"
+                );
+            } else {
+                let _ = writeln!(
+                    msg,
+                    "{ran} episodes run in {wall:.1} s ({:.2} episodes/s); results in {dir}",
+                    ran as f64 / wall.max(1e-9)
+                );
+            }
+            let effects = done.folder.dir().join("grid_effects.md");
+            if effects.exists() {
+                let _ = writeln!(
+                    msg,
+                    "what the --grid dimensions change (paired t-tests): {}",
+                    effects.display()
+                );
+            }
+        }
+    }
+    msg
 }
 
 /// Runs `borda`.
@@ -450,15 +350,7 @@ pub fn run_borda(a: BordaArgs) -> anyhow::Result<()> {
 
 /// Runs `merge`.
 pub fn run_merge(a: MergeArgs) -> anyhow::Result<()> {
-    let allocation = a
-        .dirs
-        .first()
-        .is_some_and(|d| crate::allocation_sweep::holds_allocation(d));
-    let msg = if allocation {
-        forage_lab::allocation::merge_allocation(&a.dirs, &a.out)?
-    } else {
-        merge(&a.dirs, &a.out, a.bootstrap, a.points.as_deref())?
-    };
+    let msg = merge_any(&a.dirs, &a.out, a.bootstrap, a.points.as_deref())?;
     crate::output::emit(&msg)?;
     Ok(())
 }

@@ -69,6 +69,9 @@ pub struct CalReport {
     pub references: Vec<(String, f64)>,
 }
 
+/// The team sizes of the per-robot scaling table (partition-sweep) when none are given.
+pub const SCALING_ROBOTS: [u32; 4] = [14, 20, 24, 30];
+
 /// Options of a calibration run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CalOptions {

@@ -25,6 +25,13 @@ use forage_core::rng::{derive, label_hash};
 use forage_core::scenario::Scenario;
 use forage_core::{Origin, OverrideKind, Refusal};
 
+mod plan;
+
+pub use plan::{
+    DEFAULT_SCENARIO, DEFAULT_SEED, OpenSweep, SweepDone, SweepPlan, SweepRequest, SweepTarget,
+    default_help, merge_any, sweep,
+};
+
 /// The grid of a sweep, as saved in its folder (`grid.json`) so that `--resume`, shards and
 /// `merge` know exactly what the sweep is.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

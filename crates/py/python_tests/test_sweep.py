@@ -147,3 +147,28 @@ def test_verify_checks_every_digest_and_names_an_edited_row(tmp_path):
     with pytest.raises(forage.ForageError) as e:
         forage.verify(str(out), sample=-1)
     assert e.value.key == "sample"
+
+
+def test_the_default_seed_and_grid_are_the_clis(cli, tmp_path):
+    # forage-lab holds the defaults: a sweep given no seed is the CLI's given none (2026).
+    grid = {k: v for k, v in SMALL.items() if k != "seed"}
+    args = cli_args(SMALL)
+    i = args.index("--seed")
+    del args[i:i + 2]
+    run_cli(cli, "sweep", *args, "--out", str(tmp_path / "cli"), "--quiet", "--bootstrap", "50")
+    forage.sweep(**grid, out=str(tmp_path / "py"), bootstrap=50)
+    for f in ("episodes.csv", "borda.csv", "borda.md", "grid.json"):
+        assert read(tmp_path / "py" / f) == read(tmp_path / "cli" / f), f
+    d = forage.sweep_defaults()
+    assert d["kind"] == "partition" and d["grid"]["seed"] == 2026 and d["bootstrap"] == 1000
+    assert d["grid"]["strategies"] == ["greedy", "m-agu", "m-2011"]
+    a = forage.sweep_defaults("allocation-small")
+    assert a["kind"] == "allocation" and a["grid"]["seed"] == 1 and a["grid"]["reps"] == 30
+    # What a sweep does not take is forage-lab's refusal, named by the keyword.
+    with pytest.raises(forage.ForageError) as e:
+        forage.sweep(scenario="allocation-small", robots=[4], out=str(tmp_path / "r"))
+    assert e.value.key == "robots" and "allocation sweep" in str(e.value)
+    assert not (tmp_path / "r").exists()
+    with pytest.raises(forage.ForageError) as e:
+        forage.sweep(**grid, curves="c.csv", out=str(tmp_path / "c"))
+    assert e.value.key == "curves"

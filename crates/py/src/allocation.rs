@@ -1,106 +1,29 @@
-//! The task-allocation comparison from Python (`forage.sweep(scenario="allocation-small")`):
-//! forage-lab's `AllocationFolder` (the sweep folder `forage-cli sweep` writes, created or
-//! resumed), one row per episode, the optimum it measured to.
+//! The task-allocation comparison from Python (`forage.sweep(scenario="allocation-small")`,
+//! run by `sweep.rs`'s `sweep_run`): its report, one row per episode, the optimum it measured
+//! to; the curves.
 
 use std::path::PathBuf;
 
 use forage_lab::allocation::{AllocationFolder, ComparePlan};
-use forage_lab::journal::ResumeRequest;
-use forage_lab::sweep_folder::provenance;
 use forage_lab::sweep_grid::SweepGrid;
 use pyo3::prelude::*;
 use serde_json::json;
 
-use crate::errors::{Ctx, forage_error, lab_error};
+use crate::errors::{Ctx, lab_error};
 use crate::json::from_json;
 
-/// Runs the comparison in the sweep folder `out` (created from the plan, or with `resume`
-/// continued; the grid keywords given, the others `None`, must then agree with the folder's);
-/// returns {optimum, near, envelope_optimum, curves, ran, markdown, scenario_set, steps, rows:
-/// [{strategy, topology, rep, seed, delivered, travels, distance, settling, messages}]}.
-#[pyfunction]
-#[pyo3(signature = (scenario, set, strategies, topologies, reps, seed, steps, jobs, curves, out, resume, command))]
-#[expect(
-    clippy::too_many_arguments,
-    reason = "mirrors the keyword arguments of forage.sweep"
-)]
-pub fn allocation_sweep<'py>(
+/// The finished comparison in `folder` (`ran` episodes run now), reported: {kind:
+/// "allocation", optimum, near, envelope_optimum, curves, ran, markdown, scenario_name, set,
+/// steps, rows: [{strategy, topology, rep, seed, delivered, travels, set_offs, door_give_ups,
+/// distance, settling, messages}]}.
+pub fn allocation_result<'py>(
     py: Python<'py>,
-    scenario: Option<String>,
-    set: Option<Vec<String>>,
-    strategies: Option<Vec<String>>,
-    topologies: Option<Vec<String>>,
-    reps: Option<u64>,
-    seed: Option<u64>,
-    steps: Option<u64>,
-    jobs: usize,
-    curves: Option<PathBuf>,
-    out: PathBuf,
-    resume: bool,
-    command: &str,
+    folder: &AllocationFolder,
+    ran: usize,
+    ctx: Ctx<'_>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let set_given = set.is_some();
-    let set = set.unwrap_or_default();
-    let ctx = Ctx::set(&set);
-    forage_lab::limits::check_jobs(jobs).map_err(|e| lab_error(py, &e, ctx, "jobs"))?;
-    // The curves file is read here first so that its errors name `curves` (not `out`).
-    if let Some(p) = &curves {
-        forage_lab::allocation::read_curves(p).map_err(|e| lab_error(py, &e, ctx, "curves"))?;
-    }
-    let thesis = ComparePlan::thesis(scenario.as_deref().unwrap_or_default());
-    let mine = ComparePlan {
-        set: set.clone(),
-        strategies: strategies.clone().unwrap_or(thesis.strategies.clone()),
-        topologies: topologies.clone().unwrap_or(thesis.topologies.clone()),
-        reps: reps.unwrap_or(thesis.reps),
-        seed: seed.unwrap_or(thesis.seed),
-        steps,
-        curves: curves.clone(),
-        ..thesis
-    };
-    let folder = if resume {
-        let f = AllocationFolder::open(&out, None).map_err(|e| lab_error(py, &e, ctx, "out"))?;
-        f.check_resume(&ResumeRequest {
-            curves: curves.as_deref(),
-            ..ResumeRequest::default()
-        })
-        .map_err(|e| lab_error(py, &e, ctx, "out"))?;
-        let given = [
-            ("scenario", scenario.is_some()),
-            ("set", set_given),
-            ("strategies", strategies.is_some()),
-            ("topologies", topologies.is_some()),
-            ("reps", reps.is_some()),
-            ("seed", seed.is_some()),
-            ("steps", steps.is_some()),
-        ];
-        let saved = f.spec();
-        let mine = ComparePlan {
-            scenario: scenario.unwrap_or_else(|| saved.scenario.clone()),
-            ..mine
-        };
-        let differ = mine.differing_fields(saved);
-        if let Some((k, _)) = given.iter().find(|(k, g)| *g && differ.contains(k)) {
-            return Err(forage_error(
-                py,
-                &format!(
-                    "{k}: differs from the grid saved in {}/grid.json; give none of the grid keywords, or the same values",
-                    out.display()
-                ),
-                k,
-                Vec::new(),
-            ));
-        }
-        f
-    } else {
-        AllocationFolder::create(&out, mine, None, command, &provenance())
-            .map_err(|e| lab_error(py, &e, ctx, "out"))?
-    };
-    let (ran, cmp) = py
-        .detach(|| {
-            let ran = folder.run(jobs, |_| {})?;
-            folder.report().map(|c| (ran, c))
-        })
+    let cmp = py
+        .detach(|| folder.report())
         .map_err(|e| lab_error(py, &e, ctx, "out"))?;
     let seeds: std::collections::BTreeMap<(String, String, u64), u64> = folder
         .spec()
@@ -132,6 +55,7 @@ pub fn allocation_sweep<'py>(
     from_json(
         py,
         &json!({
+            "kind": "allocation",
             "scenario": cmp.scenario,
             "robots": cmp.robots,
             "rates": cmp.rates,

@@ -18,7 +18,7 @@ use pyo3::prelude::*;
 #[pymodule]
 mod _native {
     #[pymodule_export]
-    use crate::allocation::{allocation_sweep, curves_table, is_allocation_folder};
+    use crate::allocation::{curves_table, is_allocation_folder};
     #[pymodule_export]
     use crate::decision::{
         adaptive_give_up_probability, decision_defaults, eq20_m, give_up_probability, learn,
@@ -30,8 +30,8 @@ mod _native {
     use crate::names::{challenges, scenario_keys, scenarios, strategies, topologies};
     #[pymodule_export]
     use crate::sweep::{
-        borda_standings, check_jobs, folder_cells, grid_of, run_cell, schedule_of, sweep_run,
-        sweep_verify,
+        borda_standings, check_jobs, folder_cells, grid_of, run_cell, schedule_of, sweep_defaults,
+        sweep_run, sweep_verify,
     };
     use pyo3::prelude::*;
 

@@ -9,9 +9,8 @@ use std::sync::Mutex;
 
 use forage_lab::SweepFolder;
 use forage_lab::borda::{Entry, borda};
-use forage_lab::journal::{Ranking, ResumeRequest};
-use forage_lab::sweep::{GridSpec, SweepKey};
-use forage_lab::sweep_folder::{FinishedRow, Progress, provenance};
+use forage_lab::sweep::{GridSpec, OpenSweep, SweepKey, SweepPlan, SweepRequest, SweepTarget};
+use forage_lab::sweep_folder::{FinishedRow, Progress};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{Value, json};
@@ -161,19 +160,72 @@ pub fn schedule_of(
         .map_err(|e| core_error(py, &e, Ctx::set(&set)))
 }
 
-/// Runs a sweep into the folder `out` (created from `spec`, or resumed), in-process on
-/// `jobs` threads or through `executor`, then ranks it as `forage-cli sweep` does. Returns
-/// the episodes run, the Borda Markdown and, with `timeseries_every`, the time series of the
-/// episodes run.
+/// The request of `forage.sweep`'s keywords (each `None` when not given), in forage-lab's
+/// words: which sweep, its defaults and its checks are forage-lab's.
+fn request_from(d: &Bound<'_, PyDict>) -> PyResult<SweepRequest> {
+    macro_rules! get {
+        ($k:expr) => {
+            match d.get_item($k)? {
+                Some(v) if !v.is_none() => Some(v.extract()?),
+                _ => None,
+            }
+        };
+    }
+    Ok(SweepRequest {
+        scenario: get!("scenario"),
+        set: get!("set"),
+        challenges: get!("challenges"),
+        strategies: get!("strategies"),
+        topologies: get!("topologies"),
+        robots: get!("robots"),
+        reps: get!("reps"),
+        steps: get!("steps"),
+        seed: get!("seed"),
+        grid: get!("grid"),
+        baselines: get!("baselines"),
+        bootstrap: get!("bootstrap"),
+        points: get!("points"),
+        curves: get!("curves"),
+        plugins: forage_lab::Plugins::new(),
+    })
+}
+
+/// The defaults of `forage.sweep` for `scenario` (None: the default one): the grid forage-lab
+/// makes of a request that gives nothing else, and which sweep it is.
 #[pyfunction]
-#[pyo3(signature = (spec, out, resume, jobs, executor, timeseries_every, progress, command, bootstrap, points))]
+#[pyo3(signature = (scenario = None))]
+pub fn sweep_defaults<'py>(
+    py: Python<'py>,
+    scenario: Option<String>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let req = SweepRequest {
+        scenario,
+        ..SweepRequest::default()
+    };
+    let plan =
+        SweepPlan::for_request(&req).map_err(|e| lab_error(py, &e, Ctx::default(), "scenario"))?;
+    let v = match plan {
+        SweepPlan::Partition(grid, ranking) => json!({
+            "kind": "partition", "grid": grid, "bootstrap": ranking.bootstrap,
+        }),
+        SweepPlan::Allocation(plan) => json!({ "kind": "allocation", "grid": plan }),
+    };
+    from_json(py, &v)
+}
+
+/// Runs a sweep into the folder `out` (created from `request`, or with `resume` continued),
+/// in-process on `jobs` threads or (a topology sweep) through `executor`, then reports it as
+/// `forage-cli sweep` does. Returns {kind: "partition", ran, borda_md, timeseries (with
+/// `timeseries_every`)} or the comparison ([`allocation_result`]).
+#[pyfunction]
+#[pyo3(signature = (request, out, resume, jobs, executor, timeseries_every, progress, command))]
 #[expect(
     clippy::too_many_arguments,
     reason = "mirrors the keyword arguments of forage.sweep"
 )]
 pub fn sweep_run<'py>(
     py: Python<'py>,
-    spec: Option<Bound<'py, PyAny>>,
+    request: &Bound<'py, PyDict>,
     out: PathBuf,
     resume: bool,
     jobs: usize,
@@ -181,39 +233,68 @@ pub fn sweep_run<'py>(
     timeseries_every: Option<u64>,
     progress: bool,
     command: &str,
-    bootstrap: Option<usize>,
-    points: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let folder = if resume {
-        let f =
-            SweepFolder::open(&out, None).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
-        f.check_resume(&ResumeRequest {
-            bootstrap,
-            points: points.as_deref(),
-            ..ResumeRequest::default()
-        })
-        .map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
-        f
-    } else {
-        let spec = spec.ok_or_else(|| forage_error(py, "spec: missing", "spec", Vec::new()))?;
-        let spec: GridSpec = serde_json::from_value(to_json(&spec)?)
-            .map_err(|e| forage_error(py, &format!("grid: {e}"), "grid", Vec::new()))?;
-        let (checked, keys) = (spec.clone(), grid_keys(&spec));
-        let ranking = Ranking {
-            bootstrap: bootstrap.unwrap_or(Ranking::default().bootstrap),
-            points: points.clone(),
-        };
-        SweepFolder::create_with(&out, spec, None, ranking, command, &provenance())
-            .map_err(|e| lab_error(py, &e, sweep_ctx(&checked, &keys), "out"))?
+    let req = request_from(request)?;
+    let set = req.set.clone().unwrap_or_default();
+    let keys: Vec<String> = req.grid.iter().flatten().map(|(k, _)| k.clone()).collect();
+    let ctx = Ctx {
+        set: &set,
+        grid: &keys,
+        sweep: true,
     };
-    let spec = folder.spec().clone();
-    let keys = grid_keys(&spec);
-    let ctx = sweep_ctx(&spec, &keys);
+    // The curves file is read first so that its errors name `curves` (not `out`).
+    if let Some(p) = &req.curves {
+        forage_lab::allocation::read_curves(p).map_err(|e| lab_error(py, &e, ctx, "curves"))?;
+    }
+    let target = SweepTarget {
+        out: (!resume).then(|| out.clone()),
+        resume: resume.then(|| out.clone()),
+        shard: None,
+        command: command.to_string(),
+    };
     let show = |p: Progress| {
         if let (true, Progress::Episode { n, total }) = (progress, p) {
             report_progress(n, total, "episodes");
         }
     };
+    match OpenSweep::prepare(&req, &target).map_err(|e| lab_error(py, &e, ctx, "out"))? {
+        OpenSweep::Allocation(folder) => {
+            for (k, given) in [
+                ("executor", executor.is_some()),
+                ("timeseries_every", timeseries_every.is_some()),
+            ] {
+                if given {
+                    return Err(forage_error(
+                        py,
+                        &format!("{k}: not available for an allocation sweep"),
+                        k,
+                        Vec::new(),
+                    ));
+                }
+            }
+            let ran = py
+                .detach(|| folder.run(jobs, show))
+                .map_err(|e| lab_error(py, &e, ctx, "out"))?;
+            crate::allocation::allocation_result(py, &folder, ran, ctx)
+        }
+        OpenSweep::Partition(folder) => {
+            partition_run(py, &folder, jobs, executor, timeseries_every, &show)
+        }
+    }
+}
+
+/// Runs the topology sweep's missing episodes in-process or through `executor`, then ranks it.
+fn partition_run<'py>(
+    py: Python<'py>,
+    folder: &SweepFolder,
+    jobs: usize,
+    executor: Option<Bound<'py, PyAny>>,
+    timeseries_every: Option<u64>,
+    show: &(dyn Fn(Progress) + Sync),
+) -> PyResult<Bound<'py, PyAny>> {
+    let spec = folder.spec().clone();
+    let keys = grid_keys(&spec);
+    let ctx = sweep_ctx(&spec, &keys);
     let series: Mutex<Vec<Value>> = Mutex::new(Vec::new());
     let ran = match &executor {
         None => py.detach(|| {
@@ -257,7 +338,10 @@ pub fn sweep_run<'py>(
         .rank_recorded()
         .map_err(|e| lab_error(py, &e, ctx, "out"))?;
     let ts = timeseries_every.map(|_| series.into_inner().map(Value::Array).unwrap_or(Value::Null));
-    from_json(py, &json!({ "ran": ran, "borda_md": md, "timeseries": ts }))
+    from_json(
+        py,
+        &json!({ "kind": "partition", "ran": ran, "borda_md": md, "timeseries": ts }),
+    )
 }
 
 fn grid_keys(spec: &GridSpec) -> Vec<String> {
@@ -374,13 +458,7 @@ pub fn sweep_verify<'py>(
         forage_lab::sweep_folder::Sample::Some,
     );
     let v = py
-        .detach(|| {
-            if forage_lab::sweep_folder::holds::<forage_lab::allocation::ComparePlan>(&out) {
-                forage_lab::allocation::AllocationFolder::open(&out, None)?.verify(sample, jobs)
-            } else {
-                SweepFolder::open(&out, None)?.verify(sample, jobs)
-            }
-        })
+        .detach(|| OpenSweep::open(&out, None)?.verify(sample, jobs))
         .map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
     let problems: Vec<Value> = v
         .problems

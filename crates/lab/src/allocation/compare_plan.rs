@@ -112,26 +112,6 @@ impl ComparePlan {
 }
 
 impl ComparePlan {
-    /// The thesis's comparison of `scenario`: d, ss, ss-s, ss-tam, ss-tam-s, p and p-s over
-    /// full, regular:3 and ring, 30 replicates, seed 1, the built-in reference curves.
-    pub fn thesis(scenario: &str) -> ComparePlan {
-        ComparePlan {
-            scenario: scenario.to_string(),
-            set: Vec::new(),
-            strategies: ["d", "ss", "ss-s", "ss-tam", "ss-tam-s", "p", "p-s"]
-                .map(String::from)
-                .to_vec(),
-            topologies: ["full", "regular:3", "ring"].map(String::from).to_vec(),
-            reps: 30,
-            seed: 1,
-            steps: None,
-            curves: None,
-            scenario_text: None,
-            curves_text: None,
-            plugins: Plugins::new(),
-        }
-    }
-
     /// The curves (source name, text): the recorded copy, the file, or the built-in ones.
     fn curves_source_text(&self) -> Result<(String, String), LabError> {
         if let Some(st) = &self.curves_text {

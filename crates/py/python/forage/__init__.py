@@ -20,14 +20,15 @@ from . import _args, _native
 from ._episode import SUMMARY_KEYS, TASKS, Episode, run, run_many
 from ._errors import ForageError
 from ._allocation import AllocationSweep, curves
-from ._sweep import Sweep, _run_cell, borda, sweep, verify
+from ._sweep import Sweep, _run_cell, borda, sweep, sweep_defaults, verify
 
 __version__: str = _native.__version__
 
 __all__ = [
     "AllocationSweep", "Episode", "ForageError", "SUMMARY_KEYS", "Sweep", "TASKS", "borda", "verify",
     "challenges", "curves",
-    "decision", "run", "run_many", "scenario", "scenarios", "strategies", "sweep", "topologies",
+    "decision", "run", "run_many", "scenario", "scenarios", "strategies", "sweep",
+    "sweep_defaults", "topologies",
 ]
 
 

@@ -9,10 +9,6 @@ from typing import Any, Dict, List, Optional, Sequence
 from . import _args, _native
 from ._errors import ForageError
 
-#: The thesis's 21 configurations: these strategies over these structures.
-STRATEGIES = ("d", "ss", "ss-s", "ss-tam", "ss-tam-s", "p", "p-s")
-TOPOLOGIES = ("full", "regular:3", "ring")
-
 
 class AllocationSweep:
     """A finished task-allocation comparison: `.episodes` (one row per episode: `strategy`,
@@ -98,59 +94,6 @@ class AllocationSweep:
     def __repr__(self) -> str:
         return (f"<AllocationSweep {self.scenario}: {len(self.episodes)} episodes, optimum "
                 f"{'-'.join(map(str, self.optimum))}>")
-
-
-def is_allocation(scenario: Optional[str], overrides: List[str]) -> bool:
-    """Whether `scenario` (with `overrides`) is a task-allocation scenario."""
-    if scenario is None:
-        return False
-    keys = _native.scenario_keys(scenario, overrides)
-    return any(k == "model" and v == "allocation" for k, v, _ in keys)
-
-
-def sweep(scenario: Optional[str], strategies: Any, topologies: Any, reps: Any, seed: Any,
-          steps: Any, set: Any, jobs: int, curves: Optional[str], out: Optional[str],
-          resume: bool) -> AllocationSweep:
-    """Runs the comparison (`forage.sweep` with an allocation scenario, or `resume=True` on an
-    allocation sweep folder) in the sweep folder `out` (None: a temporary one), the folder
-    `forage-cli sweep` writes: `resume=True` runs only the missing episodes, and the grid
-    keywords given must agree with the folder's."""
-    given = {k: v for k, v in dict(scenario=scenario, strategies=strategies,
-                                    topologies=topologies, reps=reps, seed=seed, steps=steps,
-                                    set=set, curves=curves).items() if v is not None}
-    strategies = None if strategies is None else _args.texts("strategies", strategies)
-    topologies = None if topologies is None else _args.texts("topologies", topologies)
-    reps = _args.integer("reps", reps, 1, 100_000, none=True)
-    seed = _args.integer("seed", seed, none=True)
-    steps = _args.integer("steps", steps, 1, _args.U64, none=True)
-    overrides = None if set is None else _args.overrides(set)
-    curves = _args.path("curves", curves)
-    out = _args.path("out", out)
-    if resume and out is None:
-        raise ForageError("out: resume=True needs the folder of the sweep to continue", "out",
-                          ["a sweep folder"])
-    if not resume:
-        strategies = list(STRATEGIES) if strategies is None else strategies
-        topologies = list(TOPOLOGIES) if topologies is None else topologies
-    command = _args.command("forage.sweep", given)
-    with _args.sweep_folder(out, "forage-allocation-") as folder:
-        r = _native.allocation_sweep(scenario, overrides, strategies, topologies, reps, seed,
-                                     steps, jobs, curves, folder, bool(resume), command)
-    result = AllocationSweep(r)
-    result.dir = out
-    return result
-
-
-def refuse_partition_keywords(given: Dict[str, Any]) -> None:
-    """The keywords an allocation sweep does not take yet."""
-    for k in ("robots", "challenges", "grid", "baselines", "bootstrap", "points", "executor",
-              "timeseries_every"):
-        v = given.get(k)
-        if v is not None and v is not False:
-            raise ForageError(f"{k}: not available for an allocation sweep", k,
-                              ["strategies", "topologies", "reps", "seed", "steps", "set",
-                               "jobs", "curves", "out", "resume"])
-
 
 
 def curves(path: Optional[str] = None):

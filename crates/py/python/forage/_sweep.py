@@ -12,20 +12,13 @@ import numpy as np
 from . import _args, _native
 from ._errors import ForageError
 
-#: The defaults of `forage.sweep`'s grid (the CLI's, but seed 1).
-DEFAULTS: Dict[str, Any] = {
-    "scenario": "partition-sweep",
-    "strategies": ["greedy", "m-agu", "m-2011"],
-    "topologies": ["none", "ring", "small-world", "full", "gama"],
-    "robots": [10, 14, 20, 24, 30],
-    "challenges": ["reoccurring"],
-    "reps": 20,
-    "steps": None,
-    "seed": 1,
-    "grid": {},
-    "set": [],
-    "baselines": False,
-}
+def sweep_defaults(scenario: Optional[str] = None) -> Dict[str, Any]:
+    """What `forage.sweep` runs where a keyword is not given, for `scenario` (None: the default
+    one), as forage-lab holds it (`forage-cli sweep` has the same): {"kind": "partition" or
+    "allocation", "grid": the grid (strategies, topologies, robots, challenges, reps, seed, ...),
+    "bootstrap" (a topology sweep's resamples)}."""
+    return _native.sweep_defaults(_args.text("scenario", scenario, none=True))
+
 
 _RANK_WORDS = ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth",
                "ninth", "tenth")
@@ -103,28 +96,6 @@ def _grid(grid: Any) -> List[list]:
     return out
 
 
-def _spec(scenario, strategies, topologies, robots, challenges, reps, steps, seed, grid, set,
-          baselines) -> Dict[str, Any]:
-    d = DEFAULTS
-    pick = lambda v, k: d[k] if v is None else v  # noqa: E731
-    challenges = pick(challenges, "challenges")
-    if isinstance(challenges, str) and challenges == "all":
-        challenges = _native.challenges()
-    return {
-        "scenario": _args.text("scenario", pick(scenario, "scenario")),
-        "set": _args.overrides(pick(set, "set")),
-        "strategies": _args.texts("strategies", pick(strategies, "strategies")),
-        "topologies": _args.texts("topologies", pick(topologies, "topologies")),
-        "robots": _args.integers("robots", pick(robots, "robots"), 1, _args.U32),
-        "challenges": _args.texts("challenges", challenges),
-        "reps": _args.integer("reps", pick(reps, "reps"), 1, _args.U64),
-        "steps": _args.integer("steps", steps, 1, _args.U64, none=True),
-        "seed": _args.integer("seed", pick(seed, "seed"), 0, _args.U64),
-        "grid": _grid(pick(grid, "grid")),
-        "baselines": _args.flag("baselines", pick(baselines, "baselines")),
-    }
-
-
 def _read_csv(path: str, key: str = "out"):
     import pandas as pd
 
@@ -147,11 +118,11 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
           curves: Optional[str] = None) -> Sweep:
     """Runs the topology sweep (MODEL.md §4) and returns a `Sweep`.
 
-    The grid: `strategies` (default greedy, m-agu, m-2011) x `topologies` (none, ring,
-    small-world, full, gama) x `robots` (10, 14, 20, 24, 30) x `challenges` (reoccurring; "all"
-    for every built-in one) x `reps` replicates (20) with paired seeds from `seed` (1), `grid`
-    extra dimensions {scenario key: [values]}, `baselines` (always and never under
-    constant-short for the switching reference), `scenario`, `steps`, `set`.
+    The grid: `strategies` x `topologies` x `robots` x `challenges` ("all" for every built-in
+    one) x `reps` replicates with paired seeds from `seed`, `grid` extra dimensions {scenario
+    key: [values]}, `baselines` (always and never under constant-short for the switching
+    reference), `scenario`, `steps`, `set`. A keyword not given takes forage-lab's default,
+    the CLI's (`forage.sweep_defaults()` lists them: the thesis's grid and seed).
 
     `out`: the sweep folder, the same one `forage-cli sweep --out` writes (`episodes.csv` byte
     for byte, the same journal: `resume=True` and `forage-cli sweep --resume` are
@@ -166,66 +137,57 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
     and the thesis's points; recorded in the folder, and a resume uses the recorded ones).
 
     An allocation `scenario` (allocation-small, allocation-large) runs the task-allocation
-    comparison instead and returns a `forage.AllocationSweep`: `strategies` (default the
-    thesis's d, ss, ss-s, ss-tam, ss-tam-s, p, p-s) x `topologies` (full, regular:3, ring) x
-    `reps` (30), against the optimum of `curves` (default the built-in reference curves), in
-    the same kind of sweep folder as `forage-cli sweep --scenario allocation-small` (`out`,
-    `resume=True` as above; the folder holds `allocation.md` and `allocation.csv`).
+    comparison instead and returns a `forage.AllocationSweep`: `strategies` x `topologies` x
+    `reps` (defaults: `forage.sweep_defaults("allocation-small")`, the thesis's comparison),
+    against the optimum of `curves` (default the built-in reference curves), in the same kind of
+    sweep folder as `forage-cli sweep --scenario allocation-small` (`out`, `resume=True` as
+    above; the folder holds `allocation.md` and `allocation.csv`). Which sweep a scenario runs,
+    the defaults and the checks of the keywords are forage-lab's, as for the CLI.
     """
     import pandas as pd
-
-    from . import _allocation
 
     # Every keyword is checked before a folder is made (a refused call changes no file).
     resume = _args.flag("resume", resume)
     progress = _args.flag("progress", progress)
-    scenario = _args.text("scenario", scenario, none=True)
     out = _args.path("out", out)
-    if (_allocation.is_allocation(scenario, _args.overrides(set)) if not resume
-            else out is not None and _native.is_allocation_folder(out)):
-        _allocation.refuse_partition_keywords(dict(
-            robots=robots, challenges=challenges, grid=grid, baselines=baselines,
-            bootstrap=bootstrap, points=points, executor=executor,
-            timeseries_every=timeseries_every))
-        return _allocation.sweep(scenario, strategies, topologies, reps, seed, steps, set,
-                                 _args.jobs(jobs), curves, out, resume)
-
-    given = {k: v for k, v in dict(strategies=strategies, topologies=topologies, robots=robots,
-                                    challenges=challenges, reps=reps, seed=seed, grid=grid,
-                                    baselines=baselines, scenario=scenario, steps=steps,
-                                    set=set).items() if v is not None}
-    if curves is not None:
-        raise ForageError("curves: only for an allocation sweep (scenario=\"allocation-small\" "
-                          "or \"allocation-large\")", "curves", ["None"])
+    if resume and out is None:
+        raise ForageError("out: resume=True needs the folder of the sweep to continue", "out",
+                          ["a sweep folder"])
     jobs = _args.jobs(jobs)
     every = _args.integer("timeseries_every", timeseries_every, 1, _args.U64, none=True)
-    if bootstrap is not None:
-        bootstrap = _args.integer("bootstrap", bootstrap, 1, 100_000)
-    points = _args.points(points)
     if executor is not None and not callable(getattr(executor, "submit", None)):
         raise ForageError("executor: not a concurrent.futures.Executor (no submit)", "executor",
                           ["None", "a concurrent.futures.Executor"])
-    if resume:
-        if out is None:
-            raise ForageError("out: resume=True needs the folder of the sweep to continue",
-                              "out", ["a sweep folder"])
-        saved = _native.grid_of(out)["grid"]
-        spec = None
-        mine = _spec(**{**{k: None for k in ("scenario", "strategies", "topologies", "robots",
-                                             "challenges", "reps", "steps", "seed", "grid",
-                                             "set", "baselines")}, **given})
-        for k in given:
-            if mine[k] != saved[k]:
-                raise ForageError(f"{k}: differs from the grid saved in {out}/grid.json "
-                                  f"({saved[k]!r}); give none of the grid keywords, or the same "
-                                  "values", k, [repr(saved[k])])
-    else:
-        spec = _spec(scenario, strategies, topologies, robots, challenges, reps, steps, seed,
-                     grid, set, baselines)
+    opt = lambda v, f: None if v is None else f(v)  # noqa: E731
+    request = {
+        "scenario": _args.text("scenario", scenario, none=True),
+        "set": opt(set, _args.overrides),
+        "strategies": opt(strategies, lambda v: _args.texts("strategies", v)),
+        "topologies": opt(topologies, lambda v: _args.texts("topologies", v)),
+        "robots": opt(robots, lambda v: _args.integers("robots", v, 1, _args.U32)),
+        "challenges": opt(challenges, lambda v: _args.texts("challenges", v)),
+        "reps": _args.integer("reps", reps, 0, _args.U64, none=True),
+        "steps": _args.integer("steps", steps, 1, _args.U64, none=True),
+        "seed": _args.integer("seed", seed, 0, _args.U64, none=True),
+        "grid": opt(grid, lambda v: [tuple(d) for d in _grid(v)]),
+        "baselines": opt(baselines, lambda v: _args.flag("baselines", v)),
+        "bootstrap": _args.integer("bootstrap", bootstrap, 0, _args.U64, none=True),
+        "points": _args.points(points),
+        "curves": _args.path("curves", curves),
+    }
+    given = {k: v for k, v in dict(scenario=scenario, strategies=strategies,
+                                    topologies=topologies, robots=robots, challenges=challenges,
+                                    reps=reps, seed=seed, grid=grid, baselines=baselines,
+                                    steps=steps, set=set, curves=curves).items() if v is not None}
     command = _args.command("forage.sweep", given)
     with _args.sweep_folder(out, "forage-sweep-") as folder:
-        r = _native.sweep_run(spec, folder, bool(resume), jobs, executor, every,
-                              bool(progress), command, bootstrap, points)
+        r = _native.sweep_run(request, folder, resume, jobs, executor, every, progress, command)
+        if r["kind"] == "allocation":
+            from ._allocation import AllocationSweep
+
+            result = AllocationSweep(r)
+            result.dir = out
+            return result
         episodes = _read_csv(os.path.join(folder, "episodes.csv"))
         table = pd.read_csv(_args.regular_file("out", os.path.join(folder, "borda.csv")))
         grid_saved = _native.grid_of(folder)["grid"]

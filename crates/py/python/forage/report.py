@@ -73,10 +73,9 @@ def _command(sweep_dir: str) -> str:
 
 
 def _write_allocation(sweep_dir: str, out: str, dpi: int, log) -> List[str]:
-    from ._allocation import sweep as allocation_sweep
+    from ._sweep import sweep
 
-    s = allocation_sweep(scenario=None, strategies=None, topologies=None, reps=None, seed=None,
-                         steps=None, set=None, jobs=1, curves=None, out=sweep_dir, resume=True)
+    s = sweep(out=sweep_dir, resume=True, jobs=1)
     first = s.episodes["topology"].iloc[0]
     strategies = list(dict.fromkeys(s.episodes["strategy"]))
     makers = {
