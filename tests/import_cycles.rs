@@ -1,6 +1,7 @@
 //! No two files of one crate import each other, directly or around a longer circle
-//! (ARCHITECTURE.md's invariant). A file's private `use crate::..` / `use super::..` lines are
-//! its imports; `pub use` re-exports and test files are not counted.
+//! (ARCHITECTURE.md's invariant). A file's private `use crate::..` / `use super::..` lines and
+//! its paths in code (`crate::a::b(..)`, `super::c::D`) are its imports; `pub use` re-exports,
+//! comments, string literals and test files are not counted.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -98,6 +99,112 @@ fn imports(me: &Module, text: &str, known: &BTreeSet<Module>) -> BTreeSet<Module
     out
 }
 
+/// `text` without its comments and string literals (each replaced by a space), so that only
+/// code is scanned for paths.
+fn code_only(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i..].starts_with(b"//") {
+            while i < b.len() && b[i] != b'\n' {
+                i += 1;
+            }
+            out.push(' ');
+        } else if b[i..].starts_with(b"/*") {
+            i += 2;
+            while i < b.len() && !b[i..].starts_with(b"*/") {
+                i += 1;
+            }
+            i += 2;
+            out.push(' ');
+        } else if b[i] == b'"' {
+            // A raw string's hashes are not needed: forage's raw strings hold no `"`.
+            i += 1;
+            while i < b.len() && b[i] != b'"' {
+                i += if b[i] == b'\\' { 2 } else { 1 };
+            }
+            i += 1;
+            out.push(' ');
+        } else if b[i] == b'\'' && i + 2 < b.len() && (b[i + 2] == b'\'' || b[i + 1] == b'\\') {
+            // A char literal ('x', '\n', '\''); a lifetime ('a) has no closing quote there.
+            i += 1;
+            while i < b.len() && b[i] != b'\'' {
+                i += if b[i] == b'\\' { 2 } else { 1 };
+            }
+            i += 1;
+            out.push(' ');
+        } else {
+            let ch = text[i..].chars().next().unwrap_or(' ');
+            out.push(ch);
+            i += ch.len_utf8();
+        }
+    }
+    out
+}
+
+/// The modules the paths in code of module `me` name (`crate::a::b::f(..)`, `super::x::Y`),
+/// outside `use` statements, resolved to the longest known module.
+fn path_imports(me: &Module, text: &str, known: &BTreeSet<Module>) -> BTreeSet<Module> {
+    let code = code_only(text);
+    let mut out = BTreeSet::new();
+    let ident = |c: char| c.is_alphanumeric() || c == '_';
+    for (start, _) in code.match_indices("::") {
+        // The path's first segment ends at `start`; it must be `crate` or `super`.
+        let head_start = code[..start]
+            .rfind(|c: char| !ident(c))
+            .map_or(0, |j| j + 1);
+        let head = &code[head_start..start];
+        if head != "crate" && head != "super" {
+            continue;
+        }
+        // Not the middle of a longer path (`a::super::`, `$crate::`).
+        let before = code[..head_start].trim_end();
+        if before.ends_with("::") || before.ends_with('$') {
+            continue;
+        }
+        // `use` statements are `imports`' (and `pub use` re-exports are not imports).
+        let stmt_start = code[..head_start]
+            .rfind([';', '{', '}'])
+            .map_or(0, |j| j + 1);
+        let stmt = code[stmt_start..head_start].trim_start();
+        if stmt.starts_with("use ") || stmt.starts_with("pub") && stmt.contains("use ") {
+            continue;
+        }
+        let end = code[head_start..]
+            .find(|c: char| !(ident(c) || c == ':'))
+            .map_or(code.len(), |j| head_start + j);
+        let segs: Vec<&str> = code[head_start..end]
+            .split("::")
+            .filter(|s| !s.is_empty())
+            .collect();
+        let mut base: Module = if segs.first() == Some(&"crate") {
+            Vec::new()
+        } else {
+            me[..me.len().saturating_sub(1)].to_vec()
+        };
+        let mut rest = &segs[1..];
+        while rest.first() == Some(&"super") {
+            base.pop();
+            rest = &rest[1..];
+        }
+        let t: Module = base
+            .into_iter()
+            .chain(rest.iter().map(|s| s.to_string()))
+            .collect();
+        let found = (0..=t.len())
+            .rev()
+            .map(|k| t[..k].to_vec())
+            .find(|m| known.contains(m));
+        if let Some(m) = found
+            && m != *me
+        {
+            out.insert(m);
+        }
+    }
+    out
+}
+
 /// A circle of imports in `edges`, if there is one.
 fn find_cycle(edges: &BTreeMap<Module, BTreeSet<Module>>) -> Option<Vec<Module>> {
     fn visit(
@@ -147,7 +254,8 @@ fn crate_edges(src: &Path) -> BTreeMap<Module, BTreeSet<Module>> {
         .map(|f| {
             let me = module_of(src, f);
             let text = std::fs::read_to_string(f).unwrap_or_default();
-            let deps = imports(&me, &text, &known);
+            let mut deps = imports(&me, &text, &known);
+            deps.extend(path_imports(&me, &text, &known));
             (me, deps)
         })
         .collect()
@@ -164,14 +272,20 @@ fn no_two_files_of_a_crate_import_each_other() {
     crates.push(root.join("examples/plugins/src"));
     crates.sort();
     let mut checked = 0;
+    let mut circles = Vec::new();
     for src in crates.iter().filter(|s| s.is_dir()) {
         let edges = crate_edges(src);
         checked += edges.len();
         if let Some(c) = find_cycle(&edges) {
             let names: Vec<String> = c.iter().map(|m| m.join("/")).collect();
-            panic!("{}: import circle {}", src.display(), names.join(" -> "));
+            circles.push(format!(
+                "{}: import circle {}",
+                src.display(),
+                names.join(" -> ")
+            ));
         }
     }
+    assert!(circles.is_empty(), "{}", circles.join("\n"));
     assert!(checked > 50, "only {checked} files checked");
 }
 
@@ -190,4 +304,30 @@ fn the_checker_finds_a_circle() {
     assert!(find_cycle(&edges).is_some());
     let b_reexport_only = imports(&vec!["b".into()], "pub use crate::a::Z;\n", &known);
     assert!(b_reexport_only.is_empty());
+}
+
+#[test]
+fn the_checker_sees_paths_in_code() {
+    let m = |s: &str| s.split('/').map(String::from).collect::<Module>();
+    let known: BTreeSet<Module> = [m("a"), m("b"), m("c"), m("c/d")].into();
+    let text = "use std::fmt;\n\
+        // crate::c::nothing in a comment\n\
+        fn f() { let s = \"crate::c::in_a_string\"; crate::b::run(super::c::d::X); }\n\
+        pub use crate::c::Reexported;\n";
+    assert_eq!(
+        path_imports(&m("a"), text, &known),
+        [m("b"), m("c/d")].into()
+    );
+    // A call by path closes a circle that `use` lines alone do not show.
+    let a = path_imports(&m("a"), "fn f() { crate::b::g() }", &known);
+    let b = imports(&m("b"), "use crate::a::h;\n", &known);
+    let edges: BTreeMap<Module, BTreeSet<Module>> = [(m("a"), a), (m("b"), b)].into();
+    assert!(find_cycle(&edges).is_some());
+    // `$crate::` in a macro and a module's own items are not imports.
+    let own = path_imports(
+        &m("c/d"),
+        "macro_rules! x { () => { $crate::b::g() } }\nfn f() { crate::c::d::g() }",
+        &known,
+    );
+    assert!(own.is_empty(), "{own:?}");
 }

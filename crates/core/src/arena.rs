@@ -286,12 +286,6 @@ pub(crate) fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> WallRect {
 }
 
 impl Arena {
-    /// Builds the arena of `scenario` for a team of `n` robots; a scenario error when its
-    /// path entrances do not fit (`arena.entrance_layout = "spread"`).
-    pub fn build(scenario: &Scenario, n: u32) -> Result<Arena, CoreError> {
-        (crate::model::factory(scenario.model).arena)(scenario, n)
-    }
-
     /// Builds the task-partitioning arena of `scenario` for a team of `n` robots (one arena,
     /// or `arena.tile_robots` tiles of it).
     pub fn build_partition(scenario: &Scenario, n: u32) -> Result<Arena, CoreError> {

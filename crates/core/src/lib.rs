@@ -3,6 +3,7 @@
 //! `forage-comms`, which do not know each other.
 
 pub mod arena;
+pub mod catalog;
 pub mod challenge;
 pub mod episode;
 pub mod error;

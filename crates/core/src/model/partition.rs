@@ -55,8 +55,9 @@ impl ModelView for Partition {
 
 impl Model for Partition {
     type Msg = NoModel;
-    const NAME: &'static str = "partition";
-    const STRATEGIES: StrategyFamily = StrategyFamily::Partition;
+    const NAME: &'static str = crate::catalog::PARTITION.name;
+    const STRATEGIES: StrategyFamily = crate::catalog::PARTITION.strategies;
+    const SECTIONS: &'static [&'static str] = crate::catalog::PARTITION.sections;
 
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError> {
         Ok(Partition {

@@ -17,49 +17,10 @@ use super::Model;
 use super::allocation::AllocationModel;
 use super::partition::Partition;
 use crate::arena::Arena;
+pub use crate::catalog::StrategyFamily;
 use crate::episode::{Episode, EpisodeConfig};
 use crate::error::CoreError;
 use crate::scenario::{ModelKind, Scenario};
-
-/// Which strategies a model runs: task partitioning's ([`forage_decision::StrategyKind`] and
-/// their plugins) or task allocation's ([`forage_decision::AllocationKind`] and theirs).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum StrategyFamily {
-    /// P?, G? and the abandon rule (MODEL.md §2.4-2.6).
-    Partition,
-    /// Moves between rooms (MODEL.md §3.4).
-    Allocation,
-}
-
-impl StrategyFamily {
-    /// The built-in strategies' names of the family.
-    pub fn builtin_names(self) -> Vec<String> {
-        match self {
-            StrategyFamily::Partition => forage_decision::StrategyKind::ALL
-                .map(|k| k.name().to_string())
-                .into(),
-            StrategyFamily::Allocation => forage_decision::AllocationKind::ALL
-                .map(|k| k.name().to_string())
-                .into(),
-        }
-    }
-
-    /// Whether `name` is a built-in strategy of the family.
-    pub fn knows(self, name: &str) -> bool {
-        match self {
-            StrategyFamily::Partition => name.parse::<forage_decision::StrategyKind>().is_ok(),
-            StrategyFamily::Allocation => name.parse::<forage_decision::AllocationKind>().is_ok(),
-        }
-    }
-
-    /// The family's name in messages.
-    pub fn name(self) -> &'static str {
-        match self {
-            StrategyFamily::Partition => "task-partitioning",
-            StrategyFamily::Allocation => "task-allocation",
-        }
-    }
-}
 
 /// A model's entry: its name, what its scenarios hold, how its arena is built and how an
 /// episode of it is made.
@@ -136,6 +97,11 @@ pub fn register<M: Model>() -> Result<(), CoreError> {
         )),
         None => {
             models.push(entry);
+            crate::catalog::add(crate::catalog::Card {
+                name: entry.name,
+                strategies: entry.strategies,
+                sections: entry.sections,
+            });
             Ok(())
         }
     }
@@ -149,6 +115,22 @@ pub fn names() -> Vec<&'static str> {
 /// The entry of the model named `name`, if there is one.
 pub fn lookup(name: &str) -> Option<Factory> {
     models().into_iter().find(|m| m.name == name)
+}
+
+impl Arena {
+    /// Builds the arena of `scenario` for a team of `n` robots, as the model the scenario names
+    /// builds it (here, so that `arena` needs nothing of the models); a scenario error when it
+    /// does not fit (e.g. `arena.entrance_layout = "spread"` for too many path entrances).
+    pub fn build(scenario: &Scenario, n: u32) -> Result<Arena, CoreError> {
+        (factory(scenario.model).arena)(scenario, n)
+    }
+}
+
+impl ModelKind {
+    /// The model's entry in the table.
+    pub fn entry(self) -> Factory {
+        factory(self)
+    }
 }
 
 /// The entry of the model a scenario names (a [`ModelKind`] is only ever made from an entry's
@@ -213,6 +195,29 @@ mod tests {
                 per_look_give_up: false,
             }
         }
+    }
+
+    /// The scenario's cards and the model table agree: every card has its model, with the same
+    /// strategies and sections, forage's two first. (Other tests register models meanwhile: the
+    /// table adds a model before its card, so the cards are read first.)
+    #[test]
+    fn every_card_has_its_model() {
+        let cards = crate::catalog::cards();
+        let models = models();
+        for c in &cards {
+            let m = models.iter().find(|m| m.name == c.name).expect("its model");
+            assert_eq!(
+                (c.strategies, c.sections),
+                (m.strategies, m.sections),
+                "{}",
+                c.name
+            );
+        }
+        assert_eq!(
+            cards[..2],
+            [crate::catalog::PARTITION, crate::catalog::ALLOCATION]
+        );
+        assert_eq!(names()[..2], ["partition", "allocation"]);
     }
 
     #[test]

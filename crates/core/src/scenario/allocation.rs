@@ -6,11 +6,12 @@ use forage_decision::AllocationDecisionParams;
 use serde::{Deserialize, Serialize};
 
 use super::Scenario;
+use crate::catalog;
 use crate::error::CoreError;
 
 /// Which model a scenario runs (MODEL.md §2, §3, or a user crate's), by its name in the
-/// model table ([`crate::model::register`]); the engine is the same. Only a name of the table
-/// makes one.
+/// model table ([`crate::model::register`], whose cards are [`crate::catalog`]'s); the engine
+/// is the same. Only a name of the table makes one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ModelKind(&'static str);
 
@@ -28,23 +29,23 @@ impl<'de> Deserialize<'de> for ModelKind {
 
 impl ModelKind {
     /// Task partitioning: two regions, caches, the path (MODEL.md §2).
-    pub const PARTITION: ModelKind = ModelKind("partition");
+    pub const PARTITION: ModelKind = ModelKind(catalog::PARTITION.name);
     /// Task allocation: three rooms joined by hallways with doors (MODEL.md §3).
-    pub const ALLOCATION: ModelKind = ModelKind("allocation");
+    pub const ALLOCATION: ModelKind = ModelKind(catalog::ALLOCATION.name);
 
     /// The config name (`partition`, `allocation`, a user model's).
     pub fn name(self) -> &'static str {
         self.0
     }
 
-    /// The model's entry in the table.
-    pub fn entry(self) -> crate::model::Factory {
-        crate::model::factory(self)
+    /// What the scenario knows of the model (only a card's name makes a `ModelKind`).
+    pub fn card(self) -> catalog::Card {
+        catalog::card(self.0).unwrap_or(catalog::PARTITION)
     }
 
     /// Whether the model reads the scenario section `section` (`allocation`).
     pub fn reads(self, section: &str) -> bool {
-        self.entry().sections.contains(&section)
+        self.card().sections.contains(&section)
     }
 }
 
@@ -63,16 +64,14 @@ impl std::fmt::Display for ModelKind {
 impl TryFrom<String> for ModelKind {
     type Error = String;
     fn try_from(s: String) -> Result<ModelKind, String> {
-        crate::model::lookup(&s)
-            .map(|m| ModelKind(m.name))
-            .ok_or_else(|| {
-                let names: Vec<String> = crate::model::names()
-                    .iter()
-                    .map(|n| format!("`{n}`"))
-                    .collect();
-                // serde's wording, which the scenario's error splits into the names it lists.
-                format!("unknown model `{s}`, expected one of {}", names.join(", "))
-            })
+        catalog::card(&s).map(|m| ModelKind(m.name)).ok_or_else(|| {
+            let names: Vec<String> = catalog::cards()
+                .iter()
+                .map(|c| format!("`{}`", c.name))
+                .collect();
+            // serde's wording, which the scenario's error splits into the names it lists.
+            format!("unknown model `{s}`, expected one of {}", names.join(", "))
+        })
     }
 }
 

@@ -511,7 +511,7 @@ impl Scenario {
         };
         scenario.source = source_name.to_string();
         // An override of a section that only another model reads is refused, not ignored.
-        let others: Vec<(&str, &str)> = crate::model::models()
+        let others: Vec<(&str, &str)> = crate::catalog::cards()
             .iter()
             .filter(|m| m.name != scenario.model.name())
             .flat_map(|m| m.sections.iter().map(|&s| (s, m.name)))

@@ -3,9 +3,9 @@
 use forage_decision::StrategySpec;
 
 use super::{CalibrationTarget, Contacts, Queries, Scenario};
+use crate::catalog::StrategyFamily;
 use crate::challenge::BUILTIN_CHALLENGES;
 use crate::error::CoreError;
-use crate::model::StrategyFamily;
 
 /// The allowed values of a count that must be at least 1.
 const AT_LEAST_ONE: &str = "an integer >= 1";
@@ -257,7 +257,7 @@ impl Scenario {
                 last = Some(*start);
             }
         }
-        let family = self.model.entry().strategies;
+        let family = self.model.card().strategies;
         if !family.knows(&self.strategy) {
             let allowed = family.builtin_names();
             return Err(CoreError::scenario(
@@ -511,7 +511,7 @@ impl Scenario {
 /// The strategy must be of the family the scenario's model runs (MODEL.md §2.5 or §3.4): the
 /// engine's check, for every model.
 pub(crate) fn check_model(sc: &Scenario, strategy: &StrategySpec) -> Result<(), CoreError> {
-    let family = sc.model.entry().strategies;
+    let family = sc.model.card().strategies;
     let given = if strategy.is_allocation() {
         StrategyFamily::Allocation
     } else {

@@ -602,9 +602,9 @@ fn unresolved_range_max(sc: &Scenario, src: &str, key: &str) -> CoreError {
 
 impl Model for AllocationModel {
     type Msg = RoomMsg;
-    const NAME: &'static str = "allocation";
-    const STRATEGIES: StrategyFamily = StrategyFamily::Allocation;
-    const SECTIONS: &'static [&'static str] = &["allocation"];
+    const NAME: &'static str = crate::catalog::ALLOCATION.name;
+    const STRATEGIES: StrategyFamily = crate::catalog::ALLOCATION.strategies;
+    const SECTIONS: &'static [&'static str] = crate::catalog::ALLOCATION.sections;
 
     fn new(setup: &Setup<'_>) -> Result<Self, CoreError> {
         let sc = setup.scenario;
