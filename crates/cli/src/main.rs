@@ -2,6 +2,7 @@
 //! detect, sweep, borda, merge, bench, curves, optimum).
 
 mod bench_cmd;
+mod borda_cmd;
 mod calibrate_cmd;
 mod curves_cmd;
 mod detect_cmd;
@@ -32,9 +33,9 @@ enum Command {
     /// Run the topology sweep (strategies x structures x team sizes x replicates) and rank the structures (Borda).
     Sweep(sweep_cmd::SweepArgs),
     /// Recompute the Borda ranking from an episodes.csv.
-    Borda(sweep_cmd::BordaArgs),
+    Borda(borda_cmd::BordaArgs),
     /// Join the outputs of sweep shards (--shard K/N) into one sweep folder.
-    Merge(sweep_cmd::MergeArgs),
+    Merge(borda_cmd::MergeArgs),
     /// The optimal distribution of a team over regions of given rates, from a curves CSV.
     Optimum(optimum_cmd::OptimumArgs),
     /// Diminishing-returns curves: f(r) and s(r) per production rate (one room alone) or for a partition arena
@@ -56,8 +57,8 @@ fn main() {
         Command::Calibrate(a) => calibrate_cmd::run(a),
         Command::Detect(a) => detect_cmd::run(a),
         Command::Sweep(a) => sweep_cmd::run(a),
-        Command::Borda(a) => sweep_cmd::run_borda(a),
-        Command::Merge(a) => sweep_cmd::run_merge(a),
+        Command::Borda(a) => borda_cmd::run_borda(a),
+        Command::Merge(a) => borda_cmd::run_merge(a),
         Command::Bench(a) => bench_cmd::run(a),
         Command::Optimum(a) => optimum_cmd::run(a),
         Command::Curves(a) => curves_cmd::run(a),
@@ -166,7 +167,7 @@ mod tests {
         let result = match cli.command {
             Command::Run(a) => run_cmd::run(a),
             Command::Sweep(a) => sweep_cmd::run(a),
-            Command::Borda(a) => sweep_cmd::run_borda(a),
+            Command::Borda(a) => borda_cmd::run_borda(a),
             _ => panic!("not a case of this test"),
         };
         result.expect_err("refused")

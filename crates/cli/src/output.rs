@@ -1,7 +1,11 @@
-//! Writing result files atomically: a temporary file in the same folder, renamed into place.
+//! What the CLI prints: a command's output, a sweep's progress lines; and result files written
+//! atomically (a temporary file in the same folder, renamed into place).
 
-use std::io::Write as _;
+use std::io::{IsTerminal as _, Write as _};
 use std::path::Path;
+use std::time::Instant;
+
+use forage_lab::sweep_folder::Progress;
 
 /// Prints a command's output on standard output. A reader that stopped reading (`| head`) ends
 /// the output quietly: the command's work is done and its files written; only the rest of the
@@ -30,4 +34,43 @@ pub fn check_outputs(outputs: &[(&str, &Path)]) -> anyhow::Result<()> {
         forage_lab::output::output_target(p).map_err(|e| anyhow::anyhow!("{flag}: {e}"))?;
     }
     Ok(forage_lab::output::distinct_outputs(outputs)?)
+}
+
+/// The progress lines of a sweep's run (none when `quiet`), timed from `start`.
+pub fn sweep_progress(quiet: bool, start: Instant) -> impl Fn(Progress) + Sync {
+    let terminal = std::io::stderr().is_terminal();
+    move |p| {
+        // A dropped row is a warning, not progress: --quiet does not hide it.
+        if quiet && !matches!(p, Progress::Dropped { .. }) {
+            return;
+        }
+        #[expect(clippy::print_stderr, reason = "progress")]
+        match p {
+            Progress::Resuming { done, total } => {
+                eprintln!("resuming: {done} episodes already done, {total} to run");
+            }
+            Progress::Dropped { line, reason } => {
+                eprintln!(
+                    "warning: episodes.partial.csv line {line} dropped ({reason}); its episode runs again"
+                );
+            }
+            Progress::Episode { n, total } => {
+                let every = (total / 20).max(1);
+                if terminal || n.is_multiple_of(every) || n == total {
+                    let el = start.elapsed().as_secs_f64();
+                    let rate = n as f64 / el.max(1e-9);
+                    let eta = (total - n) as f64 / rate.max(1e-9);
+                    let line = format!("{n}/{total} episodes, {rate:.1}/s, ETA {eta:.0} s");
+                    if terminal {
+                        eprint!("\r{line}   ");
+                        if n == total {
+                            eprintln!();
+                        }
+                    } else {
+                        eprintln!("{line}");
+                    }
+                }
+            }
+        }
+    }
 }

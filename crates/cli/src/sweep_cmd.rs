@@ -1,20 +1,17 @@
-//! `forage-cli sweep` (the thesis's topology sweep with the Borda ranking, MODEL.md §4),
-//! `forage-cli borda` (the ranking recomputed from an `episodes.csv`) and `forage-cli merge`
-//! (shard outputs joined into one sweep): flags to a `GridSpec`, progress lines and the
-//! printed report. Which sweep runs, its defaults and its checks are forage-lab's
+//! `forage-cli sweep` (the thesis's topology sweep with the Borda ranking, MODEL.md §4, or an
+//! allocation scenario's comparison, §3.5): flags to a `SweepRequest`, progress lines and the
+//! printed report (`borda` and `merge` are `borda_cmd.rs`). Which sweep runs, its defaults and its checks are forage-lab's
 //! (`forage_lab::sweep::sweep`, one call); this file parses and prints.
 
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use forage_lab::borda_files::borda_of_file;
 use forage_lab::sweep::{
-    OpenSweep, SweepDone, SweepRequest, SweepTarget, default_help, merge_any, parse_dimension,
+    OpenSweep, SweepDone, SweepRequest, SweepTarget, default_help, parse_dimension,
 };
-use forage_lab::sweep_folder::{Progress, Sample, Shard, parse_shard as parse_shard_text};
+use forage_lab::sweep_folder::{Sample, Shard, parse_shard as parse_shard_text};
 
 /// `TEXT [default: ...]`, the defaults from forage-lab (the CLI holds none of its own).
 fn with_default(text: &str, field: &str) -> String {
@@ -98,38 +95,6 @@ impl std::fmt::Display for VerifyFailed {
 
 impl std::error::Error for VerifyFailed {}
 
-/// Arguments of `borda`.
-#[derive(Args, Debug)]
-#[command(allow_negative_numbers = true)]
-pub struct BordaArgs {
-    /// An episodes.csv written by `forage-cli sweep` (finished or partial).
-    episodes: PathBuf,
-    /// Bootstrap resamples.
-    #[arg(long, default_value_t = 1000)]
-    bootstrap: usize,
-    /// Borda points by rank.
-    #[arg(long, value_delimiter = ',')]
-    points: Option<Vec<f64>>,
-}
-
-/// Arguments of `merge`.
-#[derive(Args, Debug)]
-#[command(allow_negative_numbers = true)]
-pub struct MergeArgs {
-    /// Shard folders of one sweep.
-    #[arg(required = true)]
-    dirs: Vec<PathBuf>,
-    /// Folder of the merged sweep.
-    #[arg(long)]
-    out: PathBuf,
-    /// Bootstrap resamples.
-    #[arg(long, default_value_t = 1000)]
-    bootstrap: usize,
-    /// Borda points by rank.
-    #[arg(long, value_delimiter = ',')]
-    points: Option<Vec<f64>>,
-}
-
 fn parse_grid(items: &[String]) -> anyhow::Result<Vec<(String, Vec<String>)>> {
     items
         .iter()
@@ -168,45 +133,6 @@ fn request_of(a: &SweepArgs) -> anyhow::Result<SweepRequest> {
         curves: a.curves.clone(),
         plugins: forage_lab::Plugins::new(),
     })
-}
-
-/// The progress lines of a sweep's run (none when `quiet`), timed from `start`.
-fn print_progress(quiet: bool, start: Instant) -> impl Fn(Progress) + Sync {
-    let terminal = std::io::stderr().is_terminal();
-    move |p| {
-        // A dropped row is a warning, not progress: --quiet does not hide it.
-        if quiet && !matches!(p, Progress::Dropped { .. }) {
-            return;
-        }
-        #[expect(clippy::print_stderr, reason = "progress")]
-        match p {
-            Progress::Resuming { done, total } => {
-                eprintln!("resuming: {done} episodes already done, {total} to run");
-            }
-            Progress::Dropped { line, reason } => {
-                eprintln!(
-                    "warning: episodes.partial.csv line {line} dropped ({reason}); its episode runs again"
-                );
-            }
-            Progress::Episode { n, total } => {
-                let every = (total / 20).max(1);
-                if terminal || n.is_multiple_of(every) || n == total {
-                    let el = start.elapsed().as_secs_f64();
-                    let rate = n as f64 / el.max(1e-9);
-                    let eta = (total - n) as f64 / rate.max(1e-9);
-                    let line = format!("{n}/{total} episodes, {rate:.1}/s, ETA {eta:.0} s");
-                    if terminal {
-                        eprint!("\r{line}   ");
-                        if n == total {
-                            eprintln!();
-                        }
-                    } else {
-                        eprintln!("{line}");
-                    }
-                }
-            }
-        }
-    }
 }
 
 /// The flags given beside `--verify` that it does not take.
@@ -289,7 +215,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         &req,
         &target,
         a.jobs,
-        print_progress(a.quiet, Instant::now()),
+        crate::output::sweep_progress(a.quiet, Instant::now()),
     )?;
     crate::output::emit(&closing_text(&done))?;
     Ok(())
@@ -339,18 +265,4 @@ fn closing_text(done: &SweepDone) -> String {
         }
     }
     msg
-}
-
-/// Runs `borda`.
-pub fn run_borda(a: BordaArgs) -> anyhow::Result<()> {
-    let md = borda_of_file(&a.episodes, a.bootstrap, a.points.as_deref())?;
-    crate::output::emit(&md)?;
-    Ok(())
-}
-
-/// Runs `merge`.
-pub fn run_merge(a: MergeArgs) -> anyhow::Result<()> {
-    let msg = merge_any(&a.dirs, &a.out, a.bootstrap, a.points.as_deref())?;
-    crate::output::emit(&msg)?;
-    Ok(())
 }
