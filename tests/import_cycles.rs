@@ -143,6 +143,46 @@ fn code_only(text: &str) -> String {
     out
 }
 
+/// `code` (comments and strings already blanked) without its inline test modules
+/// (`#[cfg(test)] mod name { .. }`): test code, like test files, is not counted (and its
+/// `super::` is the module itself).
+fn without_inline_tests(code: &str) -> String {
+    let mut out = String::with_capacity(code.len());
+    let mut rest = code;
+    while let Some(i) = rest.find("#[cfg(test)]") {
+        let after = rest[i + "#[cfg(test)]".len()..].trim_start();
+        let inline = after.starts_with("mod ")
+            && after
+                .find(['{', ';'])
+                .is_some_and(|j| after.as_bytes()[j] == b'{');
+        if !inline {
+            out.push_str(&rest[..i + 1]);
+            rest = &rest[i + 1..];
+            continue;
+        }
+        out.push_str(&rest[..i]);
+        let open = rest.len() - after.len() + after.find('{').unwrap_or(0);
+        let mut depth = 0usize;
+        let mut end = rest.len();
+        for (k, c) in rest[open..].char_indices() {
+            match c {
+                '{' => depth += 1,
+                '}' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = open + k + 1;
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
 /// The modules the paths in code of module `me` name (`crate::a::b::f(..)`, `super::x::Y`),
 /// outside `use` statements, resolved to the longest known module.
 fn path_imports(me: &Module, text: &str, known: &BTreeSet<Module>) -> BTreeSet<Module> {
@@ -254,8 +294,9 @@ fn crate_edges(src: &Path) -> BTreeMap<Module, BTreeSet<Module>> {
         .map(|f| {
             let me = module_of(src, f);
             let text = std::fs::read_to_string(f).unwrap_or_default();
-            let mut deps = imports(&me, &text, &known);
-            deps.extend(path_imports(&me, &text, &known));
+            let code = without_inline_tests(&code_only(&text));
+            let mut deps = imports(&me, &code, &known);
+            deps.extend(path_imports(&me, &code, &known));
             (me, deps)
         })
         .collect()
@@ -330,4 +371,20 @@ fn the_checker_sees_paths_in_code() {
         &known,
     );
     assert!(own.is_empty(), "{own:?}");
+}
+
+#[test]
+fn inline_test_modules_are_not_counted() {
+    let m = |s: &str| s.split('/').map(String::from).collect::<Module>();
+    let known: BTreeSet<Module> = [m("a"), m("a/b"), m("c")].into();
+    let text = "use crate::c::X;\nfn f() {}\n#[cfg(test)]\nmod tests {\n    use super::*;\n    fn g() { if true { crate::a::h() } }\n}\n";
+    let code = without_inline_tests(&code_only(text));
+    assert_eq!(imports(&m("a/b"), &code, &known), [m("c")].into());
+    assert!(path_imports(&m("a/b"), &code, &known).is_empty());
+    // A test module in a file of its own is declared, not inline: the rest is kept.
+    let decl = "#[cfg(test)]\nmod tests;\nuse crate::c::Y;\n";
+    assert_eq!(
+        imports(&m("a/b"), &without_inline_tests(decl), &known),
+        [m("c")].into()
+    );
 }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use forage_lab::borda_files::borda_of_file;
+use forage_lab::partition::borda_files::borda_of_file;
 use forage_lab::sweep::merge_any;
 
 /// Arguments of `borda`.

@@ -120,9 +120,9 @@ pub fn run_plan(plan: &CurvesPlan, jobs: usize) -> anyhow::Result<(Curves, f64, 
 pub fn run(a: CurvesArgs) -> anyhow::Result<()> {
     check_level(a.level)?;
     forage_lab::limits::check_jobs(a.jobs)?;
-    forage_lab::output::output_target(&a.csv).map_err(anyhow::Error::new)?;
-    forage_lab::output::output_target(&a.markdown).map_err(anyhow::Error::new)?;
-    forage_lab::output::distinct_outputs(&[("--csv", &a.csv), ("--markdown", &a.markdown)])?;
+    forage_lab::io::output::output_target(&a.csv).map_err(anyhow::Error::new)?;
+    forage_lab::io::output::output_target(&a.markdown).map_err(anyhow::Error::new)?;
+    forage_lab::io::output::distinct_outputs(&[("--csv", &a.csv), ("--markdown", &a.markdown)])?;
     let plan = CurvesPlan {
         scenario: a.scenario.clone(),
         set: a.set.clone(),

@@ -5,7 +5,7 @@ use std::io::{IsTerminal as _, Write as _};
 use std::path::Path;
 use std::time::Instant;
 
-use forage_lab::sweep_folder::Progress;
+use forage_lab::folder::Progress;
 
 /// Prints a command's output on standard output. A reader that stopped reading (`| head`) ends
 /// the output quietly: the command's work is done and its files written; only the rest of the
@@ -23,17 +23,17 @@ pub fn emit(text: &str) -> anyhow::Result<()> {
 /// Writes `bytes` to `path` through a temporary sibling file and a rename, so that a failed
 /// run never leaves a half-written result file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    Ok(forage_lab::output::write_atomic(path, bytes)?)
+    Ok(forage_lab::io::output::write_atomic(path, bytes)?)
 }
 
 /// Checks, before any work starts, that each result file can be written where it is given
-/// (a new path or a regular file in an existing folder; see `forage_lab::output`) and that no
+/// (a new path or a regular file in an existing folder; see `forage_lab::io::output`) and that no
 /// file is given for two outputs. `outputs` are (flag, path).
 pub fn check_outputs(outputs: &[(&str, &Path)]) -> anyhow::Result<()> {
     for (flag, p) in outputs {
-        forage_lab::output::output_target(p).map_err(|e| anyhow::anyhow!("{flag}: {e}"))?;
+        forage_lab::io::output::output_target(p).map_err(|e| anyhow::anyhow!("{flag}: {e}"))?;
     }
-    Ok(forage_lab::output::distinct_outputs(outputs)?)
+    Ok(forage_lab::io::output::distinct_outputs(outputs)?)
 }
 
 /// The progress lines of a sweep's run (none when `quiet`), timed from `start`.

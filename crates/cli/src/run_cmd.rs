@@ -122,7 +122,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     check_outputs(&outputs)?;
     let result = match &a.mcap {
         // The recording streams to its file as the episode runs.
-        Some(p) => forage_lab::recording::record(cfg, p).map_err(|e| match e {
+        Some(p) => forage_lab::io::recording::record(cfg, p).map_err(|e| match e {
             // The file's errors name the flag; the episode's own errors speak for themselves.
             LabError::Io { .. } | LabError::Recording(_) => anyhow::Error::new(e).context("--mcap"),
             other => other.into(),
@@ -130,11 +130,11 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         None => Episode::new(cfg)?.run(),
     };
     if let Some(p) = &a.timeseries {
-        let csv = forage_lab::run_csv::timeseries_csv(&result.timeseries)?;
+        let csv = forage_lab::io::run_csv::timeseries_csv(&result.timeseries)?;
         write_atomic(p, &csv).with_context(|| "--timeseries")?;
     }
     if let Some(p) = &a.robot_trace {
-        let csv = forage_lab::run_csv::robot_trace_csv(&result.robot_trace)?;
+        let csv = forage_lab::io::run_csv::robot_trace_csv(&result.robot_trace)?;
         write_atomic(p, &csv).with_context(|| "--robot-trace")?;
     }
     let s = &result.summary;
@@ -306,6 +306,6 @@ fn readaptation_text(steps: &[Option<u64>]) -> String {
     }
     format!(
         "; half way to the new level {} steps after each change",
-        forage_lab::sweep::readaptation_field(steps).replace(';', " / ")
+        forage_lab::partition::grid::readaptation_field(steps).replace(';', " / ")
     )
 }

@@ -8,10 +8,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
-use forage_lab::sweep::{
-    OpenSweep, SweepDone, SweepRequest, SweepTarget, default_help, parse_dimension,
-};
-use forage_lab::sweep_folder::{Sample, Shard, parse_shard as parse_shard_text};
+use forage_lab::folder::{Sample, Shard, parse_shard as parse_shard_text};
+use forage_lab::partition::grid::parse_dimension;
+use forage_lab::sweep::{OpenSweep, SweepDone, SweepRequest, SweepTarget, default_help};
 
 /// `TEXT [default: ...]`, the defaults from forage-lab (the CLI holds none of its own).
 fn with_default(text: &str, field: &str) -> String {

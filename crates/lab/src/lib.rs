@@ -5,30 +5,22 @@
 
 pub mod allocation;
 pub mod batch;
-pub mod borda;
-pub mod borda_files;
 pub mod calibrate;
 pub mod detection;
 pub mod error;
 pub mod fault;
-pub mod grid_effects;
-pub mod journal;
+pub mod folder;
+pub mod io;
 pub mod limits;
-pub mod lock;
 pub mod measure;
-pub mod output;
+pub mod partition;
 pub mod plugins;
-pub mod recording;
-pub mod run_csv;
 pub mod run_options;
 pub mod scenario_keys;
 pub mod stats;
 pub mod sweep;
-pub mod sweep_folder;
-pub mod sweep_grid;
-pub mod table;
 
 pub use error::LabError;
+pub use folder::SweepFolder;
+pub use folder::grid::SweepGrid;
 pub use plugins::Plugins;
-pub use sweep_folder::SweepFolder;
-pub use sweep_grid::SweepGrid;

@@ -10,7 +10,7 @@
 //! delays are pinned here with its curves (`docs/data/world-before/allocation-curves.csv`).
 
 use forage_lab::allocation::{ComparePlan, final_distance};
-use forage_lab::sweep_grid::SweepGrid;
+use forage_lab::folder::grid::SweepGrid;
 
 /// The share of replicates at distance 0 and the mean travels.
 fn rests(scenario: &str, set: &[&str]) -> (f64, f64) {

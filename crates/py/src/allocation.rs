@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use forage_lab::allocation::{AllocationFolder, ComparePlan};
-use forage_lab::sweep_grid::SweepGrid;
+use forage_lab::folder::grid::SweepGrid;
 use pyo3::prelude::*;
 use serde_json::json;
 
@@ -137,5 +137,5 @@ pub fn curves_table(py: Python<'_>, path: Option<PathBuf>) -> PyResult<Bound<'_,
 /// Whether the folder `out` holds an allocation sweep (its `grid.json` is a comparison plan).
 #[pyfunction]
 pub fn is_allocation_folder(out: PathBuf) -> bool {
-    forage_lab::sweep_folder::holds::<ComparePlan>(&out)
+    forage_lab::folder::holds::<ComparePlan>(&out)
 }

@@ -136,7 +136,7 @@ pub fn run<'py>(
     let result = match &mcap {
         // A recording streams to its file as the episode runs.
         Some(path) => py
-            .detach(|| forage_lab::recording::record(cfg, path))
+            .detach(|| forage_lab::io::recording::record(cfg, path))
             .map_err(|e| lab_error(py, &e, Ctx::set(&o.set), "mcap"))?,
         None => {
             let episode =

@@ -8,9 +8,10 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 
 use forage_lab::SweepFolder;
-use forage_lab::borda::{Entry, borda};
-use forage_lab::sweep::{GridSpec, OpenSweep, SweepKey, SweepPlan, SweepRequest, SweepTarget};
-use forage_lab::sweep_folder::{FinishedRow, Progress};
+use forage_lab::folder::{FinishedRow, Progress};
+use forage_lab::partition::borda::{Entry, borda};
+use forage_lab::partition::grid::{GridSpec, SweepKey};
+use forage_lab::sweep::{OpenSweep, SweepPlan, SweepRequest, SweepTarget};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{Value, json};
@@ -303,7 +304,7 @@ fn partition_run<'py>(
                     for (_, c) in &mut episodes {
                         c.timeseries_every = timeseries_every;
                     }
-                    forage_lab::sweep::run_streaming(episodes, jobs, |k, r| {
+                    forage_lab::partition::grid::run_streaming(episodes, jobs, |k, r| {
                         if timeseries_every.is_some()
                             && let Ok(mut s) = series.lock()
                         {
@@ -432,8 +433,9 @@ pub fn borda_standings(
                 .collect()
         })
         .collect();
-    let points = points
-        .unwrap_or_else(|| forage_lab::borda::default_points(cells.first().map_or(0, Vec::len)));
+    let points = points.unwrap_or_else(|| {
+        forage_lab::partition::borda::default_points(cells.first().map_or(0, Vec::len))
+    });
     let order: Vec<&str> = order.iter().map(String::as_str).collect();
     borda(&cells, &points, &order)
         .into_iter()
@@ -454,8 +456,8 @@ pub fn sweep_verify<'py>(
     jobs: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
     let sample = sample.map_or(
-        forage_lab::sweep_folder::Sample::All,
-        forage_lab::sweep_folder::Sample::Some,
+        forage_lab::folder::Sample::All,
+        forage_lab::folder::Sample::Some,
     );
     let v = py
         .detach(|| OpenSweep::open(&out, None)?.verify(sample, jobs))

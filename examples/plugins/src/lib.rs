@@ -25,7 +25,7 @@ use std::path::Path;
 use forage_comms::{CommsError, FixedTopology, Links, Topology, TopologyFactory};
 use forage_decision::{DecisionParams, GiveUpCtx, PartitionCtx, Strategy, StrategyFactory, Task};
 use forage_lab::allocation::{AllocationFolder, ComparePlan, Comparison};
-use forage_lab::sweep::GridSpec;
+use forage_lab::partition::grid::GridSpec;
 use forage_lab::{LabError, Plugins, SweepFolder};
 
 /// The `proportional` strategy (see the crate docs).
@@ -136,7 +136,7 @@ fn run_and_rank(dir: &Path, grid: GridSpec, jobs: usize) -> Result<String, LabEr
         grid,
         None,
         "forage-example-plugins",
-        &forage_lab::sweep_folder::provenance(),
+        &forage_lab::folder::provenance(),
     )?;
     folder.run(jobs, |_| {})?;
     folder.rank(200, None)
@@ -168,7 +168,7 @@ pub fn allocation_sweep(
         allocation_plan(reps, steps),
         None,
         "forage-example-plugins",
-        &forage_lab::sweep_folder::provenance(),
+        &forage_lab::folder::provenance(),
     )?;
     folder.run(jobs, |_| {})?;
     folder.report()

@@ -186,7 +186,7 @@ impl Comparison {
                 mean_sd(&r.messages).0.to_string(),
             ]
         });
-        crate::table::to_csv(std::iter::once(header).chain(rows))
+        crate::io::table::to_csv(std::iter::once(header).chain(rows))
     }
 
     /// `allocation.md`: the optimum used, the table, the t-tests.

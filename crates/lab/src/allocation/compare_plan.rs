@@ -20,12 +20,12 @@ use super::optimum::{
 };
 use super::{REFERENCE_CURVES, REFERENCE_CURVES_NAME, apply_reference};
 use crate::error::LabError;
-use crate::output::write_atomic;
+use crate::folder::grid::{FinishedRow, RowMaker, SweepGrid};
+use crate::folder::{Folder, join};
+use crate::io::output::write_atomic;
+use crate::io::table::Table;
+use crate::partition::grid::{SweepKey, timing_record};
 use crate::plugins::Plugins;
-use crate::sweep::{SweepKey, timing_record};
-use crate::sweep_folder::{Folder, join};
-use crate::sweep_grid::{FinishedRow, RowMaker, SweepGrid};
-use crate::table::Table;
 
 /// What to compare (saved as a sweep folder's `grid.json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,7 +1,7 @@
 //! The curves' files: a CSV (one row per curve and team size, read back by `forage-cli
 //! optimum`) and a Markdown report (one table per curve, then a summary: optimal team size at
-//! a level, inflection, concavity exceptions). Written whole through [`crate::output`]; read
-//! through [`crate::table`], every value checked, errors naming the file and the line.
+//! a level, inflection, concavity exceptions). Written whole through [`crate::io::output`]; read
+//! through [`crate::io::table`], every value checked, errors naming the file and the line.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -9,8 +9,8 @@ use std::path::Path;
 
 use crate::allocation::curves::{Curve, CurveKey, Curves, check_level};
 use crate::error::LabError;
-use crate::output::{distinct_outputs, output_target, write_atomic};
-use crate::table::{Table, complete, to_csv};
+use crate::io::output::{distinct_outputs, output_target, write_atomic};
+use crate::io::table::{Table, complete, to_csv};
 
 /// The header of a curves CSV. `kind` is `rate` (then `curve` is the rate in percent) or
 /// `label` (then `curve` is the label); `first_period` is the same on every row.

@@ -521,7 +521,7 @@ pub fn write_mcap(
     cfg: &EpisodeConfig,
     result: &EpisodeResult,
 ) -> Result<(), LabError> {
-    crate::output::write_atomic(path, &mcap_bytes(cfg, result)?)
+    crate::io::output::write_atomic(path, &mcap_bytes(cfg, result)?)
 }
 
 /// An observer that streams an episode's recording to a file as it runs (frames every
@@ -616,15 +616,15 @@ pub fn record(mut cfg: EpisodeConfig, path: &std::path::Path) -> Result<EpisodeR
     rec_cfg.record_every = Some(every);
     // The episode checks its configuration before any file is made.
     let episode = Episode::new(cfg)?;
-    let target = crate::output::output_target(path)?;
-    let tmp = crate::output::temporary_sibling(&target);
-    let file = crate::output::create_temporary(&tmp, &target).map_err(io)?;
+    let target = crate::io::output::output_target(path)?;
+    let tmp = crate::io::output::temporary_sibling(&target);
+    let file = crate::io::output::create_temporary(&tmp, &target).map_err(io)?;
     let outcome = (|| {
         let mut rec = McapRecorder::new(std::io::BufWriter::new(file), &rec_cfg)?;
         let result = episode.run_with(&mut [&mut rec]);
         let out = rec.finish(&rec_cfg, &result.summary)?;
         let file = out.into_inner().map_err(|e| io(e.into_error()))?;
-        crate::output::commit(file, &tmp, &target, path)?;
+        crate::io::output::commit(file, &tmp, &target, path)?;
         Ok(result)
     })();
     if outcome.is_err() {

@@ -8,9 +8,9 @@ use std::path::Path;
 use forage_core::Schedule;
 
 use crate::error::LabError;
-use crate::output::write_atomic;
-use crate::sweep::{BordaReport, GridSpec, RankRow, borda_report, read_rank_rows};
-use crate::table::to_csv;
+use crate::io::output::write_atomic;
+use crate::io::table::to_csv;
+use crate::partition::grid::{BordaReport, GridSpec, RankRow, borda_report, read_rank_rows};
 
 /// One switching reference: (team size, grid values, challenge, delivered).
 pub type Reference = (u32, Vec<String>, String, f64);
@@ -88,7 +88,7 @@ pub fn rank_and_write(
     let md = render(&report, &refs);
     write_borda(dir, &report)?;
     write_atomic(&dir.join("borda.md"), md.as_bytes())?;
-    crate::grid_effects::write(dir, &path.display().to_string(), &text, spec)?;
+    crate::partition::grid_effects::write(dir, &path.display().to_string(), &text, spec)?;
     Ok(md)
 }
 

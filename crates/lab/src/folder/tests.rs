@@ -2,8 +2,8 @@
 //! merge, finalise, refusals.
 
 use super::*;
-use crate::journal::{Ranking, ResumeRequest};
-use crate::sweep::row_key;
+use crate::folder::journal::{Ranking, ResumeRequest};
+use crate::partition::grid::row_key;
 
 /// A fresh, empty temporary folder for one test.
 fn tmp(name: &str) -> PathBuf {
@@ -323,7 +323,7 @@ fn a_second_run_of_one_folder_is_refused_while_the_first_holds_it() {
     let e = SweepFolder::open(&d, None).expect_err("held by its maker");
     assert!(e.to_string().contains("is in use by pid"), "{e}");
     drop(f);
-    let held = crate::lock::FolderLock::acquire(&d).expect("hold");
+    let held = crate::folder::lock::FolderLock::acquire(&d).expect("hold");
     let e = SweepFolder::open(&d, None).expect_err("locked");
     assert!(e.to_string().contains("is in use by pid"), "{e}");
     // A folder opened to be read cannot be run.
@@ -418,7 +418,7 @@ fn the_tie_break_order_is_the_grids() {
     g.topologies = ["small-world", "gama", "none"].map(String::from).into();
     assert_eq!(g.candidate_order(), ["small-world:0.2", "gama", "none"]);
     // Two structures that deliver the same and hold no links: the grid's order decides.
-    let row = |topology: &str, rep: u64| crate::sweep::RankRow {
+    let row = |topology: &str, rep: u64| crate::partition::grid::RankRow {
         key: SweepKey {
             challenge: "constant-short".into(),
             robots: 4,
@@ -435,7 +435,7 @@ fn the_tie_break_order_is_the_grids() {
         .collect();
     for order in [["none", "ring"], ["ring", "none"]] {
         let order: Vec<String> = order.map(String::from).into();
-        let report = crate::sweep::borda_report(&rows, 10, 1, None, &order);
+        let report = crate::partition::grid::borda_report(&rows, 10, 1, None, &order);
         assert_eq!(report.cells[0].ranked[0].0, order[0]);
         assert_eq!(report.overall.0[0].candidate, order[0]);
     }

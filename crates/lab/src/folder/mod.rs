@@ -21,27 +21,31 @@
 //! gives the same bytes. A refused call changes nothing: forage writes only into a folder it
 //! made (or one that was empty).
 
+pub mod grid;
+pub mod journal;
+pub mod lock;
+
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use forage_core::{EpisodeConfig, EpisodeResult};
 
-use crate::borda_files::rank_and_write;
 use crate::error::LabError;
 use crate::fault;
-use crate::journal::{
+pub use crate::folder::grid::FinishedRow;
+use crate::folder::grid::{RowMaker, SweepGrid};
+use crate::folder::journal::{
     CURVES_COPY, JOURNAL, Journal, Ranking, ResumeRequest, SCENARIO_COPY, VERSION, row_digest,
     text_hash,
 };
-use crate::lock::FolderLock;
+use crate::folder::lock::FolderLock;
+use crate::io::output::write_atomic;
+use crate::io::table::{self, Table};
 use crate::measure::check_kinds;
-use crate::output::write_atomic;
+use crate::partition::borda_files::rank_and_write;
+use crate::partition::grid::{GridSpec, SweepKey, episode_record, run_streaming, timing_record};
 use crate::plugins::Plugins;
-use crate::sweep::{GridSpec, SweepKey, episode_record, run_streaming, timing_record};
-pub use crate::sweep_grid::FinishedRow;
-use crate::sweep_grid::{RowMaker, SweepGrid};
-use crate::table::{self, Table};
 
 /// The K-th of N deterministic slices of a grid (1-based): episode i belongs to it when
 /// i mod N = K - 1.
@@ -115,7 +119,7 @@ impl SweepGrid for GridSpec {
     }
 
     fn check_measures(&self, steps: u64, measures: &[&str]) -> Result<(), &'static str> {
-        check_kinds(&crate::sweep::MEASURE_KINDS, steps, measures)
+        check_kinds(&crate::partition::grid::MEASURE_KINDS, steps, measures)
     }
 }
 
@@ -342,7 +346,7 @@ pub fn check_new_or_empty(dir: &Path, flag: &str) -> Result<bool, LabError> {
                 .flatten()
                 .map(|e| e.file_name().to_string_lossy().into_owned())
                 .collect();
-            let cut_short = names.iter().any(|n| n == crate::lock::LOCK)
+            let cut_short = names.iter().any(|n| n == crate::folder::lock::LOCK)
                 && names.iter().all(|n| made_while_creating(n));
             if !names.is_empty() && !cut_short {
                 return Err(LabError::folder(
@@ -394,7 +398,7 @@ fn must_hold_a_sweep(dir: &Path) -> Result<(), LabError> {
 /// What a sweep folder holds before its `grid.json` is written (a creation that was killed
 /// leaves only these, and a new sweep may take the folder over).
 const CREATION_FILES: [&str; 8] = [
-    crate::lock::LOCK,
+    crate::folder::lock::LOCK,
     JOURNAL,
     SCENARIO_COPY,
     CURVES_COPY,
@@ -1137,7 +1141,7 @@ impl SweepFolder {
 /// What made a sweep: forage's version, the git commit it was built from (or "unknown"),
 /// a hash of the Cargo.lock it was built from, the rapier2d version and the platform.
 pub fn provenance() -> String {
-    let lock = include_str!("../../../Cargo.lock");
+    let lock = include_str!("../../../../Cargo.lock");
     let rapier = lock
         .split("[[package]]")
         .find(|p| p.contains("name = \"rapier2d\""))

@@ -152,7 +152,7 @@ proptest! {
     fn fuzzed_grid_and_set_strings_never_panic(set in proptest::collection::vec(override_text(), 0..3), dims in proptest::collection::vec(override_text(), 0..3)) {
         let mut grid = Vec::new();
         for dim in &dims {
-            if let Ok(d) = crate::sweep::parse_dimension(dim) {
+            if let Ok(d) = crate::partition::grid::parse_dimension(dim) {
                 grid.push(d);
             }
         }

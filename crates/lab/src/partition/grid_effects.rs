@@ -10,10 +10,10 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::LabError;
-use crate::output::write_atomic;
+use crate::io::output::write_atomic;
+use crate::io::table::Table;
+use crate::partition::grid::GridSpec;
 use crate::stats::paired_t;
-use crate::sweep::GridSpec;
-use crate::table::Table;
 
 /// The `episodes.csv` columns compared.
 pub const MEASURES: [&str; 7] = [

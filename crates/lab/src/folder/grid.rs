@@ -12,7 +12,7 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use crate::error::LabError;
-use crate::sweep::SweepKey;
+use crate::partition::grid::SweepKey;
 
 /// One finished episode as the folder records it: its `episodes.csv` and `timings.csv` rows
 /// (pre-formatted fields). What another process sends back for one cell of a sweep.

@@ -4,7 +4,7 @@
 use forage_core::Detection;
 use forage_core::measures::{RobotTraceRow, TimeRow};
 
-use crate::table::to_csv;
+use crate::io::table::to_csv;
 
 /// The header of the time-series CSV.
 pub const TIMESERIES_COLUMNS: [&str; 10] = [
