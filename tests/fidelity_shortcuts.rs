@@ -170,7 +170,7 @@ fn the_disc_solver_agrees_with_rapier_contacts() {
 /// trips, but not on queueing: a body standing on the entrance spot hides its own TAM from the
 /// robots behind it (its view point is 2 mm in front of the wall), so under `bodies` about
 /// twice as many sightings are blocked and fewer robots see a busy TAM and wait at it
-/// (docs/physics.md: -25% queueing steps). `parked` is the booth of the thesis, whose robot is
+/// (docs/notes/physics.md: -25% queueing steps). `parked` is the booth of the thesis, whose robot is
 /// inside the TAM and hides nothing; the test holds the difference to that mechanism.
 #[test]
 fn parked_tam_robots_agree_with_tam_robots_kept_as_bodies() {

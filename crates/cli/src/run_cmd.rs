@@ -306,6 +306,6 @@ fn readaptation_text(steps: &[Option<u64>]) -> String {
     }
     format!(
         "; half way to the new level {} steps after each change",
-        forage_lab::partition::grid::readaptation_field(steps).replace(';', " / ")
+        forage_lab::partition::rows::readaptation_field(steps).replace(';', " / ")
     )
 }

@@ -21,6 +21,6 @@ pub mod stats;
 pub mod sweep;
 
 pub use error::LabError;
-pub use folder::SweepFolder;
 pub use folder::grid::SweepGrid;
+pub use partition::SweepFolder;
 pub use plugins::Plugins;

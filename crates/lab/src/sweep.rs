@@ -14,9 +14,8 @@ use forage_core::scenario::ModelKind;
 use crate::allocation::{AllocationFolder, ComparePlan};
 use crate::error::LabError;
 use crate::folder::journal::{Ranking, ResumeRequest};
-use crate::folder::{
-    Progress, Sample, Shard, SweepFolder, Verification, default_dir, holds, provenance,
-};
+use crate::folder::{Progress, Sample, Shard, Verification, default_dir, holds, provenance};
+use crate::partition::SweepFolder;
 use crate::partition::grid::GridSpec;
 use crate::plugins::Plugins;
 
@@ -505,7 +504,7 @@ pub fn merge_any(
     if dirs.first().is_some_and(|d| holds::<ComparePlan>(d)) {
         crate::allocation::merge_allocation(dirs, out)
     } else {
-        crate::folder::merge(dirs, out, bootstrap, points)
+        crate::partition::merge(dirs, out, bootstrap, points)
     }
 }
 

@@ -1,5 +1,5 @@
 //! D's gain rule with perfect knowledge (`estimator = "curve"`) rests on the optimum of
-//! MODEL.md §3.5 (issue 14; docs/allocation.md, "The gain rule at rest"): in both built-in
+//! MODEL.md §3.5 (issue 14; docs/notes/allocation-measurements.md, "The gain rule at rest"): in both built-in
 //! scenarios, at least 27 of 30 replicates end at distance 0 from a distribution within one SE
 //! of the best, having made no more travels than a monotone path needs. The two choices that
 //! make it so are pinned: the curves read as their concave envelopes, and D's orders in flight
@@ -95,7 +95,7 @@ fn the_gain_rule_rests_on_the_optimum_in_both_scenarios() {
 
 #[test]
 fn on_the_measured_curves_the_climb_stops_short_in_allocation_small() {
-    // The measured 80 % curve's rises (docs/allocation.md) leave one-move local optima such as
+    // The measured 80 % curve's rises (docs/notes/allocation-measurements.md) leave one-move local optima such as
     // 3-6-7: without the envelope the rule does not rest on 3-4-9.
     let (share, _) = rests(
         "allocation-small",

@@ -8,9 +8,10 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 
 use forage_lab::SweepFolder;
+use forage_lab::folder::grid::SweepKey;
 use forage_lab::folder::{FinishedRow, Progress};
 use forage_lab::partition::borda::{Entry, borda};
-use forage_lab::partition::grid::{GridSpec, SweepKey};
+use forage_lab::partition::grid::GridSpec;
 use forage_lab::sweep::{OpenSweep, SweepPlan, SweepRequest, SweepTarget};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -82,10 +82,10 @@ fn the_shards_of_a_plugin_sweep_merge_to_the_whole_sweep() {
     }
     let dirs = [s1.clone(), s2.clone()];
     assert!(
-        forage_lab::folder::merge(&dirs, &merged, 200, None).is_err(),
+        forage_lab::partition::merge(&dirs, &merged, 200, None).is_err(),
         "without the plugins their names are unknown"
     );
-    forage_lab::folder::merge_with(&dirs, &merged, 200, None, &plugins()).expect("merge");
+    forage_lab::partition::merge_with(&dirs, &merged, 200, None, &plugins()).expect("merge");
     let read = |d: &std::path::Path| std::fs::read_to_string(d.join("episodes.csv")).expect("read");
     assert_eq!(read(&merged), read(&whole));
     for d in [whole, s1, s2, merged] {

@@ -20,11 +20,12 @@ use super::optimum::{
 };
 use super::{REFERENCE_CURVES, REFERENCE_CURVES_NAME, apply_reference};
 use crate::error::LabError;
+use crate::folder::grid::SweepKey;
 use crate::folder::grid::{FinishedRow, RowMaker, SweepGrid};
 use crate::folder::{Folder, join};
 use crate::io::output::write_atomic;
 use crate::io::table::Table;
-use crate::partition::grid::{SweepKey, timing_record};
+use crate::partition::rows::timing_record;
 use crate::plugins::Plugins;
 
 /// What to compare (saved as a sweep folder's `grid.json`).
@@ -472,7 +473,7 @@ impl AllocationFolder {
 }
 
 /// Joins the finished shard folders `dirs` of one allocation sweep into the folder `out` (as
-/// `sweep_folder::merge` does for the partition sweep) and writes its report; returns the
+/// `partition::merge` does for the partition sweep) and writes its report; returns the
 /// `allocation.md` text.
 pub fn merge_allocation(dirs: &[PathBuf], out: &Path) -> Result<String, LabError> {
     join(
@@ -485,3 +486,12 @@ pub fn merge_allocation(dirs: &[PathBuf], out: &Path) -> Result<String, LabError
 
 #[cfg(test)]
 mod tests;
+
+impl AllocationFolder {
+    /// The same folder with `plugins` to resolve its strategy and topology names, as
+    /// [`crate::SweepFolder::with_plugins`].
+    pub fn with_plugins(mut self, plugins: Plugins) -> crate::allocation::AllocationFolder {
+        self.spec.plugins = plugins;
+        self
+    }
+}

@@ -4,6 +4,8 @@
 //! finished row is never accepted.
 
 use super::*;
+use crate::partition::SweepFolder;
+use crate::partition::grid::GridSpec;
 use proptest::prelude::*;
 use std::sync::OnceLock;
 

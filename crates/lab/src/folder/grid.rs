@@ -12,7 +12,7 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use crate::error::LabError;
-use crate::partition::grid::SweepKey;
+use csv::StringRecord;
 
 /// One finished episode as the folder records it: its `episodes.csv` and `timings.csv` rows
 /// (pre-formatted fields). What another process sends back for one cell of a sweep.
@@ -79,4 +79,44 @@ pub trait SweepGrid: Clone + PartialEq + std::fmt::Debug + Serialize + Deseriali
 /// Whether a measure field is a finite number.
 pub fn finite(f: &str) -> bool {
     f.parse::<f64>().is_ok_and(f64::is_finite)
+}
+
+/// Where an episode sits in the grid; orders the result files.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct SweepKey {
+    /// Challenge.
+    pub challenge: String,
+    /// Team size.
+    pub robots: u32,
+    /// Values of the extra grid dimensions, in `GridSpec::grid` order.
+    pub grid: Vec<String>,
+    /// Strategy name.
+    pub strategy: String,
+    /// Topology name.
+    pub topology: String,
+    /// Replicate.
+    pub rep: u64,
+}
+
+impl SweepKey {
+    /// The key's fields as they open an `episodes.csv` row (after the scenario column).
+    pub fn fields(&self) -> Vec<String> {
+        let mut f = vec![self.challenge.clone(), self.robots.to_string()];
+        f.extend(self.grid.iter().cloned());
+        f.extend([
+            self.strategy.clone(),
+            self.topology.clone(),
+            self.rep.to_string(),
+        ]);
+        f
+    }
+}
+
+/// The key fields of an `episodes.csv` row with `ngrid` grid columns (after the scenario).
+pub fn row_key(row: &StringRecord, ngrid: usize) -> Vec<String> {
+    row.iter()
+        .skip(1)
+        .take(5 + ngrid)
+        .map(str::to_string)
+        .collect()
 }

@@ -2,8 +2,10 @@
 //! merge, finalise, refusals.
 
 use super::*;
+use crate::folder::grid::row_key;
 use crate::folder::journal::{Ranking, ResumeRequest};
-use crate::partition::grid::row_key;
+use crate::partition::grid::GridSpec;
+use crate::partition::{SweepFolder, merge};
 
 /// A fresh, empty temporary folder for one test.
 fn tmp(name: &str) -> PathBuf {
@@ -418,7 +420,7 @@ fn the_tie_break_order_is_the_grids() {
     g.topologies = ["small-world", "gama", "none"].map(String::from).into();
     assert_eq!(g.candidate_order(), ["small-world:0.2", "gama", "none"]);
     // Two structures that deliver the same and hold no links: the grid's order decides.
-    let row = |topology: &str, rep: u64| crate::partition::grid::RankRow {
+    let row = |topology: &str, rep: u64| crate::partition::rows::RankRow {
         key: SweepKey {
             challenge: "constant-short".into(),
             robots: 4,
@@ -435,7 +437,7 @@ fn the_tie_break_order_is_the_grids() {
         .collect();
     for order in [["none", "ring"], ["ring", "none"]] {
         let order: Vec<String> = order.map(String::from).into();
-        let report = crate::partition::grid::borda_report(&rows, 10, 1, None, &order);
+        let report = crate::partition::borda::borda_report(&rows, 10, 1, None, &order);
         assert_eq!(report.cells[0].ranked[0].0, order[0]);
         assert_eq!(report.overall.0[0].candidate, order[0]);
     }

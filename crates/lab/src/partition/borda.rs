@@ -2,6 +2,13 @@
 //! are ranked by mean delivered objects (unrounded), ties broken by cost (mean links held, the
 //! more expensive loses) and then by a fixed order; points by rank are summed over the cells,
 //! and point totals are tied-broken the same way.
+//! The report of a finished topology sweep ([`borda_report`]: per strategy and over all, the
+//! standings with paired and Welch t-tests and the winner's bootstrap share) is here too.
+
+use std::collections::BTreeMap;
+
+use super::rows::RankRow;
+use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
 
 /// One candidate's result in one cell.
 #[derive(Clone, Debug, PartialEq)]
@@ -95,6 +102,195 @@ pub fn borda(cells: &[Vec<Entry>], points: &[f64], order: &[&str]) -> Vec<Standi
         ))
     });
     table
+}
+
+// The Borda report of a finished topology sweep (`borda.md`, `borda.csv`).
+
+/// One cell's ranked result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CellResult {
+    /// Strategy.
+    pub strategy: String,
+    /// Team size.
+    pub robots: u32,
+    /// Grid values.
+    pub grid: Vec<String>,
+    /// Challenge.
+    pub challenge: String,
+    /// (topology, mean delivered, mean links held, replicates), best first.
+    pub ranked: Vec<(String, f64, f64, usize)>,
+    /// Paired t-test (replicates share seeds) between the first two structures.
+    pub paired: Option<TTest>,
+    /// Welch's t-test between the first two structures.
+    pub welch: Option<TTest>,
+}
+
+/// The Borda ranking of a sweep: per strategy and over all strategies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BordaReport {
+    /// Every ranked cell (cells with fewer than two structures are not ranked).
+    pub cells: Vec<CellResult>,
+    /// Per strategy: its standings, and the share of bootstrap resamples its winner still wins.
+    pub per_strategy: Vec<(String, Vec<Standing>, f64)>,
+    /// Over all cells of all strategies, and the winner's bootstrap share.
+    pub overall: (Vec<Standing>, f64),
+}
+
+/// A Borda cell: (strategy, team size, grid values, challenge).
+type CellKey = (String, u32, Vec<String>, String);
+
+/// Per topology: delivered and links held by replicate.
+type CellData = BTreeMap<String, BTreeMap<u64, (f64, f64)>>;
+
+fn entries(cands: &CellData, sample: Option<&[usize]>, reps: &[u64]) -> Vec<Entry> {
+    cands
+        .iter()
+        .map(|(t, by_rep)| {
+            let (mut sum, mut cost, mut n) = (0.0, 0.0, 0usize);
+            match sample {
+                None => {
+                    for (d, c) in by_rep.values() {
+                        sum += d;
+                        cost += c;
+                        n += 1;
+                    }
+                }
+                Some(idx) => {
+                    for &i in idx {
+                        if let Some((d, c)) = reps.get(i).and_then(|r| by_rep.get(r)) {
+                            sum += d;
+                            cost += c;
+                            n += 1;
+                        }
+                    }
+                }
+            }
+            let n = n.max(1) as f64;
+            Entry {
+                candidate: t.clone(),
+                mean: sum / n,
+                cost: cost / n,
+            }
+        })
+        .collect()
+}
+
+/// Ranks the structures in every (strategy, team size, grid values, challenge) cell, sums Borda
+/// points, and measures the winners' stability over `resamples` bootstrap resamples of the
+/// replicates (the same replicate indices in every cell, so the pairing is kept). `points`
+/// overrides the points by rank (default: 4/3/2/0/0 for five candidates, 3/2/1/0 for four).
+/// Ties after cost go by `order` (the grid's candidates as listed, [`GridSpec::candidate_order`]),
+/// then by name.
+pub fn borda_report(
+    rows: &[RankRow],
+    resamples: usize,
+    seed: u64,
+    points: Option<&[f64]>,
+    order: &[String],
+) -> BordaReport {
+    let order: Vec<&str> = order.iter().map(String::as_str).collect();
+    let order = order.as_slice();
+    let mut cells: BTreeMap<CellKey, CellData> = BTreeMap::new();
+    let mut all_reps: Vec<u64> = Vec::new();
+    for r in rows {
+        cells
+            .entry((
+                r.key.strategy.clone(),
+                r.key.robots,
+                r.key.grid.clone(),
+                r.key.challenge.clone(),
+            ))
+            .or_default()
+            .entry(r.key.topology.clone())
+            .or_default()
+            .insert(
+                r.key.rep,
+                (r.delivered, r.mean_degree * f64::from(r.key.robots) / 2.0),
+            );
+        all_reps.push(r.key.rep);
+    }
+    all_reps.sort_unstable();
+    all_reps.dedup();
+    cells.retain(|_, c| c.len() >= 2);
+    let mut out_cells = Vec::new();
+    for ((strategy, robots, grid, challenge), cands) in &cells {
+        let e = entries(cands, None, &all_reps);
+        let ranked: Vec<(String, f64, f64, usize)> = rank_cell(&e, order)
+            .iter()
+            .map(|&i| {
+                (
+                    e[i].candidate.clone(),
+                    e[i].mean,
+                    e[i].cost,
+                    cands[&e[i].candidate].len(),
+                )
+            })
+            .collect();
+        let (mut paired, mut welch) = (None, None);
+        if let (Some(a), Some(b)) = (ranked.first(), ranked.get(1)) {
+            let (ra, rb) = (&cands[&a.0], &cands[&b.0]);
+            let common: Vec<u64> = ra.keys().filter(|k| rb.contains_key(k)).copied().collect();
+            let xa: Vec<f64> = common.iter().map(|k| ra[k].0).collect();
+            let xb: Vec<f64> = common.iter().map(|k| rb[k].0).collect();
+            paired = paired_t(&xa, &xb);
+            let wa: Vec<f64> = ra.values().map(|v| v.0).collect();
+            let wb: Vec<f64> = rb.values().map(|v| v.0).collect();
+            welch = welch_t(&wa, &wb);
+        }
+        out_cells.push(CellResult {
+            strategy: strategy.clone(),
+            robots: *robots,
+            grid: grid.clone(),
+            challenge: challenge.clone(),
+            ranked,
+            paired,
+            welch,
+        });
+    }
+    let standings =
+        |filter: &dyn Fn(&CellKey) -> bool, sample: Option<&[usize]>| -> Vec<Standing> {
+            let cs: Vec<Vec<Entry>> = cells
+                .iter()
+                .filter(|(k, _)| filter(k))
+                .map(|(_, c)| entries(c, sample, &all_reps))
+                .collect();
+            let pts = match points {
+                Some(p) => p.to_vec(),
+                None => default_points(cs.first().map(|c| c.len()).unwrap_or(0)),
+            };
+            borda(&cs, &pts, order)
+        };
+    let stability = |filter: &dyn Fn(&CellKey) -> bool, winner: Option<String>| -> f64 {
+        let Some(w) = winner else { return 0.0 };
+        bootstrap_share(all_reps.len(), resamples, seed, |idx| {
+            standings(filter, Some(idx))
+                .first()
+                .map(|s| s.candidate == w)
+                .unwrap_or(false)
+        })
+    };
+    let strategies: Vec<String> = {
+        let mut v: Vec<String> = cells.keys().map(|k| k.0.clone()).collect();
+        v.dedup();
+        v
+    };
+    let per_strategy = strategies
+        .into_iter()
+        .map(|s| {
+            let f = |k: &CellKey| k.0 == s;
+            let t = standings(&f, None);
+            let share = stability(&f, t.first().map(|w| w.candidate.clone()));
+            (s.clone(), t, share)
+        })
+        .collect();
+    let all = |_: &CellKey| true;
+    let t = standings(&all, None);
+    let share = stability(&all, t.first().map(|w| w.candidate.clone()));
+    BordaReport {
+        cells: out_cells,
+        per_strategy,
+        overall: (t, share),
+    }
 }
 
 #[cfg(test)]

@@ -10,7 +10,9 @@ use forage_core::Schedule;
 use crate::error::LabError;
 use crate::io::output::write_atomic;
 use crate::io::table::to_csv;
-use crate::partition::grid::{BordaReport, GridSpec, RankRow, borda_report, read_rank_rows};
+use crate::partition::borda::{BordaReport, borda_report};
+use crate::partition::grid::GridSpec;
+use crate::partition::rows::{RankRow, read_rank_rows};
 
 /// One switching reference: (team size, grid values, challenge, delivered).
 pub type Reference = (u32, Vec<String>, String, f64);
