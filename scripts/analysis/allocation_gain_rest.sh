@@ -2,7 +2,7 @@
 # D with perfect knowledge (estimator = curve): where the gain rule and the thesis rule end, at
 # the scenarios' 10 periods and at 20 and 30, and what each of the two choices behind the gain
 # rule's rest does (curve_shape, d.pending), with Eq. 13's door give-up on and off
-# (docs/allocation.md, "The gain rule at rest"). Prints a Markdown table; about two minutes on
+# (docs/notes/allocation-measurements.md, "The gain rule at rest"). Prints a Markdown table; about two minutes on
 # two cores. Usage: scripts/analysis/allocation_gain_rest.sh [path/to/forage-cli]
 set -euo pipefail
 cli="${1:-target/release/forage-cli}"

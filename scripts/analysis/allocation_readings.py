@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The task-allocation comparison under the defaults, each reading of MODEL.md §3.4 switched
-alone, and the two bounds (issue 25; docs/allocation.md, "Readings of Eq. 9-13").
+alone, and the two bounds (issue 25; docs/notes/allocation-readings.md).
 
 Runs `forage-cli sweep` on allocation-small and allocation-large (30 replicates, the learned
 estimator, the comparison's default seed 1):

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Gama candidate table of docs/detection.md (the tracking issue).
+"""The Gama candidate table of docs/notes/detection.md (the tracking issue).
 
 Reads the `forage-cli detect --strategy greedy,m-agu --robots N --reps 20 --set ...` reports
 saved as DIR/<candidate>-<N>.txt (the tracking lines, shortened by runs/cand.sh's sed) and the

@@ -9,7 +9,7 @@ Reads the sweep folders made by
     forage-cli sweep --scenario partition-small --robots 8 ... --out runs/gu-small
 
 and the step-down time series (forage-cli run --timeseries, seeds 1-20) in runs/gu-ts, and
-prints the Markdown tables of docs/give_up.md. Standard library only.
+prints the Markdown tables of docs/notes/give_up.md. Standard library only.
 """
 import csv
 import glob

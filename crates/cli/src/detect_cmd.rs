@@ -2,7 +2,7 @@
 //! step change of the cache delay the share of robots detecting it within K learning events
 //! (counted from the change and from the first evidence of it), and the false detections per
 //! robot per 5,000 steps under constant delays. With several `--lambda` / `--beta` values it
-//! prints one trade-off row per pair instead (docs/detection.md).
+//! prints one trade-off row per pair instead (docs/notes/detection.md).
 
 use clap::Args;
 use forage_core::rng::paired_seed;

@@ -1,7 +1,7 @@
 //! `forage-cli optimum`: the optimal distribution of a team over regions of given production
 //! rates (MODEL.md §3.5) from a curves CSV: the best distribution, every one within one
 //! standard error of it, the marginal utilities there, and per rate the optimal team size at a
-//! level, the inflection and the concavity exceptions (docs/allocation.md).
+//! level, the inflection and the concavity exceptions (docs/guide/allocation.md).
 
 use std::path::PathBuf;
 

@@ -43,7 +43,7 @@ pub struct GamaParams {
     /// Which links to drop / whom to greet (default `ring`).
     pub keep: LinkChoice,
     /// How the aim is set from the filter and the level (default `banded`; `thesis` is the
-    /// reference; docs/detection.md says why).
+    /// reference; docs/notes/detection.md says why).
     pub rule: GamaRule,
     /// The level band of the `agree`, `agree-rise`, `banded` and `level` rules, in ln PnP
     /// (default 0.4: PnP above e^0.4 = 1.49 is "dearer", below e^-0.4 = 0.67 "cheaper"); >= 0.

@@ -91,7 +91,7 @@ pub enum RoomWall {
 
 /// The allocation model's world. The rooms are laid out as a triangle of squares: room 0 at
 /// the origin, room 1 to its right, room 2 above the hallway between them; the 0-1 hallway is
-/// horizontal, the 0-2 and 1-2 hallways vertical (`docs/allocation.md` draws it).
+/// horizontal, the 0-2 and 1-2 hallways vertical (`docs/guide/allocation.md` draws it).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AllocationParams {

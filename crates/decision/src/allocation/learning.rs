@@ -223,7 +223,7 @@ impl ReferenceCurve {
 /// smallest concave curve on or above every one of them, evaluated at r = 1..=R (the upper
 /// convex hull of the points, linear between its vertices).
 ///
-/// Why (docs/allocation.md, "The gain rule and concavity"): MODEL.md §3.5 measures curves of
+/// Why (docs/notes/allocation-measurements.md, "The gain rule at rest"): MODEL.md §3.5 measures curves of
 /// diminishing returns, but 30 replicates leave rises of a few SE in the measured marginals,
 /// and on such a curve a one-robot hill climb (D's gain rule) can stop at a local optimum.
 /// On the envelope, the marginals s(r) are non-increasing, so a move that gains nothing proves

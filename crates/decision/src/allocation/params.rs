@@ -54,8 +54,8 @@ impl Estimator {
 }
 
 /// How `estimator = "curve"` reads the measured curves, config key
-/// `allocation.decision.curve_shape` (a Choice: docs/allocation.md, "The gain rule and
-/// concavity").
+/// `allocation.decision.curve_shape` (a Choice: docs/notes/allocation-measurements.md, "The
+/// gain rule at rest").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CurveShape {
@@ -79,7 +79,7 @@ impl CurveShape {
 }
 
 /// What D's TAMs count of their own earlier orders, config key `allocation.decision.d.pending`
-/// (a Choice: docs/allocation.md, "D's orders in flight").
+/// (a Choice: docs/guide/allocation.md, "Learning and strategies on the engine").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DPending {

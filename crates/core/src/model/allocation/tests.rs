@@ -266,7 +266,7 @@ fn a_blocked_hallway_ends_in_a_turn_back_not_a_stuck_robot() {
 /// = delivered + carried + waiting in sources), no wall penetration beyond 3 mm.
 #[test]
 fn robots_and_objects_are_conserved_over_100000_crowded_steps() {
-    // The least travels each should make (SS and SS-TAM barely move: docs/allocation.md).
+    // The least travels each should make (SS and SS-TAM barely move: docs/notes/allocation-measurements.md).
     for (kind, steps, least) in [
         (AllocationKind::Move, 100_000, 100),
         (AllocationKind::D, 100_000, 10),
