@@ -84,17 +84,7 @@ fn imports(me: &Module, text: &str, known: &BTreeSet<Module>) -> BTreeSet<Module
             }
             None => targets.push(path),
         }
-        for t in targets {
-            let found = (0..=t.len())
-                .rev()
-                .map(|k| t[..k].to_vec())
-                .find(|m| known.contains(m));
-            if let Some(m) = found
-                && m != *me
-            {
-                out.insert(m);
-            }
-        }
+        out.extend(targets.iter().filter_map(|t| file_of(me, t, known)));
     }
     out
 }
@@ -232,17 +222,18 @@ fn path_imports(me: &Module, text: &str, known: &BTreeSet<Module>) -> BTreeSet<M
             .into_iter()
             .chain(rest.iter().map(|s| s.to_string()))
             .collect();
-        let found = (0..=t.len())
-            .rev()
-            .map(|k| t[..k].to_vec())
-            .find(|m| known.contains(m));
-        if let Some(m) = found
-            && m != *me
-        {
-            out.insert(m);
-        }
+        out.extend(file_of(me, &t, known));
     }
     out
+}
+
+/// The file (the longest known module) a path `t` of module `me` names, unless it is `me`.
+fn file_of(me: &Module, t: &Module, known: &BTreeSet<Module>) -> Option<Module> {
+    (0..=t.len())
+        .rev()
+        .map(|k| t[..k].to_vec())
+        .find(|m| known.contains(m))
+        .filter(|m| m != me)
 }
 
 /// A circle of imports in `edges`, if there is one.

@@ -36,8 +36,7 @@ impl SweepFolder {
 
     /// Ranks with the points and resamples the folder was made with.
     pub fn rank_recorded(&self) -> Result<String, LabError> {
-        let r = &self.journal().ranking;
-        self.rank(r.bootstrap, r.points.as_deref())
+        self.write_report()
     }
 }
 

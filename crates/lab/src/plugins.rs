@@ -78,7 +78,10 @@ impl Plugins {
     pub fn add_topology(&mut self, f: impl TopologyFactory + 'static) -> Result<(), PluginError> {
         let name = f.name();
         let base = name.split(':').next().unwrap_or_default();
-        let builtin = ["none", "ring", "regular", "small-world", "full", "gama"].contains(&base);
+        // forage's structures by their names without parameters (comms' one list of them).
+        let builtin = TopologySpec::NAMES
+            .iter()
+            .any(|n| n.split([':', '[']).next() == Some(base));
         let taken = self.topologies.iter().any(|t| t.name() == name);
         check_name("topology", &name, builtin, taken)?;
         self.topologies.push(Arc::new(f));
@@ -182,5 +185,45 @@ impl fmt::Debug for Plugins {
 impl PartialEq for Plugins {
     fn eq(&self, other: &Plugins) -> bool {
         format!("{self:?}") == format!("{other:?}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use forage_comms::{CommsError, Topology, TopologyFactory};
+
+    use super::Plugins;
+
+    #[derive(Debug)]
+    struct Named(&'static str);
+
+    impl TopologyFactory for Named {
+        fn name(&self) -> String {
+            self.0.to_string()
+        }
+        fn build(&self, _n: usize, _seed: u64) -> Result<Box<dyn Topology>, CommsError> {
+            Err(CommsError::UnknownTopology {
+                given: self.0.to_string(),
+            })
+        }
+    }
+
+    /// A plugin topology may not take a built-in's name, with or without a parameter (the
+    /// names come from comms' one list); any other name is added once.
+    #[test]
+    fn a_plugin_topology_may_not_take_a_builtin_name() {
+        let mut p = Plugins::new();
+        for taken in [
+            "none",
+            "ring",
+            "regular:5",
+            "small-world:0.3",
+            "full",
+            "gama",
+        ] {
+            assert!(p.add_topology(Named(taken)).is_err(), "{taken}");
+        }
+        assert!(p.add_topology(Named("star")).is_ok());
+        assert!(p.add_topology(Named("star")).is_err(), "added twice");
     }
 }

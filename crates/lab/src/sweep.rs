@@ -12,7 +12,9 @@ use forage_core::BUILTIN_CHALLENGES;
 use forage_core::scenario::ModelKind;
 
 use crate::allocation::{AllocationFolder, ComparePlan};
+use crate::batch::ObserverFactory;
 use crate::error::LabError;
+use crate::folder::grid::SweepKey;
 use crate::folder::journal::{Ranking, ResumeRequest};
 use crate::folder::{Progress, Sample, Shard, Verification, default_dir, holds, provenance};
 use crate::partition::SweepFolder;
@@ -425,9 +427,23 @@ impl OpenSweep {
     where
         P: Fn(Progress) + Sync,
     {
+        self.run_observed(jobs, progress, None)
+    }
+
+    /// [`run`](OpenSweep::run), every episode watched by the observers `observe` makes for
+    /// its key.
+    pub fn run_observed<P>(
+        &self,
+        jobs: usize,
+        progress: P,
+        observe: Option<&ObserverFactory<'_, SweepKey>>,
+    ) -> Result<usize, LabError>
+    where
+        P: Fn(Progress) + Sync,
+    {
         match self {
-            OpenSweep::Partition(f) => f.run(jobs, progress),
-            OpenSweep::Allocation(f) => f.run(jobs, progress),
+            OpenSweep::Partition(f) => f.run_observed(jobs, progress, observe),
+            OpenSweep::Allocation(f) => f.run_observed(jobs, progress, observe),
         }
     }
 
@@ -436,9 +452,9 @@ impl OpenSweep {
     /// `allocation.csv`); `None` for a shard of a comparison (merge the shards to report).
     pub fn report(&self) -> Result<Option<String>, LabError> {
         match self {
-            OpenSweep::Partition(f) => f.rank_recorded().map(Some),
+            OpenSweep::Partition(f) => f.write_report().map(Some),
             OpenSweep::Allocation(f) if f.shard().is_some() => Ok(None),
-            OpenSweep::Allocation(f) => Ok(Some(f.report()?.markdown())),
+            OpenSweep::Allocation(f) => f.write_report().map(Some),
         }
     }
 

@@ -305,7 +305,7 @@ fn partition_run<'py>(
                     for (_, c) in &mut episodes {
                         c.timeseries_every = timeseries_every;
                     }
-                    forage_lab::partition::grid::run_streaming(episodes, jobs, |k, r| {
+                    forage_lab::batch::run_streaming(episodes, jobs, None, |k, r| {
                         if timeseries_every.is_some()
                             && let Ok(mut s) = series.lock()
                         {

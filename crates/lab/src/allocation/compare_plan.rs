@@ -22,6 +22,7 @@ use super::{REFERENCE_CURVES, REFERENCE_CURVES_NAME, apply_reference};
 use crate::error::LabError;
 use crate::folder::grid::SweepKey;
 use crate::folder::grid::{FinishedRow, RowMaker, SweepGrid};
+use crate::folder::journal::Ranking;
 use crate::folder::{Folder, join};
 use crate::io::output::write_atomic;
 use crate::io::table::Table;
@@ -113,6 +114,17 @@ impl ComparePlan {
 }
 
 impl ComparePlan {
+    /// The comparison of the finished folder `dir`, with `allocation.csv` and `allocation.md`
+    /// written beside its `episodes.csv` (each atomically).
+    pub fn write_comparison(&self, dir: &Path) -> Result<Comparison, LabError> {
+        let p = dir.join(EPISODES);
+        let cmp = self.comparison(&Table::read(&p)?, &p)?;
+        let csv = cmp.csv().map_err(|e| LabError::io(&p, e))?;
+        write_atomic(&dir.join("allocation.csv"), &csv)?;
+        write_atomic(&dir.join("allocation.md"), cmp.markdown().as_bytes())?;
+        Ok(cmp)
+    }
+
     /// The curves (source name, text): the recorded copy, the file, or the built-in ones.
     fn curves_source_text(&self) -> Result<(String, String), LabError> {
         if let Some(st) = &self.curves_text {
@@ -448,12 +460,16 @@ impl SweepGrid for ComparePlan {
         )
     }
 
-    fn curves_input(&self) -> Result<Option<(String, String)>, LabError> {
+    fn defining_file(&self) -> Result<Option<(String, String)>, LabError> {
         self.curves_source_text().map(Some)
     }
 
-    fn set_curves_text(&mut self, source_text: (String, String)) {
+    fn set_defining_file(&mut self, source_text: (String, String)) {
         self.curves_text = Some(source_text);
+    }
+
+    fn report(&self, dir: &Path, _ranking: &Ranking) -> Result<String, LabError> {
+        self.write_comparison(dir).map(|c| c.markdown())
     }
 }
 
@@ -463,12 +479,7 @@ impl AllocationFolder {
     /// The comparison of the finished folder, with `allocation.csv` and `allocation.md`
     /// written beside `episodes.csv` (each atomically).
     pub fn report(&self) -> Result<Comparison, LabError> {
-        let p = self.dir().join(EPISODES);
-        let cmp = self.spec().comparison(&Table::read(&p)?, &p)?;
-        let csv = cmp.csv().map_err(|e| LabError::io(&p, e))?;
-        write_atomic(&self.dir().join("allocation.csv"), &csv)?;
-        write_atomic(&self.dir().join("allocation.md"), cmp.markdown().as_bytes())?;
-        Ok(cmp)
+        self.spec().write_comparison(self.dir())
     }
 }
 

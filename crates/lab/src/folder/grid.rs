@@ -11,7 +11,10 @@ use forage_core::{EpisodeConfig, EpisodeResult, Scenario};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
+use std::path::Path;
+
 use crate::error::LabError;
+use crate::folder::journal::Ranking;
 use csv::StringRecord;
 
 /// One finished episode as the folder records it: its `episodes.csv` and `timings.csv` rows
@@ -65,15 +68,21 @@ pub trait SweepGrid: Clone + PartialEq + std::fmt::Debug + Serialize + Deseriali
     /// its type and range ([`check_kinds`]); `Err` says why the row is refused.
     fn check_measures(&self, steps: u64, measures: &[&str]) -> Result<(), &'static str>;
 
-    /// A file beside the scenario that defines the result (the allocation comparison's
-    /// curves): (source name, text), recorded in the journal with a copy when the folder is
-    /// made. `None`: the grid has none.
-    fn curves_input(&self) -> Result<Option<(String, String)>, LabError> {
+    /// A file beside the scenario that defines the rows (source name, text): the allocation
+    /// comparison's curves, whose optimum the distances are measured to. The folder records
+    /// it in the journal with a copy when it is made (the journal's `curves_*` fields and
+    /// `curves.source.csv`, for any grid) and a resume runs from the copy. `None`: none.
+    fn defining_file(&self) -> Result<Option<(String, String)>, LabError> {
         Ok(None)
     }
 
-    /// Runs from the recorded copy of the curves (source name, text).
-    fn set_curves_text(&mut self, _source_text: (String, String)) {}
+    /// Runs from the recorded copy of the defining file (source name, text).
+    fn set_defining_file(&mut self, _source_text: (String, String)) {}
+
+    /// Writes the report of the finished sweep in `dir` (the Borda files with `ranking`, or
+    /// `allocation.md` and `allocation.csv`), each atomically, from its `episodes.csv`, and
+    /// returns its Markdown.
+    fn report(&self, dir: &Path, ranking: &Ranking) -> Result<String, LabError>;
 }
 
 /// Whether a measure field is a finite number.

@@ -40,6 +40,7 @@ use std::sync::{Arc, Mutex};
 
 use forage_core::EpisodeConfig;
 
+use crate::batch::{ObserverFactory, run_streaming};
 use crate::error::LabError;
 use crate::fault;
 pub use crate::folder::grid::FinishedRow;
@@ -52,7 +53,6 @@ use crate::folder::journal::{
 use crate::folder::lock::FolderLock;
 use crate::io::output::write_atomic;
 use crate::io::table::{self, Table};
-use crate::partition::grid::run_streaming;
 
 /// The K-th of N deterministic slices of a grid (1-based): episode i belongs to it when
 /// i mod N = K - 1.
@@ -262,9 +262,9 @@ impl<G: SweepGrid> Folder<G> {
             None => forage_core::scenario::resolve(spec.scenario())?,
         };
         spec.set_scenario_text((source.clone(), text.clone()));
-        let curves = spec.curves_input()?;
+        let curves = spec.defining_file()?;
         if let Some(c) = &curves {
-            spec.set_curves_text(c.clone());
+            spec.set_defining_file(c.clone());
         }
         let scenario = spec.scenario_in_force()?;
         spec.validate_cells()?;
@@ -371,7 +371,7 @@ impl<G: SweepGrid> Folder<G> {
         spec.set_scenario_text((journal.scenario_source.clone(), text));
         if let (Some(source), Some(hash)) = (&journal.curves_source, &journal.curves_hash) {
             let text = read_copy(dir, CURVES_COPY, "curves", hash)?;
-            spec.set_curves_text((source.clone(), text));
+            spec.set_defining_file((source.clone(), text));
         }
         Ok(Folder {
             dir: dir.to_path_buf(),
@@ -408,6 +408,12 @@ impl<G: SweepGrid> Folder<G> {
         std::fs::symlink_metadata(self.dir.join(EPISODES)).is_ok()
     }
 
+    /// Writes the finished sweep's report ([`SweepGrid::report`], with the ranking the
+    /// journal recorded) and returns its Markdown.
+    pub fn write_report(&self) -> Result<String, LabError> {
+        self.spec.report(&self.dir, &self.journal.ranking)
+    }
+
     /// Runs what is missing on `jobs` threads (0 = all cores), appending and flushing each
     /// finished episode, then sorts the partial files into `episodes.csv` and `timings.csv`.
     /// Does nothing when the folder is finished. Returns the number of episodes run.
@@ -415,9 +421,23 @@ impl<G: SweepGrid> Folder<G> {
     where
         P: Fn(Progress) + Sync,
     {
+        self.run_observed(jobs, progress, None)
+    }
+
+    /// [`run`](Folder::run), every episode watched by the observers `observe` makes for its
+    /// key (on its worker thread; observing does not change a row).
+    pub fn run_observed<P>(
+        &self,
+        jobs: usize,
+        progress: P,
+        observe: Option<&ObserverFactory<'_, SweepKey>>,
+    ) -> Result<usize, LabError>
+    where
+        P: Fn(Progress) + Sync,
+    {
         let rows: RowMaker<'_> = self.spec.row_maker()?;
         self.run_with(
-            |episodes, done| run_streaming(episodes, jobs, |k, r| done(k, rows(k, r))),
+            |episodes, done| run_streaming(episodes, jobs, observe, |k, r| done(k, rows(k, r))),
             progress,
         )
     }

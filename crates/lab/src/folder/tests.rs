@@ -420,7 +420,7 @@ fn the_tie_break_order_is_the_grids() {
     g.topologies = ["small-world", "gama", "none"].map(String::from).into();
     assert_eq!(g.candidate_order(), ["small-world:0.2", "gama", "none"]);
     // Two structures that deliver the same and hold no links: the grid's order decides.
-    let row = |topology: &str, rep: u64| crate::partition::rows::RankRow {
+    let row = |topology: &str, rep: u64| crate::partition::borda::RankRow {
         key: SweepKey {
             challenge: "constant-short".into(),
             robots: 4,
@@ -576,5 +576,51 @@ fn rows_from_another_executor_give_the_same_bytes() {
     assert_eq!(read(a.join(EPISODES)), read(c.join(EPISODES)));
     for d in [a, b, c] {
         std::fs::remove_dir_all(d).ok();
+    }
+}
+
+/// Observers attached to a sweep's run: each episode gets its own (made from its key), they
+/// see every step, and the folder's rows are those of a run without them.
+#[test]
+fn observers_attached_to_a_sweep_watch_each_episode_and_change_no_row() {
+    use std::sync::{Arc, Mutex};
+
+    use forage_core::{Observer, StepView};
+
+    struct Steps {
+        key: String,
+        n: u64,
+        into: Arc<Mutex<Vec<(String, u64)>>>,
+    }
+    impl Observer for Steps {
+        fn on_step(&mut self, _view: &StepView<'_>) {
+            self.n += 1;
+        }
+        fn on_finish(&mut self, _view: &StepView<'_>) {
+            if let Ok(mut v) = self.into.lock() {
+                v.push((self.key.clone(), self.n));
+            }
+        }
+    }
+    let seen = Arc::new(Mutex::new(Vec::new()));
+    let observe: &crate::batch::ObserverFactory<'_, SweepKey> = &|k, _| {
+        vec![Box::new(Steps {
+            key: k.fields().join("/"),
+            n: 0,
+            into: Arc::clone(&seen),
+        })]
+    };
+    let (a, b) = (tmp("observed"), tmp("unobserved"));
+    let f = SweepFolder::create(&a, spec(), None, "test", "provenance\n").expect("create");
+    assert_eq!(f.run_observed(2, |_| {}, Some(observe)).expect("run"), 12);
+    finished(&b, None);
+    assert_eq!(read(a.join("episodes.csv")), read(b.join("episodes.csv")));
+    let mut v = seen.lock().expect("lock").clone();
+    v.sort();
+    v.dedup();
+    assert_eq!(v.len(), 12, "one observer per episode: {v:?}");
+    assert!(v.iter().all(|(_, n)| *n == 300), "{v:?}");
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d);
     }
 }

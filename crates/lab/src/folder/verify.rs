@@ -186,7 +186,7 @@ impl<G: SweepGrid> Folder<G> {
             .iter()
             .filter_map(|(_, key, _)| episodes.get(key).cloned())
             .collect();
-        run_streaming(work, jobs, |k, r| {
+        run_streaming(work, jobs, None, |k, r| {
             if let Ok(mut g) = again.lock() {
                 g.insert(k.fields(), rows(k, r).episode);
             }

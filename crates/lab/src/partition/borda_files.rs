@@ -11,8 +11,8 @@ use crate::error::LabError;
 use crate::io::output::write_atomic;
 use crate::io::table::to_csv;
 use crate::partition::borda::{BordaReport, borda_report};
+use crate::partition::borda::{RankRow, read_rank_rows};
 use crate::partition::grid::GridSpec;
-use crate::partition::rows::{RankRow, read_rank_rows};
 
 /// One switching reference: (team size, grid values, challenge, delivered).
 pub type Reference = (u32, Vec<String>, String, f64);

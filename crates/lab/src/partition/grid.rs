@@ -9,13 +9,12 @@
 use crate::folder::grid::SweepKey;
 use forage_comms::TopologySpec;
 use forage_decision::{StrategyKind, StrategySpec};
-use rayon::prelude::*;
 
 use crate::error::LabError;
 use crate::plugins::Plugins;
 use crate::run_options::RunOptions;
 use forage_core::OverrideKind;
-use forage_core::episode::{Episode, EpisodeConfig, EpisodeResult};
+use forage_core::episode::{Episode, EpisodeConfig};
 use forage_core::rng::paired_seed;
 use forage_core::rng::{derive, label_hash};
 use forage_core::scenario::Scenario;
@@ -344,36 +343,6 @@ impl GridSpec {
         }
         Ok(())
     }
-}
-
-/// Runs the episodes on `jobs` threads (0 = all cores), calling `done` as each one finishes
-/// (from the worker thread). Stops at the first error.
-pub fn run_streaming<F>(
-    episodes: Vec<(SweepKey, EpisodeConfig)>,
-    jobs: usize,
-    done: F,
-) -> Result<(), LabError>
-where
-    F: Fn(&SweepKey, &EpisodeResult) + Sync,
-{
-    crate::limits::check_jobs(jobs)?;
-    let work = || {
-        episodes
-            .into_par_iter()
-            .try_for_each(|(key, cfg)| -> Result<(), LabError> {
-                let r = Episode::new(cfg)?.run();
-                done(&key, &r);
-                Ok(())
-            })
-    };
-    if jobs == 0 {
-        return work();
-    }
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| LabError::Threads(e.to_string()))?
-        .install(work)
 }
 
 #[cfg(test)]

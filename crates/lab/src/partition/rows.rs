@@ -1,16 +1,17 @@
 //! The topology sweep's rows: its measure columns and their kinds, a finished episode as its
-//! `episodes.csv` and `timings.csv` records, the rows read back for the ranking, and the grid
-//! as a [`SweepGrid`] of those rows.
+//! `episodes.csv` and `timings.csv` records, and the grid as a [`SweepGrid`] of those rows
+//! (the rows read back for the ranking are `borda.rs`'s).
 
 use forage_core::{EpisodeConfig, EpisodeResult};
 
 use super::grid::GridSpec;
+use std::path::Path;
+
 use crate::error::LabError;
 use crate::folder::grid::SweepKey;
 use crate::folder::grid::{FinishedRow, RowMaker, SweepGrid};
-use crate::io::table::Table;
+use crate::folder::journal::Ranking;
 use crate::measure::check_kinds;
-use forage_core::{Origin, Refusal};
 
 impl FinishedRow {
     /// The rows of the finished partition-sweep episode `k`.
@@ -63,6 +64,10 @@ impl SweepGrid for GridSpec {
 
     fn row_maker(&self) -> Result<RowMaker<'_>, LabError> {
         Ok(Box::new(FinishedRow::of))
+    }
+
+    fn report(&self, dir: &Path, ranking: &Ranking) -> Result<String, LabError> {
+        super::borda_files::rank_and_write(dir, self, ranking.bootstrap, ranking.points.as_deref())
     }
 
     fn check_measures(&self, steps: u64, measures: &[&str]) -> Result<(), &'static str> {
@@ -200,115 +205,6 @@ pub fn timing_record(k: &SweepKey, r: &EpisodeResult) -> Vec<String> {
     f.push(r.summary.wall_s.to_string());
     f.push(r.summary.robot_steps_per_s.to_string());
     f
-}
-
-/// What the Borda ranking needs of one episode row.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RankRow {
-    /// Where the episode sits in the grid.
-    pub key: SweepKey,
-    /// Delivered objects.
-    pub delivered: f64,
-    /// Mean degree (links held = mean_degree * robots / 2).
-    pub mean_degree: f64,
-}
-
-/// Reads `episodes.csv` text (named `path` in errors): a clear error for a foreign or
-/// malformed file (the parser checks every row's field count); a torn last row (no line break
-/// at the end) is dropped.
-pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> {
-    let err = |m: String| LabError::Content {
-        path: path.to_string(),
-        message: m,
-    };
-    let table = Table::parse(path, text)?;
-    if table.header.is_empty() {
-        return Err(err("empty file: expected the episodes.csv header".into()));
-    }
-    let find = |name: &str| {
-        table.column(name).ok_or_else(|| {
-            err(format!("not a forage episodes.csv: no `{name}` column (expected the header of `forage-cli sweep`)"))
-        })
-    };
-    let (ic, ir, is, it, id, im) = (
-        find("challenge")?,
-        find("robots")?,
-        find("strategy")?,
-        find("topology")?,
-        find("delivered")?,
-        find("mean_degree")?,
-    );
-    let irep = find("rep")?;
-    if is < ir {
-        return Err(err(
-            "not a forage episodes.csv: `strategy` comes before `robots`".into(),
-        ));
-    }
-    let mut out = Vec::new();
-    let mut seen = std::collections::BTreeSet::new();
-    for f in &table.rows {
-        let line = f.position().map_or(0, csv::Position::line);
-        let refuse = |i: usize, message: String, allowed: &str| {
-            LabError::from(Refusal::new(
-                Origin::CsvRow {
-                    path: path.to_string(),
-                    line,
-                },
-                &table.header[i],
-                message,
-                vec![allowed.into()],
-            ))
-        };
-        // Measures: finite numbers; team sizes and replicates: whole numbers.
-        let num = |i: usize| match f[i].parse::<f64>() {
-            Ok(x) if x.is_finite() => Ok(x),
-            Ok(_) => Err(refuse(
-                i,
-                format!("= {:?} is not a finite number", &f[i]),
-                "a finite number",
-            )),
-            Err(_) => Err(refuse(
-                i,
-                format!("= {:?} is not a number", &f[i]),
-                "a number",
-            )),
-        };
-        let whole = |i: usize, most: u64| match f[i].parse::<u64>() {
-            Ok(n) if n <= most => Ok(n),
-            _ => Err(refuse(
-                i,
-                format!("= {:?} is not a whole number in [0, {most}]", &f[i]),
-                &format!("a whole number in [0, {most}]"),
-            )),
-        };
-        let robots = whole(ir, u64::from(forage_core::limits::MAX_ROBOTS))? as u32;
-        let rep = whole(irep, crate::limits::MAX_REPS)?;
-        let row = RankRow {
-            key: SweepKey {
-                challenge: f[ic].to_string(),
-                robots,
-                grid: f.iter().take(is).skip(ir + 1).map(str::to_string).collect(),
-                strategy: f[is].to_string(),
-                topology: f[it].to_string(),
-                rep,
-            },
-            delivered: num(id)?,
-            mean_degree: num(im)?,
-        };
-        if !seen.insert(row.key.clone()) {
-            return Err(refuse(
-                is,
-                "a second row of one cell (challenge, robots, grid, strategy, topology, rep)"
-                    .into(),
-                "one row per cell",
-            ));
-        }
-        out.push(row);
-    }
-    if out.is_empty() {
-        return Err(err("holds no rows (only a header): nothing to rank".into()));
-    }
-    Ok(out)
 }
 
 /// The topology sweep's file headers.
