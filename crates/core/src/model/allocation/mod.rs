@@ -106,7 +106,8 @@ pub struct Allocation {
     pub(crate) arrived: Vec<(RobotId, Region)>,
     /// The `-s` variants: links a robot makes in its new room (the structure's degree).
     pub(crate) nominal_degree: usize,
-    /// phi and phi_l as the strategies read them (`range-max` resolved; `None` without curves).
+    /// phi and phi_l as the strategies read them (`range-max` resolved; `None` without curves),
+    /// for the summary: the model resolves them once and sets them here.
     pub(crate) cooperation: (Option<f64>, Option<f64>),
     /// D: orders to leave sent, and the answers.
     pub(crate) orders: u64,
@@ -182,11 +183,7 @@ impl Allocation {
                     })
                 }),
             nominal_degree: 0,
-            cooperation: {
-                let range_max = fastest_range_max(&params.reference, n as u32);
-                let d = &params.decision;
-                (d.phi.resolve(range_max), d.phi_l.resolve(range_max))
-            },
+            cooperation: (None, None),
             orders: 0,
             accepted: 0,
             refusals: 0,
@@ -515,6 +512,8 @@ impl Allocation {
 #[derive(Clone, Debug)]
 pub struct AllocationModel {
     strategy: Arc<dyn AllocationStrategy>,
+    /// phi and phi_l as resolved for the strategy (summarised by the state).
+    cooperation: (Option<f64>, Option<f64>),
     /// The model's state (made again once the team is placed).
     pub(crate) state: Box<Allocation>,
 }
@@ -571,11 +570,8 @@ impl ModelView for AllocationModel {
 /// phi = 1/a off the rooms' reference curves up to the team size (MODEL.md §3.4's
 /// `range-max`), `None` without curves or when they never bend.
 pub fn range_max(sc: &Scenario, robots: u32) -> Option<f64> {
-    fastest_range_max(&sc.allocation.reference, robots)
-}
-
-fn fastest_range_max(reference: &[Vec<f64>], robots: u32) -> Option<f64> {
-    forage_decision::allocation::fastest_decrease(reference, robots).and_then(|d| d.range_max())
+    forage_decision::allocation::fastest_decrease(&sc.allocation.reference, robots)
+        .and_then(|d| d.range_max())
 }
 
 /// The refusal of a `"range-max"` phi or phi_l (`key`) that the scenario's curves cannot
@@ -615,6 +611,11 @@ impl Model for AllocationModel {
             move_count: sc.allocation.move_count,
             range_max: range_max(sc, setup.robots),
         };
+        let d = &sc.allocation.decision;
+        let cooperation = (
+            d.phi.resolve(allocation_setup.range_max),
+            d.phi_l.resolve(allocation_setup.range_max),
+        );
         if let Some(key) = setup
             .strategy
             .allocation()
@@ -644,7 +645,11 @@ impl Model for AllocationModel {
             u64::from(sc.comms.latency),
             0.0,
         ));
-        Ok(AllocationModel { strategy, state })
+        Ok(AllocationModel {
+            strategy,
+            cooperation,
+            state,
+        })
     }
 
     fn arena(scenario: &Scenario, _n: u32) -> Result<Arena, CoreError> {
@@ -692,6 +697,7 @@ impl Model for AllocationModel {
             ),
         ));
         al.set_nominal_degree(p.nominal_degree);
+        al.cooperation = self.cooperation;
         self.state = al;
     }
 
