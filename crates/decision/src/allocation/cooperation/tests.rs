@@ -1,3 +1,7 @@
+//! `fastest_decrease` and `decrease_weights` against hand-made curves: 1/a on concave and
+//! production-limited curves, the team size bounding r, the envelope read, the weights
+//! rebuilding a.
+
 use super::*;
 
 /// f = 4, 7, 9, 10, 10.5 (concave: s = 4, 3, 2, 1, 0.5), decreases 1, 1, 1, 0.5: a = 1 at r = 1

@@ -1,3 +1,6 @@
+//! phi = 1/a with its SE off hand-made curves (the delta method through the envelope
+//! weights), and its refusals.
+
 use super::*;
 use crate::allocation::curves::Curve;
 
