@@ -21,6 +21,7 @@ const COMMON: &[&str] = &[
     "gama.feed=all",
     "gama.min_dwell=0",
     "gama.margin=0.2",
+    "decision.learn_give_ups=as-measured",
 ];
 
 /// The behaviour keys of the first golden configuration (the model as it stood when the

@@ -27,7 +27,7 @@ pub use give_up::{
 };
 pub use initial_estimates::InitialEstimates;
 pub use learn::learn;
-pub use params::{DecisionParams, GiveUpDraw, GiveUpParams, ParamError};
+pub use params::{DecisionParams, GiveUpDraw, GiveUpParams, LearnGiveUps, ParamError};
 pub use partition::{estimated_partition_probability, partition_probability};
 pub use strategy::{
     GiveUpCtx, PartitionCtx, Strategy, StrategyFactory, StrategyKind, StrategySpec,

@@ -30,6 +30,30 @@ impl GiveUpDraw {
     }
 }
 
+/// Whether a give-up or an abandon teaches (MODEL.md §2.3); config key
+/// `decision.learn_give_ups`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LearnGiveUps {
+    /// A give-up or abandon ends the activity for learning: the robot updates that activity's
+    /// estimate with the time it spent (a lower bound) and broadcasts it like any activity end.
+    #[default]
+    AsMeasured,
+    /// The thesis's "after finishing an activity": a give-up or abandon updates nothing and is
+    /// not broadcast; a robot learns that a cache is slow only from activities completed there.
+    Ignored,
+}
+
+impl LearnGiveUps {
+    /// The config name (`as-measured`, `ignored`).
+    pub fn name(self) -> &'static str {
+        match self {
+            LearnGiveUps::AsMeasured => "as-measured",
+            LearnGiveUps::Ignored => "ignored",
+        }
+    }
+}
+
 /// Parameters of Eq. 18-19: `Theta = K (M (t_m - t_hat)/(t_phi1 + t_phi2) + O)`, and how P_g is
 /// drawn.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, serde::Serialize)]
@@ -64,6 +88,8 @@ pub struct DecisionParams {
     pub s: f64,
     /// K and O of Eq. 18-19.
     pub give_up: GiveUpParams,
+    /// Whether a give-up or an abandon teaches (default `as-measured`).
+    pub learn_give_ups: LearnGiveUps,
     /// Static M of strategy m-2011 (default 1), >= 0.
     pub m_2011: f64,
     /// Static M of strategy m-sgu (default 5), >= 0.
@@ -84,6 +110,7 @@ impl Default for DecisionParams {
             alpha: 0.6,
             s: -2.5,
             give_up: GiveUpParams::default(),
+            learn_give_ups: LearnGiveUps::AsMeasured,
             m_2011: 1.0,
             m_sgu: 5.0,
             threshold_factor: 3.0,

@@ -302,3 +302,39 @@ fn strategies_without_eq18_are_identical_under_both_readings() {
         digest(StrategyKind::M2011, "threshold", "constant-long")
     );
 }
+
+#[test]
+fn a_give_up_teaches_only_as_measured() {
+    // MODEL.md §2.3: under "as-measured" a give-up updates t_DC with the time spent (Eq. 14)
+    // and is broadcast; under "ignored" it is counted but teaches nothing and is not heard.
+    use forage_decision::LearnGiveUps;
+    for reading in [LearnGiveUps::AsMeasured, LearnGiveUps::Ignored] {
+        let mut ep = lonely(StrategyKind::MAgu, "per-look");
+        ep.cfg.scenario.decision.learn_give_ups = reading;
+        let alpha = ep.cfg.scenario.decision.alpha;
+        let look = u64::from(ep.cfg.scenario.robot.look_interval);
+        let (j, r) = run_drop(&mut ep, FROZEN, 3, 20_000);
+        let t_m = (j.expect("gives up in the end") * look) as f64;
+        assert!(t_m > 0.0, "the test wants a give-up after some waiting");
+        assert_eq!(ep.counters.give_ups, 1, "{reading:?}: the give-up is counted");
+        let gave_up: Vec<_> = ep
+            .events
+            .iter()
+            .filter(|e| e.kind == EndKind::GaveUp)
+            .collect();
+        match reading {
+            LearnGiveUps::AsMeasured => {
+                let want = (1.0 - alpha) * FROZEN[1] + alpha * t_m;
+                assert!((r.est.t[1] - want).abs() < 1e-9, "{} vs {want}", r.est.t[1]);
+                assert_eq!(gave_up.len(), 1, "broadcast once");
+                assert_eq!(gave_up[0].t_m, t_m);
+                assert_eq!(ep.counters.learning_events, 1);
+            }
+            LearnGiveUps::Ignored => {
+                assert_eq!(r.est.t[1], FROZEN[1], "t_DC untouched");
+                assert!(gave_up.is_empty(), "nothing broadcast");
+                assert_eq!(ep.counters.learning_events, 0);
+            }
+        }
+    }
+}

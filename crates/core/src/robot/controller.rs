@@ -18,7 +18,7 @@
 //! the single place where own learning happens and where the communication layer picks up the
 //! event to broadcast it.
 
-use forage_decision::{CacheSide, GiveUpCtx, PartitionCtx, Strategy, Task};
+use forage_decision::{CacheSide, GiveUpCtx, LearnGiveUps, PartitionCtx, Strategy, Task};
 use rand::Rng;
 
 use super::action::{Action, Body, TamAct};
@@ -107,14 +107,20 @@ pub enum Cycle {
 impl StepCx<'_> {
     /// Ends robot `r`'s current activity with measured time `t_m`: own learning (Eq. 14) and
     /// the event for the communication layer.
+    /// Under `decision.learn_give_ups = "ignored"` a give-up or abandon is counted but teaches
+    /// nothing and is not broadcast (MODEL.md §2.3).
     pub fn end_activity(&mut self, r: &mut Robot, kind: EndKind) {
         let t_m = (self.t - r.task_start) as f64;
-        r.est.learn(r.task, t_m, self.scenario.decision.alpha);
+        let teaches = kind == EndKind::Completed
+            || self.scenario.decision.learn_give_ups == LearnGiveUps::AsMeasured;
+        if teaches {
+            r.est.learn(r.task, t_m, self.scenario.decision.alpha);
+            r.learned |= 1 << r.task.index();
+            self.counters.learning_events += 1;
+        }
         if kind == EndKind::Completed {
             r.measured.learn(r.task, t_m, self.scenario.decision.alpha);
         }
-        r.learned |= 1 << r.task.index();
-        self.counters.learning_events += 1;
         self.counters.activity_ends += 1;
         if r.task.is_cache() {
             self.counters.cache_activities += 1;
@@ -124,13 +130,15 @@ impl StepCx<'_> {
                 self.counters.give_up_times.push(t_m as u32);
             }
         }
-        self.events.push(ActivityEnd {
-            robot: r.id,
-            task: r.task,
-            t_m,
-            step: self.t,
-            kind,
-        });
+        if teaches {
+            self.events.push(ActivityEnd {
+                robot: r.id,
+                task: r.task,
+                t_m,
+                step: self.t,
+                kind,
+            });
+        }
     }
 
     /// Starts activity `task` now.

@@ -22,6 +22,7 @@ const KEYS: &[&str] = &[
     "delays.change_step",
     "decision.alpha",
     "decision.give_up.draw",
+    "decision.learn_give_ups",
     "gama.beta",
     "gama.lambda",
     "gama.rule",

@@ -84,6 +84,7 @@ fn physics_modes_are_typed_and_a_bad_override_names_its_key() {
         ("physics.mode=fast", "`physics.mode`"),
         ("physics.path_robots=ghosts", "`physics.path_robots`"),
         ("decision.give_up.draw=often", "`decision.give_up.draw`"),
+        ("decision.learn_give_ups=never", "`decision.learn_give_ups`"),
         ("gama.rule=mine", "`gama.rule`"),
     ] {
         let e = Scenario::load("partition-sweep", &[set.into()]).expect_err(set);
