@@ -9,6 +9,7 @@ mod detect_cmd;
 mod optimum_cmd;
 mod output;
 mod refusal;
+mod reproduce_cmd;
 mod run_cmd;
 mod sweep_cmd;
 
@@ -42,6 +43,8 @@ enum Command {
     Curves(curves_cmd::CurvesArgs),
     /// Robot-steps per second per core on a fixed episode set, and parallel efficiency.
     Bench(bench_cmd::BenchArgs),
+    /// The thesis's experiments (experiments/*.toml): run as sweep folders, each table in the thesis's layout (report.md).
+    Reproduce(reproduce_cmd::ReproduceArgs),
 }
 
 fn main() {
@@ -62,6 +65,7 @@ fn main() {
         Command::Bench(a) => bench_cmd::run(a),
         Command::Optimum(a) => optimum_cmd::run(a),
         Command::Curves(a) => curves_cmd::run(a),
+        Command::Reproduce(a) => reproduce_cmd::run(a),
     };
     if let Err(e) = result {
         if let Some(v) = e.downcast_ref::<sweep_cmd::VerifyFailed>() {

@@ -25,7 +25,7 @@ pub use optimum::{
     Scored, count_distributions, distance, envelope_best, envelope_regions_for, optimum,
     regions_for,
 };
-pub use run::{CurvesPlan, CurvesRun, run_curves};
+pub use run::{CurvesPlan, CurvesRun, curve_configs, run_curves};
 
 /// The built-in reference curves of the calibrated world (`docs/data/allocation-curves.csv`: 5 rates x 32 team sizes
 /// x 30 replicates of allocation-small's room 0, `forage-cli curves`).

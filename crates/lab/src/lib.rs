@@ -1,7 +1,8 @@
 //! forage-lab: what runs and analyses many episodes of `forage-core`'s model. Batches on rayon,
 //! the sweep grid with its paired seeds and rows, Borda ranking, statistics, calibration
 //! against CALIBRATION.md, Gama's detection and tracking measures, MCAP recordings and atomic
-//! result files, and the task-allocation analysis (curves and optimum). The front ends (`forage-cli`, the Python binding) call it and print.
+//! result files, the task-allocation analysis (curves and optimum), and the thesis's experiments as files
+//! (`reproduce`). The front ends (`forage-cli`, the Python binding) call it and print.
 
 pub mod allocation;
 pub mod batch;
@@ -15,6 +16,7 @@ pub mod limits;
 pub mod measure;
 pub mod partition;
 pub mod plugins;
+pub mod reproduce;
 pub mod run_options;
 pub mod scenario_keys;
 pub mod stats;

@@ -52,7 +52,7 @@ fn invalid(key: &'static str, message: String, allowed: impl Into<String>) -> La
 }
 
 /// The configurations of `plan`, each with its curve key, team size and replicate.
-fn configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeConfig)>, LabError> {
+pub fn curve_configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeConfig)>, LabError> {
     crate::limits::check_reps(plan.reps)?;
     if plan.reps < 2 {
         return Err(invalid(
@@ -184,7 +184,7 @@ pub fn run_curves(
     jobs: usize,
     done: impl Fn(usize, usize) + Sync,
 ) -> Result<CurvesRun, LabError> {
-    let cells = configs(plan)?;
+    let cells = curve_configs(plan)?;
     let total = cells.len();
     let model = cells.first().map(|c| c.2.scenario.model);
     let keys: Vec<(CurveKey, u32)> = cells.iter().map(|(k, r, _)| (k.clone(), *r)).collect();

@@ -1,0 +1,1 @@
+//! Unit tests of the experiment files, the layouts and the reference values.
