@@ -79,7 +79,13 @@ fn draw(out: &Path, folders: &[PathBuf]) -> anyhow::Result<usize> {
             .arg(&target)
             .status()?;
         if !status.success() {
-            anyhow::bail!("python3 -m forage.report {} failed ({status})", out.join(f).display());
+            anyhow::bail!(
+                "{} -m forage.report {} failed ({status}); the report and its tables are written \
+                 ({}); --figures off skips the figures",
+                python(),
+                out.join(f).display(),
+                out.join("report.md").display()
+            );
         }
         n += 1;
     }
@@ -133,7 +139,10 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
     let quiet = a.quiet;
     let log = move |line: &str| {
         if !quiet {
-            eprintln!("reproduce: {line}");
+            #[expect(clippy::print_stderr, reason = "progress")]
+            {
+                eprintln!("reproduce: {line}");
+            }
         }
     };
     let done = run_programme(&chosen, &programme, &log)?;

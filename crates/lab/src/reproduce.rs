@@ -26,7 +26,10 @@ use crate::error::LabError;
 pub const BUILTIN: [(&str, &str); 12] = [
     ("table-5", include_str!("../../../experiments/table-5.toml")),
     ("table-6", include_str!("../../../experiments/table-6.toml")),
-    ("figure-27", include_str!("../../../experiments/figure-27.toml")),
+    (
+        "figure-27",
+        include_str!("../../../experiments/figure-27.toml"),
+    ),
     (
         "figures-28-29",
         include_str!("../../../experiments/figures-28-29.toml"),
@@ -35,7 +38,10 @@ pub const BUILTIN: [(&str, &str); 12] = [
         "figures-30-32",
         include_str!("../../../experiments/figures-30-32.toml"),
     ),
-    ("figure-31", include_str!("../../../experiments/figure-31.toml")),
+    (
+        "figure-31",
+        include_str!("../../../experiments/figure-31.toml"),
+    ),
     (
         "tables-7-11",
         include_str!("../../../experiments/tables-7-11.toml"),
@@ -44,8 +50,14 @@ pub const BUILTIN: [(&str, &str); 12] = [
         "tables-12-14",
         include_str!("../../../experiments/tables-12-14.toml"),
     ),
-    ("figure-33", include_str!("../../../experiments/figure-33.toml")),
-    ("figure-22", include_str!("../../../experiments/figure-22.toml")),
+    (
+        "figure-33",
+        include_str!("../../../experiments/figure-33.toml"),
+    ),
+    (
+        "figure-22",
+        include_str!("../../../experiments/figure-22.toml"),
+    ),
     (
         "figures-23-25",
         include_str!("../../../experiments/figures-23-25.toml"),
@@ -82,7 +94,11 @@ pub fn experiments(names: &[String]) -> Result<Vec<Experiment>, LabError> {
                 return Err(LabError::invalid(
                     "experiments",
                     format!("{n:?} is neither a built-in experiment nor a .toml file"),
-                    BUILTIN.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "),
+                    BUILTIN
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", "),
                 ));
             }
         };

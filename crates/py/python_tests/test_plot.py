@@ -105,3 +105,21 @@ def test_report_writes_every_figure_and_an_index(folder, tmp_path):
     assert bad.returncode == 2 and "sweep_dir:" in bad.stderr, bad.stderr
     # Refused before the report folder is made.
     assert not (tmp_path / "none").exists()
+
+
+def test_report_of_a_sweep_without_gama_or_a_ranking_skips_those_figures(tmp_path):
+    # One structure and no Gama (forage-cli reproduce's Table 5): no robot to trace for Fig. 33
+    # and nothing to rank; every other figure is drawn and the report succeeds.
+    sweep = tmp_path / "sweep"
+    forage.sweep(strategies=["m-agu"], topologies=["none"], robots=[4], challenges=["step-down"],
+                 reps=2, seed=3, steps=300, out=str(sweep))
+    out = tmp_path / "report"
+    r = subprocess.run([sys.executable, "-m", "forage.report", str(sweep), "--out", str(out),
+                        "--dpi", "50", "--reps", "1"], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert "robot_trace: skipped (the sweep has no gama cell)" in r.stderr
+    assert "borda: skipped (the sweep has one structure)" in r.stderr
+    drawn = {p.stem for p in out.glob("*.png")}
+    assert drawn == {"partitioning", "delivered", "decision"}, drawn
+    index = (out / "index.html").read_text()
+    assert 'src="robot_trace.png"' not in index and 'src="delivered.png"' in index

@@ -316,7 +316,10 @@ fn a_give_up_teaches_only_as_measured() {
         let (j, r) = run_drop(&mut ep, FROZEN, 3, 20_000);
         let t_m = (j.expect("gives up in the end") * look) as f64;
         assert!(t_m > 0.0, "the test wants a give-up after some waiting");
-        assert_eq!(ep.counters.give_ups, 1, "{reading:?}: the give-up is counted");
+        assert_eq!(
+            ep.counters.give_ups, 1,
+            "{reading:?}: the give-up is counted"
+        );
         let gave_up: Vec<_> = ep
             .events
             .iter()

@@ -284,8 +284,9 @@ pub struct TableSpec {
     pub over: Vec<String>,
     /// The dimension of `points`' groups (e.g. `strategy`).
     pub group: Option<String>,
-    /// The column of a candidate's cost (its links): ties go to the cheaper, and `points`
-    /// prints it. Default `mean_degree` where the rows have it.
+    /// The column of a candidate's cost: ties go to the cheaper, and `points` prints it.
+    /// Default: the links the team holds (mean_degree x robots / 2) where the rows have them,
+    /// as the sweep's Borda ranking.
     pub cost: Option<String>,
     /// t-tests of the first against the second candidate in each cell: `paired` (by
     /// replicate, the paired seeds) and/or `welch`.
@@ -410,7 +411,12 @@ impl Experiment {
     }
 
     /// The sweep of `s` under `reading`, with `reps` in place of the file's when given.
-    pub fn request(&self, s: &SweepSpec, reading: Option<&Reading>, reps: Option<u64>) -> SweepRequest {
+    pub fn request(
+        &self,
+        s: &SweepSpec,
+        reading: Option<&Reading>,
+        reps: Option<u64>,
+    ) -> SweepRequest {
         let mut set = s.set.clone().unwrap_or_default();
         if let Some(r) = reading {
             set.extend(r.set.iter().cloned());
@@ -425,10 +431,11 @@ impl Experiment {
             reps: reps.or(s.reps),
             steps: s.steps,
             seed: s.seed,
-            grid: s
-                .grid
-                .as_ref()
-                .map(|g| g.iter().map(|d| (d.key.clone(), d.values.clone())).collect()),
+            grid: s.grid.as_ref().map(|g| {
+                g.iter()
+                    .map(|d| (d.key.clone(), d.values.clone()))
+                    .collect()
+            }),
             ..SweepRequest::default()
         }
     }
@@ -438,7 +445,10 @@ impl Experiment {
     pub fn dimensions(&self) -> Vec<String> {
         let mut d: Vec<String> = match self.kind {
             Kind::Curves => vec!["kind".into(), "curve".into(), "robots".into()],
-            _ => PARTITION_DIMENSIONS.iter().map(|s| (*s).to_string()).collect(),
+            _ => PARTITION_DIMENSIONS
+                .iter()
+                .map(|s| (*s).to_string())
+                .collect(),
         };
         if matches!(self.kind, Kind::Series | Kind::Trace) {
             d.push("step".into());
@@ -466,8 +476,14 @@ impl Experiment {
                 ))
             }
         };
-        needs(self.curves.is_some() == (self.kind == Kind::Curves), "curves")?;
-        needs(self.series.is_some() == (self.kind == Kind::Series), "series")?;
+        needs(
+            self.curves.is_some() == (self.kind == Kind::Curves),
+            "curves",
+        )?;
+        needs(
+            self.series.is_some() == (self.kind == Kind::Series),
+            "series",
+        )?;
         needs(self.trace.is_some() == (self.kind == Kind::Trace), "trace")?;
         if self.kind == Kind::Curves {
             if !self.sweeps.is_empty() || !self.readings.is_empty() {
@@ -508,7 +524,10 @@ impl Experiment {
                 ));
             }
             if self.readings[..i].iter().any(|o| o.label == r.label) {
-                return Err(format!("`reading[{i}].label` = {:?} is given twice", r.label));
+                return Err(format!(
+                    "`reading[{i}].label` = {:?} is given twice",
+                    r.label
+                ));
             }
         }
         if self.tables.is_empty() {
@@ -557,7 +576,11 @@ impl Experiment {
                 Layout::Best | Layout::Places | Layout::Points | Layout::Ranked
             );
             if ranking && t.candidates.is_none() {
-                return Err(format!("{} is needed by layout {:?}", at("candidates"), t.layout));
+                return Err(format!(
+                    "{} is needed by layout {:?}",
+                    at("candidates"),
+                    t.layout
+                ));
             }
             if !ranking && t.candidates.is_some() {
                 return Err(format!(
@@ -575,7 +598,7 @@ impl Experiment {
                     }
                 }
                 Layout::Grid => {
-                    if t.measure.is_some() == !t.measures.is_empty() {
+                    if t.measure.is_some() != t.measures.is_empty() {
                         return Err(format!(
                             "{}: layout \"grid\" takes `measure` or `measures`, one of them",
                             at("measure")
@@ -601,7 +624,10 @@ impl Experiment {
                 return Err(format!("{} is needed by layout {:?}", at("over"), t.layout));
             }
             if (t.layout == Layout::Points) != t.group.is_some() {
-                return Err(format!("{} is needed by layout \"points\" and taken only there", at("group")));
+                return Err(format!(
+                    "{} is needed by layout \"points\" and taken only there",
+                    at("group")
+                ));
             }
             if t.best == Some(0) {
                 return Err(format!("{} must be at least 1", at("best")));

@@ -82,7 +82,10 @@ fn sort_values(values: &mut [String], dim: &str, orders: &Orders) {
 /// Whether `row` passes `filter`, leaving out the dimensions in `skip`.
 fn passes(row: &Row, filter: &BTreeMap<String, OneOrMany>, skip: &[String]) -> bool {
     filter.iter().all(|(k, v)| {
-        skip.contains(k) || row.get(k).is_some_and(|x| v.values().iter().any(|w| w == x))
+        skip.contains(k)
+            || row
+                .get(k)
+                .is_some_and(|x| v.values().iter().any(|w| w == x))
     })
 }
 
@@ -212,11 +215,31 @@ fn stat(rows: &[&Row], measure: &str, format: CellFormat, se: Option<&str>, d: u
     }
 }
 
+/// A candidate's cost, the Borda tie-break (the cheaper first).
+enum Cost {
+    /// A column of the rows.
+    Column(String),
+    /// The links the team holds, mean_degree * robots / 2 (the sweep's Borda ranking's).
+    LinksHeld,
+    /// None.
+    Zero,
+}
+
+impl Cost {
+    fn of(&self, r: &Row) -> Option<f64> {
+        match self {
+            Cost::Column(c) => number(r, c),
+            Cost::LinksHeld => Some(number(r, "mean_degree")? * number(r, "robots")? / 2.0),
+            Cost::Zero => Some(0.0),
+        }
+    }
+}
+
 /// The ranking context of a table: its candidates (label and rows) among `rows` (the table's
 /// filtered rows) and `all` (every row, for candidates exempt from a filter dimension).
 struct Ranking<'a> {
     candidates: Vec<(String, Vec<&'a Row>)>,
-    cost: Option<String>,
+    cost: Cost,
     measure: String,
     order: Vec<String>,
 }
@@ -225,10 +248,11 @@ impl<'a> Ranking<'a> {
     fn new(t: &TableSpec, rows: &[&'a Row], all: &'a [Row], orders: &Orders) -> Ranking<'a> {
         let measure = t.measure.clone().unwrap_or_default();
         let has = |c: &str| all.first().is_some_and(|r| r.contains_key(c));
-        let cost = t
-            .cost
-            .clone()
-            .or_else(|| has("mean_degree").then(|| "mean_degree".to_string()));
+        let cost = match &t.cost {
+            Some(c) => Cost::Column(c.clone()),
+            None if has("mean_degree") && has("robots") => Cost::LinksHeld,
+            None => Cost::Zero,
+        };
         let candidates: Vec<(String, Vec<&Row>)> = match t.candidates.as_ref() {
             Some(Candidates::Dimension(d)) => {
                 let mut vals: Vec<String> = Vec::new();
@@ -288,10 +312,7 @@ impl<'a> Ranking<'a> {
             .filter(|(_, rs)| rs.iter().any(|r| number(r, &self.measure).is_some()))
             .map(|(l, rs)| {
                 let xs: Vec<f64> = rs.iter().filter_map(|r| number(r, &self.measure)).collect();
-                let cost: Vec<f64> = rs
-                    .iter()
-                    .filter_map(|r| self.cost.as_deref().and_then(|c| number(r, c)))
-                    .collect();
+                let cost: Vec<f64> = rs.iter().filter_map(|r| self.cost.of(r)).collect();
                 Entry {
                     candidate: l.clone(),
                     mean: mean_sd(&xs).0,
@@ -316,7 +337,10 @@ impl<'a> Ranking<'a> {
             .filter(|(l, _)| l == label)
             .flat_map(|(_, rs)| rs.iter())
             .filter_map(|r| {
-                let rep = r.get("rep").and_then(|s| s.parse::<u64>().ok()).unwrap_or(0);
+                let rep = r
+                    .get("rep")
+                    .and_then(|s| s.parse::<u64>().ok())
+                    .unwrap_or(0);
                 number(r, &self.measure).map(|x| (rep, x))
             })
             .collect();
@@ -427,7 +451,7 @@ pub fn lay_out(t: &TableSpec, all: &[Row], orders: &Orders, points: Option<&[f64
                 out.columns = ["points".to_string()]
                     .into_iter()
                     .chain(ranks)
-                    .chain(["links".to_string()])
+                    .chain(["links held".to_string()])
                     .collect();
             }
             for g in &groups {
@@ -442,8 +466,9 @@ pub fn lay_out(t: &TableSpec, all: &[Row], orders: &Orders, points: Option<&[f64
                     }
                 }
                 for s in borda(&contests, &pts, &rk.order()) {
-                    let counts = (0..places)
-                        .map(|i| Cell::count(f64::from(s.rank_counts.get(i).copied().unwrap_or(0))));
+                    let counts = (0..places).map(|i| {
+                        Cell::count(f64::from(s.rank_counts.get(i).copied().unwrap_or(0)))
+                    });
                     let points = Cell::count(s.points);
                     let cells: Vec<Cell> = if t.layout == Layout::Places {
                         counts.chain([points]).collect()
@@ -476,7 +501,7 @@ pub fn lay_out(t: &TableSpec, all: &[Row], orders: &Orders, points: Option<&[f64
                 out.notes.insert(
                     0,
                     format!(
-                        "Borda points ({} by rank) summed over the contests of each {} (each a combination of {}); links: the mean links a robot holds",
+                        "Borda points ({} by rank) summed over the contests of each {} (each a combination of {}); links held: the team's links (mean degree x robots / 2), averaged over the contests",
                         points_text(&pts),
                         t.group.clone().unwrap_or_default(),
                         t.over.join(", ")
@@ -499,7 +524,10 @@ fn ordinal(i: usize) -> String {
 }
 
 fn points_text(p: &[f64]) -> String {
-    p.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join("/")
+    p.iter()
+        .map(|x| format!("{x}"))
+        .collect::<Vec<_>>()
+        .join("/")
 }
 
 /// A best or ranked cell: the candidates best first with their means, and the tests asked.
@@ -531,13 +559,20 @@ fn ranking_cell(
             }
         })
         .collect();
-    let mut text = parts.join(if t.layout == Layout::Ranked { "; " } else { ", " });
+    let mut text = parts.join(if t.layout == Layout::Ranked {
+        "; "
+    } else {
+        ", "
+    });
     if let [first, second, ..] = ranked[..] {
         let a = rk.by_rep(contest, &entries[first].candidate);
         let b = rk.by_rep(contest, &entries[second].candidate);
         for test in &t.tests {
             let (name, r) = match test {
-                Test::Paired => ("paired", (a.len() == b.len()).then(|| paired_t(&a, &b)).flatten()),
+                Test::Paired => (
+                    "paired",
+                    (a.len() == b.len()).then(|| paired_t(&a, &b)).flatten(),
+                ),
                 Test::Welch => ("Welch", welch_t(&a, &b)),
             };
             match r {

@@ -96,14 +96,23 @@ impl References {
             path: path.to_string(),
             message,
         };
-        let de = toml::Deserializer::parse(text)
-            .map_err(|e| err(e.to_string().split_whitespace().collect::<Vec<_>>().join(" ")))?;
+        let de = toml::Deserializer::parse(text).map_err(|e| {
+            err(e
+                .to_string()
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" "))
+        })?;
         let mut r: References = serde_path_to_error::deserialize(de).map_err(
             |e: serde_path_to_error::Error<toml::de::Error>| {
                 err(format!(
                     "`{}` {}",
                     e.path(),
-                    e.inner().message().split_whitespace().collect::<Vec<_>>().join(" ")
+                    e.inner()
+                        .message()
+                        .split_whitespace()
+                        .collect::<Vec<_>>()
+                        .join(" ")
                 ))
             },
         )?;
@@ -116,12 +125,17 @@ impl References {
         }
         for (i, v) in r.values.iter().enumerate() {
             if !v.mean.is_finite() {
-                return Err(err(format!("`value[{i}].mean` = {}: must be finite", v.mean)));
+                return Err(err(format!(
+                    "`value[{i}].mean` = {}: must be finite",
+                    v.mean
+                )));
             }
             if let Some(sd) = v.sd
                 && !(sd.is_finite() && sd >= 0.0)
             {
-                return Err(err(format!("`value[{i}].sd` = {sd}: must be a finite number >= 0")));
+                return Err(err(format!(
+                    "`value[{i}].sd` = {sd}: must be a finite number >= 0"
+                )));
             }
             if let Some(t) = v.tolerance
                 && !(t.is_finite() && t >= 0.0)
@@ -149,7 +163,11 @@ impl References {
                              tables: {}",
                             v.table,
                             e.name,
-                            e.tables.iter().map(|t| t.name.as_str()).collect::<Vec<_>>().join(", ")
+                            e.tables
+                                .iter()
+                                .map(|t| t.name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
                         ),
                     });
                 }

@@ -17,7 +17,12 @@ pub fn markdown(t: &Rendered, against: Option<&Against>) -> String {
     if t.rows.is_empty() {
         s.push_str("(no rows)\n");
     } else {
-        let header: Vec<String> = t.row_header.iter().chain(&t.columns).map(|h| escape(h)).collect();
+        let header: Vec<String> = t
+            .row_header
+            .iter()
+            .chain(&t.columns)
+            .map(|h| escape(h))
+            .collect();
         s.push_str(&format!("| {} |\n", header.join(" | ")));
         let align: Vec<&str> = t
             .row_header
@@ -54,8 +59,8 @@ pub fn markdown(t: &Rendered, against: Option<&Against>) -> String {
             };
             let ratio = l.ratio.map_or("-".to_string(), |x| format!("{x:.3}"));
             let within = match l.within {
-                Some(true) => format!("yes (±{}%)", l.tolerance * 100.0),
-                Some(false) => format!("no (±{}%)", l.tolerance * 100.0),
+                Some(true) => format!("yes (±{}%)", percent(l.tolerance)),
+                Some(false) => format!("no (±{}%)", percent(l.tolerance)),
                 None => "-".to_string(),
             };
             s.push_str(&format!(
@@ -66,6 +71,12 @@ pub fn markdown(t: &Rendered, against: Option<&Against>) -> String {
         }
     }
     s
+}
+
+/// A relative tolerance in percent, without trailing zeros (0.07: "7").
+fn percent(t: f64) -> String {
+    let s = format!("{:.4}", t * 100.0);
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 fn num(x: Option<f64>) -> String {

@@ -82,7 +82,10 @@ fn runs(e: &Experiment, reps: Option<u64>) -> Vec<(SweepRequest, PathBuf, String
 }
 
 /// The grid of a partition request (series and traces run on it).
-fn partition_grid(req: &SweepRequest, what: &str) -> Result<crate::partition::grid::GridSpec, LabError> {
+fn partition_grid(
+    req: &SweepRequest,
+    what: &str,
+) -> Result<crate::partition::grid::GridSpec, LabError> {
     match SweepPlan::for_request(req)? {
         SweepPlan::Partition(g, _) => Ok(g),
         SweepPlan::Allocation(_) => Err(LabError::invalid(
@@ -116,8 +119,7 @@ pub fn size(e: &Experiment, reps: Option<u64>) -> Result<(usize, f64), LabError>
     let mut add = |cfgs: &mut dyn Iterator<Item = &forage_core::episode::EpisodeConfig>| {
         for c in cfgs {
             episodes += 1;
-            robot_steps +=
-                f64::from(c.robots) * c.steps.unwrap_or(c.scenario.steps) as f64;
+            robot_steps += f64::from(c.robots) * c.steps.unwrap_or(c.scenario.steps) as f64;
         }
     };
     if let Some(plan) = curves_plan(e, reps) {
@@ -131,7 +133,10 @@ pub fn size(e: &Experiment, reps: Option<u64>) -> Result<(usize, f64), LabError>
             SweepPlan::Allocation(p) => p.episodes()?,
         };
         let only_first = e.kind == Kind::Trace;
-        add(&mut eps.iter().filter(|(k, _)| !only_first || k.rep == 0).map(|(_, c)| c));
+        add(&mut eps
+            .iter()
+            .filter(|(k, _)| !only_first || k.rep == 0)
+            .map(|(_, c)| c));
     }
     Ok((episodes, robot_steps))
 }
@@ -201,7 +206,9 @@ fn progress_line<'a>(log: &'a Log<'a>, what: &'a str) -> impl Fn(Progress) + Syn
         }
         Progress::Episode { .. } => {}
         Progress::Dropped { line, reason } => {
-            log(&format!("{what}: warning: partial row at line {line} dropped ({reason})"));
+            log(&format!(
+                "{what}: warning: partial row at line {line} dropped ({reason})"
+            ));
         }
     }
 }
@@ -244,7 +251,13 @@ fn run_sweeps(
 }
 
 /// The key columns of a series or trace row.
-fn key_fields(label: &str, reading: &str, scenario: &str, k: &crate::folder::grid::SweepKey, grid: &[(String, Vec<String>)]) -> Vec<(String, String)> {
+fn key_fields(
+    label: &str,
+    reading: &str,
+    scenario: &str,
+    k: &crate::folder::grid::SweepKey,
+    grid: &[(String, Vec<String>)],
+) -> Vec<(String, String)> {
     let mut f = vec![
         ("sweep".to_string(), label.to_string()),
         ("reading".to_string(), reading.to_string()),
@@ -286,7 +299,11 @@ fn run_samples(
     p: &Programme,
     log: &Log<'_>,
 ) -> Result<(Vec<Row>, usize), LabError> {
-    let file = if e.kind == Kind::Series { "series.csv" } else { "trace.csv" };
+    let file = if e.kind == Kind::Series {
+        "series.csv"
+    } else {
+        "trace.csv"
+    };
     let mut plans = Vec::new();
     for (req, _, label, reading) in runs(e, p.reps) {
         plans.push((partition_grid(&req, e.kind.name())?, label, reading));
@@ -419,7 +436,14 @@ fn run_curves_file(
 }
 
 /// The optimum table of a curves experiment, from its curves' text.
-fn optimum_table(e: &Experiment, name: &str, title: &str, notes: &[String], curves_text: &str, path: &str) -> Result<Rendered, LabError> {
+fn optimum_table(
+    e: &Experiment,
+    name: &str,
+    title: &str,
+    notes: &[String],
+    curves_text: &str,
+    path: &str,
+) -> Result<Rendered, LabError> {
     let curves = parse_curves(path, curves_text)?;
     let mut out = Rendered {
         name: name.to_string(),
@@ -459,12 +483,20 @@ fn optimum_table(e: &Experiment, name: &str, title: &str, notes: &[String], curv
         let label = format!(
             "{} robots, rates {}",
             o.robots,
-            o.rates.iter().map(u32::to_string).collect::<Vec<_>>().join("/")
+            o.rates
+                .iter()
+                .map(u32::to_string)
+                .collect::<Vec<_>>()
+                .join("/")
         );
         out.rows.push((
             vec![label],
             vec![
-                text(if o.thesis.is_empty() { "-".into() } else { o.thesis.clone() }),
+                text(if o.thesis.is_empty() {
+                    "-".into()
+                } else {
+                    o.thesis.clone()
+                }),
                 text(dashed(&best.best.distribution)),
                 Cell {
                     text: format!("{:.3} ({:.3})", best.best.total, best.se),
@@ -576,14 +608,20 @@ pub fn run_programme(
             Kind::Sweep => rows.len(),
             _ => size(e, p.reps)?.0,
         };
-        report.push_str(&format!("\n## {}: {} (mirrors {})\n\n", e.name, e.title, e.mirrors));
+        report.push_str(&format!(
+            "\n## {}: {} (mirrors {})\n\n",
+            e.name, e.title, e.mirrors
+        ));
         if !e.note.is_empty() {
             report.push_str(e.note.trim());
             report.push_str("\n\n");
         }
         report.push_str(&format!("{episodes} episodes"));
         if !folders.is_empty() {
-            let names: Vec<String> = folders.iter().map(|f| format!("`{}`", f.display())).collect();
+            let names: Vec<String> = folders
+                .iter()
+                .map(|f| format!("`{}`", f.display()))
+                .collect();
             report.push_str(&format!(" in {}", names.join(", ")));
         }
         report.push_str(".\n");
@@ -619,7 +657,10 @@ pub fn run_programme(
             episodes.to_string(),
             format!("{wall_s:.2}"),
         ]);
-        log(&format!("{}: {ran} episodes run now in {wall_s:.1} s", e.name));
+        log(&format!(
+            "{}: {ran} episodes run now in {wall_s:.1} s",
+            e.name
+        ));
         done.push(ExperimentDone {
             name: e.name.clone(),
             ran,

@@ -124,7 +124,18 @@ def write(sweep_dir: str, out: Optional[str] = None, dpi: int = 90, reps: int = 
         return _write_allocation(sweep_dir, out, dpi, log)
     written = []
     items = []
+    structures = [str(t).split(":")[0] for t in plot._grid(sweep_dir)["topologies"]]
     for name, caption, fn in FIGURES:
+        if fn == "robot_trace" and "gama" not in structures:
+            # Fig. 33 traces a Gama robot: a sweep without Gama has none to trace.
+            if log:
+                log(f"{name}: skipped (the sweep has no gama cell)")
+            continue
+        if fn == "borda" and len(set(structures)) < 2:
+            # One structure: nothing to rank (borda.csv has no rows).
+            if log:
+                log(f"{name}: skipped (the sweep has one structure)")
+            continue
         t0 = time.time()
         f = getattr(plot, fn)
         fig = f(sweep_dir, reps=reps) if fn == "partitioning" else f(sweep_dir)
