@@ -556,3 +556,68 @@ fn a_bad_experiment_name_or_file_is_one_error_line() {
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     }
 }
+
+/// A curves (or series, trace) file is reused when its `made-by.json` matches, made again when
+/// a kill left the mark without the file, and refused under another definition.
+#[test]
+fn a_result_file_is_reused_only_when_its_definition_matches() {
+    let dir = case_dir("made-by");
+    let args = [
+        "reproduce",
+        "figure-27",
+        "figure-33",
+        "--reps",
+        "2",
+        "--out",
+        "r",
+        "--figures",
+        "off",
+        "--quiet",
+    ];
+    ok(&dir, &args);
+    let curves = dir.join("r/figure-27/curves.csv");
+    let want = std::fs::read(&curves).expect("curves");
+    let report = std::fs::read(dir.join("r/report.md")).expect("report");
+    let again = ok(&dir, &args);
+    assert!(
+        again.contains("figure-27: 40 episodes (0 run now)"),
+        "{again}"
+    );
+    std::fs::remove_file(&curves).expect("remove");
+    let rerun = ok(&dir, &args);
+    assert!(
+        rerun.contains("figure-27: 40 episodes (40 run now)"),
+        "{rerun}"
+    );
+    assert_eq!(std::fs::read(&curves).expect("curves"), want);
+    assert_eq!(
+        std::fs::read(dir.join("r/report.md")).expect("report"),
+        report
+    );
+    let o = cli(
+        &dir,
+        &[
+            "reproduce",
+            "figure-27",
+            "--reps",
+            "3",
+            "--out",
+            "r",
+            "--figures",
+            "off",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2), "another --reps");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("r/figure-27") && err.contains("another definition"),
+        "{err}"
+    );
+    std::fs::remove_file(dir.join("r/figure-33/made-by.json")).expect("remove");
+    let o = cli(&dir, &args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("trace.csv") && err.contains("no made-by.json"),
+        "{err}"
+    );
+}

@@ -586,10 +586,11 @@ fn non_finite(table: &toml::Table, prefix: &str) -> Option<(String, f64)> {
     })
 }
 
-/// A deserialisation error of a scenario file as "`key` message (line L, column C)": the
-/// dotted key serde_path_to_error followed (none at the top level) and the place in `text`
-/// the TOML span points at.
-fn keyed(path: &str, e: &toml::de::Error, text: &str) -> String {
+/// A deserialisation error of a scenario file (or any TOML file forage reads: experiments,
+/// reference values) as "`key` message (line L, column C)": the dotted key
+/// serde_path_to_error followed (none at the top level) and the place in `text` the TOML span
+/// points at.
+pub fn keyed(path: &str, e: &toml::de::Error, text: &str) -> String {
     let mut m = if path == "." {
         String::new()
     } else {
@@ -631,7 +632,8 @@ fn split_expected(message: &str) -> (String, Vec<String>) {
     (message.to_string(), Vec::new())
 }
 
-fn one_line(s: &str) -> String {
+/// `s` on one line: every run of whitespace one space.
+pub fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 

@@ -10,6 +10,7 @@ use serde::Deserialize;
 
 use crate::error::LabError;
 use crate::sweep::SweepRequest;
+use forage_core::scenario::{keyed, one_line};
 
 /// What an experiment runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
@@ -638,24 +639,4 @@ impl Experiment {
         }
         Ok(())
     }
-}
-
-/// A deserialisation error as "`key` message (line L, column C)".
-fn keyed(path: &str, e: &toml::de::Error, text: &str) -> String {
-    let mut m = if path == "." || path.is_empty() {
-        String::new()
-    } else {
-        format!("`{path}` ")
-    };
-    m.push_str(&one_line(e.message()));
-    if let Some(before) = e.span().and_then(|span| text.get(..span.start)) {
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        m.push_str(&format!(" (line {line}, column {column})"));
-    }
-    m
-}
-
-fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
 }

@@ -9,6 +9,7 @@ use serde::Deserialize;
 use super::experiment::Experiment;
 use super::layout::Rendered;
 use crate::error::LabError;
+use forage_core::scenario::{keyed, one_line};
 
 /// One published value.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -96,24 +97,10 @@ impl References {
             path: path.to_string(),
             message,
         };
-        let de = toml::Deserializer::parse(text).map_err(|e| {
-            err(e
-                .to_string()
-                .split_whitespace()
-                .collect::<Vec<_>>()
-                .join(" "))
-        })?;
+        let de = toml::Deserializer::parse(text).map_err(|e| err(one_line(&e.to_string())))?;
         let mut r: References = serde_path_to_error::deserialize(de).map_err(
             |e: serde_path_to_error::Error<toml::de::Error>| {
-                err(format!(
-                    "`{}` {}",
-                    e.path(),
-                    e.inner()
-                        .message()
-                        .split_whitespace()
-                        .collect::<Vec<_>>()
-                        .join(" ")
-                ))
+                err(keyed(&e.path().to_string(), e.inner(), text))
             },
         )?;
         r.path = path.to_string();

@@ -19,6 +19,7 @@ use crate::allocation::{
 };
 use crate::error::LabError;
 use crate::folder::Progress;
+use crate::folder::journal::text_hash;
 use crate::io::output::write_atomic;
 use crate::io::table::Table;
 use crate::sweep::{SweepPlan, SweepRequest, SweepTarget, sweep};
@@ -168,14 +169,16 @@ fn rows_of(path: &Path, extra: &[(&str, &str)]) -> Result<Vec<Row>, LabError> {
 }
 
 /// Whether `file` in `dir` was made by `made_by` (a definition's JSON): `Ok(true)` when it and
-/// its `made-by.json` are there and agree, `Ok(false)` when neither is, else a refusal.
+/// its `made-by.json` are there and agree, `Ok(false)` when the file is not (nor a mark of
+/// another definition), else a refusal.
 fn reusable(dir: &Path, file: &str, made_by: &str) -> Result<bool, LabError> {
     let mark = dir.join("made-by.json");
     let there = dir.join(file).is_file();
     match forage_core::files::read_text_if_there(&mark, forage_core::files::TEXT_CAP)
         .map_err(|e| LabError::read(&mark, e))?
     {
-        Some(saved) if saved == made_by && there => Ok(true),
+        // The mark is written first: a file missing after it was cut short and runs again.
+        Some(saved) if saved == made_by => Ok(there),
         Some(_) => Err(LabError::folder(
             dir,
             "was made by another definition of this experiment or another --reps; give \
@@ -189,11 +192,12 @@ fn reusable(dir: &Path, file: &str, made_by: &str) -> Result<bool, LabError> {
     }
 }
 
-/// Writes `file` and then its `made-by.json`.
+/// Writes `made-by.json` and then `file` (each atomically): a kill between them leaves the
+/// mark without the file, which runs again.
 fn keep(dir: &Path, file: &str, bytes: &[u8], made_by: &str) -> Result<(), LabError> {
     std::fs::create_dir_all(dir).map_err(|e| LabError::io(dir, e))?;
-    write_atomic(&dir.join(file), bytes)?;
-    write_atomic(&dir.join("made-by.json"), made_by.as_bytes())
+    write_atomic(&dir.join("made-by.json"), made_by.as_bytes())?;
+    write_atomic(&dir.join(file), bytes)
 }
 
 fn progress_line<'a>(log: &'a Log<'a>, what: &'a str) -> impl Fn(Progress) + Sync + 'a {
@@ -226,7 +230,9 @@ fn run_sweeps(
     let mut folders = Vec::new();
     for (req, rel, label, reading) in runs(e, p.reps) {
         let folder = dir.join(&rel);
-        let target = if folder.join("journal.json").is_file() {
+        // A folder holds a sweep once its grid.json is there (written last); one whose making
+        // was cut short is made again.
+        let target = if folder.join("grid.json").is_file() {
             SweepTarget {
                 resume: Some(folder.clone()),
                 ..SweepTarget::default()
@@ -311,7 +317,13 @@ fn run_samples(
     let made_by = serde_json::to_string_pretty(&serde_json::json!({
         "experiment": e.name,
         "kind": e.kind.name(),
-        "grids": plans.iter().map(|(g, l, r)| serde_json::json!({"sweep": l, "reading": r, "grid": g})).collect::<Vec<_>>(),
+        "grids": plans
+            .iter()
+            .map(|(g, l, r)| {
+                let text = forage_core::scenario::resolve(&g.scenario).map(|(_, t)| text_hash(&t)).ok();
+                serde_json::json!({"sweep": l, "reading": r, "grid": g, "scenario_hash": text})
+            })
+            .collect::<Vec<_>>(),
         "series_every": e.series.as_ref().map(|s| s.every),
         "trace": e.trace.as_ref().map(|t| (t.robot, t.every)),
     }))
@@ -408,10 +420,14 @@ fn run_curves_file(
     log: &Log<'_>,
 ) -> Result<(Vec<Row>, String, usize), LabError> {
     let plan = curves_plan(e, p.reps).unwrap_or_else(|| unreachable!("checked: kind curves"));
+    let scenario_hash = forage_core::scenario::resolve(&plan.scenario)
+        .map(|(_, t)| text_hash(&t))
+        .ok();
     let made_by = serde_json::to_string_pretty(&serde_json::json!({
         "experiment": e.name,
         "curves": e.curves,
         "reps": plan.reps,
+        "scenario_hash": scenario_hash,
     }))
     .unwrap_or_default();
     let mut ran = 0;
