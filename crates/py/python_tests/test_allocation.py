@@ -121,6 +121,17 @@ def test_the_allocation_figure_is_built_from_a_small_sweep():
     fig = forage.plot.allocation(s)
     assert len(fig.axes) == 2
     assert fig.axes[1].get_xticklabels()[0].get_text() == "d"
+    # Both panels carry the standard error of the mean (docstring: "mean and standard error"):
+    # read the error bars back and compare them with sd / sqrt(n) of the episodes.
+    t = s.table().set_index("strategy")
+    for ax, col in ((fig.axes[0], "delivered"), (fig.axes[1], "distance")):
+        bars = [c for c in ax.containers if getattr(c, "errorbar", None) is not None]
+        assert len(bars) == 1, f"{col}: one bar series with error bars"
+        (segments,) = bars[0].errorbar.lines[2]
+        halves = [abs(seg[1][1] - seg[0][1]) / 2 for seg in segments.get_segments()]
+        want = [float(t.loc[k, f"{col}_sd"]) / (float(t.loc[k, "n"]) ** 0.5) for k in ["d", "p"]]
+        assert halves == pytest.approx(want), (col, halves, want)
+    assert float(t.loc["p", "distance_sd"]) > 0, "the test needs a spread to see"
 
 
 def test_the_reference_curves_come_with_their_concave_envelopes():
@@ -166,6 +177,16 @@ def test_the_curves_and_rooms_figures_and_an_episode_run_again(tmp_path):
     fig = forage.plot.rooms([s.episode("d", "ring"), ep], optimum=s.optimum)
     panels = [a for a in fig.axes if a.get_visible()]
     assert len(panels) == 2 and len(panels[1].lines) == 3 + 3
+    # Each room is drawn in the colour it is named after, its optimum line too.
+    from matplotlib.colors import to_rgb
+
+    for panel in panels:
+        rooms_lines = [ln for ln in panel.lines if ln.get_linestyle() != "--"]
+        assert [to_rgb(ln.get_color()) for ln in rooms_lines] == [
+            to_rgb("red"), to_rgb("gray"), to_rgb("blue")]
+        dashed = [ln for ln in panel.lines if ln.get_linestyle() == "--"]
+        assert [to_rgb(ln.get_color()) for ln in dashed] == [
+            to_rgb("red"), to_rgb("gray"), to_rgb("blue")]
     fig = forage.plot.curves(rates=[20, 80])
     assert len(fig.axes) == 2 and len(fig.axes[0].lines) == 4
 

@@ -186,7 +186,7 @@ fn stat(rows: &[&Row], measure: &str, format: CellFormat, se: Option<&str>, d: u
     let (m, sd) = mean_sd(&xs);
     let n = xs.len();
     let text = match format {
-        CellFormat::Mean => format!("{m:.d$}"),
+        CellFormat::Mean | CellFormat::Present => format!("{m:.d$}"),
         CellFormat::MeanSd if n > 1 => format!("{m:.d$} ({sd:.d$})"),
         CellFormat::MeanSd => format!("{m:.d$}"),
         CellFormat::MeanCi if n > 1 => {
@@ -205,7 +205,6 @@ fn stat(rows: &[&Row], measure: &str, format: CellFormat, se: Option<&str>, d: u
                 format!("{m:.d$} (SE {:.d$})", mean_sd(&ses).0)
             }
         }
-        CellFormat::Present => unreachable!("handled above"),
     };
     Cell {
         text,

@@ -419,7 +419,13 @@ fn run_curves_file(
     p: &Programme,
     log: &Log<'_>,
 ) -> Result<(Vec<Row>, String, usize), LabError> {
-    let plan = curves_plan(e, p.reps).unwrap_or_else(|| unreachable!("checked: kind curves"));
+    let plan = curves_plan(e, p.reps).ok_or_else(|| {
+        LabError::invalid(
+            "curves",
+            format!("{}: kind = \"curves\" needs a [curves] section", e.source),
+            "a [curves] section",
+        )
+    })?;
     let scenario_hash = forage_core::scenario::resolve(&plan.scenario)
         .map(|(_, t)| text_hash(&t))
         .ok();

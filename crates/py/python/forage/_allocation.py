@@ -49,7 +49,7 @@ class AllocationSweep:
         return verify(self.dir, sample=sample, jobs=jobs)
     def table(self):
         """Per configuration (in the order run): n, the mean and sd of delivered and travels, the
-        mean set-offs and door give-ups, the mean and median distance, the mean messages, the share of replicates at distance 0 (`at_optimum`), and the
+        mean set-offs and door give-ups, the mean, sd and median distance, the mean messages, the share of replicates at distance 0 (`at_optimum`), and the
         share whose marginal utilities settled."""
         df = self.episodes
         g = df.groupby(["strategy", "topology"], sort=False)
@@ -57,7 +57,7 @@ class AllocationSweep:
                     delivered_sd=("delivered", "std"), travels=("travels", "mean"),
                     travels_sd=("travels", "std"), set_offs=("set_offs", "mean"),
                     door_give_ups=("door_give_ups", "mean"), distance=("distance", "mean"),
-                    distance_median=("distance", "median"),
+                    distance_sd=("distance", "std"), distance_median=("distance", "median"),
                     at_optimum=("distance", lambda d: float((d == 0).mean())),
                     messages=("messages", "mean"),
                     settled=("settling", lambda s: float(s.notna().mean())))

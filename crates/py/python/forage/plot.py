@@ -487,13 +487,12 @@ def allocation(sweep):
     x = np.arange(len(strategies))
     for k, top in enumerate(topologies):
         rows = [table[(table["strategy"] == s) & (table["topology"] == top)] for s in strategies]
-        for ax, col, sd in ((axes[0], "delivered", "delivered_sd"), (axes[1], "distance", None)):
+        for ax, col, sd in ((axes[0], "delivered", "delivered_sd"),
+                            (axes[1], "distance", "distance_sd")):
             means = [float(r[col].iloc[0]) if len(r) else np.nan for r in rows]
-            if sd is not None:
-                errs = [float(r[sd].iloc[0]) / math.sqrt(float(r["n"].iloc[0])) if len(r) else 0.0
-                        for r in rows]
-            else:
-                errs = None
+            # The standard error of the mean (0 for one replicate, whose sd is undefined).
+            errs = [float(np.nan_to_num(r[sd].iloc[0])) / math.sqrt(float(r["n"].iloc[0]))
+                    if len(r) else 0.0 for r in rows]
             ax.bar(x + (k - (len(topologies) - 1) / 2) * width, means, width, yerr=errs,
                    label=top, capsize=2)
     axes[0].set_ylabel("delivered objects")
@@ -574,6 +573,8 @@ def rooms(episodes, optimum: Optional[Sequence[int]] = None, titles: Optional[Se
         optimum = _args.integers("optimum", optimum, 0, _args.U32)
     if titles is not None:
         titles = _args.texts("titles", titles)
+    import matplotlib.colors
+
     fig = _figure(4.0 * min(len(eps), 3), 3.4 * math.ceil(len(eps) / 3))
     axes = np.atleast_1d(fig.subplots(math.ceil(len(eps) / 3), min(len(eps), 3))).ravel()
     for k, (ax, ep) in enumerate(zip(axes, eps)):
@@ -581,8 +582,10 @@ def rooms(episodes, optimum: Optional[Sequence[int]] = None, titles: Optional[Se
         names = ep.allocation["rooms"]
         rates = ep.allocation["rates"]
         for i, name in enumerate(names):
+            # A room named after a colour (the built-in red, green, blue) is drawn in it.
+            colour = name if matplotlib.colors.is_color_like(name) else None
             line, = ax.plot(periods["period"], periods[f"tam_robots_{name}"], marker="o",
-                            markersize=3, label=f"{name} ({rates[i]} %)")
+                            markersize=3, label=f"{name} ({rates[i]} %)", color=colour)
             if optimum is not None and i < len(optimum):
                 ax.axhline(optimum[i], color=line.get_color(), linestyle="--", linewidth=0.8)
         ax.set_xlabel("period")
