@@ -71,10 +71,28 @@ pub fn run_streaming<F>(
 where
     F: Fn(&SweepKey, &EpisodeResult) + Sync,
 {
+    run_streaming_while(episodes, jobs, observe, &|| true, done)
+}
+
+/// [`run_streaming`], starting an episode only while `go()` holds: once it turns false (an
+/// interrupt), the episodes running finish and are handed to `done`, the rest never start.
+pub fn run_streaming_while<F>(
+    episodes: Vec<(SweepKey, EpisodeConfig)>,
+    jobs: usize,
+    observe: Option<&ObserverFactory<'_, SweepKey>>,
+    go: &(dyn Fn() -> bool + Sync),
+    done: F,
+) -> Result<(), LabError>
+where
+    F: Fn(&SweepKey, &EpisodeResult) + Sync,
+{
     on_threads(jobs, || {
         episodes
             .into_par_iter()
             .try_for_each(|(key, cfg)| -> Result<(), LabError> {
+                if !go() {
+                    return Ok(());
+                }
                 let r = run_observed(&key, cfg, observe)?;
                 done(&key, &r);
                 Ok(())
@@ -107,6 +125,34 @@ where
             })
             .collect()
     })
+}
+
+/// [`run_all_with`], starting an episode only while `go()` holds; `None` when it stopped
+/// before every episode ran (an interrupt).
+pub fn run_all_while<F>(
+    configs: Vec<EpisodeConfig>,
+    jobs: usize,
+    go: &(dyn Fn() -> bool + Sync),
+    done: F,
+) -> Result<Option<Vec<EpisodeResult>>, LabError>
+where
+    F: Fn(usize) + Sync,
+{
+    let finished = AtomicUsize::new(0);
+    let results: Vec<Option<EpisodeResult>> = on_threads(jobs, || {
+        configs
+            .into_par_iter()
+            .map(|c| {
+                if !go() {
+                    return Ok(None);
+                }
+                let r = Episode::new(c)?.run();
+                done(finished.fetch_add(1, Ordering::Relaxed) + 1);
+                Ok(Some(r))
+            })
+            .collect()
+    })?;
+    Ok(results.into_iter().collect())
 }
 
 /// Mean and sample standard deviation.

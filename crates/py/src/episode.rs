@@ -147,27 +147,17 @@ pub fn run<'py>(
     from_json(py, &result_json(&keep, &result))
 }
 
-/// Prints `n/total` on stderr about every 5% (the `progress=True` of the Python side).
-pub fn report_progress(n: usize, total: usize, what: &str) {
-    let every = (total / 20).max(1);
-    if n.is_multiple_of(every) || n == total {
-        #[expect(clippy::print_stderr, reason = "progress=True asks for these lines")]
-        {
-            eprintln!("{n}/{total} {what}");
-        }
-    }
-}
-
 /// Runs many episodes on rayon (`jobs` threads, 0 = all cores) with the GIL released; one
 /// result per options dict, in order. An invalid dict fails before anything runs, naming its
-/// index.
+/// index. `progress(done, total)` is called as episodes finish; a Ctrl-C stops it within about
+/// a second (`KeyboardInterrupt`).
 #[pyfunction]
-#[pyo3(signature = (configs, jobs = 0, progress = false))]
+#[pyo3(signature = (configs, jobs = 0, progress = None))]
 pub fn run_many<'py>(
     py: Python<'py>,
     configs: Vec<Bound<'py, PyDict>>,
     jobs: usize,
-    progress: bool,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let mut built = Vec::with_capacity(configs.len());
     for (i, d) in configs.iter().enumerate() {
@@ -184,15 +174,13 @@ pub fn run_many<'py>(
     }
     let total = built.len();
     let keep = built.clone();
-    let results = py
-        .detach(|| {
-            forage_lab::batch::run_all_with(built, jobs, |n| {
-                if progress {
-                    report_progress(n, total, "episodes");
-                }
-            })
-        })
-        .map_err(|e| lab_error(py, &e, Ctx::default(), "configs"))?;
+    let results = crate::interrupt::run(py, progress.as_ref(), |go, tick| {
+        forage_lab::batch::run_all_while(built, jobs, go, |n| tick(n, total))
+    })?
+    .map_err(|e| lab_error(py, &e, Ctx::default(), "configs"))?
+    .ok_or_else(|| {
+        pyo3::exceptions::PyKeyboardInterrupt::new_err("run_many stopped before every episode ran")
+    })?;
     let out: Vec<Value> = keep
         .iter()
         .zip(&results)

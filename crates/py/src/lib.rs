@@ -8,6 +8,7 @@ mod allocation;
 mod decision;
 mod episode;
 mod errors;
+mod interrupt;
 mod json;
 mod names;
 mod sweep;

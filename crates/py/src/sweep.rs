@@ -17,7 +17,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{Value, json};
 
-use crate::episode::{options_from_dict, report_progress};
+use crate::episode::options_from_dict;
 use crate::errors::{Ctx, core_error, forage_error, lab_error};
 use crate::json::{from_json, to_json};
 
@@ -233,7 +233,7 @@ pub fn sweep_run<'py>(
     jobs: usize,
     executor: Option<Bound<'py, PyAny>>,
     timeseries_every: Option<u64>,
-    progress: bool,
+    progress: Option<Bound<'py, PyAny>>,
     command: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     let req = request_from(request)?;
@@ -254,11 +254,6 @@ pub fn sweep_run<'py>(
         shard: None,
         command: command.to_string(),
     };
-    let show = |p: Progress| {
-        if let (true, Progress::Episode { n, total }) = (progress, p) {
-            report_progress(n, total, "episodes");
-        }
-    };
     match OpenSweep::prepare(&req, &target).map_err(|e| lab_error(py, &e, ctx, "out"))? {
         OpenSweep::Allocation(folder) => {
             for (k, given) in [
@@ -274,14 +269,20 @@ pub fn sweep_run<'py>(
                     ));
                 }
             }
-            let ran = py
-                .detach(|| folder.run(jobs, show))
-                .map_err(|e| lab_error(py, &e, ctx, "out"))?;
+            let ran = crate::interrupt::run(py, progress.as_ref(), |go, tick| {
+                folder.run_while(jobs, episodes_to(tick), go)
+            })?
+            .map_err(|e| lab_error(py, &e, ctx, "out"))?;
             crate::allocation::allocation_result(py, &folder, ran, ctx)
         }
-        OpenSweep::Partition(folder) => {
-            partition_run(py, &folder, jobs, executor, timeseries_every, &show)
-        }
+        OpenSweep::Partition(folder) => partition_run(
+            py,
+            &folder,
+            jobs,
+            executor,
+            timeseries_every,
+            progress.as_ref(),
+        ),
     }
 }
 
@@ -292,20 +293,20 @@ fn partition_run<'py>(
     jobs: usize,
     executor: Option<Bound<'py, PyAny>>,
     timeseries_every: Option<u64>,
-    show: &(dyn Fn(Progress) + Sync),
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let spec = folder.spec().clone();
     let keys = grid_keys(&spec);
     let ctx = sweep_ctx(&spec, &keys);
     let series: Mutex<Vec<Value>> = Mutex::new(Vec::new());
     let ran = match &executor {
-        None => py.detach(|| {
+        None => crate::interrupt::run(py, progress, |go, tick| {
             folder.run_with(
                 |mut episodes, done| {
                     for (_, c) in &mut episodes {
                         c.timeseries_every = timeseries_every;
                     }
-                    forage_lab::batch::run_streaming(episodes, jobs, None, |k, r| {
+                    forage_lab::batch::run_streaming_while(episodes, jobs, None, go, |k, r| {
                         if timeseries_every.is_some()
                             && let Ok(mut s) = series.lock()
                         {
@@ -314,10 +315,20 @@ fn partition_run<'py>(
                         done(k, FinishedRow::of(k, r));
                     })
                 },
-                show,
+                episodes_to(tick),
             )
-        }),
+        })?,
         Some(exec) => {
+            // Through an executor the rows come back on this thread, which holds the GIL: the
+            // callback is called directly, and a Ctrl-C raises in the executor's Python code.
+            let callback = progress.map(|p| p.clone().unbind());
+            let show = |p: Progress| {
+                if let (Some(cb), Progress::Episode { n, total }) = (&callback, p) {
+                    Python::attach(|py| {
+                        let _ = cb.call1(py, (n, total));
+                    });
+                }
+            };
             let py_err: RefCell<Option<PyErr>> = RefCell::new(None);
             let r = folder.run_with(
                 |episodes, done| {
@@ -344,6 +355,15 @@ fn partition_run<'py>(
         py,
         &json!({ "kind": "partition", "ran": ran, "borda_md": md, "timeseries": ts }),
     )
+}
+
+/// The progress of a folder's run as (episodes done, total) ticks.
+fn episodes_to<'a>(tick: &'a crate::interrupt::Tick<'a>) -> impl Fn(Progress) + Sync + 'a {
+    move |p| {
+        if let Progress::Episode { n, total } = p {
+            tick(n, total);
+        }
+    }
 }
 
 fn grid_keys(spec: &GridSpec) -> Vec<String> {

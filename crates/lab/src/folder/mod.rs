@@ -442,6 +442,30 @@ impl<G: SweepGrid> Folder<G> {
         )
     }
 
+    /// [`run`](Folder::run), starting an episode only while `go()` holds: once it turns false
+    /// (an interrupt) the episodes running finish and their rows are kept, the rest never
+    /// start, and the folder stays unfinished (an error saying how many did not come back; a
+    /// resume runs them).
+    pub fn run_while<P>(
+        &self,
+        jobs: usize,
+        progress: P,
+        go: &(dyn Fn() -> bool + Sync),
+    ) -> Result<usize, LabError>
+    where
+        P: Fn(Progress) + Sync,
+    {
+        let rows: RowMaker<'_> = self.spec.row_maker()?;
+        self.run_with(
+            |episodes, done| {
+                crate::batch::run_streaming_while(episodes, jobs, None, go, |k, r| {
+                    done(k, rows(k, r));
+                })
+            },
+            progress,
+        )
+    }
+
     /// Runs what is missing through `exec`, then finalises as [`Folder::run`] does.
     /// `exec` is handed the pending episodes and calls `done` once for each finished one (from
     /// any thread, in any order); each row is appended and flushed as it comes. A row that is

@@ -624,3 +624,30 @@ fn observers_attached_to_a_sweep_watch_each_episode_and_change_no_row() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+#[test]
+fn a_run_told_to_stop_keeps_its_rows_and_a_resume_finishes_it() {
+    // `run_while` with `go()` turning false after 5 starts (an interrupt): on one thread, 5
+    // episodes run and keep their rows, the other 7 never start; the folder is unfinished
+    // (the error says so) and a resume gives the uninterrupted bytes.
+    let whole = tmp("stop-whole");
+    finished(&whole, None);
+    let d = tmp("stop");
+    let f = SweepFolder::create(&d, spec(), None, "test", "provenance\n").expect("create");
+    let started = std::sync::atomic::AtomicUsize::new(0);
+    let go = || started.fetch_add(1, std::sync::atomic::Ordering::Relaxed) < 5;
+    let e = f
+        .run_while(1, |_| {}, &go)
+        .expect_err("stopped")
+        .to_string();
+    assert!(e.contains("7 of 12 episodes did not come back"), "{e}");
+    assert!(!f.is_finished());
+    assert_eq!(read(d.join(PARTIAL)).lines().count(), 1 + 5, "5 rows kept");
+    drop(f);
+    let f = SweepFolder::open(&d, None).expect("the lock is free");
+    assert_eq!(f.run(1, |_| {}).expect("resume"), 7);
+    assert_eq!(
+        read(d.join("episodes.csv")),
+        read(whole.join("episodes.csv"))
+    );
+}

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any, Dict, Iterable, Iterator, List, Optional, Sequence, Union
 
-from . import _args, _native
+from . import _args, _native, _progress
 from ._errors import ForageError
 
 TASKS = ("PS", "DC", "PC", "DN", "S", "H")
@@ -238,16 +238,17 @@ def _py(v: Any) -> Any:
     return item() if callable(item) and not isinstance(v, (list, tuple, str)) else v
 
 
-def run_many(configs: Any, jobs: Optional[int] = None, progress: bool = False):
+def run_many(configs: Any, jobs: Optional[int] = None, progress: Any = False):
     """Runs many episodes on rayon (the GIL released) and returns one summary row each, in
     order, as a DataFrame. `configs`: dicts of `forage.run`'s keywords, or a DataFrame whose
-    columns are those keywords. `jobs`: worker threads (None: all cores). `progress`: a line on
-    stderr about every 5%."""
+    columns are those keywords. `jobs`: worker threads (None: all cores). `progress`: True for
+    a bar with rate and ETA (tqdm where installed), or a callable receiving (done, total). A
+    Ctrl-C (KeyboardInterrupt) stops it within about a second."""
     import pandas as pd
 
     options = _configs(configs)
     jobs = _args.jobs(jobs)
-    results = _native.run_many(options, jobs, _args.flag("progress", progress))
+    results = _native.run_many(options, jobs, _progress.handler("progress", progress))
     rows = []
     for o, r in zip(options, results):
         row = dict(r["summary"])

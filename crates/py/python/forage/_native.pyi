@@ -3,7 +3,7 @@ Users call the pure-Python API (`forage.run`, `forage.sweep`, ...), which checks
 arguments and shapes the results; these are its building blocks."""
 
 from os import PathLike
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 __version__: str
 
@@ -15,7 +15,7 @@ _Path = Union[str, PathLike]
 # "change_steps", "parameters", "traced", "timeseries_every"}.
 def run(options: Mapping[str, Any], mcap: Optional[_Path] = None) -> Dict[str, Any]: ...
 def run_many(configs: Sequence[Mapping[str, Any]], jobs: int = 0,
-             progress: bool = False) -> List[Dict[str, Any]]: ...
+             progress: Optional[Callable[[int, int], Any]] = None) -> List[Dict[str, Any]]: ...
 
 # Sweeps: the sweep folder of forage-lab.
 def allocation_sweep(scenario: Optional[str], set: Optional[Sequence[str]],
@@ -29,7 +29,8 @@ def is_allocation_folder(out: _Path) -> bool: ...
 # f_envelope}}.
 def curves_table(path: Optional[_Path] = None) -> Dict[str, Any]: ...
 def sweep_run(spec: Optional[Mapping[str, Any]], out: _Path, resume: bool, jobs: int,
-              executor: Any, timeseries_every: Optional[int], progress: bool, command: str,
+              executor: Any, timeseries_every: Optional[int],
+              progress: Optional[Callable[[int, int], Any]], command: str,
               bootstrap: int, points: Optional[Sequence[float]]) -> Dict[str, Any]: ...
 def run_cell(cell: Mapping[str, Any]) -> Dict[str, Any]: ...
 def check_jobs(jobs: int) -> None: ...

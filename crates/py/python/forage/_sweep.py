@@ -9,7 +9,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from . import _args, _native
+from . import _args, _native, _progress
 from ._errors import ForageError
 
 def sweep_defaults(scenario: Optional[str] = None) -> Dict[str, Any]:
@@ -113,7 +113,7 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
           out: Optional[str] = None, resume: bool = False, executor: Any = None, *,
           scenario: Optional[str] = None, steps: Optional[int] = None,
           set: Union[Sequence[str], Mapping[str, Any], None] = None, jobs: Optional[int] = None,
-          timeseries_every: Optional[int] = None, progress: bool = False,
+          timeseries_every: Optional[int] = None, progress: Any = False,
           bootstrap: Optional[int] = None, points: Optional[Sequence[float]] = None,
           curves: Optional[str] = None) -> Sweep:
     """Runs the topology sweep (MODEL.md §4) and returns a `Sweep`.
@@ -133,6 +133,11 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
     released). Any `concurrent.futures.Executor` may run the cells instead, each through the
     picklable `forage._run_cell(dict) -> dict` (a Dask `Client.get_executor()` spreads a sweep
     over a cluster). `timeseries_every`: record each episode's time series (`.timeseries`).
+    `progress`: True for a bar with rate and ETA (tqdm where installed, else a line on
+    sys.stderr), or a callable receiving (done, total) as episodes finish. A Ctrl-C
+    (KeyboardInterrupt) stops an in-process sweep within about a second: the episodes running
+    finish and every finished row stays in the folder's journal, the lock is released, and
+    `resume=True` continues it.
     `bootstrap`, `points`: as `forage-cli sweep --bootstrap --points` (default 1,000 resamples
     and the thesis's points; recorded in the folder, and a resume uses the recorded ones).
 
@@ -148,7 +153,7 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
 
     # Every keyword is checked before a folder is made (a refused call changes no file).
     resume = _args.flag("resume", resume)
-    progress = _args.flag("progress", progress)
+    progress = _progress.handler("progress", progress)
     out = _args.path("out", out)
     if resume and out is None:
         raise ForageError("out: resume=True needs the folder of the sweep to continue", "out",

@@ -181,7 +181,7 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
         if not cells:
             raise ForageError(f"source: no cells of {challenge}, {robots} robots, {topology} in "
                               f"{folder}", "source", [])
-        results = _native.run_many([c["options"] for c in cells], 0, False)
+        results = _native.run_many([c["options"] for c in cells], 0, None)
         by: Dict[str, List[np.ndarray]] = {}
         for c, r in zip(cells, results):
             t = r["timeseries"]
