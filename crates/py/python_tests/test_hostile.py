@@ -440,3 +440,30 @@ def test_a_pipe_in_place_of_a_sweep_file_is_refused_not_read(tmp_path):
     with pytest.raises(forage.ForageError) as e:
         forage.plot.delivered(str(out))
     assert "named pipe" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_numpy_and_pandas_inputs_are_checked_like_lists(room):
+    # numpy arrays, ranges and Series are lists here, and refused for the same reasons: NaN
+    # inside an array, a float array where integers are meant, an empty range, numpy's bools
+    # where a number is meant; nothing is written.
+    import numpy as np
+    import pandas as pd
+
+    out = str(room / "new")
+    refused(lambda: forage.sweep(**dict(TINY, robots=np.array([4.0, 6.0])), out=out), "robots",
+            room)
+    refused(lambda: forage.sweep(**dict(TINY, robots=range(0)), out=out), "robots", room)
+    refused(lambda: forage.sweep(**dict(TINY, robots=np.array([True])), out=out), "robots",
+            room)
+    refused(lambda: forage.sweep(**dict(TINY, reps=np.bool_(True)), out=out), "reps", room)
+    refused(lambda: forage.sweep(**dict(TINY, robots=pd.Series([4, np.nan])), out=out),
+            "robots", room)
+    refused(lambda: forage.sweep(**TINY, points=np.array([3.0, np.nan]), out=out), "points",
+            room)
+    refused(lambda: forage.sweep(**dict(TINY, strategies=np.array([1, 2])), out=out),
+            "strategies", room)
+    e = refused(lambda: forage.sweep(**TINY, grid={"gama.beta": np.array([0.3, np.nan])},
+                                     out=out), "grid", room, starts=False)
+    assert "gama.beta" in str(e), str(e)
+    refused(lambda: forage.run(robots=4, steps=10, robot_trace=np.array([0.5])), "robot_trace",
+            room)

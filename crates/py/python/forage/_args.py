@@ -23,12 +23,31 @@ U32 = 2**32 - 1
 U64 = 2**64 - 1
 
 
+def _is_bool(v: Any) -> bool:
+    """Python's or numpy's bool (`numpy.bool_`, named `numpy.bool` from numpy 2)."""
+    t = type(v)
+    return isinstance(v, bool) or (t.__module__ == "numpy" and t.__name__ in ("bool_", "bool"))
+
+
+def sequence(v: Any) -> Optional[list]:
+    """`v` as a list when it is a sequence of values: a list, tuple or range, a 1-d numpy array,
+    a pandas Series or Index (any iterable but a string, bytes, a mapping or a 0-d array);
+    None otherwise."""
+    if isinstance(v, (str, bytes, Mapping)) or not isinstance(v, _Iterable):
+        return None
+    if getattr(v, "ndim", 1) == 0:
+        return None
+    if getattr(v, "ndim", 1) > 1:
+        return None
+    return list(v)
+
+
 def integer(key: str, v: Any, lo: int = 0, hi: int = U64, none: bool = False) -> Optional[int]:
     """An integer in [lo, hi] (bools and floats refused)."""
     if v is None and none:
         return None
     rule = f"an integer in [{lo}, {hi}]" if hi < U64 else f"an integer >= {lo}"
-    if isinstance(v, bool) or not isinstance(v, numbers.Integral):
+    if _is_bool(v) or not isinstance(v, numbers.Integral):
         raise ForageError(f"{key}: {v!r} is not an integer (allowed: {rule})", key, [rule])
     v = int(v)
     if not lo <= v <= hi:
@@ -49,7 +68,7 @@ def _utf8(key: str, v: str) -> str:
 def number(key: str, v: Any, lo: float = 0.0) -> float:
     """A finite number >= lo (bools refused)."""
     rule = f"a finite number >= {lo:g}"
-    if isinstance(v, bool) or not isinstance(v, numbers.Real):
+    if _is_bool(v) or not isinstance(v, numbers.Real):
         raise ForageError(f"{key}: {v!r} is not a number (allowed: {rule})", key, [rule])
     try:
         f = float(v)
@@ -71,7 +90,7 @@ def text(key: str, v: Any, none: bool = False) -> Optional[str]:
 
 def flag(key: str, v: Any) -> bool:
     """True or False (numpy's bools too; no truthy strings or numbers)."""
-    if isinstance(v, bool) or type(v).__name__ == "bool_":
+    if _is_bool(v):
         return bool(v)
     raise ForageError(f"{key}: {v!r} is not True or False", key, ["True", "False"])
 
@@ -80,8 +99,10 @@ def texts(key: str, v: Any) -> List[str]:
     """A non-empty list of strings (one string is a list of one)."""
     if isinstance(v, str):
         v = [v]
-    if not isinstance(v, (list, tuple)) or not all(isinstance(x, str) for x in v):
+    seq = sequence(v)
+    if seq is None or not all(isinstance(x, str) for x in seq):
         raise ForageError(f"{key}: {v!r} is not a list of names", key, ["a list of names"])
+    v = [str(x) for x in seq]
     if not v:
         raise ForageError(f"{key}: is empty (allowed: a list of at least one name)", key,
                           ["a list of at least one name"])
@@ -90,11 +111,13 @@ def texts(key: str, v: Any) -> List[str]:
 
 def integers(key: str, v: Any, lo: int, hi: int) -> List[int]:
     """A non-empty list of integers in [lo, hi] (one integer is a list of one)."""
-    if isinstance(v, numbers.Integral) and not isinstance(v, bool):
+    if isinstance(v, numbers.Integral) and not _is_bool(v):
         v = [v]
-    if not isinstance(v, (list, tuple)):
+    seq = sequence(v)
+    if seq is None:
         raise ForageError(f"{key}: {v!r} is not a list of integers", key,
                           [f"a list of integers in [{lo}, {hi}]"])
+    v = seq
     if not v:
         raise ForageError(f"{key}: is empty (allowed: a list of at least one integer)", key,
                           [f"a list of integers in [{lo}, {hi}]"])
@@ -119,12 +142,15 @@ def points(v: Any) -> Optional[List[float]]:
     if isinstance(v, (str, bytes, Mapping)) or not isinstance(v, _Iterable):
         raise ForageError(f"points: {v!r} is not a list of numbers (allowed: {rule})", "points",
                           [rule])
-    v = list(v)
+    v = sequence(v)
+    if v is None:
+        raise ForageError(f"points: is not a list of numbers (allowed: {rule})", "points",
+                          [rule])
     if not v:
         raise ForageError(f"points: is empty (allowed: {rule})", "points", [rule])
     out = []
     for p in v:
-        if isinstance(p, bool) or not isinstance(p, numbers.Real):
+        if _is_bool(p) or not isinstance(p, numbers.Real):
             raise ForageError(f"points: {p!r} is not a number (allowed: {rule})", "points",
                               [rule])
         try:
@@ -138,14 +164,20 @@ def points(v: Any) -> Optional[List[float]]:
 
 
 def _toml(v: Any) -> str:
-    if isinstance(v, bool):
+    """A value as the text of a `key=value` override (numpy scalars and arrays as Python's)."""
+    if _is_bool(v):
         return "true" if v else "false"
     if isinstance(v, str):
-        return v
-    if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml(x) if not isinstance(x, str) else repr(x).replace("'", '"')
-                               for x in v) + "]"
-    return repr(v) if isinstance(v, float) else str(v)
+        return str(v)
+    if isinstance(v, numbers.Integral):
+        return str(int(v))
+    if isinstance(v, numbers.Real):
+        return repr(float(v))
+    seq = sequence(v)
+    if seq is not None:
+        return "[" + ", ".join(_toml(x) if not isinstance(x, str) else repr(str(x)).replace("'", '"')
+                               for x in seq) + "]"
+    return str(v)
 
 
 def overrides(v: Any) -> List[str]:
@@ -161,9 +193,11 @@ def overrides(v: Any) -> List[str]:
         return out
     if isinstance(v, str):
         v = [v]
-    if not isinstance(v, (list, tuple)) or not all(isinstance(x, str) for x in v):
+    seq = sequence(v)
+    if seq is None or not all(isinstance(x, str) for x in seq):
         raise ForageError(f"set: {v!r} is not a list of key=value strings or a dict", "set",
                           ["a list of key=value strings", "a dict {key: value}"])
+    v = [str(x) for x in seq]
     for x in v:
         if "=" not in x:
             raise ForageError(f"set: {x!r}: expected key=value (e.g. robot.speed=0.02)", "set",
@@ -194,8 +228,9 @@ def traced(v: Any) -> Optional[List[int]]:
         return None
     if v is True:
         return []
-    if isinstance(v, (list, tuple)) and v:
-        return [integer("robot_trace", x, 0, U32) for x in v]
+    seq = sequence(v)
+    if seq:
+        return [integer("robot_trace", x, 0, U32) for x in seq]
     raise ForageError(f"robot_trace: {v!r}: True, False or a non-empty list of robot indices",
                       "robot_trace", ["True", "False", "a list of robot indices"])
 

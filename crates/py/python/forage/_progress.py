@@ -16,9 +16,11 @@ Callback = Callable[[int, int], Any]
 
 def handler(key: str, v: Any) -> Optional[Callback]:
     """The callback `v` asks for: None, a bar, or `v` itself."""
-    if v is None or v is False or (type(v).__name__ == "bool_" and not bool(v)):
+    from ._args import _is_bool
+
+    if v is None or (_is_bool(v) and not v):
         return None
-    if v is True or (type(v).__name__ == "bool_" and bool(v)):
+    if _is_bool(v):
         return bar()
     if callable(v):
         return v

@@ -85,8 +85,8 @@ def _grid(grid: Any) -> List[list]:
     for k, values in grid.items():
         if not isinstance(k, str) or not k:
             raise ForageError(f"grid: {k!r} is not a scenario key", "grid", ["a scenario key"])
-        if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
-            values = [values]
+        seq = _args.sequence(values)
+        values = [values] if seq is None else seq
         _args.text("grid", k)
         values = [_args.text("grid", _args._toml(v)) for v in values]
         if not values:
