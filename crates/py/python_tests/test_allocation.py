@@ -84,7 +84,7 @@ def _interrupt(folder, keep):
 def test_an_allocation_sweep_resumes_its_folder_to_the_same_bytes(tmp_path, cli):
     a = tmp_path / "a"
     whole = forage.sweep(**ALLOC, out=str(a))
-    assert whole.dir == str(a) and whole.ran == 8
+    assert whole.folder == str(a) and whole.ran == 8
     want = {f: (a / f).read_text() for f in ("episodes.csv", "allocation.md", "allocation.csv")}
     assert whole.markdown == want["allocation.md"]
     _interrupt(a, 3)

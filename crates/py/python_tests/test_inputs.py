@@ -27,3 +27,26 @@ def test_numpy_ranges_and_series_give_the_same_sweep_as_lists(tmp_path):
     a = forage.run(robots=4, steps=300, topology="gama", robot_trace=(0, 2))
     b = forage.run(robots=4, steps=300, topology="gama", robot_trace=np.array([0, 2]))
     assert a.trace().equals(b.trace())
+
+
+def test_strategies_by_model_and_the_folder_attribute(tmp_path):
+    part = forage.strategies("partition")
+    alloc = forage.strategies("allocation")
+    assert "m-agu" in part and "d" not in part
+    assert alloc[:3] == ["stay", "move", "d"] and "ss-tam-s" in alloc and "m-agu" not in alloc
+    assert forage.strategies() == part + alloc
+    try:
+        forage.strategies("swarm")
+    except forage.ForageError as e:
+        assert e.key == "model" and e.allowed == ["partition", "allocation"]
+    else:
+        raise AssertionError("an unknown model was taken")
+    import warnings
+
+    s = forage.sweep(strategies=["m-agu"], topologies=["none"], robots=[4],
+                     challenges=["step-up"], reps=1, steps=100, out=str(tmp_path / "s"))
+    assert s.folder == str(tmp_path / "s")
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        assert s.dir == s.folder
+    assert any(issubclass(x.category, DeprecationWarning) for x in w)

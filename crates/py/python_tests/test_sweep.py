@@ -35,7 +35,7 @@ def test_episodes_csv_is_byte_identical_to_the_cli(cli_sweep, tmp_path):
                                              "topology", "rep", "seed", "steps"]
     # The same rows without a folder.
     tmp = forage.sweep(**SMALL, jobs=1, bootstrap=50)
-    assert tmp.dir is None
+    assert tmp.folder is None
     pd.testing.assert_frame_equal(tmp.episodes, sw.episodes)
     assert set(sw.borda()["strategy"]) == {"m-agu", "greedy", "all"}
 

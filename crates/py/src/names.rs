@@ -17,13 +17,27 @@ pub fn scenarios() -> Vec<String> {
         .collect()
 }
 
-/// The strategy names.
+/// The strategy names of the task-partitioning model (`model = "partition"`), of the
+/// task-allocation model (`"allocation"`), or of both (None, partition first).
 #[pyfunction]
-pub fn strategies() -> Vec<String> {
-    StrategyKind::ALL
-        .iter()
-        .map(|s| s.name().to_string())
-        .collect()
+#[pyo3(signature = (model = None))]
+pub fn strategies(model: Option<&str>) -> PyResult<Vec<String>> {
+    let partition = || StrategyKind::ALL.iter().map(|s| s.name().to_string());
+    let allocation = || {
+        forage_decision::AllocationKind::ALL
+            .iter()
+            .map(|s| s.name().to_string())
+    };
+    Ok(match model {
+        None => partition().chain(allocation()).collect(),
+        Some("partition") => partition().collect(),
+        Some("allocation") => allocation().collect(),
+        Some(other) => {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "model: {other:?} is not a model; allowed: partition, allocation"
+            )));
+        }
+    })
 }
 
 /// The built-in challenge names.

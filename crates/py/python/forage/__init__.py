@@ -51,9 +51,14 @@ def scenarios() -> List[str]:
     return _native.scenarios()
 
 
-def strategies() -> List[str]:
-    """The strategy names."""
-    return _native.strategies()
+def strategies(model: Optional[str] = None) -> List[str]:
+    """The strategy names: of the task-partitioning model (`model="partition"`: always,
+    never, m-2011, ...), of the task-allocation model (`"allocation"`: stay, move, d, ss, ...),
+    or of both (None, partition's first)."""
+    if model is not None and model not in ("partition", "allocation"):
+        raise ForageError(f"model: {model!r} is not a model (allowed: partition, allocation)",
+                          "model", ["partition", "allocation"], "option")
+    return _native.strategies(model)
 
 
 def challenges() -> List[str]:

@@ -4,6 +4,7 @@ an `AllocationSweep`."""
 
 from __future__ import annotations
 
+import warnings
 from typing import Any, Dict, List, Optional, Sequence
 
 from . import _args, _native
@@ -19,7 +20,7 @@ class AllocationSweep:
     distribution), `.near` (every one within one SE), `.envelope_optimum` (the best of the
     curves' concave envelopes: where D's gain rule rests with `estimator = "curve"`),
     `.curves` (where the curves came from), `.markdown` (the report `forage-cli sweep` writes
-    as `allocation.md`), `.dir` (the sweep folder, None for a temporary one), `.ran` (the
+    as `allocation.md`), `.folder` (the sweep folder, None for a temporary one), `.ran` (the
     episodes run, fewer on a resume); `.episode(strategy, topology, rep)` runs one of its
     episodes again, with its periods."""
 
@@ -39,14 +40,21 @@ class AllocationSweep:
         self.curves = r["curves"]
         self.markdown = r["markdown"]
         self.ran = r["ran"]
-        self.dir: Optional[str] = None
+        self.folder: Optional[str] = None
+
+    @property
+    def dir(self) -> Optional[str]:
+        """The former name of `.folder` (it shadowed the built-in `dir`), kept for old scripts."""
+        warnings.warn("AllocationSweep.dir is now AllocationSweep.folder", DeprecationWarning,
+                      stacklevel=2)
+        return self.folder
 
 
     def verify(self, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
         """Checks the finished folder as `forage-cli sweep --verify` does (see `Sweep.verify`)."""
         from ._sweep import verify
 
-        return verify(self.dir, sample=sample, jobs=jobs)
+        return verify(self.folder, sample=sample, jobs=jobs)
     def table(self):
         """Per configuration (in the order run): n, the mean and sd of delivered and travels, the
         mean set-offs and door give-ups, the mean, sd and median distance, the mean messages, the share of replicates at distance 0 (`at_optimum`), and the

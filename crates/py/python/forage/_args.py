@@ -15,8 +15,8 @@ from typing import Any, Iterator, List, Mapping, Optional, Sequence, Union
 from ._errors import ForageError as _ForageError
 
 
-def ForageError(message: str, key: str, allowed: Sequence[str] = ()) -> _ForageError:
-    """A refused keyword value (`origin` "option")."""
+def refusal(message: str, key: str, allowed: Sequence[str] = ()) -> _ForageError:
+    """A refused keyword value: the `ForageError` to raise (`origin` "option")."""
     return _ForageError(message, key, allowed, "option")
 
 U32 = 2**32 - 1
@@ -48,10 +48,10 @@ def integer(key: str, v: Any, lo: int = 0, hi: int = U64, none: bool = False) ->
         return None
     rule = f"an integer in [{lo}, {hi}]" if hi < U64 else f"an integer >= {lo}"
     if _is_bool(v) or not isinstance(v, numbers.Integral):
-        raise ForageError(f"{key}: {v!r} is not an integer (allowed: {rule})", key, [rule])
+        raise refusal(f"{key}: {v!r} is not an integer (allowed: {rule})", key, [rule])
     v = int(v)
     if not lo <= v <= hi:
-        raise ForageError(f"{key}: {v} is out of range (allowed: {rule})", key, [rule])
+        raise refusal(f"{key}: {v} is out of range (allowed: {rule})", key, [rule])
     return v
 
 
@@ -60,7 +60,7 @@ def _utf8(key: str, v: str) -> str:
     try:
         v.encode("utf-8")
     except UnicodeEncodeError:
-        raise ForageError(f"{key}: {v!r} is not valid UTF-8 text", key,
+        raise refusal(f"{key}: {v!r} is not valid UTF-8 text", key,
                           ["a string of valid Unicode"]) from None
     return v
 
@@ -69,13 +69,13 @@ def number(key: str, v: Any, lo: float = 0.0) -> float:
     """A finite number >= lo (bools refused)."""
     rule = f"a finite number >= {lo:g}"
     if _is_bool(v) or not isinstance(v, numbers.Real):
-        raise ForageError(f"{key}: {v!r} is not a number (allowed: {rule})", key, [rule])
+        raise refusal(f"{key}: {v!r} is not a number (allowed: {rule})", key, [rule])
     try:
         f = float(v)
     except OverflowError:
         f = math.inf
     if not (math.isfinite(f) and f >= lo):
-        raise ForageError(f"{key}: {v!r} is out of range (allowed: {rule})", key, [rule])
+        raise refusal(f"{key}: {v!r} is out of range (allowed: {rule})", key, [rule])
     return f
 
 
@@ -84,7 +84,7 @@ def text(key: str, v: Any, none: bool = False) -> Optional[str]:
     if v is None and none:
         return None
     if not isinstance(v, str):
-        raise ForageError(f"{key}: {v!r} is not a string", key, ["a string"])
+        raise refusal(f"{key}: {v!r} is not a string", key, ["a string"])
     return _utf8(key, v)
 
 
@@ -92,7 +92,7 @@ def flag(key: str, v: Any) -> bool:
     """True or False (numpy's bools too; no truthy strings or numbers)."""
     if _is_bool(v):
         return bool(v)
-    raise ForageError(f"{key}: {v!r} is not True or False", key, ["True", "False"])
+    raise refusal(f"{key}: {v!r} is not True or False", key, ["True", "False"])
 
 
 def texts(key: str, v: Any) -> List[str]:
@@ -101,10 +101,10 @@ def texts(key: str, v: Any) -> List[str]:
         v = [v]
     seq = sequence(v)
     if seq is None or not all(isinstance(x, str) for x in seq):
-        raise ForageError(f"{key}: {v!r} is not a list of names", key, ["a list of names"])
+        raise refusal(f"{key}: {v!r} is not a list of names", key, ["a list of names"])
     v = [str(x) for x in seq]
     if not v:
-        raise ForageError(f"{key}: is empty (allowed: a list of at least one name)", key,
+        raise refusal(f"{key}: is empty (allowed: a list of at least one name)", key,
                           ["a list of at least one name"])
     return [_utf8(key, x) for x in v]
 
@@ -115,11 +115,11 @@ def integers(key: str, v: Any, lo: int, hi: int) -> List[int]:
         v = [v]
     seq = sequence(v)
     if seq is None:
-        raise ForageError(f"{key}: {v!r} is not a list of integers", key,
+        raise refusal(f"{key}: {v!r} is not a list of integers", key,
                           [f"a list of integers in [{lo}, {hi}]"])
     v = seq
     if not v:
-        raise ForageError(f"{key}: is empty (allowed: a list of at least one integer)", key,
+        raise refusal(f"{key}: is empty (allowed: a list of at least one integer)", key,
                           [f"a list of integers in [{lo}, {hi}]"])
     return [integer(key, x, lo, hi) for x in v]
 
@@ -140,25 +140,25 @@ def points(v: Any) -> Optional[List[float]]:
         return None
     rule = "a list of finite numbers (Borda points by rank, e.g. [4, 3, 2, 0, 0])"
     if isinstance(v, (str, bytes, Mapping)) or not isinstance(v, _Iterable):
-        raise ForageError(f"points: {v!r} is not a list of numbers (allowed: {rule})", "points",
+        raise refusal(f"points: {v!r} is not a list of numbers (allowed: {rule})", "points",
                           [rule])
     v = sequence(v)
     if v is None:
-        raise ForageError(f"points: is not a list of numbers (allowed: {rule})", "points",
+        raise refusal(f"points: is not a list of numbers (allowed: {rule})", "points",
                           [rule])
     if not v:
-        raise ForageError(f"points: is empty (allowed: {rule})", "points", [rule])
+        raise refusal(f"points: is empty (allowed: {rule})", "points", [rule])
     out = []
     for p in v:
         if _is_bool(p) or not isinstance(p, numbers.Real):
-            raise ForageError(f"points: {p!r} is not a number (allowed: {rule})", "points",
+            raise refusal(f"points: {p!r} is not a number (allowed: {rule})", "points",
                               [rule])
         try:
             f = float(p)
         except OverflowError:
             f = float("inf")
         if not math.isfinite(f):
-            raise ForageError(f"points: {p!r} is not finite (allowed: {rule})", "points", [rule])
+            raise refusal(f"points: {p!r} is not finite (allowed: {rule})", "points", [rule])
         out.append(f)
     return out
 
@@ -188,19 +188,19 @@ def overrides(v: Any) -> List[str]:
         out = []
         for k, x in v.items():
             if not isinstance(k, str) or not k:
-                raise ForageError(f"set: {k!r} is not a scenario key", "set", ["key=value"])
+                raise refusal(f"set: {k!r} is not a scenario key", "set", ["key=value"])
             out.append(_utf8("set", f"{k}={_toml(x)}"))
         return out
     if isinstance(v, str):
         v = [v]
     seq = sequence(v)
     if seq is None or not all(isinstance(x, str) for x in seq):
-        raise ForageError(f"set: {v!r} is not a list of key=value strings or a dict", "set",
+        raise refusal(f"set: {v!r} is not a list of key=value strings or a dict", "set",
                           ["a list of key=value strings", "a dict {key: value}"])
     v = [str(x) for x in seq]
     for x in v:
         if "=" not in x:
-            raise ForageError(f"set: {x!r}: expected key=value (e.g. robot.speed=0.02)", "set",
+            raise refusal(f"set: {x!r}: expected key=value (e.g. robot.speed=0.02)", "set",
                               ["key=value"])
     return [_utf8("set", x) for x in v]
 
@@ -215,9 +215,9 @@ def path(key: str, v: Any, none: bool = True) -> Optional[str]:
         except TypeError:
             v = None
     if not isinstance(v, str):
-        raise ForageError(f"{key}: {v!r} is not a path", key, ["a path"])
+        raise refusal(f"{key}: {v!r} is not a path", key, ["a path"])
     if not v or "\0" in v:
-        raise ForageError(f"{key}: {v!r} is not a path (empty, or with a NUL character)", key,
+        raise refusal(f"{key}: {v!r} is not a path (empty, or with a NUL character)", key,
                           ["a path"])
     return v
 
@@ -231,7 +231,7 @@ def traced(v: Any) -> Optional[List[int]]:
     seq = sequence(v)
     if seq:
         return [integer("robot_trace", x, 0, U32) for x in seq]
-    raise ForageError(f"robot_trace: {v!r}: True, False or a non-empty list of robot indices",
+    raise refusal(f"robot_trace: {v!r}: True, False or a non-empty list of robot indices",
                       "robot_trace", ["True", "False", "a list of robot indices"])
 
 
@@ -274,7 +274,7 @@ def unknown(kind: str, given: Sequence[str], allowed: Sequence[str]) -> None:
     """Refuses keywords that are not `allowed`."""
     bad = [k if isinstance(k, str) else repr(k) for k in given if k not in allowed]
     if bad:
-        raise ForageError(f"{bad[0]}: not a keyword of {kind} (allowed: {', '.join(allowed)})",
+        raise refusal(f"{bad[0]}: not a keyword of {kind} (allowed: {', '.join(allowed)})",
                           bad[0], list(allowed))
 
 
@@ -308,15 +308,15 @@ def regular_file(key: str, path: str, cap: int = TABLE_CAP) -> str:
     try:
         st = os.stat(path)
     except OSError as e:
-        raise ForageError(f"{key}: {path}: cannot read: {e.strerror}", key,
+        raise refusal(f"{key}: {path}: cannot read: {e.strerror}", key,
                           ["a regular file"]) from None
     if not stat.S_ISREG(st.st_mode):
         kind = ("a folder" if stat.S_ISDIR(st.st_mode) else "a named pipe"
                 if stat.S_ISFIFO(st.st_mode) else "a device"
                 if stat.S_ISCHR(st.st_mode) or stat.S_ISBLK(st.st_mode) else "not a regular file")
-        raise ForageError(f"{key}: {path}: is {kind}; forage reads only regular files", key,
+        raise refusal(f"{key}: {path}: is {kind}; forage reads only regular files", key,
                           ["a regular file"])
     if st.st_size > cap:
-        raise ForageError(f"{key}: {path}: is {st.st_size} bytes long; at most {cap} are read",
+        raise refusal(f"{key}: {path}: is {st.st_size} bytes long; at most {cap} are read",
                           key, [f"a file of at most {cap} bytes"])
     return path

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import os
+import warnings
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -32,17 +33,24 @@ class Sweep:
     """A finished sweep: `.episodes` (the rows of `episodes.csv` as a DataFrame), `.timeseries`
     (long format: one row per episode and recorded step, with the episode's key; None unless
     `timeseries_every` was given), `.borda()` (the Borda tables of `borda.csv`), `.borda_md`
-    (`borda.md`), `.dir` (the sweep folder, None for a temporary one), `.grid` (`grid.json`)."""
+    (`borda.md`), `.folder` (the sweep folder, None for a temporary one), `.grid`
+    (`grid.json`)."""
 
-    def __init__(self, episodes, timeseries, borda_table, borda_md: str, dir: Optional[str],
+    def __init__(self, episodes, timeseries, borda_table, borda_md: str, folder: Optional[str],
                  grid: Dict[str, Any], ran: int):
         self.episodes = episodes
         self.timeseries = timeseries
         self._borda = borda_table
         self.borda_md = borda_md
-        self.dir = dir
+        self.folder = folder
         self.grid = grid
         self.ran = ran
+
+    @property
+    def dir(self) -> Optional[str]:
+        """The former name of `.folder` (it shadowed the built-in `dir`), kept for old scripts."""
+        warnings.warn("Sweep.dir is now Sweep.folder", DeprecationWarning, stacklevel=2)
+        return self.folder
 
     def borda(self):
         """The Borda tables (`borda.csv`): per strategy and over all (`strategy` = "all"), each
@@ -55,10 +63,10 @@ class Sweep:
         row) run again and compared byte for byte. Returns {"ok", "rows", "rerun", "problems"
         (line, key, reason), "differ" (line, key, columns), "report"}. A sweep in a temporary
         folder has nothing left to verify."""
-        return verify(self.dir, sample=sample, jobs=jobs)
+        return verify(self.folder, sample=sample, jobs=jobs)
 
     def __repr__(self) -> str:
-        return f"<Sweep {len(self.episodes)} episodes in {self.dir or 'a temporary folder'}>"
+        return f"<Sweep {len(self.episodes)} episodes in {self.folder or 'a temporary folder'}>"
 
 
 def verify(out: Any, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
@@ -191,7 +199,7 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
             from ._allocation import AllocationSweep
 
             result = AllocationSweep(r)
-            result.dir = out
+            result.folder = out
             return result
         episodes = _read_csv(os.path.join(folder, "episodes.csv"))
         table = pd.read_csv(_args.regular_file("out", os.path.join(folder, "borda.csv")))

@@ -17,7 +17,7 @@ from ._args import text as _text
 from ._errors import ForageError as _ForageError
 
 
-def ForageError(message: str, key: str, allowed=()) -> _ForageError:
+def refusal(message: str, key: str, allowed=()) -> _ForageError:
     """A refused keyword value (`origin` "option")."""
     return _ForageError(message, key, allowed, "option")
 
@@ -58,7 +58,7 @@ def _array(key: str, v: Any, scalar: bool = False) -> np.ndarray:
     rule = words if scalar else f"{words}, or an array of them"
 
     def refuse(what: str) -> _ForageError:
-        return ForageError(f"{key}: {what} (allowed: {rule})", key, [rule])
+        return refusal(f"{key}: {what} (allowed: {rule})", key, [rule])
 
     if isinstance(v, (str, bytes, bool, np.bool_)) or v is None:
         raise refuse(f"{_short(v)} is not a number")
@@ -97,7 +97,7 @@ def _broadcast(named: List[Tuple[str, np.ndarray]]) -> List[np.ndarray]:
         try:
             shape = np.broadcast_shapes(shape, a.shape)
         except ValueError:
-            raise ForageError(f"{key}: shape {a.shape} does not broadcast with the other "
+            raise refusal(f"{key}: shape {a.shape} does not broadcast with the other "
                               f"inputs' {shape}", key, ["an array that broadcasts with the "
                                                         "other inputs"]) from None
     return [np.broadcast_to(a, shape) for _, a in named]
@@ -166,12 +166,12 @@ def params(**overrides: Any) -> Dict[str, Any]:
     p = copy.deepcopy(DEFAULTS)
     for key, v in overrides.items():
         if key not in _PARAMS:
-            raise ForageError(f"{key}: not a decision parameter (allowed: {', '.join(_PARAMS)})",
+            raise refusal(f"{key}: not a decision parameter (allowed: {', '.join(_PARAMS)})",
                               key, list(_PARAMS))
         a = _array(key, v, scalar=True)
         if a.ndim != 0:
             words = _RULES[key][0]
-            raise ForageError(f"{key}: {_short(v)} is not one number (allowed: {words})", key,
+            raise refusal(f"{key}: {_short(v)} is not one number (allowed: {words})", key,
                               [words])
         if key in ("k", "o"):
             p["give_up"][key] = float(a)

@@ -50,9 +50,9 @@ def _folder(source: Source) -> Optional[str]:
     from ._sweep import Sweep
 
     if isinstance(source, Sweep):
-        if source.dir is None:
+        if source.folder is None:
             return None
-        return source.dir
+        return source.folder
     if isinstance(source, (str, os.PathLike)):
         return os.fspath(source)
     return None
