@@ -162,7 +162,11 @@ def frame():
 
 
 def test_borda_refuses_bad_points_and_frames(room):
-    assert list(forage.borda(frame())["topology"]) == ["b", "a"]
+    # Per strategy, then pooled ("all"), as Sweep.borda(); per=None: pooled only.
+    t = forage.borda(frame())
+    assert list(t["strategy"]) == ["s", "s", "all", "all"] and list(t["topology"]) == [
+        "b", "a", "b", "a"]
+    assert list(forage.borda(frame(), per=None)["topology"]) == ["b", "a"]
     refused(lambda: forage.borda(frame(), points=[math.inf]), "points", room)
     refused(lambda: forage.borda(frame(), points=[4, float("nan")]), "points", room)
     refused(lambda: forage.borda(frame(), points=[]), "points", room)

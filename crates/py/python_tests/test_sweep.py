@@ -99,11 +99,14 @@ def test_borda_ranks_as_forage_lab(small_sweep):
     table = pd.read_csv(small_sweep / "borda.csv")
     ep = ep[ep["strategy"] != "always"]
     for strategy in ("m-agu", "greedy"):
-        mine = forage.borda(ep[(ep["strategy"] == strategy) & (ep["challenge"] == "step-down")])
+        mine = forage.borda(ep[(ep["strategy"] == strategy) & (ep["challenge"] == "step-down")],
+                            per=None)
         lab = table[table["strategy"] == strategy].reset_index(drop=True)
         assert list(mine["topology"]) == list(lab["topology"])
         assert list(mine["points"]) == list(lab["points"])
-        for c in ("first", "second", "third", "fourth", "fifth"):
+        ranks = [c for c in mine.columns if c not in ("topology", "points", "links_held")]
+        assert len(ranks) == lab["topology"].nunique(), "one rank column per candidate"
+        for c in ranks:
             assert list(mine[c]) == list(lab[c])
         assert mine["links_held"].tolist() == pytest.approx(lab["links_held"].tolist())
     # Any measure and candidates.

@@ -7,7 +7,7 @@ from __future__ import annotations
 import warnings
 from typing import Any, Dict, List, Optional, Sequence
 
-from . import _args, _native
+from . import _args, _native, _schema
 from ._errors import ForageError
 
 
@@ -27,7 +27,13 @@ class AllocationSweep:
     def __init__(self, r: Dict[str, Any]):
         import pandas as pd
 
-        self.episodes = pd.DataFrame(r["rows"])
+        episodes = _schema.ordered(pd.DataFrame(r["rows"]),
+                                   ["strategy", "topology", "rep", "seed", "delivered", "travels",
+                                    "set_offs", "door_give_ups", "distance", "settling",
+                                    "messages"])
+        self.episodes = _schema.integers(
+            episodes, ["delivered", "travels", "set_offs", "door_give_ups", "settling",
+                       "messages"])
         self.scenario = r["scenario"]
         self.robots = r["robots"]
         self.rates = list(r["rates"])

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any, Dict, Iterable, Iterator, List, Optional, Sequence, Union
 
-from . import _args, _native, _progress
+from . import _args, _native, _progress, _schema
 from ._errors import ForageError
 
 TASKS = ("PS", "DC", "PC", "DN", "S", "H")
@@ -168,7 +168,10 @@ class Episode(Mapping):
                               ["True", "a list of robot indices"])
         df = pd.DataFrame(self._trace)
         df["t_Phi"] = df["t_S"] + df["t_H"]
-        return df
+        order = ["step", "robot", "emitter", "task", "pnp", "gamma", "detection", "aimed_degree",
+                 "degree", "t_m", "began", "completed", "t_PS", "t_DC", "t_PC", "t_DN", "t_S",
+                 "t_H", "t_Phi"]
+        return _schema.integers(_schema.ordered(df, order), ["aimed_degree"])
 
 
 def run(scenario: str = "partition-sweep", strategy: Optional[str] = None,
@@ -252,10 +255,13 @@ def run_many(configs: Any, jobs: Optional[int] = None, progress: Any = False):
     rows = []
     for o, r in zip(options, results):
         row = dict(r["summary"])
-        row["set"] = list(o["set"])
-        row["change_steps"] = list(r["change_steps"])
+        row["set"] = ";".join(o["set"])
+        row["change_steps"] = ";".join(str(c) for c in r["change_steps"])
         rows.append(row)
-    return pd.DataFrame(rows)
+    df = pd.DataFrame(rows)
+    # Key columns first, then the measures in SUMMARY_KEYS' order; readaptation as numbers.
+    df = _schema.ordered(df, list(_schema.KEYS) + [k for k in SUMMARY_KEYS if k not in _schema.KEYS])
+    return _schema.readaptation(df)
 
 
 def _keys_doc() -> str:

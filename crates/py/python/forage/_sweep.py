@@ -10,7 +10,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from . import _args, _native, _progress
+from . import _args, _native, _progress, _schema
 from ._errors import ForageError
 
 def sweep_defaults(scenario: Optional[str] = None) -> Dict[str, Any]:
@@ -54,8 +54,15 @@ class Sweep:
 
     def borda(self):
         """The Borda tables (`borda.csv`): per strategy and over all (`strategy` = "all"), each
-        structure's rank counts (`first`, `second`, ...), `points` and `links_held`."""
-        return self._borda.copy()
+        structure's rank counts (`first`, `second`, ..., one per structure), `points` (float)
+        and `links_held`; `forage.borda(sw.episodes)` gives the same table."""
+        t = self._borda.copy()
+        n = int(t["topology"].nunique()) if "topology" in t.columns else 0
+        extra = [c for c in t.columns[2:] if c in _RANK_WORDS[n:]]
+        t = t.drop(columns=extra)
+        if "points" in t.columns:
+            t["points"] = t["points"].astype(float)
+        return t
 
     def verify(self, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
         """Checks the finished folder as `forage-cli sweep --verify` does: every row of
@@ -201,7 +208,7 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
             result = AllocationSweep(r)
             result.folder = out
             return result
-        episodes = _read_csv(os.path.join(folder, "episodes.csv"))
+        episodes = _schema.readaptation(_read_csv(os.path.join(folder, "episodes.csv")))
         table = pd.read_csv(_args.regular_file("out", os.path.join(folder, "borda.csv")))
         grid_saved = _native.grid_of(folder)["grid"]
     timeseries = None
@@ -243,15 +250,41 @@ def _run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
 
 def borda(episodes, measure: str = "delivered", candidates: str = "topology",
           by: Sequence[str] = ("challenge", "robots"), cost: Optional[str] = None,
-          points: Optional[Sequence[float]] = None, order: Optional[Sequence[str]] = None):
+          points: Optional[Sequence[float]] = None, order: Optional[Sequence[str]] = None,
+          per: Optional[str] = "strategy"):
     """The Borda count (forage-lab's) of a DataFrame of episodes: in each cell (a group of the
     `by` columns) the `candidates` are ranked by their mean `measure`, ties broken by mean
     `cost` (default: links held, mean_degree * robots / 2, when those columns are there), then by
     `order` (default: the order candidates first appear). Cells with fewer than two candidates
     are not ranked. `points` by rank default to the thesis's (4/3/2/0/0 for five, 3/2/1/0 for
-    four). Returns the standings, best first: the candidate, its rank counts (`first`,
-    `second`, ...), `points` and the mean cost (`links_held`)."""
+    four). `per` (default "strategy", where the frame has that column and it is neither the
+    candidates nor in `by`; None: pooled only): the standings of each of its values, then the
+    pooled ones under "all" (every cell of every value), as `Sweep.borda()` and `borda.csv`
+    give them. Returns the standings, best first:
+    (`per`,) the candidate, its rank counts (`first`, `second`, ..., one per candidate),
+    `points` (float) and the mean cost (`links_held`)."""
     import pandas as pd
+
+    by_names = [by] if isinstance(by, str) else list(by) if isinstance(by, (list, tuple)) else []
+    if (per is not None and isinstance(episodes, pd.DataFrame) and per in episodes.columns
+            and per != candidates and per not in by_names):
+        if not isinstance(per, str):
+            raise ForageError(f"per: {per!r} is not a column name", "per",
+                              [str(c) for c in episodes.columns])
+        by_list = [by] if isinstance(by, str) else list(by) if isinstance(by, (list, tuple)) \
+            else by
+        parts = []
+        for value, group in episodes.groupby(per, sort=False):
+            t = borda(group, measure, candidates, by_list, cost, points, order, per=None)
+            t.insert(0, per, value)
+            parts.append(t)
+        pooled = borda(episodes, measure, candidates,
+                       list(by_list) + [per] if isinstance(by_list, list) else by_list, cost,
+                       points, order, per=None)
+        pooled.insert(0, per, "all")
+        parts.append(pooled)
+        out = pd.concat(parts, ignore_index=True)
+        return out[[c for c in out.columns if c in parts[-1].columns]].fillna(0)
 
     if not isinstance(episodes, pd.DataFrame):
         raise ForageError("episodes: a DataFrame of episodes (e.g. Sweep.episodes)", "episodes",
@@ -306,13 +339,13 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
         raise ForageError("episodes: no cell with two or more candidates to rank", "episodes",
                           ["a DataFrame with at least two candidates in a cell"])
     standings = _native.borda_standings(cells, points, [str(o) for o in order])
-    ranks = max(5, max(len(s[1]) for s in standings))
+    ranks = max(len(s[1]) for s in standings)
     rows = []
     for cand, counts, pts, c in standings:
         row = {candidates: cand}
         for i in range(ranks):
-            row[_rank_word(i)] = counts[i] if i < len(counts) else 0
-        row["points"] = pts
+            row[_rank_word(i)] = int(counts[i]) if i < len(counts) else 0
+        row["points"] = float(pts)
         row["links_held" if cost is None else cost] = c
         rows.append(row)
     return pd.DataFrame(rows)
@@ -358,7 +391,8 @@ def _refuse_duplicates(df, by: List[str], candidates: str) -> None:
         j = int(again.argmax())
         same = (df[key] == df[key].iloc[j]).all(axis=1).to_numpy()
         i = int(same.argmax())
-        rows = [df.index[i], df.index[j]]
+        # numpy's scalars as Python's (np.int64(3) reads as 3).
+        rows = [getattr(x, "item", lambda x=x: x)() for x in (df.index[i], df.index[j])]
         raise ForageError(f"episodes: rows {rows[0]!r} and {rows[1]!r} are the same episode "
                           f"(the same {', '.join(map(str, key))}); a cell counts each episode "
                           "once", "episodes", ["one row per episode"])
