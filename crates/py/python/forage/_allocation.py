@@ -5,10 +5,15 @@ an `AllocationSweep`."""
 from __future__ import annotations
 
 import warnings
-from typing import Any, Dict, List, Optional, Sequence
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence
 
 from . import _args, _native, _schema
 from ._errors import ForageError
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from ._episode import Episode
 
 
 class AllocationSweep:
@@ -61,7 +66,7 @@ class AllocationSweep:
         from ._sweep import verify
 
         return verify(self.folder, sample=sample, jobs=jobs)
-    def table(self):
+    def table(self) -> "pd.DataFrame":
         """Per configuration (in the order run): n, the mean and sd of delivered and travels, the
         mean set-offs and door give-ups, the mean, sd and median distance, the mean messages, the share of replicates at distance 0 (`at_optimum`), and the
         share whose marginal utilities settled."""
@@ -77,7 +82,7 @@ class AllocationSweep:
                     settled=("settling", lambda s: float(s.notna().mean())))
         return out.reset_index()
 
-    def episode(self, strategy: str, topology: str, rep: int = 0):
+    def episode(self, strategy: str, topology: str, rep: int = 0) -> "Episode":
         """Runs replicate `rep` of (`strategy`, `topology`) again (the same scenario, overrides,
         length and paired seed) and returns it as an `Episode`, whose `.periods()` give the
         robots per room period by period (`forage.plot.rooms`). With `estimator = "curve"` or
@@ -110,7 +115,7 @@ class AllocationSweep:
                 f"{'-'.join(map(str, self.optimum))}>")
 
 
-def curves(path: Optional[str] = None):
+def curves(path: Optional[str] = None) -> "pd.DataFrame":
     """The diminishing-returns curves of MODEL.md §3.5 from a curves CSV (as `forage-cli
     curves` writes it; None: the built-in reference curves, docs/data/allocation-curves.csv),
     checked as `forage-cli optimum --curves` checks it, as a DataFrame: `kind` (rate or

@@ -10,7 +10,7 @@ import math
 import numbers
 import os
 import tempfile
-from typing import Any, Iterator, List, Mapping, Optional, Sequence, Union
+from typing import Any, Iterator, List, Literal, Mapping, Optional, Sequence, Union, overload
 
 from ._errors import ForageError as _ForageError
 
@@ -42,6 +42,12 @@ def sequence(v: Any) -> Optional[list]:
     return list(v)
 
 
+@overload
+def integer(key: str, v: Any, lo: int = ..., hi: int = ...,
+            none: Literal[False] = ...) -> int: ...
+@overload
+def integer(key: str, v: Any, lo: int = ..., hi: int = ..., *,
+            none: bool) -> Optional[int]: ...
 def integer(key: str, v: Any, lo: int = 0, hi: int = U64, none: bool = False) -> Optional[int]:
     """An integer in [lo, hi] (bools and floats refused)."""
     if v is None and none:
@@ -79,6 +85,10 @@ def number(key: str, v: Any, lo: float = 0.0) -> float:
     return f
 
 
+@overload
+def text(key: str, v: Any, none: Literal[False] = ...) -> str: ...
+@overload
+def text(key: str, v: Any, none: bool) -> Optional[str]: ...
 def text(key: str, v: Any, none: bool = False) -> Optional[str]:
     """A string (valid Unicode)."""
     if v is None and none:
@@ -205,6 +215,10 @@ def overrides(v: Any) -> List[str]:
     return [_utf8("set", x) for x in v]
 
 
+@overload
+def path(key: str, v: Any, none: Literal[False]) -> str: ...
+@overload
+def path(key: str, v: Any, none: bool = ...) -> Optional[str]: ...
 def path(key: str, v: Any, none: bool = True) -> Optional[str]:
     """A path (str or os.PathLike of str): not empty, no NUL character."""
     if v is None and none:

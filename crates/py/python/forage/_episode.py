@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Dict, Iterable, Iterator, List, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Optional, Sequence, Union
 
 from . import _args, _native, _progress, _schema
 from ._errors import ForageError
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 TASKS = ("PS", "DC", "PC", "DN", "S", "H")
 
@@ -107,7 +110,7 @@ class Episode(Mapping):
         `periods` (a list of dicts); None for a task-partitioning episode."""
         return None if self._allocation is None else dict(self._allocation)
 
-    def periods(self):
+    def periods(self) -> "pd.DataFrame":
         """Task allocation: one row per closed period of 1,000 steps as a DataFrame: `period`,
         `end_step`, then per room (by its name) `delivered_<room>` (U_i), `robots_<room>` (on its
         floor), `tam_robots_<room>` (as its TAMs count them), `produced_<room>`, and
@@ -131,7 +134,7 @@ class Episode(Mapping):
             rows.append(row)
         return pd.DataFrame(rows)
 
-    def timeseries(self):
+    def timeseries(self) -> "pd.DataFrame":
         """The time series (a row every `timeseries_every` steps) as a DataFrame: `step`,
         `cache_delay` (steps), `delivered` (so far), `partitioning` (share of the team in PS, DC,
         PC or DN) and the share of the team in each task: `PS`, `DC`, `PC`, `DN`, `S`, `H`."""
@@ -155,7 +158,7 @@ class Episode(Mapping):
             df["in_hallways"] = self._ts["in_hallways"]
         return df
 
-    def trace(self):
+    def trace(self) -> "pd.DataFrame":
         """The learning events of the traced robots as a DataFrame: `step`, `robot`, `pnp`,
         `gamma`, `detection` ("up", "down" or None), `aimed_degree`, `degree`, `task`, `t_m`,
         `emitter`, `began`, `completed`, and the robot's estimates after the event: `t_PS`,
@@ -241,7 +244,7 @@ def _py(v: Any) -> Any:
     return item() if callable(item) and not isinstance(v, (list, tuple, str)) else v
 
 
-def run_many(configs: Any, jobs: Optional[int] = None, progress: Any = False):
+def run_many(configs: Any, jobs: Optional[int] = None, progress: Any = False) -> "pd.DataFrame":
     """Runs many episodes on rayon (the GIL released) and returns one summary row each, in
     order, as a DataFrame. `configs`: dicts of `forage.run`'s keywords, or a DataFrame whose
     columns are those keywords. `jobs`: worker threads (None: all cores). `progress`: True for

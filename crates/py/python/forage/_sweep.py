@@ -6,12 +6,18 @@ from __future__ import annotations
 import io
 import os
 import warnings
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Literal, Mapping, Optional, Sequence, Union, overload
 
 import numpy as np
 
 from . import _args, _native, _progress, _schema
 from ._errors import ForageError
+
+if TYPE_CHECKING:
+    import numpy as np
+    import pandas as pd
+
+    from ._allocation import AllocationSweep
 
 def sweep_defaults(scenario: Optional[str] = None) -> Dict[str, Any]:
     """What `forage.sweep` runs where a keyword is not given, for `scenario` (None: the default
@@ -52,7 +58,7 @@ class Sweep:
         warnings.warn("Sweep.dir is now Sweep.folder", DeprecationWarning, stacklevel=2)
         return self.folder
 
-    def borda(self):
+    def borda(self) -> "pd.DataFrame":
         """The Borda tables (`borda.csv`): per strategy and over all (`strategy` = "all"), each
         structure's rank counts (`first`, `second`, ..., one per structure), `points` (float)
         and `links_held`; `forage.borda(sw.episodes)` gives the same table."""
@@ -119,18 +125,58 @@ def _read_csv(path: str, key: str = "out"):
     return pd.read_csv(path, dtype={"readaptation_steps": str}, keep_default_na=False)
 
 
+@overload
 def sweep(strategies: Union[str, Sequence[str], None] = None,
           topologies: Union[str, Sequence[str], None] = None,
-          robots: Union[int, Sequence[int], None] = None,
+          robots: Union[int, Sequence[int], "np.ndarray", "pd.Series", "pd.Index", range, None] = None,
           challenges: Union[str, Sequence[str], None] = None,
           reps: Optional[int] = None, seed: Optional[int] = None,
-          grid: Optional[Mapping[str, Sequence[Any]]] = None, baselines: Optional[bool] = None,
-          out: Optional[str] = None, resume: bool = False, executor: Any = None, *,
+          grid: Optional[Mapping[str, Any]] = None, baselines: Optional[bool] = None,
+          out: Union[str, "os.PathLike[str]", None] = None, resume: bool = False, executor: Any = None, *,
+          scenario: Literal["allocation-small", "allocation-large"], steps: Optional[int] = None,
+          set: Union[Sequence[str], Mapping[str, Any], None] = None, jobs: Optional[int] = None,
+          timeseries_every: Optional[int] = None, progress: Any = False,
+          bootstrap: Optional[int] = None, points: Optional[Sequence[float]] = None,
+          curves: Optional[str] = None) -> "AllocationSweep": ...
+@overload
+def sweep(strategies: Union[str, Sequence[str], None] = None,
+          topologies: Union[str, Sequence[str], None] = None,
+          robots: Union[int, Sequence[int], "np.ndarray", "pd.Series", "pd.Index", range, None] = None,
+          challenges: Union[str, Sequence[str], None] = None,
+          reps: Optional[int] = None, seed: Optional[int] = None,
+          grid: Optional[Mapping[str, Any]] = None, baselines: Optional[bool] = None,
+          out: Union[str, "os.PathLike[str]", None] = None, resume: Literal[False] = False, executor: Any = None, *,
+          scenario: Optional[Literal["partition-sweep", "partition-small", "partition-large",
+                                    "partition-scale"]] = None, steps: Optional[int] = None,
+          set: Union[Sequence[str], Mapping[str, Any], None] = None, jobs: Optional[int] = None,
+          timeseries_every: Optional[int] = None, progress: Any = False,
+          bootstrap: Optional[int] = None, points: Optional[Sequence[float]] = None,
+          curves: Optional[str] = None) -> Sweep: ...
+@overload
+def sweep(strategies: Union[str, Sequence[str], None] = None,
+          topologies: Union[str, Sequence[str], None] = None,
+          robots: Union[int, Sequence[int], "np.ndarray", "pd.Series", "pd.Index", range, None] = None,
+          challenges: Union[str, Sequence[str], None] = None,
+          reps: Optional[int] = None, seed: Optional[int] = None,
+          grid: Optional[Mapping[str, Any]] = None, baselines: Optional[bool] = None,
+          out: Union[str, "os.PathLike[str]", None] = None, resume: bool = False, executor: Any = None, *,
           scenario: Optional[str] = None, steps: Optional[int] = None,
           set: Union[Sequence[str], Mapping[str, Any], None] = None, jobs: Optional[int] = None,
           timeseries_every: Optional[int] = None, progress: Any = False,
           bootstrap: Optional[int] = None, points: Optional[Sequence[float]] = None,
-          curves: Optional[str] = None) -> Sweep:
+          curves: Optional[str] = None) -> Union[Sweep, "AllocationSweep"]: ...
+def sweep(strategies: Union[str, Sequence[str], None] = None,
+          topologies: Union[str, Sequence[str], None] = None,
+          robots: Union[int, Sequence[int], "np.ndarray", "pd.Series", "pd.Index", range, None] = None,
+          challenges: Union[str, Sequence[str], None] = None,
+          reps: Optional[int] = None, seed: Optional[int] = None,
+          grid: Optional[Mapping[str, Any]] = None, baselines: Optional[bool] = None,
+          out: Union[str, "os.PathLike[str]", None] = None, resume: bool = False, executor: Any = None, *,
+          scenario: Optional[str] = None, steps: Optional[int] = None,
+          set: Union[Sequence[str], Mapping[str, Any], None] = None, jobs: Optional[int] = None,
+          timeseries_every: Optional[int] = None, progress: Any = False,
+          bootstrap: Optional[int] = None, points: Optional[Sequence[float]] = None,
+          curves: Optional[str] = None) -> Union[Sweep, "AllocationSweep"]:
     """Runs the topology sweep (MODEL.md §4) and returns a `Sweep`.
 
     The grid: `strategies` x `topologies` x `robots` x `challenges` ("all" for every built-in
@@ -251,7 +297,7 @@ def _run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
 def borda(episodes, measure: str = "delivered", candidates: str = "topology",
           by: Sequence[str] = ("challenge", "robots"), cost: Optional[str] = None,
           points: Optional[Sequence[float]] = None, order: Optional[Sequence[str]] = None,
-          per: Optional[str] = "strategy"):
+          per: Optional[str] = "strategy") -> "pd.DataFrame":
     """The Borda count (forage-lab's) of a DataFrame of episodes: in each cell (a group of the
     `by` columns) the `candidates` are ranked by their mean `measure`, ties broken by mean
     `cost` (default: links held, mean_degree * robots / 2, when those columns are there), then by

@@ -8,13 +8,16 @@ from __future__ import annotations
 
 import copy
 import numbers
-from typing import Any, Callable, Dict, List, Optional, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 
 from . import _native
 from ._args import text as _text
 from ._errors import ForageError as _ForageError
+
+FloatOrArray = Union[float, "np.ndarray"]
+"""A result: a float for scalar inputs, else a numpy array of their broadcast shape."""
 
 
 def refusal(message: str, key: str, allowed=()) -> _ForageError:
@@ -114,20 +117,20 @@ def _or(v: Optional[float], default: float) -> float:
     return default if v is None else v
 
 
-def learn(old, measured, alpha=None):
+def learn(old, measured, alpha=None) -> "FloatOrArray":
     """Eq. 14: `(1 - alpha) * old + alpha * measured` (alpha default 0.6, in (0, 1]; `old`
     and `measured` are times: finite, >= 0)."""
     return _vec(_native.learn, old=old, measured=measured, alpha=_or(alpha, DEFAULTS["alpha"]))
 
 
-def partition_probability(t_phi_sum, t_big_phi, s=None):
+def partition_probability(t_phi_sum, t_big_phi, s=None) -> "FloatOrArray":
     """Eq. 17: P? with A = t_phi1 + t_phi2 (`t_phi_sum`) and B = t_Phi (`t_big_phi`):
     1/(1+exp(S (B/A - 1))) if B > A, else 1/(1+exp(S (1 - A/B))); S default -2.5."""
     return _vec(_native.partition_probability, t_phi_sum=t_phi_sum, t_big_phi=t_big_phi,
                 s=_or(s, DEFAULTS["s"]))
 
 
-def give_up_probability(t_m, t_hat, t_phi_sum, m, k=None, o=None):
+def give_up_probability(t_m, t_hat, t_phi_sum, m, k=None, o=None) -> "FloatOrArray":
     """Eq. 18-19: P_g = 1/(1+exp(Theta)), Theta = K (M (t_m - t_hat)/t_phi_sum + O);
     K default -0.6, O default -5."""
     g = DEFAULTS["give_up"]
@@ -135,13 +138,13 @@ def give_up_probability(t_m, t_hat, t_phi_sum, m, k=None, o=None):
                 k=_or(k, g["k"]), o=_or(o, g["o"]))
 
 
-def adaptive_m(t_phi_sum, t_big_phi, t_hat, o=None):
+def adaptive_m(t_phi_sum, t_big_phi, t_hat, o=None) -> "FloatOrArray":
     """Eq. 20 as written: M = -2 O t_phi_sum / (t_Phi - 2 t_hat + 1) (no guard at the pole)."""
     return _vec(_native.eq20_m, t_phi_sum=t_phi_sum, t_big_phi=t_big_phi, t_hat=t_hat,
                 o=_or(o, DEFAULTS["give_up"]["o"]))
 
 
-def adaptive_give_up_probability(t_m, t_hat, t_big_phi, k=None, o=None):
+def adaptive_give_up_probability(t_m, t_hat, t_big_phi, k=None, o=None) -> "FloatOrArray":
     """m-agu's closed form of Eq. 18-20: Theta = K O (t_Phi + 1 - 2 t_m) / (t_Phi + 1 - 2 t_hat);
     P_g = 1 when t_hat >= (t_Phi + 1)/2."""
     g = DEFAULTS["give_up"]
@@ -149,7 +152,7 @@ def adaptive_give_up_probability(t_m, t_hat, t_big_phi, k=None, o=None):
                 t_big_phi=t_big_phi, k=_or(k, g["k"]), o=_or(o, g["o"]))
 
 
-def rescale(p_t, p_0):
+def rescale(p_t, p_0) -> "FloatOrArray":
     """The threshold reading's CDF: G = (P_t - P_0)/(1 - P_0), clamped to [0, 1] (`p_t`, `p_0`
     probabilities in [0, 1])."""
     return _vec(_native.rescale, p_t=p_t, p_0=p_0)
@@ -196,7 +199,7 @@ def _strategy_words(strategy: Any, **names: Any) -> None:
 
 
 def give_up(strategy: str, t_m, *, t_PS, t_DC, t_PC, t_DN, t_S, t_H, side: str = "DC",
-            reading: str = "per-look", **overrides: Any):
+            reading: str = "per-look", **overrides: Any) -> "FloatOrArray":
     """A strategy's give-up at time `t_m` in a cache activity (`side` "DC" or "PC") for the
     estimates t_PS ... t_H. `reading` "per-look" (the default draw): the P_g a robot draws
     against at each look (Eq. 18-19 with the strategy's M; m-agu and oracle the closed form);
@@ -213,7 +216,7 @@ def give_up(strategy: str, t_m, *, t_PS, t_DC, t_PC, t_DN, t_S, t_H, side: str =
 
 
 def partition(strategy: str, *, t_PS, t_DC, t_PC, t_DN, t_S, t_H, true_cache_delay=0.0,
-              **overrides: Any):
+              **overrides: Any) -> "FloatOrArray":
     """A strategy's P? for the estimates (the oracle also looks at `true_cache_delay`)."""
     _strategy_words(strategy)
     p = params(**overrides)

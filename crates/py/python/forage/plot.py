@@ -24,13 +24,16 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Any, Dict, List, Optional, Sequence, Union
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _args, _native
 from ._episode import TASKS, Episode
 from ._errors import ForageError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 Source = Any
 
@@ -135,7 +138,7 @@ def _shade(ax, schedule: Sequence[Sequence[int]], steps: int, label: bool = True
 
 
 def partitioning(source: Source, robots: Optional[int] = None, topology: Optional[str] = None,
-                 challenge: Optional[str] = None, reps: int = 3, every: int = 50):
+                 challenge: Optional[str] = None, reps: int = 3, every: int = 50) -> "Figure":
     """The share of robots partitioning (PS, DC, PC, DN) over time, one line per strategy
     (the mean over replicates), with the long cache delay shaded: Fig. 30.
 
@@ -154,7 +157,7 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
     every = _args.integer("every", every, 1, _args.U64)
     series: Dict[str, List[Any]] = {}
     title = ""
-    schedule: List[List[int]] = []
+    schedule: Sequence[Sequence[int]] = []
     steps = 0
     if isinstance(source, Sweep) and source.timeseries is not None and len(source.timeseries):
         ts = source.timeseries
@@ -169,8 +172,7 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
         grid = source.grid
         schedule = _native.schedule_of(grid["scenario"], grid["set"], challenge, grid["steps"])
         steps = int(ts["step"].max())
-    elif _folder(source) is not None:
-        folder = _folder(source)
+    elif (folder := _folder(source)) is not None:
         grid = _grid(folder)
         challenge = _pick(grid["challenges"], challenge, grid["challenges"][:1])
         robots = _pick(sorted(grid["robots"]), robots)
@@ -182,7 +184,7 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
             raise ForageError(f"source: no cells of {challenge}, {robots} robots, {topology} in "
                               f"{folder}", "source", [])
         results = _native.run_many([c["options"] for c in cells], 0, None)
-        by: Dict[str, List[np.ndarray]] = {}
+        by: Dict[str, List[Tuple[Any, Any]]] = {}
         for c, r in zip(cells, results):
             t = r["timeseries"]
             by.setdefault(c["key"]["strategy"], []).append(
@@ -224,7 +226,7 @@ def _same_topology(a: str, b: str) -> bool:
 
 def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
                 topology: str = "gama", robots: Optional[int] = None,
-                challenge: Optional[str] = None, rep: int = 0):
+                challenge: Optional[str] = None, rep: int = 0) -> "Figure":
     """One robot's PnP, Gama's gamma with its detections (up ▲, down ▼), and its aimed and
     realised degree over its learning events: Fig. 33.
 
@@ -321,7 +323,7 @@ def _borda_table(source: Source):
     return pd.concat(parts, ignore_index=True)
 
 
-def borda(source: Source):
+def borda(source: Source) -> "Figure":
     """The Borda tables: for each strategy (and over all, "all") the structures' rank counts
     (how many cells ranked each first, second, ...) as a heat map, with the points."""
     table = _borda_table(source)
@@ -365,7 +367,7 @@ def _half_width(values: np.ndarray) -> float:
     return float(t * np.std(values, ddof=1) / math.sqrt(n))
 
 
-def delivered(source: Source, challenge: Optional[str] = None, measure: str = "delivered"):
+def delivered(source: Source, challenge: Optional[str] = None, measure: str = "delivered") -> "Figure":
     """Delivered objects (or `measure`) per structure and team size, mean with its 95% t
     interval over the replicates, one panel per strategy (`challenge`: default the first)."""
     challenge = _args.text("challenge", challenge, none=True)
@@ -408,7 +410,7 @@ def delivered(source: Source, challenge: Optional[str] = None, measure: str = "d
     return fig
 
 
-def _decision_params(source: Source) -> Dict[str, float]:
+def _decision_params(source: Source) -> Dict[str, Any]:
     """The decision parameters in force for a source (its scenario's), as `decision.params`
     takes them."""
     from . import scenario as scenario_keys
@@ -433,7 +435,7 @@ def _decision_params(source: Source) -> Dict[str, float]:
 
 def decision(source: Source = None, strategies: Sequence[str] = ("m-2011", "m-sgu", "m-agu",
                                                                  "m-2013"),
-             t_phi1: float = 400.0, t_phi2: float = 600.0, t_Phi: float = 2000.0):
+             t_phi1: float = 400.0, t_phi2: float = 600.0, t_Phi: float = 2000.0) -> "Figure":
     """P? (Eq. 17) against the cost ratio, and the give-up of `strategies` over the time t_M
     spent dropping at a cache, under both readings (per-look P_g, threshold G): Fig. 19. The
     estimates: t_PS = t_DC = t_phi1 / 2, t_PC = t_DN = t_phi2 / 2, t_S = t_H = t_Phi / 2; the
@@ -454,7 +456,7 @@ def decision(source: Source = None, strategies: Sequence[str] = ("m-2011", "m-sg
     ax1.set_xlabel("t_Phi / (t_phi1 + t_phi2)")
     ax1.set_ylabel("P? (probability of partitioning)")
     ax1.set_title("Eq. 17")
-    est = dict(t_PS=t_phi1 / 2, t_DC=t_phi1 / 2, t_PC=t_phi2 / 2, t_DN=t_phi2 / 2,
+    est: Dict[str, Any] = dict(t_PS=t_phi1 / 2, t_DC=t_phi1 / 2, t_PC=t_phi2 / 2, t_DN=t_phi2 / 2,
                t_S=t_Phi / 2, t_H=t_Phi / 2)
     t = np.linspace(0.0, 4000.0, 401)
     for ax, reading in ((ax2, "per-look"), (ax3, "threshold")):
@@ -469,7 +471,7 @@ def decision(source: Source = None, strategies: Sequence[str] = ("m-2011", "m-sg
     return fig
 
 
-def allocation(sweep):
+def allocation(sweep) -> "Figure":
     """The task-allocation comparison (an `AllocationSweep`): per configuration, delivered
     objects and the final distance to the optimum (mean and standard error over replicates),
     one bar per structure within each strategy. Returns the matplotlib Figure."""
@@ -504,7 +506,7 @@ def allocation(sweep):
     return fig
 
 
-def curves(source=None, rates: Optional[Sequence[int]] = None):
+def curves(source=None, rates: Optional[Sequence[int]] = None) -> "Figure":
     """The diminishing returns of MODEL.md §3.5 (the thesis's Fig. 22): f(r), objects per
     period, and the marginal utility s(r) = f(r) - f(r - 1) against the team size, one line per
     rate with +-1 SE bands, each curve's concave envelope dashed. `source`: a curves DataFrame
@@ -557,7 +559,7 @@ def curves(source=None, rates: Optional[Sequence[int]] = None):
     return fig
 
 
-def rooms(episodes, optimum: Optional[Sequence[int]] = None, titles: Optional[Sequence[str]] = None):
+def rooms(episodes, optimum: Optional[Sequence[int]] = None, titles: Optional[Sequence[str]] = None) -> "Figure":
     """The robots per room over the periods of task-allocation episodes (an `Episode` or a list
     of them, one panel each), as the rooms' TAMs count them at each period end, with the
     `optimum` distribution (e.g. `AllocationSweep.optimum`) dashed. Returns the matplotlib

@@ -75,7 +75,13 @@ def _command(sweep_dir: str) -> str:
 def _write_allocation(sweep_dir: str, out: str, dpi: int, log) -> List[str]:
     from ._sweep import sweep
 
+    from ._allocation import AllocationSweep
+    from ._errors import ForageError
+
     s = sweep(out=sweep_dir, resume=True, jobs=1)
+    if not isinstance(s, AllocationSweep):
+        raise ForageError(f"sweep_dir: {sweep_dir} is not a task-allocation sweep folder",
+                          "sweep_dir", ["an allocation sweep folder"])
     first = s.episodes["topology"].iloc[0]
     strategies = list(dict.fromkeys(s.episodes["strategy"]))
     makers = {
