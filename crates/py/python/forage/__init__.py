@@ -34,8 +34,30 @@ __all__ = [
 
 def scenario(name: str = "partition-sweep",
              set: Union[Sequence[str], Mapping[str, Any], None] = None) -> Dict[str, Dict[str, Any]]:
-    """Every key of the scenario `name` (built-in or a TOML path) after the overrides `set`:
-    {dotted key: {"value": ..., "doc": ...}}, the doc taken from the parameter's definition."""
+    """Every key of a scenario after its overrides, with its value and its doc.
+
+    Parameters
+    ----------
+    name : str
+        A built-in scenario (`forage.scenarios()`) or the path of a TOML file.
+    set : list of str or dict, optional
+        Overrides, "key=value" strings or {key: value} (numpy scalars allowed).
+
+    Returns
+    -------
+    dict
+        {dotted key: {"value": ..., "doc": ...}}, the doc taken from the parameter's definition.
+
+    Raises
+    ------
+    ForageError
+        An unknown scenario or key, a value out of its range (`.key` names it).
+
+    Examples
+    --------
+    >>> forage.scenario("partition-small")["robot.speed"]["value"]
+    0.0075
+    """
     name = _args.text("name", name)
     overrides = _args.overrides(set)
     try:
@@ -47,14 +69,51 @@ def scenario(name: str = "partition-sweep",
 
 
 def scenarios() -> List[str]:
-    """The built-in scenario names."""
+    """The built-in scenario names.
+
+    Returns
+    -------
+    list of str
+        partition-sweep, partition-small, partition-large, partition-scale, allocation-small,
+        allocation-large.
+
+    Raises
+    ------
+    ForageError
+        Never for this call (it takes no argument); listed for the API's uniformity.
+
+    Examples
+    --------
+    >>> "partition-sweep" in forage.scenarios()
+    True
+    """
     return _native.scenarios()
 
 
 def strategies(model: Optional[str] = None) -> List[str]:
-    """The strategy names: of the task-partitioning model (`model="partition"`: always,
-    never, m-2011, ...), of the task-allocation model (`"allocation"`: stay, move, d, ss, ...),
-    or of both (None, partition's first)."""
+    """The strategy names of one model or of both.
+
+    Parameters
+    ----------
+    model : {"partition", "allocation"}, optional
+        The task-partitioning model's (always, never, m-2011, ...) or the task-allocation
+        model's (stay, move, d, ss, ...); None: both, partition's first.
+
+    Returns
+    -------
+    list of str
+        The names, as `forage.run(strategy=...)` and `forage.sweep(strategies=...)` take them.
+
+    Raises
+    ------
+    ForageError
+        `model` is neither "partition" nor "allocation".
+
+    Examples
+    --------
+    >>> forage.strategies("allocation")[:3]
+    ['stay', 'move', 'd']
+    """
     if model is not None and model not in ("partition", "allocation"):
         raise ForageError(f"model: {model!r} is not a model (allowed: partition, allocation)",
                           "model", ["partition", "allocation"], "option")
@@ -62,13 +121,44 @@ def strategies(model: Optional[str] = None) -> List[str]:
 
 
 def challenges() -> List[str]:
-    """The built-in challenge names (a scenario may add schedules of its own)."""
+    """The built-in challenge names (a scenario may add schedules of its own).
+
+    Returns
+    -------
+    list of str
+        constant-short, constant-long, step-up, step-down, reoccurring, reoccurring-sls.
+
+    Raises
+    ------
+    ForageError
+        Never for this call; listed for the API's uniformity.
+
+    Examples
+    --------
+    >>> "reoccurring" in forage.challenges()
+    True
+    """
     return _native.challenges()
 
 
 def topologies() -> List[str]:
-    """The communication structures, as written: none, ring, regular:K, small-world[:P], full,
-    gama."""
+    """The communication structures, as written.
+
+    Returns
+    -------
+    list of str
+        none, ring, regular:K, small-world[:P], full, gama.
+
+    Raises
+    ------
+    ForageError
+        Never for this call; listed for the API's uniformity.
+
+    Examples
+    --------
+    >>> "gama" in forage.topologies()
+    True
+    """
     return _native.topologies()
 
 

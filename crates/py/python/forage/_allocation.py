@@ -62,14 +62,52 @@ class AllocationSweep:
 
 
     def verify(self, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
-        """Checks the finished folder as `forage-cli sweep --verify` does (see `Sweep.verify`)."""
+        """Checks the finished folder as `forage-cli sweep --verify` does (see `Sweep.verify`).
+
+        Parameters
+        ----------
+        sample : int or "all", default 20
+            How many rows to run again, or every row.
+        jobs : int, optional
+            Worker threads (None: all cores).
+
+        Returns
+        -------
+        dict
+            As `Sweep.verify`.
+
+        Raises
+        ------
+        ForageError
+            A comparison in a temporary folder, or a bad argument.
+
+        Examples
+        --------
+        >>> al.verify(sample=3)["ok"]  # doctest: +SKIP
+        True
+        """
         from ._sweep import verify
 
         return verify(self.folder, sample=sample, jobs=jobs)
-    def table(self) -> "pd.DataFrame":
-        """Per configuration (in the order run): n, the mean and sd of delivered and travels, the
-        mean set-offs and door give-ups, the mean, sd and median distance, the mean messages, the share of replicates at distance 0 (`at_optimum`), and the
-        share whose marginal utilities settled."""
+    def table(self) -> pd.DataFrame:
+        """The comparison per configuration (strategy, structure), in the order run.
+
+        Returns
+        -------
+        pandas.DataFrame
+            `n`, the mean and sd of delivered and travels, the mean set-offs and door give-ups, the
+            mean, sd and median distance, the mean messages, the share of replicates at distance 0
+            (`at_optimum`), and the share whose marginal utilities settled (`settled`).
+
+        Raises
+        ------
+        ForageError
+            Never for a finished comparison; listed for the API's uniformity.
+
+        Examples
+        --------
+        >>> al.table()[["strategy", "topology", "delivered"]].head(1)  # doctest: +SKIP
+        """
         df = self.episodes
         g = df.groupby(["strategy", "topology"], sort=False)
         out = g.agg(n=("delivered", "size"), delivered=("delivered", "mean"),
@@ -82,12 +120,33 @@ class AllocationSweep:
                     settled=("settling", lambda s: float(s.notna().mean())))
         return out.reset_index()
 
-    def episode(self, strategy: str, topology: str, rep: int = 0) -> "Episode":
-        """Runs replicate `rep` of (`strategy`, `topology`) again (the same scenario, overrides,
-        length and paired seed) and returns it as an `Episode`, whose `.periods()` give the
-        robots per room period by period (`forage.plot.rooms`). With `estimator = "curve"` or
-        phi / phi_l at `"range-max"` it reads the built-in reference curves, as `forage.run`
-        does."""
+    def episode(self, strategy: str, topology: str, rep: int = 0) -> Episode:
+        """Runs one episode of the comparison again, with its periods.
+
+        Parameters
+        ----------
+        strategy, topology : str
+            A configuration of the sweep.
+        rep : int, default 0
+            The replicate (its paired seed).
+
+        Returns
+        -------
+        Episode
+            The same scenario, overrides, length and seed; `.periods()` gives the robots per room
+            period by period (`forage.plot.rooms`). With `estimator = "curve"` or phi / phi_l at
+            "range-max" it reads the built-in reference curves, as `forage.run` does.
+
+        Raises
+        ------
+        ForageError
+            A strategy, structure or replicate the sweep did not run (`.allowed` lists them).
+
+        Examples
+        --------
+        >>> al.episode("d", "ring").periods()["period"].max() > 0  # doctest: +SKIP
+        True
+        """
         from ._episode import run
 
         strategy = _args.text("strategy", strategy)
@@ -115,13 +174,31 @@ class AllocationSweep:
                 f"{'-'.join(map(str, self.optimum))}>")
 
 
-def curves(path: Optional[str] = None) -> "pd.DataFrame":
-    """The diminishing-returns curves of MODEL.md §3.5 from a curves CSV (as `forage-cli
-    curves` writes it; None: the built-in reference curves, docs/data/allocation-curves.csv),
-    checked as `forage-cli optimum --curves` checks it, as a DataFrame: `kind` (rate or
-    label), `curve`, `robots`, `f_mean`, `f_se`, `s_mean`, `s_se`, `n`, and `f_envelope` (the
-    curve's concave envelope, which `estimator = "curve"` reads by default). `.attrs` holds
-    `source` and `first_period`."""
+def curves(path: Optional[str] = None) -> pd.DataFrame:
+    """The diminishing-returns curves of MODEL.md §3.5 from a curves CSV.
+
+    Parameters
+    ----------
+    path : str or os.PathLike, optional
+        A curves CSV as `forage-cli curves` writes it; None: the built-in reference curves
+        (docs/data/allocation-curves.csv).
+
+    Returns
+    -------
+    pandas.DataFrame
+        `kind` (rate or label), `curve`, `robots`, `f_mean`, `f_se`, `s_mean`, `s_se`, `n`, and
+        `f_envelope` (the curve's concave envelope); `.attrs` holds `source` and `first_period`.
+
+    Raises
+    ------
+    ForageError
+        The file is missing, not a curves CSV, or fails `forage-cli optimum --curves`'s checks.
+
+    Examples
+    --------
+    >>> len(forage.curves())
+    160
+    """
     import pandas as pd
 
     r = _native.curves_table(_args.path("path", path))

@@ -110,11 +110,26 @@ class Episode(Mapping):
         `periods` (a list of dicts); None for a task-partitioning episode."""
         return None if self._allocation is None else dict(self._allocation)
 
-    def periods(self) -> "pd.DataFrame":
-        """Task allocation: one row per closed period of 1,000 steps as a DataFrame: `period`,
-        `end_step`, then per room (by its name) `delivered_<room>` (U_i), `robots_<room>` (on its
-        floor), `tam_robots_<room>` (as its TAMs count them), `produced_<room>`, and
-        `in_hallways`."""
+    def periods(self) -> pd.DataFrame:
+        """Task allocation: one row per closed period of 1,000 steps.
+
+        Returns
+        -------
+        pandas.DataFrame
+            `period`, `end_step`, then per room (by its name) `delivered_<room>` (U_i),
+            `robots_<room>` (on its floor), `tam_robots_<room>` (as its TAMs count them),
+            `produced_<room>`, and `in_hallways`.
+
+        Raises
+        ------
+        ForageError
+            The episode is not a task-allocation episode.
+
+        Examples
+        --------
+        >>> forage.run(scenario="allocation-small", strategy="move").periods().columns[:2].tolist()
+        ['period', 'end_step']
+        """
         import pandas as pd
 
         if self._allocation is None:
@@ -134,10 +149,26 @@ class Episode(Mapping):
             rows.append(row)
         return pd.DataFrame(rows)
 
-    def timeseries(self) -> "pd.DataFrame":
-        """The time series (a row every `timeseries_every` steps) as a DataFrame: `step`,
-        `cache_delay` (steps), `delivered` (so far), `partitioning` (share of the team in PS, DC,
-        PC or DN) and the share of the team in each task: `PS`, `DC`, `PC`, `DN`, `S`, `H`."""
+    def timeseries(self) -> pd.DataFrame:
+        """The time series (a row every `timeseries_every` steps).
+
+        Returns
+        -------
+        pandas.DataFrame
+            `step`, `cache_delay` (steps), `delivered` (so far), `partitioning` (share of the team in
+            PS, DC, PC or DN) and the share of the team in each task: `PS`, `DC`, `PC`, `DN`, `S`,
+            `H` (task allocation: robots per room too).
+
+        Raises
+        ------
+        ForageError
+            The episode recorded no time series (run it with `timeseries_every=K`).
+
+        Examples
+        --------
+        >>> forage.run(robots=4, steps=500, timeseries_every=100).timeseries()["step"].tolist()
+        [1, 100, 200, 300, 400, 500]
+        """
         import pandas as pd
 
         if self._every is None:
@@ -158,11 +189,26 @@ class Episode(Mapping):
             df["in_hallways"] = self._ts["in_hallways"]
         return df
 
-    def trace(self) -> "pd.DataFrame":
-        """The learning events of the traced robots as a DataFrame: `step`, `robot`, `pnp`,
-        `gamma`, `detection` ("up", "down" or None), `aimed_degree`, `degree`, `task`, `t_m`,
-        `emitter`, `began`, `completed`, and the robot's estimates after the event: `t_PS`,
-        `t_DC`, `t_PC`, `t_DN`, `t_S`, `t_H` and `t_Phi` = t_S + t_H (steps)."""
+    def trace(self) -> pd.DataFrame:
+        """The learning events of the traced robots.
+
+        Returns
+        -------
+        pandas.DataFrame
+            `step`, `robot`, `emitter`, `task`, `pnp`, `gamma`, `detection` ("up", "down" or None),
+            `aimed_degree`, `degree`, `t_m`, `began`, `completed`, and the robot's estimates after
+            the event: `t_PS`, `t_DC`, `t_PC`, `t_DN`, `t_S`, `t_H` and `t_Phi` = t_S + t_H (steps).
+
+        Raises
+        ------
+        ForageError
+            The episode traced no robot (run it with `robot_trace=True` or a list).
+
+        Examples
+        --------
+        >>> forage.run(robots=4, steps=2000, topology="gama", robot_trace=[0]).trace()["robot"].unique()
+        array([0])
+        """
         import pandas as pd
 
         if not self._traced:
@@ -185,13 +231,45 @@ def run(scenario: str = "partition-sweep", strategy: Optional[str] = None,
         mcap: Optional[str] = None, record_every: int = 10) -> Episode:
     """Runs one episode, as `forage-cli run` does, and returns it as an `Episode`.
 
-    Unset options take the scenario's values. `set`: overrides, a list of "key=value" or a
-    dict {key: value} (see `forage.scenario`). `timeseries_every`: a time-series row every K
-    steps (None: none). `robot_trace`: True for every robot or a list of robot indices.
-    `mcap`: record the episode to this file, a frame every `record_every` steps.
+    Parameters
+    ----------
+    scenario : str, default "partition-sweep"
+        A built-in scenario or a TOML path.
+    strategy, challenge, topology : str, optional
+        Names (`forage.strategies()`, `forage.challenges()`, `forage.topologies()`); the
+        scenario's when not given.
+    robots : int, optional
+        Team size (the scenario's when not given).
+    seed : int, default 1
+        The episode seed.
+    steps : int, optional
+        Episode length (the scenario's when not given).
+    set : list of str or dict, optional
+        Overrides, "key=value" or {key: value} (see `forage.scenario`).
+    timeseries_every : int or None, default 100
+        A time-series row every K steps (None: none).
+    robot_trace : bool or list of int, optional
+        True for every robot, or the robots whose learning events to keep.
+    mcap : str or os.PathLike, optional
+        Record the episode to this MCAP file, a frame every `record_every` steps.
+    record_every : int, default 10
+        Steps between recorded frames.
 
-    The summary's keys and units are in `forage.SUMMARY_KEYS`. Bad arguments raise
-    `forage.ForageError` naming the keyword.
+    Returns
+    -------
+    Episode
+        `ep["delivered"]`, `ep.summary`, `ep.timeseries()`, `ep.trace()`, `ep.periods()`.
+
+    Raises
+    ------
+    ForageError
+        A bad argument, naming the keyword (`.key`) and what is allowed (`.allowed`).
+
+    Examples
+    --------
+    >>> ep = forage.run(strategy="m-agu", topology="gama", robots=10, steps=5000)
+    >>> ep["delivered"] >= 0
+    True
     """
     options = _args.run_options(scenario, strategy, challenge, robots, seed, steps, topology,
                                 set, timeseries_every, robot_trace, record_every)
@@ -244,12 +322,38 @@ def _py(v: Any) -> Any:
     return item() if callable(item) and not isinstance(v, (list, tuple, str)) else v
 
 
-def run_many(configs: Any, jobs: Optional[int] = None, progress: Any = False) -> "pd.DataFrame":
-    """Runs many episodes on rayon (the GIL released) and returns one summary row each, in
-    order, as a DataFrame. `configs`: dicts of `forage.run`'s keywords, or a DataFrame whose
-    columns are those keywords. `jobs`: worker threads (None: all cores). `progress`: True for
-    a bar with rate and ETA (tqdm where installed), or a callable receiving (done, total). A
-    Ctrl-C (KeyboardInterrupt) stops it within about a second."""
+def run_many(configs: Any, jobs: Optional[int] = None, progress: Any = False) -> pd.DataFrame:
+    """Runs many episodes on rayon (the GIL released), one summary row each, in order.
+
+    Parameters
+    ----------
+    configs : list of dict or pandas.DataFrame
+        `forage.run`'s keywords per episode (a DataFrame's columns are the keywords).
+    jobs : int, optional
+        Worker threads (None: all cores).
+    progress : bool or callable, default False
+        True for a bar with rate and ETA (tqdm where installed, else a line on sys.stderr), or a
+        callable receiving (done, total) as episodes finish.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per configuration: the key columns first, then the measures
+        (`forage.SUMMARY_KEYS`), `readaptation_1`, ... as numbers.
+
+    Raises
+    ------
+    ForageError
+        A bad configuration, naming its index (`configs[3]: ...`).
+    KeyboardInterrupt
+        A Ctrl-C: it stops within about a second.
+
+    Examples
+    --------
+    >>> df = forage.run_many([dict(robots=4, steps=300, seed=s) for s in range(4)])
+    >>> len(df)
+    4
+    """
     import pandas as pd
 
     options = _configs(configs)
@@ -268,8 +372,9 @@ def run_many(configs: Any, jobs: Optional[int] = None, progress: Any = False) ->
 
 
 def _keys_doc() -> str:
-    return "\n\nSummary keys (units):\n\n" + "\n".join(
-        f"    {k}: {v}" for k, v in SUMMARY_KEYS.items())
+    # Indented as the docstrings' own lines, so that inspect.getdoc dedents them all alike.
+    return "\n\n    Notes\n    -----\n    Summary keys (units):\n\n" + "\n".join(
+        f"        {k}: {v}" for k, v in SUMMARY_KEYS.items())
 
 
 # The docstrings list every summary key with its unit (one definition: SUMMARY_KEYS).

@@ -20,10 +20,30 @@ if TYPE_CHECKING:
     from ._allocation import AllocationSweep
 
 def sweep_defaults(scenario: Optional[str] = None) -> Dict[str, Any]:
-    """What `forage.sweep` runs where a keyword is not given, for `scenario` (None: the default
-    one), as forage-lab holds it (`forage-cli sweep` has the same): {"kind": "partition" or
-    "allocation", "grid": the grid (strategies, topologies, robots, challenges, reps, seed, ...),
-    "bootstrap" (a topology sweep's resamples)}."""
+    """What `forage.sweep` runs where a keyword is not given, as forage-lab holds it.
+
+    Parameters
+    ----------
+    scenario : str, optional
+        The scenario whose sweep to describe (None: the default one, partition-sweep).
+
+    Returns
+    -------
+    dict
+        {"kind": "partition" or "allocation", "grid": the grid (strategies, topologies, robots,
+        challenges, reps, seed, ...), "bootstrap": a topology sweep's resamples}; the same
+        defaults as `forage-cli sweep`.
+
+    Raises
+    ------
+    ForageError
+        An unknown scenario.
+
+    Examples
+    --------
+    >>> forage.sweep_defaults()["grid"]["reps"]
+    20
+    """
     return _native.sweep_defaults(_args.text("scenario", scenario, none=True))
 
 
@@ -58,10 +78,26 @@ class Sweep:
         warnings.warn("Sweep.dir is now Sweep.folder", DeprecationWarning, stacklevel=2)
         return self.folder
 
-    def borda(self) -> "pd.DataFrame":
-        """The Borda tables (`borda.csv`): per strategy and over all (`strategy` = "all"), each
-        structure's rank counts (`first`, `second`, ..., one per structure), `points` (float)
-        and `links_held`; `forage.borda(sw.episodes)` gives the same table."""
+    def borda(self) -> pd.DataFrame:
+        """The Borda tables of the sweep (`borda.csv`).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Per strategy and over all (`strategy` = "all"): each structure's rank counts (`first`,
+            `second`, ..., one column per structure), `points` (float) and `links_held`; the same as
+            `forage.borda(sw.episodes)`.
+
+        Raises
+        ------
+        ForageError
+            Never for a finished sweep; listed for the API's uniformity.
+
+        Examples
+        --------
+        >>> sw.borda()[sw.borda()["strategy"] == "all"]["points"].sum() > 0
+        True
+        """
         t = self._borda.copy()
         n = int(t["topology"].nunique()) if "topology" in t.columns else 0
         extra = [c for c in t.columns[2:] if c in _RANK_WORDS[n:]]
@@ -71,11 +107,32 @@ class Sweep:
         return t
 
     def verify(self, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
-        """Checks the finished folder as `forage-cli sweep --verify` does: every row of
-        `episodes.csv` against its digest, then `sample` rows (a seeded sample; "all": every
-        row) run again and compared byte for byte. Returns {"ok", "rows", "rerun", "problems"
-        (line, key, reason), "differ" (line, key, columns), "report"}. A sweep in a temporary
-        folder has nothing left to verify."""
+        """Checks the finished folder as `forage-cli sweep --verify` does.
+
+        Parameters
+        ----------
+        sample : int or "all", default 20
+            How many rows to run again (a seeded sample), or every row.
+        jobs : int, optional
+            Worker threads (None: all cores).
+
+        Returns
+        -------
+        dict
+            {"ok", "rows", "rerun", "problems" (line, key, reason), "differ" (line, key, columns),
+            "report"}: every row of `episodes.csv` against its digest, then the sample re-run and
+            compared byte for byte.
+
+        Raises
+        ------
+        ForageError
+            A sweep in a temporary folder (nothing left to verify), or a bad argument.
+
+        Examples
+        --------
+        >>> sw.verify(sample=5)["ok"]
+        True
+        """
         return verify(self.folder, sample=sample, jobs=jobs)
 
     def __repr__(self) -> str:
@@ -83,7 +140,33 @@ class Sweep:
 
 
 def verify(out: Any, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
-    """`forage-cli sweep --verify OUT --sample N`: see `Sweep.verify`."""
+    """Checks a finished sweep folder, as `forage-cli sweep --verify OUT --sample N` does.
+
+    Parameters
+    ----------
+    out : str or os.PathLike
+        The sweep folder.
+    sample : int or "all", default 20
+        How many rows to run again (a seeded sample), or every row.
+    jobs : int, optional
+        Worker threads (None: all cores).
+
+    Returns
+    -------
+    dict
+        {"ok", "rows", "rerun", "problems" (line, key, reason), "differ" (line, key, columns),
+        "report"}.
+
+    Raises
+    ------
+    ForageError
+        Not a finished sweep folder, or a bad argument.
+
+    Examples
+    --------
+    >>> forage.verify("runs/s", sample=5)["ok"]
+    True
+    """
     if out is None:
         raise ForageError("out: a sweep in a temporary folder is gone; sweep with out= to verify",
                           "out", ["a sweep folder"])
@@ -177,38 +260,69 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
           timeseries_every: Optional[int] = None, progress: Any = False,
           bootstrap: Optional[int] = None, points: Optional[Sequence[float]] = None,
           curves: Optional[str] = None) -> Union[Sweep, "AllocationSweep"]:
-    """Runs the topology sweep (MODEL.md §4) and returns a `Sweep`.
+    """Runs a sweep through forage-lab's entry point and returns it.
 
-    The grid: `strategies` x `topologies` x `robots` x `challenges` ("all" for every built-in
-    one) x `reps` replicates with paired seeds from `seed`, `grid` extra dimensions {scenario
-    key: [values]}, `baselines` (always and never under constant-short for the switching
-    reference), `scenario`, `steps`, `set`. A keyword not given takes forage-lab's default,
-    the CLI's (`forage.sweep_defaults()` lists them: the thesis's grid and seed).
+    The topology sweep (MODEL.md §4): `strategies` x `topologies` x `robots` x `challenges` x
+    `reps` replicates with paired seeds, `grid` extra dimensions; an allocation `scenario`
+    (allocation-small, allocation-large) runs the task-allocation comparison instead (`strategies`
+    x `topologies` x `reps` against the optimum of `curves`). A keyword not given takes
+    forage-lab's default, the CLI's (`forage.sweep_defaults()`).
 
-    `out`: the sweep folder, the same one `forage-cli sweep --out` writes (`episodes.csv` byte
-    for byte, the same journal: `resume=True` and `forage-cli sweep --resume` are
-    interchangeable; `forage-cli borda` reads it). None: a temporary folder. `resume=True`
-    continues the sweep saved in `out`; grid keywords given must agree with it.
+    Parameters
+    ----------
+    strategies, topologies, challenges : str or list of str, optional
+        Names (`challenges="all"`: every built-in one). numpy arrays and Series are lists.
+    robots : int or list of int, optional
+        Team sizes (a range, numpy array or Series too).
+    reps, seed, steps : int, optional
+        Replicates per cell, the sweep seed, the episode length.
+    grid : dict, optional
+        Extra dimensions {scenario key: [values]}.
+    baselines : bool, optional
+        Add always and never under constant-short (the switching reference).
+    out : str or os.PathLike, optional
+        The sweep folder (the one `forage-cli sweep --out` writes, byte for byte); None: a
+        temporary folder.
+    resume : bool, default False
+        Continue the sweep saved in `out` (its grid; keywords given must agree).
+    executor : concurrent.futures.Executor, optional
+        Runs the cells (a Dask `Client.get_executor()`); None: in-process on rayon.
+    scenario : str, optional
+        A built-in scenario or a TOML path.
+    set : list of str or dict, optional
+        Overrides of the scenario.
+    jobs : int, optional
+        Worker threads in-process (None: all cores).
+    timeseries_every : int, optional
+        Record each episode's time series (`.timeseries`).
+    progress : bool or callable, default False
+        True: a bar with rate and ETA through sys.stderr; a callable gets (done, total).
+    bootstrap : int, optional
+        Resamples of the Borda winner (default 1,000).
+    points : list of float, optional
+        Borda points by rank (default the thesis's).
+    curves : str, optional
+        The curves CSV an allocation sweep measures its distances to.
 
-    `executor=None` runs in-process on rayon (`jobs` threads, None: all cores, the GIL
-    released). Any `concurrent.futures.Executor` may run the cells instead, each through the
-    picklable `forage._run_cell(dict) -> dict` (a Dask `Client.get_executor()` spreads a sweep
-    over a cluster). `timeseries_every`: record each episode's time series (`.timeseries`).
-    `progress`: True for a bar with rate and ETA (tqdm where installed, else a line on
-    sys.stderr), or a callable receiving (done, total) as episodes finish. A Ctrl-C
-    (KeyboardInterrupt) stops an in-process sweep within about a second: the episodes running
-    finish and every finished row stays in the folder's journal, the lock is released, and
-    `resume=True` continues it.
-    `bootstrap`, `points`: as `forage-cli sweep --bootstrap --points` (default 1,000 resamples
-    and the thesis's points; recorded in the folder, and a resume uses the recorded ones).
+    Returns
+    -------
+    Sweep or AllocationSweep
+        A `Sweep` (`.episodes`, `.borda()`, `.timeseries`, `.folder`) for a topology sweep, an
+        `AllocationSweep` (`.episodes`, `.table()`, `.optimum`) for an allocation scenario.
 
-    An allocation `scenario` (allocation-small, allocation-large) runs the task-allocation
-    comparison instead and returns a `forage.AllocationSweep`: `strategies` x `topologies` x
-    `reps` (defaults: `forage.sweep_defaults("allocation-small")`, the thesis's comparison),
-    against the optimum of `curves` (default the built-in reference curves), in the same kind of
-    sweep folder as `forage-cli sweep --scenario allocation-small` (`out`, `resume=True` as
-    above; the folder holds `allocation.md` and `allocation.csv`). Which sweep a scenario runs,
-    the defaults and the checks of the keywords are forage-lab's, as for the CLI.
+    Raises
+    ------
+    ForageError
+        A bad keyword (naming it), a keyword the sweep does not take, a resume whose values differ
+        from the folder's; nothing is written then.
+    KeyboardInterrupt
+        A Ctrl-C: the sweep stops within about a second, its finished rows kept in the folder's
+        journal; `resume=True` continues it.
+
+    Examples
+    --------
+    >>> sw = forage.sweep(strategies=["m-agu", "greedy"], robots=[10, 20], reps=5, out="runs/py")
+    >>> sw.episodes.groupby(["strategy", "topology"])["delivered"].mean()  # doctest: +SKIP
     """
     import pandas as pd
 
@@ -297,18 +411,50 @@ def _run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
 def borda(episodes, measure: str = "delivered", candidates: str = "topology",
           by: Sequence[str] = ("challenge", "robots"), cost: Optional[str] = None,
           points: Optional[Sequence[float]] = None, order: Optional[Sequence[str]] = None,
-          per: Optional[str] = "strategy") -> "pd.DataFrame":
-    """The Borda count (forage-lab's) of a DataFrame of episodes: in each cell (a group of the
-    `by` columns) the `candidates` are ranked by their mean `measure`, ties broken by mean
-    `cost` (default: links held, mean_degree * robots / 2, when those columns are there), then by
-    `order` (default: the order candidates first appear). Cells with fewer than two candidates
-    are not ranked. `points` by rank default to the thesis's (4/3/2/0/0 for five, 3/2/1/0 for
-    four). `per` (default "strategy", where the frame has that column and it is neither the
-    candidates nor in `by`; None: pooled only): the standings of each of its values, then the
-    pooled ones under "all" (every cell of every value), as `Sweep.borda()` and `borda.csv`
-    give them. Returns the standings, best first:
-    (`per`,) the candidate, its rank counts (`first`, `second`, ..., one per candidate),
-    `points` (float) and the mean cost (`links_held`)."""
+          per: Optional[str] = "strategy") -> pd.DataFrame:
+    """The Borda count (forage-lab's) of a DataFrame of episodes.
+
+    In each cell (a group of the `by` columns) the `candidates` are ranked by their mean
+    `measure`, ties broken by mean `cost` (default: links held, mean_degree * robots / 2, where
+    those columns are there), then by `order` (default: the order they first appear); cells with
+    fewer than two candidates are not ranked.
+
+    Parameters
+    ----------
+    episodes : pandas.DataFrame
+        Episodes (e.g. `Sweep.episodes`).
+    measure : str, default "delivered"
+        The column ranked (higher is better).
+    candidates : str, default "topology"
+        The column of the candidates.
+    by : list of str, default ("challenge", "robots")
+        The columns that make one cell.
+    cost : str, optional
+        The tie-break column (the cheaper first).
+    points : list of float, optional
+        Points by rank (default 4/3/2/0/0 for five candidates, 3/2/1/0 for four).
+    order : list of str, optional
+        The last tie-break.
+    per : str or None, default "strategy"
+        The standings of each value of this column (where the frame has it and it is neither
+        the candidates nor in `by`), then the pooled ones under "all"; None: pooled only.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The standings, best first: (`per`,) the candidate, its rank counts (`first`, `second`,
+        ..., one per candidate), `points` (float) and the mean cost (`links_held`).
+
+    Raises
+    ------
+    ForageError
+        Not a DataFrame, an unknown column, a NaN measure, a duplicate episode, no cell to rank.
+
+    Examples
+    --------
+    >>> forage.borda(sw.episodes).equals(sw.borda())  # doctest: +SKIP
+    True
+    """
     import pandas as pd
 
     by_names = [by] if isinstance(by, str) else list(by) if isinstance(by, (list, tuple)) else []

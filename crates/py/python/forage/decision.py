@@ -117,44 +117,184 @@ def _or(v: Optional[float], default: float) -> float:
     return default if v is None else v
 
 
-def learn(old, measured, alpha=None) -> "FloatOrArray":
-    """Eq. 14: `(1 - alpha) * old + alpha * measured` (alpha default 0.6, in (0, 1]; `old`
-    and `measured` are times: finite, >= 0)."""
+def learn(old, measured, alpha=None) -> FloatOrArray:
+    """Eq. 14: `(1 - alpha) * old + alpha * measured`.
+
+    Parameters
+    ----------
+    old, measured : float or array_like
+        Times (finite, >= 0).
+    alpha : float or array_like, optional
+        The learning rate in (0, 1] (default 0.6).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        A float for scalar inputs, else an array of the inputs' broadcast shape.
+
+    Raises
+    ------
+    ForageError
+        An input out of its range (NaN, a negative time, a probability outside [0, 1]), naming it.
+
+    Examples
+    --------
+    >>> forage.decision.learn(100.0, 200.0)
+    160.0
+    """
     return _vec(_native.learn, old=old, measured=measured, alpha=_or(alpha, DEFAULTS["alpha"]))
 
 
-def partition_probability(t_phi_sum, t_big_phi, s=None) -> "FloatOrArray":
-    """Eq. 17: P? with A = t_phi1 + t_phi2 (`t_phi_sum`) and B = t_Phi (`t_big_phi`):
-    1/(1+exp(S (B/A - 1))) if B > A, else 1/(1+exp(S (1 - A/B))); S default -2.5."""
+def partition_probability(t_phi_sum, t_big_phi, s=None) -> FloatOrArray:
+    """Eq. 17: P?, the probability of partitioning.
+
+    Parameters
+    ----------
+    t_phi_sum : float or array_like
+        A = t_phi1 + t_phi2 (partitioning's cost).
+    t_big_phi : float or array_like
+        B = t_Phi (the path's cost).
+    s : float or array_like, optional
+        The steepness S < 0 (default -2.5): 1/(1+exp(S (B/A - 1))) if B > A, else
+        1/(1+exp(S (1 - A/B))).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        A float for scalar inputs, else an array of the inputs' broadcast shape.
+
+    Raises
+    ------
+    ForageError
+        An input out of its range (NaN, a negative time, a probability outside [0, 1]), naming it.
+
+    Examples
+    --------
+    >>> forage.decision.partition_probability(1000.0, 1000.0)
+    0.5
+    """
     return _vec(_native.partition_probability, t_phi_sum=t_phi_sum, t_big_phi=t_big_phi,
                 s=_or(s, DEFAULTS["s"]))
 
 
-def give_up_probability(t_m, t_hat, t_phi_sum, m, k=None, o=None) -> "FloatOrArray":
-    """Eq. 18-19: P_g = 1/(1+exp(Theta)), Theta = K (M (t_m - t_hat)/t_phi_sum + O);
-    K default -0.6, O default -5."""
+def give_up_probability(t_m, t_hat, t_phi_sum, m, k=None, o=None) -> FloatOrArray:
+    """Eq. 18-19: P_g = 1/(1+exp(Theta)), Theta = K (M (t_m - t_hat)/t_phi_sum + O).
+
+    Parameters
+    ----------
+    t_m, t_hat : float or array_like
+        The time spent and its estimate.
+    t_phi_sum : float or array_like
+        t_phi1 + t_phi2.
+    m : float or array_like
+        M (>= 0).
+    k, o : float or array_like, optional
+        K < 0 (default -0.6) and O < 0 (default -5).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        A float for scalar inputs, else an array of the inputs' broadcast shape.
+
+    Raises
+    ------
+    ForageError
+        An input out of its range (NaN, a negative time, a probability outside [0, 1]), naming it.
+
+    Examples
+    --------
+    >>> round(forage.decision.give_up_probability(100.0, 100.0, 200.0, 1.0), 4)
+    0.0474
+    """
     g = DEFAULTS["give_up"]
     return _vec(_native.give_up_probability, t_m=t_m, t_hat=t_hat, t_phi_sum=t_phi_sum, m=m,
                 k=_or(k, g["k"]), o=_or(o, g["o"]))
 
 
-def adaptive_m(t_phi_sum, t_big_phi, t_hat, o=None) -> "FloatOrArray":
-    """Eq. 20 as written: M = -2 O t_phi_sum / (t_Phi - 2 t_hat + 1) (no guard at the pole)."""
+def adaptive_m(t_phi_sum, t_big_phi, t_hat, o=None) -> FloatOrArray:
+    """Eq. 20 as written: M = -2 O t_phi_sum / (t_Phi - 2 t_hat + 1) (no guard at the pole).
+
+    Parameters
+    ----------
+    t_phi_sum, t_big_phi, t_hat : float or array_like
+        t_phi1 + t_phi2, t_Phi and the cache activity's estimate.
+    o : float or array_like, optional
+        O < 0 (default -5).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        A float for scalar inputs, else an array of the inputs' broadcast shape.
+
+    Raises
+    ------
+    ForageError
+        An input out of its range (NaN, a negative time, a probability outside [0, 1]), naming it.
+
+    Examples
+    --------
+    >>> round(float(forage.decision.adaptive_m(200.0, 300.0, 50.0)), 2)
+    9.95
+    """
     return _vec(_native.eq20_m, t_phi_sum=t_phi_sum, t_big_phi=t_big_phi, t_hat=t_hat,
                 o=_or(o, DEFAULTS["give_up"]["o"]))
 
 
-def adaptive_give_up_probability(t_m, t_hat, t_big_phi, k=None, o=None) -> "FloatOrArray":
-    """m-agu's closed form of Eq. 18-20: Theta = K O (t_Phi + 1 - 2 t_m) / (t_Phi + 1 - 2 t_hat);
-    P_g = 1 when t_hat >= (t_Phi + 1)/2."""
+def adaptive_give_up_probability(t_m, t_hat, t_big_phi, k=None, o=None) -> FloatOrArray:
+    """m-agu's closed form of Eq. 18-20.
+
+    Theta = K O (t_Phi + 1 - 2 t_m) / (t_Phi + 1 - 2 t_hat); P_g = 1 when t_hat >= (t_Phi + 1)/2.
+
+    Parameters
+    ----------
+    t_m, t_hat, t_big_phi : float or array_like
+        The time spent, its estimate and t_Phi.
+    k, o : float or array_like, optional
+        K (default -0.6) and O (default -5).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        A float for scalar inputs, else an array of the inputs' broadcast shape.
+
+    Raises
+    ------
+    ForageError
+        An input out of its range (NaN, a negative time, a probability outside [0, 1]), naming it.
+
+    Examples
+    --------
+    >>> forage.decision.adaptive_give_up_probability(0.0, 200.0, 300.0)
+    1.0
+    """
     g = DEFAULTS["give_up"]
     return _vec(_native.adaptive_give_up_probability, t_m=t_m, t_hat=t_hat,
                 t_big_phi=t_big_phi, k=_or(k, g["k"]), o=_or(o, g["o"]))
 
 
-def rescale(p_t, p_0) -> "FloatOrArray":
-    """The threshold reading's CDF: G = (P_t - P_0)/(1 - P_0), clamped to [0, 1] (`p_t`, `p_0`
-    probabilities in [0, 1])."""
+def rescale(p_t, p_0) -> FloatOrArray:
+    """The threshold reading's CDF: G = (P_t - P_0)/(1 - P_0), clamped to [0, 1].
+
+    Parameters
+    ----------
+    p_t, p_0 : float or array_like
+        Probabilities in [0, 1].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        A float for scalar inputs, else an array of the inputs' broadcast shape.
+
+    Raises
+    ------
+    ForageError
+        An input out of its range (NaN, a negative time, a probability outside [0, 1]), naming it.
+
+    Examples
+    --------
+    >>> forage.decision.rescale([0.0, 1.0], 0.5).tolist()
+    [0.0, 1.0]
+    """
     return _vec(_native.rescale, p_t=p_t, p_0=p_0)
 
 
@@ -163,9 +303,29 @@ _PARAMS = ("alpha", "s", "k", "o", "m_2011", "m_sgu", "threshold_factor", "greed
 
 
 def params(**overrides: Any) -> Dict[str, Any]:
-    """`DEFAULTS` with overrides (alpha, s, k, o, m_2011, m_sgu, threshold_factor, greedy_eps,
-    oracle_crossover_delay: numbers in the ranges of `DecisionParams::validate`), as the
-    strategies take them."""
+    """`DEFAULTS` with overrides, as the strategies take them.
+
+    Parameters
+    ----------
+    **overrides : float
+        alpha, s, k, o, m_2011, m_sgu, threshold_factor, greedy_eps, oracle_crossover_delay, in
+        the ranges of `DecisionParams::validate`.
+
+    Returns
+    -------
+    dict
+        The parameters.
+
+    Raises
+    ------
+    ForageError
+        An unknown name or a value out of its range.
+
+    Examples
+    --------
+    >>> forage.decision.params(alpha=0.5)["alpha"]
+    0.5
+    """
     p = copy.deepcopy(DEFAULTS)
     for key, v in overrides.items():
         if key not in _PARAMS:
@@ -199,13 +359,40 @@ def _strategy_words(strategy: Any, **names: Any) -> None:
 
 
 def give_up(strategy: str, t_m, *, t_PS, t_DC, t_PC, t_DN, t_S, t_H, side: str = "DC",
-            reading: str = "per-look", **overrides: Any) -> "FloatOrArray":
-    """A strategy's give-up at time `t_m` in a cache activity (`side` "DC" or "PC") for the
-    estimates t_PS ... t_H. `reading` "per-look" (the default draw): the P_g a robot draws
-    against at each look (Eq. 18-19 with the strategy's M; m-agu and oracle the closed form);
-    for a strategy without such a P_g (always, never, m-2013, greedy) its per-activity G.
-    "threshold": P_g rescaled into the CDF G (one draw per activity). Overrides: see `params`.
-    Times (t_m and the estimates) are finite and >= 0."""
+            reading: str = "per-look", **overrides: Any) -> FloatOrArray:
+    """A strategy's give-up at time `t_m` in a cache activity.
+
+    Parameters
+    ----------
+    strategy : str
+        A partition strategy.
+    t_m : float or array_like
+        The time spent in the activity.
+    t_PS, t_DC, t_PC, t_DN, t_S, t_H : float or array_like
+        The estimates (finite, >= 0).
+    side : {"DC", "PC"}, default "DC"
+        The cache activity.
+    reading : {"per-look", "threshold"}, default "per-look"
+        "per-look": the P_g a robot draws against at each look (Eq. 18-19 with the strategy's M;
+        m-agu and oracle the closed form; a strategy without such a P_g its per-activity G);
+        "threshold": P_g rescaled into the CDF G (one draw per activity).
+    **overrides : float
+        See `params`.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        A float for scalar inputs, else an array of the inputs' broadcast shape.
+
+    Raises
+    ------
+    ForageError
+        An input out of its range (NaN, a negative time, a probability outside [0, 1]), naming it.
+
+    Examples
+    --------
+    >>> forage.decision.give_up("m-agu", 100.0, t_PS=50, t_DC=50, t_PC=50, t_DN=50, t_S=150, t_H=150)  # doctest: +SKIP
+    """
     _strategy_words(strategy, side=side, reading=reading)
     p = params(**overrides)
     shape, est, (tm,) = _estimates(t_PS=t_PS, t_DC=t_DC, t_PC=t_PC, t_DN=t_DN, t_S=t_S,
@@ -216,8 +403,35 @@ def give_up(strategy: str, t_m, *, t_PS, t_DC, t_PC, t_DN, t_S, t_H, side: str =
 
 
 def partition(strategy: str, *, t_PS, t_DC, t_PC, t_DN, t_S, t_H, true_cache_delay=0.0,
-              **overrides: Any) -> "FloatOrArray":
-    """A strategy's P? for the estimates (the oracle also looks at `true_cache_delay`)."""
+              **overrides: Any) -> FloatOrArray:
+    """A strategy's P? for the estimates.
+
+    Parameters
+    ----------
+    strategy : str
+        A partition strategy.
+    t_PS, t_DC, t_PC, t_DN, t_S, t_H : float or array_like
+        The estimates (finite, >= 0).
+    true_cache_delay : float or array_like, default 0.0
+        What `oracle` looks at (the true cache delay).
+    **overrides : float
+        See `params`.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        A float for scalar inputs, else an array of the inputs' broadcast shape.
+
+    Raises
+    ------
+    ForageError
+        An input out of its range (NaN, a negative time, a probability outside [0, 1]), naming it.
+
+    Examples
+    --------
+    >>> forage.decision.partition("always", t_PS=1, t_DC=1, t_PC=1, t_DN=1, t_S=1, t_H=1)
+    1.0
+    """
     _strategy_words(strategy)
     p = params(**overrides)
     shape, est, (d,) = _estimates(t_PS=t_PS, t_DC=t_DC, t_PC=t_PC, t_DN=t_DN, t_S=t_S,

@@ -138,14 +138,40 @@ def _shade(ax, schedule: Sequence[Sequence[int]], steps: int, label: bool = True
 
 
 def partitioning(source: Source, robots: Optional[int] = None, topology: Optional[str] = None,
-                 challenge: Optional[str] = None, reps: int = 3, every: int = 50) -> "Figure":
-    """The share of robots partitioning (PS, DC, PC, DN) over time, one line per strategy
-    (the mean over replicates), with the long cache delay shaded: Fig. 30.
+                 challenge: Optional[str] = None, reps: int = 3, every: int = 50) -> Figure:
+    """The share of robots partitioning (PS, DC, PC, DN) over time, one line per strategy: Fig. 30.
 
-    From Episodes (with time series): grouped by strategy. From a sweep folder: the first
-    `reps` replicates of each strategy at `robots` (default: the middle team size), `topology`
-    (default gama) and `challenge` (default the grid's first) are re-run with a time series
-    every `every` steps (a `Sweep` with `.timeseries` is used as it is)."""
+    Parameters
+    ----------
+    source : Sweep, sweep folder path, Episode or list of Episodes
+        From Episodes (with time series): grouped by strategy. From a sweep folder: the first
+        `reps` replicates of each strategy re-run with a time series every `every` steps (a
+        `Sweep` with `.timeseries` is used as it is).
+    robots : int, optional
+        The team size (default: the middle one).
+    topology : str, optional
+        The structure (default gama where there is one).
+    challenge : str, optional
+        The challenge (default the grid's first).
+    reps : int, default 3
+        Replicates re-run per strategy.
+    every : int, default 50
+        Steps between samples of a re-run.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The mean over replicates per strategy, the long cache delay shaded.
+
+    Raises
+    ------
+    ForageError
+        A source that is not one of those, or a bad argument (naming it).
+
+    Examples
+    --------
+    >>> forage.plot.partitioning(sw).savefig("partitioning.png")  # doctest: +SKIP
+    """
     import pandas as pd
 
     from ._sweep import Sweep
@@ -226,13 +252,38 @@ def _same_topology(a: str, b: str) -> bool:
 
 def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
                 topology: str = "gama", robots: Optional[int] = None,
-                challenge: Optional[str] = None, rep: int = 0) -> "Figure":
-    """One robot's PnP, Gama's gamma with its detections (up ▲, down ▼), and its aimed and
-    realised degree over its learning events: Fig. 33.
+                challenge: Optional[str] = None, rep: int = 0) -> Figure:
+    """One robot's PnP, Gama's gamma with its detections and its aimed and realised degree: Fig. 33.
 
-    From an Episode traced with `robot_trace`: that robot. From a sweep folder: the cell
-    (`strategy`, default m-agu; `topology`, default gama; `robots`; `challenge`; `rep`) re-run
-    with the robot traced."""
+    Parameters
+    ----------
+    source : Episode or sweep folder path
+        An Episode traced with `robot_trace`, or a sweep folder whose cell is re-run.
+    robot : int, default 0
+        The robot.
+    strategy : str, optional
+        The cell's strategy (default m-agu).
+    topology : str, default "gama"
+        The cell's structure.
+    robots, challenge : optional
+        The cell's team size and challenge (defaults: the grid's).
+    rep : int, default 0
+        The cell's replicate.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels over the robot's learning events.
+
+    Raises
+    ------
+    ForageError
+        A source that is not one of those, or a bad argument (naming it).
+
+    Examples
+    --------
+    >>> forage.plot.robot_trace(forage.run(topology="gama", robot_trace=[0]))  # doctest: +SKIP
+    """
     robot = _args.integer("robot", robot, 0, _args.U32)
     strategy = _args.text("strategy", strategy, none=True)
     topology = _args.text("topology", topology)
@@ -323,9 +374,28 @@ def _borda_table(source: Source):
     return pd.concat(parts, ignore_index=True)
 
 
-def borda(source: Source) -> "Figure":
-    """The Borda tables: for each strategy (and over all, "all") the structures' rank counts
-    (how many cells ranked each first, second, ...) as a heat map, with the points."""
+def borda(source: Source) -> Figure:
+    """The Borda tables as heat maps: per strategy (and "all") the structures' rank counts.
+
+    Parameters
+    ----------
+    source : Sweep or sweep folder path
+        A finished topology sweep.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One panel per table, the points beside each structure.
+
+    Raises
+    ------
+    ForageError
+        A source that is not one of those, or a bad argument (naming it).
+
+    Examples
+    --------
+    >>> forage.plot.borda(sw)  # doctest: +SKIP
+    """
     table = _borda_table(source)
     ranks = [c for c in table.columns if c not in ("strategy", "topology", "points",
                                                    "links_held")]
@@ -367,9 +437,32 @@ def _half_width(values: np.ndarray) -> float:
     return float(t * np.std(values, ddof=1) / math.sqrt(n))
 
 
-def delivered(source: Source, challenge: Optional[str] = None, measure: str = "delivered") -> "Figure":
-    """Delivered objects (or `measure`) per structure and team size, mean with its 95% t
-    interval over the replicates, one panel per strategy (`challenge`: default the first)."""
+def delivered(source: Source, challenge: Optional[str] = None, measure: str = "delivered") -> Figure:
+    """Delivered objects (or `measure`) per structure and team size, one panel per strategy.
+
+    Parameters
+    ----------
+    source : Sweep or sweep folder path
+        A finished topology sweep.
+    challenge : str, optional
+        The challenge (default the first).
+    measure : str, default "delivered"
+        The column drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The mean with its 95% t interval over the replicates.
+
+    Raises
+    ------
+    ForageError
+        A source that is not one of those, or a bad argument (naming it).
+
+    Examples
+    --------
+    >>> forage.plot.delivered(sw).savefig("delivered.png")  # doctest: +SKIP
+    """
     challenge = _args.text("challenge", challenge, none=True)
     measure = _args.text("measure", measure)
     df = _episodes(source)
@@ -435,11 +528,32 @@ def _decision_params(source: Source) -> Dict[str, Any]:
 
 def decision(source: Source = None, strategies: Sequence[str] = ("m-2011", "m-sgu", "m-agu",
                                                                  "m-2013"),
-             t_phi1: float = 400.0, t_phi2: float = 600.0, t_Phi: float = 2000.0) -> "Figure":
-    """P? (Eq. 17) against the cost ratio, and the give-up of `strategies` over the time t_M
-    spent dropping at a cache, under both readings (per-look P_g, threshold G): Fig. 19. The
-    estimates: t_PS = t_DC = t_phi1 / 2, t_PC = t_DN = t_phi2 / 2, t_S = t_H = t_Phi / 2; the
-    parameters are those of `source`'s scenario (default: `DecisionParams`' defaults)."""
+             t_phi1: float = 400.0, t_phi2: float = 600.0, t_Phi: float = 2000.0) -> Figure:
+    """P? (Eq. 17) against the cost ratio, and the give-up curves of `strategies`: Fig. 19.
+
+    Parameters
+    ----------
+    source : Sweep, sweep folder path, Episode or None
+        Whose scenario's decision parameters to use (None: `DecisionParams`' defaults).
+    strategies : list of str
+        The strategies whose give-up to draw, under both readings (per-look P_g, threshold G).
+    t_phi1, t_phi2, t_Phi : float
+        The estimates: t_PS = t_DC = t_phi1 / 2, t_PC = t_DN = t_phi2 / 2, t_S = t_H = t_Phi / 2.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Three panels: P?, per-look P_g, threshold G.
+
+    Raises
+    ------
+    ForageError
+        A source that is not one of those, or a bad argument (naming it).
+
+    Examples
+    --------
+    >>> forage.plot.decision()  # doctest: +SKIP
+    """
     from . import decision as d
 
     strategies = _args.texts("strategies", strategies)
@@ -471,10 +585,29 @@ def decision(source: Source = None, strategies: Sequence[str] = ("m-2011", "m-sg
     return fig
 
 
-def allocation(sweep) -> "Figure":
-    """The task-allocation comparison (an `AllocationSweep`): per configuration, delivered
-    objects and the final distance to the optimum (mean and standard error over replicates),
-    one bar per structure within each strategy. Returns the matplotlib Figure."""
+def allocation(sweep) -> Figure:
+    """The task-allocation comparison: delivered objects and the final distance to the optimum.
+
+    Parameters
+    ----------
+    sweep : AllocationSweep
+        A finished comparison.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Per configuration, mean and standard error over replicates, one bar per structure within
+        each strategy.
+
+    Raises
+    ------
+    ForageError
+        A source that is not one of those, or a bad argument (naming it).
+
+    Examples
+    --------
+    >>> forage.plot.allocation(forage.sweep(scenario="allocation-small", reps=2))  # doctest: +SKIP
+    """
     from ._allocation import AllocationSweep
 
     if not isinstance(sweep, AllocationSweep):
@@ -506,12 +639,31 @@ def allocation(sweep) -> "Figure":
     return fig
 
 
-def curves(source=None, rates: Optional[Sequence[int]] = None) -> "Figure":
-    """The diminishing returns of MODEL.md §3.5 (the thesis's Fig. 22): f(r), objects per
-    period, and the marginal utility s(r) = f(r) - f(r - 1) against the team size, one line per
-    rate with +-1 SE bands, each curve's concave envelope dashed. `source`: a curves DataFrame
-    (`forage.curves`), a curves CSV path, or None for the built-in reference curves; `rates`:
-    the rates to draw (default all). Returns the matplotlib Figure."""
+def curves(source=None, rates: Optional[Sequence[int]] = None) -> Figure:
+    """The diminishing returns of MODEL.md §3.5 (Fig. 22): f(r) and s(r) against the team size.
+
+    Parameters
+    ----------
+    source : pandas.DataFrame, str or None
+        A curves DataFrame (`forage.curves`), a curves CSV path, or None for the built-in
+        reference curves.
+    rates : list of int, optional
+        The rates to draw (default all).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One line per rate with +-1 SE bands, each curve's concave envelope dashed.
+
+    Raises
+    ------
+    ForageError
+        A source that is not one of those, or a bad argument (naming it).
+
+    Examples
+    --------
+    >>> forage.plot.curves(rates=[20, 80])  # doctest: +SKIP
+    """
     import pandas as pd
 
     from ._allocation import curves as read_curves
@@ -559,11 +711,32 @@ def curves(source=None, rates: Optional[Sequence[int]] = None) -> "Figure":
     return fig
 
 
-def rooms(episodes, optimum: Optional[Sequence[int]] = None, titles: Optional[Sequence[str]] = None) -> "Figure":
-    """The robots per room over the periods of task-allocation episodes (an `Episode` or a list
-    of them, one panel each), as the rooms' TAMs count them at each period end, with the
-    `optimum` distribution (e.g. `AllocationSweep.optimum`) dashed. Returns the matplotlib
-    Figure."""
+def rooms(episodes, optimum: Optional[Sequence[int]] = None, titles: Optional[Sequence[str]] = None) -> Figure:
+    """The robots per room over the periods of task-allocation episodes, one panel each.
+
+    Parameters
+    ----------
+    episodes : Episode or list of Episode
+        Task-allocation episodes (e.g. `AllocationSweep.episode(...)`).
+    optimum : list of int, optional
+        A distribution drawn dashed (e.g. `AllocationSweep.optimum`).
+    titles : list of str, optional
+        The panels' titles (default strategy / structure).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The rooms' TAM counts at each period end, each room in the colour it is named after.
+
+    Raises
+    ------
+    ForageError
+        A source that is not one of those, or a bad argument (naming it).
+
+    Examples
+    --------
+    >>> forage.plot.rooms(forage.run(scenario="allocation-small", strategy="move"))  # doctest: +SKIP
+    """
     eps = list(episodes) if isinstance(episodes, (list, tuple)) else [episodes]
     if not eps:
         raise ForageError("episodes: no episode to draw", "episodes", ["an allocation Episode"])
