@@ -60,7 +60,8 @@ def test_every_dataframe_follows_one_schema(tmp_path):
         "first", "second", "third"], "three candidates, three rank columns"
     assert b["points"].dtype.kind == "f"
     mine = forage.borda(sw.episodes)
-    pd.testing.assert_frame_equal(mine, b, check_dtype=False)
+    pd.testing.assert_frame_equal(mine, b)
+    assert mine.equals(b)
     assert mine["points"].dtype.kind == "f"
     al = forage.sweep(scenario="allocation-small", strategies=["d", "p"], topologies=["ring"],
                       reps=2, steps=3000, out=str(tmp_path / "a"))

@@ -35,7 +35,8 @@ def bar(stream: Any = None, unit: str = "episodes") -> Callback:
         from tqdm.auto import tqdm  # type: ignore[import-untyped]
     except ImportError:
         tqdm = None
-    state: dict = {}
+    # The clock starts when the bar is made (the call's start), not at its first tick.
+    state: dict = {"start": time.monotonic()}
 
     def show(done: int, total: int) -> None:
         if tqdm is not None and stream is None:
@@ -47,8 +48,7 @@ def bar(stream: Any = None, unit: str = "episodes") -> Callback:
                 b.close()
             return
         out = stream if stream is not None else sys.stderr
-        start = state.setdefault("start", time.monotonic())
-        elapsed = max(time.monotonic() - start, 1e-9)
+        elapsed = max(time.monotonic() - state["start"], 1e-9)
         rate = done / elapsed
         eta = (total - done) / rate if rate > 0 else float("inf")
         line = f"{done}/{total} {unit}, {rate:.1f}/s, ETA {eta:.0f} s"

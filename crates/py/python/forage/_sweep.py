@@ -102,8 +102,9 @@ class Sweep:
         n = int(t["topology"].nunique()) if "topology" in t.columns else 0
         extra = [c for c in t.columns[2:] if c in _RANK_WORDS[n:]]
         t = t.drop(columns=extra)
-        if "points" in t.columns:
-            t["points"] = t["points"].astype(float)
+        for c in ("points", "links_held"):
+            if c in t.columns:
+                t[c] = t[c].astype(float)
         return t
 
     def verify(self, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
