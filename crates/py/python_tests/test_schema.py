@@ -48,7 +48,7 @@ def test_every_dataframe_follows_one_schema(tmp_path):
     assert {"readaptation_1", "readaptation_2"} <= set(rm.columns)
     sw = forage.sweep(strategies=["m-agu", "greedy"], topologies=["none", "ring", "full"],
                       robots=[4], challenges=["step-up"], reps=2, steps=6000,
-                      grid={"gama.beta": [0.3]}, timeseries_every=1000,
+                      grid={"gama.beta": [0.3, 0.5]}, timeseries_every=1000,
                       out=str(tmp_path / "s"))
     check("Sweep.episodes", sw.episodes)
     assert "readaptation_1" in sw.episodes.columns

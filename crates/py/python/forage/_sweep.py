@@ -410,7 +410,7 @@ def _run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
 
 
 def borda(episodes, measure: str = "delivered", candidates: str = "topology",
-          by: Sequence[str] = ("challenge", "robots"), cost: Optional[str] = None,
+          by: Optional[Sequence[str]] = None, cost: Optional[str] = None,
           points: Optional[Sequence[float]] = None, order: Optional[Sequence[str]] = None,
           per: Optional[str] = "strategy") -> pd.DataFrame:
     """The Borda count (forage-lab's) of a DataFrame of episodes.
@@ -458,6 +458,16 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
     """
     import pandas as pd
 
+    if by is None and isinstance(episodes, pd.DataFrame):
+        # A sweep's cells: challenge, robots and its grid keys (the columns between robots and
+        # strategy, where `Sweep.episodes` puts them).
+        cols = [str(c) for c in episodes.columns]
+        grid = (cols[cols.index("robots") + 1:cols.index("strategy")]
+                if "robots" in cols and "strategy" in cols
+                and cols.index("robots") < cols.index("strategy") else [])
+        by = [c for c in ("challenge", "robots") if c in cols] + grid
+    elif by is None:
+        by = ["challenge", "robots"]
     by_names = [by] if isinstance(by, str) else list(by) if isinstance(by, (list, tuple)) else []
     if (per is not None and isinstance(episodes, pd.DataFrame) and per in episodes.columns
             and per != candidates and per not in by_names):
