@@ -17,7 +17,9 @@ GRID = dict(strategies=["m-agu", "greedy"], topologies=["none", "ring"], robots=
             challenges=["step-up"], reps=20, seed=5, steps=30000)
 
 CHILD = """
-import sys, forage
+import signal, sys, forage
+# A process started without job control inherits SIGINT ignored; a user's shell does not.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 grid = dict(strategies=["m-agu", "greedy"], topologies=["none", "ring"], robots=[6, 8],
             challenges=["step-up"], reps=20, seed=5, steps=30000)
 try:
