@@ -270,7 +270,7 @@ pub fn sweep_run<'py>(
                 }
             }
             let ran = crate::interrupt::run(py, progress.as_ref(), |go, tick| {
-                folder.run_while(jobs, episodes_to(tick), go)
+                folder.run_while(jobs, episodes_to(tick), None, go)
             })?
             .map_err(|e| lab_error(py, &e, ctx, "out"))?;
             crate::allocation::allocation_result(py, &folder, ran, ctx)

@@ -40,7 +40,7 @@ use std::sync::{Arc, Mutex};
 
 use forage_core::EpisodeConfig;
 
-use crate::batch::{ObserverFactory, run_streaming};
+use crate::batch::{ObserverFactory, run_streaming, run_streaming_while};
 use crate::error::LabError;
 use crate::fault;
 pub use crate::folder::grid::FinishedRow;
@@ -435,21 +435,18 @@ impl<G: SweepGrid> Folder<G> {
     where
         P: Fn(Progress) + Sync,
     {
-        let rows: RowMaker<'_> = self.spec.row_maker()?;
-        self.run_with(
-            |episodes, done| run_streaming(episodes, jobs, observe, |k, r| done(k, rows(k, r))),
-            progress,
-        )
+        self.run_while(jobs, progress, observe, &|| true)
     }
 
-    /// [`run`](Folder::run), starting an episode only while `go()` holds: once it turns false
-    /// (an interrupt) the episodes running finish and their rows are kept, the rest never
-    /// start, and the folder stays unfinished (an error saying how many did not come back; a
-    /// resume runs them).
+    /// [`run_observed`](Folder::run_observed), starting an episode only while `go()` holds:
+    /// once it turns false (an interrupt) the episodes running finish and their rows are kept,
+    /// the rest never start, and the folder stays unfinished (an error saying how many did not
+    /// come back; a resume runs them).
     pub fn run_while<P>(
         &self,
         jobs: usize,
         progress: P,
+        observe: Option<&ObserverFactory<'_, SweepKey>>,
         go: &(dyn Fn() -> bool + Sync),
     ) -> Result<usize, LabError>
     where
@@ -458,7 +455,7 @@ impl<G: SweepGrid> Folder<G> {
         let rows: RowMaker<'_> = self.spec.row_maker()?;
         self.run_with(
             |episodes, done| {
-                crate::batch::run_streaming_while(episodes, jobs, None, go, |k, r| {
+                run_streaming_while(episodes, jobs, observe, go, |k, r| {
                     done(k, rows(k, r));
                 })
             },

@@ -637,7 +637,7 @@ fn a_run_told_to_stop_keeps_its_rows_and_a_resume_finishes_it() {
     let started = std::sync::atomic::AtomicUsize::new(0);
     let go = || started.fetch_add(1, std::sync::atomic::Ordering::Relaxed) < 5;
     let e = f
-        .run_while(1, |_| {}, &go)
+        .run_while(1, |_| {}, None, &go)
         .expect_err("stopped")
         .to_string();
     assert!(e.contains("7 of 12 episodes did not come back"), "{e}");

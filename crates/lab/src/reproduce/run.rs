@@ -535,6 +535,31 @@ fn optimum_table(
     Ok(out)
 }
 
+/// The episodes behind an experiment's rows, read off them: one row each for a sweep, the
+/// replicates `n` of each point for curves, the distinct episode keys (every dimension but
+/// `step`) of a series or trace.
+fn episodes_behind(e: &Experiment, rows: &[Row]) -> usize {
+    match e.kind {
+        Kind::Sweep => rows.len(),
+        Kind::Curves => rows
+            .iter()
+            .filter_map(|r| r.get("n").and_then(|n| n.parse::<usize>().ok()))
+            .sum(),
+        Kind::Series | Kind::Trace => {
+            let dims: Vec<String> = e.dimensions().into_iter().filter(|d| d != "step").collect();
+            let keys: std::collections::BTreeSet<Vec<&str>> = rows
+                .iter()
+                .map(|r| {
+                    dims.iter()
+                        .map(|d| r.get(d).map_or("", String::as_str))
+                        .collect()
+                })
+                .collect();
+            keys.len()
+        }
+    }
+}
+
 /// The order of each dimension's values as `e`'s sweeps list them (their defaults where a
 /// sweep gives none; structures by canonical name, as the rows write them).
 fn orders(e: &Experiment, reps: Option<u64>) -> Result<Orders, LabError> {
@@ -626,10 +651,7 @@ pub fn run_programme(
                 (rows, ran, Vec::new())
             }
         };
-        let episodes = match e.kind {
-            Kind::Sweep => rows.len(),
-            _ => size(e, p.reps)?.0,
-        };
+        let episodes = episodes_behind(e, &rows);
         report.push_str(&format!(
             "\n## {}: {} (mirrors {})\n\n",
             e.name, e.title, e.mirrors
