@@ -35,9 +35,7 @@ def sequence(v: Any) -> Optional[list]:
     None otherwise."""
     if isinstance(v, (str, bytes, Mapping)) or not isinstance(v, _Iterable):
         return None
-    if getattr(v, "ndim", 1) == 0:
-        return None
-    if getattr(v, "ndim", 1) > 1:
+    if getattr(v, "ndim", 1) != 1:
         return None
     return list(v)
 

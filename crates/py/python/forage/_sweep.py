@@ -468,26 +468,28 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
         by = [c for c in ("challenge", "robots") if c in cols] + grid
     elif by is None:
         by = ["challenge", "robots"]
-    by_names = [by] if isinstance(by, str) else list(by) if isinstance(by, (list, tuple)) else []
-    if (per is not None and isinstance(episodes, pd.DataFrame) and per in episodes.columns
-            and per != candidates and per not in by_names):
-        if not isinstance(per, str):
-            raise ForageError(f"per: {per!r} is not a column name", "per",
-                              [str(c) for c in episodes.columns])
-        by_list = [by] if isinstance(by, str) else list(by) if isinstance(by, (list, tuple)) \
-            else by
+    if per is not None and not isinstance(per, str):
+        raise ForageError(f"per: {per!r} is not a column name", "per",
+                          ["None", "a column name"])
+    listed = isinstance(by, (str, list, tuple))
+    by_names = ([by] if isinstance(by, str) else list(by)) if listed else []
+    if (per is not None and isinstance(episodes, pd.DataFrame) and per in episodes.columns and per != candidates and per not in by_names):
+        # A `by` that is not a list goes through as given: the pooled call refuses it.
         parts = []
         for value, group in episodes.groupby(per, sort=False):
-            t = borda(group, measure, candidates, by_list, cost, points, order, per=None)
+            t = borda(group, measure, candidates, by_names if listed else by, cost, points,
+                      order, per=None)
             t.insert(0, per, value)
             parts.append(t)
-        pooled = borda(episodes, measure, candidates,
-                       list(by_list) + [per] if isinstance(by_list, list) else by_list, cost,
+        pooled = borda(episodes, measure, candidates, by_names + [per] if listed else by, cost,
                        points, order, per=None)
         pooled.insert(0, per, "all")
         parts.append(pooled)
-        out = pd.concat(parts, ignore_index=True)
-        return out[[c for c in out.columns if c in parts[-1].columns]].fillna(0)
+        # The pooled standings have every rank column; a value with fewer candidates has 0s.
+        out = pd.concat(parts, ignore_index=True)[list(pooled.columns)]
+        rank_columns = [c for c in pooled.columns if c in _RANK_WORDS]
+        out[rank_columns] = out[rank_columns].fillna(0).astype("int64")
+        return out
 
     if not isinstance(episodes, pd.DataFrame):
         raise ForageError("episodes: a DataFrame of episodes (e.g. Sweep.episodes)", "episodes",
