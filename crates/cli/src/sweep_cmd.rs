@@ -73,6 +73,11 @@ pub struct SweepArgs {
     /// [default: the built-in reference curves, docs/data/allocation-curves.csv].
     #[arg(long, value_name = "FILE")]
     curves: Option<PathBuf>,
+    /// Partition sweeps: keep every episode's time series and learning (the team's mean
+    /// estimates, the spread of t_DC, the degrees), a row every N steps, in the folder's
+    /// timeseries.csv.gz [default: none; a resume keeps the folder's].
+    #[arg(long, value_name = "N")]
+    timeseries_every: Option<u64>,
     /// Check the finished sweep folder DIR: every row against its digest, then re-run a
     /// sample of its rows and compare them byte for byte (exit 1 naming each row that differs).
     #[arg(long, value_name = "DIR")]
@@ -130,6 +135,7 @@ fn request_of(a: &SweepArgs) -> anyhow::Result<SweepRequest> {
         bootstrap: a.bootstrap,
         points: a.points.clone(),
         curves: a.curves.clone(),
+        timeseries_every: a.timeseries_every,
         plugins: forage_lab::Plugins::new(),
     })
 }
@@ -154,6 +160,7 @@ fn verify_conflicts(a: &SweepArgs) -> Option<&'static str> {
         ("--bootstrap", a.bootstrap.is_some()),
         ("--points", a.points.is_some()),
         ("--curves", a.curves.is_some()),
+        ("--timeseries-every", a.timeseries_every.is_some()),
     ]
     .into_iter()
     .find(|(_, on)| *on)
@@ -215,9 +222,21 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         &target,
         a.jobs,
         crate::output::sweep_progress(a.quiet, Instant::now()),
-    )?;
+    )
+    .map_err(sweep_words)?;
     crate::output::emit(&closing_text(&done))?;
     Ok(())
+}
+
+/// A refusal of `timeseries_every` in this command's words (`--timeseries-every`; `run`'s
+/// flag of the same option is `--every`).
+fn sweep_words(e: forage_lab::LabError) -> anyhow::Error {
+    match e.refusal() {
+        Some(r) if r.key == "timeseries_every" && r.origin == forage_core::Origin::Option => {
+            anyhow::anyhow!("--timeseries-every {}", r.message_and_allowed())
+        }
+        _ => e.into(),
+    }
 }
 
 /// What a finished `sweep` prints: the report, then what ran and where the results are.

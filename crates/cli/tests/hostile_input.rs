@@ -1377,3 +1377,86 @@ fn class3_a_fuzzed_command_line_never_panics() {
         }
     }
 }
+
+/// `sweep --timeseries-every`: a crash after any row's digest or after any row (by rows,
+/// `FORAGE_FAULT`), resumed, and shards merged give the uninterrupted `timeseries.csv.gz` and
+/// `episodes.csv` byte for byte; the rows are those of the sweep without series; a resume
+/// keeps the folder's interval and refuses another; an allocation sweep refuses the flag.
+#[test]
+fn a_sweeps_time_series_survive_crashes_resumes_and_shards_byte_for_byte() {
+    let dir = case_dir("series");
+    let files = ["timeseries.csv.gz", "episodes.csv", "borda.csv"];
+    let bytes = |out: &str| -> Vec<Vec<u8>> {
+        files
+            .iter()
+            .map(|f| std::fs::read(dir.join(out).join(f)).unwrap())
+            .collect()
+    };
+    let args = |out: &str| -> Vec<String> {
+        let mut a: Vec<String> = SMALL.iter().map(|s| (*s).to_string()).collect();
+        a.extend(["--timeseries-every", "200", "--out", out].map(String::from));
+        a
+    };
+    let run = |a: Vec<String>| forage_ok(&dir, &a.iter().map(String::as_str).collect::<Vec<_>>());
+    run(args("whole"));
+    small(&dir, "plain", &[]);
+    assert_eq!(
+        read(&dir.join("whole/episodes.csv")),
+        read(&dir.join("plain/episodes.csv")),
+        "recording the series changes no row"
+    );
+    let want = bytes("whole");
+    for k in [1usize, 4, 7] {
+        for point in ["after-digest", "after-row"] {
+            let out = format!("{point}-{k}");
+            let a = args(&out);
+            let a: Vec<&str> = a.iter().map(String::as_str).collect();
+            let code = common::run_with_fault(&dir, &a, &format!("{point}:{k}"));
+            assert_eq!(
+                code,
+                Some(forage_lab::fault::EXIT),
+                "{out}: the fault struck"
+            );
+            assert!(!dir.join(&out).join("timeseries.csv.gz").exists(), "{out}");
+            forage_ok(&dir, &["sweep", "--resume", &out, "--quiet"]);
+            assert_eq!(bytes(&out), want, "{out}");
+        }
+    }
+    for s in ["1/2", "2/2"] {
+        let mut a = args(&format!("s{}", &s[..1]));
+        a.extend(["--shard".to_string(), s.to_string()]);
+        run(a);
+    }
+    forage_ok(&dir, &["merge", "s1", "s2", "--out", "m"]);
+    assert_eq!(bytes("m")[..2], want[..2], "merged shards: series and rows");
+    forage_ok(
+        &dir,
+        &[
+            "sweep",
+            "--resume",
+            "whole",
+            "--timeseries-every",
+            "200",
+            "--quiet",
+        ],
+    );
+    refused(
+        &dir,
+        &["sweep", "--resume", "whole", "--timeseries-every", "100"],
+        &["--timeseries-every", "differs", "200 (the saved value)"],
+    );
+    refused(
+        &dir,
+        &[
+            "sweep",
+            "--scenario",
+            "allocation-small",
+            "--timeseries-every",
+            "100",
+        ],
+        &["--timeseries-every", "not taken by an allocation sweep"],
+    );
+    let mut zero = SMALL.to_vec();
+    zero.extend(["--timeseries-every", "0", "--out", "z"]);
+    refused(&dir, &zero, &["--timeseries-every", "at least 1"]);
+}

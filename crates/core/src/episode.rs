@@ -567,26 +567,15 @@ impl<M: Model> Engine<M> {
             },
         );
         let trace_digest = rec.digest.as_ref().map(|d| d.value);
-        // Each activity's team-mean estimate over the robots that learned it (a source-region
-        // robot under `always` never learns PC or DN; its initial draw says nothing).
-        let mut mean_estimates = [0.0; 6];
-        for (i, m) in mean_estimates.iter_mut().enumerate() {
-            let learned: Vec<f64> = self
-                .robots
-                .iter()
-                .filter(|r| r.learned & (1 << i) != 0)
-                .map(|r| r.est.t[i])
-                .collect();
-            let pool: Vec<f64> = if learned.is_empty() {
-                self.robots.iter().map(|r| r.est.t[i]).collect()
-            } else {
-                learned
-            };
-            *m = pool.iter().sum::<f64>() / pool.len().max(1) as f64;
-        }
+        let mean_estimates = crate::measures::team_mean_estimates(&self.robots);
+        let (timeseries, learning) = rec
+            .timeseries
+            .map(|t| (t.rows, t.learning))
+            .unwrap_or_default();
         let mut result = EpisodeResult {
             summary,
-            timeseries: rec.timeseries.map(|t| t.rows).unwrap_or_default(),
+            timeseries,
+            learning,
             trace_digest,
             counters: self.counters,
             mean_estimates,

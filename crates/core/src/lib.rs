@@ -25,7 +25,7 @@ pub use episode::{Episode, EpisodeConfig, EpisodeResult};
 pub use error::{CoreError, Origin, OverrideKind, Refusal};
 pub use forage_comms::{Detection, TopologySpec};
 pub use forage_decision::{AllocationKind, StrategyKind, StrategySpec};
-pub use measures::{Summary, TimeRow};
+pub use measures::{LearningRow, Summary, TimeRow};
 /// The task-allocation model (its old path).
 pub use model::allocation;
 pub use observer::{Observer, StepView};

@@ -157,6 +157,56 @@ pub struct TimeRow {
     pub rooms: Option<RoomsRow>,
 }
 
+/// The team's learning at one step (beside each time-series row, so a sweep keeps the
+/// learning as well as the behaviour): what the robots estimate and how they are linked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LearningRow {
+    /// Step.
+    pub step: u64,
+    /// The team-mean estimate of each activity (steps), in task order PS, DC, PC, DN, S, H,
+    /// over the robots that have learned it ([`team_mean_estimates`]).
+    pub mean_estimates: [f64; 6],
+    /// Standard deviation across the team of the cache-drop estimate t_DC (steps).
+    pub dc_spread: f64,
+    /// Mean degree held (links per robot).
+    pub degree: f64,
+    /// Mean degree aimed for (the held degree for a static structure).
+    pub aimed_degree: f64,
+}
+
+/// Each activity's team-mean estimate over the robots that learned it (a source-region robot
+/// under `always` never learns PC or DN; its initial draw says nothing); over the whole team
+/// for an activity none has learned yet.
+pub fn team_mean_estimates(robots: &[crate::robot::Robot]) -> [f64; 6] {
+    let mut means = [0.0; 6];
+    for (i, m) in means.iter_mut().enumerate() {
+        let (mut sum, mut n) = (0.0, 0usize);
+        for r in robots.iter().filter(|r| r.learned & (1 << i) != 0) {
+            sum += r.est.t[i];
+            n += 1;
+        }
+        if n == 0 {
+            sum = robots.iter().map(|r| r.est.t[i]).sum();
+            n = robots.len();
+        }
+        *m = sum / n.max(1) as f64;
+    }
+    means
+}
+
+/// Standard deviation across robots of the cache-drop estimate t_DC.
+pub fn dc_estimate_spread(robots: &[crate::robot::Robot]) -> f64 {
+    let n = robots.len().max(1) as f64;
+    let dc = forage_decision::Task::DC.index();
+    let m = robots.iter().map(|r| r.est.t[dc]).sum::<f64>() / n;
+    let v = robots
+        .iter()
+        .map(|r| (r.est.t[dc] - m).powi(2))
+        .sum::<f64>()
+        / n;
+    v.sqrt()
+}
+
 /// The rooms of a room-based model at one step (a time-series row's and a frame's), one entry
 /// per room in the arena's order of regions.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, schemars::JsonSchema)]

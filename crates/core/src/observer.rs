@@ -16,7 +16,7 @@ use forage_physics::World;
 
 use crate::arena::Arena;
 use crate::frame::{Frame, FrameRooms, RobotPose};
-use crate::measures::{Counters, DegreeSample, RobotTraceRow, RoomsRow, TimeRow};
+use crate::measures::{Counters, DegreeSample, LearningRow, RobotTraceRow, RoomsRow, TimeRow};
 use crate::robot::{ActivityEnd, Robot, RobotId, node};
 use crate::tam::Tams;
 
@@ -61,6 +61,18 @@ impl StepView<'_> {
             partitioning,
             by_task,
             rooms: self.rooms_row(),
+        }
+    }
+
+    /// The team's learning now: mean estimates, the spread of t_DC, degrees held and aimed.
+    pub fn learning_row(&self) -> LearningRow {
+        let d = self.degree_sample();
+        LearningRow {
+            step: self.t,
+            mean_estimates: crate::measures::team_mean_estimates(self.robots),
+            dc_spread: crate::measures::dc_estimate_spread(self.robots),
+            degree: f64::from(d.realised),
+            aimed_degree: f64::from(d.aimed),
         }
     }
 

@@ -2,7 +2,7 @@
 //! trace digest (golden tests), the recorded frames and the degree series.
 
 use crate::frame::Frame;
-use crate::measures::{DegreeSample, RobotTraceRow, TimeRow};
+use crate::measures::{DegreeSample, LearningRow, RobotTraceRow, TimeRow};
 use crate::observer::{Observer, StepView};
 use crate::robot::RobotId;
 
@@ -10,6 +10,15 @@ use crate::robot::RobotId;
 /// step and at every multiple.
 pub fn sample_due(every: u64, t: u64) -> bool {
     every > 0 && (t.is_multiple_of(every) || t == 1)
+}
+
+/// How many samples an episode of `steps` steps takes every `every` steps ([`sample_due`]).
+pub fn samples(every: u64, steps: u64) -> u64 {
+    match (every, steps) {
+        (0, _) | (_, 0) => 0,
+        (1, s) => s,
+        (e, s) => s / e + 1,
+    }
 }
 
 /// Which of `n` robots a `robot_trace` option traces: none for `None`, every robot for an
@@ -29,19 +38,23 @@ pub fn traced_mask(ids: Option<&[u32]>, n: u32) -> Result<Vec<bool>, u32> {
     }
 }
 
-/// A time-series row after the first step and every `every` steps.
+/// A time-series row, and the team's learning beside it, after the first step and every
+/// `every` steps.
 #[derive(Clone, Debug, Default)]
 pub struct TimeSeries {
     /// Steps between rows.
     pub every: u64,
     /// The rows so far.
     pub rows: Vec<TimeRow>,
+    /// The learning rows so far, one per row.
+    pub learning: Vec<LearningRow>,
 }
 
 impl Observer for TimeSeries {
     fn on_step(&mut self, v: &StepView<'_>) {
         if sample_due(self.every, v.t) {
             self.rows.push(v.time_row());
+            self.learning.push(v.learning_row());
         }
     }
 }

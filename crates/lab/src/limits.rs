@@ -75,6 +75,28 @@ pub fn check_points(points: Option<&[f64]>) -> Result<(), LabError> {
     Ok(())
 }
 
+/// The most time-series rows a sweep folder keeps (`timeseries.csv.gz`; at up to about
+/// 250 bytes a row, within the 1 GiB a result file may be read back as).
+pub const MAX_SERIES_ROWS: u64 = 4_000_000;
+
+/// Checks a sweep's time series: `rows` in all, a row every `every` steps.
+pub fn check_series_rows(rows: u64, every: u64) -> Result<(), LabError> {
+    if rows > MAX_SERIES_ROWS {
+        return Err(invalid(
+            "timeseries_every",
+            format!(
+                "= {every} keeps {rows} time-series rows over the sweep, more than the \
+                 {MAX_SERIES_ROWS} a sweep folder holds"
+            ),
+            format!(
+                "at least {} steps between rows, or fewer episodes",
+                every.saturating_mul(rows.div_ceil(MAX_SERIES_ROWS))
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks a replicate count.
 pub fn check_reps(reps: u64) -> Result<(), LabError> {
     if reps == 0 || reps > MAX_REPS {

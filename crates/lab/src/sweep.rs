@@ -46,6 +46,7 @@ impl GridSpec {
             seed: DEFAULT_SEED,
             grid: Vec::new(),
             baselines: false,
+            timeseries_every: None,
             plugins: Plugins::new(),
             scenario_text: None,
         }
@@ -107,18 +108,22 @@ pub struct SweepRequest {
     pub points: Option<Vec<f64>>,
     /// The curves CSV the distances are measured to (allocation sweeps).
     pub curves: Option<PathBuf>,
+    /// Keep each episode's time series and learning, a row every this many steps, in the
+    /// folder (partition sweeps; none by default).
+    pub timeseries_every: Option<u64>,
     /// A user crate's strategies and topologies.
     pub plugins: Plugins,
 }
 
 /// The options only the topology sweep takes, by field name.
-const PARTITION_ONLY: [&str; 6] = [
+const PARTITION_ONLY: [&str; 7] = [
     "challenges",
     "robots",
     "grid",
     "baselines",
     "bootstrap",
     "points",
+    "timeseries_every",
 ];
 
 /// What an allocation sweep takes, in the library's words.
@@ -143,6 +148,7 @@ impl SweepRequest {
             ("bootstrap", self.bootstrap.is_some()),
             ("points", self.points.is_some()),
             ("curves", self.curves.is_some()),
+            ("timeseries_every", self.timeseries_every.is_some()),
         ]
         .into_iter()
         .filter(|(_, on)| *on)
@@ -172,6 +178,7 @@ impl SweepRequest {
             seed: self.seed.unwrap_or(d.seed),
             grid: self.grid.clone().unwrap_or(d.grid),
             baselines: self.baselines.unwrap_or(d.baselines),
+            timeseries_every: self.timeseries_every,
             plugins: self.plugins.clone(),
             ..d
         }

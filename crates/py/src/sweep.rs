@@ -5,7 +5,6 @@
 
 use std::cell::RefCell;
 use std::path::PathBuf;
-use std::sync::Mutex;
 
 use forage_lab::SweepFolder;
 use forage_lab::folder::grid::SweepKey;
@@ -19,27 +18,13 @@ use serde_json::{Value, json};
 
 use crate::episode::options_from_dict;
 use crate::errors::{Ctx, core_error, forage_error, lab_error};
-use crate::json::{from_json, to_json};
+use crate::json::from_json;
 
 fn key_json(k: &SweepKey) -> Value {
     json!({
         "challenge": k.challenge, "robots": k.robots, "grid": k.grid,
         "strategy": k.strategy, "topology": k.topology, "rep": k.rep,
     })
-}
-
-fn timeseries_json(k: &SweepKey, rows: &[forage_core::TimeRow]) -> Value {
-    let mut v = json!({
-        "key": key_json(k),
-        "step": rows.iter().map(|t| t.step).collect::<Vec<_>>(),
-        "cache_delay": rows.iter().map(|t| t.cache_delay).collect::<Vec<_>>(),
-        "delivered": rows.iter().map(|t| t.delivered).collect::<Vec<_>>(),
-        "partitioning": rows.iter().map(|t| t.partitioning).collect::<Vec<_>>(),
-    });
-    for task in forage_decision::Task::ALL {
-        v[task.code()] = rows.iter().map(|t| t.by_task[task.index()]).collect();
-    }
-    v
 }
 
 /// One cell of a grid as a picklable dict: its index in the pending list, its key and the run
@@ -79,7 +64,8 @@ fn key_from(d: &Bound<'_, PyDict>) -> PyResult<SweepKey> {
 }
 
 /// Runs one cell of a sweep (a dict of `folder_cells` / the executor path) and returns its
-/// index, its `episodes.csv` and `timings.csv` lines and, when asked, its time series.
+/// index, its `episodes.csv` and `timings.csv` lines and its `timeseries.csv.gz` lines (none
+/// unless the cell records a time series).
 #[pyfunction]
 pub fn run_cell<'py>(py: Python<'py>, cell: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyAny>> {
     let field = |k: &str| {
@@ -97,12 +83,11 @@ pub fn run_cell<'py>(py: Python<'py>, cell: &Bound<'py, PyDict>) -> PyResult<Bou
         forage_core::Episode::new(cfg).map_err(|e| core_error(py, &e, Ctx::set(&o.set)))?;
     let r = py.detach(|| episode.run());
     let row = FinishedRow::of(&key, &r);
-    let ts = o
-        .timeseries_every
-        .map(|_| timeseries_json(&key, &r.timeseries));
     from_json(
         py,
-        &json!({ "index": index, "episode": row.episode, "timing": row.timing, "timeseries": ts }),
+        &json!({
+            "index": index, "episode": row.episode, "timing": row.timing, "series": row.series,
+        }),
     )
 }
 
@@ -188,6 +173,7 @@ fn request_from(d: &Bound<'_, PyDict>) -> PyResult<SweepRequest> {
         bootstrap: get!("bootstrap"),
         points: get!("points"),
         curves: get!("curves"),
+        timeseries_every: get!("timeseries_every"),
         plugins: forage_lab::Plugins::new(),
     })
 }
@@ -217,10 +203,11 @@ pub fn sweep_defaults<'py>(
 
 /// Runs a sweep into the folder `out` (created from `request`, or with `resume` continued),
 /// in-process on `jobs` threads or (a topology sweep) through `executor`, then reports it as
-/// `forage-cli sweep` does. Returns {kind: "partition", ran, borda_md, timeseries (with
-/// `timeseries_every`)} or the comparison ([`allocation_result`]).
+/// `forage-cli sweep` does. Returns {kind: "partition", ran, borda_md} (the time series, with
+/// the request's `timeseries_every`, are the folder's `timeseries.csv.gz`) or the comparison
+/// ([`allocation_result`]).
 #[pyfunction]
-#[pyo3(signature = (request, out, resume, jobs, executor, timeseries_every, progress, command))]
+#[pyo3(signature = (request, out, resume, jobs, executor, progress, command))]
 #[expect(
     clippy::too_many_arguments,
     reason = "mirrors the keyword arguments of forage.sweep"
@@ -232,7 +219,6 @@ pub fn sweep_run<'py>(
     resume: bool,
     jobs: usize,
     executor: Option<Bound<'py, PyAny>>,
-    timeseries_every: Option<u64>,
     progress: Option<Bound<'py, PyAny>>,
     command: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -256,18 +242,13 @@ pub fn sweep_run<'py>(
     };
     match OpenSweep::prepare(&req, &target).map_err(|e| lab_error(py, &e, ctx, "out"))? {
         OpenSweep::Allocation(folder) => {
-            for (k, given) in [
-                ("executor", executor.is_some()),
-                ("timeseries_every", timeseries_every.is_some()),
-            ] {
-                if given {
-                    return Err(forage_error(
-                        py,
-                        &format!("{k}: not available for an allocation sweep"),
-                        k,
-                        Vec::new(),
-                    ));
-                }
+            if executor.is_some() {
+                return Err(forage_error(
+                    py,
+                    "executor: not available for an allocation sweep",
+                    "executor",
+                    Vec::new(),
+                ));
             }
             let ran = crate::interrupt::run(py, progress.as_ref(), |go, tick| {
                 folder.run_while(jobs, episodes_to(tick), None, go)
@@ -275,14 +256,9 @@ pub fn sweep_run<'py>(
             .map_err(|e| lab_error(py, &e, ctx, "out"))?;
             crate::allocation::allocation_result(py, &folder, ran, ctx)
         }
-        OpenSweep::Partition(folder) => partition_run(
-            py,
-            &folder,
-            jobs,
-            executor,
-            timeseries_every,
-            progress.as_ref(),
-        ),
+        OpenSweep::Partition(folder) => {
+            partition_run(py, &folder, jobs, executor, progress.as_ref())
+        }
     }
 }
 
@@ -292,31 +268,14 @@ fn partition_run<'py>(
     folder: &SweepFolder,
     jobs: usize,
     executor: Option<Bound<'py, PyAny>>,
-    timeseries_every: Option<u64>,
     progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let spec = folder.spec().clone();
     let keys = grid_keys(&spec);
     let ctx = sweep_ctx(&spec, &keys);
-    let series: Mutex<Vec<Value>> = Mutex::new(Vec::new());
     let ran = match &executor {
         None => crate::interrupt::run(py, progress, |go, tick| {
-            folder.run_with(
-                |mut episodes, done| {
-                    for (_, c) in &mut episodes {
-                        c.timeseries_every = timeseries_every;
-                    }
-                    forage_lab::batch::run_streaming_while(episodes, jobs, None, go, |k, r| {
-                        if timeseries_every.is_some()
-                            && let Ok(mut s) = series.lock()
-                        {
-                            s.push(timeseries_json(k, &r.timeseries));
-                        }
-                        done(k, FinishedRow::of(k, r));
-                    })
-                },
-                episodes_to(tick),
-            )
+            folder.run_while(jobs, episodes_to(tick), None, go)
         })?,
         Some(exec) => {
             // Through an executor the rows come back on this thread, which holds the GIL: the
@@ -332,7 +291,7 @@ fn partition_run<'py>(
             let py_err: RefCell<Option<PyErr>> = RefCell::new(None);
             let r = folder.run_with(
                 |episodes, done| {
-                    let res = map_cells(py, exec, &spec, episodes, timeseries_every, done, &series);
+                    let res = map_cells(py, exec, &spec, episodes, done);
                     res.map_err(|e| {
                         *py_err.borrow_mut() = Some(e);
                         forage_lab::LabError::Threads("the executor failed".into())
@@ -350,10 +309,9 @@ fn partition_run<'py>(
     let md = folder
         .rank_recorded()
         .map_err(|e| lab_error(py, &e, ctx, "out"))?;
-    let ts = timeseries_every.map(|_| series.into_inner().map(Value::Array).unwrap_or(Value::Null));
     from_json(
         py,
-        &json!({ "kind": "partition", "ran": ran, "borda_md": md, "timeseries": ts }),
+        &json!({ "kind": "partition", "ran": ran, "borda_md": md }),
     )
 }
 
@@ -385,10 +343,9 @@ fn map_cells(
     executor: &Bound<'_, PyAny>,
     spec: &GridSpec,
     episodes: Vec<(SweepKey, forage_core::EpisodeConfig)>,
-    every: Option<u64>,
     done: &(dyn Fn(&SweepKey, FinishedRow) + Sync),
-    series: &Mutex<Vec<Value>>,
 ) -> PyResult<()> {
+    let every = spec.timeseries_every;
     let cells: Vec<Value> = episodes
         .iter()
         .enumerate()
@@ -414,18 +371,12 @@ fn map_cells(
         let key = keys.get(index).ok_or_else(|| {
             forage_error(py, "executor: a result of no cell", "executor", Vec::new())
         })?;
-        if every.is_some()
-            && let Some(ts) = d.get_item("timeseries")?
-            && !ts.is_none()
-            && let Ok(mut s) = series.lock()
-        {
-            s.push(to_json(&ts)?);
-        }
         done(
             key,
             FinishedRow {
                 episode: get("episode")?.extract()?,
                 timing: get("timing")?.extract()?,
+                series: get("series")?.extract()?,
             },
         );
     }

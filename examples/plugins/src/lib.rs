@@ -118,6 +118,7 @@ pub fn grid(reps: u64, steps: u64) -> GridSpec {
         seed: 1,
         grid: Vec::new(),
         baselines: false,
+        timeseries_every: None,
         plugins: plugins(),
         scenario_text: None,
     }

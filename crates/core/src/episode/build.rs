@@ -306,7 +306,7 @@ pub(super) fn recorders(cfg: &EpisodeConfig) -> Result<Recorders, CoreError> {
     Ok(Recorders {
         timeseries: cfg.timeseries_every.map(|every| TimeSeries {
             every,
-            rows: Vec::new(),
+            ..TimeSeries::default()
         }),
         frames: cfg.record_every.map(|every| FrameRecorder {
             every,

@@ -8,7 +8,7 @@ use forage_comms::TopologySpec;
 use forage_decision::StrategySpec;
 
 use crate::frame::Frame;
-use crate::measures::{Counters, DegreeSample, RobotTraceRow, Summary, TimeRow};
+use crate::measures::{Counters, DegreeSample, LearningRow, RobotTraceRow, Summary, TimeRow};
 use crate::scenario::Scenario;
 
 /// What an episode is: scenario, team size, strategy, challenge, seed.
@@ -74,6 +74,8 @@ pub struct EpisodeResult {
     pub summary: Summary,
     /// Time-series rows (empty unless asked for).
     pub timeseries: Vec<TimeRow>,
+    /// The team's learning beside each time-series row (empty unless asked for).
+    pub learning: Vec<LearningRow>,
     /// Digest of the state trace (when asked for).
     pub trace_digest: Option<u64>,
     /// The raw counters.

@@ -29,18 +29,6 @@ pub struct Partition {
     spread_samples: u64,
 }
 
-/// Standard deviation across robots of the cache-drop estimate t_DC.
-fn estimate_spread(robots: &[Robot]) -> f64 {
-    let n = robots.len() as f64;
-    let m = robots.iter().map(|r| r.est.get(Task::DC)).sum::<f64>() / n;
-    let v = robots
-        .iter()
-        .map(|r| (r.est.get(Task::DC) - m).powi(2))
-        .sum::<f64>()
-        / n;
-    v.sqrt()
-}
-
 impl ModelView for Partition {
     fn name(&self) -> &'static str {
         Self::NAME
@@ -98,7 +86,7 @@ impl Model for Partition {
 
     fn after_physics(&mut self, t: u64, robots: &[Robot]) {
         if t.is_multiple_of(SPREAD_EVERY) {
-            self.spread_sum += estimate_spread(robots);
+            self.spread_sum += crate::measures::dc_estimate_spread(robots);
             self.spread_samples += 1;
         }
         let partitioning = robots.iter().filter(|r| r.task.is_partitioning()).count() as u64;

@@ -437,6 +437,7 @@ impl SweepGrid for ComparePlan {
             FinishedRow {
                 episode,
                 timing: timing_record(k, r),
+                series: Vec::new(),
             }
         }))
     }

@@ -27,6 +27,7 @@ fn template() -> &'static PathBuf {
             seed: 5,
             grid: Vec::new(),
             baselines: false,
+            timeseries_every: None,
             plugins: crate::Plugins::new(),
             scenario_text: None,
         };
@@ -170,6 +171,7 @@ proptest! {
             seed: 1,
             grid,
             baselines: false,
+            timeseries_every: None,
             plugins: crate::Plugins::new(),
             scenario_text: None,
         };

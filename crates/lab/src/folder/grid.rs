@@ -18,13 +18,17 @@ use crate::folder::journal::Ranking;
 use csv::StringRecord;
 
 /// One finished episode as the folder records it: its `episodes.csv` and `timings.csv` rows
-/// (pre-formatted fields). What another process sends back for one cell of a sweep.
+/// and, for a grid that keeps them, its time-series rows (pre-formatted fields). What another
+/// process sends back for one cell of a sweep.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FinishedRow {
     /// The `episodes.csv` row.
     pub episode: Vec<String>,
     /// The `timings.csv` row.
     pub timing: Vec<String>,
+    /// The rows of `timeseries.csv.gz` (each the key fields, then the step and the measures);
+    /// empty for a grid that keeps no time series.
+    pub series: Vec<Vec<String>>,
 }
 
 /// Turns a finished episode into its rows.
@@ -67,6 +71,17 @@ pub trait SweepGrid: Clone + PartialEq + std::fmt::Debug + Serialize + Deseriali
     /// Checks a row's measure fields (after the seed) of an episode of `steps` steps: each in
     /// its type and range ([`check_kinds`]); `Err` says why the row is refused.
     fn check_measures(&self, steps: u64, measures: &[&str]) -> Result<(), &'static str>;
+
+    /// The header of the time-series file (the key fields, `step`, then the measures) when
+    /// the grid keeps one; `None` (the default): it keeps none.
+    fn series_columns(&self) -> Option<Vec<String>> {
+        None
+    }
+
+    /// How many time-series rows an episode of `steps` steps has (0 for a grid without).
+    fn series_rows(&self, _steps: u64) -> u64 {
+        0
+    }
 
     /// A file beside the scenario that defines the rows (source name, text): the allocation
     /// comparison's curves, whose optimum the distances are measured to. The folder records

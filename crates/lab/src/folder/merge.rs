@@ -1,11 +1,12 @@
 //! Shard folders of one sweep joined into one ([`join`], for any grid), and a table written
-//! sorted by its configuration key ([`write_sorted`]).
+//! sorted by its configuration key ([`write_sorted`], or gzip-compressed, [`write_sorted_gz`],
+//! as the time series are).
 
 use super::*;
 
-/// Writes `table`'s header and its rows sorted by configuration key (duplicates of one key
-/// kept once) to `to`, atomically.
-pub fn write_sorted(mut table: Table, to: &Path, key_fields: usize) -> Result<(), LabError> {
+/// `table`'s rows sorted by their first `key_fields` fields after any `scenario` column
+/// (numbers as numbers), duplicates of one key kept once.
+fn sorted(mut table: Table, key_fields: usize) -> Table {
     let skip = usize::from(table.header.get(0) == Some("scenario"));
     let key = |r: &csv::StringRecord| -> Vec<(u8, u64, String)> {
         r.iter()
@@ -19,7 +20,43 @@ pub fn write_sorted(mut table: Table, to: &Path, key_fields: usize) -> Result<()
     };
     table.rows.sort_by_cached_key(key);
     table.rows.dedup_by(|a, b| key(a) == key(b));
-    write_atomic(to, &table.to_csv(to)?)
+    table
+}
+
+/// Writes `table`'s header and its rows sorted by configuration key (duplicates of one key
+/// kept once) to `to`, atomically.
+pub fn write_sorted(table: Table, to: &Path, key_fields: usize) -> Result<(), LabError> {
+    write_atomic(to, &sorted(table, key_fields).to_csv(to)?)
+}
+
+/// [`write_sorted`], gzip-compressed (deterministic: no name, no time in the header).
+pub fn write_sorted_gz(table: Table, to: &Path, key_fields: usize) -> Result<(), LabError> {
+    use std::io::Write;
+    let csv = sorted(table, key_fields).to_csv(to)?;
+    let mut gz = flate2::GzBuilder::new().write(Vec::new(), flate2::Compression::default());
+    gz.write_all(&csv)
+        .and_then(|()| gz.finish())
+        .map_err(|e| LabError::io(to, format!("cannot compress: {e}")))
+        .and_then(|bytes| write_atomic(to, &bytes))
+}
+
+/// Reads a gzip-compressed CSV table (at most `TABLE_CAP` bytes, compressed or not).
+pub fn read_gz_table(path: &Path) -> Result<Table, LabError> {
+    use std::io::Read;
+    let cap = forage_core::files::TABLE_CAP;
+    let bytes = forage_core::files::read_bytes(path, cap).map_err(|e| LabError::read(path, e))?;
+    let mut text = String::new();
+    flate2::read::GzDecoder::new(&bytes[..])
+        .take(cap + 1)
+        .read_to_string(&mut text)
+        .map_err(|e| LabError::folder(path, format!("not a gzip-compressed CSV file: {e}")))?;
+    if text.len() as u64 > cap {
+        return Err(LabError::folder(
+            path,
+            format!("holds more than {cap} bytes of CSV; forage reads no more"),
+        ));
+    }
+    Table::parse(&path.display().to_string(), &text)
 }
 
 /// Joins the finished shard folders `dirs` of one sweep (each opened by `open`) into the sweep
@@ -71,6 +108,7 @@ where
         Table::new(spec.timing_columns()),
         Table::new(folders[0].digest_columns()),
     );
+    let mut series = spec.series_columns().map(Table::new);
     let mut held: BTreeMap<Vec<String>, String> = BTreeMap::new();
     for (d, f) in dirs.iter().zip(&folders) {
         if f.spec() != &spec {
@@ -119,6 +157,9 @@ where
         episodes.rows.extend(rows.rows);
         timings.rows.extend(Table::read(&d.join(TIMINGS))?.rows);
         digests.rows.extend(Table::read(&d.join(DIGESTS))?.rows);
+        if let Some(s) = series.as_mut() {
+            s.rows.extend(read_gz_table(&d.join(SERIES))?.rows);
+        }
     }
     if held.len() != cells.len() {
         return Err(LabError::folder(
@@ -134,6 +175,9 @@ where
         std::fs::create_dir_all(out)
             .map_err(|e| LabError::io(out, format!("cannot create: {e}")))?;
         let lock = FolderLock::acquire(out)?;
+        if let Some(s) = series {
+            write_sorted_gz(s, &out.join(SERIES), key_len + 1)?;
+        }
         write_sorted(digests, &out.join(DIGESTS), key_len)?;
         write_sorted(timings, &out.join(TIMINGS), key_len)?;
         write_sorted(episodes, &out.join(EPISODES), key_len)?;

@@ -5,9 +5,10 @@
 //! A folder holds `grid.json` (what the sweep is), the journal, `scenario.toml`,
 //! `command.txt`, `provenance.txt`, `lock` and, for a shard, `shard.txt`; while it runs,
 //! `digests.partial.csv`, `episodes.partial.csv` and `timings.partial.csv` (each finished
-//! episode's digest, row and timing appended and flushed, in that order); once finished, the
-//! sorted `digests.csv`, `timings.csv` and `episodes.csv` and the grid's report (the Borda
-//! files, `borda_files`, or `allocation.md` / `allocation.csv`).
+//! episode's digest, row and timing appended and flushed, in that order, after its time-series
+//! rows in `timeseries.partial.csv` for a grid that keeps them); once finished, the sorted
+//! `digests.csv`, `timings.csv` and `episodes.csv` (and `timeseries.csv.gz`) and the grid's
+//! report (the Borda files, `borda_files`, or `allocation.md` / `allocation.csv`).
 //!
 //! Everything of a folder is read under its lock ([`Folder::open`]), except by
 //! [`Folder::inspect`], which reads only what never changes once the folder is made (the grid,
@@ -29,7 +30,7 @@ mod provenance;
 mod resume;
 mod verify;
 
-pub use merge::{join, write_sorted};
+pub use merge::{join, read_gz_table, write_sorted, write_sorted_gz};
 pub use provenance::{default_dir, provenance};
 pub use resume::Pending;
 pub use verify::{Problems, Sample, Verification};
@@ -120,6 +121,9 @@ const TIMINGS: &str = "timings.csv";
 const TIMINGS_PARTIAL: &str = "timings.partial.csv";
 const DIGESTS: &str = "digests.csv";
 const DIGESTS_PARTIAL: &str = "digests.partial.csv";
+/// The finished time series of a folder whose grid keeps them (gzip-compressed CSV).
+pub const SERIES: &str = "timeseries.csv.gz";
+const SERIES_PARTIAL: &str = "timeseries.partial.csv";
 
 /// Refuses an output folder that exists and holds anything (or is not a folder): forage
 /// writes only into a folder it makes, or an empty one. Returns whether the folder exists.
@@ -511,11 +515,25 @@ impl<G: SweepGrid> Folder<G> {
         };
         let key_len = self.spec.key_len();
         let waiting: BTreeSet<Vec<String>> = episodes.iter().map(|(k, _)| k.fields()).collect();
+        // The time-series rows each pending episode must bring (none for a grid without).
+        let series_rows: BTreeMap<Vec<String>, u64> = episodes
+            .iter()
+            .map(|(k, c)| {
+                let steps = c.steps.unwrap_or(c.scenario.steps);
+                (k.fields(), self.spec.series_rows(steps))
+            })
+            .collect();
+        let series_partial = self.dir.join(SERIES_PARTIAL);
+        let series_file = match self.spec.series_columns() {
+            Some(_) => Some(open(&series_partial)?),
+            None => None,
+        };
         let files = Mutex::new((
             open(&partial)?,
             open(&timings_partial)?,
             waiting,
             open(&digests_partial)?,
+            series_file,
         ));
         let write_error: Mutex<Option<String>> = Mutex::new(None);
         let fail = |m: String| {
@@ -528,7 +546,7 @@ impl<G: SweepGrid> Folder<G> {
         let written = std::sync::atomic::AtomicUsize::new(0);
         exec(episodes, &|k: &SweepKey, row: FinishedRow| {
             let Ok(mut g) = files.lock() else { return };
-            let (ep, ti, waiting, dg) = &mut *g;
+            let (ep, ti, waiting, dg, ts) = &mut *g;
             let key = k.fields();
             let row_key: Vec<String> = row.episode.iter().skip(1).take(key_len).cloned().collect();
             if row_key != key || !waiting.remove(&key) {
@@ -538,12 +556,33 @@ impl<G: SweepGrid> Folder<G> {
                 ));
                 return;
             }
-            // The digest first: a row on disk always has its digest (a kill between the two
-            // leaves a digest without its row, and the episode runs again).
+            let want = series_rows.get(&key).copied().unwrap_or(0);
+            if row.series.len() as u64 != want
+                || row
+                    .series
+                    .iter()
+                    .any(|r| r.get(..key_len) != Some(&key[..]))
+            {
+                fail(format!(
+                    "the row for {} came with {} time-series rows of its own, not {want}",
+                    key.join(","),
+                    row.series.len()
+                ));
+                return;
+            }
+            // The time series, then the digest, then the row: a row on disk always has its
+            // digest and its whole time series (a kill between them leaves what a resume
+            // drops, and the episode runs again).
             let mut drow = key.clone();
             drow.push(row_digest(&row.episode));
             let nth = written.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             let mut append = || -> csv::Result<()> {
+                if let Some(ts) = ts {
+                    for r in &row.series {
+                        ts.write_record(r)?;
+                    }
+                    ts.flush()?;
+                }
                 dg.write_record(&drow)?;
                 dg.flush()?;
                 fault::strike(fault::Point::AfterDigest, nth);
@@ -613,6 +652,12 @@ impl<G: SweepGrid> Folder<G> {
                 ),
             ));
         }
+        if self.spec.series_columns().is_some() {
+            // The time series sorted by key and step; before `episodes.csv`, so a finished
+            // folder has it whole.
+            let series = Table::read(&self.dir.join(SERIES_PARTIAL))?;
+            write_sorted_gz(series, &self.dir.join(SERIES), key_fields + 1)?;
+        }
         write_sorted(
             Table::read(&self.dir.join(DIGESTS_PARTIAL))?,
             &self.dir.join(DIGESTS),
@@ -630,7 +675,7 @@ impl<G: SweepGrid> Folder<G> {
 
     /// Removes the partial files of a finished folder.
     fn remove_leftovers(&self) {
-        for f in [PARTIAL, TIMINGS_PARTIAL, DIGESTS_PARTIAL] {
+        for f in [PARTIAL, TIMINGS_PARTIAL, DIGESTS_PARTIAL, SERIES_PARTIAL] {
             let _ = std::fs::remove_file(self.dir.join(f));
         }
     }
@@ -708,3 +753,6 @@ mod tests;
 
 #[cfg(test)]
 mod fuzz_tests;
+
+#[cfg(test)]
+mod series_tests;

@@ -188,6 +188,7 @@ impl<G: SweepGrid> Folder<G> {
         let mut good = Table::new(&header);
         let mut dropped = Vec::new();
         let mut done: BTreeSet<Vec<String>> = BTreeSet::new();
+        let mut lines: BTreeMap<Vec<String>, u64> = BTreeMap::new();
         let mut rdr = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(true)
@@ -219,11 +220,61 @@ impl<G: SweepGrid> Folder<G> {
                     let mut drow = key.clone();
                     drow.push(d);
                     dgood.rows.push(csv::StringRecord::from(drow));
+                    lines.insert(key.clone(), line);
                     done.insert(key);
                     good.rows.push(record.clone());
                 }
                 Err(reason) => dropped.push((line, reason)),
             }
+        }
+        if let Some(sheader) = self.spec.series_columns() {
+            // A row is kept with its whole time series only: the series rows of the cells kept,
+            // and a kept row whose series is short, long or missing dropped (it runs again).
+            let spartial = self.dir.join(SERIES_PARTIAL);
+            let stext = read_or_empty(&spartial)?;
+            let sclean = table::complete(&stext);
+            let mut by_key: BTreeMap<Vec<String>, Vec<csv::StringRecord>> = BTreeMap::new();
+            if first_record(sclean) == sheader {
+                let mut rdr = csv::ReaderBuilder::new()
+                    .has_headers(true)
+                    .flexible(true)
+                    .from_reader(sclean.as_bytes());
+                for r in rdr.records().flatten() {
+                    let key: Vec<String> = r.iter().take(key_len).map(str::to_string).collect();
+                    if r.len() == sheader.len() && done.contains(&key) {
+                        by_key.entry(key).or_default().push(r);
+                    }
+                }
+            }
+            let mut incomplete = BTreeSet::new();
+            for key in &done {
+                let steps = expected.get(key).map_or(0, |(_, _, steps)| *steps);
+                let have = by_key.get(key).map_or(0, Vec::len) as u64;
+                if have != self.spec.series_rows(steps) {
+                    incomplete.insert(key.clone());
+                    dropped.push((lines[key], "its time series is incomplete"));
+                }
+            }
+            if !incomplete.is_empty() {
+                let key_of = |r: &csv::StringRecord, skip: usize| -> Vec<String> {
+                    r.iter()
+                        .skip(skip)
+                        .take(key_len)
+                        .map(str::to_string)
+                        .collect()
+                };
+                good.rows.retain(|r| !incomplete.contains(&key_of(r, 1)));
+                dgood.rows.retain(|r| !incomplete.contains(&key_of(r, 0)));
+                done.retain(|k| !incomplete.contains(k));
+                dropped.sort_by_key(|(line, _)| *line);
+            }
+            let mut sgood = Table::new(&sheader);
+            for (key, rows) in by_key {
+                if done.contains(&key) {
+                    sgood.rows.extend(rows);
+                }
+            }
+            write_atomic(&spartial, &sgood.to_csv(&spartial)?)?;
         }
         // Timings: the rows of the cells kept, once each; the rest is dropped without a word
         // (timings are not results).

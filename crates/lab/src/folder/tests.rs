@@ -29,6 +29,7 @@ fn spec() -> GridSpec {
         seed: 9,
         grid: Vec::new(),
         baselines: false,
+        timeseries_every: None,
         plugins: crate::Plugins::new(),
         scenario_text: None,
     }

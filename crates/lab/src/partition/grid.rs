@@ -46,6 +46,11 @@ pub struct GridSpec {
     pub grid: Vec<(String, Vec<String>)>,
     /// Add `always` and `never` (with `none`, under `constant-short`) for the switching reference.
     pub baselines: bool,
+    /// Keep each episode's time series and learning, a row every this many steps, in the
+    /// folder's `timeseries.csv.gz` (none when `None`; absent from `grid.json` then, so a
+    /// folder without it reads and hashes as before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub timeseries_every: Option<u64>,
     /// A user crate's strategies and topologies that the names above may also name (not
     /// saved in `grid.json`: a folder of a plugin sweep is opened with the same plugins).
     #[serde(skip)]
@@ -185,6 +190,7 @@ impl GridSpec {
             seed,
             steps: self.steps,
             topology: Some(key.topology.clone()),
+            timeseries_every: self.timeseries_every,
             ..RunOptions::default()
         }
     }
@@ -255,6 +261,7 @@ impl GridSpec {
                             c.robots = robots;
                             c.steps = self.steps;
                             c.topology = topology.clone();
+                            c.timeseries_every = self.timeseries_every;
                             let key = SweepKey {
                                 challenge: ch.clone(),
                                 robots,
@@ -271,6 +278,13 @@ impl GridSpec {
         }
         out.sort_by(|a, b| a.0.cmp(&b.0));
         out.dedup_by(|a, b| a.0 == b.0);
+        if let Some(every) = self.timeseries_every {
+            let rows = out.iter().fold(0u64, |n, (_, c)| {
+                let steps = c.steps.unwrap_or(c.scenario.steps);
+                n.saturating_add(forage_core::recorders::samples(every, steps))
+            });
+            crate::limits::check_series_rows(rows, every)?;
+        }
         Ok(out)
     }
 }
@@ -311,7 +325,7 @@ pub fn parse_dimension(text: &str) -> Result<(String, Vec<String>), String> {
 impl GridSpec {
     /// The fields in which `self` and `other` differ, by name (`challenges`, `scenario`,
     /// `strategies`, `topologies`, `robots`, `reps`, `steps`, `seed`, `grid`, `set`,
-    /// `baselines`): what a resume given other values would change.
+    /// `baselines`, `timeseries_every`): what a resume given other values would change.
     pub fn differing_fields(&self, other: &GridSpec) -> Vec<&'static str> {
         [
             ("challenges", self.challenges == other.challenges),
@@ -325,6 +339,10 @@ impl GridSpec {
             ("grid", self.grid == other.grid),
             ("set", self.set == other.set),
             ("baselines", self.baselines == other.baselines),
+            (
+                "timeseries_every",
+                self.timeseries_every == other.timeseries_every,
+            ),
         ]
         .into_iter()
         .filter(|(_, same)| !same)

@@ -270,6 +270,7 @@ mod tests {
                 vec!["rapier".into(), "none".into()],
             )],
             baselines: false,
+            timeseries_every: None,
             plugins: Default::default(),
             scenario_text: None,
         }

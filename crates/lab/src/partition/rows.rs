@@ -14,13 +14,59 @@ use crate::folder::journal::Ranking;
 use crate::measure::check_kinds;
 
 impl FinishedRow {
-    /// The rows of the finished partition-sweep episode `k`.
+    /// The rows of the finished partition-sweep episode `k` (its time series with it when
+    /// the episode recorded one).
     pub fn of(k: &SweepKey, r: &EpisodeResult) -> FinishedRow {
         FinishedRow {
             episode: episode_record(k, r),
             timing: timing_record(k, r),
+            series: series_records(k, r),
         }
     }
+}
+
+/// The measure columns of a sweep's `timeseries.csv.gz` (after the key fields): the step, the
+/// delay in force, objects delivered so far, robots partitioning and robots per activity
+/// (counts), then the team's learning: the mean estimate of each activity (steps, over the
+/// robots that learned it), the spread of t_DC across the team, the degrees held and aimed.
+pub const SERIES_COLUMNS: [&str; 19] = [
+    "step",
+    "cache_delay",
+    "delivered",
+    "partitioning",
+    "PS",
+    "DC",
+    "PC",
+    "DN",
+    "S",
+    "H",
+    "t_PS",
+    "t_DC",
+    "t_PC",
+    "t_DN",
+    "t_S",
+    "t_H",
+    "t_DC_sd",
+    "degree",
+    "aimed_degree",
+];
+
+/// The time-series rows of episode `k` (none when it recorded no time series).
+pub fn series_records(k: &SweepKey, r: &EpisodeResult) -> Vec<Vec<String>> {
+    let key = k.fields();
+    r.timeseries
+        .iter()
+        .zip(&r.learning)
+        .map(|(t, l)| {
+            let mut f = key.clone();
+            f.extend([t.step, t.cache_delay, t.delivered].map(|x| x.to_string()));
+            f.push(t.partitioning.to_string());
+            f.extend(t.by_task.iter().map(ToString::to_string));
+            f.extend(l.mean_estimates.iter().map(ToString::to_string));
+            f.extend([l.dc_spread, l.degree, l.aimed_degree].map(|x| x.to_string()));
+            f
+        })
+        .collect()
 }
 
 /// The partition sweep: rows of `sweep::MEASURE_COLUMNS`, ranked with the Borda files.
@@ -64,6 +110,19 @@ impl SweepGrid for GridSpec {
 
     fn row_maker(&self) -> Result<RowMaker<'_>, LabError> {
         Ok(Box::new(FinishedRow::of))
+    }
+
+    fn series_columns(&self) -> Option<Vec<String>> {
+        self.timeseries_every.map(|_| {
+            let mut h = GridSpec::episode_columns(self)[1..=self.key_len()].to_vec();
+            h.extend(SERIES_COLUMNS.map(String::from));
+            h
+        })
+    }
+
+    fn series_rows(&self, steps: u64) -> u64 {
+        self.timeseries_every
+            .map_or(0, |every| forage_core::recorders::samples(every, steps))
     }
 
     fn report(&self, dir: &Path, ranking: &Ranking) -> Result<String, LabError> {

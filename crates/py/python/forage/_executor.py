@@ -40,7 +40,8 @@ def _check_cell(cell: Any) -> None:
 
 def run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
     """Runs one cell of a sweep (what `forage._run_cell` is): returns its index, its
-    `episodes.csv` and `timings.csv` lines and, when asked, its time series."""
+    `episodes.csv` and `timings.csv` lines and its `timeseries.csv.gz` lines (`series`; none
+    unless the sweep keeps a time series)."""
     from . import _args, _native
 
     _check_cell(cell)

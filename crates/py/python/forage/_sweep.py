@@ -57,10 +57,16 @@ def _rank_word(i: int) -> str:
 
 class Sweep:
     """A finished sweep: `.episodes` (the rows of `episodes.csv` as a DataFrame), `.timeseries`
-    (long format: one row per episode and recorded step, with the episode's key; None unless
-    `timeseries_every` was given), `.borda()` (the Borda tables of `borda.csv`), `.borda_md`
-    (`borda.md`), `.folder` (the sweep folder, None for a temporary one), `.grid`
-    (`grid.json`)."""
+    (the folder's `timeseries.csv.gz`, long format: one row per episode and recorded step, the
+    episode's key columns first; None for a sweep made without `timeseries_every`), `.borda()`
+    (the Borda tables of `borda.csv`), `.borda_md` (`borda.md`), `.folder` (the sweep folder,
+    None for a temporary one), `.grid` (`grid.json`), `.to_xarray()`.
+
+    `.timeseries` columns after the key and `step`: `cache_delay` (steps), `delivered` (so far),
+    `partitioning` and `PS`, `DC`, `PC`, `DN`, `S`, `H` (shares of the team; the file holds the
+    robot counts), then the team's learning: `t_PS` ... `t_H` (the mean estimate of each
+    activity over the robots that learned it, steps), `t_DC_sd` (its spread across the team),
+    `degree` and `aimed_degree` (links per robot held and aimed for)."""
 
     def __init__(self, episodes, timeseries, borda_table, borda_md: str, folder: Optional[str],
                  grid: Dict[str, Any], ran: int):
@@ -106,6 +112,48 @@ class Sweep:
             if c in t.columns:
                 t[c] = t[c].astype(float)
         return t
+
+    def to_xarray(self) -> Any:
+        """The sweep as an xarray Dataset over the grid's dimensions.
+
+        Returns
+        -------
+        xarray.Dataset
+            Every numeric measure of `.episodes` over the dimensions `challenge`, `robots`, the
+            grid's keys, `strategy`, `topology`, `rep` (NaN where a combination has no episode,
+            such as the baselines' cells); with a time series, its columns too, named `ts_<column>`,
+            over those dimensions and `step`.
+
+        Raises
+        ------
+        ForageError
+            xarray is not installed (`pip install xarray`).
+
+        Examples
+        --------
+        >>> ds = sw.to_xarray()
+        >>> ds["delivered"].mean("rep").sel(topology="gama")  # doctest: +SKIP
+        """
+        try:
+            import xarray as xr
+        except ImportError:
+            raise ForageError("to_xarray: needs xarray (pip install xarray)", "xarray",
+                              ["xarray installed"]) from None
+        import pandas as pd
+
+        dims = ["challenge", "robots"] + [k for k, _ in self.grid["grid"]] + [
+            "strategy", "topology", "rep"]
+        eps = self.episodes
+        measures = [c for c in eps.columns
+                    if c not in dims and pd.api.types.is_numeric_dtype(eps[c])]
+        ds = xr.Dataset.from_dataframe(eps.set_index(dims)[measures])
+        if self.timeseries is not None and len(self.timeseries):
+            ts = self.timeseries.set_index(dims + ["step"])
+            ts = ts[[c for c in ts.columns if pd.api.types.is_numeric_dtype(ts[c])]]
+            ds = xr.merge([ds, xr.Dataset.from_dataframe(ts.add_prefix("ts_"))])
+        ds.attrs.update(scenario=self.grid["scenario"], seed=self.grid["seed"],
+                        folder=str(self.folder or ""))
+        return ds
 
     def verify(self, sample: Any = 20, jobs: Any = None) -> Dict[str, Any]:
         """Checks the finished folder as `forage-cli sweep --verify` does.
@@ -295,7 +343,9 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
     jobs : int, optional
         Worker threads in-process (None: all cores).
     timeseries_every : int, optional
-        Record each episode's time series (`.timeseries`).
+        Keep each episode's time series and learning, a row every this many steps, in the
+        folder's `timeseries.csv.gz` (`.timeseries`, `.to_xarray()`); a resume keeps the
+        folder's interval (given again, it must be the same).
     progress : bool or callable, default False
         True: a bar with rate and ETA through sys.stderr; a callable gets (done, total).
     bootstrap : int, optional
@@ -335,7 +385,6 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
         raise ForageError("out: resume=True needs the folder of the sweep to continue", "out",
                           ["a sweep folder"])
     jobs = _args.jobs(jobs)
-    every = _args.integer("timeseries_every", timeseries_every, 1, _args.U64, none=True)
     if executor is not None and not callable(getattr(executor, "submit", None)):
         raise ForageError("executor: not a concurrent.futures.Executor (no submit)", "executor",
                           ["None", "a concurrent.futures.Executor"])
@@ -355,14 +404,17 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
         "bootstrap": _args.integer("bootstrap", bootstrap, 0, _args.U64, none=True),
         "points": _args.points(points),
         "curves": _args.path("curves", curves),
+        "timeseries_every": _args.integer("timeseries_every", timeseries_every, 1, _args.U64,
+                                          none=True),
     }
     given = {k: v for k, v in dict(scenario=scenario, strategies=strategies,
                                     topologies=topologies, robots=robots, challenges=challenges,
                                     reps=reps, seed=seed, grid=grid, baselines=baselines,
-                                    steps=steps, set=set, curves=curves).items() if v is not None}
+                                    steps=steps, set=set, curves=curves,
+                                    timeseries_every=timeseries_every).items() if v is not None}
     command = _args.command("forage.sweep", given)
     with _args.sweep_folder(out, "forage-sweep-") as folder:
-        r = _native.sweep_run(request, folder, resume, jobs, executor, every, progress, command)
+        r = _native.sweep_run(request, folder, resume, jobs, executor, progress, command)
         if r["kind"] == "allocation":
             from ._allocation import AllocationSweep
 
@@ -372,34 +424,28 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
         episodes = _schema.readaptation(_read_csv(os.path.join(folder, "episodes.csv")))
         table = pd.read_csv(_args.regular_file("out", os.path.join(folder, "borda.csv")))
         grid_saved = _native.grid_of(folder)["grid"]
-    timeseries = None
-    if every is not None:
-        timeseries = _long_timeseries(r["timeseries"] or [], grid_saved)
+        timeseries = _read_timeseries(folder, grid_saved)
     return Sweep(episodes, timeseries, table, r["borda_md"], out, grid_saved, r["ran"])
 
 
-def _long_timeseries(series: List[dict], grid: Dict[str, Any]):
+#: The activities whose robot counts the time series holds, in MODEL.md's order.
+_TASKS = ("PS", "DC", "PC", "DN", "S", "H")
+
+
+def _read_timeseries(folder: str, grid: Dict[str, Any]):
+    """The folder's `timeseries.csv.gz` (None for a grid that keeps none), with `partitioning`
+    and the robots per activity as shares of the team, as `Episode.timeseries()` gives them."""
     import pandas as pd
 
-    keys = [k for k, _ in grid["grid"]]
-    frames = []
-    for s in series:
-        k = s["key"]
-        n = float(k["robots"])
-        df = pd.DataFrame({c: s[c] for c in ("step", "cache_delay", "delivered")})
-        df["partitioning"] = [p / n for p in s["partitioning"]]
-        for t in ("PS", "DC", "PC", "DN", "S", "H"):
-            df[t] = [c / n for c in s[t]]
-        cols = {"challenge": k["challenge"], "robots": k["robots"]}
-        cols.update(dict(zip(keys, k["grid"])))
-        cols.update(strategy=k["strategy"], topology=k["topology"], rep=k["rep"])
-        for i, (c, v) in enumerate(cols.items()):
-            df.insert(i, c, v)
-        frames.append(df)
-    if not frames:
-        return pd.DataFrame()
-    df = pd.concat(frames, ignore_index=True)
-    return df.sort_values(list(cols) + ["step"], kind="stable").reset_index(drop=True)
+    path = os.path.join(folder, "timeseries.csv.gz")
+    if grid.get("timeseries_every") is None:
+        return None
+    _args.regular_file("out", path)
+    df = pd.read_csv(path, compression="gzip", keep_default_na=False)
+    n = df["robots"].astype(float)
+    for c in ("partitioning",) + _TASKS:
+        df[c] = df[c] / n
+    return df
 
 
 def _run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
