@@ -63,6 +63,12 @@ def test_every_dataframe_follows_one_schema(tmp_path):
     pd.testing.assert_frame_equal(mine, b)
     assert mine.equals(b)
     assert mine["points"].dtype.kind == "f"
+    # Bit for bit also where pandas' pairwise mean and forage-lab's running sum differ (40
+    # replicates of gama's fractional links a cell: equal only with the running sum) and where
+    # read_csv's fast float parser does not round-trip.
+    many = forage.sweep(strategies=["m-agu"], topologies=["none", "gama"], robots=[6],
+                        challenges=["step-up"], reps=40, steps=1000, out=str(tmp_path / "many"))
+    assert forage.borda(many.episodes).equals(many.borda())
     al = forage.sweep(scenario="allocation-small", strategies=["d", "p"], topologies=["ring"],
                       reps=2, steps=3000, out=str(tmp_path / "a"))
     check("AllocationSweep.episodes", al.episodes)

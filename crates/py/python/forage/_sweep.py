@@ -254,7 +254,8 @@ def _read_csv(path: str, key: str = "out"):
 
     _args.regular_file(key, path)
     # Keep every field as written (readaptation_steps is text; numbers stay numbers).
-    return pd.read_csv(path, dtype={"readaptation_steps": str}, keep_default_na=False)
+    return pd.read_csv(path, dtype={"readaptation_steps": str}, keep_default_na=False,
+                       float_precision="round_trip")
 
 
 @overload
@@ -422,7 +423,8 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
             result.folder = out
             return result
         episodes = _schema.readaptation(_read_csv(os.path.join(folder, "episodes.csv")))
-        table = pd.read_csv(_args.regular_file("out", os.path.join(folder, "borda.csv")))
+        table = pd.read_csv(_args.regular_file("out", os.path.join(folder, "borda.csv")),
+                            float_precision="round_trip")
         grid_saved = _native.grid_of(folder)["grid"]
         timeseries = _read_timeseries(folder, grid_saved)
     return Sweep(episodes, timeseries, table, r["borda_md"], out, grid_saved, r["ran"])
@@ -441,7 +443,8 @@ def _read_timeseries(folder: str, grid: Dict[str, Any]):
     if grid.get("timeseries_every") is None:
         return None
     _args.regular_file("out", path)
-    df = pd.read_csv(path, compression="gzip", keep_default_na=False)
+    df = pd.read_csv(path, compression="gzip", keep_default_na=False,
+                     float_precision="round_trip")
     n = df["robots"].astype(float)
     for c in ("partitioning",) + _TASKS:
         df[c] = df[c] / n
@@ -583,7 +586,10 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
     cells = []
     groups = df.groupby(by, sort=True) if by else [((), df)]
     for _, g in groups:
-        m = g.groupby(candidates, sort=True).agg(mean=(measure, "mean"), cost=("_cost", "mean"))
+        if "rep" in g.columns:
+            g = g.sort_values("rep", kind="stable")
+        m = g.groupby(candidates, sort=True).agg(mean=(measure, _sequential_mean),
+                                                 cost=("_cost", _sequential_mean))
         if len(m) >= 2:
             cells.append([(str(c), float(r["mean"]), float(r["cost"])) for c, r in m.iterrows()])
     if not cells:
@@ -600,6 +606,14 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
         row["links_held" if cost is None else cost] = c
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _sequential_mean(x) -> float:
+    """The mean with the values added one after the other in their order, as forage-lab's Borda
+    count adds them (by replicate), so that `forage.borda` gives `borda.csv`'s numbers bit for
+    bit (pandas' mean adds pairwise)."""
+    a = np.asarray(x, dtype=float)
+    return float(np.add.accumulate(a)[-1] / len(a))
 
 
 def _finite_column(df, col: str, key: str):
