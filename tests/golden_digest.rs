@@ -192,7 +192,9 @@ fn the_disc_solver_golden_digests_with_1_and_2_threads() {
         .chain(PINNED_DISCS)
         .map(|s| s.to_string())
         .collect();
-    rooms.scenario = Scenario::load("allocation-small", &sets).expect("built-in scenario");
+    rooms.scenario = Scenario::load("allocation-small", &sets)
+        .expect("built-in scenario")
+        .into();
     let configs = vec![cfg.clone(), rooms.clone(), cfg, rooms];
     let one = run_all(configs.clone(), 1).expect("one thread");
     let two = run_all(configs, 2).expect("two threads");

@@ -14,8 +14,9 @@ use crate::scenario::Scenario;
 /// What an episode is: scenario, team size, strategy, challenge, seed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EpisodeConfig {
-    /// The scenario (already loaded and validated).
-    pub scenario: Scenario,
+    /// The scenario (already loaded and validated), shared: the episodes of a sweep cell hold
+    /// one copy (`Arc::make_mut` to change one episode's).
+    pub scenario: Arc<Scenario>,
     /// Team size.
     pub robots: u32,
     /// Decision strategy (built in, or a user's through its factory).
@@ -43,11 +44,12 @@ pub struct EpisodeConfig {
 impl EpisodeConfig {
     /// A configuration with the scenario's defaults.
     pub fn new(
-        scenario: Scenario,
+        scenario: impl Into<Arc<Scenario>>,
         strategy: impl Into<StrategySpec>,
         challenge: &str,
         seed: u64,
     ) -> Self {
+        let scenario = scenario.into();
         let robots = scenario.robots;
         let topology = scenario.topology.clone();
         EpisodeConfig {

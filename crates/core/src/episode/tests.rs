@@ -310,7 +310,9 @@ fn a_give_up_teaches_only_as_measured() {
     use forage_decision::LearnGiveUps;
     for reading in [LearnGiveUps::AsMeasured, LearnGiveUps::Ignored] {
         let mut ep = lonely(StrategyKind::MAgu, "per-look");
-        ep.cfg.scenario.decision.learn_give_ups = reading;
+        std::sync::Arc::make_mut(&mut ep.cfg.scenario)
+            .decision
+            .learn_give_ups = reading;
         let alpha = ep.cfg.scenario.decision.alpha;
         let look = u64::from(ep.cfg.scenario.robot.look_interval);
         let (j, r) = run_drop(&mut ep, FROZEN, 3, 20_000);

@@ -338,7 +338,7 @@ impl SweepGrid for ComparePlan {
 
     fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
         crate::limits::check_reps(self.reps)?;
-        let sc = self.scenario_with(&self.read_curves()?)?;
+        let sc = std::sync::Arc::new(self.scenario_with(&self.read_curves()?)?);
         let mut pairs = Vec::new();
         for s in &self.strategies {
             let spec = self.strategy(s)?;

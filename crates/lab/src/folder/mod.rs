@@ -30,7 +30,8 @@ mod provenance;
 mod resume;
 mod verify;
 
-pub use merge::{join, read_gz_table, write_sorted, write_sorted_gz};
+pub use merge::{join, read_gz_table, sort_file, write_sorted, write_sorted_gz};
+use merge::{key_bytes, partial_keys};
 pub use provenance::{default_dir, provenance};
 pub use resume::Pending;
 pub use verify::{Problems, Sample, Verification};
@@ -514,15 +515,21 @@ impl<G: SweepGrid> Folder<G> {
                 .map_err(|e| LabError::io(p, format!("cannot open: {e}")))
         };
         let key_len = self.spec.key_len();
-        let waiting: BTreeSet<Vec<String>> = episodes.iter().map(|(k, _)| k.fields()).collect();
-        // The time-series rows each pending episode must bring (none for a grid without).
-        let series_rows: BTreeMap<Vec<String>, u64> = episodes
+        let waiting: BTreeSet<Vec<u8>> = episodes
             .iter()
-            .map(|(k, c)| {
-                let steps = c.steps.unwrap_or(c.scenario.steps);
-                (k.fields(), self.spec.series_rows(steps))
-            })
+            .map(|(k, _)| resume::sweep_key_bytes(k))
             .collect();
+        // The time-series rows each pending episode must bring (a grid that keeps them).
+        let series_rows: BTreeMap<Vec<u8>, u64> = match self.spec.series_columns() {
+            Some(_) => episodes
+                .iter()
+                .map(|(k, c)| {
+                    let steps = c.steps.unwrap_or(c.scenario.steps);
+                    (resume::sweep_key_bytes(k), self.spec.series_rows(steps))
+                })
+                .collect(),
+            None => BTreeMap::new(),
+        };
         let series_partial = self.dir.join(SERIES_PARTIAL);
         let series_file = match self.spec.series_columns() {
             Some(_) => Some(open(&series_partial)?),
@@ -548,15 +555,15 @@ impl<G: SweepGrid> Folder<G> {
             let Ok(mut g) = files.lock() else { return };
             let (ep, ti, waiting, dg, ts) = &mut *g;
             let key = k.fields();
-            let row_key: Vec<String> = row.episode.iter().skip(1).take(key_len).cloned().collect();
-            if row_key != key || !waiting.remove(&key) {
+            let bytes = key_bytes(key.iter().map(String::as_bytes));
+            if row.episode.get(1..=key_len) != Some(&key[..]) || !waiting.remove(&bytes) {
                 fail(format!(
                     "a row for {} that is not a pending episode of this sweep",
                     key.join(",")
                 ));
                 return;
             }
-            let want = series_rows.get(&key).copied().unwrap_or(0);
+            let want = series_rows.get(&bytes).copied().unwrap_or(0);
             if row.series.len() as u64 != want
                 || row
                     .series
@@ -626,51 +633,52 @@ impl<G: SweepGrid> Folder<G> {
             ));
         }
         let key_fields = self.spec.key_len();
-        let rows = Table::read(&self.dir.join(PARTIAL))?;
-        let have: BTreeSet<Vec<String>> = rows
-            .rows
-            .iter()
-            .map(|r| {
-                r.iter()
-                    .skip(1)
-                    .take(key_fields)
-                    .map(str::to_string)
-                    .collect()
-            })
-            .collect();
-        let cells = self.shard_episodes()?;
+        // Every cell has its row: the rows' keys (sorted, compact) against the cells'.
+        let have = partial_keys(&self.dir.join(PARTIAL), key_fields)?;
+        let cells = self.shard_keys()?;
         let missing = cells
             .iter()
-            .filter(|(k, _)| !have.contains(&k.fields()))
+            .filter(|k| have.binary_search(k).is_err())
             .count();
+        let n = cells.len();
+        drop((have, cells));
         if missing > 0 {
             return Err(LabError::folder(
                 &self.dir,
-                format!(
-                    "{missing} of its {} cells have no row yet; resume to run them",
-                    cells.len()
-                ),
+                format!("{missing} of its {n} cells have no row yet; resume to run them"),
             ));
         }
         if self.spec.series_columns().is_some() {
             // The time series sorted by key and step; before `episodes.csv`, so a finished
             // folder has it whole.
-            let series = Table::read(&self.dir.join(SERIES_PARTIAL))?;
-            write_sorted_gz(series, &self.dir.join(SERIES), key_fields + 1)?;
+            sort_file(
+                &self.dir.join(SERIES_PARTIAL),
+                &self.dir.join(SERIES),
+                key_fields + 1,
+                true,
+            )?;
         }
-        write_sorted(
-            Table::read(&self.dir.join(DIGESTS_PARTIAL))?,
-            &self.dir.join(DIGESTS),
-            key_fields,
-        )?;
-        write_sorted(
-            Table::read(&self.dir.join(TIMINGS_PARTIAL))?,
-            &self.dir.join(TIMINGS),
-            key_fields,
-        )?;
-        write_sorted(rows, &self.dir.join(EPISODES), key_fields)?;
+        for (from, to) in [
+            (DIGESTS_PARTIAL, DIGESTS),
+            (TIMINGS_PARTIAL, TIMINGS),
+            (PARTIAL, EPISODES),
+        ] {
+            sort_file(&self.dir.join(from), &self.dir.join(to), key_fields, false)?;
+        }
         self.remove_leftovers();
         Ok(())
+    }
+
+    /// The keys of this folder's cells (its shard's), each as [`partial_keys`] gives a row's,
+    /// sorted.
+    fn shard_keys(&self) -> Result<Vec<Vec<u8>>, LabError> {
+        let mut keys: Vec<Vec<u8>> = self
+            .shard_episodes()?
+            .iter()
+            .map(|(k, _)| key_bytes(k.fields().iter().map(String::as_bytes)))
+            .collect();
+        keys.sort_unstable();
+        Ok(keys)
     }
 
     /// Removes the partial files of a finished folder.

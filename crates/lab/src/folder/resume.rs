@@ -24,23 +24,23 @@ pub(super) fn check_row<G: SweepGrid>(
     r: &csv::StringRecord,
     fields: usize,
     expected: &Cells,
-    done: &BTreeSet<Vec<String>>,
-) -> Result<Vec<String>, &'static str> {
+    done: &BTreeSet<Vec<u8>>,
+) -> Result<Vec<u8>, &'static str> {
     if r.len() != fields {
         return Err("a field is missing or extra");
     }
     let key_len = grid.key_len();
-    let key: Vec<String> = r.iter().skip(1).take(key_len).map(str::to_string).collect();
+    let key = key_bytes(r.iter().skip(1).take(key_len).map(str::as_bytes));
     let Some((scenario, seed, steps)) = expected.get(&key) else {
         return Err("not a cell of this sweep and shard");
     };
     if done.contains(&key) {
         return Err("a second row for one cell");
     }
-    if r.get(0) != Some(scenario.as_str()) {
+    if r.get(0) != Some(&**scenario) {
         return Err("another scenario's row");
     }
-    if r.get(1 + key_len) != Some(seed.as_str()) {
+    if r.get(1 + key_len) != Some(seed.to_string().as_str()) {
         return Err("a seed other than the cell's paired seed");
     }
     let measures: Vec<&str> = r.iter().skip(2 + key_len).collect();
@@ -48,20 +48,28 @@ pub(super) fn check_row<G: SweepGrid>(
     Ok(key)
 }
 
-/// The cells a folder's rows must be: key -> (scenario, paired seed, steps).
-pub(super) type Cells = BTreeMap<Vec<String>, (String, String, u64)>;
+/// The cells a folder's rows must be: key ([`key_bytes`]) -> (scenario, paired seed, steps),
+/// compact (one scenario name shared by the cells).
+pub(super) type Cells = BTreeMap<Vec<u8>, (Arc<str>, u64, u64)>;
 
 pub(super) fn cells_of(episodes: &[(SweepKey, EpisodeConfig)]) -> Cells {
+    let mut name: Option<Arc<str>> = None;
     episodes
         .iter()
         .map(|(k, c)| {
             let steps = c.steps.unwrap_or(c.scenario.steps);
-            (
-                k.fields(),
-                (c.scenario.name.clone(), c.seed.to_string(), steps),
-            )
+            let scenario = match &name {
+                Some(n) if **n == *c.scenario.name => Arc::clone(n),
+                _ => Arc::clone(name.insert(Arc::from(c.scenario.name.as_str()))),
+            };
+            (sweep_key_bytes(k), (scenario, c.seed, steps))
         })
         .collect()
+}
+
+/// A sweep key as [`key_bytes`].
+pub(super) fn sweep_key_bytes(k: &SweepKey) -> Vec<u8> {
+    key_bytes(k.fields().iter().map(String::as_bytes))
 }
 
 pub(super) fn read_or_empty(p: &Path) -> Result<String, LabError> {
@@ -70,9 +78,10 @@ pub(super) fn read_or_empty(p: &Path) -> Result<String, LabError> {
         .map_err(|e| LabError::read(p, e))
 }
 
-/// The digests of a `digests(.partial).csv` text whose header is `header`: key -> digest
-/// (torn, foreign or repeated rows left out: a row without its digest is not trusted).
-pub(super) fn read_digests(text: &str, header: &[String]) -> BTreeMap<Vec<String>, String> {
+/// The digests of a `digests(.partial).csv` text whose header is `header`: key ([`key_bytes`])
+/// -> digest (torn, foreign or repeated rows left out: a row without its digest is not
+/// trusted).
+pub(super) fn read_digests(text: &str, header: &[String]) -> BTreeMap<Vec<u8>, String> {
     let clean = table::complete(text);
     let mut out = BTreeMap::new();
     if first_record(clean) != header {
@@ -84,11 +93,7 @@ pub(super) fn read_digests(text: &str, header: &[String]) -> BTreeMap<Vec<String
         .from_reader(clean.as_bytes());
     for r in rdr.records().flatten() {
         if r.len() == header.len() {
-            let key: Vec<String> = r
-                .iter()
-                .take(header.len() - 1)
-                .map(str::to_string)
-                .collect();
+            let key = key_bytes(r.iter().take(header.len() - 1).map(str::as_bytes));
             let d = r.get(header.len() - 1).unwrap_or_default().to_string();
             out.entry(key).or_insert(d);
         }
@@ -187,8 +192,8 @@ impl<G: SweepGrid> Folder<G> {
         }
         let mut good = Table::new(&header);
         let mut dropped = Vec::new();
-        let mut done: BTreeSet<Vec<String>> = BTreeSet::new();
-        let mut lines: BTreeMap<Vec<String>, u64> = BTreeMap::new();
+        let mut done: BTreeSet<Vec<u8>> = BTreeSet::new();
+        let mut lines: BTreeMap<Vec<u8>, u64> = BTreeMap::new();
         let mut rdr = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(true)
@@ -217,8 +222,8 @@ impl<G: SweepGrid> Folder<G> {
                 });
             match checked {
                 Ok((key, d)) => {
-                    let mut drow = key.clone();
-                    drow.push(d);
+                    let mut drow: Vec<&str> = record.iter().skip(1).take(key_len).collect();
+                    drow.push(&d);
                     dgood.rows.push(csv::StringRecord::from(drow));
                     lines.insert(key.clone(), line);
                     done.insert(key);
@@ -233,14 +238,14 @@ impl<G: SweepGrid> Folder<G> {
             let spartial = self.dir.join(SERIES_PARTIAL);
             let stext = read_or_empty(&spartial)?;
             let sclean = table::complete(&stext);
-            let mut by_key: BTreeMap<Vec<String>, Vec<csv::StringRecord>> = BTreeMap::new();
+            let mut by_key: BTreeMap<Vec<u8>, Vec<csv::StringRecord>> = BTreeMap::new();
             if first_record(sclean) == sheader {
                 let mut rdr = csv::ReaderBuilder::new()
                     .has_headers(true)
                     .flexible(true)
                     .from_reader(sclean.as_bytes());
                 for r in rdr.records().flatten() {
-                    let key: Vec<String> = r.iter().take(key_len).map(str::to_string).collect();
+                    let key = key_bytes(r.iter().take(key_len).map(str::as_bytes));
                     if r.len() == sheader.len() && done.contains(&key) {
                         by_key.entry(key).or_default().push(r);
                     }
@@ -256,12 +261,8 @@ impl<G: SweepGrid> Folder<G> {
                 }
             }
             if !incomplete.is_empty() {
-                let key_of = |r: &csv::StringRecord, skip: usize| -> Vec<String> {
-                    r.iter()
-                        .skip(skip)
-                        .take(key_len)
-                        .map(str::to_string)
-                        .collect()
+                let key_of = |r: &csv::StringRecord, skip: usize| -> Vec<u8> {
+                    key_bytes(r.iter().skip(skip).take(key_len).map(str::as_bytes))
                 };
                 good.rows.retain(|r| !incomplete.contains(&key_of(r, 1)));
                 dgood.rows.retain(|r| !incomplete.contains(&key_of(r, 0)));
@@ -290,7 +291,7 @@ impl<G: SweepGrid> Folder<G> {
                 .flexible(true)
                 .from_reader(tclean.as_bytes());
             for r in rdr.records().flatten() {
-                let key: Vec<String> = r.iter().take(key_len).map(str::to_string).collect();
+                let key = key_bytes(r.iter().take(key_len).map(str::as_bytes));
                 if r.len() == theader.len() && done.contains(&key) && seen.insert(key) {
                     tgood.rows.push(r);
                 }
@@ -299,7 +300,7 @@ impl<G: SweepGrid> Folder<G> {
         write_atomic(&dpartial, &dgood.to_csv(&dpartial)?)?;
         write_atomic(&partial, &good.to_csv(&partial)?)?;
         write_atomic(&tpartial, &tgood.to_csv(&tpartial)?)?;
-        episodes.retain(|(k, _)| !done.contains(&k.fields()));
+        episodes.retain(|(k, _)| !done.contains(&sweep_key_bytes(k)));
         Ok(Pending {
             episodes,
             done: done.len(),

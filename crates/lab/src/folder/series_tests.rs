@@ -211,3 +211,45 @@ fn a_series_beyond_the_cap_is_refused_naming_the_key() {
     assert_eq!(read(d.join(PARTIAL)).lines().count(), 1, "no row written");
     std::fs::remove_dir_all(d).ok();
 }
+
+/// `sort_file` writes the bytes `write_sorted` (and `write_sorted_gz`) writes of the same
+/// rows: numbers ordered as numbers, text as text, quoted fields whole, duplicates of one key
+/// kept once (the first), a torn last row dropped; a short row is refused naming its line.
+#[test]
+fn sorting_a_file_gives_the_bytes_of_sorting_its_table() {
+    let d = tmp("sort");
+    std::fs::create_dir_all(&d).expect("dir");
+    let text = "scenario,challenge,robots,rep,x\n\
+                s,b,10,2,1\ns,b,9,2,2\n\"s,1\",a,10,1,3\ns,b,10,2,4\ns,\"a,b\",9,0,5\n\
+                s,b,007,1,6\ns,b,10,10,7\ns,b,10,";
+    let from = d.join("in.csv");
+    std::fs::write(&from, text).expect("write");
+    for (gz, name) in [(false, "a.csv"), (true, "a.csv.gz")] {
+        sort_file(&from, &d.join(name), 3, gz).expect("sort");
+    }
+    let table = Table::parse("in.csv", text).expect("table");
+    write_sorted(table.clone(), &d.join("b.csv"), 3).expect("sorted");
+    write_sorted_gz(table, &d.join("b.csv.gz"), 3).expect("sorted gz");
+    assert_eq!(bytes(d.join("a.csv")), bytes(d.join("b.csv")));
+    assert_eq!(bytes(d.join("a.csv.gz")), bytes(d.join("b.csv.gz")));
+    let lines: Vec<String> = read(d.join("a.csv")).lines().map(String::from).collect();
+    assert_eq!(
+        lines[1..],
+        [
+            "\"s,1\",a,10,1,3",
+            "s,\"a,b\",9,0,5",
+            "s,b,007,1,6",
+            "s,b,9,2,2",
+            "s,b,10,2,1",
+            "s,b,10,10,7"
+        ]
+    );
+    std::fs::write(&from, "k,v\n1,2\n3\n4,5\n").expect("write");
+    let e = sort_file(&from, &d.join("c.csv"), 1, false).expect_err("short row");
+    assert!(
+        e.to_string().contains("line 3: 1 fields, the header has 2"),
+        "{e}"
+    );
+    assert!(!d.join("c.csv").exists());
+    std::fs::remove_dir_all(d).ok();
+}

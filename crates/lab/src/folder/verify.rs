@@ -112,7 +112,7 @@ impl<G: SweepGrid> Folder<G> {
                 }
             }
             if let Some(recorded) = &recorded {
-                match recorded.get(&key) {
+                match recorded.get(&key_bytes(key.iter().map(String::as_bytes))) {
                     Some(d) if *d == row_digest(r.iter()) => {}
                     Some(_) => problems.push((line, shown, "differs from its digest")),
                     None => problems.push((line, shown, "has no digest in digests.csv")),
@@ -122,7 +122,7 @@ impl<G: SweepGrid> Folder<G> {
         if let Some(missing) = expected.keys().find(|k| !done.contains(*k)) {
             problems.push((
                 table.rows.len() as u64 + 2,
-                missing.join(","),
+                String::from_utf8_lossy(missing).replace('\u{1f}', ","),
                 "a cell of the grid without its row",
             ));
         }

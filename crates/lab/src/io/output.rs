@@ -6,7 +6,7 @@
 //! refused before anything is written. The temporary file and its folder are synced before and after the
 //! rename; a failed sync is an error.
 
-use std::io::Write as _;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::error::LabError;
@@ -178,12 +178,22 @@ pub fn create_temporary(tmp: &Path, target: &Path) -> std::io::Result<std::fs::F
 /// Writes `bytes` to `path` atomically (see the module docs). On failure nothing at `path`
 /// has changed, the temporary file is removed and the error names the file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), LabError> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// [`write_atomic`] of what `write` writes (through a buffer), so that a large file need not
+/// be held in memory whole.
+pub fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), LabError> {
     let target = output_target(path)?;
     let tmp = temporary_sibling(&target);
-    let file = create_temporary(&tmp, &target).and_then(|mut f| {
-        f.write_all(bytes)?;
-        f.flush()?;
-        Ok(f)
+    let file = create_temporary(&tmp, &target).and_then(|f| {
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, f);
+        write(&mut w)?;
+        w.flush()?;
+        w.into_inner().map_err(std::io::IntoInnerError::into_error)
     });
     match file {
         Ok(f) => commit(f, &tmp, &target, path),

@@ -482,7 +482,7 @@ impl<W: std::io::Write + std::io::Seek> McapWriter<W> {
                 metadata: summary,
             })
             .map_err(mcap_error)?;
-        let scenario_text = toml::to_string(&cfg.scenario).map_err(mcap_error)?;
+        let scenario_text = toml::to_string(&*cfg.scenario).map_err(mcap_error)?;
         self.w
             .attach(&mcap::Attachment {
                 log_time: 0,

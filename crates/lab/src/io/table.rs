@@ -103,7 +103,7 @@ where
 }
 
 /// A `csv` error in forage's words: a wrong field count names the line and both counts.
-fn message(e: &csv::Error) -> String {
+pub(crate) fn message(e: &csv::Error) -> String {
     match e.kind() {
         csv::ErrorKind::UnequalLengths {
             pos,

@@ -10,7 +10,6 @@ use std::collections::BTreeMap;
 
 use crate::error::LabError;
 use crate::folder::grid::SweepKey;
-use crate::io::table::Table;
 use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
 use forage_core::{Origin, Refusal};
 
@@ -146,32 +145,49 @@ type CellKey = (String, u32, Vec<String>, String);
 /// Per topology: delivered and links held by replicate.
 type CellData = BTreeMap<String, BTreeMap<u64, (f64, f64)>>;
 
-fn entries(cands: &CellData, sample: Option<&[usize]>, reps: &[u64]) -> Vec<Entry> {
+/// Each candidate's mean delivered and mean links held over its replicates.
+fn entries(cands: &CellData) -> Vec<Entry> {
     cands
         .iter()
         .map(|(t, by_rep)| {
             let (mut sum, mut cost, mut n) = (0.0, 0.0, 0usize);
-            match sample {
-                None => {
-                    for (d, c) in by_rep.values() {
-                        sum += d;
-                        cost += c;
-                        n += 1;
-                    }
-                }
-                Some(idx) => {
-                    for &i in idx {
-                        if let Some((d, c)) = reps.get(i).and_then(|r| by_rep.get(r)) {
-                            sum += d;
-                            cost += c;
-                            n += 1;
-                        }
-                    }
-                }
+            for (d, c) in by_rep.values() {
+                sum += d;
+                cost += c;
+                n += 1;
             }
             let n = n.max(1) as f64;
             Entry {
                 candidate: t.clone(),
+                mean: sum / n,
+                cost: cost / n,
+            }
+        })
+        .collect()
+}
+
+/// A candidate of a cell and its (delivered, links held) by replicate index (NaN: none).
+type DenseCandidate<'a> = (&'a String, Vec<(f64, f64)>);
+
+/// [`entries`] of one bootstrap resample `idx` (replicate indices) from a cell's dense
+/// values: the same sums, in the same order, as the lookups by replicate.
+fn resampled_entries(cands: &[DenseCandidate<'_>], idx: &[usize]) -> Vec<Entry> {
+    cands
+        .iter()
+        .map(|(t, values)| {
+            let (mut sum, mut cost, mut n) = (0.0, 0.0, 0usize);
+            for &i in idx {
+                if let Some(&(d, c)) = values.get(i)
+                    && !d.is_nan()
+                {
+                    sum += d;
+                    cost += c;
+                    n += 1;
+                }
+            }
+            let n = n.max(1) as f64;
+            Entry {
+                candidate: (*t).clone(),
                 mean: sum / n,
                 cost: cost / n,
             }
@@ -218,7 +234,7 @@ pub fn borda_report(
     cells.retain(|_, c| c.len() >= 2);
     let mut out_cells = Vec::new();
     for ((strategy, robots, grid, challenge), cands) in &cells {
-        let e = entries(cands, None, &all_reps);
+        let e = entries(cands);
         let ranked: Vec<(String, f64, f64, usize)> = rank_cell(&e, order)
             .iter()
             .map(|&i| {
@@ -251,13 +267,39 @@ pub fn borda_report(
             welch,
         });
     }
+    // Each cell's candidates with their (delivered, links held) by replicate index, dense, for
+    // the resamples (NaN where a candidate lacks that replicate; delivered is always finite):
+    // the same sums in the same order as the lookups by replicate, without them.
+    let dense: Vec<(&CellKey, Vec<DenseCandidate<'_>>)> = cells
+        .iter()
+        .map(|(k, c)| {
+            let by_index = c
+                .iter()
+                .map(|(t, by_rep)| {
+                    let v = all_reps
+                        .iter()
+                        .map(|r| by_rep.get(r).copied().unwrap_or((f64::NAN, 0.0)))
+                        .collect();
+                    (t, v)
+                })
+                .collect();
+            (k, by_index)
+        })
+        .collect();
     let standings =
         |filter: &dyn Fn(&CellKey) -> bool, sample: Option<&[usize]>| -> Vec<Standing> {
-            let cs: Vec<Vec<Entry>> = cells
-                .iter()
-                .filter(|(k, _)| filter(k))
-                .map(|(_, c)| entries(c, sample, &all_reps))
-                .collect();
+            let cs: Vec<Vec<Entry>> = match sample {
+                None => cells
+                    .iter()
+                    .filter(|(k, _)| filter(k))
+                    .map(|(_, c)| entries(c))
+                    .collect(),
+                Some(idx) => dense
+                    .iter()
+                    .filter(|(k, _)| filter(k))
+                    .map(|(_, c)| resampled_entries(c, idx))
+                    .collect(),
+            };
             let pts = match points {
                 Some(p) => p.to_vec(),
                 None => default_points(cs.first().map(|c| c.len()).unwrap_or(0)),
@@ -316,12 +358,29 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
         path: path.to_string(),
         message: m,
     };
-    let table = Table::parse(path, text)?;
-    if table.header.is_empty() {
+    // The rows are read one at a time (not held as a table): a first pass checks every row's
+    // field count, as a table's parser would, so that error comes first wherever it is.
+    let text = crate::io::table::complete(text);
+    let reader = |flexible: bool| {
+        csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(flexible)
+            .from_reader(text.as_bytes())
+    };
+    let parse_error = |e: csv::Error| LabError::Content {
+        path: path.to_string(),
+        message: crate::io::table::message(&e),
+    };
+    let mut check = reader(false);
+    let mut bytes = csv::ByteRecord::new();
+    while check.read_byte_record(&mut bytes).map_err(parse_error)? {}
+    let mut rdr = reader(false);
+    let header = rdr.headers().map_err(parse_error)?.clone();
+    if header.is_empty() {
         return Err(err("empty file: expected the episodes.csv header".into()));
     }
     let find = |name: &str| {
-        table.column(name).ok_or_else(|| {
+        header.iter().position(|c| c == name).ok_or_else(|| {
             err(format!("not a forage episodes.csv: no `{name}` column (expected the header of `forage-cli sweep`)"))
         })
     };
@@ -340,8 +399,11 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
         ));
     }
     let mut out = Vec::new();
-    let mut seen = std::collections::BTreeSet::new();
-    for f in &table.rows {
+    let mut lines: Vec<u64> = Vec::new();
+    let mut failed: Option<LabError> = None;
+    let mut f = csv::StringRecord::new();
+    while rdr.read_record(&mut f).map_err(parse_error)? {
+        let f = &f;
         let line = f.position().map_or(0, csv::Position::line);
         let refuse = |i: usize, message: String, allowed: &str| {
             LabError::from(Refusal::new(
@@ -349,7 +411,7 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
                     path: path.to_string(),
                     line,
                 },
-                &table.header[i],
+                &header[i],
                 message,
                 vec![allowed.into()],
             ))
@@ -376,29 +438,61 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
                 &format!("a whole number in [0, {most}]"),
             )),
         };
-        let robots = whole(ir, u64::from(forage_core::limits::MAX_ROBOTS))? as u32;
-        let rep = whole(irep, crate::limits::MAX_REPS)?;
-        let row = RankRow {
-            key: SweepKey {
-                challenge: f[ic].to_string(),
-                robots,
-                grid: f.iter().take(is).skip(ir + 1).map(str::to_string).collect(),
-                strategy: f[is].to_string(),
-                topology: f[it].to_string(),
-                rep,
-            },
-            delivered: num(id)?,
-            mean_degree: num(im)?,
+        let row = || -> Result<RankRow, LabError> {
+            let robots = whole(ir, u64::from(forage_core::limits::MAX_ROBOTS))? as u32;
+            let rep = whole(irep, crate::limits::MAX_REPS)?;
+            Ok(RankRow {
+                key: SweepKey {
+                    challenge: f[ic].to_string(),
+                    robots,
+                    grid: f.iter().take(is).skip(ir + 1).map(str::to_string).collect(),
+                    strategy: f[is].to_string(),
+                    topology: f[it].to_string(),
+                    rep,
+                },
+                delivered: num(id)?,
+                mean_degree: num(im)?,
+            })
         };
-        if !seen.insert(row.key.clone()) {
-            return Err(refuse(
-                is,
-                "a second row of one cell (challenge, robots, grid, strategy, topology, rep)"
-                    .into(),
-                "one row per cell",
-            ));
+        match row() {
+            Ok(r) => {
+                out.push(r);
+                lines.push(line);
+            }
+            Err(e) => {
+                failed = Some(e);
+                break;
+            }
         }
-        out.push(row);
+    }
+    // One row per cell, checked without a set of keys: the rows sorted by key (then file
+    // order), the first row in file order with an earlier twin is refused, before any error
+    // of a later row.
+    let mut order: Vec<u32> = (0..out.len() as u32).collect();
+    order.sort_by(|&a, &b| {
+        out[a as usize]
+            .key
+            .cmp(&out[b as usize].key)
+            .then(a.cmp(&b))
+    });
+    let twin = order
+        .windows(2)
+        .filter(|w| out[w[0] as usize].key == out[w[1] as usize].key)
+        .map(|w| w[1] as usize)
+        .min();
+    if let Some(i) = twin {
+        return Err(LabError::from(Refusal::new(
+            Origin::CsvRow {
+                path: path.to_string(),
+                line: lines[i],
+            },
+            &header[is],
+            "a second row of one cell (challenge, robots, grid, strategy, topology, rep)",
+            vec!["one row per cell".into()],
+        )));
+    }
+    if let Some(e) = failed {
+        return Err(e);
     }
     if out.is_empty() {
         return Err(err("holds no rows (only a header): nothing to rank".into()));

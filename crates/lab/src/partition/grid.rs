@@ -229,7 +229,7 @@ impl GridSpec {
             .collect::<Result<Vec<_>, _>>()?;
         let mut out: Vec<(SweepKey, EpisodeConfig)> = Vec::new();
         for combo in self.combos() {
-            let sc = self.scenario_for(&combo)?;
+            let sc = std::sync::Arc::new(self.scenario_for(&combo)?);
             let steps = self.steps.unwrap_or(sc.steps);
             let mut cells: Vec<(String, Vec<(StrategySpec, TopologySpec)>)> = Vec::new();
             for ch in &self.challenges {

@@ -79,7 +79,9 @@ fn the_curve_estimator_reads_the_reference_curves() {
         .expect("no reference curves");
     assert!(err.to_string().contains("allocation.reference"), "{err}");
     let mut nan = cfg.clone();
-    nan.scenario.allocation.reference[1][4] = f64::NAN;
+    std::sync::Arc::make_mut(&mut nan.scenario)
+        .allocation
+        .reference[1][4] = f64::NAN;
     let err = forage_core::Episode::new(nan)
         .err()
         .expect("a non-finite reference value");

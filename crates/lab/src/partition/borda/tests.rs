@@ -63,3 +63,74 @@ fn five_candidates_score_4_3_2_0_0_and_equal_means_go_to_the_cheaper() {
     assert_eq!(pts[..3], [("ring", 4.0), ("gama", 3.0), ("full", 2.0)]);
     assert_eq!(pts[3].1 + pts[4].1, 0.0);
 }
+
+fn row(topology: &str, rep: u64, delivered: f64) -> RankRow {
+    RankRow {
+        key: SweepKey {
+            challenge: "constant-long".into(),
+            robots: 4,
+            grid: Vec::new(),
+            strategy: "m-agu".into(),
+            topology: topology.into(),
+            rep,
+        },
+        delivered,
+        mean_degree: 0.0,
+    }
+}
+
+/// The winner's bootstrap share, a candidate missing a replicate included: `none` delivers
+/// 10, 0, 0 over replicates 0-2, `ring` 3, 3, 3, `full` only 5, 5 (replicates 1, 2). In a
+/// resample drawing replicate 0 c times, none's mean is 10c/3, full's 5 (0 when it draws
+/// neither 1 nor 2), ring's 3: none wins exactly when c >= 2, so the share is that of the same
+/// resamples counted directly.
+#[test]
+fn the_bootstrap_share_counts_the_resamples_the_winner_wins() {
+    let mut rows = vec![
+        row("none", 0, 10.0),
+        row("none", 1, 0.0),
+        row("none", 2, 0.0),
+    ];
+    rows.extend((0..3).map(|r| row("ring", r, 3.0)));
+    rows.extend([row("full", 1, 5.0), row("full", 2, 5.0)]);
+    let order = ["none", "ring", "full"].map(String::from);
+    let report = borda_report(&rows, 500, 7, None, &order);
+    let (table, share) = &report.overall;
+    assert_eq!(
+        table[0].candidate, "full",
+        "full's mean 5 beats none's 3.33"
+    );
+    // The winner is full: it wins the resamples with c < 2.
+    let want =
+        crate::stats::bootstrap_share(3, 500, 7, |idx| idx.iter().filter(|&&i| i == 0).count() < 2);
+    assert!((0.6..0.85).contains(&want), "{want}: about 20/27");
+    assert_eq!(*share, want);
+}
+
+/// A malformed row is refused where a table's parser and the row checks would refuse it, in
+/// the same order: a field count anywhere first, then the first row in file order that is
+/// bad or repeats an earlier cell.
+#[test]
+fn rank_rows_refuse_the_first_bad_row_in_file_order() {
+    let header = "challenge,robots,strategy,topology,rep,delivered,mean_degree";
+    let ok = |t: &str, rep: u64| format!("c,4,m-agu,{t},{rep},5,1");
+    let file = |rows: &[String]| format!("{header}\n{}\n", rows.join("\n"));
+    let refused = |rows: &[String]| read_rank_rows("e.csv", &file(rows)).expect_err("refused");
+    let twin_then_nan = [ok("none", 0), ok("none", 0), "c,4,m-agu,ring,0,x,1".into()];
+    let e = refused(&twin_then_nan).to_string();
+    assert!(
+        e.contains("e.csv:3") && e.contains("a second row of one cell"),
+        "{e}"
+    );
+    let nan_then_twin = [ok("none", 0), "c,4,m-agu,ring,0,x,1".into(), ok("none", 0)];
+    let e = refused(&nan_then_twin).to_string();
+    assert!(e.contains("e.csv:3") && e.contains("not a number"), "{e}");
+    let short_last = [ok("none", 0), ok("none", 0), "c,4".into()];
+    let e = refused(&short_last).to_string();
+    assert!(e.contains("line 4: 2 fields, the header has 7"), "{e}");
+    let rows = read_rank_rows("e.csv", &file(&[ok("none", 0), ok("ring", 0)])).expect("two rows");
+    assert_eq!(rows.len(), 2);
+    // A torn last row (no line break) is dropped, not refused.
+    let torn = format!("{header}\n{}\nc,4,m-a", ok("none", 0));
+    assert_eq!(read_rank_rows("e.csv", &torn).expect("torn").len(), 1);
+}
