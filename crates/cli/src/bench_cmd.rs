@@ -1,6 +1,7 @@
 //! `forage-cli bench`: robot-steps per second per core under each contact structure, for the
 //! sweep's team sizes (`partition-sweep`) and for large teams at constant density
-//! (`partition-scale`), the parallel efficiency, and the two models' small scenarios.
+//! (`partition-scale`), the parallel efficiency, `partition-small`, and each allocation scenario
+//! and strategy beside the 20-robot `partition-sweep` reference.
 //! (Criterion benches in `benches/` time the pieces.)
 
 use std::fmt::Write as _;
@@ -27,7 +28,7 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 300)]
     scale_steps: u64,
     /// `partition-scale` team sizes.
-    #[arg(long, value_delimiter = ',', default_value = "100,1000,10000")]
+    #[arg(long, value_delimiter = ',', default_value = "100,1000,10000,100000")]
     scale_robots: Vec<u32>,
 }
 
@@ -206,29 +207,114 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         out,
         "20-robot partition-sweep episode (discs): {twenty:.0} robot-steps/s per core"
     );
-    // The two models' small scenarios, one core each, with their own defaults.
-    for (name, strategy) in [
-        ("partition-small", None),
-        ("allocation-small", Some("move")),
-    ] {
+    // The two models' scenarios, one core each, with their own defaults.
+    let (rate, _) = time(
+        scenario_set("partition-small", None, a.steps, a.episodes)?,
+        1,
+    )?;
+    let sc = Scenario::load("partition-small", &[])?;
+    let _ = writeln!(
+        out,
+        "partition-small ({} robots, {}, {} steps): {rate:.0} robot-steps/s per core",
+        sc.robots,
+        sc.strategy.parse::<forage_core::StrategySpec>()?.name(),
+        a.steps.min(sc.steps),
+    );
+    allocation_table(&mut out, &a)?;
+    crate::output::emit(&out)?;
+    Ok(())
+}
+
+/// The allocation scenarios and the strategies `bench` times on each.
+const ALLOCATION: [&str; 2] = ["allocation-small", "allocation-large"];
+/// The task-allocation strategies `bench` times.
+const ALLOCATION_STRATEGIES: [&str; 3] = ["move", "d", "ss"];
+/// Interleaved rounds of the allocation table (each figure the median of its rounds).
+const ROUNDS: usize = 5;
+
+/// `episodes` episodes (seeds 1..N) of the built-in `name` with its own defaults, `strategy`
+/// (default: the scenario's), at most `steps` steps, built as `run` builds one (an allocation
+/// strategy that reads the reference curves gets the built-in ones).
+fn scenario_set(
+    name: &str,
+    strategy: Option<&str>,
+    steps: u64,
+    episodes: u64,
+) -> anyhow::Result<Vec<EpisodeConfig>> {
+    let sc = Scenario::load(name, &[])?;
+    (1..=episodes)
+        .map(|seed| {
+            let options = forage_lab::run_options::RunOptions {
+                scenario: name.to_string(),
+                strategy: strategy.map(str::to_string),
+                seed,
+                steps: Some(steps.min(sc.steps)),
+                ..Default::default()
+            };
+            options.build().map_err(|e| anyhow::anyhow!("{name}: {e}"))
+        })
+        .collect()
+}
+
+/// The median of `xs` (not empty).
+fn median(xs: &mut [f64]) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        0.5 * (xs[n / 2 - 1] + xs[n / 2])
+    }
+}
+
+/// Writes the allocation table: robot-steps/s per core of each allocation scenario and
+/// strategy beside the 20-robot partition-sweep reference, timed in `ROUNDS` interleaved
+/// rounds (reference, then every figure) so a busy machine slows them alike; each figure is
+/// the median of its rounds, each ratio the median of its rounds' ratios to the reference.
+fn allocation_table(out: &mut String, a: &BenchArgs) -> anyhow::Result<()> {
+    let sets = CONTACTS[0].1;
+    let mut figures: Vec<(String, u32, String, u64)> = Vec::new();
+    for name in ALLOCATION {
         let sc = Scenario::load(name, &[])?;
-        let spec: forage_core::StrategySpec = strategy.unwrap_or(sc.strategy.as_str()).parse()?;
-        let steps = a.steps.min(sc.steps);
-        let configs: Vec<EpisodeConfig> = (1..=a.episodes)
-            .map(|seed| {
-                let mut c = EpisodeConfig::new(sc.clone(), spec.clone(), &sc.challenge, seed);
-                c.steps = Some(steps);
-                c
-            })
-            .collect();
-        let (rate, _) = time(configs, 1)?;
+        for strategy in ALLOCATION_STRATEGIES {
+            figures.push((
+                name.to_string(),
+                sc.robots,
+                strategy.to_string(),
+                a.steps.min(sc.steps),
+            ));
+        }
+    }
+    let mut reference = Vec::with_capacity(ROUNDS);
+    let mut rates = vec![Vec::with_capacity(ROUNDS); figures.len()];
+    let mut ratios = vec![Vec::with_capacity(ROUNDS); figures.len()];
+    for _ in 0..ROUNDS {
+        let (r0, _) = time(set("partition-sweep", sets, 20, a.steps, a.episodes)?, 1)?;
+        reference.push(r0);
+        for (i, (name, _, strategy, _)) in figures.iter().enumerate() {
+            let (rate, _) = time(scenario_set(name, Some(strategy), a.steps, a.episodes)?, 1)?;
+            rates[i].push(rate);
+            ratios[i].push(rate / r0.max(1e-9));
+        }
+    }
+    let _ = writeln!(
+        out,
+        "allocation against partition-sweep (20 robots, discs, m-agu, gama, reoccurring), \
+         {} episodes per figure, median of {ROUNDS} interleaved rounds:\n\
+         | scenario | robots | strategy | steps | robot-steps/s per core | vs partition-sweep |\n\
+         |---|---:|---|---:|---:|---:|\n\
+         | partition-sweep | 20 | m-agu | {} | {:.0} | 1.00 |",
+        a.episodes,
+        a.steps,
+        median(&mut reference),
+    );
+    for (i, (name, robots, strategy, steps)) in figures.iter().enumerate() {
         let _ = writeln!(
             out,
-            "{name} ({} robots, {}, {steps} steps): {rate:.0} robot-steps/s per core",
-            sc.robots,
-            spec.name(),
+            "| {name} | {robots} | {strategy} | {steps} | {:.0} | {:.2} |",
+            median(&mut rates[i]),
+            median(&mut ratios[i]),
         );
     }
-    crate::output::emit(&out)?;
     Ok(())
 }

@@ -431,10 +431,25 @@ fn bench_prints_speed_per_core_and_parallel_efficiency() {
         "{text}"
     );
     assert!(
-        text.contains("partition-small (8 robots")
-            && text.contains("allocation-small (16 robots, move"),
-        "both models' small scenarios: {text}"
+        text.contains("partition-small (8 robots"),
+        "the partition model's small scenario: {text}"
     );
+    // Each allocation scenario and strategy beside the 20-robot partition-sweep reference.
+    assert!(
+        text.contains("| partition-sweep | 20 | m-agu | 500 |"),
+        "{text}"
+    );
+    for scenario in ["allocation-small | 16", "allocation-large | 32"] {
+        for strategy in ["move", "d", "ss"] {
+            let row = format!("| {scenario} | {strategy} | 500 |");
+            let line = text
+                .lines()
+                .find(|l| l.starts_with(&row))
+                .unwrap_or_else(|| panic!("no row {row}: {text}"));
+            let ratio: f64 = line.split('|').nth(6).unwrap().trim().parse().unwrap();
+            assert!(ratio > 0.0, "{line}");
+        }
+    }
 }
 
 #[test]
