@@ -5,8 +5,11 @@
 use crate::Vec2;
 use crate::shapes::Wall;
 
-/// Most cells a grid may have; a larger arena gets larger cells.
-const MAX_CELLS: usize = 1 << 22;
+/// Most cells a grid may have; a larger arena gets larger cells. A grid's arrays by cell (a
+/// robot grid's list heads, a wall grid's list starts) are read at random once per robot and
+/// step, so they are kept to a few MB: past that, the cache misses of finer cells over a large
+/// arena (100,000 robots) cost more than the candidates they spare.
+const MAX_CELLS: usize = 1 << 20;
 
 /// The cell layout shared by the two grids.
 #[derive(Clone, Debug, PartialEq)]
