@@ -113,6 +113,8 @@ pub(crate) struct Scratch {
     pub walls: Vec<(u32, u32)>,
     /// The robots with a pair or a wall, ascending.
     pub bound: Vec<u32>,
+    /// Whether each robot has a pair or a wall (by robot index).
+    pub marked: Vec<bool>,
     /// Robot pairs touching at the end of the last step, sorted.
     pub touching: Vec<(u32, u32)>,
     /// The same, being rebuilt.

@@ -36,6 +36,8 @@ impl World {
         s.pairs.clear();
         s.walls.clear();
         s.bound.clear();
+        s.marked.clear();
+        s.marked.resize(self.robots.len(), false);
         for (i, e) in self.robots.iter().enumerate() {
             if e.parked {
                 continue;
@@ -54,6 +56,7 @@ impl World {
                 let span = Vec2::splat(pair_reach);
                 let robots = &self.robots;
                 let pairs = &mut s.pairs;
+                let first = pairs.len();
                 // Each pair once: from its lower robot.
                 self.grid.for_each_near(p - span, p + span, |j| {
                     if j > i && robots[j as usize].pos.distance_squared(p) < pair_reach * pair_reach
@@ -61,23 +64,22 @@ impl World {
                         pairs.push((i, j));
                     }
                 });
+                // Pairs come by lower robot, ascending: sorting each robot's run sorts them all.
+                pairs[first..].sort_unstable();
+                for &(_, j) in &pairs[first..] {
+                    s.marked[j as usize] = true;
+                }
+                bound |= pairs.len() > first;
             }
             if bound {
-                s.bound.push(i);
+                s.marked[i as usize] = true;
             }
         }
-        s.pairs.sort_unstable();
-        if !s.pairs.is_empty() {
-            // A robot in a pair is bound too (its partner found it).
-            s.bound.extend(s.pairs.iter().flat_map(|&(a, b)| [a, b]));
-            s.bound.sort_unstable();
-            s.bound.dedup();
-        }
-        // Free robots: one move, no solver work.
-        let mut next_bound = s.bound.iter().copied().peekable();
+        // A robot in a pair is bound too (its partner found it). Free robots: one move, no
+        // solver work; the bound ones are listed in ascending order.
         for (i, e) in self.robots.iter_mut().enumerate() {
-            if next_bound.peek() == Some(&(i as u32)) {
-                next_bound.next();
+            if s.marked[i] {
+                s.bound.push(i as u32);
             } else if !e.parked {
                 e.pos += e.velocity;
             }
