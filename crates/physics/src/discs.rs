@@ -47,7 +47,10 @@ impl World {
             let mut bound = false;
             let candidates = &mut s.walls;
             self.walls.for_each_within(p, wall_reach, |k, w| {
-                if (w.door.is_none() || !e.crossing) && w.signed_distance(p).0 < wall_reach {
+                if (w.door.is_none() || !e.crossing)
+                    && !w.surely_beyond(p, wall_reach)
+                    && w.signed_distance(p).0 < wall_reach
+                {
                     candidates.push((i, k));
                     bound = true;
                 }

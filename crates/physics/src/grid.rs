@@ -18,6 +18,9 @@ pub(crate) struct Frame {
     origin: Vec2,
     /// Side of a cell (m).
     cell: f32,
+    /// Its inverse: a point's cell by one multiplication (monotone, as the division was, so
+    /// every look-up stays a superset of what it looks for).
+    inv_cell: f32,
     /// Cells along x and y.
     nx: usize,
     ny: usize,
@@ -46,6 +49,7 @@ impl Frame {
         Frame {
             origin: min,
             cell,
+            inv_cell: 1.0 / cell,
             nx,
             ny,
         }
@@ -63,7 +67,7 @@ impl Frame {
 
     /// The cell coordinates of `p`, clamped to the grid.
     fn coords(&self, p: Vec2) -> (usize, usize) {
-        let c = (p - self.origin) / self.cell;
+        let c = (p - self.origin) * self.inv_cell;
         let clamp = |v: f32, n: usize| {
             if v.is_nan() || v < 0.0 {
                 0

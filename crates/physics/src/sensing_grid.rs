@@ -61,6 +61,9 @@ impl World {
         // The nearest wall: distance from the centre to its surface, and its direction.
         let mut wall: Option<(f32, Vec2)> = None;
         self.walls.for_each_within(c, reach, |_, w| {
+            if w.surely_beyond(c, reach) {
+                return;
+            }
             let (dist, dir) = w.signed_distance(c);
             if dist <= reach && wall.is_none_or(|(bd, _)| dist < bd) {
                 wall = Some((dist, if dist > 0.0 { dir } else { -dir }));

@@ -4,6 +4,10 @@
 use crate::Vec2;
 use crate::arena::WallRect;
 
+/// The factor on a squared distance bound in [`Wall::surely_beyond`]: 1 + 1e-4, above the
+/// relative error of a squared distance and a square root in `f32` (a few 1e-7).
+const SURELY: f32 = 1.0 + 1e-4;
+
 /// A wall or door box by its corners, as the solver and the grid queries use it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Wall {
@@ -52,9 +56,22 @@ impl Wall {
         (-best.0, best.1)
     }
 
+    /// Whether `p` is certainly farther than `d` from the box: a test without a square root,
+    /// false for every point whose [`Wall::signed_distance`] is at most `d` (the squared
+    /// distance is compared with `d²` grown by [`SURELY`], far more than the rounding of
+    /// either), so a caller that skips such a wall gets what the exact test gives.
+    #[inline]
+    pub(crate) fn surely_beyond(&self, p: Vec2, d: f32) -> bool {
+        let q = p.clamp(self.min, self.max);
+        (q - p).length_squared() > d * d * SURELY
+    }
+
     /// Moves a disc of radius `r` centred at `p` out of the box (along the shortest way);
     /// returns `p` unchanged if they do not overlap.
     pub(crate) fn push_out(&self, p: Vec2, r: f32) -> Vec2 {
+        if self.surely_beyond(p, r) {
+            return p;
+        }
         let (dist, dir) = self.signed_distance(p);
         if dist >= r {
             return p;
@@ -137,6 +154,39 @@ mod tests {
         assert!((d - 0.5).abs() < 1e-6, "corner: 3-4-5 triangle, got {d}");
         let (d, dir) = w.signed_distance(Vec2::new(0.9, 0.5));
         assert!((d + 0.1).abs() < 1e-6 && (dir - Vec2::new(1.0, 0.0)).length() < 1e-6);
+    }
+
+    /// Points at and around the bound, outside, inside and at corners: `surely_beyond` never
+    /// says so of a point the exact distance puts within the bound.
+    #[test]
+    fn surely_beyond_never_skips_a_wall_within_reach() {
+        let w = Wall {
+            min: Vec2::new(0.3, -0.2),
+            max: Vec2::new(1.7, 0.02),
+            door: None,
+        };
+        let mut x = 99u64;
+        let mut unit = || {
+            x = x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (x >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut skipped = 0;
+        for _ in 0..200_000 {
+            let d = 0.01 + unit() * 0.1;
+            let p = Vec2::new(unit() * 2.2 - 0.1, unit() * 0.6 - 0.4);
+            // Half the points right at the bound, along a random way out of the box.
+            let p = if unit() < 0.5 {
+                let a = unit() * std::f32::consts::TAU;
+                p.clamp(w.min, w.max) + Vec2::new(a.cos(), a.sin()) * d
+            } else {
+                p
+            };
+            if w.surely_beyond(p, d) {
+                skipped += 1;
+                assert!(w.signed_distance(p).0 > d, "{p} {d}");
+            }
+        }
+        assert!(skipped > 50_000, "the test skips walls: {skipped}");
     }
 
     #[test]
