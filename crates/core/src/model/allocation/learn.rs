@@ -13,6 +13,7 @@ use forage_decision::allocation::{
 };
 use rand::Rng;
 
+use super::seen::SeenReports;
 use super::{Allocation, RoomMsg};
 use crate::arena::Region;
 use crate::robot::{Robot, RobotId, node, robot_at};
@@ -38,7 +39,7 @@ pub struct RobotLearning {
     pub(crate) reports: [Vec<f64>; ROOMS],
     pub(crate) tam_reports: [Vec<f64>; ROOMS],
     /// (origin, period) of every report applied (and relayed) already.
-    pub(crate) seen: BTreeSet<(RobotId, u32)>,
+    pub(crate) seen: SeenReports,
     /// Origins of its own room it heard from in this window (SS's r_hat).
     pub(crate) heard_here: BTreeSet<RobotId>,
     /// t_hat (Eq. 13): its EMA of the time to pick and drop one object here.
@@ -226,7 +227,7 @@ impl Allocation {
                 hops,
             }) => {
                 let l = &mut self.learn[i];
-                if origin == r.id || !l.seen.insert((origin, period)) {
+                if origin == r.id || !l.seen.insert(origin, period) {
                     return;
                 }
                 let k = usize::from(room);
@@ -346,7 +347,7 @@ impl Allocation {
                     f64::NAN
                 };
                 let p32 = period as u32;
-                l.seen.insert((r.id, p32));
+                l.seen.insert(r.id, p32);
                 if let Some(estimate) = l.estimate[room] {
                     medium.broadcast(
                         t,
@@ -363,7 +364,7 @@ impl Allocation {
                     );
                 }
             }
-            l.seen.retain(|&(_, p)| u64::from(p) + 1 >= period);
+            l.seen.retain_periods(|p| u64::from(p) + 1 >= period);
             l.delivered_in_period = 0;
             l.heard_here.clear();
             l.whole_period_in = if self.travel[i].is_none() {

@@ -16,6 +16,7 @@
 mod learn;
 pub mod messages;
 pub(crate) mod rooms;
+mod seen;
 pub mod summary;
 mod travel;
 
