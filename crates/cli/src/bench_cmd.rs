@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use clap::Args;
-use forage_core::{EpisodeConfig, Scenario, StrategyKind, TopologySpec};
+use forage_core::{AllocationKind, EpisodeConfig, Scenario, StrategyKind, TopologySpec};
 use forage_lab::batch::run_all;
 
 /// Arguments of `bench`.
@@ -227,8 +227,10 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
 
 /// The allocation scenarios and the strategies `bench` times on each.
 const ALLOCATION: [&str; 2] = ["allocation-small", "allocation-large"];
-/// The task-allocation strategies `bench` times.
-const ALLOCATION_STRATEGIES: [&str; 3] = ["move", "d", "ss"];
+/// The task-allocation strategies `bench` times: the test schedule and the two learning
+/// strategies the issue measures.
+const ALLOCATION_STRATEGIES: [AllocationKind; 3] =
+    [AllocationKind::Move, AllocationKind::D, AllocationKind::Ss];
 /// Interleaved rounds of the allocation table (each figure the median of its rounds).
 const ROUNDS: usize = 5;
 
@@ -280,7 +282,7 @@ fn allocation_table(out: &mut String, a: &BenchArgs) -> anyhow::Result<()> {
             figures.push((
                 name.to_string(),
                 sc.robots,
-                strategy.to_string(),
+                strategy.name().to_string(),
                 a.steps.min(sc.steps),
             ));
         }
