@@ -5,8 +5,11 @@
 use crate::Vec2;
 use crate::shapes::Wall;
 
-/// Most cells a grid may have; a larger arena gets larger cells.
-const MAX_CELLS: usize = 1 << 22;
+/// Most cells a grid may have; a larger arena gets larger cells. A grid's arrays by cell (a
+/// robot grid's list heads, a wall grid's list starts) are read at random once per robot and
+/// step, so they are kept to a few MB: past that, the cache misses of finer cells over a large
+/// arena (100,000 robots) cost more than the candidates they spare.
+const MAX_CELLS: usize = 1 << 20;
 
 /// The cell layout shared by the two grids.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,6 +18,9 @@ pub(crate) struct Frame {
     origin: Vec2,
     /// Side of a cell (m).
     cell: f32,
+    /// Its inverse: a point's cell by one multiplication (monotone, as the division was, so
+    /// every look-up stays a superset of what it looks for).
+    inv_cell: f32,
     /// Cells along x and y.
     nx: usize,
     ny: usize,
@@ -43,6 +49,7 @@ impl Frame {
         Frame {
             origin: min,
             cell,
+            inv_cell: 1.0 / cell,
             nx,
             ny,
         }
@@ -60,7 +67,7 @@ impl Frame {
 
     /// The cell coordinates of `p`, clamped to the grid.
     fn coords(&self, p: Vec2) -> (usize, usize) {
-        let c = (p - self.origin) / self.cell;
+        let c = (p - self.origin) * self.inv_cell;
         let clamp = |v: f32, n: usize| {
             if v.is_nan() || v < 0.0 {
                 0
