@@ -6,29 +6,15 @@ use crate::partition::grid::GridSpec;
 use crate::partition::{SweepFolder, merge};
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("forage-lab-ts-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    super::tests::tmp(&format!("ts-{name}"))
 }
 
 /// The folder tests' tiny grid (12 episodes of 300 steps), a time-series row every 100 steps
 /// (steps 1, 100, 200, 300: 4 rows an episode).
 fn spec() -> GridSpec {
     GridSpec {
-        scenario: "partition-sweep".into(),
-        set: Vec::new(),
-        strategies: vec!["greedy".into(), "m-agu".into()],
-        topologies: vec!["none".into(), "full".into()],
-        robots: vec![4],
-        challenges: vec!["step-down".into()],
-        reps: 3,
-        steps: Some(300),
-        seed: 9,
-        grid: Vec::new(),
-        baselines: false,
         timeseries_every: Some(100),
-        plugins: crate::Plugins::new(),
-        scenario_text: None,
+        ..super::tests::spec()
     }
 }
 

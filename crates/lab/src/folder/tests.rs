@@ -8,7 +8,7 @@ use crate::partition::grid::GridSpec;
 use crate::partition::{SweepFolder, merge};
 
 /// A fresh, empty temporary folder for one test.
-fn tmp(name: &str) -> PathBuf {
+pub(super) fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("forage-lab-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
@@ -16,7 +16,7 @@ fn tmp(name: &str) -> PathBuf {
 
 /// A tiny grid: 2 strategies x 2 structures x 1 team size x 1 challenge x 3 replicates of
 /// 300 steps (12 episodes).
-fn spec() -> GridSpec {
+pub(super) fn spec() -> GridSpec {
     GridSpec {
         scenario: "partition-sweep".into(),
         set: Vec::new(),

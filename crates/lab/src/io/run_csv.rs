@@ -44,13 +44,7 @@ pub fn timeseries_csv(rows: &[TimeRow]) -> Result<Vec<u8>, csv::Error> {
         header.extend(room_columns(x.robots.len()));
     }
     to_csv(std::iter::once(header).chain(rows.iter().map(|r| {
-        let mut f = vec![
-            r.step.to_string(),
-            r.cache_delay.to_string(),
-            r.delivered.to_string(),
-            r.partitioning.to_string(),
-        ];
-        f.extend(r.by_task.iter().map(u32::to_string));
+        let mut f = time_fields(r);
         if let Some(x) = &r.rooms {
             f.extend(x.robots.iter().map(u32::to_string));
             f.extend(x.tam_robots.iter().map(i64::to_string));
@@ -59,6 +53,18 @@ pub fn timeseries_csv(rows: &[TimeRow]) -> Result<Vec<u8>, csv::Error> {
         }
         f
     })))
+}
+
+/// A time-series row's fields of [`TIMESERIES_COLUMNS`].
+pub fn time_fields(r: &TimeRow) -> Vec<String> {
+    let mut f = vec![
+        r.step.to_string(),
+        r.cache_delay.to_string(),
+        r.delivered.to_string(),
+        r.partitioning.to_string(),
+    ];
+    f.extend(r.by_task.iter().map(u32::to_string));
+    f
 }
 
 /// The rooms' columns of a time series of a model with `rooms` rooms, after

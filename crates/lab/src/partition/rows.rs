@@ -11,6 +11,7 @@ use crate::error::LabError;
 use crate::folder::grid::SweepKey;
 use crate::folder::grid::{FinishedRow, RowMaker, SweepGrid};
 use crate::folder::journal::Ranking;
+use crate::io::run_csv::{TIMESERIES_COLUMNS, time_fields};
 use crate::measure::check_kinds;
 
 impl FinishedRow {
@@ -25,21 +26,11 @@ impl FinishedRow {
     }
 }
 
-/// The measure columns of a sweep's `timeseries.csv.gz` (after the key fields): the step, the
-/// delay in force, objects delivered so far, robots partitioning and robots per activity
-/// (counts), then the team's learning: the mean estimate of each activity (steps, over the
+/// The learning columns of a sweep's `timeseries.csv.gz`, after the key fields and
+/// [`TIMESERIES_COLUMNS`] (the step, the delay in force, objects delivered so far, robots
+/// partitioning and robots per activity): the mean estimate of each activity (steps, over the
 /// robots that learned it), the spread of t_DC across the team, the degrees held and aimed.
-pub const SERIES_COLUMNS: [&str; 19] = [
-    "step",
-    "cache_delay",
-    "delivered",
-    "partitioning",
-    "PS",
-    "DC",
-    "PC",
-    "DN",
-    "S",
-    "H",
+pub const LEARNING_COLUMNS: [&str; 9] = [
     "t_PS",
     "t_DC",
     "t_PC",
@@ -59,9 +50,7 @@ pub fn series_records(k: &SweepKey, r: &EpisodeResult) -> Vec<Vec<String>> {
         .zip(&r.learning)
         .map(|(t, l)| {
             let mut f = key.clone();
-            f.extend([t.step, t.cache_delay, t.delivered].map(|x| x.to_string()));
-            f.push(t.partitioning.to_string());
-            f.extend(t.by_task.iter().map(ToString::to_string));
+            f.extend(time_fields(t));
             f.extend(l.mean_estimates.iter().map(ToString::to_string));
             f.extend([l.dc_spread, l.degree, l.aimed_degree].map(|x| x.to_string()));
             f
@@ -115,7 +104,12 @@ impl SweepGrid for GridSpec {
     fn series_columns(&self) -> Option<Vec<String>> {
         self.timeseries_every.map(|_| {
             let mut h = GridSpec::episode_columns(self)[1..=self.key_len()].to_vec();
-            h.extend(SERIES_COLUMNS.map(String::from));
+            h.extend(
+                TIMESERIES_COLUMNS
+                    .iter()
+                    .chain(&LEARNING_COLUMNS)
+                    .map(|c| c.to_string()),
+            );
             h
         })
     }
