@@ -618,7 +618,7 @@ impl<G: SweepGrid> Folder<G> {
                 format!("{missing} of {total} episodes did not come back; resume to run them"),
             ));
         }
-        self.finalise()?;
+        self.finalise_counted(Some(done + total))?;
         Ok(total)
     }
 
@@ -626,6 +626,14 @@ impl<G: SweepGrid> Folder<G> {
     /// marks the folder finished), and only then removes them: a kill at any moment leaves
     /// either the partial files whole or the finished files whole.
     pub fn finalise(&self) -> Result<(), LabError> {
+        self.finalise_counted(None)
+    }
+
+    /// [`Folder::finalise`]; `cells`: the number of cells of this folder when the caller knows
+    /// it and every row of the partial file is known to be one of them (a run just checked
+    /// them all: the rows its resume kept and those it wrote), so that the cells are counted
+    /// against the rows, not listed.
+    fn finalise_counted(&self, cells: Option<usize>) -> Result<(), LabError> {
         if self.lock.is_none() {
             return Err(LabError::folder(
                 &self.dir,
@@ -634,14 +642,22 @@ impl<G: SweepGrid> Folder<G> {
         }
         let key_fields = self.spec.key_len();
         // Every cell has its row: the rows' keys (sorted, compact) against the cells'.
-        let have = partial_keys(&self.dir.join(PARTIAL), key_fields)?;
-        let cells = self.shard_keys()?;
-        let missing = cells
-            .iter()
-            .filter(|k| have.binary_search(k).is_err())
-            .count();
-        let n = cells.len();
-        drop((have, cells));
+        let mut have = partial_keys(&self.dir.join(PARTIAL), key_fields)?;
+        let (missing, n) = match cells {
+            Some(n) => {
+                have.dedup();
+                (n.saturating_sub(have.len()), n)
+            }
+            None => {
+                let cells = self.shard_keys()?;
+                let missing = cells
+                    .iter()
+                    .filter(|k| have.binary_search(k).is_err())
+                    .count();
+                (missing, cells.len())
+            }
+        };
+        drop(have);
         if missing > 0 {
             return Err(LabError::folder(
                 &self.dir,

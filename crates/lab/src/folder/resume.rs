@@ -174,7 +174,6 @@ impl<G: SweepGrid> Folder<G> {
         }
         let mut episodes = self.shard_episodes()?;
         let key_len = self.spec.key_len();
-        let expected = cells_of(&episodes);
         let dpartial = self.dir.join(DIGESTS_PARTIAL);
         let dheader = self.digest_columns();
         let digests = read_digests(&read_or_empty(&dpartial)?, &dheader);
@@ -190,6 +189,13 @@ impl<G: SweepGrid> Folder<G> {
                 "its header is not this sweep's; the file was left as it is",
             ));
         }
+        // The cells the rows must be, listed only when there are rows (not for a new sweep).
+        let rows_there = clean.find('\n').is_some_and(|end| clean.len() > end + 1);
+        let expected = if rows_there {
+            cells_of(&episodes)
+        } else {
+            Cells::new()
+        };
         let mut good = Table::new(&header);
         let mut dropped = Vec::new();
         let mut done: BTreeSet<Vec<u8>> = BTreeSet::new();

@@ -195,9 +195,9 @@ impl GridSpec {
         }
     }
 
-    /// Every episode of the grid with its key, sorted by key (baselines included).
-    pub fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
-        self.check()?;
+    /// Checks the number of episodes the grid lists before it lists them; returns it (the
+    /// baselines' apart).
+    fn check_size(&self) -> Result<usize, LabError> {
         let per_combo = self.strategies.len() as u128
             * self.topologies.len() as u128
             * self.challenges.len() as u128;
@@ -206,6 +206,13 @@ impl GridSpec {
             cells = cells.saturating_mul(values.len() as u128);
         }
         crate::limits::check_grid_size(cells, self.reps)?;
+        Ok(usize::try_from(cells.saturating_mul(u128::from(self.reps))).unwrap_or(0))
+    }
+
+    /// Every episode of the grid with its key, sorted by key (baselines included).
+    pub fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
+        self.check()?;
+        let listed = self.check_size()?;
         let bad = |key: &str, name: &str, e: String| {
             LabError::from(crate::run_options::name_refusal(key, name, &e))
         };
@@ -227,7 +234,8 @@ impl GridSpec {
                     .map_err(|e| bad("topologies", s, e))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut out: Vec<(SweepKey, EpisodeConfig)> = Vec::new();
+        // Sized once (no doubling of a large list), and sorted in place below.
+        let mut out: Vec<(SweepKey, EpisodeConfig)> = Vec::with_capacity(listed);
         for combo in self.combos() {
             let sc = std::sync::Arc::new(self.scenario_for(&combo)?);
             let steps = self.steps.unwrap_or(sc.steps);
@@ -276,7 +284,8 @@ impl GridSpec {
                 }
             }
         }
-        out.sort_by(|a, b| a.0.cmp(&b.0));
+        // In place: two episodes of one key (a baseline the grid also lists) are the same.
+        out.sort_unstable_by(|a, b| a.0.cmp(&b.0));
         out.dedup_by(|a, b| a.0 == b.0);
         if let Some(every) = self.timeseries_every {
             let rows = out.iter().fold(0u64, |n, (_, c)| {
@@ -353,11 +362,28 @@ impl GridSpec {
     /// Checks every cell of the grid as an episode (its first replicate is built, not run):
     /// every value of every dimension and every scenario key for every topology, so that a
     /// bad value is refused before a sweep folder is made.
+    ///
+    /// Only the first replicates are listed (the grid of one replicate: the same cells, keys
+    /// and seeds), so that checking a large grid holds a cell's worth per configuration, not
+    /// per episode; the grid's size and its time series are checked for all its replicates.
     pub fn validate_cells(&self) -> Result<(), LabError> {
-        for (key, cfg) in self.episodes()? {
-            if key.rep == 0 {
-                Episode::new(cfg)?;
-            }
+        self.check()?;
+        self.check_size()?;
+        let first = GridSpec {
+            reps: 1,
+            ..self.clone()
+        }
+        .episodes()?;
+        if let Some(every) = self.timeseries_every {
+            let rows = first.iter().fold(0u64, |n, (_, c)| {
+                let steps = c.steps.unwrap_or(c.scenario.steps);
+                let per_episode = forage_core::recorders::samples(every, steps);
+                n.saturating_add(per_episode.saturating_mul(self.reps))
+            });
+            crate::limits::check_series_rows(rows, every)?;
+        }
+        for (_, cfg) in first {
+            Episode::new(cfg)?;
         }
         Ok(())
     }
