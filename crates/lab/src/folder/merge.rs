@@ -2,22 +2,15 @@
 //! sorted by its configuration key ([`write_sorted`], or gzip-compressed, [`write_sorted_gz`],
 //! as the time series are).
 
+use std::io::Write;
+
 use super::*;
 
 /// `table`'s rows sorted by their first `key_fields` fields after any `scenario` column
-/// (numbers as numbers), duplicates of one key kept once.
+/// (numbers as numbers, [`sort_key`]), duplicates of one key kept once (the first).
 fn sorted(mut table: Table, key_fields: usize) -> Table {
     let skip = usize::from(table.header.get(0) == Some("scenario"));
-    let key = |r: &csv::StringRecord| -> Vec<(u8, u64, String)> {
-        r.iter()
-            .skip(skip)
-            .take(key_fields)
-            .map(|f| match f.parse::<u64>() {
-                Ok(n) => (0, n, String::new()),
-                Err(_) => (1, 0, f.to_string()),
-            })
-            .collect()
-    };
+    let key = |r: &csv::StringRecord| sort_key(r.as_byte_record(), skip, key_fields);
     table.rows.sort_by_cached_key(key);
     table.rows.dedup_by(|a, b| key(a) == key(b));
     table
@@ -29,15 +22,27 @@ pub fn write_sorted(table: Table, to: &Path, key_fields: usize) -> Result<(), La
     write_atomic(to, &sorted(table, key_fields).to_csv(to)?)
 }
 
-/// [`write_sorted`], gzip-compressed (deterministic: no name, no time in the header).
+/// [`write_sorted`], gzip-compressed.
 pub fn write_sorted_gz(table: Table, to: &Path, key_fields: usize) -> Result<(), LabError> {
-    use std::io::Write;
     let csv = sorted(table, key_fields).to_csv(to)?;
-    let mut gz = flate2::GzBuilder::new().write(Vec::new(), flate2::Compression::default());
-    gz.write_all(&csv)
-        .and_then(|()| gz.finish())
-        .map_err(|e| LabError::io(to, format!("cannot compress: {e}")))
-        .and_then(|bytes| write_atomic(to, &bytes))
+    write_out(to, true, |w| w.write_all(&csv))
+}
+
+/// Writes what `write` writes to `to` atomically, gzip-compressed with `gz` (deterministic:
+/// no name and no time in the header).
+fn write_out(
+    to: &Path,
+    gz: bool,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), LabError> {
+    if !gz {
+        return crate::io::output::write_atomic_with(to, write);
+    }
+    crate::io::output::write_atomic_with(to, |w| {
+        let mut enc = flate2::GzBuilder::new().write(w, flate2::Compression::default());
+        write(&mut enc)?;
+        enc.finish().map(drop)
+    })
 }
 
 /// The sort key of a row's first `key_fields` fields after the first `skip`, as bytes whose
@@ -107,7 +112,6 @@ pub(super) fn partial_keys(path: &Path, key_fields: usize) -> Result<Vec<Vec<u8>
 /// the parsed rows. A torn last row is dropped; a row whose field count is not the header's is
 /// an error naming its line.
 pub fn sort_file(from: &Path, to: &Path, key_fields: usize, gz: bool) -> Result<(), LabError> {
-    use std::io::Write;
     let text = forage_core::files::read_text(from, forage_core::files::TABLE_CAP)
         .map_err(|e| LabError::read(from, e))?;
     let clean = table::complete(&text).as_bytes();
@@ -135,20 +139,12 @@ pub fn sort_file(from: &Path, to: &Path, key_fields: usize, gz: bool) -> Result<
     }
     rows.sort_by(|a, b| a.0.cmp(&b.0));
     rows.dedup_by(|a, b| a.0 == b.0);
-    let copy = |w: &mut dyn Write| -> std::io::Result<()> {
+    write_out(to, gz, |w| {
         w.write_all(&clean[..header_end])?;
         for (_, s, e) in &rows {
             w.write_all(&clean[*s..*e])?;
         }
         Ok(())
-    };
-    if !gz {
-        return crate::io::output::write_atomic_with(to, copy);
-    }
-    crate::io::output::write_atomic_with(to, |w| {
-        let mut enc = flate2::GzBuilder::new().write(w, flate2::Compression::default());
-        copy(&mut enc)?;
-        enc.finish().map(drop)
     })
 }
 

@@ -145,24 +145,27 @@ type CellKey = (String, u32, Vec<String>, String);
 /// Per topology: delivered and links held by replicate.
 type CellData = BTreeMap<String, BTreeMap<u64, (f64, f64)>>;
 
+/// A candidate's mean delivered and mean links held over `values`, added in their order.
+fn mean_entry(candidate: &str, values: impl Iterator<Item = (f64, f64)>) -> Entry {
+    let (mut sum, mut cost, mut n) = (0.0, 0.0, 0usize);
+    for (d, c) in values {
+        sum += d;
+        cost += c;
+        n += 1;
+    }
+    let n = n.max(1) as f64;
+    Entry {
+        candidate: candidate.to_string(),
+        mean: sum / n,
+        cost: cost / n,
+    }
+}
+
 /// Each candidate's mean delivered and mean links held over its replicates.
 fn entries(cands: &CellData) -> Vec<Entry> {
     cands
         .iter()
-        .map(|(t, by_rep)| {
-            let (mut sum, mut cost, mut n) = (0.0, 0.0, 0usize);
-            for (d, c) in by_rep.values() {
-                sum += d;
-                cost += c;
-                n += 1;
-            }
-            let n = n.max(1) as f64;
-            Entry {
-                candidate: t.clone(),
-                mean: sum / n,
-                cost: cost / n,
-            }
-        })
+        .map(|(t, by_rep)| mean_entry(t, by_rep.values().copied()))
         .collect()
 }
 
@@ -175,22 +178,8 @@ fn resampled_entries(cands: &[DenseCandidate<'_>], idx: &[usize]) -> Vec<Entry> 
     cands
         .iter()
         .map(|(t, values)| {
-            let (mut sum, mut cost, mut n) = (0.0, 0.0, 0usize);
-            for &i in idx {
-                if let Some(&(d, c)) = values.get(i)
-                    && !d.is_nan()
-                {
-                    sum += d;
-                    cost += c;
-                    n += 1;
-                }
-            }
-            let n = n.max(1) as f64;
-            Entry {
-                candidate: (*t).clone(),
-                mean: sum / n,
-                cost: cost / n,
-            }
+            let drawn = idx.iter().filter_map(|&i| values.get(i).copied());
+            mean_entry(t, drawn.filter(|(d, _)| !d.is_nan()))
         })
         .collect()
 }

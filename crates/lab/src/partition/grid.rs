@@ -195,6 +195,19 @@ impl GridSpec {
         }
     }
 
+    /// Checks the time-series rows of `cells` (each standing for `reps` episodes) against
+    /// the cap of a sweep folder.
+    fn check_series(&self, cells: &[(SweepKey, EpisodeConfig)], reps: u64) -> Result<(), LabError> {
+        let Some(every) = self.timeseries_every else {
+            return Ok(());
+        };
+        let rows = cells.iter().fold(0u64, |n, (_, c)| {
+            let steps = c.steps.unwrap_or(c.scenario.steps);
+            n.saturating_add(forage_core::recorders::samples(every, steps).saturating_mul(reps))
+        });
+        crate::limits::check_series_rows(rows, every)
+    }
+
     /// Checks the number of episodes the grid lists before it lists them; returns it (the
     /// baselines' apart).
     fn check_size(&self) -> Result<usize, LabError> {
@@ -287,13 +300,7 @@ impl GridSpec {
         // In place: two episodes of one key (a baseline the grid also lists) are the same.
         out.sort_unstable_by(|a, b| a.0.cmp(&b.0));
         out.dedup_by(|a, b| a.0 == b.0);
-        if let Some(every) = self.timeseries_every {
-            let rows = out.iter().fold(0u64, |n, (_, c)| {
-                let steps = c.steps.unwrap_or(c.scenario.steps);
-                n.saturating_add(forage_core::recorders::samples(every, steps))
-            });
-            crate::limits::check_series_rows(rows, every)?;
-        }
+        self.check_series(&out, 1)?;
         Ok(out)
     }
 }
@@ -374,14 +381,7 @@ impl GridSpec {
             ..self.clone()
         }
         .episodes()?;
-        if let Some(every) = self.timeseries_every {
-            let rows = first.iter().fold(0u64, |n, (_, c)| {
-                let steps = c.steps.unwrap_or(c.scenario.steps);
-                let per_episode = forage_core::recorders::samples(every, steps);
-                n.saturating_add(per_episode.saturating_mul(self.reps))
-            });
-            crate::limits::check_series_rows(rows, every)?;
-        }
+        self.check_series(&first, self.reps)?;
         for (_, cfg) in first {
             Episode::new(cfg)?;
         }
