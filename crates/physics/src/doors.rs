@@ -59,9 +59,10 @@ impl World {
 
     /// Lets the robot through doors (`true`) or shuts them for it again (`false`).
     pub fn set_crossing(&mut self, id: RobotId, crossing: bool) {
-        let entry = &mut self.robots[id.index()];
-        entry.crossing = crossing;
-        if let Some(co) = self.rapier.colliders.get_mut(entry.collider) {
+        self.robots[id.index()].crossing = crossing;
+        if let Some(b) = self.bodies.get(id.index())
+            && let Some(co) = self.rapier.colliders.get_mut(b.collider)
+        {
             co.set_collision_groups(robot_groups(crossing));
         }
     }

@@ -14,9 +14,11 @@ impl World {
         }
         entry.parked = true;
         entry.velocity = Vec2::ZERO;
-        let rb = &mut self.rapier.bodies[entry.body];
-        rb.set_linvel(Vec2::ZERO, false);
-        rb.set_enabled(false);
+        if let Some(b) = self.bodies.get(id.index()) {
+            let rb = &mut self.rapier.bodies[b.body];
+            rb.set_linvel(Vec2::ZERO, false);
+            rb.set_enabled(false);
+        }
         let i = id.0;
         self.near.retain(|p| p.a != i && p.b != i);
         self.grid.remove(i);
@@ -40,11 +42,13 @@ impl World {
         entry.velocity = Vec2::ZERO;
         entry.pos = pos;
         self.grid.place(id.0, pos);
-        let rb = &mut self.rapier.bodies[entry.body];
-        rb.set_enabled(true);
-        rb.set_translation(pos, true);
-        rb.set_linvel(Vec2::ZERO, true);
-        self.refresh_query_aabb(id);
+        if let Some(b) = self.bodies.get(id.index()) {
+            let rb = &mut self.rapier.bodies[b.body];
+            rb.set_enabled(true);
+            rb.set_translation(pos, true);
+            rb.set_linvel(Vec2::ZERO, true);
+            self.refresh_query_aabb(id);
+        }
         true
     }
 
@@ -66,7 +70,9 @@ impl World {
         if active {
             self.grid.place(id.0, pos);
         }
-        self.rapier.bodies[entry.body].set_translation(pos, active);
-        self.refresh_query_aabb(id);
+        if let Some(b) = self.bodies.get(id.index()) {
+            self.rapier.bodies[b.body].set_translation(pos, active);
+            self.refresh_query_aabb(id);
+        }
     }
 }

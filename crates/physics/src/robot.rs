@@ -89,13 +89,19 @@ impl Tag {
     }
 }
 
-/// One robot's rapier handles and controller-facing state.
-#[derive(Clone, Debug)]
-pub(crate) struct RobotEntry {
+/// One robot's rapier body and disc (`contacts = "rapier"` only).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Body {
     /// The dynamic rigid body.
     pub body: RigidBodyHandle,
     /// The disc collider attached to `body`.
     pub collider: ColliderHandle,
+}
+
+/// One robot's state as the solvers and the queries read it (20 bytes: the passes of a step
+/// over a large team read no more than they need).
+#[derive(Clone, Debug)]
+pub(crate) struct RobotEntry {
     /// Current centre (the bodies' after a rapier step; parked robots keep their last one).
     pub pos: Vec2,
     /// Commanded velocity (m per model step), re-applied before every pipeline step.

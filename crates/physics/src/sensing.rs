@@ -47,8 +47,8 @@ impl World {
     fn with_query<T>(&self, exclude: Option<RobotId>, f: impl FnOnce(QueryPipeline<'_>) -> T) -> T {
         let predicate = |_h: ColliderHandle, co: &Collider| self.is_solid(co.user_data);
         let mut filter = QueryFilter::new().predicate(&predicate);
-        if let Some(id) = exclude {
-            filter = filter.exclude_collider(self.robots[id.index()].collider);
+        if let Some(b) = exclude.and_then(|id| self.bodies.get(id.index())) {
+            filter = filter.exclude_collider(b.collider);
         }
         self.with_filter(filter, f)
     }

@@ -700,3 +700,40 @@ fn robots_can_be_made_transparent_to_sight() {
         assert_eq!(w.line_of_sight(me, Vec2::new(2.5, 1.0)), Sight::Wall);
     }
 }
+
+/// Only rapier's own solver gives robots rapier bodies: under the disc solver (and without
+/// contacts) a robot is its table entry, so a large team keeps no body and no broad-phase leaf
+/// per robot. Parking, unparking, teleporting and door crossing work the same without one.
+#[test]
+fn only_the_rapier_solver_keeps_a_rapier_body_per_robot() {
+    let own = setup(SubstepMode::Solver, Contacts::Discs, Queries::Grid);
+    let none = setup(SubstepMode::Solver, Contacts::None, Queries::Grid);
+    for (s, bodies_per_robot) in [(REFERENCE, 1), (PHYSICAL[3], 1), (own, 0), (none, 0)] {
+        let mut w = box_world(1.0, s);
+        let walls = w.rapier.bodies.len();
+        let ids: Vec<RobotId> = (0..20)
+            .map(|i| w.add_robot(Vec2::new(0.1 + 0.04 * i as f32, 0.5)))
+            .collect();
+        w.park(ids[3]);
+        assert!(w.unpark(ids[3], Vec2::new(0.5, 0.2)));
+        w.teleport(ids[4], Vec2::new(0.5, 0.8));
+        w.set_crossing(ids[5], true);
+        w.step();
+        assert_eq!(
+            w.rapier.bodies.len(),
+            walls + 20 * bodies_per_robot,
+            "{s:?}"
+        );
+        assert_eq!(w.bodies.len(), 20 * bodies_per_robot, "{s:?}");
+        assert_eq!(w.position(ids[3]), Vec2::new(0.5, 0.2), "{s:?}");
+        assert!(
+            w.position(ids[4]).distance(Vec2::new(0.5, 0.8)) < 1e-6,
+            "{s:?}"
+        );
+        assert_eq!(
+            w.robot_near(Vec2::new(0.5, 0.8), 0.01, None),
+            Some(ids[4]),
+            "{s:?}"
+        );
+    }
+}

@@ -7,7 +7,7 @@ use crate::arena::{WallRect, insert_walls};
 use crate::contacts::{ContactEvents, NearPair, Scratch, TOUCH_OFF, TOUCH_ON, reach};
 use crate::grid::{Frame, RobotGrid, WallGrid};
 use crate::params::{Contacts, PhysicsParams, Queries};
-use crate::robot::{RobotEntry, RobotId, Tag};
+use crate::robot::{Body, RobotEntry, RobotId, Tag};
 use crate::shapes::Wall;
 
 /// The rapier2d world of one simulation: static walls plus robot discs.
@@ -19,6 +19,10 @@ pub struct World {
     pub(crate) rapier: PhysicsWorld,
     /// Robot table indexed by [`RobotId`].
     pub(crate) robots: Vec<RobotEntry>,
+    /// Each robot's rapier body, by [`RobotId`], under `contacts = "rapier"` only: rapier steps
+    /// nothing else, and under the other solvers the grids answer every query, so a robot has
+    /// no body to keep in step (empty then).
+    pub(crate) bodies: Vec<Body>,
     /// Parameters as given (substeps clamped to >= 1).
     pub(crate) params: PhysicsParams,
     /// Collision event sink (reused buffer).
@@ -68,6 +72,7 @@ impl World {
         World {
             rapier,
             robots: Vec::new(),
+            bodies: Vec::new(),
             events: ContactEvents::default(),
             near: Vec::new(),
             contacts_started: 0,
@@ -83,6 +88,16 @@ impl World {
     /// Adds an active robot disc at `pos` (no overlap check) and returns its id.
     pub fn add_robot(&mut self, pos: Vec2) -> RobotId {
         let id = RobotId(self.robots.len() as u32);
+        self.robots.push(RobotEntry {
+            pos,
+            velocity: Vec2::ZERO,
+            parked: false,
+            crossing: false,
+        });
+        self.grid.place(id.0, pos);
+        if self.params.contacts != Contacts::Rapier {
+            return id;
+        }
         let body = RigidBodyBuilder::dynamic()
             .translation(pos)
             .lock_rotations()
@@ -96,15 +111,7 @@ impl World {
             .active_events(ActiveEvents::COLLISION_EVENTS)
             .build();
         let (body, collider) = self.rapier.insert(body, collider);
-        self.robots.push(RobotEntry {
-            body,
-            collider,
-            pos,
-            velocity: Vec2::ZERO,
-            parked: false,
-            crossing: false,
-        });
-        self.grid.place(id.0, pos);
+        self.bodies.push(Body { body, collider });
         // Make the new disc visible to queries before the next step.
         self.refresh_query_aabb(id);
         id
@@ -168,9 +175,9 @@ impl World {
     /// Copies the bodies' positions (rapier stepped them) into the robot table, and into the
     /// grid when the grid answers the queries (under rapier's BVH nothing reads it).
     fn follow_rapier(&mut self) {
-        for entry in &mut self.robots {
+        for (entry, b) in self.robots.iter_mut().zip(&self.bodies) {
             if !entry.parked {
-                entry.pos = self.rapier.bodies[entry.body].translation();
+                entry.pos = self.rapier.bodies[b.body].translation();
             }
         }
         if self.params.queries == Queries::Grid {
@@ -187,11 +194,11 @@ impl World {
     /// Writes the commanded velocities (m per model step) into the bodies as rapier
     /// velocities (m per unit time, where one model step is one time unit).
     fn apply_velocities(&mut self) {
-        for entry in &self.robots {
+        for (entry, b) in self.robots.iter().zip(&self.bodies) {
             if entry.parked {
                 continue;
             }
-            let rb = &mut self.rapier.bodies[entry.body];
+            let rb = &mut self.rapier.bodies[b.body];
             if rb.linvel() != entry.velocity {
                 rb.set_linvel(entry.velocity, true);
             }
@@ -217,14 +224,16 @@ impl World {
 
     /// Moves the robot's collider and its broad-phase leaf to the body's current pose, so scene
     /// queries see a teleported or unparked robot before the next step. No-op for parked robots
-    /// (their collider leaves the broad phase at the next step).
+    /// (their collider leaves the broad phase at the next step) and robots without a body.
     pub(crate) fn refresh_query_aabb(&mut self, id: RobotId) {
-        let entry = &self.robots[id.index()];
-        if entry.parked {
+        let Some(&b) = self.bodies.get(id.index()) else {
+            return;
+        };
+        if self.robots[id.index()].parked {
             return;
         }
-        let pose = *self.rapier.bodies[entry.body].position();
-        let Some(co) = self.rapier.colliders.get_mut(entry.collider) else {
+        let pose = *self.rapier.bodies[b.body].position();
+        let Some(co) = self.rapier.colliders.get_mut(b.collider) else {
             return;
         };
         co.set_position(pose);
@@ -232,7 +241,7 @@ impl World {
             co.compute_broad_phase_aabb(&self.rapier.integration_parameters, &self.rapier.bodies);
         self.rapier
             .broad_phase
-            .set_aabb(&self.rapier.integration_parameters, entry.collider, aabb);
+            .set_aabb(&self.rapier.integration_parameters, b.collider, aabb);
     }
 }
 
