@@ -24,7 +24,8 @@ pub struct BenchArgs {
     /// `partition-sweep` episode length.
     #[arg(long, default_value_t = 15_000)]
     steps: u64,
-    /// `partition-scale` episode length (one episode per team size).
+    /// `partition-scale` episode length (per team size: one episode, or for a small team as many
+    /// as give 3,000,000 robot-steps, at most 100).
     #[arg(long, default_value_t = 300)]
     scale_steps: u64,
     /// `partition-scale` team sizes.
@@ -105,6 +106,25 @@ fn peak_rss_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
+/// Starts the peak of [`peak_rss_mb`] again from the memory held now (Linux's `clear_refs`);
+/// `false` where the system does not allow it.
+fn reset_peak_rss() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+/// Robot-steps a `partition-scale` figure runs at least (a small team runs several episodes,
+/// so that its figure is not a few milliseconds of a busy machine).
+const SCALE_ROBOT_STEPS: u64 = 3_000_000;
+/// The most episodes of a `partition-scale` figure.
+const MAX_SCALE_EPISODES: u64 = 100;
+
+/// The episodes (seeds 1..N) of a `partition-scale` figure of `robots` robots and `steps` steps.
+fn scale_episodes(robots: u32, steps: u64) -> u64 {
+    SCALE_ROBOT_STEPS
+        .div_ceil(u64::from(robots).saturating_mul(steps).max(1))
+        .clamp(1, MAX_SCALE_EPISODES)
+}
+
 /// The most episodes of one bench figure.
 const MAX_BENCH_EPISODES: u64 = 10_000;
 
@@ -156,21 +176,28 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     }
     let _ = writeln!(
         out,
-        "partition-scale (constant density), m-agu, ring, constant-short, {} steps, one episode:",
+        "partition-scale (constant density), m-agu, ring, constant-short, {} steps, \
+         seeds 1..episodes; peak MB: the process's peak resident memory during the discs figure:",
         a.scale_steps
     );
     let _ = writeln!(
         out,
-        "| robots | discs (default) | steps/s | rapier | none |\n|---:|---:|---:|---:|---:|"
+        "| robots | episodes | discs (default) | steps/s | peak MB | rapier | none |\n\
+         |---:|---:|---:|---:|---:|---:|---:|"
     );
     let mut per_robot = Vec::new();
     for &robots in &a.scale_robots {
-        let mut row = format!("| {robots} |");
+        let episodes = scale_episodes(robots, a.scale_steps);
+        let mut row = format!("| {robots} | {episodes} |");
         for (name, sets) in CONTACTS {
-            let (rate, _) = time(set("partition-scale", sets, robots, a.scale_steps, 1)?, 1)?;
+            let configs = set("partition-scale", sets, robots, a.scale_steps, episodes)?;
+            let reset = name == "discs" && reset_peak_rss();
+            let (rate, _) = time(configs, 1)?;
             let _ = write!(row, " {rate:.0} |");
             if name == "discs" {
-                let _ = write!(row, " {:.0} |", rate / f64::from(robots));
+                let peak = peak_rss_mb().filter(|_| reset);
+                let peak = peak.map_or_else(|| "-".to_string(), |mb| format!("{mb:.0}"));
+                let _ = write!(row, " {:.0} | {peak} |", rate / f64::from(robots));
                 per_robot.push((robots, rate));
             }
         }

@@ -422,10 +422,27 @@ fn bench_prints_speed_per_core_and_parallel_efficiency() {
             .unwrap_or_else(|| panic!("no row for {robots}: {text}"));
         assert_eq!(row.matches('|').count(), 5, "{row}");
     }
-    assert!(
-        text.contains("| 40 |") && text.contains("per-robot cost at 40 robots"),
-        "{text}"
+    assert!(text.contains("per-robot cost at 40 robots"), "{text}");
+    // A small team's figure runs the most episodes (2,000 robot-steps each, far below the
+    // 3,000,000 a figure runs at least); the discs figure reports its own peak memory.
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("| 40 |"))
+        .unwrap_or_else(|| panic!("no scale row for 40: {text}"));
+    let fields: Vec<&str> = row.split('|').map(str::trim).collect();
+    assert_eq!(
+        fields.len(),
+        9,
+        "robots, episodes, discs, steps/s, peak, rapier, none: {row}"
     );
+    assert_eq!(fields[2], "100", "{row}");
+    let rate: f64 = fields[3].parse().unwrap();
+    let steps_per_s: f64 = fields[4].parse().unwrap();
+    assert!((rate / 40.0 - steps_per_s).abs() <= 1.0, "{row}");
+    if fields[5] != "-" {
+        let mb: f64 = fields[5].parse().unwrap();
+        assert!(mb > 1.0 && mb < 4096.0, "{row}");
+    }
     assert!(
         text.contains("results identical across thread counts: true"),
         "{text}"
