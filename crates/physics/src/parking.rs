@@ -1,4 +1,4 @@
-//! Parking: taking robots out of the simulation (disabled rigid body), putting them back, and teleporting.
+//! Parking: taking robots out of the simulation (out of the grid, their rigid body disabled under rapier), putting them back, and teleporting.
 
 use crate::Vec2;
 use crate::robot::RobotId;

@@ -1,4 +1,4 @@
-//! Robot identity and the per-robot bookkeeping that maps a [`RobotId`] to its rapier handles.
+//! Robot identity, the per-robot state the solvers and queries read, and (under rapier's solver) a robot's rapier handles.
 
 use rapier2d::prelude::{ColliderHandle, RigidBodyHandle};
 
