@@ -515,21 +515,15 @@ impl<G: SweepGrid> Folder<G> {
                 .map_err(|e| LabError::io(p, format!("cannot open: {e}")))
         };
         let key_len = self.spec.key_len();
-        let waiting: BTreeSet<Vec<u8>> = episodes
+        // Each pending episode, with the time-series rows it must bring (0 for a grid
+        // without a series).
+        let waiting: BTreeMap<Vec<u8>, u64> = episodes
             .iter()
-            .map(|(k, _)| resume::sweep_key_bytes(k))
+            .map(|(k, c)| {
+                let steps = c.steps.unwrap_or(c.scenario.steps);
+                (resume::sweep_key_bytes(k), self.spec.series_rows(steps))
+            })
             .collect();
-        // The time-series rows each pending episode must bring (a grid that keeps them).
-        let series_rows: BTreeMap<Vec<u8>, u64> = match self.spec.series_columns() {
-            Some(_) => episodes
-                .iter()
-                .map(|(k, c)| {
-                    let steps = c.steps.unwrap_or(c.scenario.steps);
-                    (resume::sweep_key_bytes(k), self.spec.series_rows(steps))
-                })
-                .collect(),
-            None => BTreeMap::new(),
-        };
         let series_partial = self.dir.join(SERIES_PARTIAL);
         let series_file = match self.spec.series_columns() {
             Some(_) => Some(open(&series_partial)?),
@@ -556,14 +550,18 @@ impl<G: SweepGrid> Folder<G> {
             let (ep, ti, waiting, dg, ts) = &mut *g;
             let key = k.fields();
             let bytes = key_bytes(key.iter().map(String::as_bytes));
-            if row.episode.get(1..=key_len) != Some(&key[..]) || !waiting.remove(&bytes) {
+            let pending = if row.episode.get(1..=key_len) == Some(&key[..]) {
+                waiting.remove(&bytes)
+            } else {
+                None
+            };
+            let Some(want) = pending else {
                 fail(format!(
                     "a row for {} that is not a pending episode of this sweep",
                     key.join(",")
                 ));
                 return;
-            }
-            let want = series_rows.get(&bytes).copied().unwrap_or(0);
+            };
             if row.series.len() as u64 != want
                 || row
                     .series
@@ -691,7 +689,7 @@ impl<G: SweepGrid> Folder<G> {
         let mut keys: Vec<Vec<u8>> = self
             .shard_episodes()?
             .iter()
-            .map(|(k, _)| key_bytes(k.fields().iter().map(String::as_bytes)))
+            .map(|(k, _)| resume::sweep_key_bytes(k))
             .collect();
         keys.sort_unstable();
         Ok(keys)
