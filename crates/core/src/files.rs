@@ -69,8 +69,9 @@ fn human(bytes: u64) -> String {
     }
 }
 
-/// The bytes of the regular file `path` (links followed), at most `cap` of them.
-pub fn read_bytes(path: &Path, cap: u64) -> Result<Vec<u8>, ReadError> {
+/// The regular file `path` (links followed) opened to be read, with its length: a pipe, a
+/// device or a folder in its place is refused, not opened.
+pub fn open_regular(path: &Path) -> Result<(std::fs::File, u64), ReadError> {
     let meta = match std::fs::metadata(path) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(ReadError::NotFound),
@@ -81,6 +82,23 @@ pub fn read_bytes(path: &Path, cap: u64) -> Result<Vec<u8>, ReadError> {
             "is {kind}; forage reads only regular files"
         )));
     }
+    let file = std::fs::File::open(path).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => ReadError::NotFound,
+        _ => ReadError::Refused(format!("cannot read: {e}")),
+    })?;
+    // The path may have been replaced between the look and the open.
+    match file.metadata() {
+        Ok(m) if m.is_file() => Ok((file, m.len())),
+        Ok(m) => Err(ReadError::Refused(format!(
+            "is {}; forage reads only regular files",
+            kind_of(&m).unwrap_or("not a regular file")
+        ))),
+        Err(e) => Err(ReadError::Refused(format!("cannot read: {e}"))),
+    }
+}
+
+/// The bytes of the regular file `path` (links followed), at most `cap` of them.
+pub fn read_bytes(path: &Path, cap: u64) -> Result<Vec<u8>, ReadError> {
     let too_large = |n: u64| {
         ReadError::Refused(format!(
             "is {} long; at most {} are read from it",
@@ -88,25 +106,11 @@ pub fn read_bytes(path: &Path, cap: u64) -> Result<Vec<u8>, ReadError> {
             human(cap)
         ))
     };
-    if meta.len() > cap {
-        return Err(too_large(meta.len()));
+    let (file, len) = open_regular(path)?;
+    if len > cap {
+        return Err(too_large(len));
     }
-    let file = std::fs::File::open(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => ReadError::NotFound,
-        _ => ReadError::Refused(format!("cannot read: {e}")),
-    })?;
-    // The path may have been replaced between the look and the open.
-    match file.metadata() {
-        Ok(m) if m.is_file() => {}
-        Ok(m) => {
-            return Err(ReadError::Refused(format!(
-                "is {}; forage reads only regular files",
-                kind_of(&m).unwrap_or("not a regular file")
-            )));
-        }
-        Err(e) => return Err(ReadError::Refused(format!("cannot read: {e}"))),
-    }
-    let mut bytes = Vec::with_capacity(usize::try_from(meta.len()).unwrap_or(0));
+    let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
     file.take(cap.saturating_add(1))
         .read_to_end(&mut bytes)
         .map_err(|e| ReadError::Refused(format!("cannot read: {e}")))?;

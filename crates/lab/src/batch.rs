@@ -63,7 +63,7 @@ pub fn run_all_observed(
 /// `observe` makes for its key, calling `done` as each one finishes (from the worker thread).
 /// Stops at the first error.
 pub fn run_streaming<F>(
-    episodes: Vec<(SweepKey, EpisodeConfig)>,
+    episodes: impl IntoParallelIterator<Item = (SweepKey, EpisodeConfig)> + Send,
     jobs: usize,
     observe: Option<&ObserverFactory<'_, SweepKey>>,
     done: F,
@@ -76,8 +76,10 @@ where
 
 /// [`run_streaming`], starting an episode only while `go()` holds: once it turns false (an
 /// interrupt), the episodes running finish and are handed to `done`, the rest never start.
+/// `episodes` may be a list, or a folder's pending episodes made one at a time on the threads
+/// that run them (`Episodes::par_iter`).
 pub fn run_streaming_while<F>(
-    episodes: Vec<(SweepKey, EpisodeConfig)>,
+    episodes: impl IntoParallelIterator<Item = (SweepKey, EpisodeConfig)> + Send,
     jobs: usize,
     observe: Option<&ObserverFactory<'_, SweepKey>>,
     go: &(dyn Fn() -> bool + Sync),

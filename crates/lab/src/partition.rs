@@ -1,9 +1,10 @@
 //! The topology sweep of task partitioning (MODEL.md §4): its grid with paired seeds and its
-//! rows (`grid`), the Borda count and report (`borda`, `borda_files`), and what the extra grid
-//! dimensions change (`grid_effects`).
+//! rows (`grid`), its episodes made by index (`cells`), the Borda count and report (`borda`,
+//! `borda_files`), and what the extra grid dimensions change (`grid_effects`).
 
 pub mod borda;
 pub mod borda_files;
+pub mod cells;
 pub mod grid;
 pub mod grid_effects;
 pub mod rows;

@@ -342,16 +342,17 @@ fn map_cells(
     py: Python<'_>,
     executor: &Bound<'_, PyAny>,
     spec: &GridSpec,
-    episodes: Vec<(SweepKey, forage_core::EpisodeConfig)>,
+    episodes: &forage_lab::folder::Episodes<'_>,
     done: &(dyn Fn(&SweepKey, FinishedRow) + Sync),
 ) -> PyResult<()> {
     let every = spec.timeseries_every;
-    let cells: Vec<Value> = episodes
-        .iter()
-        .enumerate()
-        .map(|(i, (k, c))| cell_json(i, spec, k, c.seed, every))
-        .collect();
-    let keys: Vec<SweepKey> = episodes.into_iter().map(|(k, _)| k).collect();
+    // The executor maps over a list: the pending cells are listed here, in grid order.
+    let mut cells: Vec<Value> = Vec::with_capacity(episodes.len());
+    let mut keys: Vec<SweepKey> = Vec::with_capacity(episodes.len());
+    for (i, (k, c)) in episodes.iter().enumerate() {
+        cells.push(cell_json(i, spec, &k, c.seed, every));
+        keys.push(k);
+    }
     let mapper = py.import("forage._executor")?.getattr("map_cells")?;
     let results = mapper.call1((executor, from_json(py, &Value::Array(cells))?))?;
     for item in results.try_iter()? {

@@ -35,7 +35,9 @@ pub struct FinishedRow {
 pub type RowMaker<'a> = Box<dyn Fn(&SweepKey, &EpisodeResult) -> FinishedRow + Send + Sync + 'a>;
 
 /// A grid a sweep folder can run, resume, shard and merge (saved as its `grid.json`).
-pub trait SweepGrid: Clone + PartialEq + std::fmt::Debug + Serialize + DeserializeOwned {
+pub trait SweepGrid:
+    Clone + PartialEq + std::fmt::Debug + Serialize + DeserializeOwned + Sync
+{
     /// The scenario as the grid names it (built-in name or path).
     fn scenario(&self) -> &str;
 
@@ -55,6 +57,14 @@ pub trait SweepGrid: Clone + PartialEq + std::fmt::Debug + Serialize + Deseriali
 
     /// Every episode of the grid with its key, sorted by key: shards slice this order.
     fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError>;
+
+    /// The same episodes as [`episodes`](SweepGrid::episodes), in the same order, made one at a
+    /// time by index: what a folder runs, resumes and finishes, so that it holds a bit per
+    /// episode, not the episode. The default lists them ([`Listed`]); a grid that can make a
+    /// cell from its index alone (the partition sweep's) does not.
+    fn cells(&self) -> Result<Box<dyn Cells + '_>, LabError> {
+        Ok(Box::new(Listed::new(self.episodes()?)))
+    }
 
     /// The header of `episodes.csv`.
     fn episode_columns(&self) -> Vec<String>;
@@ -133,6 +143,87 @@ impl SweepKey {
             self.rep.to_string(),
         ]);
         f
+    }
+}
+
+/// A grid's episodes by index, sorted by key ([`SweepGrid::cells`]).
+pub trait Cells: Sync {
+    /// How many episodes the grid has.
+    fn len(&self) -> usize;
+
+    /// Whether it has none.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The key of episode `i` (`i < len()`).
+    fn key(&self, i: usize) -> SweepKey;
+
+    /// Episode `i` with its key (`i < len()`).
+    fn get(&self, i: usize) -> (SweepKey, EpisodeConfig);
+
+    /// The index of the episode whose key fields ([`SweepKey::fields`], as a row holds them
+    /// after its scenario column) are `fields`; `None` for a key that is not a cell of the
+    /// grid, or not written as [`SweepKey::fields`] writes it.
+    fn index_of(&self, fields: &[&[u8]]) -> Option<usize>;
+}
+
+/// A grid's episodes listed whole (the default [`SweepGrid::cells`]).
+pub struct Listed {
+    episodes: Vec<(SweepKey, EpisodeConfig)>,
+}
+
+impl Listed {
+    /// The episodes, sorted by key as [`SweepGrid::episodes`] gives them.
+    pub fn new(episodes: Vec<(SweepKey, EpisodeConfig)>) -> Listed {
+        Listed { episodes }
+    }
+}
+
+impl Cells for Listed {
+    fn len(&self) -> usize {
+        self.episodes.len()
+    }
+
+    fn key(&self, i: usize) -> SweepKey {
+        self.episodes[i].0.clone()
+    }
+
+    fn get(&self, i: usize) -> (SweepKey, EpisodeConfig) {
+        self.episodes[i].clone()
+    }
+
+    fn index_of(&self, fields: &[&[u8]]) -> Option<usize> {
+        let key = SweepKey::from_fields(fields)?;
+        self.episodes.binary_search_by(|(k, _)| k.cmp(&key)).ok()
+    }
+}
+
+impl SweepKey {
+    /// The key whose [`fields`](SweepKey::fields) are `fields` (at least 5: challenge, team
+    /// size, the grid's values, strategy, topology, replicate); `None` when they are not
+    /// fields written that way (a number written otherwise, text that is not UTF-8).
+    pub fn from_fields(fields: &[&[u8]]) -> Option<SweepKey> {
+        let n = fields.len();
+        if n < 5 {
+            return None;
+        }
+        let text = |f: &[u8]| std::str::from_utf8(f).ok().map(str::to_string);
+        let key = SweepKey {
+            challenge: text(fields[0])?,
+            robots: text(fields[1])?.parse().ok()?,
+            grid: fields[2..n - 3]
+                .iter()
+                .map(|f| text(f))
+                .collect::<Option<_>>()?,
+            strategy: text(fields[n - 3])?,
+            topology: text(fields[n - 2])?,
+            rep: text(fields[n - 1])?.parse().ok()?,
+        };
+        // The numbers as `fields` writes them (no sign, no leading zero).
+        let canonical = key.robots.to_string().as_bytes() == fields[1]
+            && key.rep.to_string().as_bytes() == fields[n - 1];
+        canonical.then_some(key)
     }
 }
 

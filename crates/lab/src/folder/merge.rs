@@ -30,7 +30,7 @@ pub fn write_sorted_gz(table: Table, to: &Path, key_fields: usize) -> Result<(),
 
 /// Writes what `write` writes to `to` atomically, gzip-compressed with `gz` (deterministic:
 /// no name and no time in the header).
-fn write_out(
+pub(super) fn write_out(
     to: &Path,
     gz: bool,
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
@@ -49,7 +49,7 @@ fn write_out(
 /// order is [`write_sorted`]'s: per field a tag, then a whole number's 8 big-endian bytes, or
 /// the text and a 0 byte (fields hold no 0 byte; the tags and the terminator keep one field's
 /// bytes from running into the next).
-fn sort_key(r: &csv::ByteRecord, skip: usize, key_fields: usize) -> Vec<u8> {
+pub(super) fn sort_key(r: &csv::ByteRecord, skip: usize, key_fields: usize) -> Vec<u8> {
     let mut k = Vec::with_capacity(10 * key_fields);
     for f in r.iter().skip(skip).take(key_fields) {
         match std::str::from_utf8(f)
@@ -80,72 +80,6 @@ pub(super) fn key_bytes<'a>(fields: impl IntoIterator<Item = &'a [u8]>) -> Vec<u
         k.extend_from_slice(f);
     }
     k
-}
-
-/// The keys ([`key_bytes`] of the first `key_fields` fields after the scenario) of the rows of
-/// the CSV file `path` (a torn last row left out), sorted.
-pub(super) fn partial_keys(path: &Path, key_fields: usize) -> Result<Vec<Vec<u8>>, LabError> {
-    let text = forage_core::files::read_text(path, forage_core::files::TABLE_CAP)
-        .map_err(|e| LabError::read(path, e))?;
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .from_reader(table::complete(&text).as_bytes());
-    let mut r = csv::ByteRecord::new();
-    let mut keys = Vec::new();
-    while rdr
-        .read_byte_record(&mut r)
-        .map_err(|e| LabError::Content {
-            path: path.display().to_string(),
-            message: table::message(&e),
-        })?
-    {
-        keys.push(key_bytes(r.iter().skip(1).take(key_fields)));
-    }
-    keys.sort_unstable();
-    Ok(keys)
-}
-
-/// Sorts the CSV file `from` into `to` (atomically; gzip-compressed with `gz`) by its first
-/// `key_fields` fields after any `scenario` column, duplicates of one key kept once: the bytes
-/// [`write_sorted`] writes of the same rows, holding the text and one short key per row, not
-/// the parsed rows. A torn last row is dropped; a row whose field count is not the header's is
-/// an error naming its line.
-pub fn sort_file(from: &Path, to: &Path, key_fields: usize, gz: bool) -> Result<(), LabError> {
-    let text = forage_core::files::read_text(from, forage_core::files::TABLE_CAP)
-        .map_err(|e| LabError::read(from, e))?;
-    let clean = table::complete(&text).as_bytes();
-    let shown = from.display().to_string();
-    let err = |e: csv::Error| LabError::Content {
-        path: shown.clone(),
-        message: table::message(&e),
-    };
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(false)
-        .from_reader(clean);
-    let mut r = csv::ByteRecord::new();
-    let mut skip = 0;
-    if rdr.read_byte_record(&mut r).map_err(err)? {
-        skip = usize::from(r.get(0) == Some(b"scenario".as_slice()));
-    }
-    let header_end = usize::try_from(rdr.position().byte()).unwrap_or(clean.len());
-    let mut rows: Vec<(Vec<u8>, usize, usize)> = Vec::new();
-    let mut start = header_end;
-    while rdr.read_byte_record(&mut r).map_err(err)? {
-        let end = usize::try_from(rdr.position().byte()).unwrap_or(clean.len());
-        rows.push((sort_key(&r, skip, key_fields), start, end));
-        start = end;
-    }
-    rows.sort_by(|a, b| a.0.cmp(&b.0));
-    rows.dedup_by(|a, b| a.0 == b.0);
-    write_out(to, gz, |w| {
-        w.write_all(&clean[..header_end])?;
-        for (_, s, e) in &rows {
-            w.write_all(&clean[*s..*e])?;
-        }
-        Ok(())
-    })
 }
 
 /// Reads a gzip-compressed CSV table (at most `TABLE_CAP` bytes, compressed or not).

@@ -22,18 +22,22 @@
 //! gives the same bytes. A refused call changes nothing: forage writes only into a folder it
 //! made (or one that was empty).
 
+pub mod cells;
 pub mod grid;
 pub mod journal;
 pub mod lock;
 mod merge;
 mod provenance;
 mod resume;
+mod sort;
 mod verify;
 
-pub use merge::{join, read_gz_table, sort_file, write_sorted, write_sorted_gz};
-use merge::{key_bytes, partial_keys};
+pub use cells::{Bits, Episodes, ShardCells};
+use merge::key_bytes;
+pub use merge::{join, read_gz_table, write_sorted, write_sorted_gz};
 pub use provenance::{default_dir, provenance};
 pub use resume::Pending;
+pub use sort::sort_file;
 pub use verify::{Problems, Sample, Verification};
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -460,7 +464,7 @@ impl<G: SweepGrid> Folder<G> {
         let rows: RowMaker<'_> = self.spec.row_maker()?;
         self.run_with(
             |episodes, done| {
-                run_streaming_while(episodes, jobs, observe, go, |k, r| {
+                run_streaming_while(episodes.par_iter(), jobs, observe, go, |k, r| {
                     done(k, rows(k, r));
                 })
             },
@@ -475,10 +479,7 @@ impl<G: SweepGrid> Folder<G> {
     /// leave the folder unfinished (a resume runs what is missing). Returns the number run.
     pub fn run_with<E, P>(&self, exec: E, progress: P) -> Result<usize, LabError>
     where
-        E: FnOnce(
-            Vec<(SweepKey, EpisodeConfig)>,
-            &(dyn Fn(&SweepKey, FinishedRow) + Sync),
-        ) -> Result<(), LabError>,
+        E: FnOnce(&Episodes<'_>, &(dyn Fn(&SweepKey, FinishedRow) + Sync)) -> Result<(), LabError>,
         P: Fn(Progress) + Sync,
     {
         if self.lock.is_none() {
@@ -515,15 +516,8 @@ impl<G: SweepGrid> Folder<G> {
                 .map_err(|e| LabError::io(p, format!("cannot open: {e}")))
         };
         let key_len = self.spec.key_len();
-        // Each pending episode, with the time-series rows it must bring (0 for a grid
-        // without a series).
-        let waiting: BTreeMap<Vec<u8>, u64> = episodes
-            .iter()
-            .map(|(k, c)| {
-                let steps = c.steps.unwrap_or(c.scenario.steps);
-                (resume::sweep_key_bytes(k), self.spec.series_rows(steps))
-            })
-            .collect();
+        // The episodes not back yet, a bit each.
+        let waiting = episodes.todo().clone();
         let series_partial = self.dir.join(SERIES_PARTIAL);
         let series_file = match self.spec.series_columns() {
             Some(_) => Some(open(&series_partial)?),
@@ -545,17 +539,21 @@ impl<G: SweepGrid> Folder<G> {
             }
         };
         let written = std::sync::atomic::AtomicUsize::new(0);
-        exec(episodes, &|k: &SweepKey, row: FinishedRow| {
+        exec(&episodes, &|k: &SweepKey, row: FinishedRow| {
             let Ok(mut g) = files.lock() else { return };
             let (ep, ti, waiting, dg, ts) = &mut *g;
             let key = k.fields();
-            let bytes = key_bytes(key.iter().map(String::as_bytes));
-            let pending = if row.episode.get(1..=key_len) == Some(&key[..]) {
-                waiting.remove(&bytes)
-            } else {
-                None
-            };
-            let Some(want) = pending else {
+            let bytes: Vec<&[u8]> = key.iter().map(String::as_bytes).collect();
+            let pending = episodes
+                .index_of(&bytes)
+                .filter(|&i| row.episode.get(1..=key_len) == Some(&key[..]) && waiting.remove(i));
+            // The time-series rows it must bring (0 for a grid without a series).
+            let want = pending.map(|i| {
+                let (_, cfg) = episodes.cells().grid().get(i);
+                self.spec
+                    .series_rows(cfg.steps.unwrap_or(cfg.scenario.steps))
+            });
+            let Some(want) = want else {
                 fail(format!(
                     "a row for {} that is not a pending episode of this sweep",
                     key.join(",")
@@ -616,22 +614,15 @@ impl<G: SweepGrid> Folder<G> {
                 format!("{missing} of {total} episodes did not come back; resume to run them"),
             ));
         }
-        self.finalise_counted(Some(done + total))?;
+        self.finalise()?;
         Ok(total)
     }
 
     /// Sorts the partial files into `timings.csv` and then `episodes.csv` (whose presence
     /// marks the folder finished), and only then removes them: a kill at any moment leaves
-    /// either the partial files whole or the finished files whole.
+    /// either the partial files whole or the finished files whole. Refused while a cell has no
+    /// row (the rows' keys are counted against the cells, a bit per cell).
     pub fn finalise(&self) -> Result<(), LabError> {
-        self.finalise_counted(None)
-    }
-
-    /// [`Folder::finalise`]; `cells`: the number of cells of this folder when the caller knows
-    /// it and every row of the partial file is known to be one of them (a run just checked
-    /// them all: the rows its resume kept and those it wrote), so that the cells are counted
-    /// against the rows, not listed.
-    fn finalise_counted(&self, cells: Option<usize>) -> Result<(), LabError> {
         if self.lock.is_none() {
             return Err(LabError::folder(
                 &self.dir,
@@ -639,23 +630,22 @@ impl<G: SweepGrid> Folder<G> {
             ));
         }
         let key_fields = self.spec.key_len();
-        // Every cell has its row: the rows' keys (sorted, compact) against the cells'.
-        let mut have = partial_keys(&self.dir.join(PARTIAL), key_fields)?;
-        let (missing, n) = match cells {
-            Some(n) => {
-                have.dedup();
-                (n.saturating_sub(have.len()), n)
+        let cells = self.shard_cells()?;
+        let mut have = cells.none();
+        let mut rows = sort::Rows::open(&self.dir.join(PARTIAL))?;
+        let mut bytes = Vec::new();
+        // The header, then the rows.
+        rows.next_into(&mut bytes)?;
+        while let Some(r) = rows.next_into(&mut bytes)? {
+            let key: Vec<&[u8]> = r.iter().skip(1).take(key_fields).collect();
+            if let Some(i) = cells.index_of(&key) {
+                have.insert(i);
             }
-            None => {
-                let cells = self.shard_keys()?;
-                let missing = cells
-                    .iter()
-                    .filter(|k| have.binary_search(k).is_err())
-                    .count();
-                (missing, cells.len())
-            }
-        };
-        drop(have);
+            bytes.clear();
+        }
+        let n = cells.len();
+        let missing = n - have.len();
+        drop((cells, have));
         if missing > 0 {
             return Err(LabError::folder(
                 &self.dir,
@@ -683,22 +673,13 @@ impl<G: SweepGrid> Folder<G> {
         Ok(())
     }
 
-    /// The keys of this folder's cells (its shard's), each as [`partial_keys`] gives a row's,
-    /// sorted.
-    fn shard_keys(&self) -> Result<Vec<Vec<u8>>, LabError> {
-        let mut keys: Vec<Vec<u8>> = self
-            .shard_episodes()?
-            .iter()
-            .map(|(k, _)| resume::sweep_key_bytes(k))
-            .collect();
-        keys.sort_unstable();
-        Ok(keys)
-    }
-
     /// Removes the partial files of a finished folder.
     fn remove_leftovers(&self) {
         for f in [PARTIAL, TIMINGS_PARTIAL, DIGESTS_PARTIAL, SERIES_PARTIAL] {
             let _ = std::fs::remove_file(self.dir.join(f));
+        }
+        for f in [EPISODES, TIMINGS, DIGESTS, SERIES] {
+            sort::remove_runs(&self.dir.join(f));
         }
     }
 }

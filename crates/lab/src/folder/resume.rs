@@ -7,69 +7,45 @@ use super::*;
 
 /// What a resume finds in a folder: the episodes still to run, how many are done, and the
 /// rows of `episodes.partial.csv` that failed their checks (line, reason).
-#[derive(Debug)]
-pub struct Pending {
+pub struct Pending<'g> {
     /// The episodes to run.
-    pub episodes: Vec<(SweepKey, EpisodeConfig)>,
+    pub episodes: Episodes<'g>,
     /// Episodes already on disk and kept.
     pub done: usize,
     /// Rows dropped: (line, reason).
     pub dropped: Vec<(u64, &'static str)>,
 }
 
-/// The checks of one `episodes.partial.csv` row (see [`Folder::pending`]); its key, or why it
-/// is dropped.
+/// The checks of one `episodes.partial.csv` row (see [`Folder::pending`]) against the cells
+/// `expected` and those already `done`: its grid index, or why it is dropped.
 pub(super) fn check_row<G: SweepGrid>(
     grid: &G,
     r: &csv::StringRecord,
     fields: usize,
-    expected: &Cells,
-    done: &BTreeSet<Vec<u8>>,
-) -> Result<Vec<u8>, &'static str> {
+    expected: &ShardCells<'_>,
+    done: &Bits,
+) -> Result<usize, &'static str> {
     if r.len() != fields {
         return Err("a field is missing or extra");
     }
     let key_len = grid.key_len();
-    let key = key_bytes(r.iter().skip(1).take(key_len).map(str::as_bytes));
-    let Some((scenario, seed, steps)) = expected.get(&key) else {
+    let key: Vec<&[u8]> = r.iter().skip(1).take(key_len).map(str::as_bytes).collect();
+    let Some(i) = expected.index_of(&key) else {
         return Err("not a cell of this sweep and shard");
     };
-    if done.contains(&key) {
+    if done.has(i) {
         return Err("a second row for one cell");
     }
-    if r.get(0) != Some(&**scenario) {
+    let (_, cfg) = expected.grid().get(i);
+    if r.get(0) != Some(cfg.scenario.name.as_str()) {
         return Err("another scenario's row");
     }
-    if r.get(1 + key_len) != Some(seed.to_string().as_str()) {
+    if r.get(1 + key_len) != Some(cfg.seed.to_string().as_str()) {
         return Err("a seed other than the cell's paired seed");
     }
     let measures: Vec<&str> = r.iter().skip(2 + key_len).collect();
-    grid.check_measures(*steps, &measures)?;
-    Ok(key)
-}
-
-/// The cells a folder's rows must be: key ([`key_bytes`]) -> (scenario, paired seed, steps),
-/// compact (one scenario name shared by the cells).
-pub(super) type Cells = BTreeMap<Vec<u8>, (Arc<str>, u64, u64)>;
-
-pub(super) fn cells_of(episodes: &[(SweepKey, EpisodeConfig)]) -> Cells {
-    let mut name: Option<Arc<str>> = None;
-    episodes
-        .iter()
-        .map(|(k, c)| {
-            let steps = c.steps.unwrap_or(c.scenario.steps);
-            let scenario = match &name {
-                Some(n) if **n == *c.scenario.name => Arc::clone(n),
-                _ => Arc::clone(name.insert(Arc::from(c.scenario.name.as_str()))),
-            };
-            (sweep_key_bytes(k), (scenario, c.seed, steps))
-        })
-        .collect()
-}
-
-/// A sweep key as [`key_bytes`].
-pub(super) fn sweep_key_bytes(k: &SweepKey) -> Vec<u8> {
-    key_bytes(k.fields().iter().map(String::as_bytes))
+    grid.check_measures(cfg.steps.unwrap_or(cfg.scenario.steps), &measures)?;
+    Ok(i)
 }
 
 pub(super) fn read_or_empty(p: &Path) -> Result<String, LabError> {
@@ -138,18 +114,15 @@ impl<G: SweepGrid> Folder<G> {
         self.journal.check_resume(&self.dir, req)
     }
 
-    /// The grid's episodes that belong to this folder's shard, in grid order.
+    /// The grid's episodes that belong to this folder's shard, in grid order, listed.
     pub fn shard_episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
-        let episodes = self.spec.episodes()?;
-        Ok(match self.shard {
-            Some((k, n)) => episodes
-                .into_iter()
-                .enumerate()
-                .filter(|(i, _)| i % n == k - 1)
-                .map(|(_, e)| e)
-                .collect(),
-            None => episodes,
-        })
+        let cells = self.shard_cells()?;
+        Ok(cells.indices().map(|i| cells.grid().get(i)).collect())
+    }
+
+    /// The grid's episodes that belong to this folder's shard, by index (none listed).
+    pub fn shard_cells(&self) -> Result<ShardCells<'_>, LabError> {
+        Ok(ShardCells::new(self.spec.cells()?, self.shard))
     }
 
     /// Checks and repairs the partial files, and returns the episodes still to run, how many
@@ -159,20 +132,20 @@ impl<G: SweepGrid> Folder<G> {
     /// the first row of its cell. A row that fails is dropped (its episode runs again): a torn
     /// last row silently, any other with its line and reason. A partial file whose header is
     /// not this sweep's is an error and is left untouched.
-    pub fn pending(&self) -> Result<Pending, LabError> {
+    pub fn pending(&self) -> Result<Pending<'_>, LabError> {
         self.pending_rows(false)
     }
 
     /// [`Folder::pending`]; `legacy`: the rows of a version-1 folder, which have no digests,
     /// are kept on their checks alone and given their digests.
-    pub(super) fn pending_rows(&self, legacy: bool) -> Result<Pending, LabError> {
+    pub(super) fn pending_rows(&self, legacy: bool) -> Result<Pending<'_>, LabError> {
         if self.lock.is_none() {
             return Err(LabError::folder(
                 &self.dir,
                 "was opened to be read, not run",
             ));
         }
-        let mut episodes = self.shard_episodes()?;
+        let expected = self.shard_cells()?;
         let key_len = self.spec.key_len();
         let dpartial = self.dir.join(DIGESTS_PARTIAL);
         let dheader = self.digest_columns();
@@ -189,17 +162,12 @@ impl<G: SweepGrid> Folder<G> {
                 "its header is not this sweep's; the file was left as it is",
             ));
         }
-        // The cells the rows must be, listed only when there are rows (not for a new sweep).
-        let rows_there = clean.find('\n').is_some_and(|end| clean.len() > end + 1);
-        let expected = if rows_there {
-            cells_of(&episodes)
-        } else {
-            Cells::new()
-        };
         let mut good = Table::new(&header);
         let mut dropped = Vec::new();
-        let mut done: BTreeSet<Vec<u8>> = BTreeSet::new();
-        let mut lines: BTreeMap<Vec<u8>, u64> = BTreeMap::new();
+        let mut done = expected.none();
+        // The line of each row kept, for a grid whose rows bring a time series.
+        let series = self.spec.series_columns().is_some();
+        let mut lines: BTreeMap<usize, u64> = BTreeMap::new();
         let mut rdr = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(true)
@@ -217,22 +185,25 @@ impl<G: SweepGrid> Folder<G> {
             }
             let line = record.position().map_or(line, |p| p.line());
             let checked =
-                check_row(&self.spec, &record, header.len(), &expected, &done).and_then(|key| {
+                check_row(&self.spec, &record, header.len(), &expected, &done).and_then(|i| {
+                    let key = key_bytes(record.iter().skip(1).take(key_len).map(str::as_bytes));
                     let d = row_digest(record.iter());
                     match digests.get(&key) {
-                        Some(x) if *x == d => Ok((key, d)),
-                        None if legacy => Ok((key, d)),
+                        Some(x) if *x == d => Ok((i, d)),
+                        None if legacy => Ok((i, d)),
                         Some(_) => Err("differs from its digest"),
                         None => Err("has no digest"),
                     }
                 });
             match checked {
-                Ok((key, d)) => {
+                Ok((i, d)) => {
                     let mut drow: Vec<&str> = record.iter().skip(1).take(key_len).collect();
                     drow.push(&d);
                     dgood.rows.push(csv::StringRecord::from(drow));
-                    lines.insert(key.clone(), line);
-                    done.insert(key);
+                    if series {
+                        lines.insert(i, line);
+                    }
+                    done.insert(i);
                     good.rows.push(record.clone());
                 }
                 Err(reason) => dropped.push((line, reason)),
@@ -244,40 +215,56 @@ impl<G: SweepGrid> Folder<G> {
             let spartial = self.dir.join(SERIES_PARTIAL);
             let stext = read_or_empty(&spartial)?;
             let sclean = table::complete(&stext);
-            let mut by_key: BTreeMap<Vec<u8>, Vec<csv::StringRecord>> = BTreeMap::new();
+            let mut by_cell: BTreeMap<usize, Vec<csv::StringRecord>> = BTreeMap::new();
             if first_record(sclean) == sheader {
                 let mut rdr = csv::ReaderBuilder::new()
                     .has_headers(true)
                     .flexible(true)
                     .from_reader(sclean.as_bytes());
                 for r in rdr.records().flatten() {
-                    let key = key_bytes(r.iter().take(key_len).map(str::as_bytes));
-                    if r.len() == sheader.len() && done.contains(&key) {
-                        by_key.entry(key).or_default().push(r);
+                    let key: Vec<&[u8]> = r.iter().take(key_len).map(str::as_bytes).collect();
+                    if r.len() == sheader.len()
+                        && let Some(i) = expected.index_of(&key).filter(|&i| done.has(i))
+                    {
+                        by_cell.entry(i).or_default().push(r);
                     }
                 }
             }
-            let mut incomplete = BTreeSet::new();
-            for key in &done {
-                let steps = expected.get(key).map_or(0, |(_, _, steps)| *steps);
-                let have = by_key.get(key).map_or(0, Vec::len) as u64;
+            let mut incomplete = expected.none();
+            for (&i, &line) in &lines {
+                let (_, cfg) = expected.grid().get(i);
+                let steps = cfg.steps.unwrap_or(cfg.scenario.steps);
+                let have = by_cell.get(&i).map_or(0, Vec::len) as u64;
                 if have != self.spec.series_rows(steps) {
-                    incomplete.insert(key.clone());
-                    dropped.push((lines[key], "its time series is incomplete"));
+                    incomplete.insert(i);
+                    dropped.push((line, "its time series is incomplete"));
                 }
             }
             if !incomplete.is_empty() {
-                let key_of = |r: &csv::StringRecord, skip: usize| -> Vec<u8> {
-                    key_bytes(r.iter().skip(skip).take(key_len).map(str::as_bytes))
+                let cell_of = |r: &csv::StringRecord, skip: usize| -> Option<usize> {
+                    let key: Vec<&[u8]> = r
+                        .iter()
+                        .skip(skip)
+                        .take(key_len)
+                        .map(str::as_bytes)
+                        .collect();
+                    expected.index_of(&key)
                 };
-                good.rows.retain(|r| !incomplete.contains(&key_of(r, 1)));
-                dgood.rows.retain(|r| !incomplete.contains(&key_of(r, 0)));
-                done.retain(|k| !incomplete.contains(k));
+                good.rows
+                    .retain(|r| !cell_of(r, 1).is_some_and(|i| incomplete.has(i)));
+                dgood
+                    .rows
+                    .retain(|r| !cell_of(r, 0).is_some_and(|i| incomplete.has(i)));
+                for i in lines.keys() {
+                    if incomplete.has(*i) {
+                        done.remove(*i);
+                    }
+                }
                 dropped.sort_by_key(|(line, _)| *line);
             }
             let mut sgood = Table::new(&sheader);
-            for (key, rows) in by_key {
-                if done.contains(&key) {
+            for (i, rows) in by_cell {
+                if done.has(i) {
                     sgood.rows.extend(rows);
                 }
             }
@@ -291,14 +278,18 @@ impl<G: SweepGrid> Folder<G> {
         let tclean = table::complete(&ttext);
         let mut tgood = Table::new(&theader);
         if first_record(tclean) == theader {
-            let mut seen = BTreeSet::new();
+            let mut seen = expected.none();
             let mut rdr = csv::ReaderBuilder::new()
                 .has_headers(true)
                 .flexible(true)
                 .from_reader(tclean.as_bytes());
             for r in rdr.records().flatten() {
-                let key = key_bytes(r.iter().take(key_len).map(str::as_bytes));
-                if r.len() == theader.len() && done.contains(&key) && seen.insert(key) {
+                let key: Vec<&[u8]> = r.iter().take(key_len).map(str::as_bytes).collect();
+                if r.len() == theader.len()
+                    && let Some(i) = expected.index_of(&key)
+                    && done.has(i)
+                    && seen.insert(i)
+                {
                     tgood.rows.push(r);
                 }
             }
@@ -306,10 +297,14 @@ impl<G: SweepGrid> Folder<G> {
         write_atomic(&dpartial, &dgood.to_csv(&dpartial)?)?;
         write_atomic(&partial, &good.to_csv(&partial)?)?;
         write_atomic(&tpartial, &tgood.to_csv(&tpartial)?)?;
-        episodes.retain(|(k, _)| !done.contains(&sweep_key_bytes(k)));
+        let mut todo = expected.none();
+        for i in expected.indices().filter(|&i| !done.has(i)) {
+            todo.insert(i);
+        }
+        let done = done.len();
         Ok(Pending {
-            episodes,
-            done: done.len(),
+            episodes: Episodes::new(expected, todo),
+            done,
             dropped,
         })
     }

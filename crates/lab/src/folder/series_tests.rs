@@ -180,7 +180,7 @@ fn a_series_beyond_the_cap_is_refused_naming_the_key() {
     let e = f
         .run_with(
             |episodes, done| {
-                for (k, c) in episodes {
+                for (k, c) in episodes.iter() {
                     let mut row = FinishedRow::of(&k, &forage_core::Episode::new(c)?.run());
                     row.series.pop();
                     done(&k, row);
@@ -230,6 +230,27 @@ fn sorting_a_file_gives_the_bytes_of_sorting_its_table() {
             "s,b,10,10,7"
         ]
     );
+    // Runs of a row or two spilled and merged give the same bytes, and leave no run behind.
+    for (run_bytes, gz) in [(1, false), (20, false), (45, false), (20, true)] {
+        let ext = if gz { "csv.gz" } else { "csv" };
+        let to = d.join(format!("runs{run_bytes}.{ext}"));
+        super::sort::sort_file_in_runs(&from, &to, 3, gz, run_bytes).expect("runs");
+        let want = bytes(d.join(format!("b.{ext}")));
+        assert_eq!(bytes(to.clone()), want, "runs of {run_bytes} bytes");
+        assert!(!super::sort::run_path(&to, 0).exists());
+    }
+    // What a kill mid-sort leaves (runs 0 and 7) is removed, and nothing else.
+    let to = d.join("killed.csv");
+    for name in [
+        "killed.csv.run0.tmp",
+        "killed.csv.run7.tmp",
+        "killed.csv.runx.tmp",
+    ] {
+        std::fs::write(d.join(name), "x").expect("run");
+    }
+    super::sort::remove_runs(&to);
+    assert!(!d.join("killed.csv.run0.tmp").exists() && !d.join("killed.csv.run7.tmp").exists());
+    assert!(d.join("killed.csv.runx.tmp").exists(), "not a run");
     std::fs::write(&from, "k,v\n1,2\n3\n4,5\n").expect("write");
     let e = sort_file(&from, &d.join("c.csv"), 1, false).expect_err("short row");
     assert!(

@@ -540,7 +540,7 @@ fn rows_from_another_executor_give_the_same_bytes() {
     let n = f
         .run_with(
             |episodes, done| {
-                for (k, cfg) in episodes.into_iter().rev() {
+                for (k, cfg) in episodes.iter().collect::<Vec<_>>().into_iter().rev() {
                     let r = forage_core::Episode::new(cfg)?.run();
                     done(&k, FinishedRow::of(&k, &r));
                 }
@@ -557,7 +557,7 @@ fn rows_from_another_executor_give_the_same_bytes() {
     let e = f
         .run_with(
             |episodes, done| {
-                for (k, cfg) in episodes.into_iter().skip(1) {
+                for (k, cfg) in episodes.iter().skip(1) {
                     done(
                         &k,
                         FinishedRow::of(&k, &forage_core::Episode::new(cfg)?.run()),

@@ -2,7 +2,7 @@
 //! (`audit_finished`, `check_finished`) and `--verify`'s sample of rows run again and compared
 //! byte for byte.
 
-use super::resume::{cells_of, check_row, read_digests};
+use super::resume::{check_row, read_digests};
 use super::*;
 
 /// What the finished rows of a folder fail: (line, the row's key, why), in file order.
@@ -86,7 +86,7 @@ impl<G: SweepGrid> Folder<G> {
                 "its header is not this sweep's; the folder was altered",
             ));
         }
-        let expected = cells_of(&self.shard_episodes()?);
+        let expected = self.shard_cells()?;
         let recorded = if digests {
             let dp = self.dir.join(DIGESTS);
             let text = forage_core::files::read_text(&dp, forage_core::files::TABLE_CAP)
@@ -96,15 +96,15 @@ impl<G: SweepGrid> Folder<G> {
             None
         };
         let key_len = self.spec.key_len();
-        let mut done = BTreeSet::new();
+        let mut done = expected.none();
         let mut problems = Problems::new();
         for (i, r) in table.rows.iter().enumerate() {
             let line = i as u64 + 2;
             let key: Vec<String> = r.iter().skip(1).take(key_len).map(str::to_string).collect();
             let shown = key.join(",");
             match check_row(&self.spec, r, header.len(), &expected, &done) {
-                Ok(k) => {
-                    done.insert(k);
+                Ok(i) => {
+                    done.insert(i);
                 }
                 Err(why) => {
                     problems.push((line, shown, why));
@@ -119,10 +119,10 @@ impl<G: SweepGrid> Folder<G> {
                 }
             }
         }
-        if let Some(missing) = expected.keys().find(|k| !done.contains(*k)) {
+        if let Some(missing) = expected.indices().find(|&i| !done.has(i)) {
             problems.push((
                 table.rows.len() as u64 + 2,
-                String::from_utf8_lossy(missing).replace('\u{1f}', ","),
+                expected.grid().key(missing).fields().join(","),
                 "a cell of the grid without its row",
             ));
         }

@@ -6,17 +6,11 @@
 //! replicate), never from the strategy or the structure, so every structure meets the same
 //! starting positions and initial estimates.
 
-use crate::folder::grid::SweepKey;
-use forage_comms::TopologySpec;
-use forage_decision::{StrategyKind, StrategySpec};
-
 use crate::error::LabError;
+use crate::folder::grid::SweepKey;
 use crate::plugins::Plugins;
 use crate::run_options::RunOptions;
 use forage_core::OverrideKind;
-use forage_core::episode::{Episode, EpisodeConfig};
-use forage_core::rng::paired_seed;
-use forage_core::rng::{derive, label_hash};
 use forage_core::scenario::Scenario;
 
 /// The grid of a sweep, as saved in its folder (`grid.json`) so that `--resume`, shards and
@@ -74,23 +68,6 @@ impl GridSpec {
                     .map_or_else(|_| t.clone(), |s| s.to_string())
             })
             .collect()
-    }
-
-    fn combos(&self) -> Vec<Vec<String>> {
-        let mut out = vec![Vec::new()];
-        for (_, values) in &self.grid {
-            out = out
-                .into_iter()
-                .flat_map(|c| {
-                    values.iter().map(move |v| {
-                        let mut n = c.clone();
-                        n.push(v.clone());
-                        n
-                    })
-                })
-                .collect();
-        }
-        out
     }
 
     /// The scenario of one grid combination (overrides, then the grid values).
@@ -195,22 +172,9 @@ impl GridSpec {
         }
     }
 
-    /// Checks the time-series rows of `cells` (each standing for `reps` episodes) against
-    /// the cap of a sweep folder.
-    fn check_series(&self, cells: &[(SweepKey, EpisodeConfig)], reps: u64) -> Result<(), LabError> {
-        let Some(every) = self.timeseries_every else {
-            return Ok(());
-        };
-        let rows = cells.iter().fold(0u64, |n, (_, c)| {
-            let steps = c.steps.unwrap_or(c.scenario.steps);
-            n.saturating_add(forage_core::recorders::samples(every, steps).saturating_mul(reps))
-        });
-        crate::limits::check_series_rows(rows, every)
-    }
-
     /// Checks the number of episodes the grid lists before it lists them; returns it (the
     /// baselines' apart).
-    fn check_size(&self) -> Result<usize, LabError> {
+    pub(crate) fn check_size(&self) -> Result<usize, LabError> {
         let per_combo = self.strategies.len() as u128
             * self.topologies.len() as u128
             * self.challenges.len() as u128;
@@ -220,88 +184,6 @@ impl GridSpec {
         }
         crate::limits::check_grid_size(cells, self.reps)?;
         Ok(usize::try_from(cells.saturating_mul(u128::from(self.reps))).unwrap_or(0))
-    }
-
-    /// Every episode of the grid with its key, sorted by key (baselines included).
-    pub fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
-        self.check()?;
-        let listed = self.check_size()?;
-        let bad = |key: &str, name: &str, e: String| {
-            LabError::from(crate::run_options::name_refusal(key, name, &e))
-        };
-        let strategies = self
-            .strategies
-            .iter()
-            .map(|s| {
-                self.plugins
-                    .strategy(s)
-                    .map_err(|e| bad("strategies", s, e))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let topologies = self
-            .topologies
-            .iter()
-            .map(|s| {
-                self.plugins
-                    .topology(s)
-                    .map_err(|e| bad("topologies", s, e))
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        // Sized once (no doubling of a large list), and sorted in place below.
-        let mut out: Vec<(SweepKey, EpisodeConfig)> = Vec::with_capacity(listed);
-        for combo in self.combos() {
-            let sc = std::sync::Arc::new(self.scenario_for(&combo)?);
-            let steps = self.steps.unwrap_or(sc.steps);
-            let mut cells: Vec<(String, Vec<(StrategySpec, TopologySpec)>)> = Vec::new();
-            for ch in &self.challenges {
-                forage_core::challenge::Schedule::from_name(ch, &sc, steps)?;
-                let pairs = strategies
-                    .iter()
-                    .flat_map(|s| topologies.iter().map(move |t| (s.clone(), t.clone())))
-                    .collect();
-                cells.push((ch.clone(), pairs));
-            }
-            if self.baselines {
-                cells.push((
-                    "constant-short".into(),
-                    vec![
-                        (StrategyKind::Always.into(), TopologySpec::None),
-                        (StrategyKind::Never.into(), TopologySpec::None),
-                    ],
-                ));
-            }
-            for (ch, pairs) in cells {
-                for &robots in &self.robots {
-                    for rep in 0..self.reps {
-                        let mut seed = paired_seed(self.seed, &sc.name, &ch, robots, rep);
-                        if !combo.is_empty() {
-                            seed = derive(seed, label_hash(&combo.join(";")));
-                        }
-                        for (strategy, topology) in &pairs {
-                            let mut c = EpisodeConfig::new(sc.clone(), strategy.clone(), &ch, seed);
-                            c.robots = robots;
-                            c.steps = self.steps;
-                            c.topology = topology.clone();
-                            c.timeseries_every = self.timeseries_every;
-                            let key = SweepKey {
-                                challenge: ch.clone(),
-                                robots,
-                                grid: combo.clone(),
-                                strategy: strategy.name().to_string(),
-                                topology: topology.to_string(),
-                                rep,
-                            };
-                            out.push((key, c));
-                        }
-                    }
-                }
-            }
-        }
-        // In place: two episodes of one key (a baseline the grid also lists) are the same.
-        out.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        out.dedup_by(|a, b| a.0 == b.0);
-        self.check_series(&out, 1)?;
-        Ok(out)
     }
 }
 
@@ -364,28 +246,6 @@ impl GridSpec {
         .filter(|(_, same)| !same)
         .map(|(f, _)| f)
         .collect()
-    }
-
-    /// Checks every cell of the grid as an episode (its first replicate is built, not run):
-    /// every value of every dimension and every scenario key for every topology, so that a
-    /// bad value is refused before a sweep folder is made.
-    ///
-    /// Only the first replicates are listed (the grid of one replicate: the same cells, keys
-    /// and seeds), so that checking a large grid holds a cell's worth per configuration, not
-    /// per episode; the grid's size and its time series are checked for all its replicates.
-    pub fn validate_cells(&self) -> Result<(), LabError> {
-        self.check()?;
-        self.check_size()?;
-        let first = GridSpec {
-            reps: 1,
-            ..self.clone()
-        }
-        .episodes()?;
-        self.check_series(&first, self.reps)?;
-        for (_, cfg) in first {
-            Episode::new(cfg)?;
-        }
-        Ok(())
     }
 }
 

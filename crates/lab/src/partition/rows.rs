@@ -8,11 +8,12 @@ use super::grid::GridSpec;
 use std::path::Path;
 
 use crate::error::LabError;
-use crate::folder::grid::SweepKey;
+use crate::folder::grid::{Cells, SweepKey};
 use crate::folder::grid::{FinishedRow, RowMaker, SweepGrid};
 use crate::folder::journal::Ranking;
 use crate::io::run_csv::{TIMESERIES_COLUMNS, time_fields};
 use crate::measure::check_kinds;
+use crate::partition::cells::GridCells;
 
 impl FinishedRow {
     /// The rows of the finished partition-sweep episode `k` (its time series with it when
@@ -83,6 +84,10 @@ impl SweepGrid for GridSpec {
 
     fn episodes(&self) -> Result<Vec<(SweepKey, EpisodeConfig)>, LabError> {
         GridSpec::episodes(self)
+    }
+
+    fn cells(&self) -> Result<Box<dyn Cells + '_>, LabError> {
+        Ok(Box::new(GridCells::new(self)?))
     }
 
     fn episode_columns(&self) -> Vec<String> {
