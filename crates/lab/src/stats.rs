@@ -185,5 +185,39 @@ where
     wins as f64 / resamples as f64
 }
 
+/// [`bootstrap_share`] of `k` winners on the same resamples at once: `winners_of(indices,
+/// won)` sets `won[j]` when winner j still wins on that resample. The resamples are those of
+/// [`bootstrap_share`] for the seed, so share j is what `bootstrap_share` gives for winner j
+/// alone; whatever each resample costs to rank is paid once for all `k`.
+pub fn bootstrap_shares<F>(
+    reps: usize,
+    resamples: usize,
+    seed: u64,
+    k: usize,
+    mut winners_of: F,
+) -> Vec<f64>
+where
+    F: FnMut(&[usize], &mut [bool]),
+{
+    let mut wins = vec![0usize; k];
+    let mut won = vec![false; k];
+    if reps == 0 || resamples == 0 {
+        return vec![0.0; k];
+    }
+    let mut rng = stream_rng(seed, BOOTSTRAP_STREAM);
+    let mut indices = vec![0usize; reps];
+    for _ in 0..resamples {
+        for slot in indices.iter_mut() {
+            *slot = rng.random_range(0..reps);
+        }
+        won.fill(false);
+        winners_of(&indices, &mut won);
+        for (w, &b) in wins.iter_mut().zip(&won) {
+            *w += usize::from(b);
+        }
+    }
+    wins.iter().map(|&w| w as f64 / resamples as f64).collect()
+}
+
 #[cfg(test)]
 mod tests;

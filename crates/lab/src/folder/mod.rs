@@ -37,6 +37,7 @@ use merge::key_bytes;
 pub use merge::{join, read_gz_table, write_sorted, write_sorted_gz};
 pub use provenance::{default_dir, provenance};
 pub use resume::Pending;
+pub(crate) use sort::Rows;
 pub use sort::sort_file;
 pub use verify::{Problems, Sample, Verification};
 

@@ -17,7 +17,7 @@ pub const RUN_BYTES: usize = 8 << 20;
 /// The rows of a CSV file one at a time, each with its bytes in the file; a torn last row
 /// (the file does not end with a line break: an append was cut short) is left out, as
 /// [`table::complete`] leaves it out of a file's text.
-pub(super) struct Rows {
+pub(crate) struct Rows {
     rdr: csv::Reader<BufReader<File>>,
     raw: BufReader<File>,
     shown: String,

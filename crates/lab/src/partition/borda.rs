@@ -7,10 +7,11 @@
 //! and the winner's bootstrap share).
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use crate::error::LabError;
 use crate::folder::grid::SweepKey;
-use crate::stats::{TTest, bootstrap_share, paired_t, welch_t};
+use crate::stats::{TTest, bootstrap_shares, paired_t, welch_t};
 use forage_core::{Origin, Refusal};
 
 /// One candidate's result in one cell.
@@ -143,7 +144,133 @@ pub struct BordaReport {
 type CellKey = (String, u32, Vec<String>, String);
 
 /// Per topology: delivered and links held by replicate.
-type CellData = BTreeMap<String, BTreeMap<u64, (f64, f64)>>;
+type CellData = BTreeMap<String, ByRep>;
+
+/// One candidate's (delivered, links held) by replicate: sorted by replicate, each once (a
+/// compact map, 24 bytes a replicate).
+#[derive(Clone, Debug, Default)]
+struct ByRep(Vec<(u64, (f64, f64))>);
+
+impl ByRep {
+    fn get(&self, rep: u64) -> Option<(f64, f64)> {
+        self.0
+            .binary_search_by_key(&rep, |(r, _)| *r)
+            .ok()
+            .map(|i| self.0[i].1)
+    }
+
+    fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    fn reps(&self) -> impl Iterator<Item = u64> + '_ {
+        self.0.iter().map(|(r, _)| *r)
+    }
+
+    fn values(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.0.iter().map(|(_, v)| *v)
+    }
+
+    /// Sorted by replicate; of one replicate the last added is kept. Whether any replicate
+    /// was added twice.
+    fn settle(&mut self) -> bool {
+        self.0.sort_by_key(|(r, _)| *r);
+        let n = self.0.len();
+        // `dedup_by` keeps the first of a run: reversed runs keep the last added.
+        self.0.reverse();
+        self.0.sort_by_key(|(r, _)| *r);
+        self.0.dedup_by_key(|(r, _)| *r);
+        self.0.len() != n
+    }
+}
+
+/// What the Borda ranking needs of a sweep's rows, gathered one row at a time
+/// ([`RankCells::add`]): per cell and candidate the (delivered, links held) of each replicate,
+/// the candidates in the order they first appear, and the sums of the `constant-short`
+/// baselines (in row order) for the switching references. No row is kept.
+#[derive(Clone, Debug, Default)]
+pub struct RankCells {
+    cells: BTreeMap<CellKey, CellData>,
+    seen: Vec<String>,
+    /// (strategy, team size, grid values) -> (delivered summed in row order, rows) of the rows
+    /// under `constant-short`.
+    baselines: BTreeMap<(String, u32, Vec<String>), (f64, usize)>,
+    rows: usize,
+    twice: bool,
+}
+
+impl RankCells {
+    /// Adds one row.
+    pub fn add(&mut self, r: RankRow) {
+        let links = r.mean_degree * f64::from(r.key.robots) / 2.0;
+        let SweepKey {
+            challenge,
+            robots,
+            grid,
+            strategy,
+            topology,
+            rep,
+        } = r.key;
+        if !self.seen.contains(&topology) {
+            self.seen.push(topology.clone());
+        }
+        if challenge == "constant-short" {
+            let b = self
+                .baselines
+                .entry((strategy.clone(), robots, grid.clone()))
+                .or_default();
+            b.0 += r.delivered;
+            b.1 += 1;
+        }
+        self.cells
+            .entry((strategy, robots, grid, challenge))
+            .or_default()
+            .entry(topology)
+            .or_default()
+            .0
+            .push((rep, (r.delivered, links)));
+        self.rows += 1;
+    }
+
+    /// The cells ready to rank: each candidate's replicates sorted. Whether a replicate of
+    /// one cell and candidate came twice.
+    fn settle(&mut self) -> bool {
+        for c in self.cells.values_mut() {
+            for by_rep in c.values_mut() {
+                self.twice |= by_rep.settle();
+            }
+        }
+        self.twice
+    }
+
+    /// How many rows were added.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// The candidates in the order they first appeared.
+    pub fn candidates_seen(&self) -> &[String] {
+        &self.seen
+    }
+
+    /// The team sizes and grid values of the rows, sorted, each once.
+    pub fn team_cells(&self) -> Vec<(u32, Vec<String>)> {
+        let mut v: Vec<(u32, Vec<String>)> =
+            self.cells.keys().map(|k| (k.1, k.2.clone())).collect();
+        v.sort();
+        v.dedup();
+        v
+    }
+
+    /// The mean delivered of strategy `s` under `constant-short` at `robots` and `grid`
+    /// (`None` without such rows).
+    pub fn baseline_mean(&self, s: &str, robots: u32, grid: &[String]) -> Option<f64> {
+        let &(sum, n) = self
+            .baselines
+            .get(&(s.to_string(), robots, grid.to_vec()))?;
+        (n > 0).then(|| sum / n as f64)
+    }
+}
 
 /// A candidate's mean delivered and mean links held over `values`, added in their order.
 fn mean_entry(candidate: &str, values: impl Iterator<Item = (f64, f64)>) -> Entry {
@@ -165,23 +292,104 @@ fn mean_entry(candidate: &str, values: impl Iterator<Item = (f64, f64)>) -> Entr
 fn entries(cands: &CellData) -> Vec<Entry> {
     cands
         .iter()
-        .map(|(t, by_rep)| mean_entry(t, by_rep.values().copied()))
+        .map(|(t, by_rep)| mean_entry(t, by_rep.values()))
         .collect()
 }
 
-/// A candidate of a cell and its (delivered, links held) by replicate index (NaN: none).
-type DenseCandidate<'a> = (&'a String, Vec<(f64, f64)>);
+/// Every ranked cell's candidates and their (delivered, links held) by replicate index, laid
+/// out replicate-major over all cells (`values[rep * width + column]`, a cell's candidates in
+/// consecutive columns; NaN delivered: that candidate lacks that replicate), so that a drawn
+/// replicate's values for every cell are read together.
+struct Dense<'a> {
+    /// Per cell: its key, its candidates, its first column.
+    cells: Vec<(&'a CellKey, Vec<&'a String>, usize)>,
+    width: usize,
+    values: Vec<(f64, f64)>,
+    /// Whether every candidate has every replicate (no NaN).
+    whole: bool,
+}
 
-/// [`entries`] of one bootstrap resample `idx` (replicate indices) from a cell's dense
-/// values: the same sums, in the same order, as the lookups by replicate.
-fn resampled_entries(cands: &[DenseCandidate<'_>], idx: &[usize]) -> Vec<Entry> {
-    cands
-        .iter()
-        .map(|(t, values)| {
-            let drawn = idx.iter().filter_map(|&i| values.get(i).copied());
-            mean_entry(t, drawn.filter(|(d, _)| !d.is_nan()))
-        })
-        .collect()
+impl<'a> Dense<'a> {
+    fn new(cells: &BTreeMap<&'a CellKey, &'a CellData>, all_reps: &[u64]) -> Dense<'a> {
+        let mut width = 0;
+        let mut laid = Vec::with_capacity(cells.len());
+        for (&k, c) in cells {
+            laid.push((k, c.keys().collect(), width));
+            width += c.len();
+        }
+        let mut values = Vec::with_capacity(all_reps.len() * width);
+        for &r in all_reps {
+            for c in cells.values() {
+                values.extend(
+                    c.values()
+                        .map(|by_rep| by_rep.get(r).unwrap_or((f64::NAN, 0.0))),
+                );
+            }
+        }
+        Dense {
+            cells: laid,
+            width,
+            whole: values.iter().all(|(d, _)| !d.is_nan()),
+            values,
+        }
+    }
+
+    /// [`entries`] of every cell on one bootstrap resample `idx` (replicate indices): each
+    /// candidate's sums in the order of `idx`, as [`mean_entry`] adds them.
+    fn resampled(&self, idx: &[usize]) -> Vec<Vec<Entry>> {
+        let w = self.width;
+        let mut sums = vec![(0.0f64, 0.0f64, 0usize); w];
+        if self.whole {
+            // Every candidate has every replicate: the same sums without a test per value
+            // (fewer instructions per drawn replicate, so more of the replicates' reads from
+            // memory overlap).
+            let mut pairs = vec![(0.0f64, 0.0f64); w];
+            let mut drawn = 0;
+            for &i in idx {
+                let Some(row) = self.values.get(i * w..(i + 1) * w) else {
+                    continue;
+                };
+                for (s, &(d, c)) in pairs.iter_mut().zip(row) {
+                    s.0 += d;
+                    s.1 += c;
+                }
+                drawn += 1;
+            }
+            for (s, (d, c)) in sums.iter_mut().zip(pairs) {
+                *s = (d, c, drawn);
+            }
+        } else {
+            for &i in idx {
+                let Some(row) = self.values.get(i * w..(i + 1) * w) else {
+                    continue;
+                };
+                for (s, &(d, c)) in sums.iter_mut().zip(row) {
+                    if !d.is_nan() {
+                        s.0 += d;
+                        s.1 += c;
+                        s.2 += 1;
+                    }
+                }
+            }
+        }
+        self.cells
+            .iter()
+            .map(|(_, candidates, first)| {
+                candidates
+                    .iter()
+                    .zip(&sums[*first..])
+                    .map(|(t, &(sum, cost, k))| {
+                        let k = k.max(1) as f64;
+                        Entry {
+                            candidate: t.to_string(),
+                            mean: sum / k,
+                            cost: cost / k,
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    }
 }
 
 /// Ranks the structures in every (strategy, team size, grid values, challenge) cell, sums Borda
@@ -197,30 +405,36 @@ pub fn borda_report(
     points: Option<&[f64]>,
     order: &[String],
 ) -> BordaReport {
+    let mut cells = RankCells::default();
+    for r in rows {
+        cells.add(r.clone());
+    }
+    cells.settle();
+    borda_report_of(&cells, resamples, seed, points, order)
+}
+
+/// [`borda_report`] of rows gathered per cell ([`RankCells`], settled).
+pub fn borda_report_of(
+    gathered: &RankCells,
+    resamples: usize,
+    seed: u64,
+    points: Option<&[f64]>,
+    order: &[String],
+) -> BordaReport {
     let order: Vec<&str> = order.iter().map(String::as_str).collect();
     let order = order.as_slice();
-    let mut cells: BTreeMap<CellKey, CellData> = BTreeMap::new();
-    let mut all_reps: Vec<u64> = Vec::new();
-    for r in rows {
-        cells
-            .entry((
-                r.key.strategy.clone(),
-                r.key.robots,
-                r.key.grid.clone(),
-                r.key.challenge.clone(),
-            ))
-            .or_default()
-            .entry(r.key.topology.clone())
-            .or_default()
-            .insert(
-                r.key.rep,
-                (r.delivered, r.mean_degree * f64::from(r.key.robots) / 2.0),
-            );
-        all_reps.push(r.key.rep);
-    }
+    let mut all_reps: Vec<u64> = gathered
+        .cells
+        .values()
+        .flat_map(|c| c.values().flat_map(ByRep::reps))
+        .collect();
     all_reps.sort_unstable();
     all_reps.dedup();
-    cells.retain(|_, c| c.len() >= 2);
+    let cells: BTreeMap<&CellKey, &CellData> = gathered
+        .cells
+        .iter()
+        .filter(|(_, c)| c.len() >= 2)
+        .collect();
     let mut out_cells = Vec::new();
     for ((strategy, robots, grid, challenge), cands) in &cells {
         let e = entries(cands);
@@ -238,9 +452,12 @@ pub fn borda_report(
         let (mut paired, mut welch) = (None, None);
         if let (Some(a), Some(b)) = (ranked.first(), ranked.get(1)) {
             let (ra, rb) = (&cands[&a.0], &cands[&b.0]);
-            let common: Vec<u64> = ra.keys().filter(|k| rb.contains_key(k)).copied().collect();
-            let xa: Vec<f64> = common.iter().map(|k| ra[k].0).collect();
-            let xb: Vec<f64> = common.iter().map(|k| rb[k].0).collect();
+            let common: Vec<(f64, f64)> =
+                ra.0.iter()
+                    .filter_map(|(k, va)| rb.get(*k).map(|vb| (va.0, vb.0)))
+                    .collect();
+            let xa: Vec<f64> = common.iter().map(|c| c.0).collect();
+            let xb: Vec<f64> = common.iter().map(|c| c.1).collect();
             paired = paired_t(&xa, &xb);
             let wa: Vec<f64> = ra.values().map(|v| v.0).collect();
             let wb: Vec<f64> = rb.values().map(|v| v.0).collect();
@@ -259,72 +476,87 @@ pub fn borda_report(
     // Each cell's candidates with their (delivered, links held) by replicate index, dense, for
     // the resamples (NaN where a candidate lacks that replicate; delivered is always finite):
     // the same sums in the same order as the lookups by replicate, without them.
-    let dense: Vec<(&CellKey, Vec<DenseCandidate<'_>>)> = cells
-        .iter()
-        .map(|(k, c)| {
-            let by_index = c
-                .iter()
-                .map(|(t, by_rep)| {
-                    let v = all_reps
-                        .iter()
-                        .map(|r| by_rep.get(r).copied().unwrap_or((f64::NAN, 0.0)))
-                        .collect();
-                    (t, v)
-                })
-                .collect();
-            (k, by_index)
-        })
-        .collect();
-    let standings =
-        |filter: &dyn Fn(&CellKey) -> bool, sample: Option<&[usize]>| -> Vec<Standing> {
-            let cs: Vec<Vec<Entry>> = match sample {
-                None => cells
-                    .iter()
-                    .filter(|(k, _)| filter(k))
-                    .map(|(_, c)| entries(c))
-                    .collect(),
-                Some(idx) => dense
-                    .iter()
-                    .filter(|(k, _)| filter(k))
-                    .map(|(_, c)| resampled_entries(c, idx))
-                    .collect(),
-            };
-            let pts = match points {
-                Some(p) => p.to_vec(),
-                None => default_points(cs.first().map(|c| c.len()).unwrap_or(0)),
-            };
-            borda(&cs, &pts, order)
+    let dense = Dense::new(&cells, &all_reps);
+    // The standings of the cells `filter` keeps, from their full means.
+    let standings = |filter: &dyn Fn(&CellKey) -> bool| -> Vec<Standing> {
+        let cs: Vec<Vec<Entry>> = cells
+            .iter()
+            .filter(|(k, _)| filter(k))
+            .map(|(_, c)| entries(c))
+            .collect();
+        let pts = match points {
+            Some(p) => p.to_vec(),
+            None => default_points(cs.first().map(|c| c.len()).unwrap_or(0)),
         };
-    let stability = |filter: &dyn Fn(&CellKey) -> bool, winner: Option<String>| -> f64 {
-        let Some(w) = winner else { return 0.0 };
-        bootstrap_share(all_reps.len(), resamples, seed, |idx| {
-            standings(filter, Some(idx))
-                .first()
-                .map(|s| s.candidate == w)
-                .unwrap_or(false)
-        })
+        borda(&cs, &pts, order)
     };
     let strategies: Vec<String> = {
         let mut v: Vec<String> = cells.keys().map(|k| k.0.clone()).collect();
         v.dedup();
         v
     };
+    // Each strategy's cells (`Some(strategy)`), then all of them (`None`).
+    let filters: Vec<Option<&str>> = strategies
+        .iter()
+        .map(|s| Some(s.as_str()))
+        .chain([None])
+        .collect();
+    let keeps = |f: &Option<&str>, k: &CellKey| f.is_none_or(|s| k.0 == s);
+    let tables: Vec<Vec<Standing>> = filters
+        .iter()
+        .map(|f| standings(&|k| keeps(f, k)))
+        .collect();
+    let winners: Vec<Option<&str>> = tables
+        .iter()
+        .map(|t| t.first().map(|w| w.candidate.as_str()))
+        .collect();
+    // The winners' stability on one pass over the resamples: each resample's cells are
+    // averaged once for every table (the same resamples, sums and ranks as one pass per table).
+    let mut shares = bootstrap_shares(
+        all_reps.len(),
+        resamples,
+        seed,
+        filters.len(),
+        |idx, won| {
+            let resampled = dense.resampled(idx);
+            for (j, (f, w)) in filters.iter().zip(&winners).enumerate() {
+                let Some(w) = w else { continue };
+                let cs: Vec<Vec<Entry>> = dense
+                    .cells
+                    .iter()
+                    .zip(&resampled)
+                    .filter(|((k, _, _), _)| keeps(f, k))
+                    .map(|(_, e)| e.clone())
+                    .collect();
+                let pts = match points {
+                    Some(p) => p.to_vec(),
+                    None => default_points(cs.first().map(|c| c.len()).unwrap_or(0)),
+                };
+                won[j] = borda(&cs, &pts, order)
+                    .first()
+                    .is_some_and(|s| s.candidate == *w);
+            }
+        },
+    );
+    for (share, w) in shares.iter_mut().zip(&winners) {
+        if w.is_none() {
+            *share = 0.0;
+        }
+    }
+    let overall = (
+        tables.last().cloned().unwrap_or_default(),
+        shares.last().copied().unwrap_or(0.0),
+    );
     let per_strategy = strategies
         .into_iter()
-        .map(|s| {
-            let f = |k: &CellKey| k.0 == s;
-            let t = standings(&f, None);
-            let share = stability(&f, t.first().map(|w| w.candidate.clone()));
-            (s.clone(), t, share)
-        })
+        .zip(tables)
+        .zip(shares)
+        .map(|((s, t), share)| (s, t, share))
         .collect();
-    let all = |_: &CellKey| true;
-    let t = standings(&all, None);
-    let share = stability(&all, t.first().map(|w| w.candidate.clone()));
     BordaReport {
         cells: out_cells,
         per_strategy,
-        overall: (t, share),
+        overall,
     }
 }
 
@@ -337,6 +569,108 @@ pub struct RankRow {
     pub delivered: f64,
     /// Mean degree (links held = mean_degree * robots / 2).
     pub mean_degree: f64,
+}
+
+/// The columns of an `episodes.csv` the ranking reads, found in its header.
+struct RankColumns {
+    header: csv::StringRecord,
+    challenge: usize,
+    robots: usize,
+    strategy: usize,
+    topology: usize,
+    delivered: usize,
+    mean_degree: usize,
+    rep: usize,
+}
+
+impl RankColumns {
+    /// The columns of `header` (the file `path`'s), or why it is not an `episodes.csv`.
+    fn find(path: &str, header: csv::StringRecord) -> Result<RankColumns, LabError> {
+        let err = |m: String| LabError::Content {
+            path: path.to_string(),
+            message: m,
+        };
+        if header.is_empty() {
+            return Err(err("empty file: expected the episodes.csv header".into()));
+        }
+        let find = |name: &str| {
+            header.iter().position(|c| c == name).ok_or_else(|| {
+                err(format!("not a forage episodes.csv: no `{name}` column (expected the header of `forage-cli sweep`)"))
+            })
+        };
+        let c = RankColumns {
+            challenge: find("challenge")?,
+            robots: find("robots")?,
+            strategy: find("strategy")?,
+            topology: find("topology")?,
+            delivered: find("delivered")?,
+            mean_degree: find("mean_degree")?,
+            rep: find("rep")?,
+            header: header.clone(),
+        };
+        if c.strategy < c.robots {
+            return Err(err(
+                "not a forage episodes.csv: `strategy` comes before `robots`".into(),
+            ));
+        }
+        Ok(c)
+    }
+
+    /// The ranking's part of row `f` at `line` of the file `path`, or why it is refused.
+    fn row(&self, path: &str, f: &csv::StringRecord, line: u64) -> Result<RankRow, LabError> {
+        let refuse = |i: usize, message: String, allowed: &str| {
+            LabError::from(Refusal::new(
+                Origin::CsvRow {
+                    path: path.to_string(),
+                    line,
+                },
+                &self.header[i],
+                message,
+                vec![allowed.into()],
+            ))
+        };
+        // Measures: finite numbers; team sizes and replicates: whole numbers.
+        let num = |i: usize| match f[i].parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(refuse(
+                i,
+                format!("= {:?} is not a finite number", &f[i]),
+                "a finite number",
+            )),
+            Err(_) => Err(refuse(
+                i,
+                format!("= {:?} is not a number", &f[i]),
+                "a number",
+            )),
+        };
+        let whole = |i: usize, most: u64| match f[i].parse::<u64>() {
+            Ok(n) if n <= most => Ok(n),
+            _ => Err(refuse(
+                i,
+                format!("= {:?} is not a whole number in [0, {most}]", &f[i]),
+                &format!("a whole number in [0, {most}]"),
+            )),
+        };
+        let robots = whole(self.robots, u64::from(forage_core::limits::MAX_ROBOTS))? as u32;
+        let rep = whole(self.rep, crate::limits::MAX_REPS)?;
+        Ok(RankRow {
+            key: SweepKey {
+                challenge: f[self.challenge].to_string(),
+                robots,
+                grid: f
+                    .iter()
+                    .take(self.strategy)
+                    .skip(self.robots + 1)
+                    .map(str::to_string)
+                    .collect(),
+                strategy: f[self.strategy].to_string(),
+                topology: f[self.topology].to_string(),
+                rep,
+            },
+            delivered: num(self.delivered)?,
+            mean_degree: num(self.mean_degree)?,
+        })
+    }
 }
 
 /// Reads `episodes.csv` text (named `path` in errors): a clear error for a foreign or
@@ -364,86 +698,14 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
     let mut bytes = csv::ByteRecord::new();
     while check.read_byte_record(&mut bytes).map_err(parse_error)? {}
     let mut rdr = reader(false);
-    let header = rdr.headers().map_err(parse_error)?.clone();
-    if header.is_empty() {
-        return Err(err("empty file: expected the episodes.csv header".into()));
-    }
-    let find = |name: &str| {
-        header.iter().position(|c| c == name).ok_or_else(|| {
-            err(format!("not a forage episodes.csv: no `{name}` column (expected the header of `forage-cli sweep`)"))
-        })
-    };
-    let (ic, ir, is, it, id, im) = (
-        find("challenge")?,
-        find("robots")?,
-        find("strategy")?,
-        find("topology")?,
-        find("delivered")?,
-        find("mean_degree")?,
-    );
-    let irep = find("rep")?;
-    if is < ir {
-        return Err(err(
-            "not a forage episodes.csv: `strategy` comes before `robots`".into(),
-        ));
-    }
+    let columns = RankColumns::find(path, rdr.headers().map_err(parse_error)?.clone())?;
     let mut out = Vec::new();
     let mut lines: Vec<u64> = Vec::new();
     let mut failed: Option<LabError> = None;
     let mut f = csv::StringRecord::new();
     while rdr.read_record(&mut f).map_err(parse_error)? {
-        let f = &f;
         let line = f.position().map_or(0, csv::Position::line);
-        let refuse = |i: usize, message: String, allowed: &str| {
-            LabError::from(Refusal::new(
-                Origin::CsvRow {
-                    path: path.to_string(),
-                    line,
-                },
-                &header[i],
-                message,
-                vec![allowed.into()],
-            ))
-        };
-        // Measures: finite numbers; team sizes and replicates: whole numbers.
-        let num = |i: usize| match f[i].parse::<f64>() {
-            Ok(x) if x.is_finite() => Ok(x),
-            Ok(_) => Err(refuse(
-                i,
-                format!("= {:?} is not a finite number", &f[i]),
-                "a finite number",
-            )),
-            Err(_) => Err(refuse(
-                i,
-                format!("= {:?} is not a number", &f[i]),
-                "a number",
-            )),
-        };
-        let whole = |i: usize, most: u64| match f[i].parse::<u64>() {
-            Ok(n) if n <= most => Ok(n),
-            _ => Err(refuse(
-                i,
-                format!("= {:?} is not a whole number in [0, {most}]", &f[i]),
-                &format!("a whole number in [0, {most}]"),
-            )),
-        };
-        let row = || -> Result<RankRow, LabError> {
-            let robots = whole(ir, u64::from(forage_core::limits::MAX_ROBOTS))? as u32;
-            let rep = whole(irep, crate::limits::MAX_REPS)?;
-            Ok(RankRow {
-                key: SweepKey {
-                    challenge: f[ic].to_string(),
-                    robots,
-                    grid: f.iter().take(is).skip(ir + 1).map(str::to_string).collect(),
-                    strategy: f[is].to_string(),
-                    topology: f[it].to_string(),
-                    rep,
-                },
-                delivered: num(id)?,
-                mean_degree: num(im)?,
-            })
-        };
-        match row() {
+        match columns.row(path, &f, line) {
             Ok(r) => {
                 out.push(r);
                 lines.push(line);
@@ -475,7 +737,7 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
                 path: path.to_string(),
                 line: lines[i],
             },
-            &header[is],
+            &columns.header[columns.strategy],
             "a second row of one cell (challenge, robots, grid, strategy, topology, rep)",
             vec!["one row per cell".into()],
         )));
@@ -487,6 +749,60 @@ pub fn read_rank_rows(path: &str, text: &str) -> Result<Vec<RankRow>, LabError> 
         return Err(err("holds no rows (only a header): nothing to rank".into()));
     }
     Ok(out)
+}
+
+/// The rows of the `episodes.csv` file `path` gathered for the ranking ([`RankCells`]), read
+/// one at a time: memory for each cell's replicates, not for the rows or the file. A file
+/// that does not read whole this way (malformed, foreign, a refused row, two rows of one cell)
+/// is read again as text by [`read_rank_rows`], whose error names the first problem, as before.
+pub fn gather_rank_cells(path: &Path) -> Result<RankCells, LabError> {
+    let shown = path.display().to_string();
+    let again = || -> Result<RankCells, LabError> {
+        let text = forage_core::files::read_text(path, forage_core::files::TABLE_CAP)
+            .map_err(|e| LabError::read(path, e))?;
+        let mut cells = RankCells::default();
+        for r in read_rank_rows(&shown, &text)? {
+            cells.add(r);
+        }
+        cells.settle();
+        Ok(cells)
+    };
+    let Ok(mut rows) = crate::folder::Rows::open(path) else {
+        return again();
+    };
+    let mut bytes = Vec::new();
+    let header = match rows.next_into(&mut bytes) {
+        Ok(Some(h)) => h,
+        _ => return again(),
+    };
+    rows.check_fields(header.len());
+    let Ok(header) = csv::StringRecord::from_byte_record(header) else {
+        return again();
+    };
+    let Ok(columns) = RankColumns::find(&shown, header) else {
+        return again();
+    };
+    let mut cells = RankCells::default();
+    loop {
+        bytes.clear();
+        let r = match rows.next_into(&mut bytes) {
+            Ok(Some(r)) => r,
+            Ok(None) => break,
+            Err(_) => return again(),
+        };
+        let line = r.position().map_or(0, csv::Position::line);
+        let Ok(f) = csv::StringRecord::from_byte_record(r) else {
+            return again();
+        };
+        match columns.row(&shown, &f, line) {
+            Ok(row) => cells.add(row),
+            Err(_) => return again(),
+        }
+    }
+    if cells.settle() || cells.rows() == 0 {
+        return again();
+    }
+    Ok(cells)
 }
 
 #[cfg(test)]

@@ -10,8 +10,8 @@ use forage_core::Schedule;
 use crate::error::LabError;
 use crate::io::output::write_atomic;
 use crate::io::table::to_csv;
-use crate::partition::borda::{BordaReport, borda_report};
-use crate::partition::borda::{RankRow, read_rank_rows};
+use crate::partition::borda::{BordaReport, borda_report_of};
+use crate::partition::borda::{RankCells, RankRow, gather_rank_cells};
 use crate::partition::grid::GridSpec;
 
 /// One switching reference: (team size, grid values, challenge, delivered).
@@ -21,33 +21,21 @@ pub type Reference = (u32, Vec<String>, String, f64);
 /// is the short one, `never` otherwise, weighted by the time each delay holds (needs the
 /// baselines: `always` and `never` under `constant-short`).
 pub fn references(rows: &[RankRow], spec: &GridSpec) -> Vec<Reference> {
+    let mut cells = RankCells::default();
+    for r in rows {
+        cells.add(r.clone());
+    }
+    references_of(&cells, spec)
+}
+
+/// [`references`] of rows gathered per cell.
+pub fn references_of(rows: &RankCells, spec: &GridSpec) -> Vec<Reference> {
     let mut out = Vec::new();
-    let mean = |s: &str, robots: u32, grid: &[String]| {
-        let v: Vec<f64> = rows
-            .iter()
-            .filter(|r| {
-                r.key.strategy == s
-                    && r.key.challenge == "constant-short"
-                    && r.key.robots == robots
-                    && r.key.grid == grid
-            })
-            .map(|r| r.delivered)
-            .collect();
-        if v.is_empty() {
-            None
-        } else {
-            Some(v.iter().sum::<f64>() / v.len() as f64)
-        }
-    };
-    let mut cells: Vec<(u32, Vec<String>)> = rows
-        .iter()
-        .map(|r| (r.key.robots, r.key.grid.clone()))
-        .collect();
-    cells.sort();
-    cells.dedup();
-    for (robots, grid) in cells {
-        let (Some(al), Some(nv)) = (mean("always", robots, &grid), mean("never", robots, &grid))
-        else {
+    for (robots, grid) in rows.team_cells() {
+        let (Some(al), Some(nv)) = (
+            rows.baseline_mean("always", robots, &grid),
+            rows.baseline_mean("never", robots, &grid),
+        ) else {
             continue;
         };
         let Ok(sc) = spec.scenario_for(&grid) else {
@@ -72,7 +60,8 @@ pub fn references(rows: &[RankRow], spec: &GridSpec) -> Vec<Reference> {
 
 /// Ranks the sweep folder `dir`'s `episodes.csv` and writes `borda.md`, `borda.csv` and
 /// `borda_cells.csv` there (and `grid_effects.md` / `.csv` for a sweep with `--grid`
-/// dimensions); returns the Borda Markdown.
+/// dimensions); returns the Borda Markdown. The rows are read one at a time
+/// ([`gather_rank_cells`]).
 pub fn rank_and_write(
     dir: &Path,
     spec: &GridSpec,
@@ -82,15 +71,18 @@ pub fn rank_and_write(
     crate::limits::check_bootstrap(bootstrap)?;
     crate::limits::check_points(points)?;
     let path = dir.join("episodes.csv");
-    let text = forage_core::files::read_text(&path, forage_core::files::TABLE_CAP)
-        .map_err(|e| LabError::read(&path, e))?;
-    let rows = read_rank_rows(&path.display().to_string(), &text)?;
-    let report = borda_report(&rows, bootstrap, spec.seed, points, &spec.candidate_order());
-    let refs = references(&rows, spec);
+    let rows = gather_rank_cells(&path)?;
+    let report = borda_report_of(&rows, bootstrap, spec.seed, points, &spec.candidate_order());
+    let refs = references_of(&rows, spec);
+    drop(rows);
     let md = render(&report, &refs);
     write_borda(dir, &report)?;
     write_atomic(&dir.join("borda.md"), md.as_bytes())?;
-    crate::partition::grid_effects::write(dir, &path.display().to_string(), &text, spec)?;
+    if !spec.grid.is_empty() {
+        let text = forage_core::files::read_text(&path, forage_core::files::TABLE_CAP)
+            .map_err(|e| LabError::read(&path, e))?;
+        crate::partition::grid_effects::write(dir, &path.display().to_string(), &text, spec)?;
+    }
     Ok(md)
 }
 
@@ -103,10 +95,7 @@ pub fn borda_of_file(
 ) -> Result<String, LabError> {
     crate::limits::check_bootstrap(bootstrap)?;
     crate::limits::check_points(points)?;
-    let path = episodes.display().to_string();
-    let text = forage_core::files::read_text(episodes, forage_core::files::TABLE_CAP)
-        .map_err(|e| LabError::read(episodes, e))?;
-    let rows = read_rank_rows(&path, &text)?;
+    let rows = gather_rank_cells(episodes)?;
     let grid_file = episodes
         .parent()
         .unwrap_or(Path::new("."))
@@ -119,20 +108,12 @@ pub fn borda_of_file(
     // Without the grid, the candidates in the order they first appear in the file.
     let order = match &spec {
         Some(s) => s.candidate_order(),
-        None => {
-            let mut seen: Vec<String> = Vec::new();
-            for r in &rows {
-                if !seen.contains(&r.key.topology) {
-                    seen.push(r.key.topology.clone());
-                }
-            }
-            seen
-        }
+        None => rows.candidates_seen().to_vec(),
     };
-    let report = borda_report(&rows, bootstrap, seed, points, &order);
+    let report = borda_report_of(&rows, bootstrap, seed, points, &order);
     let refs = spec
         .as_ref()
-        .map(|s| references(&rows, s))
+        .map(|s| references_of(&rows, s))
         .unwrap_or_default();
     Ok(render(&report, &refs))
 }

@@ -251,6 +251,29 @@ fn bootstrap_share_extremes() {
     assert_eq!(bootstrap_share(10, 0, 1, |_| true), 0.0);
 }
 
+/// Several winners on one pass give each the share of its own pass: the same resamples.
+#[test]
+fn bootstrap_shares_are_the_shares_of_one_pass_each() {
+    let tests: [fn(&[usize]) -> bool; 3] = [
+        |idx| idx.iter().sum::<usize>() % 2 == 0,
+        |idx| idx[0] < 3,
+        |idx| idx.iter().filter(|&&i| i == 4).count() > 1,
+    ];
+    let shares = bootstrap_shares(9, 200, 5, 3, |idx, won| {
+        for (w, t) in won.iter_mut().zip(&tests) {
+            *w = t(idx);
+        }
+    });
+    for (j, t) in tests.iter().enumerate() {
+        assert_eq!(shares[j], bootstrap_share(9, 200, 5, t), "winner {j}");
+    }
+    assert!(shares.iter().any(|&s| s > 0.0 && s < 1.0), "{shares:?}");
+    assert_eq!(
+        bootstrap_shares(0, 10, 1, 2, |_, w| w.fill(true)),
+        vec![0.0, 0.0]
+    );
+}
+
 #[test]
 fn bootstrap_share_estimates_a_known_probability() {
     // P(indices[0] < reps/2) = 1/2 exactly for even reps; sd of the share over 2000 is ~0.011.

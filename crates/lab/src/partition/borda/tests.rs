@@ -134,3 +134,43 @@ fn rank_rows_refuse_the_first_bad_row_in_file_order() {
     let torn = format!("{header}\n{}\nc,4,m-a", ok("none", 0));
     assert_eq!(read_rank_rows("e.csv", &torn).expect("torn").len(), 1);
 }
+
+/// The resamples' sums without the missing-replicate test (every candidate has every
+/// replicate) are those with it, bit for bit, in two cells with fractional links held.
+#[test]
+fn a_whole_cell_is_resampled_to_the_same_sums_without_the_test() {
+    let mut gathered = RankCells::default();
+    for (strategy, scale) in [("m-agu", 1.0), ("greedy", 0.7)] {
+        for (t, topology) in ["none", "ring", "gama"].iter().enumerate() {
+            for rep in 0..9u64 {
+                let mut r = row(topology, rep, (rep * 7 % 5 + t as u64) as f64);
+                r.key.strategy = strategy.into();
+                r.mean_degree = scale * (0.1 + rep as f64 / 3.0 + t as f64 / 7.0);
+                gathered.add(r);
+            }
+        }
+    }
+    gathered.settle();
+    let cells: BTreeMap<&CellKey, &CellData> = gathered.cells.iter().collect();
+    let reps: Vec<u64> = (0..9).collect();
+    let whole = Dense::new(&cells, &reps);
+    assert!(whole.whole);
+    let tested = Dense {
+        whole: false,
+        cells: whole.cells.clone(),
+        width: whole.width,
+        values: whole.values.clone(),
+    };
+    for idx in [
+        vec![0, 0, 8, 3, 3, 3, 1, 5, 7],
+        vec![2; 9],
+        vec![8, 7, 6, 5, 4, 3, 2, 1, 0],
+    ] {
+        let (a, b) = (whole.resampled(&idx), tested.resampled(&idx));
+        assert_eq!(a, b, "{idx:?}");
+        assert!(
+            a.iter().flatten().any(|e| e.cost.fract() != 0.0),
+            "fractional costs"
+        );
+    }
+}
