@@ -753,7 +753,7 @@ fn first_record(text: &str) -> Vec<String> {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;
 
 #[cfg(test)]
 mod fuzz_tests;

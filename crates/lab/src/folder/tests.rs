@@ -16,7 +16,7 @@ pub(super) fn tmp(name: &str) -> PathBuf {
 
 /// A tiny grid: 2 strategies x 2 structures x 1 team size x 1 challenge x 3 replicates of
 /// 300 steps (12 episodes).
-pub(super) fn spec() -> GridSpec {
+pub(crate) fn spec() -> GridSpec {
     GridSpec {
         scenario: "partition-sweep".into(),
         set: Vec::new(),

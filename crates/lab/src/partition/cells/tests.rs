@@ -83,23 +83,9 @@ fn listed(grid: &GridSpec) -> Vec<(SweepKey, EpisodeConfig)> {
     out
 }
 
+/// The folder tests' tiny grid (2 strategies x 2 structures x 3 replicates).
 fn base() -> GridSpec {
-    GridSpec {
-        scenario: "partition-sweep".into(),
-        set: Vec::new(),
-        strategies: vec!["greedy".into(), "m-agu".into()],
-        topologies: vec!["none".into(), "full".into()],
-        robots: vec![4],
-        challenges: vec!["step-down".into()],
-        reps: 3,
-        steps: Some(300),
-        seed: 9,
-        grid: Vec::new(),
-        baselines: false,
-        timeseries_every: None,
-        plugins: crate::Plugins::new(),
-        scenario_text: None,
-    }
+    crate::folder::tests::spec()
 }
 
 /// What an episode's configuration is made of, comparable.
