@@ -520,6 +520,7 @@ impl<G: SweepGrid> Folder<G> {
         // The episodes not back yet, a bit each.
         let waiting = episodes.todo().clone();
         let series_partial = self.dir.join(SERIES_PARTIAL);
+        let keeps_series = self.spec.series_columns().is_some();
         let series_file = match self.spec.series_columns() {
             Some(_) => Some(open(&series_partial)?),
             None => None,
@@ -548,8 +549,12 @@ impl<G: SweepGrid> Folder<G> {
             let pending = episodes
                 .index_of(&bytes)
                 .filter(|&i| row.episode.get(1..=key_len) == Some(&key[..]) && waiting.remove(i));
-            // The time-series rows it must bring (0 for a grid without a series).
+            // The time-series rows it must bring (0 for a grid without a series, whose
+            // episode need not be made again to say so).
             let want = pending.map(|i| {
+                if !keeps_series {
+                    return 0;
+                }
                 let (_, cfg) = episodes.cells().grid().get(i);
                 self.spec
                     .series_rows(cfg.steps.unwrap_or(cfg.scenario.steps))

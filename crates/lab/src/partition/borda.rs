@@ -174,9 +174,9 @@ impl ByRep {
     /// Sorted by replicate; of one replicate the last added is kept. Whether any replicate
     /// was added twice.
     fn settle(&mut self) -> bool {
-        self.0.sort_by_key(|(r, _)| *r);
         let n = self.0.len();
-        // `dedup_by` keeps the first of a run: reversed runs keep the last added.
+        // Reversed, then sorted stably: of one replicate the last added comes first, and
+        // `dedup_by_key` keeps the first of a run.
         self.0.reverse();
         self.0.sort_by_key(|(r, _)| *r);
         self.0.dedup_by_key(|(r, _)| *r);

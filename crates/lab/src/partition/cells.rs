@@ -220,6 +220,19 @@ impl GridCells {
         (b, rest / self.scenarios.len(), combo, pair, rep as u64)
     }
 
+    /// The key of the episode at `place` ([`GridCells::place`]).
+    fn key_at(&self, (b, r, c, p, rep): (usize, usize, usize, usize, u64)) -> SweepKey {
+        let block = &self.blocks[b];
+        SweepKey {
+            challenge: block.challenge.clone(),
+            robots: self.robots[r],
+            grid: self.combo(c),
+            strategy: block.pairs[p].strategy.clone(),
+            topology: block.pairs[p].topology.clone(),
+            rep,
+        }
+    }
+
     /// The values of combination `c`, in the grid's dimension order.
     fn combo(&self, mut c: usize) -> Vec<String> {
         let mut out = vec![String::new(); self.dims.len()];
@@ -260,21 +273,13 @@ impl Cells for GridCells {
     }
 
     fn key(&self, i: usize) -> SweepKey {
-        let (b, r, c, p, rep) = self.place(i);
-        let block = &self.blocks[b];
-        SweepKey {
-            challenge: block.challenge.clone(),
-            robots: self.robots[r],
-            grid: self.combo(c),
-            strategy: block.pairs[p].strategy.clone(),
-            topology: block.pairs[p].topology.clone(),
-            rep,
-        }
+        self.key_at(self.place(i))
     }
 
     fn get(&self, i: usize) -> (SweepKey, EpisodeConfig) {
-        let (b, _, c, p, _) = self.place(i);
-        let key = self.key(i);
+        let at = self.place(i);
+        let (b, _, c, p, _) = at;
+        let key = self.key_at(at);
         let sc = &self.scenarios[c];
         let mut seed = paired_seed(self.seed, &sc.name, &key.challenge, key.robots, key.rep);
         if !key.grid.is_empty() {
