@@ -147,6 +147,9 @@ const NONE: u32 = u32::MAX;
 /// rebuilt from every active robot's position after each step at a cost in the robots, not the
 /// cells. A robot placed or removed between rebuilds (teleported, parked, unparked) is kept in a
 /// short list beside them until the next rebuild, so queries always see the current positions.
+/// The short list is chained by cell too: a query reads only its own cells' entries, so its
+/// cost does not grow with the robots placed elsewhere (at 100,000 robots, about 400 of them
+/// each step).
 #[derive(Clone, Debug)]
 pub(crate) struct RobotGrid {
     frame: Frame,
@@ -159,15 +162,28 @@ pub(crate) struct RobotGrid {
     /// Each robot's cell in the lists, or `None` when it is not listed there (never was,
     /// parked, or moved since the rebuild).
     listed: Vec<Option<u32>>,
-    /// Whether each robot is in `extra`.
-    in_extra: Vec<bool>,
-    /// One bit per cell: whether a robot of `extra` may be in it (queries over cells without
-    /// one skip `extra`).
+    /// Each robot's entry in `extra`, or [`NONE`].
+    extra_at: Vec<u32>,
+    /// One bit per cell: whether `extra_head` holds an entry for it (queries over cells
+    /// without one read nothing more).
     dirty: Vec<u64>,
-    /// Robots placed since the rebuild, with their cells.
-    extra: Vec<(u32, u32)>,
+    /// Each cell's last entry in `extra`, or [`NONE`] (read only where `dirty` is set).
+    extra_head: Vec<u32>,
+    /// Robots placed since the rebuild: the robot ([`NONE`] once it left again), its cell,
+    /// and the cell's entry before it.
+    extra: Vec<Extra>,
+    /// Robots in `extra` (its entries less those left).
+    extra_live: usize,
     /// `extra` is merged into the lists past this many robots ([`MAX_EXTRA`]).
     max_extra: usize,
+}
+
+/// One robot placed since the last rebuild, in its cell's chain of [`RobotGrid::extra`].
+#[derive(Clone, Copy, Debug)]
+struct Extra {
+    robot: u32,
+    cell: u32,
+    before: u32,
 }
 
 impl RobotGrid {
@@ -177,9 +193,11 @@ impl RobotGrid {
             next: Vec::new(),
             occupied: Vec::new(),
             listed: Vec::new(),
-            in_extra: Vec::new(),
+            extra_at: Vec::new(),
             dirty: vec![0; frame.len().div_ceil(64)],
+            extra_head: vec![NONE; frame.len()],
             extra: Vec::new(),
+            extra_live: 0,
             max_extra: MAX_EXTRA,
             frame,
         }
@@ -214,11 +232,15 @@ impl RobotGrid {
 
     /// Forgets `extra` (its robots are listed again or gone) and clears its cells' bits.
     fn clear_extra(&mut self) {
-        for &(j, c) in &self.extra {
-            self.in_extra[j as usize] = false;
-            self.dirty[c as usize / 64] = 0;
+        for e in &self.extra {
+            if e.robot != NONE {
+                self.extra_at[e.robot as usize] = NONE;
+            }
+            self.extra_head[e.cell as usize] = NONE;
+            self.dirty[e.cell as usize / 64] = 0;
         }
         self.extra.clear();
+        self.extra_live = 0;
     }
 
     /// Lists exactly the given robots at their positions (every active robot, after a step).
@@ -239,12 +261,20 @@ impl RobotGrid {
         }
         self.remove(i);
         let idx = i as usize;
-        if self.in_extra.len() <= idx {
-            self.in_extra.resize(idx + 1, false);
+        if self.extra_at.len() <= idx {
+            self.extra_at.resize(idx + 1, NONE);
         }
-        self.in_extra[idx] = true;
-        self.extra.push((i, c));
-        self.dirty[c as usize / 64] |= 1 << (c % 64);
+        let cell = c as usize;
+        let before = self.extra_head[cell];
+        self.extra_at[idx] = self.extra.len() as u32;
+        self.extra_head[cell] = self.extra.len() as u32;
+        self.extra.push(Extra {
+            robot: i,
+            cell: c,
+            before,
+        });
+        self.extra_live += 1;
+        self.dirty[cell / 64] |= 1 << (cell % 64);
         if self.extra.len() > self.max_extra {
             self.compact();
         }
@@ -260,7 +290,12 @@ impl RobotGrid {
             .enumerate()
             .filter_map(|(i, c)| Some((i as u32, (*c)?)))
             .collect();
-        cells.extend(self.extra.iter().copied());
+        cells.extend(
+            self.extra
+                .iter()
+                .filter(|e| e.robot != NONE)
+                .map(|e| (e.robot, e.cell)),
+        );
         self.clear_lists();
         self.clear_extra();
         for (i, c) in cells {
@@ -274,9 +309,13 @@ impl RobotGrid {
         if let Some(slot) = self.listed.get_mut(idx) {
             *slot = None;
         }
-        if self.in_extra.get(idx).copied().unwrap_or(false) {
-            self.extra.retain(|&(j, _)| j != i);
-            self.in_extra[idx] = false;
+        if let Some(at) = self.extra_at.get_mut(idx)
+            && *at != NONE
+        {
+            // Its entry stays in its cell's chain, marked left.
+            self.extra[*at as usize].robot = NONE;
+            *at = NONE;
+            self.extra_live -= 1;
         }
     }
 
@@ -286,7 +325,7 @@ impl RobotGrid {
     pub(crate) fn for_each_near(&self, min: Vec2, max: Vec2, mut f: impl FnMut(u32)) {
         let (x0, y0) = self.frame.coords(min);
         let (x1, y1) = self.frame.coords(max);
-        let mut dirty = false;
+        let any_extra = self.extra_live > 0;
         for y in y0..=y1 {
             let row = y * self.frame.nx;
             for c in row + x0..=row + x1 {
@@ -298,18 +337,16 @@ impl RobotGrid {
                     }
                     j = self.next[j as usize];
                 }
-                if !self.extra.is_empty() {
-                    dirty |= self.dirty[c / 64] & (1 << (c % 64)) != 0;
+                if any_extra && self.dirty[c / 64] & (1 << (c % 64)) != 0 {
+                    let mut at = self.extra_head[c];
+                    while at != NONE {
+                        let e = self.extra[at as usize];
+                        if e.robot != NONE {
+                            f(e.robot);
+                        }
+                        at = e.before;
+                    }
                 }
-            }
-        }
-        if !dirty {
-            return;
-        }
-        for &(j, c) in &self.extra {
-            let (x, y) = (c as usize % self.frame.nx, c as usize / self.frame.nx);
-            if (x0..=x1).contains(&x) && (y0..=y1).contains(&y) {
-                f(j);
             }
         }
     }
@@ -432,52 +469,55 @@ mod tests {
     }
 
     /// Random placements, removals and rebuilds (past the short list's limit too): the grid
-    /// finds exactly the robots a brute-force scan finds.
+    /// finds exactly the robots a brute-force scan finds, each once. Over the whole frame, and
+    /// crowded into a corner of a few cells, where each cell's chain of the short list is long
+    /// and holds robots that left it; with the short list merged often, and never.
     #[test]
     fn the_grid_finds_what_a_scan_finds() {
-        let frame = Frame::new(Vec2::ZERO, Vec2::new(3.0, 2.0), 0.15);
-        let mut g = RobotGrid::new(frame);
-        // Merge the short list often, so that merging is exercised too.
-        g.max_extra = 40;
-        let mut pos: Vec<Option<Vec2>> = vec![None; 300];
-        let mut seed = 7u64;
-        let mut unit = || {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            (seed >> 40) as f32 / (1u64 << 24) as f32
-        };
-        for round in 0..20_000 {
-            let i = (unit() * 300.0) as usize % 300;
-            match (unit() * 10.0) as u32 {
-                0 => {
-                    g.remove(i as u32);
-                    pos[i] = None;
+        for (span, max_extra) in [(3.2, 40), (0.4, 40), (0.4, MAX_EXTRA)] {
+            let frame = Frame::new(Vec2::ZERO, Vec2::new(3.0, 2.0), 0.15);
+            let mut g = RobotGrid::new(frame);
+            g.max_extra = max_extra;
+            let mut pos: Vec<Option<Vec2>> = vec![None; 300];
+            let mut seed = 7u64;
+            let mut unit = || {
+                seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+                (seed >> 40) as f32 / (1u64 << 24) as f32
+            };
+            for round in 0..20_000 {
+                let i = (unit() * 300.0) as usize % 300;
+                match (unit() * 10.0) as u32 {
+                    0 => {
+                        g.remove(i as u32);
+                        pos[i] = None;
+                    }
+                    _ => {
+                        let p = Vec2::new(unit() * span - 0.1, unit() * span * 0.7 - 0.1);
+                        g.place(i as u32, p);
+                        pos[i] = Some(p);
+                    }
                 }
-                _ => {
-                    let p = Vec2::new(unit() * 3.2 - 0.1, unit() * 2.2 - 0.1);
-                    g.place(i as u32, p);
-                    pos[i] = Some(p);
+                if round % 997 == 0 {
+                    let active = pos
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(i, p)| Some((i as u32, (*p)?)));
+                    g.rebuild(active);
                 }
+                let c = Vec2::new(unit() * span, unit() * span * 0.7);
+                let r = unit() * 0.3;
+                let mut found = Vec::new();
+                g.for_each_near(c - Vec2::splat(r), c + Vec2::splat(r), |j| {
+                    if pos[j as usize].is_some_and(|p| p.distance(c) <= r) {
+                        found.push(j);
+                    }
+                });
+                found.sort_unstable();
+                let expected: Vec<u32> = (0..300u32)
+                    .filter(|&j| pos[j as usize].is_some_and(|p| p.distance(c) <= r))
+                    .collect();
+                assert_eq!(found, expected, "span {span}, round {round}");
             }
-            if round % 997 == 0 {
-                let active = pos
-                    .iter()
-                    .enumerate()
-                    .filter_map(|(i, p)| Some((i as u32, (*p)?)));
-                g.rebuild(active);
-            }
-            let c = Vec2::new(unit() * 3.0, unit() * 2.0);
-            let r = unit() * 0.3;
-            let mut found = Vec::new();
-            g.for_each_near(c - Vec2::splat(r), c + Vec2::splat(r), |j| {
-                if pos[j as usize].is_some_and(|p| p.distance(c) <= r) {
-                    found.push(j);
-                }
-            });
-            found.sort_unstable();
-            let expected: Vec<u32> = (0..300u32)
-                .filter(|&j| pos[j as usize].is_some_and(|p| p.distance(c) <= r))
-                .collect();
-            assert_eq!(found, expected, "round {round}");
         }
     }
 
