@@ -38,7 +38,12 @@ impl Bits {
         let w = &mut self.words[i / 64];
         let new = *w & bit == 0;
         *w |= bit;
-        self.count += usize::from(new);
+        // Not `count += usize::from(new)`: rustc 1.95's MIR optimisations miscompile that
+        // when the caller branches on the result (rust-lang/rust#158206; a release build
+        // counted `insert(0) && insert(64)` as one).
+        if new {
+            self.count += 1;
+        }
         new
     }
 
@@ -50,7 +55,9 @@ impl Bits {
         };
         let was = *w & bit != 0;
         *w &= !bit;
-        self.count -= usize::from(was);
+        if was {
+            self.count -= 1;
+        }
         was
     }
 
@@ -103,6 +110,12 @@ impl<'g> ShardCells<'g> {
     /// Whether the shard has none.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// The position of the shard's episode `i` among its episodes ([`ShardCells::indices`]).
+    pub fn rank(&self, i: usize) -> usize {
+        let (first, step) = self.shard.map_or((0, 1), |(k, n)| (k - 1, n));
+        (i - first) / step
     }
 
     /// The grid index of the shard's episode whose key fields are `fields`, if any.

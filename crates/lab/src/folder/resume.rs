@@ -3,7 +3,9 @@
 //! range, its digest), the rows that fail dropped and their episodes run again; a folder of the
 //! previous journal version upgraded; the values a resume is given checked against the journal.
 
+use super::sort::Rows;
 use super::*;
+use crate::io::output::write_atomic_with;
 
 /// What a resume finds in a folder: the episodes still to run, how many are done, and the
 /// rows of `episodes.partial.csv` that failed their checks (line, reason).
@@ -48,12 +50,6 @@ pub(super) fn check_row<G: SweepGrid>(
     Ok(i)
 }
 
-pub(super) fn read_or_empty(p: &Path) -> Result<String, LabError> {
-    forage_core::files::read_text_if_there(p, forage_core::files::TABLE_CAP)
-        .map(Option::unwrap_or_default)
-        .map_err(|e| LabError::read(p, e))
-}
-
 /// The digests of a `digests(.partial).csv` text whose header is `header`: key ([`key_bytes`])
 /// -> digest (torn, foreign or repeated rows left out: a row without its digest is not
 /// trusted).
@@ -75,6 +71,166 @@ pub(super) fn read_digests(text: &str, header: &[String]) -> BTreeMap<Vec<u8>, S
         }
     }
     out
+}
+
+/// The value of a digest written as [`row_digest`] writes it (`fnv1a64:` and 16 lowercase
+/// hexadecimal digits), `None` for any other text.
+fn hash_value(h: &str) -> Option<u64> {
+    let x = h.strip_prefix("fnv1a64:")?;
+    let canonical = x.len() == 16 && x.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'));
+    canonical.then(|| u64::from_str_radix(x, 16).ok()).flatten()
+}
+
+/// The digests of a `digests.partial.csv` by cell of a shard, as [`read_digests`] reads them
+/// (torn, foreign or repeated rows left out), held as a value and two bits per cell.
+struct CellDigests {
+    /// By the cell's rank in its shard: its digest's value (0 where it has none).
+    value: Vec<u64>,
+    /// The cells with a digest row.
+    seen: Bits,
+    /// Those whose digest is not written as a digest (it matches no row).
+    bad: Bits,
+}
+
+impl CellDigests {
+    /// Reads `path` (nothing when it is missing or its header is not `header`).
+    fn read(
+        path: &Path,
+        header: &[String],
+        cells: &ShardCells<'_>,
+        key_len: usize,
+    ) -> Result<CellDigests, LabError> {
+        let mut out = CellDigests {
+            value: vec![0; cells.len()],
+            seen: cells.none(),
+            bad: cells.none(),
+        };
+        let Some((mut rows, found)) = open_partial(path)? else {
+            return Ok(out);
+        };
+        if found != header || header.len() != key_len + 1 {
+            return Ok(out);
+        }
+        let mut bytes = Vec::new();
+        while let Some(r) = rows.next_into(&mut bytes)? {
+            bytes.clear();
+            if r.len() != header.len() || !is_text(&r) {
+                continue;
+            }
+            let key: Vec<&[u8]> = r.iter().take(key_len).collect();
+            let Some(i) = cells.index_of(&key) else {
+                continue;
+            };
+            if !out.seen.insert(i) {
+                continue;
+            }
+            let text = std::str::from_utf8(&r[key_len]).ok();
+            match text.and_then(hash_value) {
+                Some(v) => out.value[cells.rank(i)] = v,
+                None => {
+                    out.bad.insert(i);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Cell `i`'s digest: `None` without one, `Some(None)` for one that is not a digest.
+    fn get(&self, cells: &ShardCells<'_>, i: usize) -> Option<Option<u64>> {
+        if !self.seen.has(i) {
+            return None;
+        }
+        Some((!self.bad.has(i)).then(|| self.value[cells.rank(i)]))
+    }
+}
+
+/// The partial file at `path` opened a row at a time, with its header (`None` when there is
+/// no file; an empty header for an empty file, a torn header or one that is not UTF-8, as
+/// [`first_record`] reads it).
+fn open_partial(path: &Path) -> Result<Option<(Rows, Vec<String>)>, LabError> {
+    match std::fs::metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        _ => {}
+    }
+    let mut rows = Rows::open(path)?;
+    let mut bytes = Vec::new();
+    let header = match rows.next_into(&mut bytes)? {
+        Some(r) => csv::StringRecord::from_byte_record(r)
+            .map(|r| r.iter().map(str::to_string).collect())
+            .unwrap_or_default(),
+        None => Vec::new(),
+    };
+    Ok(Some((rows, header)))
+}
+
+/// Writes `path` anew, atomically: `header`, then what `write` writes. An error of `write`
+/// is the one returned, and `path` is left as it was.
+fn write_table_with(
+    path: &Path,
+    header: &[String],
+    write: impl FnOnce(&mut csv::Writer<&mut dyn std::io::Write>) -> Result<(), LabError>,
+) -> Result<(), LabError> {
+    let mut failed = None;
+    let written = write_atomic_with(path, |w| {
+        let mut out = csv::Writer::from_writer(w);
+        out.write_record(header)?;
+        if let Err(e) = write(&mut out) {
+            failed = Some(e);
+            return Err(std::io::Error::other("stopped"));
+        }
+        out.flush()
+    });
+    match failed {
+        Some(e) => Err(e),
+        None => written,
+    }
+}
+
+/// Whether every field of a row is text (UTF-8): a row that is not is left out of a partial
+/// file, as the `csv` crate's text records leave it out.
+fn is_text(r: &csv::ByteRecord) -> bool {
+    r.iter().all(|f| std::str::from_utf8(f).is_ok())
+}
+
+/// Writes the partial file at `path` anew, atomically: `header`, then the rows of the file
+/// there now that `keep` keeps, in file order (none when the file is missing or its header is
+/// neither `header` nor, with `or_unread`, one that does not read as text; a torn last row is
+/// left out).
+fn rewrite_partial(
+    path: &Path,
+    header: &[String],
+    or_unread: bool,
+    mut keep: impl FnMut(&csv::ByteRecord) -> Result<bool, LabError>,
+) -> Result<(), LabError> {
+    let source =
+        open_partial(path)?.filter(|(_, found)| found == header || (or_unread && found.is_empty()));
+    write_table_with(path, header, |out| {
+        let Some((mut rows, _)) = source else {
+            return Ok(());
+        };
+        let mut bytes = Vec::new();
+        while let Some(r) = rows.next_into(&mut bytes)? {
+            bytes.clear();
+            if keep(&r)? {
+                out.write_byte_record(&r)
+                    .map_err(|e| LabError::io(path, format!("cannot write: {e}")))?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The cell of a time-series row (its key fields first) among `cells`, if it is whole.
+fn series_cell(
+    r: &csv::ByteRecord,
+    header: &[String],
+    cells: &ShardCells<'_>,
+    key_len: usize,
+) -> Option<usize> {
+    let key: Vec<&[u8]> = r.iter().take(key_len).collect();
+    (r.len() == header.len() && is_text(r))
+        .then(|| cells.index_of(&key))
+        .flatten()
 }
 
 impl<G: SweepGrid> Folder<G> {
@@ -138,6 +294,11 @@ impl<G: SweepGrid> Folder<G> {
 
     /// [`Folder::pending`]; `legacy`: the rows of a version-1 folder, which have no digests,
     /// are kept on their checks alone and given their digests.
+    ///
+    /// The partial files are read a row at a time and written anew as they are read, so a
+    /// resume holds a few bits and a digest per cell, not its rows: a grid with a time series
+    /// reads `episodes.partial.csv` twice (which rows to keep, then the rows kept, less those
+    /// whose series is incomplete).
     pub(super) fn pending_rows(&self, legacy: bool) -> Result<Pending<'_>, LabError> {
         if self.lock.is_none() {
             return Err(LabError::folder(
@@ -149,154 +310,116 @@ impl<G: SweepGrid> Folder<G> {
         let key_len = self.spec.key_len();
         let dpartial = self.dir.join(DIGESTS_PARTIAL);
         let dheader = self.digest_columns();
-        let digests = read_digests(&read_or_empty(&dpartial)?, &dheader);
-        let mut dgood = Table::new(&dheader);
+        let digests = CellDigests::read(&dpartial, &dheader, &expected, key_len)?;
         let partial = self.dir.join(PARTIAL);
         let header = self.spec.episode_columns();
-        let text = read_or_empty(&partial)?;
-        let clean = table::complete(&text);
-        let found = first_record(clean);
-        if !found.is_empty() && found != header {
+        if let Some((_, found)) = open_partial(&partial)?
+            && !found.is_empty()
+            && found != header
+        {
             return Err(LabError::folder(
                 &partial,
                 "its header is not this sweep's; the file was left as it is",
             ));
         }
-        let mut good = Table::new(&header);
-        let mut dropped = Vec::new();
-        let mut done = expected.none();
-        // The line of each row kept, for a grid whose rows bring a time series.
-        let series = self.spec.series_columns().is_some();
-        let mut lines: BTreeMap<usize, u64> = BTreeMap::new();
-        let mut rdr = csv::ReaderBuilder::new()
-            .has_headers(true)
-            .flexible(true)
-            .from_reader(clean.as_bytes());
-        let mut record = csv::StringRecord::new();
-        loop {
-            let line = rdr.position().line();
-            match rdr.read_record(&mut record) {
-                Ok(false) => break,
-                Ok(true) => {}
-                Err(_) => {
-                    dropped.push((line, "not a CSV row"));
-                    continue;
-                }
+        // A row's checks: its cell and digest, or why it is dropped.
+        let check = |record: &csv::ByteRecord, done: &Bits| -> Result<(usize, String), &str> {
+            let record =
+                csv::StringRecord::from_byte_record(record.clone()).map_err(|_| "not a CSV row")?;
+            let i = check_row(&self.spec, &record, header.len(), &expected, done)?;
+            let d = row_digest(record.iter());
+            match digests.get(&expected, i) {
+                Some(x) if x == hash_value(&d) => Ok((i, d)),
+                None if legacy => Ok((i, d)),
+                Some(_) => Err("differs from its digest"),
+                None => Err("has no digest"),
             }
-            let line = record.position().map_or(line, |p| p.line());
-            let checked =
-                check_row(&self.spec, &record, header.len(), &expected, &done).and_then(|i| {
-                    let key = key_bytes(record.iter().skip(1).take(key_len).map(str::as_bytes));
-                    let d = row_digest(record.iter());
-                    match digests.get(&key) {
-                        Some(x) if *x == d => Ok((i, d)),
-                        None if legacy => Ok((i, d)),
-                        Some(_) => Err("differs from its digest"),
-                        None => Err("has no digest"),
-                    }
-                });
-            match checked {
-                Ok((i, d)) => {
-                    let mut drow: Vec<&str> = record.iter().skip(1).take(key_len).collect();
-                    drow.push(&d);
-                    dgood.rows.push(csv::StringRecord::from(drow));
-                    if series {
-                        lines.insert(i, line);
-                    }
-                    done.insert(i);
-                    good.rows.push(record.clone());
-                }
-                Err(reason) => dropped.push((line, reason)),
-            }
-        }
+        };
+        let line_of = |r: &csv::ByteRecord| r.position().map_or(0, csv::Position::line);
+        // With a time series, a row is kept with its whole series only: the cells whose rows
+        // pass their checks, then those of them whose series is short, long or missing.
+        let mut incomplete = expected.none();
         if let Some(sheader) = self.spec.series_columns() {
-            // A row is kept with its whole time series only: the series rows of the cells kept,
-            // and a kept row whose series is short, long or missing dropped (it runs again).
-            let spartial = self.dir.join(SERIES_PARTIAL);
-            let stext = read_or_empty(&spartial)?;
-            let sclean = table::complete(&stext);
-            let mut by_cell: BTreeMap<usize, Vec<csv::StringRecord>> = BTreeMap::new();
-            if first_record(sclean) == sheader {
-                let mut rdr = csv::ReaderBuilder::new()
-                    .has_headers(true)
-                    .flexible(true)
-                    .from_reader(sclean.as_bytes());
-                for r in rdr.records().flatten() {
-                    let key: Vec<&[u8]> = r.iter().take(key_len).map(str::as_bytes).collect();
-                    if r.len() == sheader.len()
-                        && let Some(i) = expected.index_of(&key).filter(|&i| done.has(i))
-                    {
-                        by_cell.entry(i).or_default().push(r);
+            let mut passed = expected.none();
+            if let Some((mut rows, _)) = open_partial(&partial)? {
+                let mut bytes = Vec::new();
+                while let Some(r) = rows.next_into(&mut bytes)? {
+                    bytes.clear();
+                    if let Ok((i, _)) = check(&r, &passed) {
+                        passed.insert(i);
                     }
                 }
             }
-            let mut incomplete = expected.none();
-            for (&i, &line) in &lines {
+            let spartial = self.dir.join(SERIES_PARTIAL);
+            // Each cell's series rows, by its rank in the shard.
+            let mut counts = vec![0u64; expected.len()];
+            if let Some((mut rows, found)) = open_partial(&spartial)?
+                && found == sheader
+            {
+                let mut bytes = Vec::new();
+                while let Some(r) = rows.next_into(&mut bytes)? {
+                    bytes.clear();
+                    if let Some(i) = series_cell(&r, &sheader, &expected, key_len)
+                        && passed.has(i)
+                    {
+                        counts[expected.rank(i)] += 1;
+                    }
+                }
+            }
+            for i in expected.indices().filter(|&i| passed.has(i)) {
                 let (_, cfg) = expected.grid().get(i);
                 let steps = cfg.steps.unwrap_or(cfg.scenario.steps);
-                let have = by_cell.get(&i).map_or(0, Vec::len) as u64;
-                if have != self.spec.series_rows(steps) {
+                if counts[expected.rank(i)] != self.spec.series_rows(steps) {
                     incomplete.insert(i);
-                    dropped.push((line, "its time series is incomplete"));
                 }
             }
-            if !incomplete.is_empty() {
-                let cell_of = |r: &csv::StringRecord, skip: usize| -> Option<usize> {
-                    let key: Vec<&[u8]> = r
-                        .iter()
-                        .skip(skip)
-                        .take(key_len)
-                        .map(str::as_bytes)
-                        .collect();
-                    expected.index_of(&key)
-                };
-                good.rows
-                    .retain(|r| !cell_of(r, 1).is_some_and(|i| incomplete.has(i)));
-                dgood
-                    .rows
-                    .retain(|r| !cell_of(r, 0).is_some_and(|i| incomplete.has(i)));
-                for i in lines.keys() {
-                    if incomplete.has(*i) {
-                        done.remove(*i);
-                    }
+            drop(counts);
+            // The series rows of the cells kept, in file order.
+            rewrite_partial(&spartial, &sheader, false, |r| {
+                Ok(series_cell(r, &sheader, &expected, key_len)
+                    .is_some_and(|i| passed.has(i) && !incomplete.has(i)))
+            })?;
+        }
+        let mut dropped = Vec::new();
+        let mut done = expected.none();
+        // The rows kept, and their digests, written as they are read.
+        write_table_with(&dpartial, &dheader, |dw| {
+            rewrite_partial(&partial, &header, true, |r| match check(r, &done) {
+                Ok((i, _)) if incomplete.has(i) => {
+                    done.insert(i);
+                    dropped.push((line_of(r), "its time series is incomplete"));
+                    Ok(false)
                 }
-                dropped.sort_by_key(|(line, _)| *line);
-            }
-            let mut sgood = Table::new(&sheader);
-            for (i, rows) in by_cell {
-                if done.has(i) {
-                    sgood.rows.extend(rows);
+                Ok((i, d)) => {
+                    done.insert(i);
+                    let mut drow: Vec<&[u8]> = r.iter().skip(1).take(key_len).collect();
+                    drow.push(d.as_bytes());
+                    dw.write_record(drow)
+                        .map_err(|e| LabError::io(&dpartial, format!("cannot write: {e}")))?;
+                    Ok(true)
                 }
-            }
-            write_atomic(&spartial, &sgood.to_csv(&spartial)?)?;
+                Err(reason) => {
+                    dropped.push((line_of(r), reason));
+                    Ok(false)
+                }
+            })
+        })?;
+        for i in expected.indices().filter(|&i| incomplete.has(i)) {
+            done.remove(i);
         }
         // Timings: the rows of the cells kept, once each; the rest is dropped without a word
         // (timings are not results).
         let tpartial = self.dir.join(TIMINGS_PARTIAL);
         let theader = self.spec.timing_columns();
-        let ttext = read_or_empty(&tpartial)?;
-        let tclean = table::complete(&ttext);
-        let mut tgood = Table::new(&theader);
-        if first_record(tclean) == theader {
-            let mut seen = expected.none();
-            let mut rdr = csv::ReaderBuilder::new()
-                .has_headers(true)
-                .flexible(true)
-                .from_reader(tclean.as_bytes());
-            for r in rdr.records().flatten() {
-                let key: Vec<&[u8]> = r.iter().take(key_len).map(str::as_bytes).collect();
-                if r.len() == theader.len()
-                    && let Some(i) = expected.index_of(&key)
-                    && done.has(i)
-                    && seen.insert(i)
-                {
-                    tgood.rows.push(r);
-                }
-            }
-        }
-        write_atomic(&dpartial, &dgood.to_csv(&dpartial)?)?;
-        write_atomic(&partial, &good.to_csv(&partial)?)?;
-        write_atomic(&tpartial, &tgood.to_csv(&tpartial)?)?;
+        let mut seen = expected.none();
+        rewrite_partial(&tpartial, &theader, false, |r| {
+            let key: Vec<&[u8]> = r.iter().take(key_len).collect();
+            Ok(r.len() == theader.len()
+                && is_text(r)
+                && expected
+                    .index_of(&key)
+                    .is_some_and(|i| done.has(i) && seen.insert(i)))
+        })?;
         let mut todo = expected.none();
         for i in expected.indices().filter(|&i| !done.has(i)) {
             todo.insert(i);

@@ -225,6 +225,87 @@ fn rows_that_fail_the_checks_are_dropped_by_line_and_run_again() {
     }
 }
 
+/// A resume reads its partial files a row at a time: a row whose digest is missing or not
+/// its own, or that is not text, is dropped with its line, and a timing or digest row that is
+/// not text is left out without a word; the finished files are the uninterrupted run's.
+#[test]
+fn rows_without_their_own_digest_or_not_text_are_dropped_by_line() {
+    let reference = tmp("digest-ref");
+    finished(&reference, None);
+    let rows: Vec<String> = read(reference.join(EPISODES))
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect();
+    let key_len = spec().key_len();
+    let key_of = |row: &str| -> String {
+        let fields: Vec<&str> = row.split(',').collect();
+        fields[1..=key_len].join(",")
+    };
+    let digests: Vec<String> = read(reference.join(DIGESTS))
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect();
+    let digest_of = |row: &str| -> String {
+        let key = key_of(row);
+        digests
+            .iter()
+            .find(|d| d.starts_with(&format!("{key},")))
+            .expect("a digest")
+            .clone()
+    };
+    let d = tmp("digest");
+    let f = SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
+    let header = spec().episode_columns().join(",");
+    let dheader = read(reference.join(DIGESTS))
+        .lines()
+        .next()
+        .expect("header")
+        .to_string();
+    // Row 1: whole. Row 2: its digest in capitals (not a digest as written). Row 3: no
+    // digest. Row 4: a field that is not UTF-8 (its digest line is not either).
+    let mut partial = format!("{header}\n{}\n{}\n{}\n", rows[0], rows[1], rows[2]).into_bytes();
+    let mut bad = rows[3].clone().into_bytes();
+    let at = bad.iter().rposition(|&b| b == b',').expect("a field") + 1;
+    bad.insert(at, 0xff);
+    partial.extend_from_slice(&bad);
+    partial.push(b'\n');
+    std::fs::write(d.join(PARTIAL), &partial).expect("write");
+    let line = digest_of(&rows[1]);
+    let (key, hash) = line.rsplit_once(',').expect("digest");
+    let hex = hash.strip_prefix("fnv1a64:").expect("a digest");
+    let upper = format!("{key},fnv1a64:{}", hex.to_uppercase());
+    assert_ne!(upper, line, "the digest has letters");
+    let mut dtext = format!("{dheader}\n{}\n{upper}\n", digest_of(&rows[0])).into_bytes();
+    let mut dbad = digest_of(&rows[3]).into_bytes();
+    dbad.insert(0, 0xff);
+    dtext.extend_from_slice(&dbad);
+    dtext.push(b'\n');
+    std::fs::write(d.join(DIGESTS_PARTIAL), &dtext).expect("digests");
+    let dropped = std::sync::Mutex::new(Vec::new());
+    f.run(1, |p| {
+        if let Progress::Dropped { line, reason } = p {
+            dropped.lock().expect("lock").push((line, reason));
+        }
+    })
+    .expect("resume");
+    assert_eq!(
+        dropped.into_inner().expect("lock"),
+        vec![
+            (3, "differs from its digest"),
+            (4, "has no digest"),
+            (5, "not a CSV row"),
+        ]
+    );
+    for file in [EPISODES, DIGESTS] {
+        assert_eq!(read(d.join(file)), read(reference.join(file)), "{file}");
+    }
+    for dir in [d, reference] {
+        std::fs::remove_dir_all(dir).ok();
+    }
+}
+
 #[test]
 fn a_resume_uses_the_recorded_values_and_refuses_others() {
     let d = tmp("recorded");
