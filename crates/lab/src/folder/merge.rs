@@ -70,18 +70,6 @@ pub(super) fn sort_key(r: &csv::ByteRecord, skip: usize, key_fields: usize) -> V
     k
 }
 
-/// A row's key fields joined by the unit separator (an exact key, compact).
-pub(super) fn key_bytes<'a>(fields: impl IntoIterator<Item = &'a [u8]>) -> Vec<u8> {
-    let mut k = Vec::new();
-    for (i, f) in fields.into_iter().enumerate() {
-        if i > 0 {
-            k.push(0x1f);
-        }
-        k.extend_from_slice(f);
-    }
-    k
-}
-
 /// Reads a gzip-compressed CSV table (at most `TABLE_CAP` bytes, compressed or not).
 pub fn read_gz_table(path: &Path) -> Result<Table, LabError> {
     use std::io::Read;
@@ -182,8 +170,9 @@ where
             ));
         }
         // Every row of the shard: a cell of its shard, its seed and measures, its digest.
-        let rows = f.check_finished()?;
+        f.check_finished()?;
         let p = d.join(EPISODES);
+        let rows = Table::read(&p)?;
         for (i, r) in rows.rows.iter().enumerate() {
             let key: Vec<String> = r.iter().skip(1).take(key_len).map(str::to_string).collect();
             if let Some(other) = held.insert(key, d.display().to_string()) {

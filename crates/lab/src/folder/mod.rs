@@ -33,7 +33,6 @@ mod sort;
 mod verify;
 
 pub use cells::{Bits, Episodes, ShardCells};
-use merge::key_bytes;
 pub use merge::{join, read_gz_table, write_sorted, write_sorted_gz};
 pub use provenance::{default_dir, provenance};
 pub use resume::Pending;
@@ -741,20 +740,6 @@ fn read_copy(dir: &Path, name: &str, what: &str, hash: &str) -> Result<String, L
         ));
     }
     Ok(text)
-}
-
-/// The first record of CSV text (empty for empty text): a file's header, read without the
-/// rows.
-fn first_record(text: &str) -> Vec<String> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .from_reader(text.as_bytes());
-    let mut r = csv::StringRecord::new();
-    match rdr.read_record(&mut r) {
-        Ok(true) => r.iter().map(str::to_string).collect(),
-        _ => Vec::new(),
-    }
 }
 
 #[cfg(test)]

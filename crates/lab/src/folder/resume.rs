@@ -50,40 +50,18 @@ pub(super) fn check_row<G: SweepGrid>(
     Ok(i)
 }
 
-/// The digests of a `digests(.partial).csv` text whose header is `header`: key ([`key_bytes`])
-/// -> digest (torn, foreign or repeated rows left out: a row without its digest is not
-/// trusted).
-pub(super) fn read_digests(text: &str, header: &[String]) -> BTreeMap<Vec<u8>, String> {
-    let clean = table::complete(text);
-    let mut out = BTreeMap::new();
-    if first_record(clean) != header {
-        return out;
-    }
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .from_reader(clean.as_bytes());
-    for r in rdr.records().flatten() {
-        if r.len() == header.len() {
-            let key = key_bytes(r.iter().take(header.len() - 1).map(str::as_bytes));
-            let d = r.get(header.len() - 1).unwrap_or_default().to_string();
-            out.entry(key).or_insert(d);
-        }
-    }
-    out
-}
-
 /// The value of a digest written as [`row_digest`] writes it (`fnv1a64:` and 16 lowercase
 /// hexadecimal digits), `None` for any other text.
-fn hash_value(h: &str) -> Option<u64> {
+pub(super) fn hash_value(h: &str) -> Option<u64> {
     let x = h.strip_prefix("fnv1a64:")?;
     let canonical = x.len() == 16 && x.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'));
     canonical.then(|| u64::from_str_radix(x, 16).ok()).flatten()
 }
 
-/// The digests of a `digests.partial.csv` by cell of a shard, as [`read_digests`] reads them
-/// (torn, foreign or repeated rows left out), held as a value and two bits per cell.
-struct CellDigests {
+/// The digests of a `digests(.partial).csv` by cell of a shard (torn, foreign, repeated or
+/// not text rows left out: a row without its digest is not trusted), held as a value and two
+/// bits per cell.
+pub(super) struct CellDigests {
     /// By the cell's rank in its shard: its digest's value (0 where it has none).
     value: Vec<u64>,
     /// The cells with a digest row.
@@ -93,19 +71,26 @@ struct CellDigests {
 }
 
 impl CellDigests {
-    /// Reads `path` (nothing when it is missing or its header is not `header`).
-    fn read(
+    /// Reads `path` (nothing when its header is not `header`, or when it is missing and not
+    /// `required`).
+    pub(super) fn read(
         path: &Path,
         header: &[String],
         cells: &ShardCells<'_>,
         key_len: usize,
+        required: bool,
     ) -> Result<CellDigests, LabError> {
         let mut out = CellDigests {
             value: vec![0; cells.len()],
             seen: cells.none(),
             bad: cells.none(),
         };
-        let Some((mut rows, found)) = open_partial(path)? else {
+        let opened = open_partial(path)?;
+        if required && opened.is_none() {
+            // The refusal of a missing file, named as any read names it.
+            Rows::open(path)?;
+        }
+        let Some((mut rows, found)) = opened else {
             return Ok(out);
         };
         if found != header || header.len() != key_len + 1 {
@@ -136,7 +121,7 @@ impl CellDigests {
     }
 
     /// Cell `i`'s digest: `None` without one, `Some(None)` for one that is not a digest.
-    fn get(&self, cells: &ShardCells<'_>, i: usize) -> Option<Option<u64>> {
+    pub(super) fn get(&self, cells: &ShardCells<'_>, i: usize) -> Option<Option<u64>> {
         if !self.seen.has(i) {
             return None;
         }
@@ -145,8 +130,7 @@ impl CellDigests {
 }
 
 /// The partial file at `path` opened a row at a time, with its header (`None` when there is
-/// no file; an empty header for an empty file, a torn header or one that is not UTF-8, as
-/// [`first_record`] reads it).
+/// no file; an empty header for an empty file, a torn header or one that is not UTF-8).
 fn open_partial(path: &Path) -> Result<Option<(Rows, Vec<String>)>, LabError> {
     match std::fs::metadata(path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
@@ -240,10 +224,12 @@ impl<G: SweepGrid> Folder<G> {
     /// that upgrades again.
     pub(super) fn upgrade(&mut self) -> Result<(), LabError> {
         if self.is_finished() {
-            let (table, problems) = self.audit_finished(false)?;
+            let (_, problems) = self.audit_finished(false)?;
             if let Some((line, key, why)) = problems.first() {
                 return Err(altered(&self.dir, *line, key, why));
             }
+            // A version-1 folder (rare, and small: it predates large sweeps) is read whole.
+            let table = Table::read(&self.dir.join(EPISODES))?;
             let key_len = self.spec.key_len();
             let mut digests = Table::new(self.digest_columns());
             for r in &table.rows {
@@ -310,7 +296,7 @@ impl<G: SweepGrid> Folder<G> {
         let key_len = self.spec.key_len();
         let dpartial = self.dir.join(DIGESTS_PARTIAL);
         let dheader = self.digest_columns();
-        let digests = CellDigests::read(&dpartial, &dheader, &expected, key_len)?;
+        let digests = CellDigests::read(&dpartial, &dheader, &expected, key_len, false)?;
         let partial = self.dir.join(PARTIAL);
         let header = self.spec.episode_columns();
         if let Some((_, found)) = open_partial(&partial)?
