@@ -2,8 +2,7 @@
 //! sorted by its configuration key ([`write_sorted`], or gzip-compressed, [`write_sorted_gz`],
 //! as the time series are).
 
-use std::io::Write;
-
+use super::sort::{Rows, sort_file, sort_key, write_out};
 use super::*;
 
 /// `table`'s rows sorted by their first `key_fields` fields after any `scenario` column
@@ -28,48 +27,6 @@ pub fn write_sorted_gz(table: Table, to: &Path, key_fields: usize) -> Result<(),
     write_out(to, true, |w| w.write_all(&csv))
 }
 
-/// Writes what `write` writes to `to` atomically, gzip-compressed with `gz` (deterministic:
-/// no name and no time in the header).
-pub(super) fn write_out(
-    to: &Path,
-    gz: bool,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> Result<(), LabError> {
-    if !gz {
-        return crate::io::output::write_atomic_with(to, write);
-    }
-    crate::io::output::write_atomic_with(to, |w| {
-        let mut enc = flate2::GzBuilder::new().write(w, flate2::Compression::default());
-        write(&mut enc)?;
-        enc.finish().map(drop)
-    })
-}
-
-/// The sort key of a row's first `key_fields` fields after the first `skip`, as bytes whose
-/// order is [`write_sorted`]'s: per field a tag, then a whole number's 8 big-endian bytes, or
-/// the text and a 0 byte (fields hold no 0 byte; the tags and the terminator keep one field's
-/// bytes from running into the next).
-pub(super) fn sort_key(r: &csv::ByteRecord, skip: usize, key_fields: usize) -> Vec<u8> {
-    let mut k = Vec::with_capacity(10 * key_fields);
-    for f in r.iter().skip(skip).take(key_fields) {
-        match std::str::from_utf8(f)
-            .ok()
-            .and_then(|t| t.parse::<u64>().ok())
-        {
-            Some(n) => {
-                k.push(0);
-                k.extend(n.to_be_bytes());
-            }
-            None => {
-                k.push(1);
-                k.extend(f);
-                k.push(0);
-            }
-        }
-    }
-    k
-}
-
 /// Reads a gzip-compressed CSV table (at most `TABLE_CAP` bytes, compressed or not).
 pub fn read_gz_table(path: &Path) -> Result<Table, LabError> {
     use std::io::Read;
@@ -87,6 +44,76 @@ pub fn read_gz_table(path: &Path) -> Result<Table, LabError> {
         ));
     }
     Table::parse(&path.display().to_string(), &text)
+}
+
+/// Writes `to` (atomically): `header`, then the rows of every file of `from` in turn (each
+/// read a row at a time, its own header left out; gzip-compressed with `gz`), each row's
+/// field count checked against its file's header, as reading the file whole checked it.
+fn concatenate(
+    to: &Path,
+    header: &[String],
+    from: impl Iterator<Item = PathBuf>,
+    gz: bool,
+) -> Result<(), LabError> {
+    let mut failed = None;
+    let written = crate::io::output::write_atomic_with(to, |w| {
+        let mut out = csv::Writer::from_writer(w);
+        out.write_record(header)?;
+        for p in from {
+            if let Err(e) = copy_rows(&p, gz, &mut out) {
+                failed = Some(e);
+                return Err(std::io::Error::other("stopped"));
+            }
+        }
+        out.flush()
+    });
+    match failed {
+        Some(e) => Err(e),
+        None => written,
+    }
+}
+
+/// Appends the rows of the file `p` (without its header) to `out`.
+fn copy_rows(
+    p: &Path,
+    gz: bool,
+    out: &mut csv::Writer<&mut dyn std::io::Write>,
+) -> Result<(), LabError> {
+    let written = |e: csv::Error| LabError::io(p, format!("cannot write: {e}"));
+    if !gz {
+        let mut rows = Rows::open(p)?;
+        let mut bytes = Vec::new();
+        if let Some(h) = rows.next_into(&mut bytes)? {
+            rows.check_fields(h.len());
+        }
+        bytes.clear();
+        while let Some(r) = rows.next_into(&mut bytes)? {
+            bytes.clear();
+            out.write_byte_record(&r).map_err(written)?;
+        }
+        return Ok(());
+    }
+    let (file, _) = forage_core::files::open_regular(p).map_err(|e| LabError::read(p, e))?;
+    let decoded = flate2::read::GzDecoder::new(std::io::BufReader::new(file));
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .from_reader(decoded);
+    let bad = |e: csv::Error| match e.kind() {
+        csv::ErrorKind::Io(_) => {
+            LabError::folder(p, format!("not a gzip-compressed CSV file: {e}"))
+        }
+        _ => LabError::Content {
+            path: p.display().to_string(),
+            message: table::message(&e),
+        },
+    };
+    rdr.byte_headers().map_err(bad)?;
+    let mut r = csv::ByteRecord::new();
+    while rdr.read_byte_record(&mut r).map_err(bad)? {
+        out.write_byte_record(&r).map_err(written)?;
+    }
+    Ok(())
 }
 
 /// Joins the finished shard folders `dirs` of one sweep (each opened by `open`) into the sweep
@@ -132,15 +159,11 @@ where
     let spec = folders[0].spec().clone();
     let journal = folders[0].journal().clone();
     let key_len = spec.key_len();
-    let cells: BTreeSet<Vec<String>> = spec.episodes()?.iter().map(|(k, _)| k.fields()).collect();
-    let (mut episodes, mut timings, mut digests) = (
-        Table::new(spec.episode_columns()),
-        Table::new(spec.timing_columns()),
-        Table::new(folders[0].digest_columns()),
-    );
-    let mut series = spec.series_columns().map(Table::new);
-    let mut held: BTreeMap<Vec<String>, String> = BTreeMap::new();
-    for (d, f) in dirs.iter().zip(&folders) {
+    let cells = spec.cells()?;
+    // The cells the shards hold, a bit each; the shards' rows are read a row at a time, and
+    // copied into the output's partial files only once every shard is checked.
+    let mut held = Bits::new(cells.len());
+    for (at, (d, f)) in dirs.iter().zip(&folders).enumerate() {
         if f.spec() != &spec {
             return Err(LabError::folder(
                 &d.join(GRID),
@@ -172,24 +195,36 @@ where
         // Every row of the shard: a cell of its shard, its seed and measures, its digest.
         f.check_finished()?;
         let p = d.join(EPISODES);
-        let rows = Table::read(&p)?;
-        for (i, r) in rows.rows.iter().enumerate() {
-            let key: Vec<String> = r.iter().skip(1).take(key_len).map(str::to_string).collect();
-            if let Some(other) = held.insert(key, d.display().to_string()) {
+        let mut rows = Rows::open(&p)?;
+        let mut bytes = Vec::new();
+        // The header, then the rows.
+        rows.next_into(&mut bytes)?;
+        let mut line = 1u64;
+        while let Some(r) = rows.next_into(&mut bytes)? {
+            bytes.clear();
+            line += 1;
+            let key: Vec<&[u8]> = r.iter().skip(1).take(key_len).collect();
+            let Some(i) = cells.index_of(&key) else {
+                continue;
+            };
+            if held.has(i) {
+                // The shard before this one that holds the cell (each holds every cell of
+                // its shard once: checked).
+                let holds = |g: &Folder<G>| g.shard().is_none_or(|(k, n)| i % n == k - 1);
+                let other = dirs[..at]
+                    .iter()
+                    .zip(&folders)
+                    .find(|(_, g)| holds(g))
+                    .map_or(d, |(o, _)| o);
                 return Err(LabError::folder(
                     &p,
                     format!(
-                        "line {}: a cell {other} also holds; nothing was merged",
-                        i + 2
+                        "line {line}: a cell {} also holds; nothing was merged",
+                        other.display()
                     ),
                 ));
             }
-        }
-        episodes.rows.extend(rows.rows);
-        timings.rows.extend(Table::read(&d.join(TIMINGS))?.rows);
-        digests.rows.extend(Table::read(&d.join(DIGESTS))?.rows);
-        if let Some(s) = series.as_mut() {
-            s.rows.extend(read_gz_table(&d.join(SERIES))?.rows);
+            held.insert(i);
         }
     }
     if held.len() != cells.len() {
@@ -206,12 +241,24 @@ where
         std::fs::create_dir_all(out)
             .map_err(|e| LabError::io(out, format!("cannot create: {e}")))?;
         let lock = FolderLock::acquire(out)?;
-        if let Some(s) = series {
-            write_sorted_gz(s, &out.join(SERIES), key_len + 1)?;
+        // Each file: the shards' rows one after the other into a partial file, sorted into
+        // the finished one in bounded memory (`write_sorted`'s bytes), the partial removed.
+        let mut files = vec![
+            (DIGESTS, DIGESTS_PARTIAL, folders[0].digest_columns(), false),
+            (TIMINGS, TIMINGS_PARTIAL, spec.timing_columns(), false),
+            (EPISODES, PARTIAL, spec.episode_columns(), false),
+        ];
+        if let Some(header) = spec.series_columns() {
+            files.insert(0, (SERIES, SERIES_PARTIAL, header, true));
         }
-        write_sorted(digests, &out.join(DIGESTS), key_len)?;
-        write_sorted(timings, &out.join(TIMINGS), key_len)?;
-        write_sorted(episodes, &out.join(EPISODES), key_len)?;
+        for (name, partial, header, gz) in files {
+            let from = out.join(partial);
+            concatenate(&from, &header, dirs.iter().map(|d| d.join(name)), gz)?;
+            let keys = if gz { key_len + 1 } else { key_len };
+            sort_file(&from, &out.join(name), keys, gz)?;
+            std::fs::remove_file(&from)
+                .map_err(|e| LabError::io(&from, format!("cannot remove: {e}")))?;
+        }
         let grid_json = serde_json::to_string_pretty(&spec).map_err(|e| LabError::io(out, e))?;
         let merged = Journal {
             shard: None,

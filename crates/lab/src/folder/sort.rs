@@ -7,7 +7,6 @@ use std::collections::BinaryHeap;
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Read, Seek, SeekFrom, Write};
 
-use super::merge::{sort_key, write_out};
 use super::*;
 
 /// The text of a run: what a file's rows take in memory before a sorted run of them is
@@ -329,4 +328,45 @@ fn merge_runs(to: &Path, gz: bool, head: &[u8], runs: usize) -> Result<(), LabEr
         }
         Ok(())
     })
+}
+/// Writes what `write` writes to `to` atomically, gzip-compressed with `gz` (deterministic:
+/// no name and no time in the header).
+pub(super) fn write_out(
+    to: &Path,
+    gz: bool,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), LabError> {
+    if !gz {
+        return crate::io::output::write_atomic_with(to, write);
+    }
+    crate::io::output::write_atomic_with(to, |w| {
+        let mut enc = flate2::GzBuilder::new().write(w, flate2::Compression::default());
+        write(&mut enc)?;
+        enc.finish().map(drop)
+    })
+}
+
+/// The sort key of a row's first `key_fields` fields after the first `skip`, as bytes whose
+/// order is [`write_sorted`]'s: per field a tag, then a whole number's 8 big-endian bytes, or
+/// the text and a 0 byte (fields hold no 0 byte; the tags and the terminator keep one field's
+/// bytes from running into the next).
+pub(super) fn sort_key(r: &csv::ByteRecord, skip: usize, key_fields: usize) -> Vec<u8> {
+    let mut k = Vec::with_capacity(10 * key_fields);
+    for f in r.iter().skip(skip).take(key_fields) {
+        match std::str::from_utf8(f)
+            .ok()
+            .and_then(|t| t.parse::<u64>().ok())
+        {
+            Some(n) => {
+                k.push(0);
+                k.extend(n.to_be_bytes());
+            }
+            None => {
+                k.push(1);
+                k.extend(f);
+                k.push(0);
+            }
+        }
+    }
+    k
 }
