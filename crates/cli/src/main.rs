@@ -177,11 +177,8 @@ mod tests {
         result.expect_err("refused")
     }
 
-    fn scratch(name: &str) -> std::path::PathBuf {
-        let d =
-            std::env::temp_dir().join(format!("forage-cli-origin-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&d).expect("scratch folder");
-        d
+    fn scratch(name: &str) -> forage_core::scratch::Scratch {
+        forage_core::scratch::Scratch::new(&format!("cli-origin-{name}"))
     }
 
     #[test]

@@ -9,18 +9,14 @@
 
 mod common;
 
+use forage_core::scratch::Scratch;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn case_dir(case: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("forage-alloc-folder-{}-{case}", std::process::id()));
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// An empty scratch folder for one case, removed when the test ends.
+fn case_dir(case: &str) -> Scratch {
+    Scratch::new(&format!("alloc-folder-{case}"))
 }
 
 fn forage(dir: &Path, args: &[&str]) -> Output {

@@ -4,20 +4,14 @@
     reason = "a test that cannot set up its temp folder or start the binary should fail loudly"
 )]
 
+use forage_core::scratch::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// A fresh, empty folder for one case: `<temp>/forage-cli-bad-input-<pid>-<case>`.
-fn case_dir(case: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "forage-cli-bad-input-{}-{case}",
-        std::process::id()
-    ));
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// An empty scratch folder for one case, removed when the test ends.
+fn case_dir(case: &str) -> Scratch {
+    Scratch::new(&format!("cli-bad-input-{case}"))
 }
 
 /// Writes a scenario file into `dir` and returns its path.

@@ -8,17 +8,14 @@
 
 mod common;
 
+use forage_core::scratch::Scratch;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn case_dir(case: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("forage-hostile-{}-{case}", std::process::id()));
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// An empty scratch folder for one case, removed when the test ends.
+fn case_dir(case: &str) -> Scratch {
+    Scratch::new(&format!("hostile-{case}"))
 }
 
 /// Every entry under `dir` with its kind and bytes (links as their target).

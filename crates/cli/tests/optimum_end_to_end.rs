@@ -7,6 +7,7 @@
     reason = "tests fail loudly on unexpected I/O errors"
 )]
 
+use forage_core::scratch::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -17,14 +18,9 @@ fn forage(args: &[&str]) -> Output {
         .unwrap()
 }
 
-fn case_dir(case: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("forage-cli-optimum-{}-{case}", std::process::id()));
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// An empty scratch folder for one case, removed when the test ends.
+fn case_dir(case: &str) -> Scratch {
+    Scratch::new(&format!("cli-optimum-{case}"))
 }
 
 /// f(r) for r = 1..=4 of rates 20, 40 and 80, every SE 1.5 (s: 4 2 1 0.5 | 8 5 3 1 | 10 9 7 4).

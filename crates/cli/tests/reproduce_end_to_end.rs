@@ -4,15 +4,14 @@
 //! the same sweep run by hand gives (its `episodes.csv`, `borda.csv`, `allocation.csv`); a user's
 //! experiment file runs like a built-in one.
 
+use forage_core::scratch::Scratch;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn case_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("forage-reproduce-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("case dir");
-    d
+/// An empty scratch folder for one case, removed when the test ends.
+fn case_dir(name: &str) -> Scratch {
+    Scratch::new(&format!("reproduce-{name}"))
 }
 
 /// Runs `forage-cli args` in `dir` with the crash `fault` (`FORAGE_FAULT`); its exit code.

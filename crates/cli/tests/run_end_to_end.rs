@@ -4,7 +4,8 @@
     reason = "a test that cannot start the binary, read its files or parse its output should fail loudly"
 )]
 
-use std::path::PathBuf;
+use forage_core::scratch::Scratch;
+
 use std::process::{Command, Output};
 
 use serde_json::{Map, Value};
@@ -26,13 +27,9 @@ fn forage(args: &[&str]) -> Output {
 }
 
 /// A fresh, empty folder: `<temp>/forage-cli-e2e-<pid>-<case>`.
-fn case_dir(case: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("forage-cli-e2e-{}-{case}", std::process::id()));
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// An empty scratch folder for one case, removed when the test ends.
+fn case_dir(case: &str) -> Scratch {
+    Scratch::new(&format!("cli-e2e-{case}"))
 }
 
 const JSON_RUN: &[&str] = &[

@@ -6,7 +6,8 @@
     reason = "tests fail loudly on unexpected I/O errors"
 )]
 
-use std::path::{Path, PathBuf};
+use forage_core::scratch::Scratch;
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn forage(args: &[&str]) -> Output {
@@ -16,12 +17,9 @@ fn forage(args: &[&str]) -> Output {
         .unwrap()
 }
 
-fn case_dir(case: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("forage-cli-sweep-{}-{case}", std::process::id()));
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-    dir
+/// A scratch folder's name, nothing there yet for one case, removed when the test ends.
+fn case_dir(case: &str) -> Scratch {
+    Scratch::absent(&format!("cli-sweep-{case}"))
 }
 
 fn sweep(out: &Path, jobs: &str) -> Output {

@@ -18,6 +18,7 @@ pub mod recorders;
 pub mod rng;
 pub mod robot;
 pub mod scenario;
+pub mod scratch;
 pub mod tam;
 
 pub use challenge::{BUILTIN_CHALLENGES, Schedule};

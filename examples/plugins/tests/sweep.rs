@@ -3,10 +3,8 @@
 
 use forage_example_plugins::{grid, plugins, sweep};
 
-fn temp(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("forage-plugins-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+fn temp(name: &str) -> forage_core::scratch::Scratch {
+    forage_core::scratch::Scratch::absent(&format!("plugins-{name}"))
 }
 
 #[test]
@@ -80,7 +78,7 @@ fn the_shards_of_a_plugin_sweep_merge_to_the_whole_sweep() {
         let f = SweepFolder::create(dir, grid(1, 600), Some(shard), "t", "p").expect("shard");
         f.run(1, |_| {}).expect("run");
     }
-    let dirs = [s1.clone(), s2.clone()];
+    let dirs = [s1.to_path_buf(), s2.to_path_buf()];
     assert!(
         forage_lab::partition::merge(&dirs, &merged, 200, None).is_err(),
         "without the plugins their names are unknown"

@@ -6,35 +6,38 @@
 use super::*;
 use crate::partition::SweepFolder;
 use crate::partition::grid::GridSpec;
+use forage_core::scratch::Scratch;
 use proptest::prelude::*;
-use std::sync::OnceLock;
 
-/// A finished folder of 4 short episodes, made once.
-fn template() -> &'static PathBuf {
-    static T: OnceLock<PathBuf> = OnceLock::new();
-    T.get_or_init(|| {
-        let d = std::env::temp_dir().join(format!("forage-fuzz-template-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        let spec = GridSpec {
-            scenario: "partition-sweep".into(),
-            set: Vec::new(),
-            strategies: vec!["greedy".into()],
-            topologies: vec!["none".into(), "full".into()],
-            robots: vec![3],
-            challenges: vec!["step-down".into()],
-            reps: 2,
-            steps: Some(150),
-            seed: 5,
-            grid: Vec::new(),
-            baselines: false,
-            timeseries_every: None,
-            plugins: crate::Plugins::new(),
-            scenario_text: None,
-        };
-        let f = SweepFolder::create(&d, spec, None, "fuzz", "p\n").expect("create");
-        f.run(1, |_| {}).expect("run");
-        d
-    })
+thread_local! {
+    /// A finished folder of 4 short episodes, made once per test (a test runs on its own
+    /// thread, so the folder goes when the test ends).
+    static TEMPLATE: Scratch = make_template();
+}
+
+fn make_template() -> Scratch {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let d = Scratch::absent(&format!("fuzz-template-{n}"));
+    let spec = GridSpec {
+        scenario: "partition-sweep".into(),
+        set: Vec::new(),
+        strategies: vec!["greedy".into()],
+        topologies: vec!["none".into(), "full".into()],
+        robots: vec![3],
+        challenges: vec!["step-down".into()],
+        reps: 2,
+        steps: Some(150),
+        seed: 5,
+        grid: Vec::new(),
+        baselines: false,
+        timeseries_every: None,
+        plugins: crate::Plugins::new(),
+        scenario_text: None,
+    };
+    let f = SweepFolder::create(&d, spec, None, "fuzz", "p\n").expect("create");
+    f.run(1, |_| {}).expect("run");
+    d
 }
 
 fn copy(case: &str) -> PathBuf {
@@ -43,9 +46,11 @@ fn copy(case: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("forage-fuzz-{case}-{}-{n}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("mkdir");
-    for e in std::fs::read_dir(template()).expect("template").flatten() {
-        std::fs::copy(e.path(), d.join(e.file_name())).expect("copy");
-    }
+    TEMPLATE.with(|t| {
+        for e in std::fs::read_dir(t).expect("template").flatten() {
+            std::fs::copy(e.path(), d.join(e.file_name())).expect("copy");
+        }
+    });
     d
 }
 

@@ -154,13 +154,8 @@ impl Drop for FolderLock {
 mod tests {
     use super::*;
 
-    use std::path::PathBuf;
-
-    fn temp(name: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("forage-lock-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).expect("temp");
-        d
+    fn temp(name: &str) -> forage_core::scratch::Scratch {
+        forage_core::scratch::Scratch::new(&format!("lock-{name}"))
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! sorted by its configuration key ([`write_sorted`], or gzip-compressed, [`write_sorted_gz`],
 //! as the time series are).
 
+use super::resume::write_table_with;
 use super::sort::{Rows, sort_file, sort_key, write_out};
 use super::*;
 
@@ -55,22 +56,12 @@ fn concatenate(
     from: impl Iterator<Item = PathBuf>,
     gz: bool,
 ) -> Result<(), LabError> {
-    let mut failed = None;
-    let written = crate::io::output::write_atomic_with(to, |w| {
-        let mut out = csv::Writer::from_writer(w);
-        out.write_record(header)?;
+    write_table_with(to, header, |out| {
         for p in from {
-            if let Err(e) = copy_rows(&p, gz, &mut out) {
-                failed = Some(e);
-                return Err(std::io::Error::other("stopped"));
-            }
+            copy_rows(&p, gz, out)?;
         }
-        out.flush()
-    });
-    match failed {
-        Some(e) => Err(e),
-        None => written,
-    }
+        Ok(())
+    })
 }
 
 /// Appends the rows of the file `p` (without its header) to `out`.

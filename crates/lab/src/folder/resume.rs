@@ -149,7 +149,7 @@ fn open_partial(path: &Path) -> Result<Option<(Rows, Vec<String>)>, LabError> {
 
 /// Writes `path` anew, atomically: `header`, then what `write` writes. An error of `write`
 /// is the one returned, and `path` is left as it was.
-fn write_table_with(
+pub(super) fn write_table_with(
     path: &Path,
     header: &[String],
     write: impl FnOnce(&mut csv::Writer<&mut dyn std::io::Write>) -> Result<(), LabError>,

@@ -5,7 +5,7 @@ use super::*;
 use crate::partition::grid::GridSpec;
 use crate::partition::{SweepFolder, merge};
 
-fn tmp(name: &str) -> PathBuf {
+fn tmp(name: &str) -> forage_core::scratch::Scratch {
     super::tests::tmp(&format!("ts-{name}"))
 }
 
@@ -149,12 +149,12 @@ fn shards_merge_their_series_to_the_whole_sweeps() {
         read_gz_table(&a.join(SERIES)).expect("shard").rows.len(),
         6 * 4
     );
-    merge(&[a.clone(), b.clone()], &out, 10, None).expect("merge");
+    merge(&[a.to_path_buf(), b.to_path_buf()], &out, 10, None).expect("merge");
     assert_eq!(bytes(out.join(SERIES)), bytes(whole.join(SERIES)));
     // A shard that lost its series is not merged, and nothing is made.
     std::fs::remove_file(a.join(SERIES)).expect("remove");
     let out2 = tmp("merged2");
-    let e = merge(&[a.clone(), b.clone()], &out2, 10, None).expect_err("no series");
+    let e = merge(&[a.to_path_buf(), b.to_path_buf()], &out2, 10, None).expect_err("no series");
     assert!(e.to_string().contains("timeseries.csv.gz"), "{e}");
     assert!(!out2.join(GRID).exists());
     for x in [whole, a, b, out, out2] {

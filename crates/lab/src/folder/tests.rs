@@ -7,11 +7,9 @@ use crate::folder::journal::{Ranking, ResumeRequest};
 use crate::partition::grid::GridSpec;
 use crate::partition::{SweepFolder, merge};
 
-/// A fresh, empty temporary folder for one test.
-pub(super) fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("forage-lab-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+/// A temporary folder's name for one test, nothing there yet; removed when the test ends.
+pub(super) fn tmp(name: &str) -> forage_core::scratch::Scratch {
+    forage_core::scratch::Scratch::absent(&format!("lab-{name}"))
 }
 
 /// A tiny grid: 2 strategies x 2 structures x 1 team size x 1 challenge x 3 replicates of
@@ -43,6 +41,18 @@ fn finished(dir: &Path, shard: Option<Shard>) -> SweepFolder {
 
 fn read(p: PathBuf) -> String {
     std::fs::read_to_string(p).expect("read")
+}
+
+/// Resumes `f` and returns the rows it dropped: (line, reason).
+fn resume_dropped(f: &SweepFolder) -> Vec<(u64, &'static str)> {
+    let dropped = std::sync::Mutex::new(Vec::new());
+    f.run(1, |p| {
+        if let Progress::Dropped { line, reason } = p {
+            dropped.lock().expect("lock").push((line, reason));
+        }
+    })
+    .expect("resume");
+    dropped.into_inner().expect("lock")
 }
 
 #[test]
@@ -138,7 +148,7 @@ fn shards_merge_to_the_whole_sweep() {
     assert_eq!(read(a.join(EPISODES)).lines().count(), 1 + 6);
     assert_eq!(fa.shard_episodes().expect("episodes").len(), 6);
     // A held shard is not merged.
-    let e = merge(&[a.clone(), b.clone()], &out, 10, None).expect_err("held");
+    let e = merge(&[a.to_path_buf(), b.to_path_buf()], &out, 10, None).expect_err("held");
     assert!(e.to_string().contains("is in use by"), "{e}");
     assert!(!out.exists(), "a refused merge makes nothing");
     drop(fa);
@@ -148,9 +158,9 @@ fn shards_merge_to_the_whole_sweep() {
         Some((1, 2))
     );
     // One shard alone is not the sweep.
-    let e = merge(std::slice::from_ref(&a), &out, 10, None).expect_err("missing shard");
+    let e = merge(&[a.to_path_buf()], &out, 10, None).expect_err("missing shard");
     assert!(e.to_string().contains("a shard is missing"), "{e}");
-    merge(&[a.clone(), b.clone()], &out, 10, None).expect("merge");
+    merge(&[a.to_path_buf(), b.to_path_buf()], &out, 10, None).expect("merge");
     assert_eq!(read(out.join(EPISODES)), read(whole.join(EPISODES)));
     assert_eq!(read(out.join("grid.json")), read(whole.join("grid.json")));
     for x in [&whole, &a, &b, &out] {
@@ -202,15 +212,8 @@ fn rows_that_fail_the_checks_are_dropped_by_line_and_run_again() {
     );
     std::fs::write(d.join(PARTIAL), &text).expect("write");
     std::fs::write(d.join(DIGESTS_PARTIAL), read(reference.join(DIGESTS))).expect("digests");
-    let dropped = std::sync::Mutex::new(Vec::new());
-    f.run(1, |p| {
-        if let Progress::Dropped { line, reason } = p {
-            dropped.lock().expect("lock").push((line, reason));
-        }
-    })
-    .expect("resume");
     assert_eq!(
-        dropped.into_inner().expect("lock"),
+        resume_dropped(&f),
         vec![
             (3, "a field is missing or extra"),
             (4, "a seed other than the cell's paired seed"),
@@ -283,15 +286,8 @@ fn rows_without_their_own_digest_or_not_text_are_dropped_by_line() {
     dtext.extend_from_slice(&dbad);
     dtext.push(b'\n');
     std::fs::write(d.join(DIGESTS_PARTIAL), &dtext).expect("digests");
-    let dropped = std::sync::Mutex::new(Vec::new());
-    f.run(1, |p| {
-        if let Progress::Dropped { line, reason } = p {
-            dropped.lock().expect("lock").push((line, reason));
-        }
-    })
-    .expect("resume");
     assert_eq!(
-        dropped.into_inner().expect("lock"),
+        resume_dropped(&f),
         vec![
             (3, "differs from its digest"),
             (4, "has no digest"),

@@ -87,8 +87,7 @@ fn every_measure_is_checked_in_its_type_and_range() {
 
 #[test]
 fn the_report_reads_the_rows_of_the_folder_in_plan_order() {
-    let d = std::env::temp_dir().join(format!("forage-lab-alloc-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+    let d = forage_core::scratch::Scratch::absent("lab-alloc");
     let f = AllocationFolder::create(&d, plan(), None, "test", "test").expect("folder");
     assert_eq!(f.run(1, |_| {}).expect("run"), 8);
     let cmp = f.report().expect("report");

@@ -39,9 +39,7 @@ fn the_csv_reads_back_to_the_same_curves() {
 
 #[test]
 fn the_files_are_written_and_the_markdown_summarises() {
-    let dir = std::env::temp_dir().join(format!("forage-lab-curves-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("temp folder");
+    let dir = forage_core::scratch::Scratch::new("lab-curves");
     let (csv, md) = (dir.join("curves.csv"), dir.join("curves.md"));
     let cs = sample();
     write_curves(&csv, Some(&md), &cs, 1.0).expect("written");

@@ -2,11 +2,8 @@
 
 use super::*;
 
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("forage-output-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("temp dir");
-    d
+fn temp(name: &str) -> forage_core::scratch::Scratch {
+    forage_core::scratch::Scratch::new(&format!("output-{name}"))
 }
 
 #[test]
@@ -26,7 +23,7 @@ fn devices_pipes_folders_and_dangling_links_are_refused_and_left_alone() {
     let d = temp("special");
     for (p, kind) in [
         (PathBuf::from("/dev/null"), "is a device"),
-        (d.clone(), "is a folder"),
+        (d.to_path_buf(), "is a folder"),
     ] {
         let e = write_atomic(&p, b"x").expect_err("refused").to_string();
         assert!(e.contains(kind), "{e}");
