@@ -60,6 +60,27 @@ def test_a_thread_pool_is_an_executor_too(cli_sweep, tmp_path):
     assert read(tmp_path / "threads" / "episodes.csv") == read(cli_sweep / "episodes.csv")
 
 
+def test_an_executor_is_handed_the_cells_in_batches(cli_sweep, tmp_path, monkeypatch):
+    # 8 cells in batches of 3: three calls of map_cells, each with its batch's cells only;
+    # the same bytes as one batch.
+    import forage._executor as executor_mod
+
+    batches = []
+    original = executor_mod.map_cells
+
+    def spy(ex, cells):
+        batches.append(len(cells))
+        return original(ex, cells)
+
+    monkeypatch.setattr(executor_mod, "map_cells", spy)
+    monkeypatch.setenv("FORAGE_EXECUTOR_BATCH", "3")
+    with concurrent.futures.ThreadPoolExecutor(2) as ex:
+        forage.sweep(**SMALL, out=str(tmp_path / "batches"), executor=ex, bootstrap=50)
+    assert batches == [3, 3, 2]
+    assert read(tmp_path / "batches" / "episodes.csv") == read(cli_sweep / "episodes.csv")
+    assert read(tmp_path / "batches" / "borda.md") == read(cli_sweep / "borda.md")
+
+
 def test_resume_is_interchangeable_with_the_cli(cli, cli_sweep, tmp_path):
     # A Python sweep interrupted (its executor fails half way) is finished by the CLI ...
     class Failing(concurrent.futures.ThreadPoolExecutor):

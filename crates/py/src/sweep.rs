@@ -336,8 +336,24 @@ fn sweep_ctx<'a>(spec: &'a GridSpec, keys: &'a [String]) -> Ctx<'a> {
     }
 }
 
+/// The pending episodes handed to the executor at once (`FORAGE_EXECUTOR_BATCH` in tests).
+const EXECUTOR_BATCH: usize = 4096;
+
+/// How many pending episodes are handed to the executor at once: [`EXECUTOR_BATCH`], or the
+/// test hook `FORAGE_EXECUTOR_BATCH` (a whole number >= 1; never set in use).
+fn executor_batch() -> usize {
+    std::env::var("FORAGE_EXECUTOR_BATCH")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .filter(|&n| n >= 1)
+        .unwrap_or(EXECUTOR_BATCH)
+}
+
 /// Maps `forage._run_cell` over the pending episodes through `executor`
-/// (`forage._executor.map_cells`), handing each row back as it comes.
+/// (`forage._executor.map_cells`), handing each row back as it comes. The cells are made and
+/// handed over in batches of [`executor_batch`] in grid order, so a sweep of a million
+/// episodes holds one batch, not a million cells (each batch's last cells run while the
+/// executor has no more to start: a few cells' time per batch).
 fn map_cells(
     py: Python<'_>,
     executor: &Bound<'_, PyAny>,
@@ -346,40 +362,44 @@ fn map_cells(
     done: &(dyn Fn(&SweepKey, FinishedRow) + Sync),
 ) -> PyResult<()> {
     let every = spec.timeseries_every;
-    // The executor maps over a list: the pending cells are listed here, in grid order.
-    let mut cells: Vec<Value> = Vec::with_capacity(episodes.len());
-    let mut keys: Vec<SweepKey> = Vec::with_capacity(episodes.len());
-    for (i, (k, c)) in episodes.iter().enumerate() {
-        cells.push(cell_json(i, spec, &k, c.seed, every));
-        keys.push(k);
-    }
+    let batch = executor_batch();
     let mapper = py.import("forage._executor")?.getattr("map_cells")?;
-    let results = mapper.call1((executor, from_json(py, &Value::Array(cells))?))?;
-    for item in results.try_iter()? {
-        let item = item?;
-        let d = item.cast::<PyDict>()?;
-        let get = |k: &str| {
-            d.get_item(k)?.ok_or_else(|| {
-                forage_error(
-                    py,
-                    &format!("executor: a result without `{k}`"),
-                    "executor",
-                    Vec::new(),
-                )
-            })
-        };
-        let index: usize = get("index")?.extract()?;
-        let key = keys.get(index).ok_or_else(|| {
-            forage_error(py, "executor: a result of no cell", "executor", Vec::new())
-        })?;
-        done(
-            key,
-            FinishedRow {
-                episode: get("episode")?.extract()?,
-                timing: get("timing")?.extract()?,
-                series: get("series")?.extract()?,
-            },
-        );
+    let mut pending = episodes.iter().peekable();
+    while pending.peek().is_some() {
+        // A batch's cells, each with its index in the batch.
+        let mut cells: Vec<Value> = Vec::with_capacity(batch);
+        let mut keys: Vec<SweepKey> = Vec::with_capacity(batch);
+        for (k, c) in pending.by_ref().take(batch) {
+            cells.push(cell_json(keys.len(), spec, &k, c.seed, every));
+            keys.push(k);
+        }
+        let results = mapper.call1((executor, from_json(py, &Value::Array(cells))?))?;
+        for item in results.try_iter()? {
+            let item = item?;
+            let d = item.cast::<PyDict>()?;
+            let get = |k: &str| {
+                d.get_item(k)?.ok_or_else(|| {
+                    forage_error(
+                        py,
+                        &format!("executor: a result without `{k}`"),
+                        "executor",
+                        Vec::new(),
+                    )
+                })
+            };
+            let index: usize = get("index")?.extract()?;
+            let key = keys.get(index).ok_or_else(|| {
+                forage_error(py, "executor: a result of no cell", "executor", Vec::new())
+            })?;
+            done(
+                key,
+                FinishedRow {
+                    episode: get("episode")?.extract()?,
+                    timing: get("timing")?.extract()?,
+                    series: get("series")?.extract()?,
+                },
+            );
+        }
     }
     Ok(())
 }
