@@ -78,11 +78,7 @@ pub fn rank_and_write(
     let md = render(&report, &refs);
     write_borda(dir, &report)?;
     write_atomic(&dir.join("borda.md"), md.as_bytes())?;
-    if !spec.grid.is_empty() {
-        let text = forage_core::files::read_text(&path, forage_core::files::TABLE_CAP)
-            .map_err(|e| LabError::read(&path, e))?;
-        crate::partition::grid_effects::write(dir, &path.display().to_string(), &text, spec)?;
-    }
+    crate::partition::grid_effects::write(dir, spec)?;
     Ok(md)
 }
 

@@ -11,7 +11,7 @@ use std::path::Path;
 
 use crate::error::LabError;
 use crate::io::output::write_atomic;
-use crate::io::table::Table;
+use crate::io::table::{Table, message};
 use crate::partition::grid::GridSpec;
 use crate::stats::paired_t;
 
@@ -64,11 +64,61 @@ pub fn grid_effects(path: &str, text: &str, spec: &GridSpec) -> Result<Vec<Effec
         return Ok(Vec::new());
     }
     let table = Table::parse(path, text)?;
+    effects_of(path, &table.header, spec, &mut |f| {
+        table.rows.iter().for_each(f);
+        Ok(())
+    })
+}
+
+/// [`grid_effects`] of the finished `episodes.csv` at `path`, read a row at a time, once per
+/// dimension (each dimension's measures are held, not the file).
+pub fn grid_effects_of_file(path: &Path, spec: &GridSpec) -> Result<Vec<Effect>, LabError> {
+    if spec.grid.is_empty() {
+        return Ok(Vec::new());
+    }
+    let shown = path.display().to_string();
+    let open = || -> Result<csv::Reader<std::io::BufReader<std::fs::File>>, LabError> {
+        let (file, _) =
+            forage_core::files::open_regular(path).map_err(|e| LabError::read(path, e))?;
+        Ok(csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(false)
+            .from_reader(std::io::BufReader::new(file)))
+    };
+    let bad = |e: csv::Error| LabError::Content {
+        path: shown.clone(),
+        message: message(&e),
+    };
+    let header = open()?.headers().map_err(bad)?.clone();
+    effects_of(&shown, &header, spec, &mut |f| {
+        let mut rdr = open()?;
+        let mut r = csv::StringRecord::new();
+        while rdr.read_record(&mut r).map_err(bad)? {
+            f(&r);
+        }
+        Ok(())
+    })
+}
+
+/// What a source of rows is: calls its argument with every row, in file order.
+type EachRow<'a> = dyn FnMut(&mut dyn FnMut(&csv::StringRecord)) -> Result<(), LabError> + 'a;
+
+/// The effects of `spec`'s dimensions in the rows `rows` gives (once per dimension) under
+/// `header`; `path` names the file in errors.
+fn effects_of(
+    path: &str,
+    header: &csv::StringRecord,
+    spec: &GridSpec,
+    rows: &mut EachRow<'_>,
+) -> Result<Vec<Effect>, LabError> {
     let col = |name: &str| {
-        table.column(name).ok_or_else(|| LabError::Content {
-            path: path.to_string(),
-            message: format!("no `{name}` column (expected the header of `forage-cli sweep`)"),
-        })
+        header
+            .iter()
+            .position(|c| c == name)
+            .ok_or_else(|| LabError::Content {
+                path: path.to_string(),
+                message: format!("no `{name}` column (expected the header of `forage-cli sweep`)"),
+            })
     };
     let keys = ["challenge", "robots", "strategy", "topology", "rep"];
     let key_cols: Vec<usize> = keys.iter().map(|k| col(k)).collect::<Result<_, _>>()?;
@@ -86,7 +136,7 @@ pub fn grid_effects(path: &str, text: &str, spec: &GridSpec) -> Result<Vec<Effec
         // cell -> value -> rep -> measures
         type Reps = BTreeMap<u64, Vec<f64>>;
         let mut cells: BTreeMap<Vec<String>, BTreeMap<String, Reps>> = BTreeMap::new();
-        for row in &table.rows {
+        rows(&mut |row| {
             let mut cell: Vec<String> = key_cols[..4].iter().map(|&i| row[i].to_string()).collect();
             for (e, (k, _)) in spec.grid.iter().enumerate() {
                 if e != d {
@@ -104,7 +154,7 @@ pub fn grid_effects(path: &str, text: &str, spec: &GridSpec) -> Result<Vec<Effec
                 .entry(row[dim_cols[d]].to_string())
                 .or_default()
                 .insert(rep, vals);
-        }
+        })?;
         for (cell, by_value) in &cells {
             let Some(base) = by_value.get(reference) else {
                 continue;
@@ -240,12 +290,12 @@ pub fn to_csv(effects: &[Effect]) -> Result<Vec<u8>, LabError> {
 }
 
 /// Writes `grid_effects.md` and `grid_effects.csv` into the sweep folder `dir` from its
-/// `episodes.csv` text, when the sweep has extra dimensions.
-pub fn write(dir: &Path, path: &str, text: &str, spec: &GridSpec) -> Result<(), LabError> {
+/// `episodes.csv`, when the sweep has extra dimensions.
+pub fn write(dir: &Path, spec: &GridSpec) -> Result<(), LabError> {
     if spec.grid.is_empty() {
         return Ok(());
     }
-    let effects = grid_effects(path, text, spec)?;
+    let effects = grid_effects_of_file(&dir.join("episodes.csv"), spec)?;
     write_atomic(&dir.join("grid_effects.csv"), &to_csv(&effects)?)?;
     write_atomic(&dir.join("grid_effects.md"), render(&effects).as_bytes())
 }
@@ -308,6 +358,21 @@ mod tests {
         assert!(md.contains("| delivered | +10.0% | 0 of 1 |"), "{md}");
         let csv = String::from_utf8(to_csv(&effects).expect("csv")).expect("utf8");
         assert_eq!(csv.lines().count(), 1 + MEASURES.len());
+        // The file read a row at a time gives the same effects, and `write` the same files.
+        let dir = forage_core::scratch::Scratch::new("grid-effects");
+        std::fs::write(dir.join("episodes.csv"), &text).expect("write");
+        let streamed = grid_effects_of_file(&dir.join("episodes.csv"), &spec()).expect("file");
+        assert_eq!(streamed, effects);
+        write(&dir, &spec()).expect("write");
+        let read = |f: &str| std::fs::read_to_string(dir.join(f)).expect("read");
+        assert_eq!(read("grid_effects.csv"), csv);
+        assert_eq!(read("grid_effects.md"), md);
+        // A row with a field too few is refused with its line, as the text is.
+        std::fs::write(dir.join("episodes.csv"), format!("{text}ps,1\n")).expect("write");
+        let e = grid_effects_of_file(&dir.join("episodes.csv"), &spec()).expect_err("short");
+        let whole = grid_effects("e.csv", &format!("{text}ps,1\n"), &spec()).expect_err("short");
+        assert!(e.to_string().contains("line 8"), "{e}");
+        assert!(whole.to_string().contains("line 8"), "{whole}");
     }
 
     #[test]
