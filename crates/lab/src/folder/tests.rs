@@ -43,6 +43,16 @@ fn read(p: PathBuf) -> String {
     std::fs::read_to_string(p).expect("read")
 }
 
+/// Runs the test grid whole in `dir` and returns its `episodes.csv` rows (without the header).
+fn finished_rows(dir: &Path) -> Vec<String> {
+    finished(dir, None);
+    read(dir.join(EPISODES))
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect()
+}
+
 /// Resumes `f` and returns the rows it dropped: (line, reason).
 fn resume_dropped(f: &SweepFolder) -> Vec<(u64, &'static str)> {
     let dropped = std::sync::Mutex::new(Vec::new());
@@ -186,12 +196,7 @@ fn a_foreign_partial_file_is_refused_and_left_alone() {
 #[test]
 fn rows_that_fail_the_checks_are_dropped_by_line_and_run_again() {
     let reference = tmp("journal-ref");
-    finished(&reference, None);
-    let rows: Vec<String> = read(reference.join(EPISODES))
-        .lines()
-        .skip(1)
-        .map(str::to_string)
-        .collect();
+    let rows = finished_rows(&reference);
     let d = tmp("journal");
     let f = SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
     let header = spec().episode_columns().join(",");
@@ -234,12 +239,7 @@ fn rows_that_fail_the_checks_are_dropped_by_line_and_run_again() {
 #[test]
 fn rows_without_their_own_digest_or_not_text_are_dropped_by_line() {
     let reference = tmp("digest-ref");
-    finished(&reference, None);
-    let rows: Vec<String> = read(reference.join(EPISODES))
-        .lines()
-        .skip(1)
-        .map(str::to_string)
-        .collect();
+    let rows = finished_rows(&reference);
     let key_len = spec().key_len();
     let key_of = |row: &str| -> String {
         let fields: Vec<&str> = row.split(',').collect();
