@@ -4,6 +4,7 @@
 
 use super::resume::write_table_with;
 use super::sort::{Rows, sort_file, sort_key, write_out};
+use super::verify::check_utf8;
 use super::*;
 
 /// `table`'s rows sorted by their first `key_fields` fields after any `scenario` column
@@ -64,7 +65,8 @@ fn concatenate(
     })
 }
 
-/// Appends the rows of the file `p` (without its header) to `out`.
+/// Appends the rows of the file `p` (without its header) to `out`; a file that is not UTF-8
+/// text is refused as reading it whole refused it.
 fn copy_rows(
     p: &Path,
     gz: bool,
@@ -72,6 +74,7 @@ fn copy_rows(
 ) -> Result<(), LabError> {
     let written = |e: csv::Error| LabError::io(p, format!("cannot write: {e}"));
     if !gz {
+        check_utf8(p)?;
         let mut rows = Rows::open(p)?;
         let mut bytes = Vec::new();
         if let Some(h) = rows.next_into(&mut bytes)? {
@@ -99,9 +102,21 @@ fn copy_rows(
             message: table::message(&e),
         },
     };
-    rdr.byte_headers().map_err(bad)?;
+    let not_text = || {
+        LabError::folder(
+            p,
+            "not a gzip-compressed CSV file: stream did not contain valid UTF-8",
+        )
+    };
+    let header = rdr.byte_headers().map_err(bad)?;
+    if !header.iter().all(|f| std::str::from_utf8(f).is_ok()) {
+        return Err(not_text());
+    }
     let mut r = csv::ByteRecord::new();
     while rdr.read_byte_record(&mut r).map_err(bad)? {
+        if !r.iter().all(|f| std::str::from_utf8(f).is_ok()) {
+            return Err(not_text());
+        }
         out.write_byte_record(&r).map_err(written)?;
     }
     Ok(())

@@ -297,7 +297,7 @@ impl TextRows {
 
 /// Refuses the file at `path` unless it is UTF-8 text, naming the offset of the first byte that
 /// is not (as [`forage_core::files::read_text`] names it), read in blocks.
-fn check_utf8(path: &Path) -> Result<(), LabError> {
+pub(super) fn check_utf8(path: &Path) -> Result<(), LabError> {
     use std::io::Read;
     let (mut file, _) =
         forage_core::files::open_regular(path).map_err(|e| LabError::read(path, e))?;
