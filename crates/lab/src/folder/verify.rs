@@ -83,6 +83,7 @@ impl<G: SweepGrid> Folder<G> {
     pub fn audit_finished(&self, digests: bool) -> Result<(usize, Problems), LabError> {
         let p = self.dir.join(EPISODES);
         let header = self.spec.episode_columns();
+        check_utf8(&p)?;
         let mut rows = TextRows::open(&p, &header)?;
         let expected = self.shard_cells()?;
         let key_len = self.spec.key_len();
@@ -170,6 +171,7 @@ impl<G: SweepGrid> Folder<G> {
             Sample::Some(k) => k,
         };
         let mut chosen: BinaryHeap<Candidate> = BinaryHeap::new();
+        // Checked to be UTF-8 by the audit just before.
         let mut rows = TextRows::open(&self.dir.join(EPISODES), &header)?;
         let mut at = 0u64;
         while let Some(r) = rows.next()? {
@@ -255,10 +257,10 @@ struct TextRows {
 }
 
 impl TextRows {
-    /// Opens `path`, refused unless its header is `header`. The whole file is checked to be
-    /// UTF-8 first, as reading it whole checked it before any row was parsed.
+    /// Opens `path`, refused unless its header is `header`. The caller checks the whole file
+    /// to be UTF-8 first ([`check_utf8`]), as reading it whole checked it before any row was
+    /// parsed; a row that is not is refused here too.
     fn open(path: &Path, header: &[String]) -> Result<TextRows, LabError> {
-        check_utf8(path)?;
         let mut t = TextRows {
             rows: Rows::open(path)?,
             path: path.to_path_buf(),
