@@ -31,7 +31,15 @@ pub struct BenchArgs {
     /// `partition-scale` team sizes.
     #[arg(long, value_delimiter = ',', default_value = "100,1000,10000,100000")]
     scale_robots: Vec<u32>,
+    /// Interleaved rounds of the `partition-scale` discs figures (each round times every team
+    /// size once, so a busy machine slows them alike); each figure is the median of its rounds,
+    /// the per-robot cost the median of the rounds' own.
+    #[arg(long, default_value_t = 3)]
+    scale_rounds: usize,
 }
+
+/// The most rounds of `--scale-rounds`.
+const MAX_SCALE_ROUNDS: usize = 20;
 
 /// The contact structures compared: the default first.
 const CONTACTS: [(&str, &[&str]); 3] = [
@@ -134,6 +142,12 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     if a.episodes == 0 || a.jobs == 0 || a.steps == 0 || a.scale_steps == 0 {
         anyhow::bail!("--episodes, --jobs, --steps and --scale-steps must be >= 1");
     }
+    if !(1..=MAX_SCALE_ROUNDS).contains(&a.scale_rounds) {
+        anyhow::bail!(
+            "--scale-rounds {}: allowed 1 to {MAX_SCALE_ROUNDS}",
+            a.scale_rounds
+        );
+    }
     if a.episodes > MAX_BENCH_EPISODES {
         anyhow::bail!(
             "--episodes {}: above the bound of {MAX_BENCH_EPISODES} episodes per figure (each is built before the figure runs)",
@@ -174,44 +188,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         }
         let _ = writeln!(out, "{row}");
     }
-    let _ = writeln!(
-        out,
-        "partition-scale (constant density), m-agu, ring, constant-short, {} steps, \
-         seeds 1..episodes; peak MB: the process's peak resident memory during the discs figure:",
-        a.scale_steps
-    );
-    let _ = writeln!(
-        out,
-        "| robots | episodes | discs (default) | steps/s | peak MB | rapier | none |\n\
-         |---:|---:|---:|---:|---:|---:|---:|"
-    );
-    let mut per_robot = Vec::new();
-    for &robots in &a.scale_robots {
-        let episodes = scale_episodes(robots, a.scale_steps);
-        let mut row = format!("| {robots} | {episodes} |");
-        for (name, sets) in CONTACTS {
-            let configs = set("partition-scale", sets, robots, a.scale_steps, episodes)?;
-            let reset = name == "discs" && reset_peak_rss();
-            let (rate, _) = time(configs, 1)?;
-            let _ = write!(row, " {rate:.0} |");
-            if name == "discs" {
-                let peak = peak_rss_mb().filter(|_| reset);
-                let peak = peak.map_or_else(|| "-".to_string(), |mb| format!("{mb:.0}"));
-                let _ = write!(row, " {:.0} | {peak} |", rate / f64::from(robots));
-                per_robot.push((robots, rate));
-            }
-        }
-        let _ = writeln!(out, "{row}");
-    }
-    if let (Some(&(n0, r0)), Some(&(n1, r1))) = (per_robot.first(), per_robot.last())
-        && n1 > n0
-    {
-        let _ = writeln!(
-            out,
-            "per-robot cost at {n1} robots: {:.2}x that at {n0} (discs)",
-            r0 / r1.max(1e-9)
-        );
-    }
+    scale_table(&mut out, &a)?;
     if let Some(mb) = peak_rss_mb() {
         let _ = writeln!(out, "peak resident memory so far: {mb:.0} MB");
     }
@@ -249,6 +226,81 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     );
     allocation_table(&mut out, &a)?;
     crate::output::emit(&out)?;
+    Ok(())
+}
+
+/// Writes the `partition-scale` table: each team size's discs figure, the median (and the
+/// range) of `--scale-rounds` interleaved rounds with the peak resident memory of its rounds,
+/// then its rapier and none figures once; and the per-robot cost of the largest team against
+/// the smallest, the median of the rounds' own ratios.
+fn scale_table(out: &mut String, a: &BenchArgs) -> anyhow::Result<()> {
+    let sizes = &a.scale_robots;
+    let (discs, others) = CONTACTS.split_first().expect("three contact structures");
+    let mut rates = vec![Vec::with_capacity(a.scale_rounds); sizes.len()];
+    let mut peaks: Vec<Option<f64>> = vec![None; sizes.len()];
+    for _ in 0..a.scale_rounds {
+        for (i, &robots) in sizes.iter().enumerate() {
+            let episodes = scale_episodes(robots, a.scale_steps);
+            let configs = set("partition-scale", discs.1, robots, a.scale_steps, episodes)?;
+            let reset = reset_peak_rss();
+            let (rate, _) = time(configs, 1)?;
+            rates[i].push(rate);
+            if let Some(mb) = peak_rss_mb().filter(|_| reset) {
+                peaks[i] = Some(peaks[i].map_or(mb, |p: f64| p.max(mb)));
+            }
+        }
+    }
+    let _ = writeln!(
+        out,
+        "partition-scale (constant density), m-agu, ring, constant-short, {} steps, \
+         seeds 1..episodes; discs: median of {} interleaved rounds, and their range; peak MB: \
+         the process's peak resident memory during the discs figures:",
+        a.scale_steps, a.scale_rounds
+    );
+    let _ = writeln!(
+        out,
+        "| robots | episodes | discs (default) | discs range | steps/s | peak MB | rapier | none |\n\
+         |---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    let mut medians = Vec::with_capacity(sizes.len());
+    for (i, &robots) in sizes.iter().enumerate() {
+        let episodes = scale_episodes(robots, a.scale_steps);
+        let (lo, hi) = rates[i]
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), &r| (lo.min(r), hi.max(r)));
+        let rate = median(&mut rates[i].clone());
+        medians.push(rate);
+        let peak = peaks[i].map_or_else(|| "-".to_string(), |mb| format!("{mb:.0}"));
+        let mut row = format!(
+            "| {robots} | {episodes} | {rate:.0} | {lo:.0}-{hi:.0} | {:.0} | {peak} |",
+            rate / f64::from(robots)
+        );
+        for (_, sets) in others {
+            let configs = set("partition-scale", sets, robots, a.scale_steps, episodes)?;
+            let (rate, _) = time(configs, 1)?;
+            let _ = write!(row, " {rate:.0} |");
+        }
+        let _ = writeln!(out, "{row}");
+    }
+    let (Some(&n0), Some(&n1)) = (sizes.first(), sizes.last()) else {
+        return Ok(());
+    };
+    if n1 > n0 {
+        let last = sizes.len() - 1;
+        let mut ratios: Vec<f64> = (0..a.scale_rounds)
+            .map(|r| rates[0][r] / rates[last][r].max(1e-9))
+            .collect();
+        let (lo, hi) = ratios
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+        let _ = writeln!(
+            out,
+            "per-robot cost at {n1} robots: {:.2}x that at {n0} (discs; median of the rounds' \
+             ratios, {lo:.2} to {hi:.2}; of the median figures {:.2})",
+            median(&mut ratios),
+            medians[0] / medians[last].max(1e-9),
+        );
+    }
     Ok(())
 }
 

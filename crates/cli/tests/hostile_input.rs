@@ -177,6 +177,16 @@ fn bounds_are_checked_before_anything_is_allocated_or_created() {
     refused(&dir, &["bench", "--jobs", "100000"], &["--jobs"]);
     refused(
         &dir,
+        &["bench", "--scale-rounds", "0"],
+        &["--scale-rounds", "1 to 20"],
+    );
+    refused(
+        &dir,
+        &["bench", "--scale-rounds", "21"],
+        &["--scale-rounds", "1 to 20"],
+    );
+    refused(
+        &dir,
         &[
             "sweep",
             "--robots",

@@ -405,6 +405,8 @@ fn bench_prints_speed_per_core_and_parallel_efficiency() {
         "20,40",
         "--scale-steps",
         "50",
+        "--scale-rounds",
+        "3",
     ]);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
@@ -419,9 +421,22 @@ fn bench_prints_speed_per_core_and_parallel_efficiency() {
             .unwrap_or_else(|| panic!("no row for {robots}: {text}"));
         assert_eq!(row.matches('|').count(), 5, "{row}");
     }
-    assert!(text.contains("per-robot cost at 40 robots"), "{text}");
+    // The per-robot cost: the median of the three rounds' ratios, within their range.
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("per-robot cost at 40 robots: "))
+        .unwrap_or_else(|| panic!("no per-robot cost: {text}"));
+    let numbers: Vec<f64> = line
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .filter_map(|w| w.trim_end_matches('.').parse().ok())
+        .collect();
+    let [_, ratio, _, lo, hi, _] = numbers[..] else {
+        panic!("40, ratio, 20, its range, of the medians: {line}");
+    };
+    assert!(lo <= ratio && ratio <= hi && lo > 0.0, "{line}");
     // A small team's figure runs the most episodes (2,000 robot-steps each, far below the
-    // 3,000,000 a figure runs at least); the discs figure reports its own peak memory.
+    // 3,000,000 a figure runs at least); the discs figure is the median of its rounds, within
+    // their range, and reports its rounds' peak memory.
     let row = text
         .lines()
         .find(|l| l.starts_with("| 40 |"))
@@ -429,15 +444,18 @@ fn bench_prints_speed_per_core_and_parallel_efficiency() {
     let fields: Vec<&str> = row.split('|').map(str::trim).collect();
     assert_eq!(
         fields.len(),
-        9,
-        "robots, episodes, discs, steps/s, peak, rapier, none: {row}"
+        10,
+        "robots, episodes, discs, its range, steps/s, peak, rapier, none: {row}"
     );
     assert_eq!(fields[2], "100", "{row}");
     let rate: f64 = fields[3].parse().unwrap();
-    let steps_per_s: f64 = fields[4].parse().unwrap();
+    let (lo, hi) = fields[4].split_once('-').unwrap();
+    let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
+    assert!(lo <= rate && rate <= hi, "{row}");
+    let steps_per_s: f64 = fields[5].parse().unwrap();
     assert!((rate / 40.0 - steps_per_s).abs() <= 1.0, "{row}");
-    if fields[5] != "-" {
-        let mb: f64 = fields[5].parse().unwrap();
+    if fields[6] != "-" {
+        let mb: f64 = fields[6].parse().unwrap();
         assert!(mb > 1.0 && mb < 4096.0, "{row}");
     }
     assert!(
