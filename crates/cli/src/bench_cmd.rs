@@ -230,7 +230,8 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
 }
 
 /// Writes the `partition-scale` table: each team size's discs figure, the median (and the
-/// range) of `--scale-rounds` interleaved rounds with the peak resident memory of its rounds,
+/// range) of `--scale-rounds` interleaved rounds with the least peak resident memory of its
+/// rounds,
 /// then its rapier and none figures once; and the per-robot cost of the largest team against
 /// the smallest, the median of the rounds' own ratios.
 fn scale_table(out: &mut String, a: &BenchArgs) -> anyhow::Result<()> {
@@ -246,7 +247,9 @@ fn scale_table(out: &mut String, a: &BenchArgs) -> anyhow::Result<()> {
             let (rate, _) = time(configs, 1)?;
             rates[i].push(rate);
             if let Some(mb) = peak_rss_mb().filter(|_| reset) {
-                peaks[i] = Some(peaks[i].map_or(mb, |p: f64| p.max(mb)));
+                // The least of the rounds' peaks: a later round starts from what the allocator
+                // kept of the largest team's memory, which a reset cannot give back.
+                peaks[i] = Some(peaks[i].map_or(mb, |p: f64| p.min(mb)));
             }
         }
     }
@@ -254,7 +257,7 @@ fn scale_table(out: &mut String, a: &BenchArgs) -> anyhow::Result<()> {
         out,
         "partition-scale (constant density), m-agu, ring, constant-short, {} steps, \
          seeds 1..episodes; discs: median of {} interleaved rounds, and their range; peak MB: \
-         the process's peak resident memory during the discs figures:",
+         the process's peak resident memory during the discs figure (the least of its rounds'):",
         a.scale_steps, a.scale_rounds
     );
     let _ = writeln!(
