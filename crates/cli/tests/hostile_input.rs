@@ -530,14 +530,17 @@ fn kill_and_resume_at_every_row_gives_the_same_bytes() {
             assert!(!d.join("episodes.csv").exists(), "{out}: not finished");
             let rows = lines(d.join("episodes.partial.csv"));
             let digests = lines(d.join("digests.partial.csv"));
+            let timings = lines(d.join("timings.partial.csv"));
             let kept = if point == "after-row" { k } else { k - 1 };
             assert_eq!(
-                (rows, digests),
-                (kept, k),
-                "{out}: rows and digests on disk"
+                (rows, digests, timings),
+                (kept, k, k),
+                "{out}: rows, digests and timings on disk (a row's timing before its digest)"
             );
             forage_ok(&dir, &["sweep", "--resume", &out, "--quiet"]);
             assert_eq!(bytes(&out), want, "{out}");
+            // Every row has its timing, once (a timing without its row was dropped).
+            assert_eq!(lines(d.join("timings.csv")), 8, "{out}: timings");
         }
     }
     // Real kills at ten moments of a longer sweep (a kill may land anywhere, even inside a
@@ -555,6 +558,11 @@ fn kill_and_resume_at_every_row_gives_the_same_bytes() {
             forage_ok(&dir, &args);
         }
         assert_eq!(bytes(&out), want, "kill {i}");
+        assert_eq!(
+            lines(dir.join(&out).join("timings.csv")),
+            8,
+            "kill {i}: timings"
+        );
     }
 }
 
@@ -952,6 +960,25 @@ fn class6_tampered_folders_are_named_and_verify_finds_the_row() {
         std::fs::write(&p, lines.join("\n") + "\n").unwrap();
         refused(&dir, &["sweep", "--resume", case], &["episodes.csv"]);
     }
+    // Verify names the torn row by its line, and the cell it leaves without a row, and checks
+    // every other row.
+    let (code, stdout, stderr) = forage(
+        &dir,
+        &["sweep".as_ref(), "--verify".as_ref(), "torn".as_ref()],
+    );
+    assert_eq!(code, Some(1), "{stdout}{stderr}");
+    assert!(
+        stdout.contains("episodes.csv line 6") && stdout.contains("a field is missing or extra"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("a cell of the grid without its row"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("7 of 8 rows match their digests"),
+        "{stdout}"
+    );
     // An edited grid.json (steps changed, a set added) and journal (version 99, shard 3/2).
     for (case, file, from, to, names) in [
         (

@@ -21,6 +21,7 @@ pub use forage_comms::{GamaParams, MediumParams, TopologySpec};
 pub use forage_decision::DecisionParams;
 /// The physics modes, as the physics crate defines them (its `serde` feature names them).
 pub use forage_physics::{Contacts, Queries, SubstepMode};
+pub use overrides::override_value;
 
 /// One whole experiment set-up.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

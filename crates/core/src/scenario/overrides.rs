@@ -10,7 +10,7 @@ pub fn apply(table: &mut toml::Table, assignment: &str) -> Result<(), String> {
     if key.is_empty() {
         return Err("empty key".into());
     }
-    let value = parse_value(raw.trim());
+    let value = override_value(raw.trim());
     let parts: Vec<&str> = key.split('.').collect();
     let mut node = table;
     for (i, part) in parts.iter().enumerate() {
@@ -29,7 +29,9 @@ pub fn apply(table: &mut toml::Table, assignment: &str) -> Result<(), String> {
     Ok(())
 }
 
-fn parse_value(raw: &str) -> toml::Value {
+/// The value an override's text `raw` sets: read as TOML, or a bare string when it is not valid
+/// TOML (`1`, `+1` and `1_0`... are whole numbers; `0.03` and `0.030` the same float).
+pub fn override_value(raw: &str) -> toml::Value {
     let doc = format!("v = {raw}");
     match toml::from_str::<toml::Table>(&doc) {
         Ok(mut t) => t

@@ -243,10 +243,18 @@ where
             ),
         ));
     }
+    std::fs::create_dir_all(out).map_err(|e| LabError::io(out, format!("cannot create: {e}")))?;
+    // Another process making a sweep here at the same moment holds the lock, or has made its
+    // grid by the time this one has it: either way the folder is its, and left alone.
+    let lock = FolderLock::acquire(out)?;
+    if out.join(GRID).exists() {
+        return Err(LabError::folder(
+            out,
+            "merge: already holds a sweep; give a new folder",
+        ));
+    }
+    // From here the folder is this merge's: a failure takes back what it made.
     let write = || -> Result<String, LabError> {
-        std::fs::create_dir_all(out)
-            .map_err(|e| LabError::io(out, format!("cannot create: {e}")))?;
-        let lock = FolderLock::acquire(out)?;
         // Each file: the shards' rows one after the other into a partial file, sorted into
         // the finished one in bounded memory (`write_sorted`'s bytes), the partial removed.
         let mut files = vec![

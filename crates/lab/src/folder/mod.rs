@@ -578,9 +578,9 @@ impl<G: SweepGrid> Folder<G> {
                 ));
                 return;
             }
-            // The time series, then the digest, then the row: a row on disk always has its
-            // digest and its whole time series (a kill between them leaves what a resume
-            // drops, and the episode runs again).
+            // The time series, then the timing, then the digest, then the row: a row on disk
+            // always has its digest, its whole time series and its timing (a kill between them
+            // leaves what a resume drops, and the episode runs again).
             let mut drow = key.clone();
             drow.push(row_digest(&row.episode));
             let nth = written.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
@@ -591,13 +591,13 @@ impl<G: SweepGrid> Folder<G> {
                     }
                     ts.flush()?;
                 }
+                ti.write_record(&row.timing)?;
+                ti.flush()?;
                 dg.write_record(&drow)?;
                 dg.flush()?;
                 fault::strike(fault::Point::AfterDigest, nth);
                 ep.write_record(&row.episode)?;
-                ep.flush()?;
-                ti.write_record(&row.timing)?;
-                Ok(ti.flush()?)
+                Ok(ep.flush()?)
             };
             if let Err(e) = append() {
                 fail(format!("writing failed: {e}"));

@@ -199,7 +199,8 @@ fn a_series_beyond_the_cap_is_refused_naming_the_key() {
 }
 
 /// `sort_file` writes the bytes `write_sorted` (and `write_sorted_gz`) writes of the same
-/// rows: numbers ordered as numbers, text as text, quoted fields whole, duplicates of one key
+/// rows: numbers ordered as numbers (as forage writes them: `007` is text), text as text after
+/// them, quoted fields whole, duplicates of one key
 /// kept once (the first), a torn last row dropped; a short row is refused naming its line.
 #[test]
 fn sorting_a_file_gives_the_bytes_of_sorting_its_table() {
@@ -224,10 +225,10 @@ fn sorting_a_file_gives_the_bytes_of_sorting_its_table() {
         [
             "\"s,1\",a,10,1,3",
             "s,\"a,b\",9,0,5",
-            "s,b,007,1,6",
             "s,b,9,2,2",
             "s,b,10,2,1",
-            "s,b,10,10,7"
+            "s,b,10,10,7",
+            "s,b,007,1,6"
         ]
     );
     // Runs of a row or two spilled and merged give the same bytes, and leave no run behind.

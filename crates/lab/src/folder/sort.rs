@@ -13,9 +13,9 @@ use super::*;
 /// spilled to disk.
 pub const RUN_BYTES: usize = 8 << 20;
 
-/// The rows of a CSV file one at a time, each with its bytes in the file; a torn last row
-/// (the file does not end with a line break: an append was cut short) is left out, as
-/// [`table::complete`] leaves it out of a file's text.
+/// The rows of a CSV file one at a time, each with its bytes in the file (ending in one `\n`,
+/// whatever the file's line breaks); a torn last row (the file does not end with a line break:
+/// an append was cut short) is left out, as [`table::complete`] leaves it out of a file's text.
 pub(crate) struct Rows {
     rdr: csv::Reader<BufReader<File>>,
     raw: BufReader<File>,
@@ -111,13 +111,32 @@ impl Rows {
             )));
         }
         let n = end - self.at;
+        let start = bytes.len();
         (&mut self.raw)
             .take(n)
             .read_to_end(bytes)
             .map_err(|e| LabError::io(Path::new(&self.shown), format!("cannot read: {e}")))?;
         self.at = end;
+        one_line_break(bytes, start);
         Ok(Some(r))
     }
+}
+
+/// Makes the row's bytes at `bytes[start..]` end in one `\n` and begin with its first field:
+/// the reader's position after a row of a file with CRLF line breaks is after the `\r`, so the
+/// `\n` and any blank lines before a row come with its bytes. No field starts or ends with a
+/// line break but a quoted one, whose quote comes first or last.
+fn one_line_break(bytes: &mut Vec<u8>, start: usize) {
+    let is_break = |b: &u8| matches!(b, b'\r' | b'\n');
+    let row = &bytes[start..];
+    let lead = row.iter().take_while(|b| is_break(b)).count();
+    let trail = row[lead..].iter().rev().take_while(|b| is_break(b)).count();
+    if lead == 0 && trail == 1 && row.last() == Some(&b'\n') {
+        return;
+    }
+    bytes.truncate(bytes.len() - trail);
+    bytes.drain(start..start + lead);
+    bytes.push(b'\n');
 }
 
 /// A sorted run spilled to disk: per row its key's and its bytes' lengths (4 bytes each,
@@ -349,12 +368,20 @@ pub(super) fn write_out(
 /// The sort key of a row's first `key_fields` fields after the first `skip`, as bytes whose
 /// order is [`write_sorted`]'s: per field a tag, then a whole number's 8 big-endian bytes, or
 /// the text and a 0 byte (fields hold no 0 byte; the tags and the terminator keep one field's
-/// bytes from running into the next).
+/// bytes from running into the next). A whole number is one written as forage writes one
+/// (digits, no sign, no leading zero): two texts of one key are two keys, so `1` and `+1` (two
+/// cells of a grid) never sort as one row kept once.
 pub(super) fn sort_key(r: &csv::ByteRecord, skip: usize, key_fields: usize) -> Vec<u8> {
     let mut k = Vec::with_capacity(10 * key_fields);
     for f in r.iter().skip(skip).take(key_fields) {
+        let canonical = match f {
+            [b'0'] => true,
+            [b'1'..=b'9', rest @ ..] => rest.iter().all(u8::is_ascii_digit),
+            _ => false,
+        };
         match std::str::from_utf8(f)
             .ok()
+            .filter(|_| canonical)
             .and_then(|t| t.parse::<u64>().ok())
         {
             Some(n) => {

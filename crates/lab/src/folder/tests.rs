@@ -179,6 +179,30 @@ fn shards_merge_to_the_whole_sweep() {
 }
 
 #[test]
+fn a_merge_into_a_folder_another_process_is_making_leaves_it_alone() {
+    let (a, b, out) = (tmp("lm1"), tmp("lm2"), tmp("lmout"));
+    drop(finished(&a, Some((1, 2))));
+    drop(finished(&b, Some((2, 2))));
+    // Another process is making a sweep in `out`: it holds the lock and has written its
+    // journal, not yet its grid.json.
+    std::fs::create_dir_all(&out).expect("mkdir");
+    let held = crate::folder::lock::FolderLock::acquire(&out).expect("hold");
+    std::fs::write(out.join(JOURNAL), "{}").expect("journal");
+    let e = merge(&[a.to_path_buf(), b.to_path_buf()], &out, 10, None).expect_err("held");
+    assert!(e.to_string().contains("is in use by"), "{e}");
+    assert!(
+        out.join(JOURNAL).exists() && out.join(crate::folder::lock::LOCK).exists(),
+        "the other process's files are its own"
+    );
+    // Once it has made its grid, the folder holds a sweep: a merge is refused, not written over.
+    std::fs::write(out.join(GRID), "{}").expect("grid");
+    drop(held);
+    let e = merge(&[a.to_path_buf(), b.to_path_buf()], &out, 10, None).expect_err("a sweep");
+    assert!(e.to_string().contains("already holds a sweep"), "{e}");
+    assert_eq!(read(out.join(GRID)), "{}");
+}
+
+#[test]
 fn a_foreign_partial_file_is_refused_and_left_alone() {
     let d = tmp("foreign");
     SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
@@ -444,6 +468,72 @@ fn write_sorted_orders_numbers_as_numbers_and_drops_duplicates() {
     write_sorted(t, &p, 2).expect("write");
     assert_eq!(read(p), "scenario,strategy,rep\ns,a,2\ns,b,9\ns,b,10\n");
     std::fs::remove_dir_all(&d).ok();
+}
+
+#[test]
+fn a_number_is_one_key_only_as_forage_writes_it() {
+    // `1` and `+1` (or `01`) are two cells; sorted as one number, one of their rows was kept
+    // and the other lost. Both sorts keep both, numbers as numbers, the other texts after.
+    let d = tmp("spelled");
+    std::fs::create_dir_all(&d).expect("mkdir");
+    let text = "scenario,v,rep\ns,+1,0\ns,10,0\ns,1,0\ns,01,0\ns,0,0\ns,1,0\n";
+    let want = "scenario,v,rep\ns,0,0\ns,1,0\ns,10,0\ns,+1,0\ns,01,0\n";
+    let t = Table::parse("x.csv", text).expect("parse");
+    write_sorted(t, &d.join("a.csv"), 2).expect("write");
+    assert_eq!(read(d.join("a.csv")), want);
+    std::fs::write(d.join("x.csv"), text).expect("write");
+    sort_file(&d.join("x.csv"), &d.join("b.csv"), 2, false).expect("sort");
+    assert_eq!(read(d.join("b.csv")), want);
+}
+
+#[test]
+fn sorting_a_file_with_crlf_line_breaks_or_blank_lines_gives_write_sorteds_bytes() {
+    let d = tmp("crlf-sort");
+    std::fs::create_dir_all(&d).expect("mkdir");
+    for text in [
+        "scenario,k,v\r\ns,2,b\r\ns,1,a\r\n",
+        "scenario,k,v\n\ns,2,b\n\n\ns,1,a\n",
+        "scenario,k,v\r\n\r\ns,2,\"b\r\nc\"\r\ns,1,a\n",
+    ] {
+        std::fs::write(d.join("in.csv"), text).expect("write");
+        for run_bytes in [crate::folder::sort::RUN_BYTES, 1] {
+            crate::folder::sort::sort_file_in_runs(
+                &d.join("in.csv"),
+                &d.join("a.csv"),
+                1,
+                false,
+                run_bytes,
+            )
+            .expect("sort");
+            let table = Table::parse("in.csv", text).expect("table");
+            write_sorted(table, &d.join("b.csv"), 1).expect("sorted");
+            assert_eq!(read(d.join("a.csv")), read(d.join("b.csv")), "{text:?}");
+        }
+    }
+}
+
+#[test]
+fn a_grid_value_spelled_twice_is_refused() {
+    for (values, said) in [
+        (["1", "+1"], "`+1`"),
+        (["0.03", "0.030"], "`0.030`"),
+        (["1_0", "10"], "`10`"),
+    ] {
+        let mut g = spec();
+        g.grid = vec![(
+            "robot.look_pause".into(),
+            values.iter().map(|v| v.to_string()).collect(),
+        )];
+        let e = g.check().expect_err("one value, two spellings");
+        assert!(
+            e.to_string().contains("the same value") && e.to_string().contains(said),
+            "{e}"
+        );
+    }
+    // The same text twice is one cell, as before.
+    let mut g = spec();
+    g.grid = vec![("robot.look_pause".into(), vec!["1".into(), "1".into()])];
+    g.check().expect("one value, one spelling");
 }
 
 #[test]

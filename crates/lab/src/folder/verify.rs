@@ -43,7 +43,9 @@ impl Verification {
                 cols.join(", ")
             ));
         }
-        let good = self.rows - self.problems.len().min(self.rows);
+        // A cell without its row is a problem of the file, not of a row.
+        let bad_rows = self.problems.iter().filter(|p| p.2 != NO_ROW).count();
+        let good = self.rows - bad_rows.min(self.rows);
         let matched = if self.problems.is_empty() {
             format!("{} rows match their digests", self.rows)
         } else {
@@ -103,7 +105,7 @@ impl<G: SweepGrid> Folder<G> {
         let mut problems = Problems::new();
         let mut n = 0usize;
         while let Some(r) = rows.next()? {
-            let line = n as u64 + 2;
+            let line = line_of(&r, n as u64);
             n += 1;
             let shown = || r.iter().skip(1).take(key_len).collect::<Vec<_>>().join(",");
             let i = match check_row(&self.spec, &r, header.len(), &expected, &done) {
@@ -126,7 +128,7 @@ impl<G: SweepGrid> Folder<G> {
             problems.push((
                 n as u64 + 2,
                 expected.grid().key(missing).fields().join(","),
-                "a cell of the grid without its row",
+                NO_ROW,
             ));
         }
         Ok((n, problems))
@@ -175,8 +177,12 @@ impl<G: SweepGrid> Folder<G> {
         let mut rows = TextRows::open(&self.dir.join(EPISODES), &header)?;
         let mut at = 0u64;
         while let Some(r) = rows.next()? {
-            let line = at + 2;
+            let line = line_of(&r, at);
             at += 1;
+            if r.len() != header.len() {
+                // A problem of the audit's: not a row to re-run.
+                continue;
+            }
             let key: Vec<&[u8]> = r.iter().skip(1).take(key_len).map(str::as_bytes).collect();
             let Some(cell) = expected.index_of(&key) else {
                 continue;
@@ -235,6 +241,14 @@ impl<G: SweepGrid> Folder<G> {
     }
 }
 
+/// The audit's problem of a cell of the grid that has no row.
+const NO_ROW: &str = "a cell of the grid without its row";
+
+/// The line of the file the row `r` (the `n`-th after the header) starts on.
+fn line_of(r: &csv::StringRecord, n: u64) -> u64 {
+    r.position().map_or(n + 2, csv::Position::line)
+}
+
 /// A row `--verify` may re-run: its place in the seeded order, its line, its cell and its
 /// fields. Ordered by place then line, so a bounded heap keeps the first of the order.
 #[derive(Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -246,8 +260,9 @@ struct Candidate {
 }
 
 /// The rows of a finished file read one at a time as text, refused as [`Table::read`] refuses
-/// the file whole: a row with another field count than the header's, or bytes that are not
-/// UTF-8 (named by the offset of the first); a torn last row is left out.
+/// the file whole where its bytes are not UTF-8 (named by the offset of the first); a row of
+/// another field count than the header's is handed out (the audit names it, with every other
+/// problem); a torn last row is left out.
 struct TextRows {
     rows: Rows,
     path: PathBuf,
@@ -274,7 +289,6 @@ impl TextRows {
                 "its header is not this sweep's; the folder was altered",
             ));
         }
-        t.rows.check_fields(header.len());
         Ok(t)
     }
 

@@ -147,6 +147,25 @@ impl GridSpec {
                     "a list of at least one value",
                 );
             }
+            // Two spellings of one value would be two cells of one configuration.
+            let parsed: Vec<_> = values
+                .iter()
+                .map(|v| forage_core::scenario::override_value(v))
+                .collect();
+            for (i, a) in values.iter().enumerate() {
+                if let Some(b) = values[..i]
+                    .iter()
+                    .zip(&parsed)
+                    .find(|(b, p)| *b != a && **p == parsed[i])
+                    .map(|(b, _)| b)
+                {
+                    return bad(
+                        "grid",
+                        format!("`{k}` lists `{b}` and `{a}`, the same value"),
+                        "each value once, in one spelling",
+                    );
+                }
+            }
         }
         Ok(())
     }
