@@ -59,26 +59,31 @@ fn concatenate(
 ) -> Result<(), LabError> {
     write_table_with(to, header, |out| {
         for p in from {
-            copy_rows(&p, gz, out)?;
+            copy_rows(&p, header, gz, out)?;
         }
         Ok(())
     })
 }
 
 /// Appends the rows of the file `p` (without its header) to `out`; a file that is not UTF-8
-/// text is refused as reading it whole refused it.
+/// text is refused as reading it whole refused it, a file whose header is not `header` as a
+/// shard of another sweep.
 fn copy_rows(
     p: &Path,
+    header: &[String],
     gz: bool,
     out: &mut csv::Writer<&mut dyn std::io::Write>,
 ) -> Result<(), LabError> {
     let written = |e: csv::Error| LabError::io(p, format!("cannot write: {e}"));
+    let foreign = || LabError::folder(p, "its header is not this sweep's; nothing was merged");
+    let same = |h: &csv::ByteRecord| h.iter().eq(header.iter().map(String::as_bytes));
     if !gz {
         check_utf8(p)?;
         let mut rows = Rows::open(p)?;
         let mut bytes = Vec::new();
-        if let Some(h) = rows.next_into(&mut bytes)? {
-            rows.check_fields(h.len());
+        match rows.next_into(&mut bytes)? {
+            Some(h) if same(&h) => rows.check_fields(h.len()),
+            _ => return Err(foreign()),
         }
         bytes.clear();
         while let Some(r) = rows.next_into(&mut bytes)? {
@@ -108,9 +113,12 @@ fn copy_rows(
             "not a gzip-compressed CSV file: stream did not contain valid UTF-8",
         )
     };
-    let header = rdr.byte_headers().map_err(bad)?;
-    if !header.iter().all(|f| std::str::from_utf8(f).is_ok()) {
+    let found = rdr.byte_headers().map_err(bad)?;
+    if !found.iter().all(|f| std::str::from_utf8(f).is_ok()) {
         return Err(not_text());
+    }
+    if !same(found) {
+        return Err(foreign());
     }
     let mut r = csv::ByteRecord::new();
     while rdr.read_byte_record(&mut r).map_err(bad)? {

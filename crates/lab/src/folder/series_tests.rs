@@ -259,5 +259,10 @@ fn sorting_a_file_gives_the_bytes_of_sorting_its_table() {
         "{e}"
     );
     assert!(!d.join("c.csv").exists());
+    // Refused after a run was spilled: the run goes too.
+    let e = super::sort::sort_file_in_runs(&from, &d.join("c.csv"), 1, false, 1)
+        .expect_err("short row");
+    assert!(e.to_string().contains("line 3"), "{e}");
+    assert!(!d.join("c.csv").exists() && !d.join("c.csv.run0.tmp").exists());
     std::fs::remove_dir_all(d).ok();
 }

@@ -256,6 +256,20 @@ pub(super) fn sort_file_in_runs(
     gz: bool,
     run_bytes: usize,
 ) -> Result<(), LabError> {
+    let sorted = sort_in_runs(from, to, key_fields, gz, run_bytes);
+    // The runs spilled go, whether the sort got through or not.
+    remove_runs(to);
+    sorted
+}
+
+/// [`sort_file_in_runs`], the runs it spills left for it to remove.
+fn sort_in_runs(
+    from: &Path,
+    to: &Path,
+    key_fields: usize,
+    gz: bool,
+    run_bytes: usize,
+) -> Result<(), LabError> {
     let mut rows = Rows::open(from)?;
     let mut head = Vec::new();
     let mut skip = 0;
@@ -289,7 +303,7 @@ pub(super) fn sort_file_in_runs(
             runs += 1;
         }
     }
-    let written = if runs == 0 {
+    if runs == 0 {
         chunk.sort();
         write_out(to, gz, |w| {
             w.write_all(&head)?;
@@ -305,9 +319,7 @@ pub(super) fn sort_file_in_runs(
         }
         drop(chunk);
         merge_runs(to, gz, &head, runs)
-    };
-    remove_runs(to);
-    written
+    }
 }
 
 /// Merges the `runs` spilled runs of sorting into `to` after the header `head`: the smallest

@@ -203,6 +203,24 @@ fn a_merge_into_a_folder_another_process_is_making_leaves_it_alone() {
 }
 
 #[test]
+fn a_shard_file_under_another_header_is_not_merged() {
+    let (a, b, out) = (tmp("hm1"), tmp("hm2"), tmp("hmout"));
+    drop(finished(&a, Some((1, 2))));
+    drop(finished(&b, Some((2, 2))));
+    let p = b.join(TIMINGS);
+    let text = read(p.clone());
+    let (head, rows) = text.split_once('\n').expect("a header");
+    let renamed = head.replacen(',', ",x", 1);
+    std::fs::write(&p, format!("{renamed}\n{rows}")).expect("write");
+    let e = merge(&[a.to_path_buf(), b.to_path_buf()], &out, 10, None).expect_err("foreign");
+    assert!(
+        e.to_string().contains("timings.csv") && e.to_string().contains("header"),
+        "{e}"
+    );
+    assert!(!out.exists(), "a refused merge makes nothing");
+}
+
+#[test]
 fn a_foreign_partial_file_is_refused_and_left_alone() {
     let d = tmp("foreign");
     SweepFolder::create(&d, spec(), None, "t", "p").expect("create");
