@@ -156,7 +156,7 @@ impl GridSpec {
                 if let Some(b) = values[..i]
                     .iter()
                     .zip(&parsed)
-                    .find(|(b, p)| *b != a && **p == parsed[i])
+                    .find(|(b, p)| *b != a && same_value(p, &parsed[i]))
                     .map(|(b, _)| b)
                 {
                     return bad(
@@ -203,6 +203,16 @@ impl GridSpec {
         }
         crate::limits::check_grid_size(cells, self.reps)?;
         Ok(usize::try_from(cells.saturating_mul(u128::from(self.reps))).unwrap_or(0))
+    }
+}
+
+/// Whether two values of an override are one value to a scenario: equal, or a whole number and
+/// a float of the same value (a float key reads `1` as `1.0`).
+fn same_value(a: &toml::Value, b: &toml::Value) -> bool {
+    use toml::Value::{Float, Integer};
+    match (a, b) {
+        (Integer(i), Float(f)) | (Float(f), Integer(i)) => *i as f64 == *f,
+        _ => a == b,
     }
 }
 
