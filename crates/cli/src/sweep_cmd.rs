@@ -276,7 +276,7 @@ fn closing_text(done: &SweepDone) -> String {
             if effects.exists() {
                 let _ = writeln!(
                     msg,
-                    "what the --grid dimensions change (paired t-tests): {}",
+                    "what the --grid dimensions change (Welch t-tests): {}",
                     effects.display()
                 );
             }

@@ -1,8 +1,9 @@
 //! What each extra grid dimension of a sweep (`--grid KEY=V1,V2,...`) changes: in every cell
 //! (challenge, team size, strategy, structure and the other dimensions' values), each value
-//! against the dimension's first one (the reference) on the episode measures, with paired
-//! t-tests over the replicates (a sweep's seeds depend on the cell and the replicate, not on the
-//! grid values, so replicate k of two values is a pair). Written as `grid_effects.md` and
+//! against the dimension's first one (the reference) on the episode measures, with Welch's
+//! t-test over the replicates. A cell's seeds are mixed with its grid values
+//! (docs/notes/choices.md), so the replicates under two values are independent samples, not
+//! pairs. A value the grid lists twice is compared once. Written as `grid_effects.md` and
 //! `grid_effects.csv` beside `borda.md`.
 
 use std::collections::BTreeMap;
@@ -13,7 +14,7 @@ use crate::error::LabError;
 use crate::io::output::write_atomic;
 use crate::io::table::{Table, message};
 use crate::partition::grid::GridSpec;
-use crate::stats::paired_t;
+use crate::stats::welch_t;
 
 /// The `episodes.csv` columns compared.
 pub const MEASURES: [&str; 7] = [
@@ -40,13 +41,15 @@ pub struct Effect {
     pub cell: Vec<String>,
     /// The measure (an `episodes.csv` column).
     pub measure: String,
-    /// Pairs (replicates run under both values).
-    pub pairs: usize,
+    /// Replicates under the reference.
+    pub replicates_reference: usize,
+    /// Replicates under the value.
+    pub replicates_value: usize,
     /// Mean under the reference.
     pub mean_reference: f64,
     /// Mean under the value.
     pub mean_value: f64,
-    /// Two-sided p-value of the paired t-test (`None` for fewer than two pairs).
+    /// Two-sided p-value of Welch's t-test (`None` for fewer than two replicates under either).
     pub p: Option<f64>,
 }
 
@@ -159,18 +162,19 @@ fn effects_of(
             let Some(base) = by_value.get(reference) else {
                 continue;
             };
+            // Each value once (the grid's cells hold it once), the reference not against itself.
+            let mut compared = vec![reference];
             for value in values.iter().skip(1) {
+                if compared.contains(&value) {
+                    continue;
+                }
+                compared.push(value);
                 let Some(other) = by_value.get(value) else {
                     continue;
                 };
-                let reps: Vec<u64> = base
-                    .keys()
-                    .filter(|r| other.contains_key(r))
-                    .copied()
-                    .collect();
                 for (m, measure) in MEASURES.iter().enumerate() {
-                    let a: Vec<f64> = reps.iter().map(|r| other[r][m]).collect();
-                    let b: Vec<f64> = reps.iter().map(|r| base[r][m]).collect();
+                    let a: Vec<f64> = other.values().map(|v| v[m]).collect();
+                    let b: Vec<f64> = base.values().map(|v| v[m]).collect();
                     let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len().max(1) as f64;
                     out.push(Effect {
                         dimension: dimension.clone(),
@@ -178,10 +182,11 @@ fn effects_of(
                         value: value.clone(),
                         cell: cell.clone(),
                         measure: (*measure).to_string(),
-                        pairs: reps.len(),
+                        replicates_reference: b.len(),
+                        replicates_value: a.len(),
                         mean_reference: mean(&b),
                         mean_value: mean(&a),
-                        p: paired_t(&a, &b).map(|t| t.p),
+                        p: welch_t(&a, &b).map(|t| t.p),
                     });
                 }
             }
@@ -200,9 +205,9 @@ fn percent(e: &Effect) -> Option<f64> {
 pub fn render(effects: &[Effect]) -> String {
     let mut md = String::from("# What the grid dimensions change\n\n");
     md.push_str(
-        "Each value against the dimension's first (the reference), replicate k against \
-         replicate k (same seed): mean under each, difference, and the paired t-test's \
-         two-sided p.\n",
+        "Each value against the dimension's first (the reference), over the replicates under \
+         each (independent runs: the seeds are mixed with the grid values): mean under each, \
+         difference, and Welch's t-test's two-sided p.\n",
     );
     let mut groups: BTreeMap<(String, String, String), Vec<&Effect>> = BTreeMap::new();
     for e in effects {
@@ -261,7 +266,8 @@ pub fn to_csv(effects: &[Effect]) -> Result<Vec<u8>, LabError> {
         "value",
         "cell",
         "measure",
-        "pairs",
+        "replicates_reference",
+        "replicates_value",
         "mean_reference",
         "mean_value",
         "difference",
@@ -275,7 +281,8 @@ pub fn to_csv(effects: &[Effect]) -> Result<Vec<u8>, LabError> {
             e.value.clone(),
             e.cell.join(" "),
             e.measure.clone(),
-            e.pairs.to_string(),
+            e.replicates_reference.to_string(),
+            e.replicates_value.to_string(),
             e.mean_reference.to_string(),
             e.mean_value.to_string(),
             e.difference().to_string(),
@@ -326,10 +333,12 @@ mod tests {
         }
     }
 
-    /// Three pairs with hand-computed differences: delivered +1, +2, +3 (mean +2, sd 1,
-    /// t = 2 / (1 / sqrt 3) = 3.46, df 2, p = 0.074).
+    /// Three replicates under each value, delivered 10, 20, 30 and 11, 22, 33 (by hand: means
+    /// 20 and 22, variances 100 and 121, t = 2 / sqrt(221 / 3) = 0.233, Welch's df 3.964,
+    /// p = 0.827; a paired test of the replicates' differences would say p = 0.074, as if
+    /// replicate k under both values had one seed).
     #[test]
-    fn pairs_replicates_and_tests_the_differences() {
+    fn compares_the_replicates_under_each_value() {
         let header = "scenario,challenge,robots,physics.contacts,strategy,topology,rep,delivered,give_ups,path_trips,steps_queueing_tam,steps_queueing_landmark,blocked_sightings,contacts";
         let mut text = String::from(header);
         for (contacts, delivered) in [("rapier", [10, 20, 30]), ("none", [11, 22, 33])] {
@@ -343,10 +352,17 @@ mod tests {
         let effects = grid_effects("e.csv", &text, &spec()).expect("effects");
         assert_eq!(effects.len(), MEASURES.len());
         let d = &effects[0];
-        assert_eq!((d.measure.as_str(), d.pairs), ("delivered", 3));
+        assert_eq!(
+            (
+                d.measure.as_str(),
+                d.replicates_reference,
+                d.replicates_value
+            ),
+            ("delivered", 3, 3)
+        );
         assert_eq!((d.mean_reference, d.mean_value), (20.0, 22.0));
         let p = d.p.expect("p");
-        assert!((p - 0.0742).abs() < 0.001, "p = {p}");
+        assert!((p - 0.8273).abs() < 0.001, "p = {p}");
         // A constant measure: no difference, p = 1.
         assert_eq!(effects[1].difference(), 0.0);
         assert_eq!(effects[1].p, Some(1.0));
@@ -373,6 +389,30 @@ mod tests {
         let whole = grid_effects("e.csv", &format!("{text}ps,1\n"), &spec()).expect_err("short");
         assert!(e.to_string().contains("line 8"), "{e}");
         assert!(whole.to_string().contains("line 8"), "{whole}");
+    }
+
+    /// A value listed twice (one cell of the grid) is compared once, and the reference
+    /// listed again is not compared with itself.
+    #[test]
+    fn a_value_listed_twice_is_compared_once() {
+        let header = "scenario,challenge,robots,physics.contacts,strategy,topology,rep,delivered,give_ups,path_trips,steps_queueing_tam,steps_queueing_landmark,blocked_sightings,contacts";
+        let mut text = String::from(header);
+        for (contacts, delivered) in [("rapier", [10, 20, 30]), ("none", [11, 22, 33])] {
+            for (rep, d) in delivered.iter().enumerate() {
+                text.push_str(&format!(
+                    "\nps,constant-short,10,{contacts},greedy,none,{rep},{d},1,2,3,4,5,6"
+                ));
+            }
+        }
+        text.push('\n');
+        let mut s = spec();
+        s.grid[0].1 = ["rapier", "none", "none", "rapier"]
+            .map(String::from)
+            .into();
+        s.check().expect("a value listed twice is one cell");
+        let effects = grid_effects("e.csv", &text, &s).expect("effects");
+        assert_eq!(effects.len(), MEASURES.len(), "none against rapier once");
+        assert!(effects.iter().all(|e| e.value == "none"));
     }
 
     #[test]
