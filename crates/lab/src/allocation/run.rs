@@ -116,11 +116,18 @@ pub fn curve_configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeCon
                     ),
                 ));
             }
+            // A rate given twice (two rooms at one rate) is one curve, its replicates once.
+            let mut rates: Vec<u32> = Vec::with_capacity(plan.rates.len());
+            for &r in &plan.rates {
+                if !rates.contains(&r) {
+                    rates.push(r);
+                }
+            }
             crate::limits::check_grid_size(
-                plan.rates.len() as u128 * u128::from(plan.max_robots),
+                rates.len() as u128 * u128::from(plan.max_robots),
                 plan.reps,
             )?;
-            for &rate in &plan.rates {
+            for rate in rates {
                 for r in 1..=plan.max_robots {
                     let mut set = plan.set.clone();
                     set.push(format!("robots={r}"));
@@ -211,4 +218,31 @@ pub fn run_curves(
         episodes: total,
         robot_steps,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two rooms at one rate (`forage-cli optimum --rates 40,40,20` runs its curves so): the
+    /// rate's curve has `reps` replicates per team size, not twice as many copies of them.
+    #[test]
+    fn a_rate_given_twice_has_its_replicates_once() {
+        let plan = CurvesPlan {
+            scenario: "allocation-small".into(),
+            set: Vec::new(),
+            rates: vec![40, 40],
+            max_robots: 1,
+            reps: 2,
+            seed: 1,
+            strategy: None,
+            challenge: None,
+            steps: Some(2000),
+            first_period: 2,
+        };
+        let run = run_curves(&plan, 1, |_, _| {}).expect("curves");
+        assert_eq!(run.episodes, 2, "one rate, one team size, two replicates");
+        let c = run.curves.get(&CurveKey::Rate(40)).expect("rate 40");
+        assert_eq!(c.points[0].n, 2, "{:?}", c.points[0]);
+    }
 }
