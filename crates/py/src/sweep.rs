@@ -426,11 +426,8 @@ pub fn borda_standings(
                 .collect()
         })
         .collect();
-    let points = points.unwrap_or_else(|| {
-        forage_lab::partition::borda::default_points(cells.first().map_or(0, Vec::len))
-    });
     let order: Vec<&str> = order.iter().map(String::as_str).collect();
-    borda(&cells, &points, &order)
+    borda(&cells, points.as_deref(), &order)
         .into_iter()
         .map(|s| (s.candidate, s.rank_counts, s.points, s.cost))
         .collect()

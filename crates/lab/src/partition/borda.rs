@@ -71,11 +71,21 @@ pub struct Standing {
     pub cost: f64,
 }
 
-/// Borda standings over `cells` (each a list of entries, the same candidates in each), best
-/// first: more points first; ties by lower mean cost, then the fixed order.
-pub fn borda(cells: &[Vec<Entry>], points: &[f64], order: &[&str]) -> Vec<Standing> {
+/// Borda standings over `cells` (each a list of entries), best first: more points first; ties
+/// by lower mean cost, then the fixed order. A cell scores by `points`, or by the
+/// [`default_points`] of its own number of candidates (`None`); a cell that lacks a candidate (a
+/// partial file, a table of the caller's) gives it nothing and drops no other one's rank: every
+/// standing counts every place up to the largest cell's.
+pub fn borda(cells: &[Vec<Entry>], points: Option<&[f64]>, order: &[&str]) -> Vec<Standing> {
     let mut table: Vec<Standing> = Vec::new();
+    let places = cells.iter().map(Vec::len).max().unwrap_or(0);
+    // The default points by cell size, made once each.
+    let mut defaults: Vec<Option<Vec<f64>>> = vec![None; places + 1];
     for cell in cells {
+        let points: &[f64] = match points {
+            Some(p) => p,
+            None => defaults[cell.len()].get_or_insert_with(|| default_points(cell.len())),
+        };
         for (rank, &i) in rank_cell(cell, order).iter().enumerate() {
             let e = &cell[i];
             let s = match table.iter_mut().position(|s| s.candidate == e.candidate) {
@@ -83,7 +93,7 @@ pub fn borda(cells: &[Vec<Entry>], points: &[f64], order: &[&str]) -> Vec<Standi
                 None => {
                     table.push(Standing {
                         candidate: e.candidate.clone(),
-                        rank_counts: vec![0; cell.len()],
+                        rank_counts: vec![0; places],
                         points: 0.0,
                         cost: 0.0,
                     });
@@ -91,9 +101,7 @@ pub fn borda(cells: &[Vec<Entry>], points: &[f64], order: &[&str]) -> Vec<Standi
                     &mut table[k]
                 }
             };
-            if rank < s.rank_counts.len() {
-                s.rank_counts[rank] += 1;
-            }
+            s.rank_counts[rank] += 1;
             s.points += points.get(rank).copied().unwrap_or(0.0);
             s.cost += e.cost / cells.len() as f64;
         }
@@ -484,11 +492,7 @@ pub fn borda_report_of(
             .filter(|(k, _)| filter(k))
             .map(|(_, c)| entries(c))
             .collect();
-        let pts = match points {
-            Some(p) => p.to_vec(),
-            None => default_points(cs.first().map(|c| c.len()).unwrap_or(0)),
-        };
-        borda(&cs, &pts, order)
+        borda(&cs, points, order)
     };
     let strategies: Vec<String> = {
         let mut v: Vec<String> = cells.keys().map(|k| k.0.clone()).collect();
@@ -528,11 +532,7 @@ pub fn borda_report_of(
                     .filter(|((k, _, _), _)| keeps(f, k))
                     .map(|(_, e)| e.clone())
                     .collect();
-                let pts = match points {
-                    Some(p) => p.to_vec(),
-                    None => default_points(cs.first().map(|c| c.len()).unwrap_or(0)),
-                };
-                won[j] = borda(&cs, &pts, order)
+                won[j] = borda(&cs, points, order)
                     .first()
                     .is_some_and(|s| s.candidate == *w);
             }

@@ -415,7 +415,7 @@ pub fn lay_out(t: &TableSpec, all: &[Row], orders: &Orders, points: Option<&[f64
             if t.layout == Layout::Ranked {
                 let n = rk.candidates.len();
                 let pts = points.map_or_else(|| default_points(n), <[f64]>::to_vec);
-                let standings = borda(&contests, &pts, &rk.order());
+                let standings = borda(&contests, Some(&pts), &rk.order());
                 let list: Vec<String> = standings
                     .iter()
                     .map(|s| format!("{} {}", s.candidate, s.points))
@@ -464,7 +464,7 @@ pub fn lay_out(t: &TableSpec, all: &[Row], orders: &Orders, points: Option<&[f64
                         contests.push(entries);
                     }
                 }
-                for s in borda(&contests, &pts, &rk.order()) {
+                for s in borda(&contests, Some(&pts), &rk.order()) {
                     let counts = (0..places).map(|i| {
                         Cell::count(f64::from(s.rank_counts.get(i).copied().unwrap_or(0)))
                     });

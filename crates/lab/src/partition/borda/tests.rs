@@ -32,7 +32,7 @@ fn thesis_table_8_worked_example() {
         cell(9.0, 7.0, 8.0),
         cell(7.0, 9.0, 8.0),
     ];
-    let t = borda(&cells, &default_points(4), ORDER);
+    let t = borda(&cells, Some(&default_points(4)), ORDER);
     let names: Vec<&str> = t.iter().map(|s| s.candidate.as_str()).collect();
     let pts: Vec<f64> = t.iter().map(|s| s.points).collect();
     assert_eq!(pts, vec![15.0, 5.0, 5.0, 5.0]);
@@ -58,7 +58,7 @@ fn five_candidates_score_4_3_2_0_0_and_equal_means_go_to_the_cheaper() {
     let order = rank_cell(&cell, ORDER);
     let names: Vec<&str> = order.iter().map(|&i| cell[i].candidate.as_str()).collect();
     assert_eq!(names, vec!["ring", "gama", "full", "small-world", "none"]);
-    let t = borda(&[cell], &default_points(5), ORDER);
+    let t = borda(&[cell], Some(&default_points(5)), ORDER);
     let pts: Vec<(&str, f64)> = t.iter().map(|s| (s.candidate.as_str(), s.points)).collect();
     assert_eq!(pts[..3], [("ring", 4.0), ("gama", 3.0), ("full", 2.0)]);
     assert_eq!(pts[3].1 + pts[4].1, 0.0);
@@ -173,4 +173,32 @@ fn a_whole_cell_is_resampled_to_the_same_sums_without_the_test() {
             "fractional costs"
         );
     }
+}
+
+/// A cell lacking a candidate (a partial `episodes.csv`, which `borda_of_file` ranks, or a
+/// caller's table) drops no rank of the others: each standing counts every cell it was ranked
+/// in, and a cell of three structures scores by the points of three (2, 1, 0), one of two by
+/// those of two (1, 0).
+#[test]
+fn a_cell_missing_a_candidate_drops_no_rank() {
+    // Team size 4: none and ring only; team size 8: all three.
+    let mut rows = vec![row("none", 0, 5.0), row("ring", 0, 4.0)];
+    for (t, d) in [("full", 9.0), ("ring", 8.0), ("none", 1.0)] {
+        let mut r = row(t, 0, d);
+        r.key.robots = 8;
+        rows.push(r);
+    }
+    let order = ["none", "ring", "full"].map(String::from);
+    let report = borda_report(&rows, 10, 7, None, &order);
+    let table = &report.overall.0;
+    let of = |c: &str| table.iter().find(|s| s.candidate == c).expect(c);
+    assert_eq!(of("full").rank_counts, [1, 0, 0], "{table:?}");
+    assert_eq!(of("ring").rank_counts, [0, 2, 0], "{table:?}");
+    assert_eq!(of("none").rank_counts, [1, 0, 1], "{table:?}");
+    // none: 1 (first of two) + 0 (third of three); ring: 0 + 1; full: 2.
+    let points: Vec<(&str, f64)> = table
+        .iter()
+        .map(|s| (s.candidate.as_str(), s.points))
+        .collect();
+    assert_eq!(points, [("full", 2.0), ("none", 1.0), ("ring", 1.0)]);
 }
