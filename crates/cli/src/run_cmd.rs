@@ -106,6 +106,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         timeseries_every: Some(every),
         robot_trace: (a.robot_trace.is_some() || a.mcap.is_some()).then(|| a.trace_robots.clone()),
         record_every: Some(record_every),
+        scenario_hash: None,
     };
     // A refused option or scenario value is rendered in the CLI's words by `main`.
     let mut cfg = options.build()?;

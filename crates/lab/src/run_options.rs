@@ -32,6 +32,10 @@ pub struct RunOptions {
     pub robot_trace: Option<Vec<u32>>,
     /// A recorded frame every this many steps (>= 1).
     pub record_every: Option<u64>,
+    /// The hash ([`crate::folder::journal::text_hash`]) of the scenario text the episode must
+    /// run: a sweep's cell run elsewhere (an executor's worker, which reads `scenario` again)
+    /// refuses a scenario file that is not the one its folder recorded.
+    pub scenario_hash: Option<String>,
 }
 
 /// A refused name (`strategy`, `topology`, ... or a sweep's `strategies`) from a parser's
@@ -186,7 +190,23 @@ impl RunOptions {
             _ => false,
         };
         check_sources(&self.scenario, &self.set, &[], &given, false)?;
-        let mut sc = Scenario::load(&self.scenario, &self.set)?;
+        let mut sc = match &self.scenario_hash {
+            None => Scenario::load(&self.scenario, &self.set)?,
+            Some(want) => {
+                let (source, text) = forage_core::scenario::resolve(&self.scenario)?;
+                if crate::folder::journal::text_hash(&text) != *want {
+                    return Err(CoreError::Parse {
+                        source_name: source,
+                        message: "is not the scenario its sweep recorded when it began (edited \
+                                  since, or another file where this cell runs); the sweep runs \
+                                  the one it recorded: restore that file, or run the cell where \
+                                  it is"
+                            .into(),
+                    });
+                }
+                Scenario::from_toml(&source, &text, &self.set)?
+            }
+        };
         // `estimator = "curve"` and `phi = "range-max"` read the built-in reference curves
         // unless the scenario has its own.
         if sc.model == ModelKind::ALLOCATION
@@ -261,6 +281,31 @@ impl RunOptions {
 mod tests {
     use super::*;
     use forage_core::StrategyKind;
+
+    /// A cell of a sweep run elsewhere runs the scenario its folder recorded, or none.
+    #[test]
+    fn a_scenario_hash_refuses_another_scenario_text() {
+        let (_, text) = forage_core::scenario::resolve("partition-small").expect("built-in");
+        let mut o = RunOptions {
+            scenario: "partition-small".into(),
+            scenario_hash: Some(crate::folder::journal::text_hash(&text)),
+            ..RunOptions::default()
+        };
+        let same = o.build().expect("the recorded text");
+        let plain = RunOptions {
+            scenario_hash: None,
+            ..o.clone()
+        };
+        assert_eq!(same.scenario, plain.build().expect("build").scenario);
+        o.scenario_hash = Some(crate::folder::journal::text_hash(&format!(
+            "{text}\n# edited\n"
+        )));
+        let e = o.build().expect_err("another text").to_string();
+        assert!(
+            e.contains("partition-small") && e.contains("not the scenario its sweep recorded"),
+            "{e}"
+        );
+    }
 
     #[test]
     fn defaults_come_from_the_scenario_and_options_override_them() {

@@ -36,6 +36,7 @@ pub fn options_from_dict(d: &Bound<'_, PyDict>) -> PyResult<RunOptions> {
         timeseries_every: opt(d, "timeseries_every")?,
         robot_trace: opt(d, "robot_trace")?,
         record_every: opt(d, "record_every")?,
+        scenario_hash: opt(d, "scenario_hash")?,
     })
 }
 

@@ -38,6 +38,7 @@ fn cell_json(i: usize, spec: &GridSpec, k: &SweepKey, seed: u64, every: Option<u
             "scenario": o.scenario, "set": o.set, "strategy": o.strategy,
             "challenge": o.challenge, "robots": o.robots, "seed": o.seed, "steps": o.steps,
             "topology": o.topology, "timeseries_every": every,
+            "scenario_hash": o.scenario_hash,
         },
     })
 }

@@ -187,6 +187,10 @@ impl GridSpec {
             steps: self.steps,
             topology: Some(key.topology.clone()),
             timeseries_every: self.timeseries_every,
+            scenario_hash: self
+                .scenario_text
+                .as_ref()
+                .map(|(_, text)| crate::folder::journal::text_hash(text)),
             ..RunOptions::default()
         }
     }

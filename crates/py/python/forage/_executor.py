@@ -45,9 +45,16 @@ def run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
     from . import _args, _native
 
     _check_cell(cell)
-    # The options are checked as forage.run's keywords, then handed on as they are.
-    _args.unknown("a cell's options", list(cell["options"]), _args.RUN_KEYWORDS)
-    _args.run_options(**cell["options"])
+    # The options are checked as forage.run's keywords (and the hash of the scenario its
+    # folder recorded, which the cell's episode checks the file against), then handed on as
+    # they are.
+    options = {k: v for k, v in cell["options"].items() if k != "scenario_hash"}
+    _args.unknown("a cell's options", list(options), _args.RUN_KEYWORDS)
+    _args.run_options(**options)
+    digest = cell["options"].get("scenario_hash")
+    if digest is not None and not isinstance(digest, str):
+        raise _args.refusal(f"cell: its scenario_hash {digest!r} is not text", "cell",
+                            ["a cell of forage.folder_cells"])
     return _native.run_cell(cell)
 
 
