@@ -81,6 +81,37 @@ def test_an_executor_is_handed_the_cells_in_batches(cli_sweep, tmp_path, monkeyp
     assert read(tmp_path / "batches" / "borda.md") == read(cli_sweep / "borda.md")
 
 
+def test_an_executor_cell_refuses_a_scenario_edited_since_the_sweep_began(tmp_path,
+                                                                          monkeypatch):
+    # The folder records its scenario; a cell run on an executor reads the file again and
+    # refuses a text that is not the recorded one (it ran the edited file before).
+    import forage._executor as executor_mod
+    from conftest import ROOT
+
+    scenario = tmp_path / "mine.toml"
+    text = (ROOT / "scenarios" / "partition-small.toml").read_text()
+    scenario.write_text(text)
+    batches = []
+    original = executor_mod.map_cells
+
+    def spy(ex, cells):
+        batches.append(len(cells))
+        if len(batches) == 2:
+            scenario.write_text(text + "\n# edited\n")
+        return original(ex, cells)
+
+    monkeypatch.setattr(executor_mod, "map_cells", spy)
+    monkeypatch.setenv("FORAGE_EXECUTOR_BATCH", "4")
+    out = tmp_path / "a"
+    with concurrent.futures.ThreadPoolExecutor(2) as ex, \
+            pytest.raises(forage.ForageError, match="not the scenario its sweep recorded"):
+        forage.sweep(**SMALL, scenario=str(scenario), out=str(out), executor=ex, bootstrap=20)
+    assert batches == [4, 4]
+    assert not (out / "episodes.csv").exists()
+    # The first batch's rows are kept for a resume.
+    assert len(read(out / "episodes.partial.csv").splitlines()) == 1 + 4
+
+
 def test_resume_is_interchangeable_with_the_cli(cli, cli_sweep, tmp_path):
     # A Python sweep interrupted (its executor fails half way) is finished by the CLI ...
     class Failing(concurrent.futures.ThreadPoolExecutor):
@@ -196,3 +227,12 @@ def test_the_default_seed_and_grid_are_the_clis(cli, tmp_path):
     with pytest.raises(forage.ForageError) as e:
         forage.sweep(**grid, curves="c.csv", out=str(tmp_path / "c"))
     assert e.value.key == "curves"
+
+
+def test_borda_of_a_sweep_with_baselines_ranks_its_strategies(tmp_path):
+    # The baselines' cells have one structure each: nothing to rank there, as in borda.csv
+    # (forage.borda refused the whole table before).
+    sw = forage.sweep(**SMALL, baselines=True, out=str(tmp_path / "b"), bootstrap=20)
+    mine = forage.borda(sw.episodes)
+    assert set(mine["strategy"]) == set(sw.borda()["strategy"])
+    assert not {"always", "never"} & set(mine["strategy"])

@@ -458,6 +458,16 @@ def _run_cell(cell: Dict[str, Any]) -> Dict[str, Any]:
     return run_cell(cell)
 
 
+def _rankable(df, by, candidates) -> bool:
+    """Whether a cell of `df` (its rows grouped by `by`) holds two or more candidates; `True`
+    where a column is unknown, so that the call that refuses it is made."""
+    if candidates not in df.columns or any(b not in df.columns for b in by):
+        return True
+    if not by:
+        return df[candidates].nunique() >= 2
+    return bool((df.groupby(list(by))[candidates].nunique() >= 2).any())
+
+
 def borda(episodes, measure: str = "delivered", candidates: str = "topology",
           by: Optional[Sequence[str]] = None, cost: Optional[str] = None,
           points: Optional[Sequence[float]] = None, order: Optional[Sequence[str]] = None,
@@ -526,6 +536,10 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
         # A `by` that is not a list goes through as given: the pooled call refuses it.
         parts = []
         for value, group in episodes.groupby(per, sort=False):
+            if listed and not _rankable(group, by_names, candidates):
+                # One candidate in every cell (a baseline strategy): nothing to rank, as
+                # borda.csv ranks it not.
+                continue
             t = borda(group, measure, candidates, by_names if listed else by, cost, points,
                       order, per=None)
             t.insert(0, per, value)
