@@ -236,3 +236,11 @@ def test_borda_of_a_sweep_with_baselines_ranks_its_strategies(tmp_path):
     mine = forage.borda(sw.episodes)
     assert set(mine["strategy"]) == set(sw.borda()["strategy"])
     assert not {"always", "never"} & set(mine["strategy"])
+
+
+@pytest.mark.parametrize("topologies", [["ring", "regular:2"], ["small-world", "ring"]])
+def test_borda_of_a_sweep_breaks_ties_as_its_borda_table(topologies):
+    # Ties after cost go by the grid's order of structures in borda.csv; forage.borda of the
+    # sweep's episodes used their order of appearance (by name), and could name another winner.
+    sw = forage.sweep(**dict(SMALL, topologies=topologies, robots=[6]), bootstrap=1)
+    assert forage.borda(sw.episodes).equals(sw.borda())

@@ -99,12 +99,20 @@ pub fn check_jobs(py: Python<'_>, jobs: usize) -> PyResult<()> {
     forage_lab::limits::check_jobs(jobs).map_err(|e| lab_error(py, &e, Ctx::default(), "jobs"))
 }
 
-/// The grid saved in a sweep folder, and whether the sweep is finished.
+/// The grid saved in a sweep folder, whether the sweep is finished, and its structures in the
+/// order its Borda count breaks ties by (`candidate_order`, canonical names).
 #[pyfunction]
 pub fn grid_of<'py>(py: Python<'py>, out: PathBuf) -> PyResult<Bound<'py, PyAny>> {
     let f = SweepFolder::inspect(&out).map_err(|e| lab_error(py, &e, Ctx::default(), "out"))?;
     let spec = serde_json::to_value(f.spec()).unwrap_or(Value::Null);
-    from_json(py, &json!({ "grid": spec, "finished": f.is_finished() }))
+    from_json(
+        py,
+        &json!({
+            "grid": spec,
+            "finished": f.is_finished(),
+            "candidate_order": f.spec().candidate_order(),
+        }),
+    )
 }
 
 /// Every cell of the sweep saved in `out` (all of them, finished or not), as `run_cell` takes

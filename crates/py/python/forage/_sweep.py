@@ -425,7 +425,10 @@ def sweep(strategies: Union[str, Sequence[str], None] = None,
         episodes = _schema.readaptation(_read_csv(os.path.join(folder, "episodes.csv")))
         table = pd.read_csv(_args.regular_file("out", os.path.join(folder, "borda.csv")),
                             float_precision="round_trip")
-        grid_saved = _native.grid_of(folder)["grid"]
+        saved = _native.grid_of(folder)
+        grid_saved = saved["grid"]
+        # The order borda.csv breaks ties by, for forage.borda of these episodes.
+        episodes.attrs["candidate_order"] = list(saved["candidate_order"])
         timeseries = _read_timeseries(folder, grid_saved)
     return Sweep(episodes, timeseries, table, r["borda_md"], out, grid_saved, r["ran"])
 
@@ -494,7 +497,9 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
     points : list of float, optional
         Points by rank (default 4/3/2/0/0 for five candidates, 3/2/1/0 for four).
     order : list of str, optional
-        The last tie-break.
+        The last tie-break (default: the sweep's order of structures for `Sweep.episodes`,
+        which carries it in `.attrs["candidate_order"]`, as `borda.csv`; else the candidates'
+        order of first appearance).
     per : str or None, default "strategy"
         The standings of each value of this column (where the frame has it and it is neither
         the candidates nor in `by`), then the pooled ones under "all"; None: pooled only.
@@ -517,6 +522,10 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
     """
     import pandas as pd
 
+    if (order is None and candidates == "topology" and isinstance(episodes, pd.DataFrame)
+            and isinstance(episodes.attrs.get("candidate_order"), list)):
+        # A sweep's episodes: ties broken in the grid's order of structures, as borda.csv.
+        order = episodes.attrs["candidate_order"]
     if by is None and isinstance(episodes, pd.DataFrame):
         # A sweep's cells: challenge, robots and its grid keys (the columns between robots and
         # strategy, where `Sweep.episodes` puts them).
