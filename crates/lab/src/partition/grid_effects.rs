@@ -333,12 +333,9 @@ mod tests {
         }
     }
 
-    /// Three replicates under each value, delivered 10, 20, 30 and 11, 22, 33 (by hand: means
-    /// 20 and 22, variances 100 and 121, t = 2 / sqrt(221 / 3) = 0.233, Welch's df 3.964,
-    /// p = 0.827; a paired test of the replicates' differences would say p = 0.074, as if
-    /// replicate k under both values had one seed).
-    #[test]
-    fn compares_the_replicates_under_each_value() {
+    /// An `episodes.csv` of one cell: three replicates under `rapier` (delivered 10, 20, 30) and
+    /// three under `none` (11, 22, 33), every other measure constant.
+    fn three_replicates_each() -> String {
         let header = "scenario,challenge,robots,physics.contacts,strategy,topology,rep,delivered,give_ups,path_trips,steps_queueing_tam,steps_queueing_landmark,blocked_sightings,contacts";
         let mut text = String::from(header);
         for (contacts, delivered) in [("rapier", [10, 20, 30]), ("none", [11, 22, 33])] {
@@ -349,6 +346,16 @@ mod tests {
             }
         }
         text.push('\n');
+        text
+    }
+
+    /// Three replicates under each value, delivered 10, 20, 30 and 11, 22, 33 (by hand: means
+    /// 20 and 22, variances 100 and 121, t = 2 / sqrt(221 / 3) = 0.233, Welch's df 3.964,
+    /// p = 0.827; a paired test of the replicates' differences would say p = 0.074, as if
+    /// replicate k under both values had one seed).
+    #[test]
+    fn compares_the_replicates_under_each_value() {
+        let text = three_replicates_each();
         let effects = grid_effects("e.csv", &text, &spec()).expect("effects");
         assert_eq!(effects.len(), MEASURES.len());
         let d = &effects[0];
@@ -395,16 +402,7 @@ mod tests {
     /// listed again is not compared with itself.
     #[test]
     fn a_value_listed_twice_is_compared_once() {
-        let header = "scenario,challenge,robots,physics.contacts,strategy,topology,rep,delivered,give_ups,path_trips,steps_queueing_tam,steps_queueing_landmark,blocked_sightings,contacts";
-        let mut text = String::from(header);
-        for (contacts, delivered) in [("rapier", [10, 20, 30]), ("none", [11, 22, 33])] {
-            for (rep, d) in delivered.iter().enumerate() {
-                text.push_str(&format!(
-                    "\nps,constant-short,10,{contacts},greedy,none,{rep},{d},1,2,3,4,5,6"
-                ));
-            }
-        }
-        text.push('\n');
+        let text = three_replicates_each();
         let mut s = spec();
         s.grid[0].1 = ["rapier", "none", "none", "rapier"]
             .map(String::from)
