@@ -42,8 +42,11 @@ def test_episodes_csv_is_byte_identical_to_the_cli(cli_sweep, tmp_path):
 
 def test_the_same_sweep_through_a_dask_cluster(cli_sweep, tmp_path):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
+    dask = pytest.importorskip("dask")
+    # The cluster's scratch space in the test's folder, not /tmp's (dask's default).
+    with dask.config.set({"temporary-directory": str(tmp_path / "dask-scratch")}), \
+            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                     dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         sw = forage.sweep(**SMALL, out=str(tmp_path / "dask"), executor=client.get_executor(),
                           bootstrap=50, timeseries_every=100)
