@@ -516,6 +516,7 @@ impl<G: SweepGrid> Folder<G> {
                 .map_err(|e| LabError::io(p, format!("cannot open: {e}")))
         };
         let key_len = self.spec.key_len();
+        let columns = self.spec.episode_columns().len();
         // The episodes not back yet, a bit each.
         let waiting = episodes.todo().clone();
         let series_partial = self.dir.join(SERIES_PARTIAL);
@@ -547,23 +548,32 @@ impl<G: SweepGrid> Folder<G> {
             let bytes: Vec<&[u8]> = key.iter().map(String::as_bytes).collect();
             let pending = episodes
                 .index_of(&bytes)
-                .filter(|&i| row.episode.get(1..=key_len) == Some(&key[..]) && waiting.remove(i));
-            // The time-series rows it must bring (0 for a grid without a series, whose
-            // episode need not be made again to say so).
-            let want = pending.map(|i| {
-                if !keeps_series {
-                    return 0;
-                }
-                let (_, cfg) = episodes.cells().grid().get(i);
-                self.spec
-                    .series_rows(cfg.steps.unwrap_or(cfg.scenario.steps))
-            });
-            let Some(want) = want else {
+                .filter(|&i| row.episode.get(1..=key_len) == Some(&key[..]) && waiting.has(i));
+            let Some(i) = pending else {
                 fail(format!(
                     "a row for {} that is not a pending episode of this sweep",
                     key.join(",")
                 ));
                 return;
+            };
+            // The checks a resume makes of a row on disk: one that fails them is not written.
+            let (_, cfg) = episodes.cells().grid().get(i);
+            let checked = if row.episode.len() == columns {
+                resume::check_cell_row(&self.spec, row.episode.iter().map(String::as_str), &cfg)
+            } else {
+                Err("a field is missing or extra")
+            };
+            if let Err(why) = checked {
+                fail(format!("the row for {} is refused: {why}", key.join(",")));
+                return;
+            }
+            waiting.remove(i);
+            // The time-series rows it must bring (0 for a grid without a series).
+            let want = if keeps_series {
+                self.spec
+                    .series_rows(cfg.steps.unwrap_or(cfg.scenario.steps))
+            } else {
+                0
             };
             if row.series.len() as u64 != want
                 || row

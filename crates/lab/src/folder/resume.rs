@@ -39,15 +39,27 @@ pub(super) fn check_row<G: SweepGrid>(
         return Err("a second row for one cell");
     }
     let (_, cfg) = expected.grid().get(i);
-    if r.get(0) != Some(cfg.scenario.name.as_str()) {
+    check_cell_row(grid, r.iter(), &cfg)?;
+    Ok(i)
+}
+
+/// The checks of a row of cell `cfg` past its key (already matched): its scenario, its
+/// paired seed, and its measures in their types and ranges. A resume drops a row that fails
+/// them; a row an executor hands back that fails them is refused.
+pub(super) fn check_cell_row<'r, G: SweepGrid>(
+    grid: &G,
+    mut fields: impl Iterator<Item = &'r str>,
+    cfg: &EpisodeConfig,
+) -> Result<(), &'static str> {
+    let key_len = grid.key_len();
+    if fields.next() != Some(cfg.scenario.name.as_str()) {
         return Err("another scenario's row");
     }
-    if r.get(1 + key_len) != Some(cfg.seed.to_string().as_str()) {
+    if fields.nth(key_len) != Some(cfg.seed.to_string().as_str()) {
         return Err("a seed other than the cell's paired seed");
     }
-    let measures: Vec<&str> = r.iter().skip(2 + key_len).collect();
-    grid.check_measures(cfg.steps.unwrap_or(cfg.scenario.steps), &measures)?;
-    Ok(i)
+    let measures: Vec<&str> = fields.collect();
+    grid.check_measures(cfg.steps.unwrap_or(cfg.scenario.steps), &measures)
 }
 
 /// The value of a digest written as [`row_digest`] writes it (`fnv1a64:` and 16 lowercase

@@ -766,6 +766,72 @@ fn rows_from_another_executor_give_the_same_bytes() {
     }
 }
 
+/// A row an executor hands back with the right key but another sweep's seed or scenario, a
+/// field too many, or a measure out of its type is refused as a resume would drop it: the
+/// folder stays unfinished, the row is not written, and a resume runs the episode.
+#[test]
+fn an_executors_row_with_another_seed_or_scenario_is_refused() {
+    let a = tmp("exec-ref");
+    finished(&a, None);
+    // The seed follows the scenario and the key; the measures follow the seed.
+    let seed = 1 + spec().key_len();
+    assert_eq!(spec().episode_columns()[seed], "seed");
+    type Spoil = fn(&mut Vec<String>, usize);
+    let spoils: [(&str, Spoil, &str); 4] = [
+        (
+            "seed",
+            |e, s| e[s] = "12345".into(),
+            "a seed other than the cell's paired seed",
+        ),
+        (
+            "scenario",
+            |e, _| e[0] = "partition-large".into(),
+            "another scenario's row",
+        ),
+        (
+            "extra",
+            |e, _| e.push("1".into()),
+            "a field is missing or extra",
+        ),
+        ("measure", |e, s| e[s + 1] = "NaN".into(), ""),
+    ];
+    for (name, spoil, why) in spoils {
+        let d = tmp(&format!("exec-spoil-{name}"));
+        let f = SweepFolder::create(&d, spec(), None, "test", "provenance\n").expect("create");
+        let e = f
+            .run_with(
+                |episodes, done| {
+                    for (i, (k, cfg)) in episodes.iter().enumerate() {
+                        let mut row = FinishedRow::of(&k, &forage_core::Episode::new(cfg)?.run());
+                        if i == 3 {
+                            spoil(&mut row.episode, seed);
+                        }
+                        done(&k, row);
+                    }
+                    Ok(())
+                },
+                |_| {},
+            )
+            .expect_err(name);
+        let text = e.to_string();
+        assert!(
+            text.contains("is refused") && text.contains(why),
+            "{name}: {e}"
+        );
+        assert!(!f.is_finished(), "{name}");
+        let partial = read(d.join(PARTIAL));
+        assert_eq!(
+            partial.lines().count(),
+            12,
+            "{name}: the header and 11 rows\n{partial}"
+        );
+        assert_eq!(f.run(1, |_| {}).expect("resume"), 1, "{name}");
+        assert_eq!(read(a.join(EPISODES)), read(d.join(EPISODES)), "{name}");
+        std::fs::remove_dir_all(d).ok();
+    }
+    std::fs::remove_dir_all(a).ok();
+}
+
 /// Observers attached to a sweep's run: each episode gets its own (made from its key), they
 /// see every step, and the folder's rows are those of a run without them.
 #[test]
