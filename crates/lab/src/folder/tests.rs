@@ -549,6 +549,14 @@ fn a_grid_value_spelled_twice_is_refused() {
             "{e}"
         );
     }
+    // A `;` joins a cell's values in its seed: `a;b`,`c` and `a`,`b;c` would be one seed.
+    let mut g = spec();
+    g.grid = vec![
+        ("description".into(), vec!["a;b".into(), "a".into()]),
+        ("name".into(), vec!["c".into(), "b;c".into()]),
+    ];
+    let e = g.check().expect_err("a value holding `;`");
+    assert!(e.to_string().contains("`a;b`, which holds a `;`"), "{e}");
     // The same text twice is one cell, as before.
     let mut g = spec();
     g.grid = vec![("robot.look_pause".into(), vec!["1".into(), "1".into()])];

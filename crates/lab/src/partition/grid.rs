@@ -147,6 +147,15 @@ impl GridSpec {
                     "a list of at least one value",
                 );
             }
+            // A cell's values are joined by `;` in its seed and its Borda labels, so a value
+            // holding one could make two cells one (`a;b`,`c` and `a`,`b;c`).
+            if let Some(v) = values.iter().find(|v| v.contains(';')) {
+                return bad(
+                    "grid",
+                    format!("`{k}` lists `{v}`, which holds a `;`"),
+                    "values without `;` (it joins a cell's values)",
+                );
+            }
             // Two spellings of one value would be two cells of one configuration.
             let parsed: Vec<_> = values
                 .iter()
