@@ -117,6 +117,17 @@ fn median(xs: &[f64]) -> f64 {
     }
 }
 
+/// The mean distance of the replicates that have one (an episode shorter than a period has
+/// none, `-`), as [`median`] reads them; NaN when none has (not 0, the optimum's distance).
+fn distance_mean(xs: &[f64]) -> f64 {
+    let v: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        mean_sd(&v).0
+    }
+}
+
 /// The share of replicates that end at distance 0 (all of the last three periods on a
 /// distribution within one SE of the best).
 fn at_optimum_share(distance: &[f64]) -> f64 {
@@ -174,7 +185,7 @@ impl Comparison {
                 ts.to_string(),
                 mean_sd(&r.set_offs).0.to_string(),
                 mean_sd(&r.door_give_ups).0.to_string(),
-                mean_sd(&r.distance).0.to_string(),
+                distance_mean(&r.distance).to_string(),
                 median(&r.distance).to_string(),
                 at_optimum_share(&r.distance).to_string(),
                 (settled.len() as f64 / r.settling.len().max(1) as f64).to_string(),
@@ -239,7 +250,7 @@ impl Comparison {
                 r.delivered.len(),
                 mean_sd(&r.set_offs).0,
                 mean_sd(&r.door_give_ups).0,
-                mean_sd(&r.distance).0,
+                distance_mean(&r.distance),
                 median(&r.distance),
                 100.0 * at_optimum_share(&r.distance),
                 settled.len(),

@@ -150,3 +150,13 @@ fn the_share_at_the_optimum_counts_replicates_at_distance_zero() {
         "{md}"
     );
 }
+
+#[test]
+fn a_replicate_without_a_distance_is_left_out_of_the_mean_as_of_the_median() {
+    let d = [1.0, f64::NAN, 3.0, 2.0];
+    assert_eq!(distance_mean(&d), 2.0);
+    assert_eq!(median(&d), 2.0);
+    // None has one: no mean (not 0, which would read as at the optimum).
+    assert!(distance_mean(&[f64::NAN, f64::NAN]).is_nan());
+    assert!(median(&[f64::NAN]).is_nan());
+}
