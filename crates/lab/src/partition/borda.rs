@@ -201,7 +201,7 @@ pub struct RankCells {
     cells: BTreeMap<CellKey, CellData>,
     seen: Vec<String>,
     /// (strategy, team size, grid values) -> (delivered summed in row order, rows) of the rows
-    /// under `constant-short`.
+    /// under `constant-short` with no structure (`none`).
     baselines: BTreeMap<(String, u32, Vec<String>), (f64, usize)>,
     rows: usize,
     twice: bool,
@@ -222,7 +222,9 @@ impl RankCells {
         if !self.seen.contains(&topology) {
             self.seen.push(topology.clone());
         }
-        if challenge == "constant-short" {
+        // The baselines run with no structure (`--baselines`): an `always` the sweep also
+        // lists with a structure is a candidate, not the reference.
+        if challenge == "constant-short" && topology == "none" {
             let b = self
                 .baselines
                 .entry((strategy.clone(), robots, grid.clone()))
@@ -270,8 +272,8 @@ impl RankCells {
         v
     }
 
-    /// The mean delivered of strategy `s` under `constant-short` at `robots` and `grid`
-    /// (`None` without such rows).
+    /// The mean delivered of strategy `s` under `constant-short` with no structure at `robots`
+    /// and `grid` (`None` without such rows).
     pub fn baseline_mean(&self, s: &str, robots: u32, grid: &[String]) -> Option<f64> {
         let &(sum, n) = self
             .baselines

@@ -202,3 +202,18 @@ fn a_cell_missing_a_candidate_drops_no_rank() {
         .collect();
     assert_eq!(points, [("full", 2.0), ("none", 1.0), ("ring", 1.0)]);
 }
+
+/// The switching reference reads the baselines, which run with no structure: an `always` the
+/// sweep also lists with a structure under `constant-short` is not averaged into it.
+#[test]
+fn the_baseline_mean_reads_the_rows_without_a_structure() {
+    let mut cells = RankCells::default();
+    for (topology, rep, delivered) in [("none", 0, 10.0), ("none", 1, 20.0), ("ring", 0, 90.0)] {
+        let mut r = row(topology, rep, delivered);
+        r.key.challenge = "constant-short".into();
+        r.key.strategy = "always".into();
+        cells.add(r);
+    }
+    assert_eq!(cells.baseline_mean("always", 4, &[]), Some(15.0));
+    assert_eq!(cells.baseline_mean("never", 4, &[]), None);
+}
