@@ -142,7 +142,8 @@ impl CellDigests {
 }
 
 /// The partial file at `path` opened a row at a time, with its header (`None` when there is
-/// no file; an empty header for an empty file, a torn header or one that is not UTF-8).
+/// no file; an empty header for an empty file or a torn header; one that is not UTF-8 read
+/// lossily, so that it is no sweep's).
 fn open_partial(path: &Path) -> Result<Option<(Rows, Vec<String>)>, LabError> {
     match std::fs::metadata(path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
@@ -150,10 +151,12 @@ fn open_partial(path: &Path) -> Result<Option<(Rows, Vec<String>)>, LabError> {
     }
     let mut rows = Rows::open(path)?;
     let mut bytes = Vec::new();
+    // A header that is not text is read lossily: it is no sweep's (not an unread one).
     let header = match rows.next_into(&mut bytes)? {
-        Some(r) => csv::StringRecord::from_byte_record(r)
-            .map(|r| r.iter().map(str::to_string).collect())
-            .unwrap_or_default(),
+        Some(r) => r
+            .iter()
+            .map(|f| String::from_utf8_lossy(f).into_owned())
+            .collect(),
         None => Vec::new(),
     };
     Ok(Some((rows, header)))

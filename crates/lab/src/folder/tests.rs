@@ -232,6 +232,15 @@ fn a_foreign_partial_file_is_refused_and_left_alone() {
         "{e}"
     );
     assert_eq!(read(d.join(PARTIAL)), "a,b\n1,2\n");
+    // A header that is not text is foreign too (it was read as no header, and rewritten).
+    let bytes = b"\xff\xfe,b\n1,2\n";
+    std::fs::write(d.join(PARTIAL), bytes).expect("write");
+    let e = f.run(1, |_| {}).expect_err("a header not text");
+    assert!(
+        e.to_string().contains("its header is not this sweep's"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read(d.join(PARTIAL)).expect("read"), bytes);
     std::fs::remove_dir_all(&d).ok();
 }
 
