@@ -452,6 +452,13 @@ fn bench_prints_speed_per_core_and_parallel_efficiency() {
     let (lo, hi) = fields[4].split_once('-').unwrap();
     let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
     assert!(lo <= rate && rate <= hi, "{row}");
+    // Three rounds were timed, not one: three timings of millions of robot-steps per second
+    // never agree to the unit.
+    assert!(lo < hi, "one round's range: {row}");
+    assert!(
+        text.contains("discs: median of 3 interleaved rounds"),
+        "{text}"
+    );
     let steps_per_s: f64 = fields[5].parse().unwrap();
     assert!((rate / 40.0 - steps_per_s).abs() <= 1.0, "{row}");
     if fields[6] != "-" {
