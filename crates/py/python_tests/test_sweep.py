@@ -84,6 +84,32 @@ def test_an_executor_is_handed_the_cells_in_batches(cli_sweep, tmp_path, monkeyp
     assert read(tmp_path / "batches" / "borda.md") == read(cli_sweep / "borda.md")
 
 
+def test_a_row_of_another_sweep_handed_back_for_a_cell_is_refused(cli_sweep, tmp_path,
+                                                                   monkeypatch):
+    # A caching executor that hands back, for one cell, the row of a sweep with another seed
+    # (its key the same): the row is refused, nothing of it is written, and a resume runs the
+    # cell again to the CLI's bytes.
+    import forage._executor as executor_mod
+
+    original = executor_mod.run_cell
+
+    def stale(cell):
+        result = original(cell)
+        if cell["index"] == 1:
+            result["episode"][6] = str(int(result["episode"][6]) + 1)
+        return result
+
+    monkeypatch.setattr(executor_mod, "run_cell", stale)
+    out = tmp_path / "stale"
+    with concurrent.futures.ThreadPoolExecutor(1) as ex, \
+            pytest.raises(forage.ForageError, match="a seed other than the cell's paired seed"):
+        forage.sweep(**SMALL, out=str(out), executor=ex, bootstrap=50)
+    assert not (out / "episodes.csv").exists()
+    monkeypatch.setattr(executor_mod, "run_cell", original)
+    forage.sweep(out=str(out), resume=True, bootstrap=50)
+    assert read(out / "episodes.csv") == read(cli_sweep / "episodes.csv")
+
+
 def test_an_executor_cell_refuses_a_scenario_edited_since_the_sweep_began(tmp_path,
                                                                           monkeypatch):
     # The folder records its scenario; a cell run on an executor reads the file again and
