@@ -78,7 +78,11 @@ fn measure(
         })
         .collect();
     let results = run_all(configs, a.jobs)?;
-    let schedule = Schedule::from_name(challenge, sc, sc.steps)?;
+    let mut schedule = Schedule::from_name(challenge, sc, sc.steps)?;
+    // A change at or after the episode's end never happens: it is no case to detect or track.
+    schedule
+        .pieces
+        .retain(|&(start, _)| start == 0 || start < sc.steps);
     let mut report = ChallengeReport {
         from_change: DetectionQuality::default(),
         from_evidence: DetectionQuality::default(),
@@ -113,6 +117,10 @@ fn measure(
     Ok(report)
 }
 
+/// The most learning events a detection window may span (a robot learns a few hundred times
+/// an episode).
+const MAX_WINDOW: usize = 10_000;
+
 /// Runs `detect`.
 pub fn run(a: DetectArgs) -> anyhow::Result<()> {
     forage_lab::limits::check_jobs(a.jobs)?;
@@ -126,6 +134,12 @@ pub fn run(a: DetectArgs) -> anyhow::Result<()> {
                 .map_err(|e| anyhow::anyhow!("--strategy: {e}"))
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
+    if !(1..=MAX_WINDOW).contains(&a.window) {
+        anyhow::bail!(
+            "--window: {} learning events (allowed: 1 to {MAX_WINDOW})",
+            a.window
+        );
+    }
     if let Some(bad) = a.robots.iter().find(|&&n| n < 2) {
         anyhow::bail!("--robots: {bad} is too small (allowed: team sizes >= 2)");
     }

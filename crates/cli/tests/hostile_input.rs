@@ -174,6 +174,16 @@ fn bounds_are_checked_before_anything_is_allocated_or_created() {
     );
     refused(&dir, &["calibrate", "--reps", "0"], &["--reps"]);
     refused(&dir, &["detect", "--reps", "0"], &["--reps"]);
+    refused(
+        &dir,
+        &["detect", "--window", "0"],
+        &["--window", "1 to 10000"],
+    );
+    refused(
+        &dir,
+        &["detect", "--window", "18446744073709551615"],
+        &["--window", "1 to 10000"],
+    );
     refused(&dir, &["bench", "--jobs", "100000"], &["--jobs"]);
     refused(
         &dir,

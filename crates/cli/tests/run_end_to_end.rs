@@ -529,6 +529,47 @@ fn detect_reports_both_window_starts_and_degrees_per_piece() {
     assert!(text.contains("constant-long   from change   | false per robot"));
 }
 
+/// A change at or after the episode's end never happens: it is no case (before, every robot
+/// counted as a missed rise of a change that never came).
+#[test]
+fn detect_counts_no_case_of_a_change_after_the_end() {
+    let out = forage(&[
+        "detect",
+        "--reps",
+        "1",
+        "--robots",
+        "4",
+        "--set",
+        "steps=600",
+        "--set",
+        "delays.change_step=900",
+    ]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.contains("step-up") && l.contains("from change"))
+        .unwrap_or_else(|| panic!("no step-up line in\n{text}"));
+    // No change: the line of a constant challenge (false detections only).
+    assert!(
+        !line.contains("rises") && line.contains("false per robot"),
+        "{line}"
+    );
+    let tracking = text
+        .lines()
+        .find(|l| l.contains("step-up") && l.contains("tracking"))
+        .unwrap();
+    assert!(!tracking.contains("half the team right"), "{tracking}");
+    let degrees = text
+        .lines()
+        .find(|l| l.contains("step-up") && l.contains("degree aimed/held"))
+        .unwrap();
+    assert_eq!(
+        degrees.rsplit(": ").next().unwrap().split(" | ").count(),
+        1,
+        "{degrees}"
+    );
+}
+
 #[test]
 fn run_writes_an_mcap_recording() {
     let dir = case_dir("mcap");

@@ -163,7 +163,7 @@ impl DetectionQuality {
                 };
                 let end = match (start, evidence) {
                     (WindowStart::Evidence, None) => before_next,
-                    _ => (from + window).min(events.len()),
+                    _ => from.saturating_add(window).min(events.len()),
                 };
                 if end > first {
                     window_steps += events[end - 1].step - at + 1;
