@@ -205,22 +205,26 @@ pub fn calibrate(sc: &Scenario, o: &CalOptions) -> Result<CalReport, LabError> {
         find(Always, "constant-short"),
         find(Never, "constant-short"),
     ) {
+        // Pure switching: always while the delay is short, never while it is long, over the
+        // pieces the episode holds (a change at or after its end never comes), as a sweep's
+        // Borda report weighs them.
         let steps = sc.steps;
-        let change = if sc.delays.change_step > 0 {
-            sc.delays.change_step
-        } else {
-            steps / 2
-        };
-        let f = change as f64 / steps as f64;
-        // Pure switching: always while the delay is short, never while it is long.
-        references.push((
-            "switching step-up (short, then long)".into(),
-            f * a_s.mean + (1.0 - f) * nv.mean,
-        ));
-        references.push((
-            "switching step-down (long, then short)".into(),
-            f * nv.mean + (1.0 - f) * a_s.mean,
-        ));
+        for (challenge, label) in [
+            ("step-up", "switching step-up (short, then long)"),
+            ("step-down", "switching step-down (long, then short)"),
+        ] {
+            let schedule = forage_core::challenge::Schedule::from_name(challenge, sc, steps)?;
+            references.push((
+                label.into(),
+                crate::partition::borda_files::switching_reference(
+                    &schedule,
+                    steps,
+                    sc.delays.short,
+                    a_s.mean,
+                    nv.mean,
+                ),
+            ));
+        }
     }
     let mut scaling = Vec::new();
     if !o.scaling_sizes.is_empty() {

@@ -168,3 +168,25 @@ fn within_one_se_sets_overlap_when_they_share_a_distribution() {
     b.near[0].distribution = vec![3, 0, 0];
     assert!(!optima::near_sets_overlap(&a[0].optimum, &b));
 }
+
+/// The switching references weigh the pieces the episode holds: a change after the end never
+/// comes, so step-up is `always` throughout and step-down `never` (before, the weights were
+/// 2 and -1 here, and a reference could be negative).
+#[test]
+fn a_change_after_the_end_gives_the_references_of_one_piece() {
+    let set = ["steps=1500".into(), "delays.change_step=3000".into()];
+    let sc = Scenario::load("partition-small", &set).expect("scenario");
+    let report = calibrate(&sc, &quick()).expect("calibrate");
+    let mean = |s: StrategyKind| {
+        report
+            .rows
+            .iter()
+            .find(|r| r.strategy == s && r.challenge == "constant-short")
+            .expect("a baseline row")
+            .mean
+    };
+    let (always, never) = (mean(StrategyKind::Always), mean(StrategyKind::Never));
+    assert_ne!(always, never, "a test that tells the pieces apart");
+    assert_eq!(report.references[0].1, always);
+    assert_eq!(report.references[1].1, never);
+}

@@ -47,15 +47,28 @@ pub fn references_of(rows: &RankCells, spec: &GridSpec) -> Vec<Reference> {
             let Ok(sched) = Schedule::from_name(ch, &sc, steps) else {
                 continue;
             };
-            let v: f64 = sched
-                .time_shares(steps)
-                .iter()
-                .map(|&(d, n)| n as f64 / steps as f64 * if d <= short { al } else { nv })
-                .sum();
+            let v = switching_reference(&sched, steps, short, al, nv);
             out.push((robots, grid.clone(), ch.clone(), v));
         }
     }
     out
+}
+
+/// The pure-switching reference of `schedule` over `steps` steps: `always` (mean delivered)
+/// while the delay is at most `short`, `never` otherwise, weighted by the steps each piece
+/// holds within the episode (a piece from its end on holds none).
+pub fn switching_reference(
+    schedule: &Schedule,
+    steps: u64,
+    short: u64,
+    always: f64,
+    never: f64,
+) -> f64 {
+    schedule
+        .time_shares(steps)
+        .iter()
+        .map(|&(d, n)| n as f64 / steps as f64 * if d <= short { always } else { never })
+        .sum()
 }
 
 /// Ranks the sweep folder `dir`'s `episodes.csv` and writes `borda.md`, `borda.csv` and
