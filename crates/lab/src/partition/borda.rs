@@ -67,7 +67,7 @@ pub struct Standing {
     pub rank_counts: Vec<u32>,
     /// Points summed over the cells.
     pub points: f64,
-    /// Mean cost over the cells.
+    /// Mean cost over the cells that hold the candidate.
     pub cost: f64,
 }
 
@@ -78,6 +78,8 @@ pub struct Standing {
 /// standing counts every place up to the largest cell's.
 pub fn borda(cells: &[Vec<Entry>], points: Option<&[f64]>, order: &[&str]) -> Vec<Standing> {
     let mut table: Vec<Standing> = Vec::new();
+    // By standing: the cells that hold its candidate.
+    let mut held: Vec<usize> = Vec::new();
     let places = cells.iter().map(Vec::len).max().unwrap_or(0);
     // The default points by cell size, made once each.
     let mut defaults: Vec<Option<Vec<f64>>> = vec![None; places + 1];
@@ -88,8 +90,8 @@ pub fn borda(cells: &[Vec<Entry>], points: Option<&[f64]>, order: &[&str]) -> Ve
         };
         for (rank, &i) in rank_cell(cell, order).iter().enumerate() {
             let e = &cell[i];
-            let s = match table.iter_mut().position(|s| s.candidate == e.candidate) {
-                Some(k) => &mut table[k],
+            let k = match table.iter().position(|s| s.candidate == e.candidate) {
+                Some(k) => k,
                 None => {
                     table.push(Standing {
                         candidate: e.candidate.clone(),
@@ -97,13 +99,21 @@ pub fn borda(cells: &[Vec<Entry>], points: Option<&[f64]>, order: &[&str]) -> Ve
                         points: 0.0,
                         cost: 0.0,
                     });
-                    let k = table.len() - 1;
-                    &mut table[k]
+                    held.push(0);
+                    table.len() - 1
                 }
             };
+            let s = &mut table[k];
             s.rank_counts[rank] += 1;
             s.points += points.get(rank).copied().unwrap_or(0.0);
             s.cost += e.cost / cells.len() as f64;
+            held[k] += 1;
+        }
+    }
+    // The mean over the candidate's own cells (a factor of exactly 1 where it is in all).
+    for (s, &n) in table.iter_mut().zip(&held) {
+        if n > 0 && n != cells.len() {
+            s.cost *= cells.len() as f64 / n as f64;
         }
     }
     table.sort_by(|a, b| {

@@ -217,3 +217,27 @@ fn the_baseline_mean_reads_the_rows_without_a_structure() {
     assert_eq!(cells.baseline_mean("always", 4, &[]), Some(15.0));
     assert_eq!(cells.baseline_mean("never", 4, &[]), None);
 }
+
+/// A standing's cost is the mean over the cells that hold its candidate: `ring`, in one of
+/// two cells with cost 2, holds 2 links on average, not 1 (before, every cell was counted).
+#[test]
+fn a_cost_is_the_mean_over_the_candidates_own_cells() {
+    let e = |candidate: &str, mean: f64, cost: f64| Entry {
+        candidate: candidate.into(),
+        mean,
+        cost,
+    };
+    let cells = vec![
+        vec![
+            e("ring", 12.0, 2.0),
+            e("full", 13.0, 6.0),
+            e("none", 11.0, 0.0),
+        ],
+        vec![e("full", 13.0, 6.0), e("none", 14.0, 0.0)],
+    ];
+    let table = borda(&cells, None, &["none", "ring", "full"]);
+    let cost = |c: &str| table.iter().find(|s| s.candidate == c).expect(c).cost;
+    assert_eq!(cost("ring"), 2.0);
+    assert_eq!(cost("full"), 6.0);
+    assert_eq!(cost("none"), 0.0);
+}
