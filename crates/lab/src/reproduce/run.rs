@@ -282,19 +282,39 @@ fn key_fields(
     f
 }
 
-/// Rows of (name, field) lists as CSV: the first row's names are the header.
-fn csv_of(rows: &[Vec<(String, String)>]) -> Result<Vec<u8>, LabError> {
-    let header: Vec<String> = rows
-        .first()
-        .map(|r| r.iter().map(|(k, _)| k.clone()).collect())
-        .unwrap_or_default();
-    let records = std::iter::once(header).chain(
-        rows.iter()
-            .map(|r| r.iter().map(|(_, v)| v.clone()).collect::<Vec<_>>()),
-    );
-    crate::io::table::to_csv(records).map_err(|e| LabError::Content {
-        path: "series".into(),
-        message: e.to_string(),
+/// Rows of (name, field) lists as CSV. The header is every name, in the order first met; each
+/// row writes its fields by name (empty where it has none): two sweeps of an experiment may
+/// list their grid keys in other orders, or other keys.
+pub(super) fn csv_of(rows: &[Vec<(String, String)>]) -> Result<Vec<u8>, LabError> {
+    let mut header: Vec<String> = Vec::new();
+    for r in rows {
+        for (k, _) in r {
+            if !header.contains(k) {
+                header.push(k.clone());
+            }
+        }
+    }
+    let records = rows.iter().map(|r| {
+        let in_order = r.len() == header.len() && r.iter().zip(&header).all(|((k, _), h)| k == h);
+        if in_order {
+            r.iter().map(|(_, v)| v.clone()).collect::<Vec<_>>()
+        } else {
+            header
+                .iter()
+                .map(|h| {
+                    r.iter()
+                        .find(|(k, _)| k == h)
+                        .map(|(_, v)| v.clone())
+                        .unwrap_or_default()
+                })
+                .collect()
+        }
+    });
+    crate::io::table::to_csv(std::iter::once(header.clone()).chain(records)).map_err(|e| {
+        LabError::Content {
+            path: "series".into(),
+            message: e.to_string(),
+        }
     })
 }
 

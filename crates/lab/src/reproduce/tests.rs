@@ -434,3 +434,40 @@ tolerance = 0.01
     let e = r.check_names(&[]).expect_err("unknown").to_string();
     assert!(e.contains("table-99"), "{e}");
 }
+
+/// Two sweeps of a series experiment that list their grid keys in other orders, or other keys,
+/// write each value under its own name (the first row's order labelled the second sweep's
+/// values wrongly, and a row with fewer fields failed the whole run after it ran).
+#[test]
+fn series_rows_are_written_by_name() {
+    let row = |fields: &[(&str, &str)]| -> Vec<(String, String)> {
+        fields
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect()
+    };
+    let rows = vec![
+        row(&[
+            ("sweep", "a"),
+            ("robot.speed", "0.01"),
+            ("delays.nest", "5"),
+        ]),
+        row(&[
+            ("sweep", "b"),
+            ("delays.nest", "7"),
+            ("robot.speed", "0.02"),
+        ]),
+        row(&[("sweep", "c"), ("delays.nest", "9")]),
+        row(&[
+            ("sweep", "d"),
+            ("robot.speed", "0.03"),
+            ("delays.nest", "1"),
+            ("x", "2"),
+        ]),
+    ];
+    let text = String::from_utf8(super::run::csv_of(&rows).expect("csv")).expect("text");
+    assert_eq!(
+        text,
+        "sweep,robot.speed,delays.nest,x\na,0.01,5,\nb,0.02,7,\nc,,9,\nd,0.03,1,2\n"
+    );
+}
