@@ -90,7 +90,7 @@ pub fn override_key(o: &str) -> String {
 }
 
 /// Whether two dotted keys name one value (equal, or one a table holding the other).
-fn overlap(a: &str, b: &str) -> bool {
+pub(crate) fn overlap(a: &str, b: &str) -> bool {
     let within = |x: &str, y: &str| x.strip_prefix(y).is_some_and(|r| r.starts_with('.'));
     a == b || within(a, b) || within(b, a)
 }

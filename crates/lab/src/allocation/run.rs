@@ -66,6 +66,24 @@ pub fn curve_configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeCon
     }
     forage_core::limits::check_robots(plan.max_robots)
         .map_err(|m| invalid("robots", m, "1 to 100000"))?;
+    // The values each point sets itself: a `--set` of one would be overridden, unsaid (checked
+    // before the set is applied: a team the start does not add up to is refused there).
+    let model = Scenario::load(&plan.scenario, &[])?.model;
+    let own: &[&str] = if model == ModelKind::ALLOCATION {
+        &["robots", "allocation.rates", "allocation.start"]
+    } else {
+        &["robots"]
+    };
+    for o in &plan.set {
+        let k = crate::run_options::override_key(o);
+        if let Some(x) = own.iter().find(|x| crate::run_options::overlap(&k, x)) {
+            return Err(invalid(
+                "set",
+                format!("`{o}`: the curves set `{x}` at each point themselves"),
+                "--robots and --rates in place of the override",
+            ));
+        }
+    }
     let base = Scenario::load(&plan.scenario, &plan.set)?;
     let mut out = Vec::new();
     let seed_of = |sc: &Scenario, r: u32, rep: u64| {
@@ -223,6 +241,37 @@ pub fn run_curves(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A `--set` of a value each point of the curves sets itself (the team, the rates, the
+    /// start) is refused, naming `set`: it was overridden without a word.
+    #[test]
+    fn a_set_of_what_the_curves_set_is_refused() {
+        for (scenario, o) in [
+            ("allocation-small", "allocation.rates=[100,100,100]"),
+            ("allocation-small", "robots=5"),
+            ("allocation-small", "allocation.start = [1,1,1]"),
+            ("partition-small", "robots=7"),
+        ] {
+            let plan = CurvesPlan {
+                scenario: scenario.into(),
+                set: vec![o.into()],
+                rates: vec![40],
+                max_robots: 2,
+                reps: 2,
+                seed: 1,
+                strategy: None,
+                challenge: None,
+                steps: Some(2000),
+                first_period: 2,
+            };
+            let e = curve_configs(&plan).expect_err(o);
+            assert!(
+                matches!(&e, LabError::Invalid(r) if r.key == "set")
+                    && e.to_string().contains("at each point themselves"),
+                "{o}: {e}"
+            );
+        }
+    }
 
     /// Two rooms at one rate (`forage-cli optimum --rates 40,40,20` runs its curves so): the
     /// rate's curve has `reps` replicates per team size, not twice as many copies of them.
