@@ -129,10 +129,22 @@ fn distance_mean(xs: &[f64]) -> f64 {
 }
 
 /// The share of replicates that end at distance 0 (all of the last three periods on a
-/// distribution within one SE of the best).
+/// distribution within one SE of the best), of those that have a distance; NaN when none has.
 fn at_optimum_share(distance: &[f64]) -> f64 {
-    let at = distance.iter().filter(|&&d| d == 0.0).count();
-    at as f64 / distance.len().max(1) as f64
+    let known: Vec<f64> = distance.iter().copied().filter(|x| x.is_finite()).collect();
+    if known.is_empty() {
+        return f64::NAN;
+    }
+    known.iter().filter(|&&d| d == 0.0).count() as f64 / known.len() as f64
+}
+
+/// A share as a whole percentage (`40 %`), `-` for none (NaN).
+fn percent_or_dash(share: f64) -> String {
+    if share.is_nan() {
+        "-".into()
+    } else {
+        format!("{:.0} %", 100.0 * share)
+    }
 }
 
 fn dashed(d: &[u32]) -> String {
@@ -244,7 +256,7 @@ impl Comparison {
             let (tm, ts) = mean_sd(&r.travels);
             let settled: Vec<f64> = r.settling.iter().flatten().map(|&p| p as f64).collect();
             m.push_str(&format!(
-                "| {} | {} | {} | {dm:.1} ({ds:.1}) | {tm:.1} ({ts:.1}) | {:.1} | {:.1} | {:.2} / {:.2} | {:.0} % | {}/{} ({}) | {:.0} |\n",
+                "| {} | {} | {} | {dm:.1} ({ds:.1}) | {tm:.1} ({ts:.1}) | {:.1} | {:.1} | {:.2} / {:.2} | {} | {}/{} ({}) | {:.0} |\n",
                 r.strategy,
                 r.topology,
                 r.delivered.len(),
@@ -252,7 +264,7 @@ impl Comparison {
                 mean_sd(&r.door_give_ups).0,
                 distance_mean(&r.distance),
                 median(&r.distance),
-                100.0 * at_optimum_share(&r.distance),
+                percent_or_dash(at_optimum_share(&r.distance)),
                 settled.len(),
                 r.settling.len(),
                 if settled.is_empty() {

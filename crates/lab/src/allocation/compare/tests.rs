@@ -160,3 +160,16 @@ fn a_replicate_without_a_distance_is_left_out_of_the_mean_as_of_the_median() {
     assert!(distance_mean(&[f64::NAN, f64::NAN]).is_nan());
     assert!(median(&[f64::NAN]).is_nan());
 }
+
+#[test]
+fn the_share_at_the_optimum_is_of_the_replicates_with_a_distance() {
+    assert_eq!(
+        at_optimum_share(&[0.0, f64::NAN]),
+        1.0,
+        "one of one with a distance"
+    );
+    assert_eq!(at_optimum_share(&[0.0, 1.0, 0.0, 2.0]), 0.5);
+    assert!(at_optimum_share(&[f64::NAN, f64::NAN]).is_nan());
+    assert_eq!(percent_or_dash(f64::NAN), "-");
+    assert_eq!(percent_or_dash(0.25), "25 %");
+}
