@@ -10,8 +10,9 @@
 //! bit-identical totals.
 //!
 //! The SE of a total: the regions' curves come from separate episodes, so
-//! SE(sum_i f_i(r_i)) = sqrt(sum_i SE_i(r_i)²), with SE_i(0) = 0. "Within one SE" means a
-//! total >= best - SE(best).
+//! SE(sum_i f_i(r_i)) = sqrt(sum_i SE_i(r_i)²), with SE_i(0) = 0; but regions that read one
+//! curve (two rooms at one rate) at one team size hold one estimate twice, whose SEs add
+//! linearly before the sum in quadrature. "Within one SE" means a total >= best - SE(best).
 
 use crate::allocation::curves::{Curve, CurveKey, Curves};
 use crate::error::LabError;
@@ -271,13 +272,15 @@ pub fn optimum(regions: &[RegionCurve], robots: u32) -> Result<Optimum, LabError
             };
         }
     }
-    let se = libm::sqrt(
-        regions
-            .iter()
-            .zip(&best.distribution)
-            .map(|(r, &n)| r.se[n as usize] * r.se[n as usize])
-            .sum(),
-    );
+    // One estimate (one curve at one team size) per group: its regions' SEs add linearly.
+    let mut groups: Vec<(&RegionCurve, u32, f64)> = Vec::new();
+    for (r, &n) in regions.iter().zip(&best.distribution) {
+        match groups.iter_mut().find(|(g, m, _)| *g == r && *m == n) {
+            Some(g) => g.2 += r.se[n as usize],
+            None => groups.push((r, n, r.se[n as usize])),
+        }
+    }
+    let se = libm::sqrt(groups.iter().map(|g| g.2 * g.2).sum());
     // Second pass: every distribution within one SE, in lexicographic order, then sorted
     // (stable) by decreasing total.
     let floor = best.total - se;

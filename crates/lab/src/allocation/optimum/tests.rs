@@ -263,3 +263,42 @@ fn distance_to_the_nearest_of_a_set() {
         "a missing region is 0"
     );
 }
+
+/// Two rooms at one rate read one curve: at equal team sizes the total holds one estimate
+/// twice, so its SE is 2 SE_f(r), not sqrt(2) SE_f(r) (a narrower within-one-SE set).
+#[test]
+fn a_curve_read_twice_at_one_team_size_is_one_estimate() {
+    let curves = crate::allocation::reference_curves().expect("built-in curves");
+    let keys = [CurveKey::Rate(40), CurveKey::Rate(40)];
+    let regions = regions_for(&curves, &keys, 8).expect("regions");
+    let o = optimum(&regions, 8).expect("optimum");
+    assert_eq!(o.best.distribution, vec![4, 4], "{:?}", o.best);
+    let se4 = curves
+        .get(&CurveKey::Rate(40))
+        .unwrap()
+        .point(4)
+        .unwrap()
+        .f_se;
+    assert!(se4 > 0.0);
+    assert!(
+        (o.se - 2.0 * se4).abs() < 1e-12,
+        "{} against {}",
+        o.se,
+        2.0 * se4
+    );
+    // Two rates: two curves, their SEs in quadrature as before.
+    let keys = [CurveKey::Rate(40), CurveKey::Rate(60)];
+    let regions = regions_for(&curves, &keys, 8).expect("regions");
+    let o = optimum(&regions, 8).expect("optimum");
+    let se = |rate: u32, n: u32| {
+        curves
+            .get(&CurveKey::Rate(rate))
+            .unwrap()
+            .point(n)
+            .unwrap()
+            .f_se
+    };
+    let (a, b) = (o.best.distribution[0], o.best.distribution[1]);
+    let want = (se(40, a) * se(40, a) + se(60, b) * se(60, b)).sqrt();
+    assert!((o.se - want).abs() < 1e-12, "{} against {want}", o.se);
+}
