@@ -14,6 +14,8 @@ pub fn flag(key: &str) -> String {
         "challenges" => "--challenge".into(),
         // The grid as a whole (its size, an empty dimension).
         "grid" => "the sweep grid".into(),
+        // `reproduce`'s names are positional, not a flag.
+        "experiments" => "experiment name".into(),
         k => format!("--{}", k.replace('_', "-")),
     }
 }

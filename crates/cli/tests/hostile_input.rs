@@ -184,6 +184,26 @@ fn bounds_are_checked_before_anything_is_allocated_or_created() {
         &["detect", "--window", "18446744073709551615"],
         &["--window", "1 to 10000"],
     );
+    // `reproduce`'s names are positional; a curve's `--reps 1` is refused before any other
+    // experiment runs, and before its folder is made.
+    refused(
+        &dir,
+        &["reproduce", "nope", "--out", "o"],
+        &["experiment name \"nope\" is neither", "table-5"],
+    );
+    refused(
+        &dir,
+        &[
+            "reproduce",
+            "table-5",
+            "figure-22",
+            "--reps",
+            "1",
+            "--out",
+            "o",
+        ],
+        &["--reps", "at least 2 replicates"],
+    );
     refused(&dir, &["bench", "--jobs", "100000"], &["--jobs"]);
     refused(
         &dir,

@@ -627,6 +627,9 @@ pub fn run_programme(
         crate::limits::check_reps(r)?;
     }
     crate::limits::check_points(p.points.as_deref())?;
+    // Every experiment's episodes are made (not run) first: a value one of them refuses (a
+    // curve's `--reps 1`) stops the programme before the first runs, not after.
+    super::list(experiments, p.reps)?;
     let references = match &p.reference {
         Some(path) => Some(References::read(path)?),
         None => None,
