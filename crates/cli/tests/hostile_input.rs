@@ -204,6 +204,11 @@ fn bounds_are_checked_before_anything_is_allocated_or_created() {
         ],
         &["--reps", "at least 2 replicates"],
     );
+    refused(
+        &dir,
+        &["curves", "--robots", "100000", "--reps", "100000"],
+        &["--robots", "makes 50000000000 episodes", "at most 1000000"],
+    );
     refused(&dir, &["bench", "--jobs", "100000"], &["--jobs"]);
     refused(
         &dir,

@@ -51,6 +51,24 @@ fn invalid(key: &'static str, message: String, allowed: impl Into<String>) -> La
     LabError::invalid(key, message, allowed)
 }
 
+/// Checks the curves' episodes (team sizes x `curves` x replicates) against the bound of a
+/// grid, naming `robots` (the curves' options, not a sweep grid).
+fn check_size(plan: &CurvesPlan, curves: usize) -> Result<(), LabError> {
+    let max = crate::limits::MAX_GRID_EPISODES as u128;
+    let episodes = u128::from(plan.max_robots) * curves as u128 * u128::from(plan.reps);
+    if episodes > max {
+        return Err(invalid(
+            "robots",
+            format!(
+                "1..{} with {curves} curve(s) of {} replicates makes {episodes} episodes",
+                plan.max_robots, plan.reps
+            ),
+            format!("at most {max} episodes: fewer team sizes, rates or replicates"),
+        ));
+    }
+    crate::limits::check_grid_size(episodes, 1)
+}
+
 /// The configurations of `plan`, each with its curve key, team size and replicate.
 pub fn curve_configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeConfig)>, LabError> {
     crate::limits::check_reps(plan.reps)?;
@@ -141,10 +159,7 @@ pub fn curve_configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeCon
                     rates.push(r);
                 }
             }
-            crate::limits::check_grid_size(
-                rates.len() as u128 * u128::from(plan.max_robots),
-                plan.reps,
-            )?;
+            check_size(plan, rates.len())?;
             for rate in rates {
                 for r in 1..=plan.max_robots {
                     let mut set = plan.set.clone();
@@ -168,7 +183,7 @@ pub fn curve_configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeCon
         }
         // Task partitioning, and a user model: the scenario's strategy at each team size.
         _ => {
-            crate::limits::check_grid_size(u128::from(plan.max_robots), plan.reps)?;
+            check_size(plan, 1)?;
             let strategy: StrategySpec = plan
                 .strategy
                 .as_deref()
