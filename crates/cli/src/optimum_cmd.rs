@@ -48,7 +48,24 @@ fn dashed(d: &[u32]) -> String {
 /// Runs `optimum`.
 pub fn run(a: OptimumArgs) -> anyhow::Result<()> {
     check_level(a.level)?;
-    // Without a curves file, run the curves of the rates for teams 1..robots first.
+    if let Err(why) = forage_core::limits::check_robots(a.robots) {
+        anyhow::bail!(
+            "--robots {why} (allowed: 1 to {} robots)",
+            forage_core::limits::MAX_ROBOTS
+        );
+    }
+    // Without a curves file, run the curves of the rates for teams 1..robots first: of an
+    // allocation scenario's rooms (a partition scenario's curves have no rates).
+    if a.curves.is_none() {
+        let sc = forage_core::Scenario::load(&a.scenario, &[])?;
+        if sc.model != forage_core::scenario::ModelKind::ALLOCATION {
+            anyhow::bail!(
+                "--scenario {} is not a task-allocation scenario (allowed: allocation-small, \
+                 allocation-large or a file of model = \"allocation\"; or --curves FILE)",
+                a.scenario
+            );
+        }
+    }
     let (curves, file) = match &a.curves {
         Some(file) => (read_curves(file)?, file.display().to_string()),
         None => {

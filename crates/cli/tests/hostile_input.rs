@@ -209,6 +209,31 @@ fn bounds_are_checked_before_anything_is_allocated_or_created() {
         &["curves", "--robots", "100000", "--reps", "100000"],
         &["--robots", "makes 50000000000 episodes", "at most 1000000"],
     );
+    refused(
+        &dir,
+        &["optimum", "--robots", "0"],
+        &["--robots", "at least 1"],
+    );
+    let line = refused(
+        &dir,
+        &[
+            "curves",
+            "--scenario",
+            "partition-small",
+            "--strategy",
+            "nope",
+        ],
+        &["--strategy = \"nope\" is not a known strategy", "m-agu"],
+    );
+    assert_eq!(line.matches("allowed").count(), 1, "{line}");
+    refused(
+        &dir,
+        &["optimum", "--scenario", "partition-small", "--robots", "2"],
+        &[
+            "--scenario partition-small",
+            "not a task-allocation scenario",
+        ],
+    );
     refused(&dir, &["bench", "--jobs", "100000"], &["--jobs"]);
     refused(
         &dir,

@@ -184,18 +184,16 @@ pub fn curve_configs(plan: &CurvesPlan) -> Result<Vec<(CurveKey, u32, EpisodeCon
         // Task partitioning, and a user model: the scenario's strategy at each team size.
         _ => {
             check_size(plan, 1)?;
-            let strategy: StrategySpec = plan
-                .strategy
-                .as_deref()
-                .unwrap_or(&base.strategy)
-                .parse()
-                .map_err(|e: forage_decision::UnknownStrategy| {
-                    invalid(
-                        "strategy",
-                        e.to_string(),
-                        forage_core::StrategyKind::allowed(),
-                    )
-                })?;
+            let name = plan.strategy.as_deref().unwrap_or(&base.strategy);
+            let strategy: StrategySpec =
+                name.parse()
+                    .map_err(|e: forage_decision::UnknownStrategy| {
+                        LabError::from(crate::run_options::name_refusal(
+                            "strategy",
+                            name,
+                            &e.to_string(),
+                        ))
+                    })?;
             let challenge = plan
                 .challenge
                 .clone()
