@@ -11,7 +11,7 @@
 use forage_core::allocation::PeriodRow;
 
 use super::optimum::{Distribution, EnvelopeBest, Optimum, distance};
-use crate::stats::welch_t;
+use crate::stats::{paired_t, welch_t};
 
 /// One configuration's measures over its replicates.
 #[derive(Clone, Debug)]
@@ -138,6 +138,15 @@ fn at_optimum_share(distance: &[f64]) -> f64 {
     known.iter().filter(|&&d| d == 0.0).count() as f64 / known.len() as f64
 }
 
+/// The paired t-test's two cells (`t | p`) of `a` against `b` by replicate, `- | -` when it
+/// has none.
+fn paired_cells(a: &[f64], b: &[f64]) -> String {
+    paired_t(a, b).map_or_else(
+        || "- | -".to_string(),
+        |t| format!("{:.2} | {:.3}", t.t, t.p),
+    )
+}
+
 /// A share as a whole percentage (`40 %`), `-` for none (NaN).
 fn percent_or_dash(share: f64) -> String {
     if share.is_nan() {
@@ -220,7 +229,7 @@ impl Comparison {
              Optimum (from {}): **{}**, {:.2} objects per period (SE {:.2}); within one SE: {}.\n\
              Final distance: the mean over the last three periods of the distance to the nearest of these; \
              at optimum: the share of replicates at distance 0.\n\
-             Optimum of the curves' concave envelopes (where D's gain rule rests with `estimator = \"curve\"`): \
+             Optimum of the curves' concave envelopes (where D's gain rule rests with `estimator = \"curve\"` and the default `curve_shape = \"envelope\"`): \
              {}, {:.2} on the measured curves ({}).\n\
              Cooperation: phi {} (D's thesis rule), phi_l {} (SS, SS-TAM).\n\n\
              | strategy | structure | n | delivered (sd) | travels (sd) | set-offs | door give-ups | distance mean / median | at optimum | settled (mean period) | messages |\n\
@@ -277,7 +286,7 @@ impl Comparison {
         }
         if let Some(best) = self.best() {
             m.push_str(&format!(
-                "\nWelch t-tests of delivered against the best ({} / {}):\n\n| configuration | t | df | p |\n|---|---:|---:|---:|\n",
+                "\nt-tests of delivered against the best ({} / {}): Welch's, and paired by replicate (replicate k has one seed in every configuration):\n\n| configuration | t | df | p | paired t | paired p |\n|---|---:|---:|---:|---:|---:|\n",
                 best.strategy, best.topology
             ));
             for r in &self.rows {
@@ -286,13 +295,18 @@ impl Comparison {
                 }
                 if let Some(t) = welch_t(&r.delivered, &best.delivered) {
                     m.push_str(&format!(
-                        "| {} / {} | {:.2} | {:.1} | {:.3} |\n",
-                        r.strategy, r.topology, t.t, t.df, t.p
+                        "| {} / {} | {:.2} | {:.1} | {:.3} | {} |\n",
+                        r.strategy,
+                        r.topology,
+                        t.t,
+                        t.df,
+                        t.p,
+                        paired_cells(&r.delivered, &best.delivered)
                     ));
                 }
             }
         }
-        m.push_str("\nStructure pairs within a strategy (delivered; not for D, whose structures give the same trajectories):\n\n| strategy | pair | t | df | p |\n|---|---|---:|---:|---:|\n");
+        m.push_str("\nStructure pairs within a strategy (delivered, Welch's and paired; not for D, whose structures give the same trajectories):\n\n| strategy | pair | t | df | p | paired t | paired p |\n|---|---|---:|---:|---:|---:|---:|\n");
         for (i, a) in self.rows.iter().enumerate() {
             for b in self.rows.iter().skip(i + 1) {
                 if a.strategy != b.strategy || a.strategy == "d" {
@@ -300,8 +314,14 @@ impl Comparison {
                 }
                 if let Some(t) = welch_t(&a.delivered, &b.delivered) {
                     m.push_str(&format!(
-                        "| {} | {} vs {} | {:.2} | {:.1} | {:.3} |\n",
-                        a.strategy, a.topology, b.topology, t.t, t.df, t.p
+                        "| {} | {} vs {} | {:.2} | {:.1} | {:.3} | {} |\n",
+                        a.strategy,
+                        a.topology,
+                        b.topology,
+                        t.t,
+                        t.df,
+                        t.p,
+                        paired_cells(&a.delivered, &b.delivered)
                     ));
                 }
             }

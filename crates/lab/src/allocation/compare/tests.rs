@@ -173,3 +173,56 @@ fn the_share_at_the_optimum_is_of_the_replicates_with_a_distance() {
     assert_eq!(percent_or_dash(f64::NAN), "-");
     assert_eq!(percent_or_dash(0.25), "25 %");
 }
+
+/// Replicate k has one seed in every configuration, so `allocation.md` gives each test against
+/// the best, and each structure pair, paired as well as Welch's (MODEL.md §4). Hand-computed:
+/// differences 1, 2, 3, 2 (mean 2, sd 0.8165): paired t = 2 / (0.8165 / 2) = 4.90, df 3.
+#[test]
+fn the_tests_of_allocation_md_are_paired_as_well() {
+    let target = crate::allocation::ComparePlan::thesis("allocation-small")
+        .target()
+        .expect("target");
+    let row = |topology: &str, delivered: Vec<f64>| ConfigRow {
+        strategy: "ss".into(),
+        topology: topology.into(),
+        delivered,
+        travels: vec![3.0; 4],
+        set_offs: vec![5.0; 4],
+        door_give_ups: vec![2.0; 4],
+        distance: vec![0.0; 4],
+        settling: vec![Some(1); 4],
+        messages: vec![100.0; 4],
+    };
+    let cmp = Comparison {
+        scenario: "allocation-small".into(),
+        robots: 16,
+        rates: vec![20, 40, 80],
+        optimum: target.optimum,
+        envelope: target.envelope,
+        curves_source: "built-in".into(),
+        cooperation: (None, None),
+        rows: vec![
+            row("full", vec![81.0, 82.0, 83.0, 82.0]),
+            row("ring", vec![80.0, 80.0, 80.0, 80.0]),
+        ],
+    };
+    let md = cmp.markdown();
+    let paired = crate::stats::paired_t(&cmp.rows[1].delivered, &cmp.rows[0].delivered)
+        .expect("a paired test");
+    assert!((paired.t + 4.899).abs() < 1e-3, "{}", paired.t);
+    let cells = format!("{:.2} | {:.3} |", paired.t, paired.p);
+    assert!(md.contains("| paired t | paired p |"), "{md}");
+    let line = md
+        .lines()
+        .find(|l| l.starts_with("| ss / ring |"))
+        .unwrap_or_else(|| panic!("no test of ring against the best: {md}"));
+    assert!(line.ends_with(&cells), "{line} against {cells}");
+    let pair = md
+        .lines()
+        .find(|l| l.starts_with("| ss | full vs ring |"))
+        .unwrap_or_else(|| panic!("no structure pair: {md}"));
+    assert!(
+        pair.ends_with(&format!("{:.2} | {:.3} |", -paired.t, paired.p)),
+        "{pair}"
+    );
+}
