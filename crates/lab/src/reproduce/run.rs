@@ -134,6 +134,20 @@ pub fn size(e: &Experiment, reps: Option<u64>) -> Result<(usize, f64), LabError>
             SweepPlan::Allocation(p) => p.episodes()?,
         };
         let only_first = e.kind == Kind::Trace;
+        // The traced robot must be in every team, checked before anything runs.
+        if let Some(t) = &e.trace
+            && let Some((k, _)) = eps.iter().find(|(k, _)| t.robot >= k.robots)
+        {
+            return Err(LabError::Content {
+                path: format!("experiment {}", e.name),
+                message: format!(
+                    "`trace.robot` = {}: the team of {} has no such robot; allowed: 0 to {}",
+                    t.robot,
+                    k.robots,
+                    k.robots - 1
+                ),
+            });
+        }
         add(&mut eps
             .iter()
             .filter(|(k, _)| !only_first || k.rep == 0)

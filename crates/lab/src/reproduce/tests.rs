@@ -471,3 +471,20 @@ fn series_rows_are_written_by_name() {
         "sweep,robot.speed,delays.nest,x\na,0.01,5,\nb,0.02,7,\nc,,9,\nd,0.03,1,2\n"
     );
 }
+
+/// A trace experiment whose robot is not in a team is refused when its episodes are made,
+/// before any experiment runs (it was refused in the run, after the experiments before it).
+#[test]
+fn a_traced_robot_outside_a_team_is_refused_before_anything_runs() {
+    let (_, text) = BUILTIN
+        .iter()
+        .find(|(n, _)| *n == "figure-33")
+        .expect("figure-33");
+    let e =
+        Experiment::parse("t", "t.toml", &text.replace("robot = 0", "robot = 10")).expect("parses");
+    let err = super::list(&[e], None).err().expect("refused").to_string();
+    assert!(
+        err.contains("`trace.robot` = 10: the team of 10 has no such robot; allowed: 0 to 9"),
+        "{err}"
+    );
+}
