@@ -117,3 +117,36 @@ fn the_report_reads_the_rows_of_the_folder_in_plan_order() {
     assert!(e.to_string().contains("replicate 1"), "{e}");
     std::fs::remove_dir_all(&d).expect("clean");
 }
+
+/// Episodes shorter than a period have no distance: `allocation.csv` says so in the mean, the
+/// median and the share at the optimum alike (NaN), not a share of 0.
+#[test]
+fn no_distance_gives_no_share_at_the_optimum() {
+    let d = forage_core::scratch::Scratch::absent("lab-alloc-short");
+    let p = ComparePlan {
+        steps: Some(500),
+        ..plan()
+    };
+    let f = AllocationFolder::create(&d, p, None, "test", "test").expect("folder");
+    f.run(1, |_| {}).expect("run");
+    f.report().expect("report");
+    let csv = std::fs::read_to_string(d.join("allocation.csv")).expect("csv");
+    let md = std::fs::read_to_string(d.join("allocation.md")).expect("md");
+    std::fs::remove_dir_all(&d).ok();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    for line in lines {
+        let row: Vec<&str> = line.split(',').collect();
+        let col = |n: &str| row[header.iter().position(|h| *h == n).expect("column")];
+        assert_eq!(
+            (
+                col("distance_mean"),
+                col("distance_median"),
+                col("at_optimum_share")
+            ),
+            ("NaN", "NaN", "NaN"),
+            "{csv}"
+        );
+    }
+    assert!(md.contains("| NaN / NaN | - |"), "{md}");
+}
