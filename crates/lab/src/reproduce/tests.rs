@@ -482,7 +482,7 @@ fn a_traced_robot_outside_a_team_is_refused_before_anything_runs() {
         .expect("figure-33");
     let e =
         Experiment::parse("t", "t.toml", &text.replace("robot = 0", "robot = 10")).expect("parses");
-    let err = super::list(&[e], None).err().expect("refused").to_string();
+    let err = super::list(&[e], None).expect_err("refused").to_string();
     assert!(
         err.contains("`trace.robot` = 10: the team of 10 has no such robot; allowed: 0 to 9"),
         "{err}"

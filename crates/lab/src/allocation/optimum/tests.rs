@@ -275,9 +275,8 @@ fn a_curve_read_twice_at_one_team_size_is_one_estimate() {
     assert_eq!(o.best.distribution, vec![4, 4], "{:?}", o.best);
     let se4 = curves
         .get(&CurveKey::Rate(40))
-        .unwrap()
-        .point(4)
-        .unwrap()
+        .and_then(|c| c.point(4))
+        .expect("f(4) at 40 %")
         .f_se;
     assert!(se4 > 0.0);
     assert!(
@@ -293,9 +292,8 @@ fn a_curve_read_twice_at_one_team_size_is_one_estimate() {
     let se = |rate: u32, n: u32| {
         curves
             .get(&CurveKey::Rate(rate))
-            .unwrap()
-            .point(n)
-            .unwrap()
+            .and_then(|c| c.point(n))
+            .expect("a point")
             .f_se
     };
     let (a, b) = (o.best.distribution[0], o.best.distribution[1]);
