@@ -255,6 +255,22 @@ pub fn run_curves(
 mod tests {
     use super::*;
 
+    /// Curves of `scenario` at `rates` for one robot, two replicates of 2,000 steps.
+    fn plan_of(scenario: &str, rates: Vec<u32>) -> CurvesPlan {
+        CurvesPlan {
+            scenario: scenario.into(),
+            set: Vec::new(),
+            rates,
+            max_robots: 1,
+            reps: 2,
+            seed: 1,
+            strategy: None,
+            challenge: None,
+            steps: Some(2000),
+            first_period: 2,
+        }
+    }
+
     /// A `--set` of a value each point of the curves sets itself (the team, the rates, the
     /// start) is refused, naming `set`: it was overridden without a word.
     #[test]
@@ -266,16 +282,9 @@ mod tests {
             ("partition-small", "robots=7"),
         ] {
             let plan = CurvesPlan {
-                scenario: scenario.into(),
                 set: vec![o.into()],
-                rates: vec![40],
                 max_robots: 2,
-                reps: 2,
-                seed: 1,
-                strategy: None,
-                challenge: None,
-                steps: Some(2000),
-                first_period: 2,
+                ..plan_of(scenario, vec![40])
             };
             let e = curve_configs(&plan).expect_err(o);
             assert!(
@@ -290,18 +299,7 @@ mod tests {
     /// rate's curve has `reps` replicates per team size, not twice as many copies of them.
     #[test]
     fn a_rate_given_twice_has_its_replicates_once() {
-        let plan = CurvesPlan {
-            scenario: "allocation-small".into(),
-            set: Vec::new(),
-            rates: vec![40, 40],
-            max_robots: 1,
-            reps: 2,
-            seed: 1,
-            strategy: None,
-            challenge: None,
-            steps: Some(2000),
-            first_period: 2,
-        };
+        let plan = plan_of("allocation-small", vec![40, 40]);
         let run = run_curves(&plan, 1, |_, _| {}).expect("curves");
         assert_eq!(run.episodes, 2, "one rate, one team size, two replicates");
         let c = run.curves.get(&CurveKey::Rate(40)).expect("rate 40");

@@ -92,22 +92,31 @@ fn the_curve_estimator_reads_the_reference_curves() {
     );
 }
 
-/// `at_optimum`: the share of replicates whose final distance is exactly 0, in both files,
-/// beside the envelopes' best.
-#[test]
-fn the_share_at_the_optimum_counts_replicates_at_distance_zero() {
+/// A comparison of allocation-small (16 robots at 20/40/80 %) against its thesis target, of
+/// `rows`.
+fn small_comparison(cooperation: (Option<f64>, Option<f64>), rows: Vec<ConfigRow>) -> Comparison {
     let target = crate::allocation::ComparePlan::thesis("allocation-small")
         .target()
         .expect("target");
-    let cmp = Comparison {
+    Comparison {
         scenario: "allocation-small".into(),
         robots: 16,
         rates: vec![20, 40, 80],
         optimum: target.optimum,
         envelope: target.envelope,
         curves_source: "built-in".into(),
-        cooperation: (Some(2.609_4), None),
-        rows: vec![ConfigRow {
+        cooperation,
+        rows,
+    }
+}
+
+/// `at_optimum`: the share of replicates whose final distance is exactly 0, in both files,
+/// beside the envelopes' best.
+#[test]
+fn the_share_at_the_optimum_counts_replicates_at_distance_zero() {
+    let cmp = small_comparison(
+        (Some(2.609_4), None),
+        vec![ConfigRow {
             strategy: "d".into(),
             topology: "full".into(),
             delivered: vec![80.0, 81.0, 79.0, 82.0],
@@ -124,7 +133,7 @@ fn the_share_at_the_optimum_counts_replicates_at_distance_zero() {
             settling: vec![Some(1); 4],
             messages: vec![100.0; 4],
         }],
-    };
+    );
     let csv = String::from_utf8(cmp.csv().expect("csv")).expect("utf-8");
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
@@ -179,9 +188,6 @@ fn the_share_at_the_optimum_is_of_the_replicates_with_a_distance() {
 /// differences 1, 2, 3, 2 (mean 2, sd 0.8165): paired t = 2 / (0.8165 / 2) = 4.90, df 3.
 #[test]
 fn the_tests_of_allocation_md_are_paired_as_well() {
-    let target = crate::allocation::ComparePlan::thesis("allocation-small")
-        .target()
-        .expect("target");
     let row = |topology: &str, delivered: Vec<f64>| ConfigRow {
         strategy: "ss".into(),
         topology: topology.into(),
@@ -193,19 +199,13 @@ fn the_tests_of_allocation_md_are_paired_as_well() {
         settling: vec![Some(1); 4],
         messages: vec![100.0; 4],
     };
-    let cmp = Comparison {
-        scenario: "allocation-small".into(),
-        robots: 16,
-        rates: vec![20, 40, 80],
-        optimum: target.optimum,
-        envelope: target.envelope,
-        curves_source: "built-in".into(),
-        cooperation: (None, None),
-        rows: vec![
+    let cmp = small_comparison(
+        (None, None),
+        vec![
             row("full", vec![81.0, 82.0, 83.0, 82.0]),
             row("ring", vec![80.0, 80.0, 80.0, 80.0]),
         ],
-    };
+    );
     let md = cmp.markdown();
     let paired = crate::stats::paired_t(&cmp.rows[1].delivered, &cmp.rows[0].delivered)
         .expect("a paired test");
