@@ -542,21 +542,23 @@ impl<G: SweepGrid> Folder<G> {
         };
         let written = std::sync::atomic::AtomicUsize::new(0);
         exec(&episodes, &|k: &SweepKey, row: FinishedRow| {
-            let Ok(mut g) = files.lock() else { return };
-            let (ep, ti, waiting, dg, ts) = &mut *g;
             let key = k.fields();
             let bytes: Vec<&[u8]> = key.iter().map(String::as_bytes).collect();
-            let pending = episodes
-                .index_of(&bytes)
-                .filter(|&i| row.episode.get(1..=key_len) == Some(&key[..]) && waiting.has(i));
-            let Some(i) = pending else {
+            let not_pending = || {
                 fail(format!(
                     "a row for {} that is not a pending episode of this sweep",
                     key.join(",")
                 ));
+            };
+            let pending = episodes
+                .index_of(&bytes)
+                .filter(|_| row.episode.get(1..=key_len) == Some(&key[..]));
+            let Some(i) = pending else {
+                not_pending();
                 return;
             };
-            // The checks a resume makes of a row on disk: one that fails them is not written.
+            // The checks a resume makes of a row on disk (made before the files are held, so
+            // that other threads' rows wait for none of it): one that fails is not written.
             let (_, cfg) = episodes.cells().grid().get(i);
             let checked = if row.episode.len() == columns {
                 resume::check_cell_row(&self.spec, row.episode.iter().map(String::as_str), &cfg)
@@ -567,7 +569,6 @@ impl<G: SweepGrid> Folder<G> {
                 fail(format!("the row for {} is refused: {why}", key.join(",")));
                 return;
             }
-            waiting.remove(i);
             // The time-series rows it must bring (0 for a grid without a series).
             let want = if keeps_series {
                 self.spec
@@ -588,11 +589,18 @@ impl<G: SweepGrid> Folder<G> {
                 ));
                 return;
             }
+            let mut drow = key.clone();
+            drow.push(row_digest(&row.episode));
+            let Ok(mut g) = files.lock() else { return };
+            let (ep, ti, waiting, dg, ts) = &mut *g;
+            // Once: a second row of one cell is not a pending episode any more.
+            if !waiting.remove(i) {
+                not_pending();
+                return;
+            }
             // The time series, then the timing, then the digest, then the row: a row on disk
             // always has its digest, its whole time series and its timing (a kill between them
             // leaves what a resume drops, and the episode runs again).
-            let mut drow = key.clone();
-            drow.push(row_digest(&row.episode));
             let nth = written.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             let mut append = || -> csv::Result<()> {
                 if let Some(ts) = ts {
