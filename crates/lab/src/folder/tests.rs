@@ -783,6 +783,53 @@ fn rows_from_another_executor_give_the_same_bytes() {
     }
 }
 
+/// An executor that hands back one cell's row twice, or a row of a cell the sweep does not
+/// have: refused, the row written once (or not at all), and a resume finishes the folder.
+#[test]
+fn an_executors_second_row_of_a_cell_or_a_foreign_row_is_refused() {
+    let a = tmp("exec-twice-ref");
+    finished(&a, None);
+    for twice in [true, false] {
+        let d = tmp(&format!("exec-twice-{twice}"));
+        let f = SweepFolder::create(&d, spec(), None, "test", "provenance\n").expect("create");
+        let e = f
+            .run_with(
+                |episodes, done| {
+                    for (i, (k, cfg)) in episodes.iter().enumerate() {
+                        let row = FinishedRow::of(&k, &forage_core::Episode::new(cfg)?.run());
+                        if i == 2 {
+                            if twice {
+                                done(&k, row.clone());
+                            } else {
+                                let mut other = k.clone();
+                                other.rep = 99;
+                                let mut foreign = row;
+                                foreign.episode[5] = "99".into();
+                                done(&other, foreign);
+                                continue;
+                            }
+                        }
+                        done(&k, row);
+                    }
+                    Ok(())
+                },
+                |_| {},
+            )
+            .expect_err("refused");
+        assert!(e.to_string().contains("not a pending episode"), "{e}");
+        let rows = if twice { 13 } else { 12 };
+        assert_eq!(read(d.join(PARTIAL)).lines().count(), rows, "twice {twice}");
+        f.run(1, |_| {}).expect("resume");
+        assert_eq!(
+            read(a.join(EPISODES)),
+            read(d.join(EPISODES)),
+            "twice {twice}"
+        );
+        std::fs::remove_dir_all(d).ok();
+    }
+    std::fs::remove_dir_all(a).ok();
+}
+
 /// A row an executor hands back with the right key but another sweep's seed or scenario, a
 /// field too many, or a measure out of its type is refused as a resume would drop it: the
 /// folder stays unfinished, the row is not written, and a resume runs the episode.
