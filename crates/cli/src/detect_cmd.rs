@@ -79,10 +79,9 @@ fn measure(
         .collect();
     let results = run_all(configs, a.jobs)?;
     let mut schedule = Schedule::from_name(challenge, sc, sc.steps)?;
-    // A change at or after the episode's end never happens: it is no case to detect or track.
-    schedule
-        .pieces
-        .retain(|&(start, _)| start == 0 || start < sc.steps);
+    // A change at or after the episode's end never happens: it is no case to detect or track
+    // (the first piece starts at 0, and an episode has at least one step).
+    schedule.pieces.retain(|&(start, _)| start < sc.steps);
     let mut report = ChallengeReport {
         from_change: DetectionQuality::default(),
         from_evidence: DetectionQuality::default(),

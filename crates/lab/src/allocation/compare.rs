@@ -103,11 +103,17 @@ fn mean_sd(xs: &[f64]) -> (f64, f64) {
     crate::batch::mean_sd(xs)
 }
 
+/// The finite values of `xs` (a replicate's `-` is NaN), `None` when there are none: the
+/// distance measures read the replicates that have a distance, and are NaN when none has.
+fn known(xs: &[f64]) -> Option<Vec<f64>> {
+    let v: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
+    (!v.is_empty()).then_some(v)
+}
+
 fn median(xs: &[f64]) -> f64 {
-    let mut v: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
-    if v.is_empty() {
+    let Some(mut v) = known(xs) else {
         return f64::NAN;
-    }
+    };
     v.sort_by(f64::total_cmp);
     let m = v.len() / 2;
     if v.len() % 2 == 1 {
@@ -120,22 +126,15 @@ fn median(xs: &[f64]) -> f64 {
 /// The mean distance of the replicates that have one (an episode shorter than a period has
 /// none, `-`), as [`median`] reads them; NaN when none has (not 0, the optimum's distance).
 fn distance_mean(xs: &[f64]) -> f64 {
-    let v: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
-    if v.is_empty() {
-        f64::NAN
-    } else {
-        mean_sd(&v).0
-    }
+    known(xs).map_or(f64::NAN, |v| mean_sd(&v).0)
 }
 
 /// The share of replicates that end at distance 0 (all of the last three periods on a
 /// distribution within one SE of the best), of those that have a distance; NaN when none has.
 fn at_optimum_share(distance: &[f64]) -> f64 {
-    let known: Vec<f64> = distance.iter().copied().filter(|x| x.is_finite()).collect();
-    if known.is_empty() {
-        return f64::NAN;
-    }
-    known.iter().filter(|&&d| d == 0.0).count() as f64 / known.len() as f64
+    known(distance).map_or(f64::NAN, |v| {
+        v.iter().filter(|&&d| d == 0.0).count() as f64 / v.len() as f64
+    })
 }
 
 /// The paired t-test's two cells (`t | p`) of `a` against `b` by replicate, `- | -` when it
