@@ -2,7 +2,8 @@
 //! engine: the TAMs' f_i(r) and s_i (Eq. 8), the robots' own and heard estimates (Eq. 7),
 //! "Robot-Robot updating" reports relayed hop by hop (each (origin, period) applied and relayed
 //! once), the TAM-Robot payday, D's order / answer protocol, and the robots' T? (SS, SS-TAM,
-//! P) at step 1000 k + relay_hops * latency + 1. The rules themselves are
+//! P) once the last hop has been read ([`decide_step`]: 1000 k + relay_hops * latency + 1 with
+//! a latency of at least one step). The rules themselves are
 //! `forage_decision::allocation`'s.
 
 use std::collections::BTreeSet;
@@ -407,7 +408,7 @@ impl Allocation {
                 }
             }
         }
-        self.decide_at = Some(t + u64::from(dp.relay_hops) * self.latency + 1);
+        self.decide_at = Some(decide_step(t, dp.relay_hops, self.latency));
     }
 
     /// T? of the robot strategies (SS, SS-TAM, P), after the reports have arrived: Eq. 7 on
@@ -497,6 +498,18 @@ impl Allocation {
             }
         }
     }
+}
+
+/// The step of T? after the period end `t`: right after the last hop of the reports has been
+/// read (MODEL.md §3.3: 1000 k + relay_hops * latency + 1). The origin's own broadcast is the
+/// first hop and is always sent (`relay_hops` 0 and 1 alike: only the origin's neighbours hear
+/// it), read `latency` steps on; a relay is sent as its receiver reads its inbox, after that
+/// step's deliveries, so each further hop takes at least one step even at latency 0.
+pub(super) fn decide_step(t: u64, relay_hops: u32, latency: u64) -> u64 {
+    let further = u64::from(relay_hops.max(1) - 1);
+    t.saturating_add(latency)
+        .saturating_add(further.saturating_mul(latency.max(1)))
+        .saturating_add(1)
 }
 
 #[cfg(test)]

@@ -593,3 +593,64 @@ fn ps_printed_thresholds_and_the_once_draw_reach_the_episode() {
     );
     assert_ne!(once_searches, default_searches);
 }
+
+/// T? runs once the last hop of the period's reports has been read, whatever `relay_hops` and
+/// the latency (MODEL.md §3.3): the reports about a robot's own room it has heard at T? are all
+/// it hears of that period. Before, `relay_hops = 0` took T? before any report had arrived (SS
+/// then saw itself alone), and latency 0 before the relays.
+#[test]
+fn t_runs_after_the_last_hop_of_the_reports_is_read() {
+    use super::learn::decide_step;
+    // Hand-computed: the origin's hop is read `latency` steps on, each further hop at least one
+    // step later, T? in the step after.
+    assert_eq!(
+        decide_step(1000, 3, 1),
+        1004,
+        "the defaults: 1000 + 3 * 1 + 1"
+    );
+    assert_eq!(decide_step(1000, 0, 1), 1002);
+    assert_eq!(decide_step(1000, 1, 1), 1002);
+    assert_eq!(decide_step(1000, 3, 0), 1003);
+    assert_eq!(decide_step(1000, 2, 5), 1011);
+    assert_eq!(decide_step(u64::MAX - 1, 64, 1), u64::MAX);
+    for (hops, latency, structure) in [
+        (0u32, 1u64, "full"),
+        (1, 1, "full"),
+        (3, 1, "ring"),
+        (3, 0, "ring"),
+        (2, 3, "ring"),
+    ] {
+        let sets = [
+            format!("allocation.decision.relay_hops={hops}"),
+            format!("comms.latency={latency}"),
+        ];
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let mut cfg = EpisodeConfig::new(
+            scenario("allocation-small", &sets),
+            AllocationKind::Ss,
+            "constant-short",
+            1,
+        );
+        cfg.topology = structure.parse().expect("structure");
+        let mut ep = Episode::new(cfg).expect("episode");
+        let heard = |ep: &Episode| -> usize {
+            let al = ep.allocation().expect("allocation");
+            al.learn.iter().map(|l| l.heard_here.len()).sum()
+        };
+        let decide = decide_step(1000, hops, latency);
+        while ep.t() < decide {
+            ep.step();
+        }
+        let at_t = heard(&ep);
+        for _ in 0..5 {
+            ep.step();
+        }
+        let later = heard(&ep);
+        let what = format!("relay_hops {hops}, latency {latency}, {structure}");
+        assert!(at_t > 0, "{what}: a report heard by T?");
+        assert_eq!(
+            at_t, later,
+            "{what}: every report read by T? at step {decide}"
+        );
+    }
+}
