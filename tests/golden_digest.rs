@@ -270,6 +270,7 @@ const PINNED_ALLOCATION: &[&str] = &[
     "allocation.hallway_width=0.3",
     "allocation.switch_offset=0.25",
     "allocation.door_search.wrong_clue=false",
+    "allocation.door_search.learning=set-off",
     "robot.speed=0.0075",
     "robot.look_interval=5",
     "robot.vision_range=0.4",
@@ -434,6 +435,7 @@ const PINNED_CALIBRATED: &[&str] = &[
     "allocation.hallway_width=0.2",
     "allocation.switch_offset=0.25",
     "allocation.door_search.wrong_clue=true",
+    "allocation.door_search.learning=set-off",
     "robot.speed=0.02",
     "robot.look_interval=5",
     "robot.vision_range=0.4",
@@ -505,15 +507,20 @@ const GOLDEN_ISSUE_25: [(&str, u64); 4] = [
     ("p", 2_534_830_365_729_781_228),
 ];
 
+/// The calibrated world's keys with `own` in place of any key they set.
+fn calibrated_keys_with(own: &[&str]) -> Vec<String> {
+    let key = |s: &str| s.split('=').next().unwrap_or_default().to_string();
+    let replaced: Vec<String> = own.iter().map(|s| key(s)).collect();
+    calibrated_keys()
+        .into_iter()
+        .filter(|s| !replaced.contains(&key(s)))
+        .chain(own.iter().map(|s| s.to_string()))
+        .collect()
+}
+
 #[test]
 fn the_allocation_strategies_golden_digests_under_eq_9_as_read() {
-    let key = |s: &str| s.split('=').next().unwrap_or_default().to_string();
-    let own: Vec<String> = PINNED_ISSUE_25.iter().map(|s| key(s)).collect();
-    let sets: Vec<String> = calibrated_keys()
-        .into_iter()
-        .filter(|s| !own.contains(&key(s)))
-        .chain(PINNED_ISSUE_25.iter().map(|s| s.to_string()))
-        .collect();
+    let sets = calibrated_keys_with(PINNED_ISSUE_25);
     // phi = phi_l = 1/a off the built-in curves, as `optimum` prints it.
     let curves = forage::lab_allocation::reference_curves().expect("built-in curves");
     let keys = [20, 40, 80].map(forage::lab_allocation::CurveKey::Rate);
@@ -525,5 +532,33 @@ fn the_allocation_strategies_golden_digests_under_eq_9_as_read() {
         let res = assert_strategy_golden(&sets, name, golden);
         let al = res.allocation().expect("allocation");
         assert_eq!((al.phi, al.phi_l), (Some(phi), Some(phi)), "{name}");
+    }
+}
+
+/// A robot looking for its door has not left its room (`allocation.door_search.learning =
+/// "in-room"`, the default since the review of session 19): PINNED_ISSUE_25's keys with it.
+/// D gives no search up in these four periods and SS-TAM's one give-up changes nothing it
+/// reads in them, so their digests are GOLDEN_ISSUE_25's; SS's and P's are not.
+const GOLDEN_DOOR_SEARCH_IN_ROOM: [(&str, u64); 4] = [
+    ("d", 11_369_486_708_083_728_292),
+    ("ss", 9_617_776_905_852_824_103),
+    ("ss-tam", 6_134_111_325_954_449_626),
+    ("p", 13_612_629_662_297_318_858),
+];
+
+#[test]
+fn the_allocation_strategies_golden_digests_with_the_door_search_in_the_room() {
+    let own: Vec<&str> = PINNED_ISSUE_25
+        .iter()
+        .copied()
+        .chain(["allocation.door_search.learning=in-room"])
+        .collect();
+    let sets = calibrated_keys_with(&own);
+    for ((name, golden), (_, before)) in GOLDEN_DOOR_SEARCH_IN_ROOM.into_iter().zip(GOLDEN_ISSUE_25)
+    {
+        let res = assert_strategy_golden(&sets, name, golden);
+        let give_ups = res.allocation().expect("allocation").door_give_ups;
+        // The reading changes a run only through a given-up search.
+        assert!(give_ups > 0 || golden == before, "{name}");
     }
 }

@@ -8,7 +8,8 @@ estimator, the comparison's default seed 1):
 - `defaults`: the 21 configurations (7 strategies x full, regular:3, ring);
 - each reading alone, on the strategies that read it: `d.min_one = true` and `phi = 1` (D),
   `phi_l = 1` (SS, SS-S, SS-TAM, SS-TAM-S), `give_up.draw = once` (every learning strategy),
-  `p.thresholds = printed` (P, P-S);
+  `p.thresholds = printed` (P, P-S), `door_search.learning = set-off` (every learning
+  strategy: the reading before session 19's review);
 - the bounds: `stay` (nobody moves) and D with `estimator = curve` (the reference curves:
   perfect knowledge of f), over `full` (neither reads a robot's links).
 
@@ -38,6 +39,8 @@ READINGS = [
      STRUCTURES),
     ("give_up.draw = once", "allocation.decision.give_up.draw=once", LEARNING, STRUCTURES),
     ("p.thresholds = printed", "allocation.decision.p.thresholds=printed", ["p", "p-s"],
+     STRUCTURES),
+    ("door_search.learning = set-off", "allocation.door_search.learning=set-off", LEARNING,
      STRUCTURES),
     ("bound: stay", None, ["stay"], ["full"]),
     ("bound: D, estimator = curve", "allocation.decision.estimator=curve", ["d"], ["full"]),

@@ -153,12 +153,36 @@ pub struct DoorSearchParams {
     /// 180 degrees and goes on exploring. `false`: it ignores the other switch (the world
     /// before).
     pub wrong_clue: bool,
+    /// What a door search is in the robot's learning (MODEL.md §3.3-3.4), config key
+    /// `allocation.door_search.learning`.
+    pub learning: SearchLearning,
 }
 
 impl Default for DoorSearchParams {
     fn default() -> Self {
-        DoorSearchParams { wrong_clue: true }
+        DoorSearchParams {
+            wrong_clue: true,
+            learning: SearchLearning::InRoom,
+        }
     }
+}
+
+/// What a robot's door search is in its learning (`allocation.door_search.learning`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchLearning {
+    /// `in-room` (default, MODEL.md §3.3-3.4 as written): a robot looking for its door has not
+    /// left its room ("Bye when the robot passes its door"). Its period stays whole until it
+    /// passes its door, so at the period end it learns s_i^l and reports it (it skips T? while
+    /// it travels); the steps of a search it gives up, or of a travel it turns back from
+    /// before passing its door, are left out of its pick-and-drop time t_hat (Eq. 13).
+    #[default]
+    InRoom,
+    /// `set-off` (the earlier reading): setting off ends the period's wholeness, so a robot
+    /// that gives its search up learns no s_i^l, sends no report and skips T? at that period
+    /// end; a given-up search runs into the next pick-and-drop time, and a turn-back before
+    /// the door starts it again.
+    SetOff,
 }
 
 impl Default for AllocationParams {

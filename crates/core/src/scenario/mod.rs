@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CoreError, Origin, OverrideKind, Refusal};
-pub use allocation::{AllocationParams, DOOR_WALLS, ModelKind, ROOMS, RoomWall};
+pub use allocation::{AllocationParams, DOOR_WALLS, ModelKind, ROOMS, RoomWall, SearchLearning};
 pub use builtin::{BUILTIN, builtin_names, resolve};
 pub use calibration::{CalibrationRow, CalibrationTarget};
 pub use forage_comms::{GamaParams, MediumParams, TopologySpec};

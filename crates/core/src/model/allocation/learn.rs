@@ -313,6 +313,7 @@ impl Allocation {
         topology: &dyn Topology,
     ) {
         let dp = self.params.decision.clone();
+        let set_off_leaves = self.set_off_leaves();
         let tl = &mut self.tams_learning;
         for (room, &u) in delivered.iter().enumerate() {
             let held = std::mem::take(&mut tl.held[room]);
@@ -335,7 +336,10 @@ impl Allocation {
             if self.roster[room][i] {
                 l.payday = Some((delivered[room] as f64, tl.marginal[room]));
             }
-            l.eligible = l.whole_period_in == Some(r.region) && self.travel[i].is_none();
+            // A robot looking for its door is still in its room, except under the earlier
+            // reading (`door_search.learning = "set-off"`); T? checks the travel itself.
+            l.eligible = l.whole_period_in == Some(r.region)
+                && (!set_off_leaves || self.travel[i].is_none());
             if l.eligible {
                 l.estimate[room] = Some(ema(
                     l.estimate[room],
@@ -368,11 +372,11 @@ impl Allocation {
             l.seen.retain_periods(|p| u64::from(p) + 1 >= period);
             l.delivered_in_period = 0;
             l.heard_here.clear();
-            l.whole_period_in = if self.travel[i].is_none() {
-                Some(r.region)
-            } else {
-                None
+            let in_room = match &self.travel[i] {
+                None => true,
+                Some(tr) => !set_off_leaves && !tr.left_room(),
             };
+            l.whole_period_in = in_room.then_some(r.region);
         }
         if self.strategy.tams_order() {
             let counts = tl.d_counts(&self.tam_count, DPending::Ignored);

@@ -564,8 +564,8 @@ fn a_robot_seeking_its_switch_turns_about_at_the_other_doors_switch() {
 }
 
 /// The named readings reach the episode: under P, `p.thresholds = "printed"` sends more robots
-/// off than the default thresholds (every robot that takes T? leaves; robots that arrived or set
-/// off during the period skip it), and
+/// off than the default thresholds (every robot that takes T? leaves; robots that arrived during
+/// the period or are travelling skip it), and
 /// `give_up.draw = "once"` gives fewer searches up than the per-look draw, which compounds P_g
 /// over the looks.
 #[test]
@@ -651,6 +651,114 @@ fn t_runs_after_the_last_hop_of_the_reports_is_read() {
         assert_eq!(
             at_t, later,
             "{what}: every report read by T? at step {decide}"
+        );
+    }
+}
+
+/// A robot that gives its door search up never left its room (MODEL.md §3.3: s_i^l "measured
+/// at each period end it spent wholly in i", "Bye when the robot passes its door";
+/// `door_search.learning = "in-room"`, the default): it learns its s_i^l at the period end as
+/// its roommates do. Under the earlier reading (`"set-off"`) the period was lost to it.
+#[test]
+fn a_robot_that_gave_its_door_search_up_learns_its_period_in_its_room() {
+    for (learning, learns) in [("in-room", true), ("set-off", false)] {
+        let sets = [
+            // P_g about 1: the search is given up at the first look without the switch.
+            "allocation.decision.give_up.o=50.0".to_string(),
+            format!("allocation.door_search.learning={learning}"),
+        ];
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let mut ep = episode("allocation-small", AllocationKind::Ss, 1, &sets);
+        ep.step();
+        let home = ep.robots()[0].region;
+        ep.allocation_mut().expect("allocation").ordered[0] = Some(Region((home.0 + 1) % 3));
+        while ep.allocation().expect("allocation").door_give_ups == 0 && ep.t() < 999 {
+            ep.step();
+        }
+        while ep.t() < 1000 {
+            ep.step();
+        }
+        let al = ep.allocation().expect("allocation");
+        assert_eq!(al.door_give_ups, 1, "{learning}");
+        assert_eq!(
+            al.travels + al.failed_travels,
+            0,
+            "{learning}: nobody left a room"
+        );
+        assert_eq!(ep.robots()[0].region, home);
+        let mate = (1..ep.robots().len())
+            .find(|&j| ep.robots()[j].region == home)
+            .expect("a roommate");
+        assert!(al.learn[mate].estimate[home.index()].is_some());
+        assert_eq!(
+            al.learn[0].estimate[home.index()].is_some(),
+            learns,
+            "{learning}: robot 0 (in room {} all period) learns s_i^l: {:?}",
+            home.0,
+            al.learn[0].estimate
+        );
+        assert_eq!(al.learn[0].eligible, learns, "{learning}");
+    }
+}
+
+/// Eq. 13's t_hat is the time to pick and drop one object (MODEL.md §3.4): under `"in-room"`
+/// the steps of a given-up door search (set-off to give-up, both included) are left out of the
+/// cycle it interrupted; under `"set-off"` they were counted into it. Hand-computed from the
+/// steps: t_hat = 0.4 t_hat0 + 0.6 took.
+#[test]
+fn a_given_up_door_search_is_no_part_of_the_pick_and_drop_time() {
+    for learning in ["in-room", "set-off"] {
+        let sets = [
+            "allocation.decision.give_up.o=50.0".to_string(),
+            format!("allocation.door_search.learning={learning}"),
+        ];
+        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+        let mut ep = episode("allocation-small", AllocationKind::Ss, 1, &sets);
+        ep.step();
+        let home = ep.robots()[0].region;
+        let (t_hat0, cycle0) = {
+            let l = &ep.allocation().expect("allocation").learn[0];
+            (l.t_hat, l.cycle_start)
+        };
+        ep.allocation_mut().expect("allocation").ordered[0] = Some(Region((home.0 + 1) % 3));
+        let mut since = None;
+        let mut gave_up = None;
+        let mut delivered = None;
+        while delivered.is_none() && ep.t() < 5000 {
+            let before = ep.allocation().expect("allocation").learn[0].t_hat;
+            ep.step();
+            let al = ep.allocation().expect("allocation");
+            if let Some(tr) = &al.travel[0] {
+                assert!(gave_up.is_none(), "{learning}: robot 0 set off again");
+                since = Some(tr.since);
+            } else if since.is_some() && gave_up.is_none() {
+                assert_eq!(al.door_give_ups, 1, "{learning}");
+                gave_up = Some(ep.t() - 1);
+            }
+            if al.learn[0].t_hat != before {
+                delivered = Some(ep.t() - 1);
+            }
+        }
+        let (since, gave_up, delivered) = (
+            since.expect("set off"),
+            gave_up.expect("gave up"),
+            delivered.expect("delivered"),
+        );
+        assert!(
+            gave_up - since < 50,
+            "{learning}: the search was given up at once"
+        );
+        let search = gave_up - since + 1;
+        let took = match learning {
+            "in-room" => delivered + 1 - cycle0 - search,
+            _ => delivered + 1 - cycle0,
+        } as f64;
+        let t_hat = ep.allocation().expect("allocation").learn[0].t_hat;
+        let want = 0.4 * t_hat0 + 0.6 * took;
+        assert!(
+            (t_hat - want).abs() < 1e-9,
+            "{learning}: t_hat {t_hat}, want {want} (set off {since}, gave up {gave_up}, \
+             delivered {delivered}, cycle from {cycle0})"
         );
     }
 }

@@ -16,6 +16,7 @@ use super::{Allocation, RoomMsg};
 use crate::arena::Region;
 use crate::geom::Vec2;
 use crate::robot::{Action, Body, Mode, Percepts, Robot, StepCx, TamAct, node};
+use crate::scenario::SearchLearning;
 
 /// Where a travelling robot is.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -96,8 +97,11 @@ impl Allocation {
         r.mode = Mode::Explore;
         cx.start_run(r);
         self.set_offs += 1;
+        let set_off_leaves = self.set_off_leaves();
         let l = &mut self.learn[r.id.index()];
-        l.whole_period_in = None;
+        if set_off_leaves {
+            l.whole_period_in = None;
+        }
         l.door_search = 0;
         l.give_up_draw = None;
         self.travel[r.id.index()] = Some(Travel {
@@ -107,6 +111,19 @@ impl Allocation {
             stage: Stage::Seek,
             since: cx.t,
         });
+    }
+
+    /// Whether setting off ends the period's wholeness (`door_search.learning = "set-off"`).
+    pub(super) fn set_off_leaves(&self) -> bool {
+        self.params.door_search.learning == SearchLearning::SetOff
+    }
+
+    /// Leaves the steps of robot `i`'s travel, from its set-off at `since` to step `t`
+    /// (both included), out of the pick-and-drop cycle it resumes after them (Eq. 13's t_hat
+    /// is the time to pick and drop one object; a robot sets off only when not carrying).
+    fn leave_out_of_cycle(&mut self, i: usize, since: u64, t: u64) {
+        let l = &mut self.learn[i];
+        l.cycle_start = l.cycle_start.saturating_add(t + 1 - since.min(t));
     }
 
     /// One control step of a travelling robot: the action the engine applies.
@@ -169,6 +186,9 @@ impl Allocation {
                             &mut || rng.random::<f64>(),
                         ) {
                             self.door_give_ups += 1;
+                            if !self.set_off_leaves() {
+                                self.leave_out_of_cycle(i, tr.since, cx.t);
+                            }
                             self.travel[i] = None;
                             r.mode = Mode::Explore;
                             if self.strategy.tams_order() {
@@ -298,6 +318,7 @@ impl Allocation {
         pos: Vec2,
     ) -> Action {
         let mut act = Action::default();
+        let i = r.id.index();
         let Stage::Hall {
             mut since,
             mut passed,
@@ -331,6 +352,8 @@ impl Allocation {
         }
         if !passed && !back && s > radius + wall + 0.01 {
             passed = true;
+            // Out of its room: this period is not whole in it.
+            self.learn[i].whole_period_in = None;
             if self.door_holder[tr.door] == Some(r.id) {
                 self.door_holder[tr.door] = None;
             }
@@ -403,9 +426,15 @@ impl Allocation {
                     }
                 }
                 r.region = room;
-                let l = &mut self.learn[r.id.index()];
-                l.cycle_start = cx.t;
-                l.whole_period_in = None;
+                if back && !passed && !self.set_off_leaves() {
+                    // It never left its room: its period stays whole, and its travel is no
+                    // part of its pick-and-drop time.
+                    self.leave_out_of_cycle(i, tr.since, cx.t);
+                } else {
+                    let l = &mut self.learn[r.id.index()];
+                    l.cycle_start = cx.t;
+                    l.whole_period_in = None;
+                }
                 r.mode = Mode::Explore;
                 r.heading = libm::atan2f(target.inward.y, target.inward.x);
                 cx.start_run(r);
