@@ -1,6 +1,8 @@
 """The task-allocation world from Python (MODEL.md §3): `forage.run` on the allocation
 scenarios returns the rooms, travels and periods, and refuses a strategy of the other model."""
 
+import os
+
 import pytest
 
 import forage
@@ -208,3 +210,36 @@ def test_the_report_of_an_allocation_sweep_leaves_the_folder_as_it_was(tmp_path)
     page = (out / "report" / "index.html").read_text()
     assert "allocation.md" in page and "Optimum" in page
     assert digest == {f: hashlib.sha256((out / f).read_bytes()).hexdigest() for f in files}
+
+
+def test_the_report_of_an_unfinished_allocation_sweep_is_refused_and_runs_nothing(tmp_path):
+    import hashlib
+    import os
+
+    import forage.report
+
+    class Stop(Exception):
+        pass
+
+    def stop(done, total):
+        raise Stop
+
+    out = tmp_path / "sw"
+    with pytest.raises(Stop):
+        forage.sweep(scenario="allocation-small", strategies=["d", "p", "ss", "p-s"],
+                     topologies=["ring", "full"], reps=4, steps=2000, jobs=1, out=out,
+                     progress=stop)
+    assert not (out / "episodes.csv").exists(), "stopped before the last episode"
+
+    def files():
+        return {f: hashlib.sha256((out / f).read_bytes()).hexdigest() for f in os.listdir(out)
+                if os.path.isfile(out / f)}
+
+    before = files()
+    with pytest.raises(forage.ForageError) as e:
+        forage.report.write(str(out))
+    assert e.value.key == "sweep_dir"
+    assert "unfinished" in str(e.value) and "resume=True" in str(e.value)
+    assert files() == before
+    assert not (out / "report").exists()
+

@@ -121,7 +121,13 @@ def write(sweep_dir: str, out: Optional[str] = None, dpi: int = 90, reps: int = 
     if log is not None and not callable(log):
         raise ForageError(f"log: {log!r} is not callable", "log", ["None", "a function"])
     allocation = _native.is_allocation_folder(sweep_dir)
-    if not allocation and not os.path.isfile(os.path.join(sweep_dir, "episodes.csv")):
+    if not os.path.isfile(os.path.join(sweep_dir, "episodes.csv")):
+        if os.path.isfile(os.path.join(sweep_dir, "grid.json")):
+            # An unfinished sweep: the report reads a folder, it does not run one.
+            raise ForageError(f"sweep_dir: {sweep_dir} holds an unfinished sweep (no "
+                              f"episodes.csv); finish it first with forage.sweep(out="
+                              f"{sweep_dir!r}, resume=True)", "sweep_dir",
+                              ["a finished sweep folder"])
         raise ForageError(f"sweep_dir: {sweep_dir} holds no episodes.csv (a finished sweep "
                           "folder)", "sweep_dir", ["a finished sweep folder"])
     out = out or os.path.join(sweep_dir, "report")
