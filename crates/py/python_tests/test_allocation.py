@@ -243,3 +243,24 @@ def test_the_report_of_an_unfinished_allocation_sweep_is_refused_and_runs_nothin
     assert files() == before
     assert not (out / "report").exists()
 
+
+def test_an_executor_is_refused_for_an_allocation_sweep_before_its_folder_is_made(tmp_path):
+    import concurrent.futures
+
+    out = tmp_path / "sw"
+    small = dict(scenario="allocation-small", strategies=["d"], topologies=["ring"], reps=1,
+                 steps=1000, out=out)
+    with concurrent.futures.ThreadPoolExecutor(1) as ex:
+        with pytest.raises(forage.ForageError) as e:
+            forage.sweep(**small, executor=ex)
+        assert e.value.key == "executor" and e.value.allowed == ["None"]
+        assert not out.exists()
+        # The same call without the executor makes the folder.
+        s = forage.sweep(**small)
+        assert s.ran == 1
+        # A resume of the allocation folder is refused the executor as well, and runs nothing.
+        before = sorted(os.listdir(out))
+        with pytest.raises(forage.ForageError) as e:
+            forage.sweep(out=out, resume=True, executor=ex)
+        assert e.value.key == "executor"
+        assert sorted(os.listdir(out)) == before

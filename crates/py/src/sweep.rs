@@ -7,6 +7,7 @@ use std::cell::RefCell;
 use std::path::PathBuf;
 
 use forage_lab::SweepFolder;
+use forage_lab::allocation::ComparePlan;
 use forage_lab::folder::grid::SweepKey;
 use forage_lab::folder::{FinishedRow, Progress};
 use forage_lab::partition::borda::{Entry, borda};
@@ -249,16 +250,18 @@ pub fn sweep_run<'py>(
         shard: None,
         command: command.to_string(),
     };
+    // An executor is refused before the folder is made: an allocation sweep runs in-process.
+    if executor.is_some() && is_allocation_sweep(&req, &target) {
+        return Err(forage_error(
+            py,
+            "executor: not available for an allocation sweep (it runs in-process: give \
+             executor=None)",
+            "executor",
+            vec!["None".into()],
+        ));
+    }
     match OpenSweep::prepare(&req, &target).map_err(|e| lab_error(py, &e, ctx, "out"))? {
         OpenSweep::Allocation(folder) => {
-            if executor.is_some() {
-                return Err(forage_error(
-                    py,
-                    "executor: not available for an allocation sweep",
-                    "executor",
-                    Vec::new(),
-                ));
-            }
             let ran = crate::interrupt::run(py, progress.as_ref(), |go, tick| {
                 folder.run_while(jobs, episodes_to(tick), None, go)
             })?
@@ -268,6 +271,15 @@ pub fn sweep_run<'py>(
         OpenSweep::Partition(folder) => {
             partition_run(py, &folder, jobs, executor, progress.as_ref())
         }
+    }
+}
+
+/// Whether `req` and `target` make (or resume) a task-allocation sweep; a request whose plan
+/// is refused is left to [`OpenSweep::prepare`], which reports it.
+fn is_allocation_sweep(req: &SweepRequest, target: &SweepTarget) -> bool {
+    match &target.resume {
+        Some(dir) => forage_lab::folder::holds::<ComparePlan>(dir),
+        None => matches!(SweepPlan::for_request(req), Ok(SweepPlan::Allocation(_))),
     }
 }
 
