@@ -3,6 +3,7 @@ KeyboardInterrupt there, every finished row stays in the journal, the lock is fr
 finishes byte-identical to an uninterrupted sweep; progress reaches a callable as (done, total)
 and `progress=True` writes through `sys.stderr` (nothing behind Python's back)."""
 
+import concurrent.futures
 import contextlib
 import io
 import os
@@ -11,7 +12,10 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 import forage
+from conftest import SMALL
 
 GRID = dict(strategies=["m-agu", "greedy"], topologies=["none", "ring"], robots=[6, 8],
             challenges=["step-up"], reps=20, seed=5, steps=30000)
@@ -103,3 +107,31 @@ def test_progress_reaches_a_callable_and_the_bar_goes_through_sys_stderr(tmp_pat
     forage.sweep(**GRID, out=str(tmp_path / "d"))
     assert (tmp_path / "c" / "episodes.csv").read_bytes() == (
         tmp_path / "d" / "episodes.csv").read_bytes()
+
+
+class Stop(Exception):
+    """What a progress callback raises to stop a sweep."""
+
+
+def read(p):
+    with open(p, "rb") as f:
+        return f.read()
+
+
+def test_an_exception_of_the_callback_stops_an_executor_sweep_and_comes_back(tmp_path):
+    def stop_at_second(done, total):
+        if done == 2:
+            raise Stop
+
+    cut = tmp_path / "cut"
+    with concurrent.futures.ThreadPoolExecutor(1) as ex:
+        with pytest.raises(Stop):
+            forage.sweep(**SMALL, out=str(cut), executor=ex, progress=stop_at_second,
+                         bootstrap=20)
+    # No row was taken after the exception; the folder is unfinished and resumes.
+    assert rows(cut / "episodes.partial.csv") == 2
+    assert not (cut / "episodes.csv").exists()
+    assert forage.sweep(out=str(cut), resume=True).ran == 8 - 2
+    forage.sweep(**SMALL, out=str(tmp_path / "whole"), bootstrap=20)
+    assert read(cut / "episodes.csv") == read(tmp_path / "whole" / "episodes.csv")
+

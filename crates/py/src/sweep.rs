@@ -5,6 +5,7 @@
 
 use std::cell::RefCell;
 use std::path::PathBuf;
+use std::sync::Mutex;
 
 use forage_lab::SweepFolder;
 use forage_lab::allocation::ComparePlan;
@@ -294,39 +295,13 @@ fn partition_run<'py>(
     let spec = folder.spec().clone();
     let keys = grid_keys(&spec);
     let ctx = sweep_ctx(&spec, &keys);
-    let ran = match &executor {
+    let run = match &executor {
         None => crate::interrupt::run(py, progress, |go, tick| {
             folder.run_while(jobs, episodes_to(tick), None, go)
-        })?,
-        Some(exec) => {
-            // Through an executor the rows come back on this thread, which holds the GIL: the
-            // callback is called directly, and a Ctrl-C raises in the executor's Python code.
-            let callback = progress.map(|p| p.clone().unbind());
-            let show = |p: Progress| {
-                if let (Some(cb), Progress::Episode { n, total }) = (&callback, p) {
-                    Python::attach(|py| {
-                        let _ = cb.call1(py, (n, total));
-                    });
-                }
-            };
-            let py_err: RefCell<Option<PyErr>> = RefCell::new(None);
-            let r = folder.run_with(
-                |episodes, done| {
-                    let res = map_cells(py, exec, &spec, episodes, done);
-                    res.map_err(|e| {
-                        *py_err.borrow_mut() = Some(e);
-                        forage_lab::LabError::Threads("the executor failed".into())
-                    })
-                },
-                show,
-            );
-            if let Some(e) = py_err.into_inner() {
-                return Err(e);
-            }
-            r
-        }
-    }
-    .map_err(|e| lab_error(py, &e, ctx, "out"))?;
+        }),
+        Some(exec) => executor_run(py, folder, exec, &spec, progress),
+    };
+    let ran = run?.map_err(|e| lab_error(py, &e, ctx, "out"))?;
     let md = folder
         .rank_recorded()
         .map_err(|e| lab_error(py, &e, ctx, "out"))?;
@@ -334,6 +309,52 @@ fn partition_run<'py>(
         py,
         &json!({ "kind": "partition", "ran": ran, "borda_md": md }),
     )
+}
+
+/// Runs the topology sweep's missing episodes through `executor`. The rows come back on this
+/// thread, which holds the GIL: the callback is called directly, and a Ctrl-C raises in the
+/// executor's Python code. The first exception of either stops the run (no further row is
+/// taken; the finished ones stay in the journal) and is the `Err`.
+fn executor_run(
+    py: Python<'_>,
+    folder: &SweepFolder,
+    exec: &Bound<'_, PyAny>,
+    spec: &GridSpec,
+    progress: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Result<usize, forage_lab::LabError>> {
+    let callback = progress.map(|p| p.clone().unbind());
+    let raised: Mutex<Option<PyErr>> = Mutex::new(None);
+    let show = |p: Progress| {
+        if let (Some(cb), Progress::Episode { n, total }) = (&callback, p)
+            && let Ok(mut first) = raised.lock()
+            && first.is_none()
+        {
+            Python::attach(|py| {
+                if let Err(e) = cb.call1(py, (n, total)) {
+                    *first = Some(e);
+                }
+            });
+        }
+    };
+    let stopped = || raised.lock().map_or(true, |r| r.is_some());
+    let py_err: RefCell<Option<PyErr>> = RefCell::new(None);
+    let r = folder.run_with(
+        |episodes, done| {
+            let res = map_cells(py, exec, spec, episodes, done, &stopped);
+            res.map_err(|e| {
+                *py_err.borrow_mut() = Some(e);
+                forage_lab::LabError::Threads("the executor failed".into())
+            })
+        },
+        show,
+    );
+    if let Some(e) = raised.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    if let Some(e) = py_err.into_inner() {
+        return Err(e);
+    }
+    Ok(r)
 }
 
 /// The progress of a folder's run as (episodes done, total) ticks.
@@ -374,19 +395,21 @@ fn executor_batch() -> usize {
 /// (`forage._executor.map_cells`), handing each row back as it comes. The cells are made and
 /// handed over in batches of [`executor_batch`] in grid order, so a sweep of a million
 /// episodes holds one batch, not a million cells (each batch's last cells run while the
-/// executor has no more to start: a few cells' time per batch).
+/// executor has no more to start: a few cells' time per batch). Once `stopped()` (the
+/// progress callback raised) no further row is taken and no further batch handed over.
 fn map_cells(
     py: Python<'_>,
     executor: &Bound<'_, PyAny>,
     spec: &GridSpec,
     episodes: &forage_lab::folder::Episodes<'_>,
     done: &(dyn Fn(&SweepKey, FinishedRow) + Sync),
+    stopped: &dyn Fn() -> bool,
 ) -> PyResult<()> {
     let every = spec.timeseries_every;
     let batch = executor_batch();
     let mapper = py.import("forage._executor")?.getattr("map_cells")?;
     let mut pending = episodes.iter().peekable();
-    while pending.peek().is_some() {
+    while pending.peek().is_some() && !stopped() {
         // A batch's cells, each with its index in the batch.
         let mut cells: Vec<Value> = Vec::with_capacity(batch);
         let mut keys: Vec<SweepKey> = Vec::with_capacity(batch);
@@ -396,6 +419,9 @@ fn map_cells(
         }
         let results = mapper.call1((executor, from_json(py, &Value::Array(cells))?))?;
         for item in results.try_iter()? {
+            if stopped() {
+                return Ok(());
+            }
             let item = item?;
             let d = item.cast::<PyDict>()?;
             let get = |k: &str| {
