@@ -135,3 +135,20 @@ def test_an_exception_of_the_callback_stops_an_executor_sweep_and_comes_back(tmp
     forage.sweep(**SMALL, out=str(tmp_path / "whole"), bootstrap=20)
     assert read(cut / "episodes.csv") == read(tmp_path / "whole" / "episodes.csv")
 
+
+@pytest.mark.parametrize("through", ["in-process", "executor"])
+def test_an_exception_at_the_last_episode_comes_back_and_the_folder_is_ranked(tmp_path,
+                                                                              through):
+    def stop_at_last(done, total):
+        if done == total:
+            raise Stop
+
+    whole = tmp_path / "whole"
+    forage.sweep(**SMALL, out=str(whole), bootstrap=20)
+    cut = tmp_path / "cut"
+    with concurrent.futures.ThreadPoolExecutor(1) as ex:
+        with pytest.raises(Stop):
+            forage.sweep(**SMALL, out=str(cut), progress=stop_at_last, bootstrap=20,
+                         executor=ex if through == "executor" else None)
+    for f in ("episodes.csv", "borda.csv", "borda.md"):
+        assert read(cut / f) == read(whole / f), f

@@ -123,3 +123,18 @@ def test_report_of_a_sweep_without_gama_or_a_ranking_skips_those_figures(tmp_pat
     assert drawn == {"partitioning", "delivered", "decision"}, drawn
     index = (out / "index.html").read_text()
     assert 'src="robot_trace.png"' not in index and 'src="delivered.png"' in index
+
+
+def test_the_report_of_a_folder_without_its_ranking_is_refused_before_drawing(folder, tmp_path):
+    import shutil
+
+    import forage.report
+
+    cut = tmp_path / "sweep"
+    shutil.copytree(folder, cut)
+    (cut / "borda.csv").unlink()
+    with pytest.raises(forage.ForageError) as e:
+        forage.report.write(str(cut))
+    assert e.value.key == "sweep_dir" and "borda.csv" in str(e.value)
+    assert not (cut / "report").exists(), "nothing drawn"
+

@@ -263,15 +263,39 @@ pub fn sweep_run<'py>(
     }
     match OpenSweep::prepare(&req, &target).map_err(|e| lab_error(py, &e, ctx, "out"))? {
         OpenSweep::Allocation(folder) => {
-            let ran = crate::interrupt::run(py, progress.as_ref(), |go, tick| {
+            let run = crate::interrupt::run(py, progress.as_ref(), |go, tick| {
                 folder.run_while(jobs, episodes_to(tick), None, go)
-            })?
-            .map_err(|e| lab_error(py, &e, ctx, "out"))?;
+            });
+            let ran = finished_or(py, run, folder.is_finished(), || folder.report(), ctx)?;
             crate::allocation::allocation_result(py, &folder, ran, ctx)
         }
         OpenSweep::Partition(folder) => {
             partition_run(py, &folder, jobs, executor, progress.as_ref())
         }
+    }
+}
+
+/// The episodes a run ran, or its error. An interrupt or an exception of the progress
+/// callback (the `Err` of `run`) that came once every row was in leaves a finished folder:
+/// its report is written (`report`) before the exception is raised, so the folder is whole.
+fn finished_or<T>(
+    py: Python<'_>,
+    run: PyResult<Result<usize, forage_lab::LabError>>,
+    finished: bool,
+    report: impl FnOnce() -> Result<T, forage_lab::LabError>,
+    ctx: Ctx<'_>,
+) -> PyResult<usize> {
+    match run {
+        Ok(ran) => ran.map_err(|e| lab_error(py, &e, ctx, "out")),
+        Err(stopped) if finished => match report() {
+            Ok(_) => Err(stopped),
+            Err(e) => {
+                let failed = lab_error(py, &e, ctx, "out");
+                failed.set_cause(py, Some(stopped));
+                Err(failed)
+            }
+        },
+        Err(stopped) => Err(stopped),
     }
 }
 
@@ -301,10 +325,9 @@ fn partition_run<'py>(
         }),
         Some(exec) => executor_run(py, folder, exec, &spec, progress),
     };
-    let ran = run?.map_err(|e| lab_error(py, &e, ctx, "out"))?;
-    let md = folder
-        .rank_recorded()
-        .map_err(|e| lab_error(py, &e, ctx, "out"))?;
+    let rank = || folder.rank_recorded();
+    let ran = finished_or(py, run, folder.is_finished(), rank, ctx)?;
+    let md = rank().map_err(|e| lab_error(py, &e, ctx, "out"))?;
     from_json(
         py,
         &json!({ "kind": "partition", "ran": ran, "borda_md": md }),

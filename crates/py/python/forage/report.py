@@ -130,13 +130,22 @@ def write(sweep_dir: str, out: Optional[str] = None, dpi: int = 90, reps: int = 
                               ["a finished sweep folder"])
         raise ForageError(f"sweep_dir: {sweep_dir} holds no episodes.csv (a finished sweep "
                           "folder)", "sweep_dir", ["a finished sweep folder"])
+    if not allocation:
+        # The ranking files the figures and the page read: a folder finished without them is
+        # refused before anything is drawn (a half-written report is no report).
+        for name in ("borda.csv", "borda.md"):
+            if not os.path.isfile(os.path.join(sweep_dir, name)):
+                raise ForageError(f"sweep_dir: {sweep_dir} holds no {name} (a finished sweep "
+                                  "is ranked; rank it again with forage.sweep(out="
+                                  f"{sweep_dir!r}, resume=True))", "sweep_dir",
+                                  ["a finished, ranked sweep folder"])
+        structures = [str(t).split(":")[0] for t in plot._grid(sweep_dir)["topologies"]]
     out = out or os.path.join(sweep_dir, "report")
     os.makedirs(out, exist_ok=True)
     if allocation:
         return _write_allocation(sweep_dir, out, dpi, log)
     written = []
     items = []
-    structures = [str(t).split(":")[0] for t in plot._grid(sweep_dir)["topologies"]]
     for name, caption, fn in FIGURES:
         if fn == "robot_trace" and "gama" not in structures:
             # Fig. 33 traces a Gama robot: a sweep without Gama has none to trace.
