@@ -138,3 +138,35 @@ def test_the_report_of_a_folder_without_its_ranking_is_refused_before_drawing(fo
     assert e.value.key == "sweep_dir" and "borda.csv" in str(e.value)
     assert not (cut / "report").exists(), "nothing drawn"
 
+
+#: Two challenges whose sorted order puts the grid's second in the middle, with a time series.
+SERIES_GRID = dict(strategies=["m-agu", "greedy"], topologies=["none", "gama"], robots=[4],
+                   challenges=["step-down", "step-up"], reps=1, seed=3, steps=300,
+                   timeseries_every=100)
+
+
+@pytest.fixture(scope="module")
+def series_sweep(tmp_path_factory):
+    return forage.sweep(**SERIES_GRID, out=str(tmp_path_factory.mktemp("series") / "sweep"),
+                        bootstrap=20)
+
+
+def test_partitioning_of_a_sweep_defaults_to_the_grids_first_challenge(series_sweep):
+    for source in (series_sweep, series_sweep.folder):
+        ax = plot.partitioning(source, reps=1).axes[0]
+        assert ax.get_title() == "step-down, 4 robots, gama", source
+
+
+@pytest.mark.parametrize("choice, allowed", [
+    (dict(topology="full"), ["none", "gama"]),
+    (dict(robots=99), ["4"]),
+    (dict(challenge="reoccurring"), ["step-down", "step-up"]),
+])
+def test_partitioning_refuses_a_choice_the_sweep_does_not_hold(series_sweep, choice, allowed):
+    (key, _), = choice.items()
+    # From the Sweep's time series and from its folder: the keyword and what the sweep holds.
+    for source in (series_sweep, series_sweep.folder):
+        with pytest.raises(forage.ForageError) as e:
+            plot.partitioning(source, reps=1, **choice)
+        assert (e.value.key, e.value.allowed) == (key, allowed), (source, str(e.value))
+

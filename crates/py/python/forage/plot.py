@@ -187,11 +187,21 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
     steps = 0
     if isinstance(source, Sweep) and source.timeseries is not None and len(source.timeseries):
         ts = source.timeseries
-        challenge = _pick(sorted(set(ts["challenge"])), challenge)
-        robots = _pick(sorted(set(ts["robots"])), robots)
-        topology = _pick(list(dict.fromkeys(ts["topology"])), topology, ("gama",))
-        ts = ts[(ts["challenge"] == challenge) & (ts["robots"] == robots)
-                & (ts["topology"] == topology)]
+        grid = source.grid
+        # Each choice among the values the series holds, narrowed one keyword at a time, so
+        # that a choice it does not hold is refused naming its keyword.
+        present = _in_order(set(ts["challenge"]), grid["challenges"])
+        challenge = _pick(present, challenge, grid["challenges"])
+        _held("challenge", challenge, present)
+        ts = ts[ts["challenge"] == challenge]
+        sizes = sorted(int(r) for r in set(ts["robots"]))
+        robots = _pick(sizes, robots)
+        _held("robots", robots, sizes)
+        ts = ts[ts["robots"] == robots]
+        present = _in_order(set(ts["topology"]), grid["topologies"])
+        topology = _pick(present, topology, ("gama",))
+        _held("topology", topology, present, _same_topology)
+        ts = ts[[_same_topology(t, topology) for t in ts["topology"]]]
         for s, g in ts.groupby("strategy", sort=False):
             m = g.groupby("step")["partitioning"].mean()
             series[s] = [m.index.to_numpy(), m.to_numpy()]
@@ -201,8 +211,11 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
     elif (folder := _folder(source)) is not None:
         grid = _grid(folder)
         challenge = _pick(grid["challenges"], challenge, grid["challenges"][:1])
+        _held("challenge", challenge, grid["challenges"])
         robots = _pick(sorted(grid["robots"]), robots)
+        _held("robots", robots, sorted(grid["robots"]))
         topology = _pick(grid["topologies"], topology, ("gama",))
+        _held("topology", topology, grid["topologies"], _same_topology)
         cells = [c for c in _cells(folder, every, challenge=challenge, robots=robots)
                  if c["key"]["rep"] < reps and c["key"]["strategy"] in grid["strategies"]
                  and _same_topology(c["key"]["topology"], topology)]
@@ -250,6 +263,24 @@ def _same_topology(a: str, b: str) -> bool:
     return a == b or a.split(":")[0] == b.split(":")[0]
 
 
+def _in_order(values: Any, order: Sequence[str]) -> List[str]:
+    """The names `values` in the grid's `order` (a structure matched by its name without
+    parameters), those it does not list after them, sorted."""
+    rank = {v: next((i for i, o in enumerate(order) if _same_topology(v, o)), len(order))
+            for v in values}
+    return sorted(rank, key=lambda v: (rank[v], v))
+
+
+def _held(key: str, value: Any, present: Sequence[Any], same: Any = None) -> None:
+    """Refuses the choice `value` of the keyword `key` that is not among the values the sweep
+    holds (`present`, compared by `same`, default equality), naming them."""
+    if any(value == p if same is None else same(p, value) for p in present):
+        return
+    allowed = [str(p) for p in present]
+    raise ForageError(f"{key}: {value!r} is not in the sweep (allowed: {', '.join(allowed)})",
+                      key, allowed)
+
+
 def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
                 topology: str = "gama", robots: Optional[int] = None,
                 challenge: Optional[str] = None, rep: int = 0) -> Figure:
@@ -294,8 +325,16 @@ def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
     if folder is not None:
         grid = _grid(folder)
         strategy = _pick(grid["strategies"], strategy, ("m-agu",))
+        _held("strategy", strategy, grid["strategies"])
+        _held("topology", topology, grid["topologies"], _same_topology)
         robots = _pick(sorted(grid["robots"]), robots)
+        _held("robots", robots, sorted(grid["robots"]))
         challenge = _pick(grid["challenges"], challenge, grid["challenges"][:1])
+        _held("challenge", challenge, grid["challenges"])
+        if rep >= grid["reps"]:
+            rule = f"an integer in [0, {grid['reps'] - 1}]"
+            raise ForageError(f"rep: {rep} is not a replicate of the sweep (allowed: {rule})",
+                              "rep", [rule])
         cells = [c for c in _cells(folder, None, strategy=strategy, robots=robots,
                                    challenge=challenge, rep=rep)
                  if _same_topology(c["key"]["topology"], topology)]
