@@ -170,3 +170,18 @@ def test_partitioning_refuses_a_choice_the_sweep_does_not_hold(series_sweep, cho
             plot.partitioning(source, reps=1, **choice)
         assert (e.value.key, e.value.allowed) == (key, allowed), (source, str(e.value))
 
+
+def test_a_sweep_whose_temporary_folder_is_gone_says_what_to_pass():
+    sw = forage.sweep(strategies=["m-agu"], topologies=["none", "gama"], robots=[4],
+                      challenges=["step-down"], reps=1, seed=3, steps=300, bootstrap=20)
+    assert sw.folder is None
+    with pytest.raises(forage.ForageError) as e:
+        plot.partitioning(sw)
+    assert "temporary folder" in str(e.value)
+    assert "timeseries_every=" in str(e.value) and "out=" in str(e.value)
+    with pytest.raises(forage.ForageError) as e:
+        plot.robot_trace(sw)
+    assert "temporary folder" in str(e.value) and "out=" in str(e.value)
+    # The decision curves read the grid the Sweep carries.
+    png(plot.decision(sw))
+

@@ -87,11 +87,20 @@ def _episodes(source: Source):
     return pd.DataFrame(rows)
 
 
-def _episode_list(source: Source) -> List[Episode]:
+def _episode_list(source: Source,
+                  instead: str = "run it with out=DIR and pass it") -> List[Episode]:
+    """The Episodes of `source`; a Sweep here is one whose folder is gone: the error says what
+    to pass `instead`."""
+    from ._sweep import Sweep
+
     if isinstance(source, Episode):
         return [source]
     if isinstance(source, (list, tuple)) and source and all(isinstance(e, Episode) for e in source):
         return list(source)
+    if isinstance(source, Sweep):
+        raise ForageError("source: this Sweep ran in a temporary folder (out=None), which is "
+                          f"gone, and the figure reads the folder: {instead}", "source",
+                          ["a Sweep run with out=DIR", "a sweep folder", "a list of Episodes"])
     raise ForageError("source: a sweep folder, a Sweep or a list of Episodes", "source",
                       ["a sweep folder", "a Sweep", "a list of Episodes"])
 
@@ -233,7 +242,8 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
         schedule = results[0]["schedule"]
         steps = results[0]["summary"]["steps"]
     else:
-        eps = _episode_list(source)
+        eps = _episode_list(source, "run it with timeseries_every=K (the figure reads "
+                                    ".timeseries) or with out=DIR (its cells are re-run)")
         by = {}
         for e in eps:
             ts = e.timeseries()
@@ -348,7 +358,8 @@ def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
             raise _args.renamed(e, "robot_trace", "robot") from None
         ep = Episode(result, options["set"])
     else:
-        eps = _episode_list(source)
+        eps = _episode_list(source, "run it with out=DIR (the figure re-runs one of its "
+                                    "cells with a trace), or pass a traced Episode")
         ep = eps[0]
     tr = ep.trace()
     tr = tr[tr["robot"] == robot].reset_index(drop=True)
@@ -547,12 +558,15 @@ def _decision_params(source: Source) -> Dict[str, Any]:
     takes them."""
     from . import scenario as scenario_keys
 
+    from ._sweep import Sweep
+
     p: Dict[str, Any] = {}
     if source is None:
         return p
     folder = _folder(source)
-    if folder is not None:
-        g = _grid(folder)
+    # A Sweep carries its grid (its folder may be a temporary one, gone).
+    g = source.grid if isinstance(source, Sweep) else None if folder is None else _grid(folder)
+    if g is not None:
         values = {k: v["value"] for k, v in scenario_keys(g["scenario"], g["set"]).items()}
     else:
         values = _episode_list(source)[0]["parameters"]
