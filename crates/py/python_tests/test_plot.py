@@ -185,3 +185,13 @@ def test_a_sweep_whose_temporary_folder_is_gone_says_what_to_pass():
     # The decision curves read the grid the Sweep carries.
     png(plot.decision(sw))
 
+
+def test_borda_of_a_folder_and_of_its_sweep_have_a_rank_per_structure(tmp_path):
+    folder = tmp_path / "sweep"
+    sw = forage.sweep(strategies=["m-agu"], topologies=["none", "ring", "full"], robots=[4],
+                      challenges=["step-down"], reps=2, seed=3, steps=300, bootstrap=20,
+                      out=str(folder))
+    for source in (folder, sw):
+        fig = plot.borda(source)
+        assert [t.get_text() for t in fig.axes[0].get_xticklabels()] == ["1", "2", "3"], source
+

@@ -55,6 +55,18 @@ def _rank_word(i: int) -> str:
     return _RANK_WORDS[i] if i < len(_RANK_WORDS) else f"rank_{i + 1}"
 
 
+def borda_columns(t: pd.DataFrame) -> pd.DataFrame:
+    """A `borda.csv` table with a rank column per structure (the file has at least five) and
+    float `points` and `links_held`: what `Sweep.borda()` and `forage.plot.borda` show."""
+    n = int(t["topology"].nunique()) if "topology" in t.columns else 0
+    extra = [c for c in t.columns[2:] if c in _RANK_WORDS[n:]]
+    t = t.drop(columns=extra)
+    for c in ("points", "links_held"):
+        if c in t.columns:
+            t[c] = t[c].astype(float)
+    return t
+
+
 class Sweep:
     """A finished sweep: `.episodes` (the rows of `episodes.csv` as a DataFrame), `.timeseries`
     (the folder's `timeseries.csv.gz`, long format: one row per episode and recorded step, the
@@ -104,14 +116,7 @@ class Sweep:
         >>> sw.borda()[sw.borda()["strategy"] == "all"]["points"].sum() > 0
         True
         """
-        t = self._borda.copy()
-        n = int(t["topology"].nunique()) if "topology" in t.columns else 0
-        extra = [c for c in t.columns[2:] if c in _RANK_WORDS[n:]]
-        t = t.drop(columns=extra)
-        for c in ("points", "links_held"):
-            if c in t.columns:
-                t[c] = t[c].astype(float)
-        return t
+        return borda_columns(self._borda.copy())
 
     def to_xarray(self) -> Any:
         """The sweep as an xarray Dataset over the grid's dimensions.

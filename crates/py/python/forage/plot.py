@@ -399,7 +399,7 @@ def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
 def _borda_table(source: Source):
     import pandas as pd
 
-    from ._sweep import Sweep
+    from ._sweep import Sweep, borda_columns
 
     if isinstance(source, Sweep):
         return source.borda()
@@ -409,7 +409,9 @@ def _borda_table(source: Source):
         if not os.path.exists(path):
             raise ForageError(f"source: {folder} holds no borda.csv (a finished, ranked sweep)",
                               "source", ["a finished sweep folder"])
-        return pd.read_csv(_args.regular_file("source", path))
+        # The columns of `Sweep.borda()`: a rank column per structure.
+        return borda_columns(pd.read_csv(_args.regular_file("source", path),
+                                         float_precision="round_trip"))
     if isinstance(source, pd.DataFrame):
         return source
     # Episodes: rank their structures, cells by challenge and team size, per strategy.
