@@ -63,6 +63,9 @@ CASES = [
     ("sweep executor", lambda: forage.sweep(**SMALL, executor=object()), "executor", None),
     ("sweep resume without out", lambda: forage.sweep(resume=True), "out", None),
     ("sweep points", lambda: forage.sweep(**SMALL, points="4,3"), "points", None),
+    # A refusal that names an option says its keyword, not its flag.
+    ("sweep grid of an option", lambda: forage.sweep(**SMALL, grid={"strategy": ["greedy"]}), "grid", "strategies=[V1, V2, ...] in place of the override"),
+    ("sweep set and grid of one key", lambda: forage.sweep(**SMALL, set={"robot.speed": 0.1}, grid={"robot.speed": [0.1, 0.2]}), "grid", "each scenario key once, by `set` or by `grid`"),
     # borda, scenario.
     ("borda not a DataFrame", lambda: forage.borda([1, 2]), "episodes", None),
     ("borda unknown column", lambda: forage.borda(pd.DataFrame({"topology": ["a"]}), measure="x"), "measure", "topology"),

@@ -95,11 +95,53 @@ fn override_words(kind: OverrideKind, text: &str) -> String {
     }
 }
 
+/// `text` in Python's words: a CLI flag as the keyword that takes its value (`--strategies
+/// V1,V2,...` as `strategies=[V1, V2, ...]`, `--grid` as `` `grid` ``, a sweep's `--challenge`
+/// as `` `challenges` ``, `--resume` as `` `resume=True` ``). A quoted `--` (a value echoed
+/// back) is left as it is.
+fn keywords(text: &str, ctx: Ctx<'_>) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find("--") {
+        let (head, tail) = rest.split_at(i);
+        out.push_str(head);
+        let after = &tail[2..];
+        let len = after
+            .find(|c: char| !(c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-'))
+            .unwrap_or(after.len());
+        let quoted = head.ends_with(['"', '\'']);
+        if quoted || !after.starts_with(|c: char| c.is_ascii_lowercase()) {
+            out.push_str("--");
+            rest = after;
+            continue;
+        }
+        let (name, after) = after.split_at(len);
+        let kw = match name {
+            "challenge" if ctx.sweep => "challenges".to_string(),
+            "resume" => "resume=True".to_string(),
+            n => option_keyword(n, ctx).replace('-', "_"),
+        };
+        match after.strip_prefix(" V1,V2,...") {
+            Some(r) => {
+                out.push_str(&format!("{kw}=[V1, V2, ...]"));
+                rest = r;
+            }
+            None => {
+                out.push_str(&format!("`{kw}`"));
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
 /// A refusal in Python's words: (keyword, message). An option is its keyword (`robots: 0 must
 /// be at least 1`), a scenario key `scenario: FILE: `key` ...`, an override `set: `key` ...
-/// (from set={"k": v}, on FILE)` or `grid: ...`, a CSV row `PATH_KEY: FILE:LINE: `column` ...`.
+/// (from set={"k": v}, on FILE)` or `grid: ...`, a CSV row `PATH_KEY: FILE:LINE: `column` ...`;
+/// a flag in what it says is its keyword ([`keywords`]).
 pub fn python_words(r: &Refusal, ctx: Ctx<'_>, path_key: &str) -> (String, String) {
-    let what = r.message_and_allowed();
+    let what = keywords(&r.message_and_allowed(), ctx);
     let key = &r.key;
     match &r.origin {
         Origin::Option => {
@@ -133,7 +175,8 @@ pub fn python_words(r: &Refusal, ctx: Ctx<'_>, path_key: &str) -> (String, Strin
 /// A refusal as a `ForageError` (with `.origin`).
 pub fn refusal_error(py: Python<'_>, r: &Refusal, ctx: Ctx<'_>, path_key: &str) -> PyErr {
     let (kw, msg) = python_words(r, ctx, path_key);
-    forage_error_from(py, &msg, &kw, r.allowed.clone(), Some(r.origin.kind_name()))
+    let allowed = r.allowed.iter().map(|a| keywords(a, ctx)).collect();
+    forage_error_from(py, &msg, &kw, allowed, Some(r.origin.kind_name()))
 }
 
 /// The keyword of a parse error: the grid's or the overrides' key it names, else `scenario`.
