@@ -195,3 +195,20 @@ def test_borda_of_a_folder_and_of_its_sweep_have_a_rank_per_structure(tmp_path):
         fig = plot.borda(source)
         assert [t.get_text() for t in fig.axes[0].get_xticklabels()] == ["1", "2", "3"], source
 
+
+def test_the_report_shows_a_python_sweeps_call_as_it_was_made(tmp_path):
+    import html
+
+    import forage.report
+
+    from conftest import ROOT
+
+    folder = tmp_path / "sweep"
+    forage.sweep(scenario=str(ROOT / "scenarios" / "partition-small.toml"), strategies=["m-agu"],
+                 topologies=["none"], robots=[4], challenges=["step-down"], reps=1, seed=3,
+                 steps=300, out=str(folder))
+    forage.report.write(str(folder), reps=1, dpi=30)
+    command = (folder / "command.txt").read_text().strip()
+    assert command.startswith("forage.sweep(scenario=")
+    page = (folder / "report" / "index.html").read_text()
+    assert f"<code>{html.escape(command)}</code>" in page, page[:600]

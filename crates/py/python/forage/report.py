@@ -67,7 +67,10 @@ def _read(path: str) -> str:
 
 def _command(sweep_dir: str) -> str:
     command = _read(os.path.join(sweep_dir, "command.txt")).strip()
-    # The command as typed, without the machine's paths to the binary.
+    if command.startswith("forage."):
+        # A Python call (`forage.sweep(scenario='/path/x.toml', ...)`): as it was made.
+        return command
+    # A command line as typed, without the machine's path to the binary.
     first, _, rest = command.partition(" ")
     return f"{os.path.basename(first)} {rest}".strip()
 
