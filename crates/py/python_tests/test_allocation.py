@@ -225,9 +225,10 @@ def test_the_report_of_an_unfinished_allocation_sweep_is_refused_and_runs_nothin
         raise Stop
 
     out = tmp_path / "sw"
+    # 64 episodes on one thread (about 1.5 s whole): the first tick stops it after a few.
     with pytest.raises(Stop):
         forage.sweep(scenario="allocation-small", strategies=["d", "p", "ss", "p-s"],
-                     topologies=["ring", "full"], reps=4, steps=2000, jobs=1, out=out,
+                     topologies=["ring", "full"], reps=8, steps=3000, jobs=1, out=out,
                      progress=stop)
     assert not (out / "episodes.csv").exists(), "stopped before the last episode"
 
