@@ -212,24 +212,19 @@ def test_the_report_of_an_allocation_sweep_leaves_the_folder_as_it_was(tmp_path)
     assert digest == {f: hashlib.sha256((out / f).read_bytes()).hexdigest() for f in files}
 
 
-def test_the_report_of_an_unfinished_allocation_sweep_is_refused_and_runs_nothing(tmp_path):
+def test_the_report_of_an_unfinished_allocation_sweep_is_refused_and_runs_nothing(cli, tmp_path):
     import hashlib
-    import os
+    import subprocess
 
     import forage.report
 
-    class Stop(Exception):
-        pass
-
-    def stop(done, total):
-        raise Stop
-
     out = tmp_path / "sw"
-    # 64 episodes on one thread (about 1.5 s whole): the first tick stops it after a few.
-    with pytest.raises(Stop):
-        forage.sweep(scenario="allocation-small", strategies=["d", "p", "ss", "p-s"],
-                     topologies=["ring", "full"], reps=8, steps=3000, jobs=1, out=out,
-                     progress=stop)
+    # A sweep that stops after its second row (FORAGE_FAULT: by rows, not by time).
+    r = subprocess.run([cli, "sweep", "--scenario", "allocation-small", "--strategies", "d,p",
+                        "--topologies", "ring", "--reps", "2", "--steps", "1000", "--out",
+                        str(out), "--quiet"], env={**os.environ, "FORAGE_FAULT": "after-row:2"},
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 86, r.stderr
     assert not (out / "episodes.csv").exists(), "stopped before the last episode"
 
     def files():
