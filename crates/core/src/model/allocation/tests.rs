@@ -655,6 +655,22 @@ fn t_runs_after_the_last_hop_of_the_reports_is_read() {
     }
 }
 
+/// `allocation-small` under SS (seed 1) with `door_search.learning = learning` and P_g about
+/// 1 (Eq. 13's O = 50: a search is given up at the first look without the switch), after one
+/// step, robot 0 ordered to the next room; and robot 0's room.
+fn ordered_off_at_once(learning: &str) -> (Episode, Region) {
+    let sets = [
+        "allocation.decision.give_up.o=50.0".to_string(),
+        format!("allocation.door_search.learning={learning}"),
+    ];
+    let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
+    let mut ep = episode("allocation-small", AllocationKind::Ss, 1, &sets);
+    ep.step();
+    let home = ep.robots()[0].region;
+    ep.allocation_mut().expect("allocation").ordered[0] = Some(Region((home.0 + 1) % 3));
+    (ep, home)
+}
+
 /// A robot that gives its door search up never left its room (MODEL.md §3.3: s_i^l "measured
 /// at each period end it spent wholly in i", "Bye when the robot passes its door";
 /// `door_search.learning = "in-room"`, the default): it learns its s_i^l at the period end as
@@ -662,16 +678,7 @@ fn t_runs_after_the_last_hop_of_the_reports_is_read() {
 #[test]
 fn a_robot_that_gave_its_door_search_up_learns_its_period_in_its_room() {
     for (learning, learns) in [("in-room", true), ("set-off", false)] {
-        let sets = [
-            // P_g about 1: the search is given up at the first look without the switch.
-            "allocation.decision.give_up.o=50.0".to_string(),
-            format!("allocation.door_search.learning={learning}"),
-        ];
-        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
-        let mut ep = episode("allocation-small", AllocationKind::Ss, 1, &sets);
-        ep.step();
-        let home = ep.robots()[0].region;
-        ep.allocation_mut().expect("allocation").ordered[0] = Some(Region((home.0 + 1) % 3));
+        let (mut ep, home) = ordered_off_at_once(learning);
         while ep.allocation().expect("allocation").door_give_ups == 0 && ep.t() < 999 {
             ep.step();
         }
@@ -708,19 +715,11 @@ fn a_robot_that_gave_its_door_search_up_learns_its_period_in_its_room() {
 #[test]
 fn a_given_up_door_search_is_no_part_of_the_pick_and_drop_time() {
     for learning in ["in-room", "set-off"] {
-        let sets = [
-            "allocation.decision.give_up.o=50.0".to_string(),
-            format!("allocation.door_search.learning={learning}"),
-        ];
-        let sets: Vec<&str> = sets.iter().map(String::as_str).collect();
-        let mut ep = episode("allocation-small", AllocationKind::Ss, 1, &sets);
-        ep.step();
-        let home = ep.robots()[0].region;
+        let (mut ep, _) = ordered_off_at_once(learning);
         let (t_hat0, cycle0) = {
             let l = &ep.allocation().expect("allocation").learn[0];
             (l.t_hat, l.cycle_start)
         };
-        ep.allocation_mut().expect("allocation").ordered[0] = Some(Region((home.0 + 1) % 3));
         let mut since = None;
         let mut gave_up = None;
         let mut delivered = None;
