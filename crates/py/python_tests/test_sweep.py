@@ -273,3 +273,15 @@ def test_borda_of_a_sweep_breaks_ties_as_its_borda_table(topologies):
     # sweep's episodes used their order of appearance (by name), and could name another winner.
     sw = forage.sweep(**dict(SMALL, topologies=topologies, robots=[6]), bootstrap=1)
     assert forage.borda(sw.episodes).equals(sw.borda())
+
+
+def test_borda_of_a_grid_sweeps_episodes_is_its_table_bit_for_bit(tmp_path):
+    # forage-lab adds a candidate's links over its cells in their key's order (strategy, robots,
+    # grid values as text, challenge); forage.borda added them by challenge first, and gama's
+    # fractional links then differed in the last bits. Grid values whose text and numeric
+    # orders differ (10 < 9 as text) and two challenges and team sizes make the order matter.
+    sw = forage.sweep(strategies=["m-agu", "greedy"], topologies=["none", "ring", "gama"],
+                      robots=[4, 6], challenges=["step-up", "reoccurring"], reps=3, steps=1500,
+                      grid={"gama.high_degree": [10, 9]}, out=str(tmp_path / "g"), bootstrap=1)
+    mine = forage.borda(sw.episodes)
+    pd.testing.assert_frame_equal(mine, sw.borda(), check_exact=True)

@@ -496,7 +496,8 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
     candidates : str, default "topology"
         The column of the candidates.
     by : list of str, default ("challenge", "robots")
-        The columns that make one cell.
+        The columns that make one cell (for `Sweep.episodes`: robots, the grid's keys and
+        challenge, taken in borda.csv's order of cells).
     cost : str, optional
         The tie-break column (the cheaper first).
     points : list of float, optional
@@ -532,13 +533,20 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
         # A sweep's episodes: ties broken in the grid's order of structures, as borda.csv.
         order = episodes.attrs["candidate_order"]
     if by is None and isinstance(episodes, pd.DataFrame):
-        # A sweep's cells: challenge, robots and its grid keys (the columns between robots and
-        # strategy, where `Sweep.episodes` puts them).
+        # A sweep's cells: robots, its grid keys (the columns between robots and strategy,
+        # where `Sweep.episodes` puts them) and challenge, in forage-lab's order of a cell's key,
+        # the grid's values as text: a candidate's costs are then added over its cells in
+        # borda.csv's order, bit for bit.
         cols = [str(c) for c in episodes.columns]
         grid = (cols[cols.index("robots") + 1:cols.index("strategy")]
                 if "robots" in cols and "strategy" in cols
                 and cols.index("robots") < cols.index("strategy") else [])
-        by = [c for c in ("challenge", "robots") if c in cols] + grid
+        by = [c for c in ("robots",) if c in cols] + grid + [
+            c for c in ("challenge",) if c in cols]
+        if grid:
+            episodes = episodes.copy()
+            for key in grid:
+                episodes[key] = episodes[key].map(str)
     elif by is None:
         by = ["challenge", "robots"]
     if per is not None and not isinstance(per, str):
@@ -558,7 +566,8 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
                       order, per=None)
             t.insert(0, per, value)
             parts.append(t)
-        pooled = borda(episodes, measure, candidates, by_names + [per] if listed else by, cost,
+        # The pooled cells by `per` first, as forage-lab's key puts the strategy first.
+        pooled = borda(episodes, measure, candidates, [per] + by_names if listed else by, cost,
                        points, order, per=None)
         pooled.insert(0, per, "all")
         parts.append(pooled)
