@@ -212,3 +212,36 @@ def test_the_report_shows_a_python_sweeps_call_as_it_was_made(tmp_path):
     assert command.startswith("forage.sweep(scenario=")
     page = (folder / "report" / "index.html").read_text()
     assert f"<code>{html.escape(command)}</code>" in page, page[:600]
+
+
+def test_a_grid_sweeps_figures_draw_one_setting_named_in_the_title(tmp_path):
+    # The replicates of two settings of a grid key are not one sample: delivered and
+    # partitioning draw one setting (each key's first unless `grid` names one) and say which;
+    # they pooled both before.
+    sw = forage.sweep(strategies=["m-agu"], topologies=["none", "gama"], robots=[4, 6],
+                      challenges=["step-up"], reps=3, steps=1200, grid={"gama.beta": [0.15, 0.3]},
+                      timeseries_every=200, out=str(tmp_path / "g"), bootstrap=1)
+    df = sw.episodes
+    for beta, words in [(None, "gama.beta 0.15"), (0.3, "gama.beta 0.3")]:
+        fig = plot.delivered(sw, grid=None if beta is None else {"gama.beta": beta})
+        ax = fig.axes[0]
+        assert ax.get_title() == f"m-agu, step-up, {words}"
+        want = df[(df["gama.beta"] == (beta or 0.15)) & (df["topology"] == "gama")]
+        means = want.groupby("robots")["delivered"].mean().to_numpy()
+        drawn = [c for c in ax.containers if c.get_label() == "gama"][0].lines[0].get_ydata()
+        assert list(drawn) == pytest.approx(list(means), abs=1e-12)
+        for source in (sw, sw.folder):
+            fig = plot.partitioning(source, robots=4, grid=None if beta is None else
+                                    {"gama.beta": beta})
+            assert fig.axes[0].get_title() == f"step-up, 4 robots, gama, {words}"
+    ts = sw.timeseries
+    at = ts[(ts["gama.beta"] == 0.3) & (ts["topology"] == "gama") & (ts["robots"] == 4)]
+    want = at.groupby("step")["partitioning"].mean().to_numpy()
+    drawn = plot.partitioning(sw, robots=4, grid={"gama.beta": "0.3"}).axes[0].lines[0]
+    assert list(drawn.get_ydata()) == pytest.approx(list(want), abs=1e-12)
+    for bad, allowed in [({"gama.beta": 0.5}, ["0.15", "0.3"]), ({"gama.lambda": 1}, ["gama.beta"]),
+                         ("beta", ["None", "a dict"])]:
+        for fn in (plot.delivered, plot.partitioning):
+            with pytest.raises(forage.ForageError) as e:
+                fn(sw, grid=bad)
+            assert e.value.key == "grid" and e.value.allowed == allowed, (fn, bad)

@@ -147,7 +147,8 @@ def _shade(ax, schedule: Sequence[Sequence[int]], steps: int, label: bool = True
 
 
 def partitioning(source: Source, robots: Optional[int] = None, topology: Optional[str] = None,
-                 challenge: Optional[str] = None, reps: int = 3, every: int = 50) -> Figure:
+                 challenge: Optional[str] = None, reps: int = 3, every: int = 50,
+                 grid: Optional[Dict[str, Any]] = None) -> Figure:
     """The share of robots partitioning (PS, DC, PC, DN) over time, one line per strategy: Fig. 30.
 
     Parameters
@@ -166,6 +167,9 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
         Replicates re-run per strategy.
     every : int, default 50
         Steps between samples of a re-run.
+    grid : dict, optional
+        A sweep's grid setting drawn, key to value (default each key's first): one setting,
+        named in the title.
 
     Returns
     -------
@@ -196,38 +200,42 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
     steps = 0
     if isinstance(source, Sweep) and source.timeseries is not None and len(source.timeseries):
         ts = source.timeseries
-        grid = source.grid
+        setting = _grid_choice(source.grid["grid"], grid)
+        ts = _of_setting(ts, setting)
         # Each choice among the values the series holds, narrowed one keyword at a time, so
         # that a choice it does not hold is refused naming its keyword.
-        present = _in_order(set(ts["challenge"]), grid["challenges"])
-        challenge = _pick(present, challenge, grid["challenges"])
+        present = _in_order(set(ts["challenge"]), source.grid["challenges"])
+        challenge = _pick(present, challenge, source.grid["challenges"])
         _held("challenge", challenge, present)
         ts = ts[ts["challenge"] == challenge]
         sizes = sorted(int(r) for r in set(ts["robots"]))
         robots = _pick(sizes, robots)
         _held("robots", robots, sizes)
         ts = ts[ts["robots"] == robots]
-        present = _in_order(set(ts["topology"]), grid["topologies"])
+        present = _in_order(set(ts["topology"]), source.grid["topologies"])
         topology = _pick(present, topology, ("gama",))
         _held("topology", topology, present, _same_topology)
         ts = ts[[_same_topology(t, topology) for t in ts["topology"]]]
         for s, g in ts.groupby("strategy", sort=False):
             m = g.groupby("step")["partitioning"].mean()
             series[s] = [m.index.to_numpy(), m.to_numpy()]
-        grid = source.grid
-        schedule = _native.schedule_of(grid["scenario"], grid["set"], challenge, grid["steps"])
+        g = source.grid
+        schedule = _native.schedule_of(g["scenario"], g["set"], challenge, g["steps"])
         steps = int(ts["step"].max())
     elif (folder := _folder(source)) is not None:
-        grid = _grid(folder)
-        challenge = _pick(grid["challenges"], challenge, grid["challenges"][:1])
-        _held("challenge", challenge, grid["challenges"])
-        robots = _pick(sorted(grid["robots"]), robots)
-        _held("robots", robots, sorted(grid["robots"]))
-        topology = _pick(grid["topologies"], topology, ("gama",))
-        _held("topology", topology, grid["topologies"], _same_topology)
+        g = _grid(folder)
+        setting = _grid_choice(g["grid"], grid)
+        challenge = _pick(g["challenges"], challenge, g["challenges"][:1])
+        _held("challenge", challenge, g["challenges"])
+        robots = _pick(sorted(g["robots"]), robots)
+        _held("robots", robots, sorted(g["robots"]))
+        topology = _pick(g["topologies"], topology, ("gama",))
+        _held("topology", topology, g["topologies"], _same_topology)
+        texts = [v for _, v in setting]
         cells = [c for c in _cells(folder, every, challenge=challenge, robots=robots)
-                 if c["key"]["rep"] < reps and c["key"]["strategy"] in grid["strategies"]
-                 and _same_topology(c["key"]["topology"], topology)]
+                 if c["key"]["rep"] < reps and c["key"]["strategy"] in g["strategies"]
+                 and _same_topology(c["key"]["topology"], topology)
+                 and c["key"]["grid"] == texts]
         if not cells:
             raise ForageError(f"source: no cells of {challenge}, {robots} robots, {topology} in "
                               f"{folder}", "source", [])
@@ -244,6 +252,7 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
     else:
         eps = _episode_list(source, "run it with timeseries_every=K (the figure reads "
                                     ".timeseries) or with out=DIR (its cells are re-run)")
+        setting = _grid_choice([], grid)
         by = {}
         for e in eps:
             ts = e.timeseries()
@@ -264,7 +273,7 @@ def partitioning(source: Source, robots: Optional[int] = None, topology: Optiona
     ax.set_ylim(0, 1)
     ax.set_xlabel("step")
     ax.set_ylabel("share partitioning")
-    ax.set_title(f"{challenge}, {robots} robots, {topology}")
+    ax.set_title(f"{challenge}, {robots} robots, {topology}{_setting_words(setting)}")
     ax.legend(loc="best", fontsize="small")
     return fig
 
@@ -289,6 +298,66 @@ def _held(key: str, value: Any, present: Sequence[Any], same: Any = None) -> Non
     allowed = [str(p) for p in present]
     raise ForageError(f"{key}: {value!r} is not in the sweep (allowed: {', '.join(allowed)})",
                       key, allowed)
+
+
+def _same_value(text: str, value: Any) -> bool:
+    """Whether a grid value (its text) is `value`: the same text, or the same number."""
+    if str(value) == text:
+        return True
+    try:
+        return float(text) == float(value)
+    except (TypeError, ValueError):
+        return False
+
+
+def _grid_choice(keys: Sequence[Tuple[str, Sequence[str]]], grid: Any) -> List[Tuple[str, str]]:
+    """Each grid key's value a figure draws: the one `grid` gives (a dict of key to value),
+    else the key's first, as a (key, text) list in the grid's order. A figure draws one
+    setting: the replicates of two settings are not one sample."""
+    if grid is None:
+        grid = {}
+    if not isinstance(grid, dict):
+        raise ForageError(f"grid: {grid!r} is not a dict of a grid key to one of its values",
+                          "grid", ["None", "a dict"])
+    names = [k for k, _ in keys]
+    for k in grid:
+        if k not in names:
+            raise ForageError(f"grid: {k!r} is not a grid key of the sweep (allowed: "
+                              f"{', '.join(names) or 'none'})", "grid", names)
+    out = []
+    for k, values in keys:
+        if k not in grid:
+            out.append((k, values[0]))
+            continue
+        text = next((v for v in values if _same_value(v, grid[k])), None)
+        if text is None:
+            raise ForageError(f"grid: {k} = {grid[k]!r} is not in the sweep (allowed: "
+                              f"{', '.join(values)})", "grid", list(values))
+        out.append((k, text))
+    return out
+
+
+def _frame_grid(df: Any) -> List[Tuple[str, List[str]]]:
+    """A sweep's grid keys and values from its episode or series frame: the columns between
+    `robots` and `strategy`, where `Sweep.episodes` and `.timeseries` put them."""
+    cols = [str(c) for c in df.columns]
+    if not ("robots" in cols and "strategy" in cols and cols.index("robots") < cols.index(
+            "strategy")):
+        return []
+    keys = cols[cols.index("robots") + 1:cols.index("strategy")]
+    return [(k, [str(v) for v in dict.fromkeys(df[k])]) for k in keys]
+
+
+def _of_setting(df: Any, choice: Sequence[Tuple[str, str]]) -> Any:
+    """The rows of `df` at the grid setting `choice`."""
+    for k, text in choice:
+        df = df[[_same_value(text, v) for v in df[k]]]
+    return df
+
+
+def _setting_words(choice: Sequence[Tuple[str, str]]) -> str:
+    """The grid setting as a title's suffix (empty without a grid)."""
+    return "".join(f", {k} {v}" for k, v in choice)
 
 
 def robot_trace(source: Source, robot: int = 0, strategy: Optional[str] = None,
@@ -489,7 +558,8 @@ def _half_width(values: np.ndarray) -> float:
     return float(t * np.std(values, ddof=1) / math.sqrt(n))
 
 
-def delivered(source: Source, challenge: Optional[str] = None, measure: str = "delivered") -> Figure:
+def delivered(source: Source, challenge: Optional[str] = None, measure: str = "delivered",
+              grid: Optional[Dict[str, Any]] = None) -> Figure:
     """Delivered objects (or `measure`) per structure and team size, one panel per strategy.
 
     Parameters
@@ -500,6 +570,9 @@ def delivered(source: Source, challenge: Optional[str] = None, measure: str = "d
         The challenge (default the first).
     measure : str, default "delivered"
         The column drawn.
+    grid : dict, optional
+        A sweep's grid setting drawn, key to value (default each key's first): one setting,
+        named in the titles.
 
     Returns
     -------
@@ -528,6 +601,8 @@ def delivered(source: Source, challenge: Optional[str] = None, measure: str = "d
         raise ForageError(f"challenge: {challenge!r} is not a challenge of these episodes",
                           "challenge", [str(c) for c in challenges])
     df = df[df["challenge"] == challenge]
+    setting = _grid_choice(_frame_grid(df), grid)
+    df = _of_setting(df, setting)
     strategies = [s for s in dict.fromkeys(df["strategy"])]
     n = len(strategies)
     fig = _figure(3.3 * n, 3.2)
@@ -549,7 +624,7 @@ def delivered(source: Source, challenge: Optional[str] = None, measure: str = "d
             ax.errorbar(xs, ms, yerr=hs, marker="o", ms=3, capsize=3, lw=1.2, label=t)
         ax.set_xticks(sizes)
         ax.set_xlabel("team size (robots)")
-        ax.set_title(f"{s}, {challenge}")
+        ax.set_title(f"{s}, {challenge}{_setting_words(setting)}")
         ax.legend(fontsize="x-small")
     axes[0].set_ylabel(f"{measure} (mean, 95% CI)")
     return fig
