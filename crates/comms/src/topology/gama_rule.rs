@@ -10,7 +10,8 @@ use super::gama_change::Detection;
 #[serde(rename_all = "kebab-case")]
 pub enum GamaRule {
     /// The thesis as specified: the filter of Eq. 16 on every learning event; the direction
-    /// of a detection sets the aim ("up": high, "down": low). The reference.
+    /// of a detection sets the aim ("up": high, "down": low). The reference (with
+    /// `gama.min_dwell = 0`: the dwell applies under every rule).
     Thesis,
     /// A detection takes effect only when the level agrees: "up" sets high only while
     /// ln PnP > `gama.margin` (partitioning estimated dearer than the path), "down" sets
