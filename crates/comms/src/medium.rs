@@ -16,7 +16,10 @@ use crate::topology::Topology;
 #[serde(deny_unknown_fields, default)]
 pub struct MediumParams {
     /// Steps between emission and arrival in the inbox (default 1). `0` means same-step
-    /// delivery: a message sent at step `t` is delivered by `deliver(t)`.
+    /// delivery: a message sent at step `t` is delivered by `deliver(t)`. In an episode the
+    /// robots send during their control steps, after that step's `deliver`, so their messages
+    /// at latency 0 arrive with the next step's delivery, as at latency 1; what a model sends
+    /// after a step (a period end) arrives one step sooner at 0.
     pub latency: u32,
     /// Probability that each single delivery is lost, independently (default 0).
     /// Must be in `[0, 1]`.
