@@ -67,6 +67,15 @@ def borda_columns(t: pd.DataFrame) -> pd.DataFrame:
     return t
 
 
+def grid_columns(df: pd.DataFrame) -> List[str]:
+    """A sweep frame's grid keys: the columns between `robots` and `strategy`, where
+    `Sweep.episodes` and `.timeseries` put them (none when the frame has not both)."""
+    cols = [str(c) for c in df.columns]
+    if "robots" in cols and "strategy" in cols and cols.index("robots") < cols.index("strategy"):
+        return cols[cols.index("robots") + 1:cols.index("strategy")]
+    return []
+
+
 class Sweep:
     """A finished sweep: `.episodes` (the rows of `episodes.csv` as a DataFrame), `.timeseries`
     (the folder's `timeseries.csv.gz`, long format: one row per episode and recorded step, the
@@ -538,9 +547,7 @@ def borda(episodes, measure: str = "delivered", candidates: str = "topology",
         # the grid's values as text: a candidate's costs are then added over its cells in
         # borda.csv's order, bit for bit.
         cols = [str(c) for c in episodes.columns]
-        grid = (cols[cols.index("robots") + 1:cols.index("strategy")]
-                if "robots" in cols and "strategy" in cols
-                and cols.index("robots") < cols.index("strategy") else [])
+        grid = grid_columns(episodes)
         by = [c for c in ("robots",) if c in cols] + grid + [
             c for c in ("challenge",) if c in cols]
         if grid:

@@ -340,12 +340,9 @@ def _grid_choice(keys: Sequence[Tuple[str, Sequence[str]]], grid: Any) -> List[T
 def _frame_grid(df: Any) -> List[Tuple[str, List[str]]]:
     """A sweep's grid keys and values from its episode or series frame: the columns between
     `robots` and `strategy`, where `Sweep.episodes` and `.timeseries` put them."""
-    cols = [str(c) for c in df.columns]
-    if not ("robots" in cols and "strategy" in cols and cols.index("robots") < cols.index(
-            "strategy")):
-        return []
-    keys = cols[cols.index("robots") + 1:cols.index("strategy")]
-    return [(k, [str(v) for v in dict.fromkeys(df[k])]) for k in keys]
+    from ._sweep import grid_columns
+
+    return [(k, [str(v) for v in dict.fromkeys(df[k])]) for k in grid_columns(df)]
 
 
 def _of_setting(df: Any, choice: Sequence[Tuple[str, str]]) -> Any:
