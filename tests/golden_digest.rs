@@ -448,13 +448,18 @@ const PINNED_CALIBRATED: &[&str] = &[
 /// The calibrated world's keys: PINNED_ALLOCATION_LEARNING, then PINNED_CALIBRATED in place of
 /// any key it sets.
 fn calibrated_keys() -> Vec<String> {
+    with_keys(PINNED_ALLOCATION_LEARNING, PINNED_CALIBRATED)
+}
+
+/// `base`, then `own` in place of any key of `base` it sets.
+fn with_keys(base: &[impl AsRef<str>], own: &[&str]) -> Vec<String> {
     let key = |s: &str| s.split('=').next().unwrap_or_default().to_string();
-    let own: Vec<String> = PINNED_CALIBRATED.iter().map(|s| key(s)).collect();
-    PINNED_ALLOCATION_LEARNING
-        .iter()
-        .filter(|s| !own.contains(&key(s)))
-        .chain(PINNED_CALIBRATED)
-        .map(|s| s.to_string())
+    let replaced: Vec<String> = own.iter().map(|s| key(s)).collect();
+    base.iter()
+        .map(AsRef::as_ref)
+        .filter(|s| !replaced.contains(&key(s)))
+        .chain(own.iter().copied())
+        .map(str::to_string)
         .collect()
 }
 
@@ -509,13 +514,7 @@ const GOLDEN_ISSUE_25: [(&str, u64); 4] = [
 
 /// The calibrated world's keys with `own` in place of any key they set.
 fn calibrated_keys_with(own: &[&str]) -> Vec<String> {
-    let key = |s: &str| s.split('=').next().unwrap_or_default().to_string();
-    let replaced: Vec<String> = own.iter().map(|s| key(s)).collect();
-    calibrated_keys()
-        .into_iter()
-        .filter(|s| !replaced.contains(&key(s)))
-        .chain(own.iter().map(|s| s.to_string()))
-        .collect()
+    with_keys(&calibrated_keys(), own)
 }
 
 #[test]
